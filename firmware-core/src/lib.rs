@@ -1,0 +1,2 @@
+//! no_std TSD processing for the on-vehicle processor (issue 3). Placeholder.
+#![no_std]

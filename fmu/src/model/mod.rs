@@ -1,0 +1,24 @@
+//! The model room: physics of a TSD half-car crossing a simply supported FE beam with a Sinha
+//! crack (paper sections 2–5). Nothing here knows about FMI.
+//!
+//! # Sign conventions (the one place they are written)
+//! - Vertical displacements (bounce, axle hops, bridge, road height) are **up-positive**, in m.
+//! - Pitch is **positive nose-up** (front of the body moves up), in rad.
+//! - Longitudinal position `x` is measured in m from the bridge's **left support** in the
+//!   direction of travel; the approach is at negative `x`, the bridge occupies `0 ..= span`.
+//! - Sensor and axle offsets are measured from the body's centre of gravity, positive forward.
+//!   A point at offset `e` on the body moves up by `bounce + e * pitch`.
+//! - Contact forces are the total tyre force (static + dynamic), **compression positive**.
+//! - Vehicle DOFs are measured from the static-equilibrium position on a level rigid road;
+//!   gravity enters only through the static axle loads `P` (eq. 2).
+//! - A sensor reading is the distance from the sensor down to the surface under it
+//!   (eq. 8–10), with everything up-positive:
+//!   `h = standoff + (bounce + e * pitch) - road(x) - bridge(x)`, `bridge(x)` being the bridge
+//!   displacement at the sensor's own position (0 off the bridge). The paper's eq. 8–10 are the
+//!   same equation written with bounce and bridge displacement measured downwards.
+//!
+//! The public contract used by the FMI layer and the harness is [`Params`], [`Outputs`] and
+//! [`Simulation`].
+
+pub mod params;
+pub use params::*;

@@ -1,0 +1,274 @@
+//! Every parameter of the model, in SI units, with the paper scenario as the default.
+//!
+//! Field names are the product's one vocabulary: the CLI option is the field name with
+//! underscores turned into dashes (`--crack-position`), the FMI parameter is the field name.
+
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+
+/// Road surface under the wheels and sensors.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum RoadKind {
+    /// Perfectly smooth road (height 0 everywhere).
+    Smooth,
+    /// ISO 8608 random carpet (inverse FFT, random phases), PSD level from [`RoadClass`].
+    Iso,
+    /// Measured profile from a CSV file: columns `x,elevation[,elevation2…]`, x in m from the
+    /// bridge's left support (negative on the approach), elevations in m (one column a track).
+    File(PathBuf),
+}
+
+/// ISO 8608 roughness level Gd(n0) at n0 = 0.1 cycle/m, waviness w = 2.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum RoadClass {
+    /// The paper's class 'A' profile, Gd(n0) = 8e-6 m^3.
+    Paper,
+    A,
+    B,
+    C,
+    D,
+    E,
+}
+
+impl RoadClass {
+    /// Gd(n0) in m^3 (m^2 / (cycle/m)): the paper's 8e-6, or the ISO class geometric mean.
+    pub fn gd_n0(self) -> f64 {
+        match self {
+            RoadClass::Paper => 8e-6,
+            RoadClass::A => 16e-6,
+            RoadClass::B => 64e-6,
+            RoadClass::C => 256e-6,
+            RoadClass::D => 1024e-6,
+            RoadClass::E => 4096e-6,
+        }
+    }
+    /// Lower and upper bound of the class band for Gd(n0) in m^3 (ISO 8608 Table). For
+    /// `Paper` the band of class A is returned.
+    pub fn gd_band(self) -> (f64, f64) {
+        let g = match self {
+            RoadClass::Paper => RoadClass::A.gd_n0(),
+            c => c.gd_n0(),
+        };
+        let lo = if matches!(self, RoadClass::A | RoadClass::Paper) { 0.0 } else { g / 2.0 };
+        (lo, 2.0 * g)
+    }
+    pub const NAMES: [&'static str; 6] = ["paper", "A", "B", "C", "D", "E"];
+    pub fn name(self) -> &'static str {
+        match self {
+            RoadClass::Paper => "paper",
+            RoadClass::A => "A",
+            RoadClass::B => "B",
+            RoadClass::C => "C",
+            RoadClass::D => "D",
+            RoadClass::E => "E",
+        }
+    }
+    pub fn from_name(s: &str) -> Option<Self> {
+        Some(match s {
+            "paper" => RoadClass::Paper,
+            "A" | "a" => RoadClass::A,
+            "B" | "b" => RoadClass::B,
+            "C" | "c" => RoadClass::C,
+            "D" | "d" => RoadClass::D,
+            "E" | "e" => RoadClass::E,
+            _ => return None,
+        })
+    }
+}
+
+/// TSD sensor layout. Offsets from the CG in m, positive forward, front sensor first.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum SensorLayout {
+    /// Sensors A, B, C at +2, 0, -2 m (section 3).
+    Three,
+    /// Sensors A…E at +2, +1, 0, -1, -2 m (section 5).
+    Five,
+}
+
+impl SensorLayout {
+    pub fn count(self) -> usize {
+        match self {
+            SensorLayout::Three => 3,
+            SensorLayout::Five => 5,
+        }
+    }
+    /// Sensor offsets from the CG (m, forward positive), front first.
+    pub fn offsets(self) -> &'static [f64] {
+        match self {
+            SensorLayout::Three => &[2.0, 0.0, -2.0],
+            SensorLayout::Five => &[2.0, 1.0, 0.0, -1.0, -2.0],
+        }
+    }
+    /// Distance between neighbouring sensors (m).
+    pub fn spacing(self) -> f64 {
+        match self {
+            SensorLayout::Three => 2.0,
+            SensorLayout::Five => 1.0,
+        }
+    }
+}
+
+/// Measurement noise added per eq. 12–13 to every sensor reading and to the measured pitch.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Noise {
+    None,
+    /// Signal-to-noise ratio in dB, eq. 13, var(D) being the variance of that channel's
+    /// noiseless record of the same crossing.
+    SnrDb(f64),
+    /// Absolute standard deviation in m (sensor readings) — the pitch channel gets
+    /// `std / axle_spacing` rad.
+    Std(f64),
+}
+
+/// Time integration scheme of the coupled system (eq. 7).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Integrator {
+    /// Wilson-θ, θ = [`Params::wilson_theta`] (paper: 1.420815).
+    Wilson,
+    /// Newmark average acceleration (γ = 1/2, β = 1/4).
+    Newmark,
+}
+
+/// All model parameters (SI). `Params::default()` is the paper scenario.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Params {
+    // --- bridge (section 2.1) ---
+    /// Span of the simply supported beam, m.
+    pub span: f64,
+    /// Number of Hermite beam elements.
+    pub elements: usize,
+    /// Young's modulus E, Pa.
+    pub youngs_modulus: f64,
+    /// Density rho, kg/m^3.
+    pub density: f64,
+    /// Cross-section area A, m^2.
+    pub area: f64,
+    /// Second moment of area of the healthy section I0, m^4.
+    pub inertia: f64,
+    /// Section depth d, m (sets the Sinha crack zone, lc = 1.5 d).
+    pub depth: f64,
+    /// Rayleigh damping ratio on the first two modes of the simulated beam (eq. 4).
+    pub damping_ratio: f64,
+    // --- damage (Sinha crack) ---
+    /// Crack depth / beam depth, 0 = healthy, in [0, 1).
+    pub damage: f64,
+    /// Crack position from the left support, m.
+    pub crack_position: f64,
+    // --- vehicle (section 2.2, Table 1) ---
+    /// Sprung (body) mass m_s, kg.
+    pub body_mass: f64,
+    /// Pitch moment of inertia of the body about its CG, kg m^2 (not given by the paper).
+    pub pitch_inertia: f64,
+    /// Unsprung masses m_u1 (front), m_u2 (rear), kg.
+    pub axle_mass: [f64; 2],
+    /// Suspension stiffnesses k_s1, k_s2, N/m.
+    pub suspension_stiffness: [f64; 2],
+    /// Suspension damping c_s1, c_s2, N s/m.
+    pub suspension_damping: [f64; 2],
+    /// Tyre stiffnesses k_t1, k_t2, N/m.
+    pub tyre_stiffness: [f64; 2],
+    /// Axle spacing, m; the CG is in the middle.
+    pub axle_spacing: f64,
+    /// Vehicle speed, m/s (the FMU's `vehicle_speed` input starts at this value).
+    pub speed: f64,
+    /// Distance of the front axle before the left support at t = 0, m.
+    pub approach_length: f64,
+    /// Gravitational acceleration, m/s^2.
+    pub gravity: f64,
+    // --- road (section 2.3, 4.1) ---
+    pub road: RoadKind,
+    pub road_class: RoadClass,
+    /// Tyre-patch moving-average length, m (0 disables). Applied to every profile.
+    pub tyre_patch: f64,
+    /// Seed of the road carpet (the same carpet for every crossing of a study).
+    pub road_seed: u64,
+    /// Number of transversely correlated carpet tracks.
+    pub carpet_tracks: usize,
+    /// Transverse distance between neighbouring carpet tracks, m.
+    pub carpet_spacing: f64,
+    /// Standard deviation of the vehicle's transverse position, m (track drawn per crossing).
+    pub track_sigma: f64,
+    /// Fixed track index (0-based, centre = carpet_tracks / 2); `None` draws it from the
+    /// normal distribution with `seed`.
+    pub track: Option<usize>,
+    // --- sensors (section 3) ---
+    pub sensors: SensorLayout,
+    /// Sensor height above the road at rest, m.
+    pub standoff: f64,
+    /// Sensor resolution: readings are rounded to this step (and the Integer counts use it), m.
+    pub sensor_resolution: f64,
+    /// Resolution of the measured-pitch channel, rad per count.
+    pub pitch_resolution: f64,
+    /// Resolution of the odometer output, m per count.
+    pub odometer_resolution: f64,
+    // --- noise (eq. 12–13) ---
+    pub noise: Noise,
+    /// Seed of the crossing: track draw and noise streams.
+    pub seed: u64,
+    // --- integration (section 2.4) ---
+    pub integrator: Integrator,
+    /// Time step, s (paper: 1 ms, the 1 kHz scanning rate).
+    pub dt: f64,
+    /// Wilson θ (paper: 1.420815).
+    pub wilson_theta: f64,
+    /// Extra time simulated after the rear axle leaves the bridge, s.
+    pub extra_time: f64,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            span: 20.0,
+            elements: 20,
+            youngs_modulus: 35e9,
+            density: 2446.0,
+            area: 4.0,
+            inertia: 0.3333,
+            depth: 1.0,
+            damping_ratio: 0.03,
+            damage: 0.0,
+            crack_position: 13.5,
+            body_mass: 18_000.0,
+            pitch_inertia: 24_000.0,
+            axle_mass: [700.0, 700.0],
+            suspension_stiffness: [400_000.0, 400_000.0],
+            suspension_damping: [10_000.0, 10_000.0],
+            tyre_stiffness: [1.75e6, 1.75e6],
+            axle_spacing: 4.0,
+            speed: 20.0,
+            approach_length: 100.0,
+            gravity: 9.81,
+            road: RoadKind::Iso,
+            road_class: RoadClass::Paper,
+            tyre_patch: 0.24,
+            road_seed: 1,
+            carpet_tracks: 11,
+            carpet_spacing: 0.1,
+            track_sigma: 0.2,
+            track: None,
+            sensors: SensorLayout::Five,
+            standoff: 0.5,
+            sensor_resolution: 1e-6,
+            pitch_resolution: 1e-8,
+            odometer_resolution: 1e-6,
+            noise: Noise::None,
+            seed: 1,
+            integrator: Integrator::Wilson,
+            dt: 1e-3,
+            wilson_theta: 1.420815,
+            extra_time: 0.0,
+        }
+    }
+}
+
+/// A parameter outside its allowed range. Displays as one line naming it and the range.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{name} = {value}: {allowed}")]
+pub struct ParamError {
+    /// Field name (= FMI variable name; CLI option with dashes).
+    pub name: &'static str,
+    /// The offending value as given.
+    pub value: String,
+    /// The allowed range, e.g. "must be in [0, 1)".
+    pub allowed: String,
+}
