@@ -1,1 +1,70 @@
-fn main() {}
+//! `cargo xtask <task>`: build, package and test tasks that cargo alone cannot express.
+//!
+//! - `cargo xtask fmu`      build `target/fmu/TsdBridge.fmu` (release cdylib + modelDescription)
+//! - `cargo xtask qemu`     run firmware-core's golden vectors on emulated Cortex-M4F and M7
+//! - `cargo xtask paper …`  package the FMU, then run `tsd paper …` on it (the main job)
+//! - `cargo xtask test`     every test of the project (the README's test command)
+
+mod firmware;
+mod fmu;
+mod util;
+
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let (task, rest) = match args.split_first() {
+        Some((t, r)) => (t.as_str(), r),
+        None => ("help", &[][..]),
+    };
+    let result = match task {
+        "fmu" => fmu::package().map(|_| ()),
+        "qemu" => firmware::qemu(),
+        "paper" => paper(rest),
+        "test" => test_all(),
+        _ => {
+            eprintln!("usage: cargo xtask <fmu|qemu|paper [tsd paper options]|test>");
+            return ExitCode::from(2);
+        }
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("xtask {task}: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// The main job: package the FMU, then run the paper study through it.
+fn paper(rest: &[String]) -> util::Result {
+    let fmu = fmu::package()?;
+    let mut args = vec![
+        "run",
+        "--release",
+        "--quiet",
+        "-p",
+        "host-harness",
+        "--bin",
+        "tsd",
+        "--",
+        "paper",
+    ];
+    let fmu_arg = fmu.to_string_lossy().into_owned();
+    args.extend(["--fmu", fmu_arg.as_str()]);
+    args.extend(rest.iter().map(String::as_str));
+    util::cargo(&args)
+}
+
+/// Every test: Rust unit/integration tests, FMU packaging + importer tests (fmpy, C),
+/// firmware target checks and the QEMU golden-vector run.
+fn test_all() -> util::Result {
+    util::cargo(&["fmt", "--all", "--", "--check"])?;
+    util::cargo(&["test", "--workspace", "--release"])?;
+    fmu::package()?;
+    fmu::importer_tests()?;
+    firmware::target_checks()?;
+    firmware::qemu()?;
+    eprintln!("xtask test: all passed");
+    Ok(())
+}

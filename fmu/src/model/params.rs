@@ -49,7 +49,11 @@ impl RoadClass {
             RoadClass::Paper => RoadClass::A.gd_n0(),
             c => c.gd_n0(),
         };
-        let lo = if matches!(self, RoadClass::A | RoadClass::Paper) { 0.0 } else { g / 2.0 };
+        let lo = if matches!(self, RoadClass::A | RoadClass::Paper) {
+            0.0
+        } else {
+            g / 2.0
+        };
         (lo, 2.0 * g)
     }
     pub const NAMES: [&'static str; 6] = ["paper", "A", "B", "C", "D", "E"];
