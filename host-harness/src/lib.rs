@@ -4,3 +4,5 @@
 #![deny(unsafe_op_in_unsafe_fn)]
 
 pub mod fmi2;
+pub mod cli;
+pub mod plot;

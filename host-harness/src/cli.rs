@@ -1,0 +1,462 @@
+//! Command-line interface of `tsd`. Option names are the model's vocabulary: a `Params` field
+//! with underscores turned into dashes (`--crack-position`), which is also the FMI parameter
+//! name with dashes turned back into underscores.
+//!
+//! Parsing checks only the *form* of a value (a number, one of the listed words); the allowed
+//! *range* of every model parameter is checked by the model itself (`Params::validate`), so
+//! the ranges are written once, in fmu/src/model.
+
+use clap::{Args, Parser, Subcommand};
+use fmu::model::{Integrator, Noise, Params, RoadClass, RoadKind, SensorLayout};
+use std::path::PathBuf;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "tsd",
+    version,
+    about = "TSD drive-by bridge damage detection: drive TsdBridge.fmu, process the sensor \
+             stream with firmware-core, reproduce the paper, run campaigns"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// One crossing as CSV: t,x_front,bounce,pitch,axle1,axle2,force1,force2,w_mid,h1..hN,
+    /// road1..roadN,bridge1..bridgeN (SI units, floats that round-trip).
+    Simulate(SimulateArgs),
+    /// Reproduce the paper's sections 3-5: DIR/report.md with figures, CSVs and Table 2.
+    Paper(PaperArgs),
+    /// Monte Carlo grid (damage x runs x speed x SNR x sensors), one CSV row per crossing.
+    Campaign(CampaignArgs),
+    /// Merge the CSV shards of a campaign (`--shard K/N` outputs) into one file.
+    Merge(MergeArgs),
+}
+
+/// Where crossings are simulated.
+#[derive(Args, Debug, Clone)]
+pub struct EngineArgs {
+    /// The FMU to drive (FMI 2.0 co-simulation). Default: target/fmu/TsdBridge.fmu of the
+    /// workspace (built by `cargo xtask fmu`).
+    #[arg(long, value_name = "PATH")]
+    pub fmu: Option<PathBuf>,
+    /// Run the model in-process instead of through the FMU (the test oracle).
+    #[arg(long, conflicts_with = "fmu")]
+    pub in_process: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    pub engine: EngineArgs,
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Output CSV file (stdout when absent).
+    #[arg(long, value_name = "PATH")]
+    pub out: Option<PathBuf>,
+}
+
+#[derive(Args, Debug)]
+pub struct PaperArgs {
+    #[command(flatten)]
+    pub engine: EngineArgs,
+    /// Output directory (created): report.md, fig*.png, fig*.csv, table2.csv.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Reduced run for tests: 3 runs per level instead of 15, a small Monte Carlo.
+    #[arg(long)]
+    pub quick: bool,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Runs per damage level of the large Monte Carlo behind the empirical failure
+    /// probabilities (0 skips it). Default 1000 (40 with --quick).
+    #[arg(long, value_name = "N", value_parser = parse_count)]
+    pub mc_runs: Option<usize>,
+    /// Runs per damage level for Fig. 12 / 15 and the normal-assumption Table 2 (paper: 15).
+    #[arg(long, value_name = "N", value_parser = parse_positive_count)]
+    pub runs: Option<usize>,
+    /// Master seed of the study: every crossing's seed is derived from it.
+    #[arg(long, value_name = "N", default_value_t = 2017, value_parser = parse_u64)]
+    pub seed: u64,
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long, value_name = "N", value_parser = parse_positive_count)]
+    pub threads: Option<usize>,
+}
+
+#[derive(Args, Debug)]
+pub struct CampaignArgs {
+    #[command(flatten)]
+    pub engine: EngineArgs,
+    /// Output CSV (stdout when absent).
+    #[arg(long, value_name = "PATH")]
+    pub out: Option<PathBuf>,
+    /// Damage levels (comma-separated crack depth ratios; 0 = healthy reference).
+    #[arg(long, value_name = "LIST", default_value = "0,0.1,0.2,0.3,0.4,0.5", value_parser = parse_f64_list)]
+    pub damage: F64List,
+    /// Runs (independent track draws and noise) per grid point.
+    #[arg(long, value_name = "N", default_value_t = 15, value_parser = parse_positive_count)]
+    pub runs: usize,
+    /// Vehicle speeds, m/s (comma-separated).
+    #[arg(long, value_name = "LIST", default_value = "20", value_parser = parse_f64_list)]
+    pub speeds: F64List,
+    /// Signal-to-noise ratios, dB (comma-separated; "none" for no noise).
+    #[arg(long, value_name = "LIST", default_value = "75", value_parser = parse_snr_list)]
+    pub snr: SnrList,
+    /// Sensor layouts (comma-separated, 3 and/or 5).
+    #[arg(long, value_name = "LIST", default_value = "5", value_parser = parse_sensors_list)]
+    pub sensors: SensorsList,
+    /// Master seed: every crossing's seed is derived from it and the crossing's grid index.
+    #[arg(long, value_name = "N", default_value_t = 2017, value_parser = parse_u64)]
+    pub seed: u64,
+    /// Run only piece K of N (1-based), e.g. 3/8 for a Slurm array task.
+    #[arg(long, value_name = "K/N", value_parser = parse_shard)]
+    pub shard: Option<Shard>,
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long, value_name = "N", value_parser = parse_positive_count)]
+    pub threads: Option<usize>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Road carpet seed (the same carpet for every crossing).
+    #[arg(long, value_name = "N", default_value_t = 1, value_parser = parse_u64)]
+    pub road_seed: u64,
+}
+
+#[derive(Args, Debug)]
+pub struct MergeArgs {
+    /// Shard CSV files written by `tsd campaign --shard K/N`.
+    #[arg(required = true, value_name = "FILE")]
+    pub inputs: Vec<PathBuf>,
+    /// Output CSV (stdout when absent).
+    #[arg(long, value_name = "PATH")]
+    pub out: Option<PathBuf>,
+}
+
+/// Model parameters of one crossing. Absent options keep the paper scenario's values.
+#[derive(Args, Debug, Clone, Default)]
+pub struct ModelArgs {
+    /// Damage level: crack depth / beam depth, 0 = healthy.
+    #[arg(long, value_name = "RATIO", value_parser = parse_f64)]
+    pub damage: Option<f64>,
+    /// Crack position from the left support, m.
+    #[arg(long, value_name = "M", value_parser = parse_f64)]
+    pub crack_position: Option<f64>,
+    /// Vehicle speed, m/s.
+    #[arg(long, value_name = "M/S", value_parser = parse_f64)]
+    pub speed: Option<f64>,
+    /// Road: smooth, iso (ISO 8608 random carpet) or file:PATH (CSV x,elevation[,…]).
+    #[arg(long, value_name = "KIND", value_parser = parse_road)]
+    pub road: Option<RoadKind>,
+    /// ISO 8608 roughness: paper (Gd(n0) = 8e-6 m^3), A, B, C, D or E.
+    #[arg(long, value_name = "CLASS", value_parser = parse_road_class)]
+    pub road_class: Option<RoadClass>,
+    /// Tyre-patch moving-average length, m (0 disables).
+    #[arg(long, value_name = "M", value_parser = parse_f64)]
+    pub tyre_patch: Option<f64>,
+    /// Seed of the crossing (track draw and noise).
+    #[arg(long, value_name = "N", value_parser = parse_u64)]
+    pub seed: Option<u64>,
+    /// Seed of the road carpet.
+    #[arg(long, value_name = "N", value_parser = parse_u64)]
+    pub road_seed: Option<u64>,
+    /// Carpet track index (0-based; -1 draws it from the transverse-position distribution).
+    #[arg(long, value_name = "INDEX", value_parser = parse_track, allow_negative_numbers = true)]
+    pub track: Option<TrackChoice>,
+    /// Sensor layout: 3 (+2, 0, -2 m) or 5 (+2, +1, 0, -1, -2 m).
+    #[arg(long, value_name = "3|5", value_parser = parse_sensors)]
+    pub sensors: Option<SensorLayout>,
+    /// Measurement noise as a signal-to-noise ratio, dB (eq. 13).
+    #[arg(long, value_name = "DB", value_parser = parse_f64, conflicts_with = "noise_std")]
+    pub snr: Option<f64>,
+    /// Measurement noise as an absolute standard deviation, m.
+    #[arg(long, value_name = "M", value_parser = parse_f64)]
+    pub noise_std: Option<f64>,
+    /// Time integration: wilson (Wilson-theta, paper) or newmark (average acceleration).
+    #[arg(long, value_name = "NAME", value_parser = parse_integrator)]
+    pub integrator: Option<Integrator>,
+    /// Number of beam elements.
+    #[arg(long, value_name = "N", value_parser = parse_count)]
+    pub elements: Option<usize>,
+    /// Time step, s (= sensor sampling interval).
+    #[arg(long, value_name = "S", value_parser = parse_f64)]
+    pub dt: Option<f64>,
+    /// Distance of the front axle before the left support at t = 0, m.
+    #[arg(long, value_name = "M", value_parser = parse_f64)]
+    pub approach_length: Option<f64>,
+    /// Extra time simulated after the rear axle leaves the bridge, s.
+    #[arg(long, value_name = "S", value_parser = parse_f64)]
+    pub extra_time: Option<f64>,
+    /// Sensor resolution, m per count.
+    #[arg(long, value_name = "M", value_parser = parse_f64)]
+    pub sensor_resolution: Option<f64>,
+    /// Standard deviation of the vehicle's transverse position, m.
+    #[arg(long, value_name = "M", value_parser = parse_f64)]
+    pub track_sigma: Option<f64>,
+}
+
+impl ModelArgs {
+    /// `base` with every given option applied (ranges are checked later by the model).
+    pub fn apply(&self, base: &Params) -> Params {
+        let mut p = base.clone();
+        macro_rules! set {
+            ($($f:ident),*) => { $( if let Some(v) = self.$f.clone() { p.$f = v; } )* };
+        }
+        set!(
+            damage,
+            crack_position,
+            speed,
+            road,
+            road_class,
+            tyre_patch,
+            seed,
+            road_seed,
+            sensors,
+            integrator,
+            elements,
+            dt,
+            approach_length,
+            extra_time,
+            sensor_resolution,
+            track_sigma
+        );
+        if let Some(TrackChoice(t)) = self.track {
+            p.track = t;
+        }
+        if let Some(snr) = self.snr {
+            p.noise = Noise::SnrDb(snr);
+        }
+        if let Some(std) = self.noise_std {
+            p.noise = Noise::Std(std);
+        }
+        p
+    }
+}
+
+/// The CLI spelling of a `Params` field: `crack_position` → `--crack-position`.
+pub fn option_name(field: &str) -> String {
+    format!("--{}", field.replace('_', "-"))
+}
+
+// ---- value parsers: form only, with the accepted form in the message ----
+
+fn parse_f64(s: &str) -> Result<f64, String> {
+    s.trim()
+        .parse::<f64>()
+        .map_err(|_| "expected a number, e.g. 0.3 or 1e-6".to_owned())
+}
+
+fn parse_u64(s: &str) -> Result<u64, String> {
+    s.trim()
+        .parse::<u64>()
+        .map_err(|_| format!("expected an integer in [0, {}]", u64::MAX))
+}
+
+fn parse_count(s: &str) -> Result<usize, String> {
+    s.trim()
+        .parse::<usize>()
+        .map_err(|_| "expected a non-negative integer".to_owned())
+}
+
+fn parse_positive_count(s: &str) -> Result<usize, String> {
+    match s.trim().parse::<usize>() {
+        Ok(n) if n >= 1 => Ok(n),
+        _ => Err("expected an integer >= 1".to_owned()),
+    }
+}
+
+/// `--track`: `None` draws the track per crossing.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TrackChoice(pub Option<usize>);
+
+fn parse_track(s: &str) -> Result<TrackChoice, String> {
+    match s.trim().parse::<i64>() {
+        Ok(-1) => Ok(TrackChoice(None)),
+        Ok(n) if n >= 0 => Ok(TrackChoice(Some(n as usize))),
+        _ => Err("expected -1 (draw the track) or a track index >= 0".to_owned()),
+    }
+}
+
+fn parse_road(s: &str) -> Result<RoadKind, String> {
+    match s {
+        "smooth" => Ok(RoadKind::Smooth),
+        "iso" => Ok(RoadKind::Iso),
+        _ => match s.strip_prefix("file:") {
+            Some(path) if !path.is_empty() => Ok(RoadKind::File(PathBuf::from(path))),
+            _ => Err("expected smooth, iso or file:PATH".to_owned()),
+        },
+    }
+}
+
+fn parse_road_class(s: &str) -> Result<RoadClass, String> {
+    RoadClass::from_name(s)
+        .ok_or_else(|| format!("expected one of {}", RoadClass::NAMES.join(", ")))
+}
+
+fn parse_sensors(s: &str) -> Result<SensorLayout, String> {
+    match s.trim() {
+        "3" => Ok(SensorLayout::Three),
+        "5" => Ok(SensorLayout::Five),
+        _ => Err("expected 3 or 5".to_owned()),
+    }
+}
+
+fn parse_integrator(s: &str) -> Result<Integrator, String> {
+    match s {
+        "wilson" => Ok(Integrator::Wilson),
+        "newmark" => Ok(Integrator::Newmark),
+        _ => Err("expected wilson or newmark".to_owned()),
+    }
+}
+
+/// A comma-separated list of numbers (a newtype so clap treats it as one value).
+#[derive(Clone, Debug, PartialEq)]
+pub struct F64List(pub Vec<f64>);
+/// A comma-separated list of SNRs in dB, `None` = no noise.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SnrList(pub Vec<Option<f64>>);
+/// A comma-separated list of sensor layouts.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SensorsList(pub Vec<SensorLayout>);
+
+fn parse_list<T>(s: &str, item: fn(&str) -> Result<T, String>) -> Result<Vec<T>, String> {
+    let v = s
+        .split(',')
+        .map(|x| item(x.trim()).map_err(|e| format!("item '{}': {e}", x.trim())))
+        .collect::<Result<Vec<T>, String>>()?;
+    if v.is_empty() {
+        return Err("expected a comma-separated list".into());
+    }
+    Ok(v)
+}
+
+fn parse_f64_list(s: &str) -> Result<F64List, String> {
+    parse_list(s, parse_f64).map(F64List)
+}
+
+fn parse_snr_list(s: &str) -> Result<SnrList, String> {
+    parse_list(s, |x| {
+        if x == "none" {
+            Ok(None)
+        } else {
+            parse_f64(x).map(Some).map_err(|_| "expected a number (dB) or none".into())
+        }
+    })
+    .map(SnrList)
+}
+
+fn parse_sensors_list(s: &str) -> Result<SensorsList, String> {
+    parse_list(s, parse_sensors).map(SensorsList)
+}
+
+/// Piece `index` (1-based) of `count`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    pub index: usize,
+    pub count: usize,
+}
+
+fn parse_shard(s: &str) -> Result<Shard, String> {
+    let err = || "expected K/N with 1 <= K <= N, e.g. 3/8".to_owned();
+    let (k, n) = s.split_once('/').ok_or_else(err)?;
+    let (index, count) = (
+        k.trim().parse::<usize>().map_err(|_| err())?,
+        n.trim().parse::<usize>().map_err(|_| err())?,
+    );
+    if index == 0 || index > count {
+        return Err(err());
+    }
+    Ok(Shard { index, count })
+}
+
+/// Renders a clap error as the one line the team standard asks for (clap's own rendering adds
+/// usage and tips on further lines).
+pub fn one_line(err: &clap::Error) -> String {
+    use clap::error::{ContextKind, ContextValue};
+    let rendered = err.render().to_string();
+    let mut line = rendered
+        .lines()
+        .find(|l| !l.trim().is_empty())
+        .unwrap_or("error: invalid command line")
+        .trim()
+        .to_owned();
+    if let Some(ContextValue::Strings(valid)) = err.get(ContextKind::ValidValue) {
+        line.push_str(&format!(" (allowed: {})", valid.join(", ")));
+    }
+    if let Some(ContextValue::String(s)) = err.get(ContextKind::SuggestedArg) {
+        line.push_str(&format!(" (did you mean {s}?)"));
+    }
+    line
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(args: &[&str]) -> Result<Cli, clap::Error> {
+        Cli::try_parse_from(std::iter::once("tsd").chain(args.iter().copied()))
+    }
+
+    #[test]
+    fn options_map_onto_params() {
+        let cli = parse(&[
+            "simulate",
+            "--damage",
+            "0.3",
+            "--road",
+            "file:/tmp/p.csv",
+            "--sensors",
+            "3",
+            "--track",
+            "-1",
+            "--snr",
+            "75",
+            "--integrator",
+            "newmark",
+            "--crack-position",
+            "10",
+        ])
+        .unwrap();
+        let Command::Simulate(a) = cli.command else {
+            panic!("not simulate")
+        };
+        let p = a.model.apply(&Params::default());
+        assert_eq!(p.damage, 0.3);
+        assert_eq!(p.crack_position, 10.0);
+        assert_eq!(p.road, RoadKind::File("/tmp/p.csv".into()));
+        assert_eq!(p.sensors, SensorLayout::Three);
+        assert_eq!(p.track, None);
+        assert_eq!(p.noise, Noise::SnrDb(75.0));
+        assert_eq!(p.integrator, Integrator::Newmark);
+        // untouched fields keep the paper scenario
+        assert_eq!(p.speed, Params::default().speed);
+    }
+
+    #[test]
+    fn bad_values_give_one_line_naming_the_option() {
+        for (args, needle) in [
+            (vec!["simulate", "--sensors", "4"], "expected 3 or 5"),
+            (vec!["simulate", "--damage", "abc"], "--damage"),
+            (vec!["simulate", "--road", "gravel"], "smooth, iso or file:PATH"),
+            (vec!["simulate", "--snr", "75", "--noise-std", "1e-6"], "--noise-std"),
+            (vec!["campaign", "--shard", "0/4"], "K/N"),
+            (vec!["simulate", "--dampage", "0.1"], "--dampage"),
+        ] {
+            let e = parse(&args).unwrap_err();
+            let line = one_line(&e);
+            assert!(!line.contains('\n'));
+            assert!(line.contains(needle), "{args:?}: {line}");
+            assert_eq!(e.exit_code(), 2);
+        }
+    }
+
+    #[test]
+    fn shard_and_lists_parse() {
+        assert_eq!(parse_shard("3/8"), Ok(Shard { index: 3, count: 8 }));
+        assert!(parse_shard("9/8").is_err());
+        assert_eq!(parse_snr_list("75, none").unwrap().0, vec![Some(75.0), None]);
+        assert_eq!(option_name("crack_position"), "--crack-position");
+    }
+}
