@@ -6,3 +6,4 @@
 pub mod fmi2;
 pub mod cli;
 pub mod plot;
+pub mod stats;
