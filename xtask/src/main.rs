@@ -3,8 +3,10 @@
 //! - `cargo xtask fmu`      build `target/fmu/TsdBridge.fmu` (release cdylib + modelDescription)
 //! - `cargo xtask qemu`     run firmware-core's golden vectors on emulated Cortex-M4F and M7
 //! - `cargo xtask paper …`  package the FMU, then run `tsd paper …` on it (the main job)
+//! - `cargo xtask coeffs`   regenerate firmware-core's Butterworth table (issue 3)
 //! - `cargo xtask test`     every test of the project (the README's test command)
 
+mod coeffs;
 mod firmware;
 mod fmu;
 mod util;
@@ -20,10 +22,11 @@ fn main() -> ExitCode {
     let result = match task {
         "fmu" => fmu::package().map(|_| ()),
         "qemu" => firmware::qemu(),
+        "coeffs" => coeffs::run(rest),
         "paper" => paper(rest),
         "test" => test_all(),
         _ => {
-            eprintln!("usage: cargo xtask <fmu|qemu|paper [tsd paper options]|test>");
+            eprintln!("usage: cargo xtask <fmu|qemu|coeffs [ORDER CUTOFF RATE]|paper [tsd paper options]|test>");
             return ExitCode::from(2);
         }
     };

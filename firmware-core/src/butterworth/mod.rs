@@ -1,0 +1,131 @@
+//! Butterworth low-pass as a cascade of second-order sections (one first-order for odd
+//! orders), coefficients separate from state so one table serves several channels.
+//!
+//! Sign convention (CMSIS, written once here): a section computes
+//! `y[n] = b0 x[n] + b1 x[n-1] + b2 x[n-2] + a1 y[n-1] + a2 y[n-2]`,
+//! i.e. `a1`, `a2` are the *negated* denominator coefficients of scipy/MATLAB
+//! (`H(z) = (b0 + b1 z^-1 + b2 z^-2) / (1 - a1 z^-1 - a2 z^-2)`).
+//! Every section has DC gain exactly 1 (in the quantised table too, see `design`).
+//!
+//! Two arithmetic variants, chosen for the precision targets (rms <= 1 nm, max <= 5 nm, no
+//! DC bias, zero input settles to exactly 0) measured in FACTS.md:
+//! - [`FixedCascade`]: direct form I, Q31 signal, Q2.30 coefficients (`fixed::types::I2F30`,
+//!   32-bit like Q31 but with the range +-2 that `a1` needs), 64-bit accumulator with
+//!   first-order error feedback (the rounding residue of each section is added to its next
+//!   accumulation), output saturating.
+//! - [`FloatCascade`]: transposed direct form II in f32 (its input has no stand-off: the
+//!   indicators are differences).
+#![forbid(unsafe_code)]
+
+pub mod coefficients;
+#[cfg(feature = "host")]
+pub mod design;
+
+use fixed::types::I2F30;
+
+/// One fixed-point section, CMSIS signs, Q2.30.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SectionFixed {
+    /// Feed-forward taps.
+    pub b: [I2F30; 3],
+    /// Feedback taps `a1, a2` (CMSIS sign).
+    pub a: [I2F30; 2],
+}
+
+/// One f32 section, CMSIS signs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SectionFloat {
+    /// Feed-forward taps.
+    pub b: [f32; 3],
+    /// Feedback taps `a1, a2` (CMSIS sign).
+    pub a: [f32; 2],
+}
+
+/// Number of sections of the compiled-in table.
+pub const SECTIONS: usize = coefficients::SECTIONS_FIXED.len();
+
+/// Fractional bits of the fixed-point coefficients.
+pub const COEFF_FRAC_BITS: u32 = 30;
+
+/// State of one channel of the fixed-point cascade (DF1: the cascade input history and each
+/// section's output history, which is the next section's input history).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct FixedCascade {
+    x: [i32; 2],
+    y: [[i32; 2]; SECTIONS],
+    residue: [u32; SECTIONS],
+}
+
+impl FixedCascade {
+    /// Zero state.
+    pub const fn new() -> Self {
+        FixedCascade {
+            x: [0; 2],
+            y: [[0; 2]; SECTIONS],
+            residue: [0; SECTIONS],
+        }
+    }
+
+    /// Filters one Q31 sample through `sections`; returns the output and whether it (or an
+    /// intermediate section) had to be clamped to the i32 range.
+    ///
+    /// Overflow-free: with |a1| < 2, |a2| < 1 and |b0| + |b1| + |b2| < 1 (true for any
+    /// unity-DC-gain low-pass section) the 64-bit accumulator stays below 2^63.
+    #[inline]
+    pub fn step(&mut self, sections: &[SectionFixed; SECTIONS], x: i32) -> (i32, bool) {
+        let mut x0 = x as i64;
+        let mut x1 = self.x[0] as i64;
+        let mut x2 = self.x[1] as i64;
+        self.x = [x, self.x[0]];
+        let mut clamped = false;
+        for ((c, y), r) in sections
+            .iter()
+            .zip(self.y.iter_mut())
+            .zip(self.residue.iter_mut())
+        {
+            let acc = *r as i64
+                + c.b[0].to_bits() as i64 * x0
+                + c.b[1].to_bits() as i64 * x1
+                + c.b[2].to_bits() as i64 * x2
+                + c.a[0].to_bits() as i64 * y[0] as i64
+                + c.a[1].to_bits() as i64 * y[1] as i64;
+            let q = acc >> COEFF_FRAC_BITS;
+            *r = (acc & ((1 << COEFF_FRAC_BITS) - 1)) as u32;
+            let out = q.clamp(i32::MIN as i64, i32::MAX as i64);
+            clamped |= out != q;
+            x1 = y[0] as i64;
+            x2 = y[1] as i64;
+            *y = [out as i32, y[0]];
+            x0 = out;
+        }
+        (x0 as i32, clamped)
+    }
+}
+
+/// State of one channel of the f32 cascade (DF2T: two state words per section).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FloatCascade {
+    s: [[f32; 2]; SECTIONS],
+}
+
+impl FloatCascade {
+    /// Zero state.
+    pub const fn new() -> Self {
+        FloatCascade {
+            s: [[0.0; 2]; SECTIONS],
+        }
+    }
+
+    /// Filters one sample through `sections`.
+    #[inline]
+    pub fn step(&mut self, sections: &[SectionFloat; SECTIONS], x: f32) -> f32 {
+        let mut v = x;
+        for (c, s) in sections.iter().zip(self.s.iter_mut()) {
+            let y = c.b[0] * v + s[0];
+            s[0] = c.b[1] * v + c.a[0] * y + s[1];
+            s[1] = c.b[2] * v + c.a[1] * y;
+            v = y;
+        }
+        v
+    }
+}

@@ -1,0 +1,363 @@
+//! Processing configuration ([`Config`]), its validation ([`ConfigError`]) and the integer
+//! constants derived from it once at start-up ([`Derived`]).
+#![forbid(unsafe_code)]
+
+use crate::butterworth::coefficients;
+use crate::INDICATOR_FRAC_BITS;
+use core::fmt;
+
+/// Everything the processing needs to know about the sensors and the vehicle. SI units unless
+/// the name says otherwise. `#[repr(C)]`: the C API uses this very struct (`TsdConfig`).
+///
+/// Build one with [`Config::five_sensor`] / [`Config::three_sensor`] (the paper's layouts),
+/// change fields, and let [`Config::validate`] (called by `Processor::new`) check them.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Config {
+    /// Number of sensors: 3 (A, B, C: curvature, section 3) or 5 (A..E: curvature on A, B, C
+    /// and kurtosis on A..E, section 5). Front sensor first in [`crate::Frame::h_counts`].
+    pub sensor_count: u32,
+    /// Distance between neighbouring sensors, m, in [0.1, 10] (paper: 2 m for 3 sensors, 1 m
+    /// for 5). The curvature shift is one spacing, the kurtosis shift two.
+    pub sensor_spacing_m: f64,
+    /// Frame rate, Hz. Must equal the rate the compiled-in Butterworth table was designed for
+    /// ([`coefficients::SAMPLE_RATE_HZ`], 1000 Hz; regenerate with `cargo xtask coeffs`).
+    pub sample_rate_hz: f64,
+    /// Sensor reading resolution, m per count, in [1e-9, 1e-3] (default 1e-6).
+    pub sensor_resolution_m: f64,
+    /// Measured-pitch resolution, rad per count, in [1e-12, 1e-3] (default 1e-8).
+    pub pitch_resolution_rad: f64,
+    /// Odometer resolution, m per count, in [1e-9, 1e-2] (default 1e-6).
+    pub odometer_resolution_m: f64,
+    /// Smallest valid sensor reading, m, in [0, reading_max_m).
+    pub reading_min_m: f64,
+    /// Largest valid sensor reading, m (readings outside are "out of range"), at most
+    /// `2^30` counts.
+    pub reading_max_m: f64,
+    /// Largest valid |measured pitch|, rad, in (0, 0.5], and `spacing * pitch_max` must stay
+    /// below the indicator full scale (2^17 counts).
+    pub pitch_max_rad: f64,
+    /// Highest speed, m/s, in (0, 100]: an odometer step larger than
+    /// `speed_max_m_s / sample_rate_hz` per elapsed frame is a glitch (buffers restart).
+    pub speed_max_m_s: f64,
+    /// Longest run of missing frames (sequence gap or invalid frames) bridged by interpolation,
+    /// in [0, 1000]; a longer gap restarts the buffers and filters.
+    pub max_gap_frames: u32,
+}
+
+impl Config {
+    /// Paper section 5: sensors A..E at +2, +1, 0, -1, -2 m (spacing 1 m), 1 kHz, 1 um / 1e-8 rad
+    /// / 1 um resolutions, readings valid in [0, 1] m, |pitch| <= 0.05 rad, up to 40 m/s.
+    pub const fn five_sensor() -> Config {
+        Config {
+            sensor_count: 5,
+            sensor_spacing_m: 1.0,
+            sample_rate_hz: 1000.0,
+            sensor_resolution_m: 1e-6,
+            pitch_resolution_rad: 1e-8,
+            odometer_resolution_m: 1e-6,
+            reading_min_m: 0.0,
+            reading_max_m: 1.0,
+            pitch_max_rad: 0.05,
+            speed_max_m_s: 40.0,
+            max_gap_frames: 10,
+        }
+    }
+    /// Paper section 3: sensors A, B, C at +2, 0, -2 m (spacing 2 m), otherwise as
+    /// [`Config::five_sensor`].
+    pub const fn three_sensor() -> Config {
+        let mut c = Config::five_sensor();
+        c.sensor_count = 3;
+        c.sensor_spacing_m = 2.0;
+        c
+    }
+
+    /// Checks every field; the error names the first offending field and its allowed range.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        self.derive().map(|_| ())
+    }
+
+    /// Validates and computes the integer constants used per frame.
+    pub fn derive(&self) -> Result<Derived, ConfigError> {
+        use ConfigField as F;
+        if self.sensor_count != 3 && self.sensor_count != 5 {
+            return Err(ConfigError::new(
+                F::SensorCount,
+                self.sensor_count as f64,
+                "must be 3 or 5",
+            ));
+        }
+        check_range(
+            F::SensorSpacing,
+            self.sensor_spacing_m,
+            0.1,
+            10.0,
+            "must be in [0.1, 10] m",
+        )?;
+        let rate = coefficients::SAMPLE_RATE_HZ;
+        if !(self.sample_rate_hz == rate) {
+            return Err(ConfigError::new(
+                F::SampleRate,
+                self.sample_rate_hz,
+                "must equal the compiled-in filter table's rate (1000 Hz); regenerate the table with `cargo xtask coeffs`",
+            ));
+        }
+        check_range(
+            F::SensorResolution,
+            self.sensor_resolution_m,
+            1e-9,
+            1e-3,
+            "must be in [1e-9, 1e-3] m",
+        )?;
+        check_range(
+            F::PitchResolution,
+            self.pitch_resolution_rad,
+            1e-12,
+            1e-3,
+            "must be in [1e-12, 1e-3] rad",
+        )?;
+        check_range(
+            F::OdometerResolution,
+            self.odometer_resolution_m,
+            1e-9,
+            1e-2,
+            "must be in [1e-9, 1e-2] m",
+        )?;
+        let max_counts = (1u32 << 30) as f64;
+        let reading_max = self.reading_max_m / self.sensor_resolution_m;
+        if !(reading_max >= 1.0 && reading_max <= max_counts) {
+            return Err(ConfigError::new(
+                F::ReadingMax,
+                self.reading_max_m,
+                "must be in [1, 2^30] sensor counts (reading_max_m / sensor_resolution_m)",
+            ));
+        }
+        if !(self.reading_min_m >= 0.0 && self.reading_min_m < self.reading_max_m) {
+            return Err(ConfigError::new(
+                F::ReadingMin,
+                self.reading_min_m,
+                "must be in [0, reading_max_m) m",
+            ));
+        }
+        check_range(
+            F::PitchMax,
+            self.pitch_max_rad,
+            1e-9,
+            0.5,
+            "must be in (0, 0.5] rad",
+        )?;
+        let pitch_term_max = self.sensor_spacing_m * self.pitch_max_rad / self.sensor_resolution_m;
+        if !(pitch_term_max < crate::INDICATOR_LIMIT_COUNTS as f64) {
+            return Err(ConfigError::new(
+                F::PitchMax,
+                self.pitch_max_rad,
+                "sensor_spacing_m * pitch_max_rad must be below 2^17 sensor counts",
+            ));
+        }
+        if !(self.pitch_max_rad / self.pitch_resolution_rad <= max_counts) {
+            return Err(ConfigError::new(
+                F::PitchMax,
+                self.pitch_max_rad,
+                "must be at most 2^30 pitch counts (pitch_max_rad / pitch_resolution_rad)",
+            ));
+        }
+        check_range(
+            F::SpeedMax,
+            self.speed_max_m_s,
+            1e-3,
+            100.0,
+            "must be in (0, 100] m/s",
+        )?;
+        if self.max_gap_frames > 1000 {
+            return Err(ConfigError::new(
+                F::MaxGapFrames,
+                self.max_gap_frames as f64,
+                "must be in [0, 1000] frames",
+            ));
+        }
+        // Shift distances in odometer counts; must fit the ring arithmetic (< 2^30).
+        let spacing_counts = libm::round(self.sensor_spacing_m / self.odometer_resolution_m);
+        if !(spacing_counts >= 1.0 && 2.0 * spacing_counts <= max_counts) {
+            return Err(ConfigError::new(
+                F::OdometerResolution,
+                self.odometer_resolution_m,
+                "two sensor spacings must be between 1 and 2^30 odometer counts",
+            ));
+        }
+        let step =
+            libm::ceil(self.speed_max_m_s / self.sample_rate_hz / self.odometer_resolution_m);
+        if !(step * (self.max_gap_frames as f64 + 1.0) <= max_counts) {
+            return Err(ConfigError::new(
+                F::SpeedMax,
+                self.speed_max_m_s,
+                "speed_max_m_s / sample_rate_hz * (max_gap_frames + 1) must be at most 2^30 odometer counts",
+            ));
+        }
+        // Pitch term of one half in Q14 counts = pitch_counts * multiplier >> PITCH_SHIFT.
+        let mult = self.sensor_spacing_m * self.pitch_resolution_rad / self.sensor_resolution_m
+            * (1u64 << (INDICATOR_FRAC_BITS + PITCH_SHIFT)) as f64;
+        let shift = spacing_counts as u32;
+        Ok(Derived {
+            five_sensors: self.sensor_count == 5,
+            curvature_shift_counts: shift,
+            kurtosis_shift_counts: 2 * shift,
+            reading_min_counts: libm::ceil(self.reading_min_m / self.sensor_resolution_m) as i32,
+            reading_max_counts: libm::floor(reading_max) as i32,
+            pitch_max_counts: libm::floor(self.pitch_max_rad / self.pitch_resolution_rad) as i32,
+            pitch_multiplier: libm::round(mult) as i64,
+            max_step_counts: step as u32,
+            max_gap_frames: self.max_gap_frames,
+            indicator_lsb_m: self.sensor_resolution_m / (1u32 << INDICATOR_FRAC_BITS) as f64,
+            odometer_resolution_m: self.odometer_resolution_m,
+        })
+    }
+}
+
+impl Default for Config {
+    /// The 5-sensor layout, [`Config::five_sensor`].
+    fn default() -> Self {
+        Config::five_sensor()
+    }
+}
+
+/// Right shift applied after multiplying pitch counts by [`Derived::pitch_multiplier`].
+pub const PITCH_SHIFT: u32 = 16;
+
+/// Integer constants derived from a valid [`Config`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Derived {
+    /// 5-sensor layout (kurtosis available).
+    pub five_sensors: bool,
+    /// Curvature shift (one spacing), odometer counts.
+    pub curvature_shift_counts: u32,
+    /// Kurtosis shift (two spacings), odometer counts.
+    pub kurtosis_shift_counts: u32,
+    /// Valid sensor readings, counts (inclusive).
+    pub reading_min_counts: i32,
+    /// Valid sensor readings, counts (inclusive).
+    pub reading_max_counts: i32,
+    /// Largest valid |pitch|, pitch counts.
+    pub pitch_max_counts: i32,
+    /// `spacing * pitch_resolution / sensor_resolution * 2^(14 + PITCH_SHIFT)`, rounded.
+    pub pitch_multiplier: i64,
+    /// Largest odometer step per elapsed frame, counts.
+    pub max_step_counts: u32,
+    /// See [`Config::max_gap_frames`].
+    pub max_gap_frames: u32,
+    /// Metres per indicator LSB (`sensor_resolution_m / 2^14`).
+    pub indicator_lsb_m: f64,
+    /// Metres per odometer count.
+    pub odometer_resolution_m: f64,
+}
+
+fn check_range(
+    field: ConfigField,
+    v: f64,
+    lo: f64,
+    hi: f64,
+    allowed: &'static str,
+) -> Result<(), ConfigError> {
+    // Written so that NaN fails.
+    if v >= lo && v <= hi {
+        Ok(())
+    } else {
+        Err(ConfigError::new(field, v, allowed))
+    }
+}
+
+/// The [`Config`] field an error is about. `#[repr(C)]`: the C API returns `-(field + 1)`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ConfigField {
+    /// [`Config::sensor_count`]
+    SensorCount = 0,
+    /// [`Config::sensor_spacing_m`]
+    SensorSpacing = 1,
+    /// [`Config::sample_rate_hz`]
+    SampleRate = 2,
+    /// [`Config::sensor_resolution_m`]
+    SensorResolution = 3,
+    /// [`Config::pitch_resolution_rad`]
+    PitchResolution = 4,
+    /// [`Config::odometer_resolution_m`]
+    OdometerResolution = 5,
+    /// [`Config::reading_min_m`]
+    ReadingMin = 6,
+    /// [`Config::reading_max_m`]
+    ReadingMax = 7,
+    /// [`Config::pitch_max_rad`]
+    PitchMax = 8,
+    /// [`Config::speed_max_m_s`]
+    SpeedMax = 9,
+    /// [`Config::max_gap_frames`]
+    MaxGapFrames = 10,
+}
+
+impl ConfigField {
+    /// All fields, in declaration order.
+    pub const ALL: [ConfigField; 11] = [
+        ConfigField::SensorCount,
+        ConfigField::SensorSpacing,
+        ConfigField::SampleRate,
+        ConfigField::SensorResolution,
+        ConfigField::PitchResolution,
+        ConfigField::OdometerResolution,
+        ConfigField::ReadingMin,
+        ConfigField::ReadingMax,
+        ConfigField::PitchMax,
+        ConfigField::SpeedMax,
+        ConfigField::MaxGapFrames,
+    ];
+    /// The field's name in [`Config`] (and in the C struct).
+    pub const fn name(self) -> &'static str {
+        match self {
+            ConfigField::SensorCount => "sensor_count",
+            ConfigField::SensorSpacing => "sensor_spacing_m",
+            ConfigField::SampleRate => "sample_rate_hz",
+            ConfigField::SensorResolution => "sensor_resolution_m",
+            ConfigField::PitchResolution => "pitch_resolution_rad",
+            ConfigField::OdometerResolution => "odometer_resolution_m",
+            ConfigField::ReadingMin => "reading_min_m",
+            ConfigField::ReadingMax => "reading_max_m",
+            ConfigField::PitchMax => "pitch_max_rad",
+            ConfigField::SpeedMax => "speed_max_m_s",
+            ConfigField::MaxGapFrames => "max_gap_frames",
+        }
+    }
+}
+
+/// A [`Config`] field outside its allowed range. Displays as one line:
+/// `sensor_spacing_m = 0: must be in [0.1, 10] m`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ConfigError {
+    /// The offending field.
+    pub field: ConfigField,
+    /// Its value as given.
+    pub value: f64,
+    /// The allowed range.
+    pub allowed: &'static str,
+}
+
+impl ConfigError {
+    const fn new(field: ConfigField, value: f64, allowed: &'static str) -> Self {
+        ConfigError {
+            field,
+            value,
+            allowed,
+        }
+    }
+}
+
+impl fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{} = {}: {}",
+            self.field.name(),
+            self.value,
+            self.allowed
+        )
+    }
+}
+
+impl core::error::Error for ConfigError {}

@@ -1,0 +1,2 @@
+//! C API (the only module allowed `unsafe`).
+#![allow(unsafe_code)]

@@ -1,0 +1,152 @@
+//! Acquisition types: the [`Frame`] the sensor interrupt produces, the SPSC [`FrameQueue`]
+//! between interrupt and main loop, and the per-frame [`Output`] with its [`status`] flags.
+#![forbid(unsafe_code)]
+
+/// Sensor slots in a frame (the 5-sensor layout; the 3-sensor layout leaves slots 3, 4 at 0).
+pub const MAX_SENSORS: usize = 5;
+
+/// Reading code a sensor reports when it has no valid measurement (also accepted for pitch).
+pub const SENSOR_INVALID: i32 = i32::MIN;
+
+/// One acquisition frame (every 1 ms by default). `#[repr(C)]`: the C API's `TsdFrame`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Frame {
+    /// Sample index; consecutive frames differ by 1 (wrapping). A larger step is a dropout.
+    pub seq: u32,
+    /// Sensor readings = distance sensor -> surface, sensor counts, front sensor (A) first;
+    /// [`SENSOR_INVALID`] marks an invalid reading.
+    pub h_counts: [i32; MAX_SENSORS],
+    /// Measured pitch, pitch counts, positive nose-up.
+    pub pitch_counts: i32,
+    /// Cumulative travelled distance, odometer counts, wraps mod 2^32 (only increments are
+    /// used, computed with `wrapping_sub`).
+    pub odometer_counts: i32,
+}
+
+/// Interrupt -> main-loop frame queue (lock-free SPSC, capacity 15 frames = 15 ms at 1 kHz).
+///
+/// The acquisition interrupt owns the `Producer` and calls `enqueue(frame)`; if the queue is
+/// full it drops the frame (the main loop sees the sequence gap and flags
+/// [`status::DROPPED`]). The main loop owns the `Consumer` and feeds every dequeued frame to
+/// [`crate::Processor::push`].
+pub type FrameQueue = heapless::spsc::Queue<Frame, 16>;
+
+/// The indicators, in [`Output`] array order.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Indicator {
+    /// Time-shifted curvature, eq. 11 (sensors A, B, C; shift one spacing).
+    Curvature = 0,
+    /// Time-shifted curvature with the measured pitch removed (section 4).
+    CurvatureNoPitch = 1,
+    /// Time-shifted kurtosis, eq. 14 (sensors A..E; shift two spacings). 5 sensors only.
+    Kurtosis = 2,
+}
+
+impl Indicator {
+    /// All indicators in array order.
+    pub const ALL: [Indicator; 3] = [
+        Indicator::Curvature,
+        Indicator::CurvatureNoPitch,
+        Indicator::Kurtosis,
+    ];
+    /// Number of indicators.
+    pub const COUNT: usize = 3;
+    /// Short name for files and plots.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Indicator::Curvature => "curvature",
+            Indicator::CurvatureNoPitch => "curvature_no_pitch",
+            Indicator::Kurtosis => "kurtosis",
+        }
+    }
+}
+
+/// Bit flags of [`Output::status`].
+///
+/// What the outputs do:
+/// - An indicator whose `*_VALID` bit is clear this frame **holds** its previous raw and
+///   filtered values (0 after a restart) and its filters are not stepped.
+/// - [`DROPPED`](status::DROPPED): frames were missing (sequence gap, or earlier frames were
+///   invalid). If the gap is at most `max_gap_frames` the time-shift buffers bridge it by
+///   interpolating over distance and processing continues (the filters miss those steps);
+///   a longer gap restarts.
+/// - [`INVALID_INPUT`](status::INVALID_INPUT): this frame had a reading outside
+///   `[reading_min_m, reading_max_m]`, a [`SENSOR_INVALID`] code, |pitch| > `pitch_max_rad`,
+///   or a sequence number not after the previous one. The frame is not used at all (outputs
+///   hold) and counts as missing for the gap logic.
+/// - [`RESTARTED`](status::RESTARTED): buffers and filters were cleared (first frame, gap
+///   longer than `max_gap_frames`, odometer going backwards or jumping more than
+///   `speed_max_m_s` allows). Indicators are then invalid until the vehicle has covered their
+///   shift distance again ([`WARMING_UP`](status::WARMING_UP)).
+/// - [`SATURATED`](status::SATURATED): a half, an indicator or a filter output exceeded the
+///   full scale (2^17 sensor counts) and was clamped.
+///
+/// Nothing ever produces NaN or wraps an integer.
+pub mod status {
+    /// Curvature and curvature-without-pitch were computed this frame.
+    pub const CURVATURE_VALID: u32 = 1 << 0;
+    /// Kurtosis was computed this frame (5-sensor layout only).
+    pub const KURTOSIS_VALID: u32 = 1 << 1;
+    /// At least one indicator's shift buffer does not reach back far enough yet.
+    pub const WARMING_UP: u32 = 1 << 2;
+    /// Frames were missing before this one (sequence gap or invalid frames).
+    pub const DROPPED: u32 = 1 << 3;
+    /// This frame was rejected (out-of-range / invalid reading or pitch, stale sequence).
+    pub const INVALID_INPUT: u32 = 1 << 4;
+    /// Buffers and filters were restarted at this frame.
+    pub const RESTARTED: u32 = 1 << 5;
+    /// A value was clamped to the full scale.
+    pub const SATURATED: u32 = 1 << 6;
+}
+
+/// What [`crate::Processor::push`] returns for every frame. `#[repr(C)]`: the C API's
+/// `TsdOutput`. Arrays are indexed by [`Indicator`].
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Output {
+    /// The frame's sequence number.
+    pub seq: u32,
+    /// [`status`] bit flags.
+    pub status: u32,
+    /// Odometer counts travelled since the last restart (wrapping).
+    pub travelled_counts: u32,
+    /// Raw indicators, Q14 sensor counts (= Q31 of the 2^17-count full scale).
+    pub raw_q14: [i32; Indicator::COUNT],
+    /// Butterworth-filtered indicators, fixed-point (Q31 coefficients) path, Q14 sensor counts.
+    pub filtered_fixed_q14: [i32; Indicator::COUNT],
+    /// Butterworth-filtered indicators, f32 path, m.
+    pub filtered_float_m: [f32; Indicator::COUNT],
+    /// Metres per Q14 LSB (`sensor_resolution_m / 2^14`), for the accessors.
+    pub indicator_lsb_m: f64,
+    /// Metres per odometer count, for the accessors.
+    pub odometer_resolution_m: f64,
+}
+
+impl Output {
+    /// Distance travelled since the last restart, m.
+    pub fn travelled_m(&self) -> f64 {
+        self.travelled_counts as f64 * self.odometer_resolution_m
+    }
+    /// Raw indicator, m.
+    pub fn raw_m(&self, i: Indicator) -> f64 {
+        self.raw_q14[i as usize] as f64 * self.indicator_lsb_m
+    }
+    /// Fixed-point filtered indicator, m.
+    pub fn filtered_fixed_m(&self, i: Indicator) -> f64 {
+        self.filtered_fixed_q14[i as usize] as f64 * self.indicator_lsb_m
+    }
+    /// f32 filtered indicator, m.
+    pub fn filtered_float_m(&self, i: Indicator) -> f64 {
+        self.filtered_float_m[i as usize] as f64
+    }
+    /// True if `i` was computed at this frame (else it holds its previous value).
+    pub fn is_valid(&self, i: Indicator) -> bool {
+        let bit = match i {
+            Indicator::Curvature | Indicator::CurvatureNoPitch => status::CURVATURE_VALID,
+            Indicator::Kurtosis => status::KURTOSIS_VALID,
+        };
+        self.status & bit != 0
+    }
+}

@@ -1,0 +1,194 @@
+//! The per-frame pipeline: acquisition checks -> indicator halves -> time-shift lines ->
+//! indicators -> Butterworth (fixed and f32) -> [`Output`].
+#![forbid(unsafe_code)]
+
+use crate::butterworth::{coefficients, FixedCascade, FloatCascade};
+use crate::config::{Config, ConfigError, Derived, PITCH_SHIFT};
+use crate::frame::{status, Frame, Indicator, Output};
+use crate::shift::ShiftLine;
+use crate::INDICATOR_FRAC_BITS;
+
+/// Entries of the curvature line (one spacing): every frame is stored from
+/// `spacing / 126` per frame up (7.9 m/s for 1 m at 1 kHz).
+pub const CURVATURE_LINE_ENTRIES: usize = 128;
+/// Entries of the kurtosis line (two spacings): every frame stored from `2 spacing / 254` per
+/// frame up (7.9 m/s for 1 m spacing at 1 kHz).
+pub const KURTOSIS_LINE_ENTRIES: usize = 256;
+
+/// The on-vehicle processing state. Fixed size (no heap): see [`core::mem::size_of`] in the
+/// report / `arm-none-eabi-size`.
+#[derive(Clone, Debug)]
+pub struct Processor {
+    d: Derived,
+    /// `indicator_lsb_m` as f32: the f32 filter's input scale.
+    lsb_f32: f32,
+    started: bool,
+    last_seq: u32,
+    last_odometer: u32,
+    travelled: u32,
+    curvature: ShiftLine<CURVATURE_LINE_ENTRIES, 2>,
+    kurtosis: ShiftLine<KURTOSIS_LINE_ENTRIES, 1>,
+    fixed: [FixedCascade; Indicator::COUNT],
+    float: [FloatCascade; Indicator::COUNT],
+    held: Output,
+}
+
+impl Processor {
+    /// Validates `config` (the error names the field and its allowed range).
+    pub fn new(config: &Config) -> Result<Processor, ConfigError> {
+        let d = config.derive()?;
+        let held = Output {
+            indicator_lsb_m: d.indicator_lsb_m,
+            odometer_resolution_m: d.odometer_resolution_m,
+            ..Output::default()
+        };
+        Ok(Processor {
+            d,
+            lsb_f32: d.indicator_lsb_m as f32,
+            started: false,
+            last_seq: 0,
+            last_odometer: 0,
+            travelled: 0,
+            curvature: ShiftLine::new(d.curvature_shift_counts),
+            kurtosis: ShiftLine::new(d.kurtosis_shift_counts),
+            fixed: [FixedCascade::new(); Indicator::COUNT],
+            float: [FloatCascade::new(); Indicator::COUNT],
+            held,
+        })
+    }
+
+    /// The derived integer constants (shift distances in counts, limits, scales).
+    pub fn derived(&self) -> &Derived {
+        &self.d
+    }
+
+    /// Processes one frame. Never panics; see [`status`] for what happens on bad input.
+    pub fn push(&mut self, frame: &Frame) -> Output {
+        let mut flags = 0u32;
+        // --- acquisition checks -------------------------------------------------------
+        let gap = frame.seq.wrapping_sub(self.last_seq);
+        if !self.frame_valid(frame) || (self.started && (gap == 0 || gap > (1 << 31))) {
+            let mut out = self.held;
+            out.seq = frame.seq;
+            out.status = status::INVALID_INPUT;
+            return out;
+        }
+        let odometer = frame.odometer_counts as u32;
+        let missing = gap.wrapping_sub(1);
+        let mut restart =
+            !self.started || self.curvature.needs_restart() || self.kurtosis.needs_restart();
+        let mut step = 0u32;
+        if !restart {
+            if missing > self.d.max_gap_frames {
+                restart = true;
+            } else {
+                let delta = odometer.wrapping_sub(self.last_odometer);
+                let limit = self.d.max_step_counts.saturating_mul(missing + 1);
+                if delta > limit {
+                    // Backwards (wraps to a huge step) or faster than speed_max_m_s.
+                    restart = true;
+                } else {
+                    step = delta;
+                    if missing > 0 {
+                        flags |= status::DROPPED;
+                    }
+                }
+            }
+        }
+        self.started = true;
+        self.last_seq = frame.seq;
+        self.last_odometer = odometer;
+        if restart {
+            self.restart();
+            flags |= status::RESTARTED;
+        } else {
+            self.travelled = self.travelled.wrapping_add(step);
+        }
+        let distance = self.travelled;
+
+        // --- indicator halves (Q14 counts) ---------------------------------------------
+        let h = frame.h_counts.map(|v| v as i64);
+        let pitch_q14 = (frame.pitch_counts as i64 * self.d.pitch_multiplier
+            + (1 << (PITCH_SHIFT - 1)))
+            >> PITCH_SHIFT;
+        let mut sat = false;
+        let mut q14 = |v: i64| -> i32 {
+            let c = v.clamp(i32::MIN as i64, i32::MAX as i64);
+            sat |= c != v;
+            c as i32
+        };
+        let first = (h[0] - h[1]) << INDICATOR_FRAC_BITS;
+        let second = (h[1] - h[2]) << INDICATOR_FRAC_BITS;
+        let c_first = [q14(first), q14(first - pitch_q14)];
+        let c_second = [q14(second), q14(second - pitch_q14)];
+        let k_first = q14((h[0] - 2 * h[1] + h[2]) << INDICATOR_FRAC_BITS);
+        let k_second = q14((h[2] - 2 * h[3] + h[4]) << INDICATOR_FRAC_BITS);
+
+        let mut raw = self.held.raw_q14;
+        let mut valid = [false; Indicator::COUNT];
+        self.curvature.push(distance, c_first);
+        match self.curvature.lookup(distance) {
+            Some(f) => {
+                raw[0] = q14(f[0] as i64 - c_second[0] as i64);
+                raw[1] = q14(f[1] as i64 - c_second[1] as i64);
+                valid[0] = true;
+                valid[1] = true;
+                flags |= status::CURVATURE_VALID;
+            }
+            None => flags |= status::WARMING_UP,
+        }
+        if self.d.five_sensors {
+            self.kurtosis.push(distance, [k_first]);
+            match self.kurtosis.lookup(distance) {
+                Some([f]) => {
+                    raw[2] = q14(f as i64 - k_second as i64);
+                    valid[2] = true;
+                    flags |= status::KURTOSIS_VALID;
+                }
+                None => flags |= status::WARMING_UP,
+            }
+        }
+
+        // --- Butterworth ----------------------------------------------------------------
+        let mut out = self.held;
+        for i in 0..Indicator::COUNT {
+            if valid[i] {
+                let (y, clamped) = self.fixed[i].step(&coefficients::SECTIONS_FIXED, raw[i]);
+                sat |= clamped;
+                out.filtered_fixed_q14[i] = y;
+                out.filtered_float_m[i] =
+                    self.float[i].step(&coefficients::SECTIONS_FLOAT, raw[i] as f32 * self.lsb_f32);
+            }
+        }
+        if sat {
+            flags |= status::SATURATED;
+        }
+        out.raw_q14 = raw;
+        out.seq = frame.seq;
+        out.travelled_counts = distance;
+        out.status = flags;
+        self.held = out;
+        out
+    }
+
+    fn frame_valid(&self, frame: &Frame) -> bool {
+        let n = if self.d.five_sensors { 5 } else { 3 };
+        let readings_ok = frame
+            .h_counts
+            .iter()
+            .take(n)
+            .all(|&h| h >= self.d.reading_min_counts && h <= self.d.reading_max_counts);
+        readings_ok && frame.pitch_counts.unsigned_abs() <= self.d.pitch_max_counts as u32
+    }
+
+    fn restart(&mut self) {
+        self.travelled = 0;
+        self.curvature.reset();
+        self.kurtosis.reset();
+        self.fixed = [FixedCascade::new(); Indicator::COUNT];
+        self.float = [FloatCascade::new(); Indicator::COUNT];
+        self.held.raw_q14 = [0; Indicator::COUNT];
+        self.held.filtered_fixed_q14 = [0; Indicator::COUNT];
+        self.held.filtered_float_m = [0.0; Indicator::COUNT];
+    }
+}
