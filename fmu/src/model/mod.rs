@@ -17,8 +17,30 @@
 //!   displacement at the sensor's own position (0 off the bridge). The paper's eq. 8–10 are the
 //!   same equation written with bounce and bridge displacement measured downwards.
 //!
+//! # Modelling choices not fixed by the paper
+//! - Pitch inertia 24 000 kg m² (the paper gives none); CG midway between the axles.
+//! - The tyres never lose contact: loss of contact is **not modelled** (a negative total tyre
+//!   force would be reported as is).
+//! - The vehicle starts in static equilibrium on the road under its wheels with the front axle
+//!   `approach_length` (100 m) before the bridge; the beam starts at rest (self-weight
+//!   deflection excluded: beam displacements are measured from it).
+//! - Road, carpet, track draw and tyre patch: see [`road`]. Noise: see [`noise`].
+//!
 //! The public contract used by the FMI layer and the harness is [`Params`], [`Outputs`] and
 //! [`Simulation`].
 
+pub mod banded;
+pub mod beam;
+pub mod coupling;
+pub mod half_car;
+pub mod integrator;
+pub mod noise;
 pub mod params;
+pub mod road;
+pub mod sensors;
+pub mod simulation;
+pub mod sinha_crack;
+
 pub use params::*;
+pub use sensors::Outputs;
+pub use simulation::{ModelError, Simulation};

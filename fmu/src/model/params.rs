@@ -276,3 +276,186 @@ pub struct ParamError {
     /// The allowed range, e.g. "must be in [0, 1)".
     pub allowed: String,
 }
+
+impl ParamError {
+    fn new(name: &'static str, value: impl std::fmt::Display, allowed: impl Into<String>) -> Self {
+        ParamError {
+            name,
+            value: value.to_string(),
+            allowed: allowed.into(),
+        }
+    }
+}
+
+/// Checks `lo <(=) value <(=) hi` (NaN always fails).
+fn check_range(
+    name: &'static str,
+    value: f64,
+    lo: f64,
+    lo_open: bool,
+    hi: f64,
+    hi_open: bool,
+) -> Result<(), ParamError> {
+    let above = if lo_open { value > lo } else { value >= lo };
+    let below = if hi_open { value < hi } else { value <= hi };
+    if above && below {
+        Ok(())
+    } else {
+        let range = format!(
+            "must be in {}{lo}, {hi}{}",
+            if lo_open { "(" } else { "[" },
+            if hi_open { ")" } else { "]" }
+        );
+        Err(ParamError::new(name, value, range))
+    }
+}
+
+/// Upper limit used for "any positive" physical quantities (catches inf and absurd values).
+const HUGE: f64 = 1e15;
+
+/// Allowed speed range (m/s), also for the FMU input `vehicle_speed`.
+pub const SPEED_RANGE: (f64, f64) = (0.0, 100.0);
+
+/// Checks a vehicle speed: (0, 100] m/s; `name` is used in the error.
+pub fn check_speed(name: &'static str, speed: f64) -> Result<(), ParamError> {
+    check_range(name, speed, SPEED_RANGE.0, true, SPEED_RANGE.1, false)
+}
+
+impl Params {
+    /// Checks every parameter; the error names the first offending one and its allowed range.
+    /// (A road file is checked when the simulation is built.)
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let pos = |name, v| check_range(name, v, 0.0, true, HUGE, false);
+        let nonneg = |name, v| check_range(name, v, 0.0, false, HUGE, false);
+        check_range("span", self.span, 0.0, true, 1e4, false)?;
+        if !(1..=1000).contains(&self.elements) {
+            return Err(ParamError::new(
+                "elements",
+                self.elements,
+                "must be in [1, 1000]",
+            ));
+        }
+        pos("youngs_modulus", self.youngs_modulus)?;
+        pos("density", self.density)?;
+        pos("area", self.area)?;
+        pos("inertia", self.inertia)?;
+        pos("depth", self.depth)?;
+        check_range("damping_ratio", self.damping_ratio, 0.0, false, 1.0, true)?;
+        check_range("damage", self.damage, 0.0, false, 1.0, true)?;
+        check_range(
+            "crack_position",
+            self.crack_position,
+            0.0,
+            false,
+            self.span,
+            false,
+        )?;
+        pos("body_mass", self.body_mass)?;
+        pos("pitch_inertia", self.pitch_inertia)?;
+        for (name, values, positive) in [
+            ("axle_mass", self.axle_mass, true),
+            ("suspension_stiffness", self.suspension_stiffness, true),
+            ("suspension_damping", self.suspension_damping, false),
+            ("tyre_stiffness", self.tyre_stiffness, true),
+        ] {
+            for v in values {
+                let r = if positive {
+                    pos(name, v)
+                } else {
+                    nonneg(name, v)
+                };
+                r.map_err(|mut e| {
+                    e.value = format!("{values:?}");
+                    e.allowed = format!("each {}", e.allowed);
+                    e
+                })?;
+            }
+        }
+        check_range("axle_spacing", self.axle_spacing, 0.0, true, 100.0, false)?;
+        check_speed("speed", self.speed)?;
+        check_range(
+            "approach_length",
+            self.approach_length,
+            0.0,
+            false,
+            1e4,
+            false,
+        )?;
+        check_range("gravity", self.gravity, 0.0, false, 100.0, false)?;
+        check_range("tyre_patch", self.tyre_patch, 0.0, false, 10.0, false)?;
+        if !(1..=101).contains(&self.carpet_tracks) {
+            return Err(ParamError::new(
+                "carpet_tracks",
+                self.carpet_tracks,
+                "must be in [1, 101]",
+            ));
+        }
+        check_range(
+            "carpet_spacing",
+            self.carpet_spacing,
+            0.0,
+            true,
+            10.0,
+            false,
+        )?;
+        check_range("track_sigma", self.track_sigma, 0.0, false, 100.0, false)?;
+        if let (Some(t), RoadKind::Iso) = (self.track, &self.road) {
+            if t >= self.carpet_tracks {
+                return Err(ParamError::new(
+                    "track",
+                    t,
+                    format!(
+                        "must be in [0, {}] (carpet_tracks - 1)",
+                        self.carpet_tracks - 1
+                    ),
+                ));
+            }
+        }
+        check_range("standoff", self.standoff, -1e3, false, 1e3, false)?;
+        check_range(
+            "sensor_resolution",
+            self.sensor_resolution,
+            0.0,
+            true,
+            1.0,
+            false,
+        )?;
+        check_range(
+            "pitch_resolution",
+            self.pitch_resolution,
+            0.0,
+            true,
+            1.0,
+            false,
+        )?;
+        check_range(
+            "odometer_resolution",
+            self.odometer_resolution,
+            0.0,
+            true,
+            1e3,
+            false,
+        )?;
+        match self.noise {
+            Noise::None => {}
+            Noise::SnrDb(s) => check_range("snr", s, -100.0, false, 300.0, false)?,
+            Noise::Std(s) => check_range("noise_std", s, 0.0, false, 1.0, false)?,
+        }
+        check_range("dt", self.dt, 0.0, true, 0.1, false)?;
+        check_range("wilson_theta", self.wilson_theta, 1.37, false, 3.0, false)?;
+        check_range("extra_time", self.extra_time, 0.0, false, 1e4, false)?;
+        Ok(())
+    }
+
+    /// Time (s) at which the rear axle leaves the bridge at the constant `speed`, plus
+    /// `extra_time`: `(approach_length + axle_spacing + span) / speed + extra_time`.
+    pub fn end_time(&self) -> f64 {
+        (self.approach_length + self.axle_spacing + self.span) / self.speed + self.extra_time
+    }
+
+    /// Number of nominal steps of a whole crossing: the first grid point at or after
+    /// [`Params::end_time`] (tolerance 1e-9 dt).
+    pub fn steps(&self) -> usize {
+        (self.end_time() / self.dt - 1e-9).ceil().max(0.0) as usize
+    }
+}

@@ -1,0 +1,180 @@
+//! Symmetric banded matrices with half-bandwidth 3 (the Hermite beam's DOF coupling) and their
+//! Cholesky factorisation. Cost of a solve is O(n), not O(n^2).
+
+/// Half-bandwidth of the Hermite beam matrices: an element couples 4 consecutive DOFs.
+pub const HALF_BANDWIDTH: usize = 3;
+const B: usize = HALF_BANDWIDTH;
+
+/// Symmetric banded matrix stored by its lower band: `lower[i][k] = A[i][i - k]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SymBanded {
+    lower: Vec<[f64; B + 1]>,
+}
+
+impl SymBanded {
+    pub fn zeros(n: usize) -> Self {
+        SymBanded {
+            lower: vec![[0.0; B + 1]; n],
+        }
+    }
+    pub fn dim(&self) -> usize {
+        self.lower.len()
+    }
+    /// Entry (i, j) (zero outside the band).
+    pub fn get(&self, i: usize, j: usize) -> f64 {
+        let (i, j) = if i >= j { (i, j) } else { (j, i) };
+        if i - j > B {
+            0.0
+        } else {
+            self.lower[i][i - j]
+        }
+    }
+    /// Adds `value` to entry (i, j) and, by symmetry, (j, i). Panics outside the band (a bug).
+    pub fn add(&mut self, i: usize, j: usize, value: f64) {
+        let (i, j) = if i >= j { (i, j) } else { (j, i) };
+        assert!(i - j <= B, "entry ({i}, {j}) outside the band");
+        self.lower[i][i - j] += value;
+    }
+    /// `a * self + b * other`.
+    pub fn combine(&self, a: f64, other: &SymBanded, b: f64) -> SymBanded {
+        SymBanded {
+            lower: self
+                .lower
+                .iter()
+                .zip(&other.lower)
+                .map(|(x, y)| std::array::from_fn(|k| a * x[k] + b * y[k]))
+                .collect(),
+        }
+    }
+    /// `y = self * x`.
+    pub fn mul_into(&self, x: &[f64], y: &mut [f64]) {
+        let n = self.dim();
+        debug_assert!(x.len() == n && y.len() == n);
+        for i in 0..n {
+            let row = &self.lower[i];
+            let mut acc = row[0] * x[i];
+            for k in 1..=B.min(i) {
+                acc += row[k] * x[i - k];
+            }
+            for k in 1..=B.min(n - 1 - i) {
+                acc += self.lower[i + k][k] * x[i + k];
+            }
+            y[i] = acc;
+        }
+    }
+    /// Dense copy (tests and small problems).
+    pub fn to_dense(&self) -> nalgebra::DMatrix<f64> {
+        let n = self.dim();
+        nalgebra::DMatrix::from_fn(n, n, |i, j| self.get(i, j))
+    }
+    /// Cholesky factor `L L^T`; `None` if the matrix is not positive definite.
+    pub fn cholesky(&self) -> Option<BandedCholesky> {
+        let n = self.dim();
+        let mut l = vec![[0.0; B + 1]; n];
+        let mut inv_diag = vec![0.0; n];
+        for i in 0..n {
+            let first = i.saturating_sub(B);
+            for j in first..=i {
+                let mut sum = self.lower[i][i - j];
+                for p in first.max(j.saturating_sub(B))..j {
+                    sum -= l[i][i - p] * l[j][j - p];
+                }
+                if j == i {
+                    if !(sum > 0.0) || !sum.is_finite() {
+                        return None;
+                    }
+                    l[i][0] = sum.sqrt();
+                    inv_diag[i] = 1.0 / l[i][0];
+                } else {
+                    l[i][i - j] = sum * inv_diag[j];
+                }
+            }
+        }
+        Some(BandedCholesky { l, inv_diag })
+    }
+}
+
+/// Banded Cholesky factor of a [`SymBanded`] matrix.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BandedCholesky {
+    l: Vec<[f64; B + 1]>,
+    inv_diag: Vec<f64>,
+}
+
+impl BandedCholesky {
+    pub fn dim(&self) -> usize {
+        self.l.len()
+    }
+    /// Solves `A x = b` in place (`b` becomes `x`).
+    pub fn solve_in_place(&self, b: &mut [f64]) {
+        let n = self.dim();
+        debug_assert_eq!(b.len(), n);
+        for i in 0..n {
+            let row = &self.l[i];
+            let mut acc = b[i];
+            for k in 1..=B.min(i) {
+                acc -= row[k] * b[i - k];
+            }
+            b[i] = acc * self.inv_diag[i];
+        }
+        for i in (0..n).rev() {
+            let mut acc = b[i];
+            for k in 1..=B.min(n - 1 - i) {
+                acc -= self.l[i + k][k] * b[i + k];
+            }
+            b[i] = acc * self.inv_diag[i];
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cholesky_solve_matches_dense() {
+        let n = 9;
+        let mut a = SymBanded::zeros(n);
+        for i in 0..n {
+            a.add(i, i, 10.0 + i as f64);
+            for k in 1..=B.min(i) {
+                a.add(i, i - k, 1.0 / (1.0 + k as f64 + i as f64));
+            }
+        }
+        let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).sin()).collect();
+        let mut x = b.clone();
+        a.cholesky().unwrap().solve_in_place(&mut x);
+        let mut ax = vec![0.0; n];
+        a.mul_into(&x, &mut ax);
+        for i in 0..n {
+            assert!((ax[i] - b[i]).abs() < 1e-14, "row {i}");
+        }
+        let dense = a
+            .to_dense()
+            .lu()
+            .solve(&nalgebra::DVector::from_vec(b))
+            .unwrap();
+        for i in 0..n {
+            assert!((dense[i] - x[i]).abs() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn not_positive_definite_is_none() {
+        let mut a = SymBanded::zeros(2);
+        a.add(0, 0, 1.0);
+        a.add(1, 1, 1.0);
+        a.add(1, 0, 2.0);
+        assert!(a.cholesky().is_none());
+    }
+}
+
+impl BandedCholesky {
+    /// An empty factor (dimension 0), replaced before use.
+    pub(crate) fn placeholder() -> Self {
+        BandedCholesky {
+            l: Vec::new(),
+            inv_diag: Vec::new(),
+        }
+    }
+}

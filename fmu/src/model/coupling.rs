@@ -1,0 +1,291 @@
+//! The coupled vehicle–bridge step (eq. 6–7) without a dense solve.
+//!
+//! Unknowns at t + τ: vehicle `x_v` (4) and beam `x_b` (2n). With wheel i at x_i, `g_i = N(x_i)`
+//! (zero off the bridge), tyre stiffness k_i, road height r_i and static load P_i, the tyre
+//! force is `P_i + k_i (g_i·x_b + r_i - x_u,i)` (compression positive) and the effective system
+//! is
+//! ```text
+//! K̂_vv x_v - Σ k_i e_ui (g_i·x_b)                = R_v   (R_v ∋ k_i r_i on axle i)
+//! B x_b + Σ k_i g_i (g_i·x_b - x_u,i)           = R_b   (R_b ∋ -g_i (P_i + k_i r_i))
+//! ```
+//! with the constant banded `B = K̂_b = K_b + km M_b + kc C_b` (factored once per Δt) and the
+//! constant 4×4 `K̂_vv`. The contact terms are rank ≤ 2; with `s_i = g_i·x_b` the system reduces
+//! (Schur complement) to a 2×2 solve for s, after banded solves `z0 = B⁻¹R_b`, `Z_i = B⁻¹g_i`:
+//! `(I + G D (I - H D)) s = p + G D w0_u`, `G_ij = g_i·Z_j`, `p_i = g_i·z0`, `D = diag(k)`,
+//! `w0 = K̂_vv⁻¹ R_v`, `H = (K̂_vv⁻¹)_uu`; then `x_v = w0 + K̂_vv⁻¹ Σ e_ui k_i s_i` and
+//! `x_b = z0 - Σ Z_i k_i (s_i - x_u,i)`.
+//!
+//! While no wheel has reached the bridge the beam is exactly at rest and is not integrated.
+
+use super::banded::{BandedCholesky, SymBanded};
+use super::beam::{Beam, PointMap};
+use super::half_car::{HalfCar, AXLE_DOF};
+use super::integrator::Scheme;
+use super::params::Integrator;
+use super::road::Profile;
+use nalgebra::{Matrix4, Vector4};
+use std::sync::Arc;
+
+/// Dynamic state of the coupled system (displacements, velocities, accelerations).
+#[derive(Clone, Debug, PartialEq)]
+pub struct DynState {
+    pub vehicle_u: [f64; 4],
+    pub vehicle_v: [f64; 4],
+    pub vehicle_a: [f64; 4],
+    pub beam_u: Vec<f64>,
+    pub beam_v: Vec<f64>,
+    pub beam_a: Vec<f64>,
+    /// False while the beam is exactly at rest and unloaded (its integration is skipped).
+    pub beam_active: bool,
+}
+
+/// Per-Δt constants: the scheme and the factored effective matrices.
+#[derive(Debug)]
+struct StepFactor {
+    scheme: Scheme,
+    beam: BandedCholesky,
+    vehicle_inv: Matrix4<f64>,
+}
+
+/// Coupled vehicle–bridge integrator.
+#[derive(Clone, Debug)]
+pub struct Engine {
+    pub beam: Arc<Beam>,
+    beam_damping: Arc<SymBanded>,
+    pub car: HalfCar,
+    integrator: Integrator,
+    theta: f64,
+    nominal: Arc<StepFactor>,
+    other: Option<Arc<StepFactor>>,
+    // scratch
+    rhs: Vec<f64>,
+    tmp: Vec<f64>,
+    z: [Vec<f64>; 2],
+}
+
+impl Engine {
+    pub fn new(
+        beam: Arc<Beam>,
+        car: HalfCar,
+        integrator: Integrator,
+        theta: f64,
+        dt: f64,
+    ) -> Engine {
+        let beam_damping = Arc::new(beam.damping());
+        let n = beam.dofs();
+        let mut e = Engine {
+            nominal: Arc::new(StepFactor {
+                scheme: Scheme::new(integrator, dt, theta),
+                beam: BandedCholesky::placeholder(),
+                vehicle_inv: Matrix4::zeros(),
+            }),
+            beam,
+            beam_damping,
+            car,
+            integrator,
+            theta,
+            other: None,
+            rhs: vec![0.0; n],
+            tmp: vec![0.0; n],
+            z: [vec![0.0; n], vec![0.0; n]],
+        };
+        e.nominal = Arc::new(e.factor(dt));
+        e
+    }
+
+    /// All-zero state with the vehicle at `vehicle_u` (static equilibrium).
+    pub fn rest_state(&self, vehicle_u: [f64; 4]) -> DynState {
+        let n = self.beam.dofs();
+        DynState {
+            vehicle_u,
+            vehicle_v: [0.0; 4],
+            vehicle_a: [0.0; 4],
+            beam_u: vec![0.0; n],
+            beam_v: vec![0.0; n],
+            beam_a: vec![0.0; n],
+            beam_active: false,
+        }
+    }
+
+    fn factor(&self, dt: f64) -> StepFactor {
+        let scheme = Scheme::new(self.integrator, dt, self.theta);
+        let b = self
+            .beam
+            .stiffness
+            .combine(1.0, &self.beam.mass, scheme.km)
+            .combine(1.0, &self.beam_damping, scheme.kc);
+        let beam = b
+            .cholesky()
+            .expect("effective beam matrix is positive definite");
+        let kv = self.car.stiffness + self.car.mass * scheme.km + self.car.damping * scheme.kc;
+        let vehicle_inv = kv
+            .try_inverse()
+            .expect("effective vehicle matrix is invertible");
+        StepFactor {
+            scheme,
+            beam,
+            vehicle_inv,
+        }
+    }
+
+    fn factor_for(&mut self, dt: f64) -> Arc<StepFactor> {
+        if dt == self.nominal.scheme.dt {
+            return self.nominal.clone();
+        }
+        if let Some(f) = &self.other {
+            if f.scheme.dt == dt {
+                return f.clone();
+            }
+        }
+        let f = Arc::new(self.factor(dt));
+        self.other = Some(f.clone());
+        f
+    }
+
+    /// Wheel positions (m from the left support), front first, for the front axle at `x_front`.
+    pub fn wheel_positions(&self, x_front: f64) -> [f64; 2] {
+        [
+            x_front,
+            x_front - (self.car.axle_offset[0] - self.car.axle_offset[1]),
+        ]
+    }
+
+    /// Total tyre forces (N, compression positive) for the state `s` with the front axle at
+    /// `x_front` (eq. 2, 6).
+    pub fn contact_forces(&self, s: &DynState, x_front: f64, road: &Profile) -> [f64; 2] {
+        let xw = self.wheel_positions(x_front);
+        std::array::from_fn(|i| {
+            let w = self.beam.displacement_at(&s.beam_u, xw[i]);
+            self.car.static_load[i]
+                + self.car.tyre_stiffness[i] * (w + road.height(xw[i]) - s.vehicle_u[AXLE_DOF[i]])
+        })
+    }
+
+    /// Advances `s` by `dt` with the front axle at `x_front` at the step start moving at `speed`.
+    pub fn step(&mut self, s: &mut DynState, x_front: f64, speed: f64, dt: f64, road: &Profile) {
+        let f = self.factor_for(dt);
+        let sc = &f.scheme;
+        let xw = self.wheel_positions(x_front + speed * sc.tau);
+        let r = [road.height(xw[0]), road.height(xw[1])];
+        let g: [PointMap; 2] = [self.beam.point(xw[0]), self.beam.point(xw[1])];
+        let k = self.car.tyre_stiffness;
+
+        let (u, v, a) = (
+            Vector4::from(s.vehicle_u),
+            Vector4::from(s.vehicle_v),
+            Vector4::from(s.vehicle_a),
+        );
+        let mut rv = self.car.mass * (u * sc.m[0] + v * sc.m[1] + a * sc.m[2])
+            + self.car.damping * (u * sc.c[0] + v * sc.c[1] + a * sc.c[2]);
+        for i in 0..2 {
+            rv[AXLE_DOF[i]] += k[i] * r[i];
+        }
+        let w0 = f.vehicle_inv * rv;
+        let on = [!g[0].is_zero(), !g[1].is_zero()];
+        if !s.beam_active && !on[0] && !on[1] {
+            for d in 0..4 {
+                sc.update(
+                    &mut s.vehicle_u[d],
+                    &mut s.vehicle_v[d],
+                    &mut s.vehicle_a[d],
+                    w0[d],
+                );
+            }
+            return;
+        }
+        s.beam_active = true;
+
+        // Beam right-hand side: M p + C q - Σ g_i (P_i + k_i r_i).
+        let n = self.beam.dofs();
+        for i in 0..n {
+            let (bu, bv, ba) = (s.beam_u[i], s.beam_v[i], s.beam_a[i]);
+            self.tmp[i] = sc.m[0] * bu + sc.m[1] * bv + sc.m[2] * ba;
+            self.z[0][i] = sc.c[0] * bu + sc.c[1] * bv + sc.c[2] * ba;
+        }
+        self.beam.mass.mul_into(&self.tmp, &mut self.rhs);
+        self.beam_damping.mul_into(&self.z[0], &mut self.tmp);
+        for i in 0..n {
+            self.rhs[i] += self.tmp[i];
+        }
+        for i in 0..2 {
+            g[i].add_scaled_to(-(self.car.static_load[i] + k[i] * r[i]), &mut self.rhs);
+        }
+        f.beam.solve_in_place(&mut self.rhs); // z0
+        let mut p = [0.0; 2];
+        let mut gm = [[0.0; 2]; 2];
+        for i in 0..2 {
+            if on[i] {
+                let zi = &mut self.z[i];
+                zi.iter_mut().for_each(|x| *x = 0.0);
+                g[i].add_scaled_to(1.0, zi);
+                f.beam.solve_in_place(zi);
+                p[i] = g[i].dot(&self.rhs);
+            }
+        }
+        for i in 0..2 {
+            for j in 0..2 {
+                if on[i] && on[j] {
+                    gm[i][j] = g[i].dot(&self.z[j]);
+                }
+            }
+        }
+        let h = [
+            [
+                f.vehicle_inv[(AXLE_DOF[0], AXLE_DOF[0])],
+                f.vehicle_inv[(AXLE_DOF[0], AXLE_DOF[1])],
+            ],
+            [
+                f.vehicle_inv[(AXLE_DOF[1], AXLE_DOF[0])],
+                f.vehicle_inv[(AXLE_DOF[1], AXLE_DOF[1])],
+            ],
+        ];
+        // A = I + G D (I - H D), b = p + G D w0_u
+        let mut ihd = [[0.0; 2]; 2];
+        for i in 0..2 {
+            for j in 0..2 {
+                ihd[i][j] = if i == j { 1.0 } else { 0.0 } - h[i][j] * k[j];
+            }
+        }
+        let mut am = [[0.0; 2]; 2];
+        let mut b = p;
+        for i in 0..2 {
+            for j in 0..2 {
+                am[i][j] = if i == j { 1.0 } else { 0.0 }
+                    + gm[i][0] * k[0] * ihd[0][j]
+                    + gm[i][1] * k[1] * ihd[1][j];
+            }
+            b[i] += gm[i][0] * k[0] * w0[AXLE_DOF[0]] + gm[i][1] * k[1] * w0[AXLE_DOF[1]];
+        }
+        let det = am[0][0] * am[1][1] - am[0][1] * am[1][0];
+        let sol = [
+            (b[0] * am[1][1] - am[0][1] * b[1]) / det,
+            (am[0][0] * b[1] - am[1][0] * b[0]) / det,
+        ];
+        let mut xv = w0;
+        for i in 0..2 {
+            xv += f.vehicle_inv.column(AXLE_DOF[i]) * (k[i] * sol[i]);
+        }
+        let lambda = [
+            k[0] * (sol[0] - xv[AXLE_DOF[0]]),
+            k[1] * (sol[1] - xv[AXLE_DOF[1]]),
+        ];
+        for d in 0..4 {
+            sc.update(
+                &mut s.vehicle_u[d],
+                &mut s.vehicle_v[d],
+                &mut s.vehicle_a[d],
+                xv[d],
+            );
+        }
+        for i in 0..n {
+            let mut x = self.rhs[i];
+            if on[0] {
+                x -= lambda[0] * self.z[0][i];
+            }
+            if on[1] {
+                x -= lambda[1] * self.z[1][i];
+            }
+            sc.update(&mut s.beam_u[i], &mut s.beam_v[i], &mut s.beam_a[i], x);
+        }
+    }
+}

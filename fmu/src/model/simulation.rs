@@ -1,0 +1,559 @@
+//! [`Simulation`]: one TSD crossing, stepped in time (the API of the FMI layer and `tsd`).
+
+use super::beam::Beam;
+use super::coupling::{DynState, Engine};
+use super::half_car::HalfCar;
+use super::noise::{self, NoiseChannels, CHANNELS, PITCH_CHANNEL, TRACK_STREAM};
+use super::params::{check_speed, Noise, ParamError, Params};
+use super::road::{self, Profile};
+use super::sensors::{counts, wrapping_counts, Outputs, MAX_SENSORS};
+use rand::SeedableRng;
+use rand_chacha::ChaCha20Rng;
+use std::fmt;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// Why a simulation could not be built or driven.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ModelError {
+    /// A parameter outside its range.
+    Param(ParamError),
+    /// A malformed road profile file (`line` is 1-based; 0 for the whole file).
+    RoadFile {
+        path: PathBuf,
+        line: usize,
+        message: String,
+    },
+    /// Bad state bytes or an impossible request (e.g. advancing backwards in time).
+    State(String),
+}
+
+impl fmt::Display for ModelError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ModelError::Param(e) => write!(f, "{e}"),
+            ModelError::RoadFile {
+                path,
+                line: 0,
+                message,
+            } => write!(f, "road file {}: {message}", path.display()),
+            ModelError::RoadFile {
+                path,
+                line,
+                message,
+            } => write!(f, "road file {}, line {line}: {message}", path.display()),
+            ModelError::State(m) => write!(f, "state: {m}"),
+        }
+    }
+}
+
+impl std::error::Error for ModelError {}
+
+impl From<ParamError> for ModelError {
+    fn from(e: ParamError) -> Self {
+        ModelError::Param(e)
+    }
+}
+
+/// One TSD crossing of the cracked beam. `Clone + Send`; no global state, no threads.
+#[derive(Clone, Debug)]
+pub struct Simulation {
+    params: Params,
+    engine: Engine,
+    road: Arc<Profile>,
+    track: Option<usize>,
+    state: DynState,
+    x_front: f64,
+    x_front0: f64,
+    speed: f64,
+    t_origin: f64,
+    steps_since_origin: u64,
+    noise: NoiseChannels,
+    outputs: Outputs,
+    fingerprint: u64,
+}
+
+impl Simulation {
+    /// Validates `params`, builds beam, crack, vehicle and road, puts the vehicle in static
+    /// equilibrium at t = 0 and, for `Noise::SnrDb`, runs the same crossing without noise first
+    /// to get var(D) of every channel (eq. 13).
+    pub fn new(params: Params) -> Result<Simulation, ModelError> {
+        let mut sim = Self::noiseless(params)?;
+        let sigma = match sim.params.noise {
+            Noise::None => None,
+            Noise::Std(s) => Some(std_sigma(&sim.params, s)),
+            Noise::SnrDb(db) => {
+                let mut pre = sim.clone();
+                let mut record = vec![sim.outputs];
+                for _ in 0..sim.params.steps() {
+                    pre.step();
+                    record.push(pre.outputs);
+                }
+                Some(snr_sigma(&record, db))
+            }
+        };
+        if let Some(sigma) = sigma {
+            sim.noise = NoiseChannels::new(sim.params.seed, sigma, true);
+            let clean = sim.outputs;
+            sim.outputs = finish(&sim.params, clean, &mut sim.noise);
+        }
+        Ok(sim)
+    }
+
+    /// The simulation without noise (its outputs are the clean signals D).
+    fn noiseless(params: Params) -> Result<Simulation, ModelError> {
+        params.validate()?;
+        let beam = Arc::new(Beam::new(&params)?);
+        let car = HalfCar::new(&params);
+        let mut track_rng = ChaCha20Rng::seed_from_u64(params.seed);
+        track_rng.set_stream(TRACK_STREAM);
+        let (profile, track) = road::build(&params, &mut track_rng)?;
+        let engine = Engine::new(beam, car, params.integrator, params.wilson_theta, params.dt);
+        let x_front0 = -params.approach_length;
+        let xw = engine.wheel_positions(x_front0);
+        let r = [profile.height(xw[0]), profile.height(xw[1])];
+        let state = engine.rest_state(engine.car.static_equilibrium(r));
+        let fingerprint = fingerprint(&params);
+        let mut sim = Simulation {
+            speed: params.speed,
+            noise: NoiseChannels::new(params.seed, [0.0; CHANNELS], false),
+            params,
+            engine,
+            road: Arc::new(profile),
+            track,
+            state,
+            x_front: x_front0,
+            x_front0,
+            t_origin: 0.0,
+            steps_since_origin: 0,
+            outputs: Outputs::default(),
+            fingerprint,
+        };
+        sim.outputs = finish(&sim.params, sim.clean_outputs(), &mut sim.noise);
+        Ok(sim)
+    }
+
+    /// Whole crossing 0 ..= end_time on the nominal grid (the first grid point at or after
+    /// `end_time` is the last sample), t = 0 included. Bit-identical to stepping a
+    /// [`Simulation::new`], but runs the dynamics only once when the noise is given as an SNR.
+    pub fn run(params: Params) -> Result<Vec<Outputs>, ModelError> {
+        let mut sim = Self::noiseless(params)?;
+        let steps = sim.params.steps();
+        let mut record = Vec::with_capacity(steps + 1);
+        record.push(sim.outputs);
+        for _ in 0..steps {
+            sim.step();
+            record.push(sim.outputs);
+        }
+        let sigma = match sim.params.noise {
+            Noise::None => return Ok(record),
+            Noise::Std(s) => std_sigma(&sim.params, s),
+            Noise::SnrDb(db) => snr_sigma(&record, db),
+        };
+        let mut channels = NoiseChannels::new(sim.params.seed, sigma, true);
+        for o in record.iter_mut() {
+            *o = finish(&sim.params, *o, &mut channels);
+        }
+        Ok(record)
+    }
+
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// Current time, s.
+    pub fn time(&self) -> f64 {
+        self.t_origin + self.steps_since_origin as f64 * self.params.dt
+    }
+
+    /// The sample at [`Simulation::time`].
+    pub fn outputs(&self) -> &Outputs {
+        &self.outputs
+    }
+
+    /// Current vehicle speed, m/s.
+    pub fn speed(&self) -> f64 {
+        self.speed
+    }
+
+    /// Vehicle speed from now on (the FMU input `vehicle_speed`), allowed (0, 100] m/s. The
+    /// position integrates it; noise sigmas and the road are not recomputed.
+    pub fn set_speed(&mut self, speed: f64) -> Result<(), ParamError> {
+        check_speed("vehicle_speed", speed)?;
+        self.speed = speed;
+        Ok(())
+    }
+
+    /// Advances one nominal step `dt`.
+    pub fn step(&mut self) {
+        self.step_by(self.params.dt);
+        self.steps_since_origin += 1;
+        self.outputs.t = self.time();
+    }
+
+    fn step_by(&mut self, dt: f64) {
+        self.engine
+            .step(&mut self.state, self.x_front, self.speed, dt, &self.road);
+        self.x_front += self.speed * dt;
+        let clean = self.clean_outputs();
+        self.outputs = finish(&self.params, clean, &mut self.noise);
+    }
+
+    /// Advances to time `t`: full `dt` steps, then one shorter step if `t` is not on the grid
+    /// (tolerance 1e-9 dt), ending exactly at `t`; later steps continue with `dt` from there.
+    pub fn advance_to(&mut self, t: f64) -> Result<(), ModelError> {
+        let dt = self.params.dt;
+        let tol = 1e-9 * dt;
+        let now = self.time();
+        if !t.is_finite() || t < now - tol {
+            return Err(ModelError::State(format!(
+                "cannot advance to t = {t} s: must be finite and not before the current time {now} s"
+            )));
+        }
+        loop {
+            let remaining = t - self.time();
+            if remaining <= tol {
+                break;
+            }
+            if remaining >= dt - tol {
+                self.step();
+            } else {
+                self.step_by(remaining);
+                break;
+            }
+        }
+        self.t_origin = t;
+        self.steps_since_origin = 0;
+        self.outputs.t = t;
+        Ok(())
+    }
+
+    /// Track of the carpet (or road file column) this crossing runs on; None on a smooth road.
+    pub fn track(&self) -> Option<usize> {
+        self.track
+    }
+
+    /// Filtered road height (m) of this crossing's track at `x` (m from the left support).
+    pub fn road_height_at(&self, x: f64) -> f64 {
+        self.road.height(x)
+    }
+
+    /// Current beam displacement (m, up-positive) at `x` (0 off the bridge).
+    pub fn bridge_displacement_at(&self, x: f64) -> f64 {
+        self.engine.beam.displacement_at(&self.state.beam_u, x)
+    }
+
+    /// The FE beam (matrices, Rayleigh coefficients, natural frequencies).
+    pub fn beam(&self) -> &Beam {
+        &self.engine.beam
+    }
+
+    /// The half-car (matrices, static axle loads).
+    pub fn vehicle(&self) -> &HalfCar {
+        &self.engine.car
+    }
+
+    /// Noise standard deviation E_noise per channel: sensors 1..=5 (m), then pitch (rad).
+    pub fn noise_sigma(&self) -> [f64; CHANNELS] {
+        self.noise.sigma
+    }
+
+    /// Sensor positions (m from the left support) for the front axle at `x_front`.
+    pub fn sensor_positions(&self, x_front: f64) -> Vec<f64> {
+        let x_cg = x_front - self.params.axle_spacing / 2.0;
+        self.params
+            .sensors
+            .offsets()
+            .iter()
+            .map(|e| x_cg + e)
+            .collect()
+    }
+
+    fn clean_outputs(&self) -> Outputs {
+        let p = &self.params;
+        let s = &self.state;
+        let beam = &self.engine.beam;
+        let (bounce, pitch) = (s.vehicle_u[0], s.vehicle_u[1]);
+        let mut o = Outputs {
+            t: self.time(),
+            x_front: self.x_front,
+            bounce,
+            pitch,
+            axle: [s.vehicle_u[2], s.vehicle_u[3]],
+            force: self.engine.contact_forces(s, self.x_front, &self.road),
+            w_mid: beam.displacement_at(&s.beam_u, 0.5 * beam.span),
+            pitch_measured: pitch,
+            n_sensors: p.sensors.count(),
+            ..Outputs::default()
+        };
+        let x_cg = self.x_front - p.axle_spacing / 2.0;
+        for (k, &e) in p.sensors.offsets().iter().enumerate() {
+            let x = x_cg + e;
+            o.road[k] = self.road.height(x);
+            o.bridge[k] = beam.displacement_at(&s.beam_u, x);
+            o.h[k] = p.standoff + bounce + e * pitch - o.road[k] - o.bridge[k];
+        }
+        o.odometer_counts = wrapping_counts(self.x_front - self.x_front0, p.odometer_resolution);
+        o
+    }
+}
+
+/// Adds the noise (if enabled) to a clean sample and quantises the counts.
+fn finish(p: &Params, clean: Outputs, noise: &mut NoiseChannels) -> Outputs {
+    let mut o = clean;
+    if noise.enabled {
+        for k in 0..o.n_sensors {
+            o.h[k] += noise.draw(k);
+        }
+        o.pitch_measured = o.pitch + noise.draw(PITCH_CHANNEL);
+    }
+    for k in 0..o.n_sensors {
+        o.h_counts[k] = counts(o.h[k], p.sensor_resolution);
+    }
+    o.pitch_counts = counts(o.pitch_measured, p.pitch_resolution);
+    o
+}
+
+/// Sigmas for an absolute noise level: `std` m on the sensors, `std / axle_spacing` rad on pitch.
+fn std_sigma(p: &Params, std: f64) -> [f64; CHANNELS] {
+    let mut s = [std; CHANNELS];
+    s[PITCH_CHANNEL] = std / p.axle_spacing;
+    s
+}
+
+/// Sigmas for an SNR (dB) from the clean record (eq. 13).
+fn snr_sigma(record: &[Outputs], db: f64) -> [f64; CHANNELS] {
+    let mut s = [0.0; CHANNELS];
+    let n = record.first().map_or(0, |o| o.n_sensors);
+    for (k, sk) in s.iter_mut().enumerate().take(n) {
+        *sk = noise::sigma_for_snr(noise::variance(record.iter().map(|o| o.h[k])), db);
+    }
+    s[PITCH_CHANNEL] = noise::sigma_for_snr(noise::variance(record.iter().map(|o| o.pitch)), db);
+    s
+}
+
+/// FNV-1a hash of the parameters' debug representation (identifies them in saved states).
+fn fingerprint(p: &Params) -> u64 {
+    fnv1a(format!("{p:?}").as_bytes())
+}
+
+fn fnv1a(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in bytes {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+const STATE_MAGIC: &[u8; 8] = b"TSDSTATE";
+const STATE_VERSION: u32 = 1;
+
+impl Simulation {
+    /// Serialises the dynamic state (time, position, speed, u/v/a, RNG positions, current
+    /// sample). Little-endian, with a parameter fingerprint and a trailing checksum.
+    pub fn save_state(&self) -> Vec<u8> {
+        let mut w = Vec::with_capacity(64 + 24 * self.state.beam_u.len() + 400);
+        w.extend_from_slice(STATE_MAGIC);
+        w.extend_from_slice(&STATE_VERSION.to_le_bytes());
+        w.extend_from_slice(&self.fingerprint.to_le_bytes());
+        w.extend_from_slice(&(self.state.beam_u.len() as u32).to_le_bytes());
+        let f = |w: &mut Vec<u8>, v: f64| w.extend_from_slice(&v.to_le_bytes());
+        f(&mut w, self.t_origin);
+        w.extend_from_slice(&self.steps_since_origin.to_le_bytes());
+        f(&mut w, self.x_front);
+        f(&mut w, self.speed);
+        w.push(self.state.beam_active as u8);
+        for arr in [
+            &self.state.vehicle_u,
+            &self.state.vehicle_v,
+            &self.state.vehicle_a,
+        ] {
+            arr.iter().for_each(|&v| f(&mut w, v));
+        }
+        for vec in [&self.state.beam_u, &self.state.beam_v, &self.state.beam_a] {
+            vec.iter().for_each(|&v| f(&mut w, v));
+        }
+        for rng in &self.noise.rngs {
+            w.extend_from_slice(&rng.get_stream().to_le_bytes());
+            w.extend_from_slice(&rng.get_word_pos().to_le_bytes());
+        }
+        let o = &self.outputs;
+        for v in [o.t, o.x_front, o.bounce, o.pitch, o.w_mid, o.pitch_measured] {
+            f(&mut w, v);
+        }
+        for arr in [
+            &o.axle[..],
+            &o.force[..],
+            &o.h[..],
+            &o.road[..],
+            &o.bridge[..],
+        ] {
+            arr.iter().for_each(|&v| f(&mut w, v));
+        }
+        for c in o
+            .h_counts
+            .iter()
+            .chain([&o.pitch_counts, &o.odometer_counts])
+        {
+            w.extend_from_slice(&c.to_le_bytes());
+        }
+        let sum = fnv1a(&w);
+        w.extend_from_slice(&sum.to_le_bytes());
+        w
+    }
+
+    /// Restores a state saved by a simulation with the same parameters. Malformed, truncated
+    /// or foreign bytes give `ModelError::State` and leave `self` unchanged.
+    pub fn restore_state(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
+        let bad = |m: String| ModelError::State(m);
+        if bytes.len() < STATE_MAGIC.len() + 8 || &bytes[..8] != STATE_MAGIC {
+            return Err(bad("not a tsd-bridge model state".into()));
+        }
+        let (body, tail) = bytes.split_at(bytes.len() - 8);
+        let sum = u64::from_le_bytes(tail.try_into().expect("8 bytes"));
+        let mut r = Reader {
+            bytes: body,
+            pos: 8,
+        };
+        let version = u32::from_le_bytes(r.take()?);
+        if version != STATE_VERSION {
+            return Err(bad(format!(
+                "state version {version}, expected {STATE_VERSION}"
+            )));
+        }
+        if fnv1a(body) != sum {
+            return Err(bad(
+                "checksum mismatch (corrupted or truncated state)".into()
+            ));
+        }
+        if u64::from_le_bytes(r.take()?) != self.fingerprint {
+            return Err(bad(
+                "state was saved by a simulation with different parameters".into(),
+            ));
+        }
+        let n = u32::from_le_bytes(r.take()?) as usize;
+        if n != self.state.beam_u.len() {
+            return Err(bad(format!(
+                "state has {n} beam DOFs, expected {}",
+                self.state.beam_u.len()
+            )));
+        }
+        let t_origin = r.f64()?;
+        let steps = u64::from_le_bytes(r.take()?);
+        let x_front = r.f64()?;
+        let speed = r.f64()?;
+        check_speed("vehicle_speed", speed).map_err(|e| bad(e.to_string()))?;
+        let beam_active = match r.take::<1>()?[0] {
+            0 => false,
+            1 => true,
+            b => return Err(bad(format!("bad flag byte {b}"))),
+        };
+        let mut state = self.engine.rest_state([0.0; 4]);
+        state.beam_active = beam_active;
+        for arr in [
+            &mut state.vehicle_u,
+            &mut state.vehicle_v,
+            &mut state.vehicle_a,
+        ] {
+            for v in arr.iter_mut() {
+                *v = r.f64()?;
+            }
+        }
+        for vec in [&mut state.beam_u, &mut state.beam_v, &mut state.beam_a] {
+            for v in vec.iter_mut() {
+                *v = r.f64()?;
+            }
+        }
+        let mut noise = self.noise.clone();
+        for rng in noise.rngs.iter_mut() {
+            let stream = u64::from_le_bytes(r.take()?);
+            let word_pos = u128::from_le_bytes(r.take()?);
+            rng.set_stream(stream);
+            rng.set_word_pos(word_pos);
+        }
+        let mut o = Outputs {
+            n_sensors: self.params.sensors.count(),
+            ..Outputs::default()
+        };
+        for v in [
+            &mut o.t,
+            &mut o.x_front,
+            &mut o.bounce,
+            &mut o.pitch,
+            &mut o.w_mid,
+            &mut o.pitch_measured,
+        ] {
+            *v = r.f64()?;
+        }
+        for v in o
+            .axle
+            .iter_mut()
+            .chain(o.force.iter_mut())
+            .chain(o.h.iter_mut())
+            .chain(o.road.iter_mut())
+            .chain(o.bridge.iter_mut())
+        {
+            *v = r.f64()?;
+        }
+        for c in o.h_counts.iter_mut() {
+            *c = i32::from_le_bytes(r.take()?);
+        }
+        o.pitch_counts = i32::from_le_bytes(r.take()?);
+        o.odometer_counts = i32::from_le_bytes(r.take()?);
+        if r.pos != body.len() {
+            return Err(bad(format!(
+                "{} unexpected trailing bytes",
+                body.len() - r.pos
+            )));
+        }
+        self.t_origin = t_origin;
+        self.steps_since_origin = steps;
+        self.x_front = x_front;
+        self.speed = speed;
+        self.state = state;
+        self.noise = noise;
+        self.outputs = o;
+        Ok(())
+    }
+}
+
+struct Reader<'a> {
+    bytes: &'a [u8],
+    pos: usize,
+}
+
+impl Reader<'_> {
+    fn take<const N: usize>(&mut self) -> Result<[u8; N], ModelError> {
+        let end = self.pos + N;
+        if end > self.bytes.len() {
+            return Err(ModelError::State(format!(
+                "truncated state: needs more than {} bytes",
+                self.bytes.len() + 8
+            )));
+        }
+        let out = self.bytes[self.pos..end].try_into().expect("N bytes");
+        self.pos = end;
+        Ok(out)
+    }
+    fn f64(&mut self) -> Result<f64, ModelError> {
+        let v = f64::from_le_bytes(self.take()?);
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(ModelError::State(format!(
+                "non-finite value at byte {}",
+                self.pos - 8
+            )))
+        }
+    }
+}
+
+// Compile-time check of the contract: Simulation is Send.
+const _: fn() = || {
+    fn send<T: Send + Clone>() {}
+    send::<Simulation>();
+};
+
+#[allow(dead_code)]
+const _SENSORS: usize = MAX_SENSORS;
