@@ -1,14 +1,216 @@
 //! FMU packaging and importer tests (issue 5).
+//!
+//! `package()` builds the release cdylib and zips `target/fmu/TsdBridge.fmu`; the
+//! modelDescription.xml and documentation/index.html come from the variable table in
+//! `fmu::fmi` (the committed `modelDescription/modelDescription.xml` is rewritten when the table
+//! changed, and a test fails while they differ).
+//!
+//! `importer_tests()` runs the fmpy tests (pytest in `target/venv`, versions pinned in
+//! `tests/python/requirements.txt`) and the C test (`tests/c/fmi/crossing.c` built against
+//! fmpy's copy of the standard `fmi2Functions.h` and linked with the packaged binary).
 use crate::util::{self, Result};
-use std::path::PathBuf;
+use fmu::fmi::model_description::{self, MODEL_IDENTIFIER};
+use std::fs;
+use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// Where cargo puts build output: `$CARGO_TARGET_DIR` (relative to the workspace root) or
+/// `<root>/target`.
+fn cargo_target_dir() -> PathBuf {
+    match std::env::var_os("CARGO_TARGET_DIR") {
+        Some(d) if !d.is_empty() => util::root().join(d),
+        _ => util::root().join("target"),
+    }
+}
+
+/// The packaged FMU, always `<workspace>/target/fmu/TsdBridge.fmu`.
+pub fn fmu_path() -> PathBuf {
+    util::root()
+        .join("target")
+        .join("fmu")
+        .join(format!("{MODEL_IDENTIFIER}.fmu"))
+}
 
 /// Builds `target/fmu/TsdBridge.fmu` and returns its path.
 pub fn package() -> Result<PathBuf> {
-    Err("FMU packaging not implemented yet".into())
+    util::cargo(&["build", "--release", "--quiet", "-p", "fmu", "--lib"])?;
+    let so = cargo_target_dir().join("release").join("libfmu.so");
+    let binary = fs::read(&so).map_err(|e| format!("cannot read {}: {e}", so.display()))?;
+
+    let xml = model_description::xml();
+    let committed = util::root()
+        .join("modelDescription")
+        .join("modelDescription.xml");
+    if fs::read_to_string(&committed).ok().as_deref() != Some(xml) {
+        fs::write(&committed, xml).map_err(|e| format!("{}: {e}", committed.display()))?;
+        eprintln!(
+            "xtask fmu: {} regenerated from the variable table: commit it",
+            committed.display()
+        );
+    }
+
+    let out = fmu_path();
+    fs::create_dir_all(out.parent().expect("has a parent")).map_err(|e| e.to_string())?;
+    let file = fs::File::create(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let options = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .last_modified_time(zip::DateTime::default());
+    let html = model_description::index_html();
+    let entries: [(String, &[u8], u32); 3] = [
+        ("modelDescription.xml".into(), xml.as_bytes(), 0o644),
+        (
+            format!("binaries/linux64/{MODEL_IDENTIFIER}.so"),
+            &binary,
+            0o755,
+        ),
+        ("documentation/index.html".into(), html.as_bytes(), 0o644),
+    ];
+    for (name, bytes, mode) in entries {
+        zip.start_file(name.as_str(), options.unix_permissions(mode))
+            .map_err(|e| format!("{}: {name}: {e}", out.display()))?;
+        zip.write_all(bytes)
+            .map_err(|e| format!("{}: {name}: {e}", out.display()))?;
+    }
+    zip.finish()
+        .map_err(|e| format!("{}: {e}", out.display()))?;
+    eprintln!(
+        "xtask fmu: {} ({} kB, GUID {})",
+        out.display(),
+        fs::metadata(&out).map(|m| m.len() / 1024).unwrap_or(0),
+        model_description::guid()
+    );
+    Ok(out)
+}
+
+/// Runs `cmd` in the workspace root and returns its stdout (trimmed).
+fn output(cmd: &mut Command) -> Result<String> {
+    cmd.current_dir(util::root());
+    let out = cmd
+        .output()
+        .map_err(|e| format!("cannot start {cmd:?}: {e}"))?;
+    if !out.status.success() {
+        return Err(format!(
+            "{cmd:?} failed with {}: {}",
+            out.status,
+            String::from_utf8_lossy(&out.stderr)
+        ));
+    }
+    Ok(String::from_utf8_lossy(&out.stdout).trim().to_string())
+}
+
+/// `target/venv` with the pinned requirements; reinstalled only when they change.
+fn venv() -> Result<PathBuf> {
+    let root = util::root();
+    let venv = root.join("target").join("venv");
+    let python = venv.join("bin").join("python");
+    let requirements = root.join("tests").join("python").join("requirements.txt");
+    let wanted = fs::read_to_string(&requirements)
+        .map_err(|e| format!("{}: {e}", requirements.display()))?;
+    let stamp = venv.join("tsd-requirements.txt");
+    if !python.exists() {
+        util::run(Command::new("python3").args(["-m", "venv"]).arg(&venv))?;
+    }
+    if fs::read_to_string(&stamp).ok().as_deref() != Some(wanted.as_str()) {
+        util::run(
+            Command::new(&python)
+                .args([
+                    "-m",
+                    "pip",
+                    "install",
+                    "--quiet",
+                    "--disable-pip-version-check",
+                    "-r",
+                ])
+                .arg(&requirements),
+        )?;
+        fs::write(&stamp, &wanted).map_err(|e| e.to_string())?;
+    }
+    Ok(python)
+}
+
+/// Extracts one member of the FMU (a zip) to `dest`.
+fn extract(fmu: &Path, member: &str, dest: &Path) -> Result {
+    let file = fs::File::open(fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
+    let mut zip = zip::ZipArchive::new(file).map_err(|e| format!("{}: {e}", fmu.display()))?;
+    let mut entry = zip
+        .by_name(member)
+        .map_err(|e| format!("{}: {member}: {e}", fmu.display()))?;
+    let mut bytes = Vec::new();
+    entry.read_to_end(&mut bytes).map_err(|e| e.to_string())?;
+    fs::write(dest, bytes).map_err(|e| format!("{}: {e}", dest.display()))
+}
+
+/// The C importer test: compile `tests/c/fmi/crossing.c` against fmpy's standard headers, link
+/// the packaged binary, run it.
+fn c_test(python: &Path, fmu: &Path) -> Result {
+    let headers = output(Command::new(python).args([
+        "-c",
+        "import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), 'c-code'))",
+    ]))?;
+    let dir = util::root().join("target").join("fmu").join("c-test");
+    fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+    let so_name = format!("{MODEL_IDENTIFIER}.so");
+    extract(
+        fmu,
+        &format!("binaries/linux64/{so_name}"),
+        &dir.join(&so_name),
+    )?;
+    let exe = dir.join("crossing");
+    util::run(
+        Command::new("gcc")
+            .args(["-std=c99", "-O1", "-Wall", "-Wextra", "-Werror", "-I"])
+            .arg(&headers)
+            .arg(util::root().join("tests/c/fmi/crossing.c"))
+            .arg("-o")
+            .arg(&exe)
+            .arg("-L")
+            .arg(&dir)
+            .arg(format!("-l:{so_name}"))
+            .arg("-Wl,-rpath,$ORIGIN")
+            .arg("-lm"),
+    )?;
+    util::run(Command::new(&exe).arg(model_description::guid()))
 }
 
 /// fmpy (pytest in a venv) and C-header tests against the packaged FMU.
 pub fn importer_tests() -> Result {
-    let _ = util::root();
-    Ok(())
+    let fmu = fmu_path();
+    if !fmu.exists() {
+        return Err(format!(
+            "{} missing: run `cargo xtask fmu` first",
+            fmu.display()
+        ));
+    }
+    let python = venv()?;
+    // `tsd simulate` is the reference the fmpy results must match bit for bit.
+    util::cargo(&[
+        "build",
+        "--release",
+        "--quiet",
+        "-p",
+        "host-harness",
+        "--bin",
+        "tsd",
+    ])?;
+    let tsd = cargo_target_dir().join("release").join("tsd");
+    util::run(
+        Command::new(&python)
+            .args([
+                "-m",
+                "pytest",
+                "-q",
+                "-p",
+                "no:cacheprovider",
+                "tests/python",
+            ])
+            .env("TSD_FMU", &fmu)
+            .env("TSD_BIN", &tsd),
+    )?;
+    let timing = util::root().join("target/fmu/fmpy-timing.txt");
+    if let Ok(t) = fs::read_to_string(&timing) {
+        eprint!("{t}");
+    }
+    c_test(&python, &fmu)
 }

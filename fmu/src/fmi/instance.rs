@@ -1,0 +1,646 @@
+//! One FMU instance: the FMI 2.0 Co-Simulation state machine, the variable accesses and the
+//! step logic, in safe Rust. [`super::abi`] turns C pointers into the slices used here.
+//!
+//! State machine as in the Modelica Reference-FMUs: every function names the set of phases it is
+//! allowed in ([`mask`]); a call outside its mask is an error. A call rejected for its phase or
+//! its arguments has no effect beyond the values of a vector call written before the bad one,
+//! and leaves the phase as it was (as the Reference-FMUs do). A step that fails inside the model
+//! puts the instance into `Error` (then only getters, fmi2SetFMUstate, fmi2Reset and
+//! fmi2FreeInstance are allowed); fmi2Fatal (a caught panic) into `Fatal` (only
+//! fmi2FreeInstance).
+
+use super::ffi::{self, CallbackLogger, ComponentEnvironment, Status};
+use super::model_description::LOG_CATEGORIES;
+use super::variables::{check_real, variable, Access, Causality, Config, VARIABLES};
+use crate::model::{ModelError, Simulation};
+use std::ffi::{CStr, CString};
+use std::path::PathBuf;
+
+/// FMI 2.0 Co-Simulation phases, one bit each so a function's allowed phases are a mask.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u32)]
+pub enum Phase {
+    Instantiated = 1 << 0,
+    InitializationMode = 1 << 1,
+    StepComplete = 1 << 2,
+    StepFailed = 1 << 3,
+    StepCanceled = 1 << 4,
+    Terminated = 1 << 5,
+    Error = 1 << 6,
+    Fatal = 1 << 7,
+}
+
+impl Phase {
+    pub fn name(self) -> &'static str {
+        match self {
+            Phase::Instantiated => "Instantiated",
+            Phase::InitializationMode => "InitializationMode",
+            Phase::StepComplete => "StepComplete",
+            Phase::StepFailed => "StepFailed",
+            Phase::StepCanceled => "StepCanceled",
+            Phase::Terminated => "Terminated",
+            Phase::Error => "Error",
+            Phase::Fatal => "Fatal",
+        }
+    }
+    pub fn from_bits(bits: u32) -> Option<Phase> {
+        [
+            Phase::Instantiated,
+            Phase::InitializationMode,
+            Phase::StepComplete,
+            Phase::StepFailed,
+            Phase::StepCanceled,
+            Phase::Terminated,
+            Phase::Error,
+            Phase::Fatal,
+        ]
+        .into_iter()
+        .find(|p| *p as u32 == bits)
+    }
+}
+
+/// Allowed phases per function (FMI 2.0 standard, table of section 4.2.4).
+pub mod mask {
+    use super::Phase::*;
+    const fn m(p: super::Phase) -> u32 {
+        p as u32
+    }
+    pub const ANY_BUT_FATAL: u32 = m(Instantiated)
+        | m(InitializationMode)
+        | m(StepComplete)
+        | m(StepFailed)
+        | m(StepCanceled)
+        | m(Terminated)
+        | m(Error);
+    pub const SET_DEBUG_LOGGING: u32 = ANY_BUT_FATAL;
+    pub const SETUP_EXPERIMENT: u32 = m(Instantiated);
+    pub const ENTER_INITIALIZATION_MODE: u32 = m(Instantiated);
+    pub const EXIT_INITIALIZATION_MODE: u32 = m(InitializationMode);
+    pub const TERMINATE: u32 = m(StepComplete) | m(StepFailed);
+    pub const RESET: u32 = ANY_BUT_FATAL;
+    pub const GET: u32 = m(InitializationMode)
+        | m(StepComplete)
+        | m(StepFailed)
+        | m(StepCanceled)
+        | m(Terminated)
+        | m(Error);
+    pub const SET: u32 = m(Instantiated) | m(InitializationMode) | m(StepComplete);
+    pub const GET_FMU_STATE: u32 = ANY_BUT_FATAL & !m(Error);
+    pub const SET_FMU_STATE: u32 = ANY_BUT_FATAL;
+    pub const FREE_FMU_STATE: u32 = ANY_BUT_FATAL;
+    pub const SERIALIZE: u32 = ANY_BUT_FATAL;
+    pub const DO_STEP: u32 = m(StepComplete);
+    pub const GET_STATUS: u32 = m(StepComplete) | m(StepFailed) | m(StepCanceled) | m(Terminated);
+}
+
+/// Log categories (index into [`LOG_CATEGORIES`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Category {
+    Events = 0,
+    StatusWarning = 1,
+    StatusError = 2,
+    StatusFatal = 3,
+    All = 4,
+}
+
+/// The importer's logger and which categories are switched on.
+pub struct Logger {
+    callback: Option<CallbackLogger>,
+    environment: ComponentEnvironment,
+    instance_name: CString,
+    enabled: [bool; LOG_CATEGORIES.len()],
+}
+
+impl Logger {
+    pub fn new(
+        callback: Option<CallbackLogger>,
+        environment: ComponentEnvironment,
+        instance_name: &str,
+        logging_on: bool,
+    ) -> Logger {
+        let mut enabled = [logging_on; LOG_CATEGORIES.len()];
+        enabled[Category::StatusWarning as usize] = true;
+        enabled[Category::StatusError as usize] = true;
+        enabled[Category::StatusFatal as usize] = true;
+        Logger {
+            callback,
+            environment,
+            instance_name: c_string(instance_name),
+            enabled,
+        }
+    }
+
+    pub fn is_on(&self, category: Category) -> bool {
+        self.callback.is_some()
+            && (self.enabled[category as usize] || self.enabled[Category::All as usize])
+    }
+
+    /// Sends `message` with the fixed format `"%s"` (the message is never a format string).
+    pub fn log(&self, status: Status, category: Category, message: &str) {
+        if !self.is_on(category) {
+            return;
+        }
+        let Some(callback) = self.callback else {
+            return;
+        };
+        let message = c_string(message);
+        let category = c_string(LOG_CATEGORIES[category as usize].0);
+        // SAFETY: the importer gave this callback and environment in fmi2Instantiate for the
+        // lifetime of the instance; every string passed is NUL-terminated and outlives the call.
+        unsafe {
+            callback(
+                self.environment,
+                self.instance_name.as_ptr(),
+                status as std::ffi::c_int,
+                category.as_ptr(),
+                c"%s".as_ptr(),
+                message.as_ptr(),
+            )
+        }
+    }
+
+    /// fmi2SetDebugLogging: `categories` empty = all of them.
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), String> {
+        if categories.is_empty() {
+            self.enabled = [on; LOG_CATEGORIES.len()];
+            return Ok(());
+        }
+        for name in categories {
+            let i = LOG_CATEGORIES
+                .iter()
+                .position(|(n, _)| n == name)
+                .ok_or_else(|| {
+                    format!(
+                        "unknown log category \"{name}\" (allowed: {})",
+                        LOG_CATEGORIES
+                            .iter()
+                            .map(|(n, _)| *n)
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )
+                })?;
+            self.enabled[i] = on;
+        }
+        Ok(())
+    }
+}
+
+/// A C string without interior NULs (they become U+FFFD).
+pub fn c_string(s: &str) -> CString {
+    CString::new(s.replace('\0', "\u{fffd}")).expect("NULs were replaced")
+}
+
+/// fmi2SetupExperiment values.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Experiment {
+    pub start_time: f64,
+    pub stop_time: Option<f64>,
+}
+
+impl Default for Experiment {
+    fn default() -> Self {
+        Experiment {
+            start_time: 0.0,
+            stop_time: None,
+        }
+    }
+}
+
+/// Communication points closer than this to the FMU's time are taken as equal to it, s
+/// (importers compute points as `n * h` or by summing steps; both differ by round-off only).
+pub const TIME_TOLERANCE: f64 = 1e-9;
+
+/// Everything an FMU state snapshot holds (`fmi2GetFMUstate`).
+#[derive(Clone)]
+pub struct Snapshot {
+    pub phase: Phase,
+    pub config: Config,
+    pub experiment: Experiment,
+    pub time: f64,
+    pub simulation: Option<Simulation>,
+}
+
+/// An error for the importer: its status, and the message (the function name is prepended by
+/// the caller).
+#[derive(Debug)]
+pub struct FmiError {
+    pub status: Status,
+    pub message: String,
+}
+
+impl FmiError {
+    pub fn error(message: impl Into<String>) -> FmiError {
+        FmiError {
+            status: Status::Error,
+            message: message.into(),
+        }
+    }
+}
+
+impl From<crate::model::ParamError> for FmiError {
+    fn from(e: crate::model::ParamError) -> Self {
+        FmiError::error(e.to_string())
+    }
+}
+
+impl From<ModelError> for FmiError {
+    fn from(e: ModelError) -> Self {
+        FmiError::error(e.to_string())
+    }
+}
+
+pub type FmiResult<T = ()> = Result<T, FmiError>;
+
+/// One instance.
+pub struct Instance {
+    pub logger: Logger,
+    /// The unpacked `resources/` directory, if the importer gave a usable location.
+    pub resources: Option<PathBuf>,
+    pub phase: Phase,
+    pub config: Config,
+    pub experiment: Experiment,
+    /// Communication time (the importer's clock), s.
+    pub time: f64,
+    /// Built lazily in initialization mode (outputs are initial unknowns) and at
+    /// fmi2ExitInitializationMode; rebuilt when a parameter changes before that.
+    pub simulation: Option<Simulation>,
+    /// Owns the strings returned by fmi2GetString until the next call.
+    pub string_buffer: Vec<CString>,
+}
+
+impl Instance {
+    pub fn new(logger: Logger, resources: Option<PathBuf>) -> Instance {
+        Instance {
+            logger,
+            resources,
+            phase: Phase::Instantiated,
+            config: Config::default(),
+            experiment: Experiment::default(),
+            time: 0.0,
+            simulation: None,
+            string_buffer: Vec::new(),
+        }
+    }
+
+    /// Fails unless the current phase is in `allowed`.
+    pub fn check_phase(&self, allowed: u32) -> FmiResult {
+        if self.phase as u32 & allowed != 0 {
+            Ok(())
+        } else {
+            Err(FmiError::error(format!(
+                "not allowed in phase {} (illegal call sequence)",
+                self.phase.name()
+            )))
+        }
+    }
+
+    pub fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start_time: f64,
+        stop_time: Option<f64>,
+    ) -> FmiResult {
+        if let Some(t) = tolerance {
+            if !(t.is_finite() && t > 0.0) {
+                return Err(FmiError::error(format!(
+                    "tolerance = {t}: must be finite and > 0 (the integrator has a fixed step, \
+                     the tolerance is not used)"
+                )));
+            }
+        }
+        if !start_time.is_finite() {
+            return Err(FmiError::error(format!(
+                "startTime = {start_time}: must be finite"
+            )));
+        }
+        if let Some(stop) = stop_time {
+            if !(stop.is_finite() && stop > start_time) {
+                return Err(FmiError::error(format!(
+                    "stopTime = {stop}: must be finite and > startTime = {start_time}"
+                )));
+            }
+        }
+        self.experiment = Experiment {
+            start_time,
+            stop_time,
+        };
+        self.time = start_time;
+        Ok(())
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> FmiResult {
+        self.phase = Phase::InitializationMode;
+        Ok(())
+    }
+
+    /// The simulation, built from the current parameters if it is not yet.
+    fn simulation(&mut self) -> FmiResult<&mut Simulation> {
+        if self.simulation.is_none() {
+            let params = self.config.to_params(self.resources.as_deref())?;
+            let mut sim = Simulation::new(params)?;
+            if let Some(v) = self.config.vehicle_speed {
+                sim.set_speed(v)?;
+            }
+            self.simulation = Some(sim);
+        }
+        Ok(self.simulation.as_mut().expect("built above"))
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> FmiResult {
+        self.simulation()?;
+        self.phase = Phase::StepComplete;
+        self.logger.log(
+            Status::Ok,
+            Category::Events,
+            &format!(
+                "initialized at t = {} s (stop time {})",
+                self.time,
+                self.experiment
+                    .stop_time
+                    .map_or("not set".to_string(), |s| format!("{s} s"))
+            ),
+        );
+        Ok(())
+    }
+
+    pub fn terminate(&mut self) -> FmiResult {
+        self.phase = Phase::Terminated;
+        Ok(())
+    }
+
+    /// Back to the state right after fmi2Instantiate (logging settings are kept).
+    pub fn reset(&mut self) -> FmiResult {
+        self.phase = Phase::Instantiated;
+        self.config = Config::default();
+        self.experiment = Experiment::default();
+        self.time = 0.0;
+        self.simulation = None;
+        self.string_buffer.clear();
+        Ok(())
+    }
+
+    fn row(vr: u32) -> FmiResult<&'static super::variables::Variable> {
+        variable(vr).ok_or_else(|| {
+            FmiError::error(format!(
+                "unknown value reference {vr} (valid: 0..={})",
+                VARIABLES.len() - 1
+            ))
+        })
+    }
+
+    fn wrong_type(vr: u32, name: &str, ty: &str, function: &str) -> FmiError {
+        FmiError::error(format!(
+            "value reference {vr} ({name}) is a {ty} variable, {function} cannot access it"
+        ))
+    }
+
+    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> FmiResult {
+        for (vr, value) in vrs.iter().zip(values.iter_mut()) {
+            let var = Self::row(*vr)?;
+            *value = match var.access {
+                Access::RealParam { get, .. } => get(&self.config),
+                Access::SpeedInput => self.config.vehicle_speed(),
+                Access::RealOutput(get) => get(self.simulation()?.outputs()),
+                _ => {
+                    return Err(Self::wrong_type(
+                        *vr,
+                        var.name,
+                        var.var_type().name(),
+                        "fmi2GetReal",
+                    ))
+                }
+            };
+        }
+        Ok(())
+    }
+
+    pub fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> FmiResult {
+        for (vr, value) in vrs.iter().zip(values.iter_mut()) {
+            let var = Self::row(*vr)?;
+            *value = match var.access {
+                Access::IntParam { get, .. } => get(&self.config),
+                Access::IntOutput(get) => get(self.simulation()?.outputs()),
+                _ => {
+                    return Err(Self::wrong_type(
+                        *vr,
+                        var.name,
+                        var.var_type().name(),
+                        "fmi2GetInteger",
+                    ))
+                }
+            };
+        }
+        Ok(())
+    }
+
+    /// Fills `string_buffer`; the caller hands out its pointers.
+    pub fn get_string(&mut self, vrs: &[u32]) -> FmiResult {
+        let mut out = Vec::with_capacity(vrs.len());
+        for vr in vrs {
+            let var = Self::row(*vr)?;
+            match var.access {
+                Access::StringParam { get, .. } => out.push(c_string(&get(&self.config))),
+                _ => {
+                    return Err(Self::wrong_type(
+                        *vr,
+                        var.name,
+                        var.var_type().name(),
+                        "fmi2GetString",
+                    ))
+                }
+            }
+        }
+        self.string_buffer = out;
+        Ok(())
+    }
+
+    /// There are no Boolean variables: any value reference is an error.
+    pub fn no_booleans(&self, vrs: &[u32], function: &str) -> FmiResult {
+        match vrs.first() {
+            None => Ok(()),
+            Some(vr) => {
+                let var = Self::row(*vr)?;
+                Err(Self::wrong_type(
+                    *vr,
+                    var.name,
+                    var.var_type().name(),
+                    function,
+                ))
+            }
+        }
+    }
+
+    /// Common check before a parameter is written: only before initialization ends.
+    fn parameter_settable(&mut self, name: &str) -> FmiResult {
+        match self.phase {
+            Phase::Instantiated | Phase::InitializationMode => {
+                // A changed parameter invalidates a simulation built for initial unknowns.
+                self.simulation = None;
+                Ok(())
+            }
+            _ => Err(FmiError::error(format!(
+                "{name} is a fixed parameter: it can only be set before \
+                 fmi2ExitInitializationMode"
+            ))),
+        }
+    }
+
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
+        for (vr, value) in vrs.iter().zip(values) {
+            let var = Self::row(*vr)?;
+            match var.access {
+                Access::RealParam { set, .. } => {
+                    let v = check_real(var, *value)?;
+                    self.parameter_settable(var.name)?;
+                    set(&mut self.config, v);
+                }
+                Access::SpeedInput => {
+                    let v = check_real(var, *value)?;
+                    if let Some(sim) = self.simulation.as_mut() {
+                        sim.set_speed(v)?;
+                    }
+                    self.config.vehicle_speed = Some(v);
+                }
+                Access::RealOutput(_) => {
+                    return Err(FmiError::error(format!(
+                        "value reference {vr} ({}) is an output: it cannot be set",
+                        var.name
+                    )))
+                }
+                _ => {
+                    return Err(Self::wrong_type(
+                        *vr,
+                        var.name,
+                        var.var_type().name(),
+                        "fmi2SetReal",
+                    ))
+                }
+            }
+        }
+        Ok(())
+    }
+
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> FmiResult {
+        for (vr, value) in vrs.iter().zip(values) {
+            let var = Self::row(*vr)?;
+            match var.access {
+                Access::IntParam { set, .. } => {
+                    self.parameter_settable(var.name)?;
+                    set(&mut self.config, *value)?;
+                }
+                Access::IntOutput(_) => {
+                    return Err(FmiError::error(format!(
+                        "value reference {vr} ({}) is an output: it cannot be set",
+                        var.name
+                    )))
+                }
+                _ => {
+                    return Err(Self::wrong_type(
+                        *vr,
+                        var.name,
+                        var.var_type().name(),
+                        "fmi2SetInteger",
+                    ))
+                }
+            }
+        }
+        Ok(())
+    }
+
+    pub fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> FmiResult {
+        for (vr, value) in vrs.iter().zip(values) {
+            let var = Self::row(*vr)?;
+            match var.access {
+                Access::StringParam { set, .. } => {
+                    self.parameter_settable(var.name)?;
+                    set(&mut self.config, value)?;
+                }
+                _ => {
+                    return Err(Self::wrong_type(
+                        *vr,
+                        var.name,
+                        var.var_type().name(),
+                        "fmi2SetString",
+                    ))
+                }
+            }
+        }
+        Ok(())
+    }
+
+    pub fn do_step(&mut self, current: f64, h: f64) -> FmiResult {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(FmiError::error(format!(
+                "communicationStepSize = {h}: must be finite and > 0"
+            )));
+        }
+        if !current.is_finite() || (current - self.time).abs() > TIME_TOLERANCE {
+            return Err(FmiError::error(format!(
+                "currentCommunicationPoint = {current} s, but the FMU is at t = {} s",
+                self.time
+            )));
+        }
+        let target = current + h;
+        if let Some(stop) = self.experiment.stop_time {
+            if target > stop + TIME_TOLERANCE {
+                return Err(FmiError::error(format!(
+                    "the step ends at {target} s, past the stop time {stop} s given to \
+                     fmi2SetupExperiment"
+                )));
+            }
+        }
+        let start = self.experiment.start_time;
+        let sim = self.simulation()?;
+        if let Err(e) = sim.advance_to(target - start) {
+            self.phase = Phase::Error;
+            return Err(e.into());
+        }
+        self.time = target;
+        Ok(())
+    }
+
+    /// Whether the crossing has reached its end time (the rear axle left the bridge plus
+    /// `extra_time`): the value of fmi2GetBooleanStatus(fmi2Terminated).
+    pub fn crossing_done(&self) -> bool {
+        self.simulation
+            .as_ref()
+            .is_some_and(|s| s.time() >= s.params().end_time())
+    }
+
+    pub fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            phase: self.phase,
+            config: self.config.clone(),
+            experiment: self.experiment,
+            time: self.time,
+            simulation: self.simulation.clone(),
+        }
+    }
+
+    pub fn restore(&mut self, s: &Snapshot) {
+        self.phase = s.phase;
+        self.config = s.config.clone();
+        self.experiment = s.experiment;
+        self.time = s.time;
+        self.simulation = s.simulation.clone();
+    }
+
+    /// Causality check used by tests and the documentation.
+    pub fn causality_of(vr: u32) -> Option<Causality> {
+        variable(vr).map(|v| v.causality())
+    }
+
+    /// Turns `categories` (C strings) into names for [`Logger::set_debug_logging`].
+    pub fn category_names<'a>(categories: &[&'a CStr]) -> Result<Vec<&'a str>, String> {
+        categories
+            .iter()
+            .map(|c| {
+                c.to_str()
+                    .map_err(|_| "a log category is not UTF-8".to_string())
+            })
+            .collect()
+    }
+}
+
+/// fmi2GetTypesPlatform / fmi2GetVersion strings (re-exported for the ABI).
+pub use ffi::{TYPES_PLATFORM, VERSION};

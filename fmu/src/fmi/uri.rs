@@ -1,0 +1,101 @@
+//! `fmuResourceLocation` → directory path.
+//!
+//! Importers disagree on the URI form: fmpy passes `file:///abs/path/resources`, others
+//! `file:/abs/path`, `file://localhost/abs/path`, sometimes with a trailing slash, and spaces or
+//! non-ASCII bytes percent-escaped (`%20`). All of these are accepted.
+
+use std::path::PathBuf;
+
+/// Converts a `file:` URI of a local directory to a path. Errors name what is wrong.
+pub fn resource_dir_from_uri(uri: &str) -> Result<PathBuf, String> {
+    let rest = uri
+        .strip_prefix("file:")
+        .ok_or_else(|| format!("\"{uri}\" is not a file: URI"))?;
+    // file:///p, file://localhost/p, file:/p (authority absent or empty or localhost).
+    let path = if let Some(after) = rest.strip_prefix("//") {
+        let slash = after
+            .find('/')
+            .ok_or_else(|| format!("\"{uri}\" has no path after the authority"))?;
+        let authority = &after[..slash];
+        if !(authority.is_empty() || authority.eq_ignore_ascii_case("localhost")) {
+            return Err(format!(
+                "\"{uri}\" names the remote host \"{authority}\"; only local files are supported"
+            ));
+        }
+        &after[slash..]
+    } else {
+        rest
+    };
+    if !path.starts_with('/') {
+        return Err(format!("\"{uri}\" is not an absolute file: URI"));
+    }
+    let decoded = percent_decode(path).map_err(|e| format!("\"{uri}\": {e}"))?;
+    let trimmed = if decoded.len() > 1 {
+        decoded.trim_end_matches('/').to_string()
+    } else {
+        decoded
+    };
+    Ok(PathBuf::from(trimmed))
+}
+
+/// Decodes `%XX` escapes (RFC 3986) to bytes and requires the result to be UTF-8.
+fn percent_decode(s: &str) -> Result<String, String> {
+    let bytes = s.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'%' {
+            let hex = bytes
+                .get(i + 1..i + 3)
+                .and_then(|h| std::str::from_utf8(h).ok())
+                .and_then(|h| u8::from_str_radix(h, 16).ok())
+                .ok_or_else(|| format!("bad percent-escape at byte {i}"))?;
+            out.push(hex);
+            i += 3;
+        } else {
+            out.push(bytes[i]);
+            i += 1;
+        }
+    }
+    String::from_utf8(out).map_err(|_| "percent-escapes do not decode to UTF-8".to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn accepts_the_three_forms_and_escapes() {
+        for uri in [
+            "file:///tmp/a%20b/resources",
+            "file:/tmp/a%20b/resources/",
+            "file://localhost/tmp/a%20b/resources",
+            "file:///tmp/a b/resources",
+        ] {
+            assert_eq!(
+                resource_dir_from_uri(uri).unwrap(),
+                PathBuf::from("/tmp/a b/resources"),
+                "{uri}"
+            );
+        }
+        assert_eq!(
+            resource_dir_from_uri("file:///caf%C3%A9").unwrap(),
+            PathBuf::from("/café")
+        );
+    }
+
+    #[test]
+    fn rejects_what_is_not_a_local_file_uri() {
+        for uri in [
+            "http://x/y",
+            "file://server/share",
+            "file:relative",
+            "file:///bad%2",
+            "file:///bad%zz",
+            "file:///%ff",
+            "/plain/path",
+        ] {
+            assert!(resource_dir_from_uri(uri).is_err(), "{uri}");
+        }
+    }
+}

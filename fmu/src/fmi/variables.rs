@@ -1,0 +1,664 @@
+//! The FMU's variable table: the one source of truth for every FMI variable (name, value
+//! reference, type, causality, unit, description, start value, and how it reads and writes the
+//! model). `modelDescription.xml` is generated from it ([`super::model_description`]); start
+//! values are read from `Params::default()` (the paper scenario), never written twice.
+//!
+//! Value references are the row index in [`VARIABLES`]. Names follow the product vocabulary:
+//! a parameter is named as its `Params` field (arrays get a 1-based suffix: `axle_mass1` is the
+//! front axle), an output as its `tsd simulate` CSV column.
+//!
+//! Parameters that are not a plain `Params` field:
+//! - `road` (String): `smooth`, `iso` or `file:PATH`. A relative PATH is resolved inside the
+//!   FMU's `resources/` directory, an absolute one is used as it is.
+//! - `road_class` (String): `paper` (Gd(n0) = 8e-6 m^3, the default) or an ISO class `A`…`E`.
+//! - `sensors` (Integer): 3 or 5. `track` (Integer): -1 draws the track from the normal
+//!   distribution of transverse position (seeded by `seed`), 0… fixes it.
+//! - `integrator` (String): `wilson` or `newmark`.
+//! - Noise: `snr` (Real, dB, eq. 13) and `noise_std` (Real, m); 0 switches each off, at most one
+//!   of them may be non-zero (the CLI's `--snr` / `--noise-std`).
+//! - Seeds (`seed`, `road_seed`) are Integers in [0, 2^31 - 1].
+
+use crate::model::{
+    Integrator, Noise, Outputs, ParamError, Params, RoadClass, RoadKind, SensorLayout,
+};
+use std::path::Path;
+
+/// FMI causality of a variable.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Causality {
+    /// `causality="parameter" variability="fixed"`: set before `fmi2ExitInitializationMode`.
+    Parameter,
+    /// `causality="input" variability="continuous"`: settable at every communication point.
+    Input,
+    /// `causality="output"`, `initial="calculated"`.
+    Output,
+}
+
+/// FMI base type of a variable.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VarType {
+    Real,
+    Integer,
+    String,
+}
+
+impl VarType {
+    pub fn name(self) -> &'static str {
+        match self {
+            VarType::Real => "Real",
+            VarType::Integer => "Integer",
+            VarType::String => "String",
+        }
+    }
+}
+
+/// What the FMU's parameters look like to an importer: the FMI-side values, some of which are
+/// combined when the model's [`Params`] are built ([`Config::to_params`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Config {
+    /// Every plain parameter lives here directly.
+    pub params: Params,
+    /// `road` as given (`smooth`, `iso`, `file:PATH`); resolved by [`Config::to_params`].
+    pub road: String,
+    /// `snr` in dB; 0 = off.
+    pub snr: f64,
+    /// `noise_std` in m; 0 = off.
+    pub noise_std: f64,
+    /// `vehicle_speed` if the importer set it; otherwise the input follows `speed`.
+    pub vehicle_speed: Option<f64>,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        let params = Params::default();
+        let road = match &params.road {
+            RoadKind::Smooth => "smooth".to_string(),
+            RoadKind::Iso => "iso".to_string(),
+            RoadKind::File(p) => format!("file:{}", p.display()),
+        };
+        let (snr, noise_std) = match params.noise {
+            Noise::None => (0.0, 0.0),
+            Noise::SnrDb(db) => (db, 0.0),
+            Noise::Std(s) => (0.0, s),
+        };
+        Config {
+            params,
+            road,
+            snr,
+            noise_std,
+            vehicle_speed: None,
+        }
+    }
+}
+
+impl Config {
+    /// The current value of the `vehicle_speed` input, m/s.
+    pub fn vehicle_speed(&self) -> f64 {
+        self.vehicle_speed.unwrap_or(self.params.speed)
+    }
+
+    /// The model parameters these FMI values stand for. `resources` is the FMU's unpacked
+    /// `resources/` directory (for relative `file:` roads).
+    pub fn to_params(&self, resources: Option<&Path>) -> Result<Params, ParamError> {
+        let mut params = self.params.clone();
+        params.road = parse_road(&self.road, resources)?;
+        params.noise = match (self.snr, self.noise_std) {
+            (snr, std) if snr != 0.0 && std != 0.0 => {
+                return Err(ParamError {
+                    name: "snr",
+                    value: format!("{snr} (with noise_std = {std})"),
+                    allowed: "snr and noise_std are alternatives: set at most one of them \
+                              non-zero"
+                        .into(),
+                })
+            }
+            (snr, _) if snr != 0.0 => Noise::SnrDb(snr),
+            (_, std) if std != 0.0 => Noise::Std(std),
+            _ => Noise::None,
+        };
+        Ok(params)
+    }
+}
+
+const ROAD_ALLOWED: &str = "must be \"smooth\", \"iso\" or \"file:PATH\" (PATH relative to the \
+                            FMU's resources/ or absolute)";
+
+fn parse_road(text: &str, resources: Option<&Path>) -> Result<RoadKind, ParamError> {
+    let err = |allowed: String| ParamError {
+        name: "road",
+        value: format!("\"{text}\""),
+        allowed,
+    };
+    match text {
+        "smooth" => Ok(RoadKind::Smooth),
+        "iso" => Ok(RoadKind::Iso),
+        _ => {
+            let path = text
+                .strip_prefix("file:")
+                .filter(|p| !p.is_empty())
+                .ok_or_else(|| err(ROAD_ALLOWED.into()))?;
+            let path = Path::new(path);
+            if path.is_absolute() {
+                Ok(RoadKind::File(path.to_path_buf()))
+            } else {
+                let dir = resources.ok_or_else(|| {
+                    err(
+                        "a relative profile path needs the FMU's resource location, and \
+                         fmi2Instantiate got none (give an absolute path)"
+                            .into(),
+                    )
+                })?;
+                Ok(RoadKind::File(dir.join(path)))
+            }
+        }
+    }
+}
+
+fn finite(name: &'static str, v: f64) -> Result<f64, ParamError> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(ParamError {
+            name,
+            value: format!("{v}"),
+            allowed: "must be a finite number".into(),
+        })
+    }
+}
+
+fn non_negative(name: &'static str, v: i32) -> Result<usize, ParamError> {
+    usize::try_from(v).map_err(|_| ParamError {
+        name,
+        value: v.to_string(),
+        allowed: "must be a non-negative integer".into(),
+    })
+}
+
+fn seed(name: &'static str, v: i32) -> Result<u64, ParamError> {
+    u64::try_from(v).map_err(|_| ParamError {
+        name,
+        value: v.to_string(),
+        allowed: "must be in [0, 2147483647]".into(),
+    })
+}
+
+/// Reads and writes one variable.
+#[derive(Clone, Copy)]
+pub enum Access {
+    RealParam {
+        get: fn(&Config) -> f64,
+        set: fn(&mut Config, f64),
+    },
+    IntParam {
+        get: fn(&Config) -> i32,
+        set: fn(&mut Config, i32) -> Result<(), ParamError>,
+    },
+    StringParam {
+        get: fn(&Config) -> String,
+        set: fn(&mut Config, &str) -> Result<(), ParamError>,
+    },
+    /// The one input, `vehicle_speed`.
+    SpeedInput,
+    RealOutput(fn(&Outputs) -> f64),
+    IntOutput(fn(&Outputs) -> i32),
+}
+
+/// One row of the table.
+#[derive(Clone, Copy)]
+pub struct Variable {
+    pub name: &'static str,
+    /// Unit (Real only), a name from [`UNITS`].
+    pub unit: Option<&'static str>,
+    pub description: &'static str,
+    pub access: Access,
+}
+
+impl Variable {
+    pub fn var_type(&self) -> VarType {
+        match self.access {
+            Access::RealParam { .. } | Access::SpeedInput | Access::RealOutput(_) => VarType::Real,
+            Access::IntParam { .. } | Access::IntOutput(_) => VarType::Integer,
+            Access::StringParam { .. } => VarType::String,
+        }
+    }
+    pub fn causality(&self) -> Causality {
+        match self.access {
+            Access::RealParam { .. } | Access::IntParam { .. } | Access::StringParam { .. } => {
+                Causality::Parameter
+            }
+            Access::SpeedInput => Causality::Input,
+            Access::RealOutput(_) | Access::IntOutput(_) => Causality::Output,
+        }
+    }
+    /// The start value as it appears in the XML (`None` for outputs), from `Config::default()`.
+    pub fn start(&self) -> Option<String> {
+        let c = Config::default();
+        match self.access {
+            Access::RealParam { get, .. } => Some(format_real(get(&c))),
+            Access::SpeedInput => Some(format_real(c.vehicle_speed())),
+            Access::IntParam { get, .. } => Some(get(&c).to_string()),
+            Access::StringParam { get, .. } => Some(get(&c)),
+            Access::RealOutput(_) | Access::IntOutput(_) => None,
+        }
+    }
+}
+
+/// Shortest decimal text that reads back to the same f64 (Rust's `Display` guarantees it).
+pub fn format_real(v: f64) -> String {
+    format!("{v}")
+}
+
+/// Units used by the table: (name, SI base-unit exponents kg, m, s as written in the XML).
+pub const UNITS: &[(&str, &str)] = &[
+    ("m", r#"m="1""#),
+    ("m2", r#"m="2""#),
+    ("m4", r#"m="4""#),
+    ("s", r#"s="1""#),
+    ("m/s", r#"m="1" s="-1""#),
+    ("m/s2", r#"m="1" s="-2""#),
+    ("rad", r#"rad="1""#),
+    ("kg", r#"kg="1""#),
+    ("kg/m3", r#"kg="1" m="-3""#),
+    ("kg.m2", r#"kg="1" m="2""#),
+    ("N", r#"kg="1" m="1" s="-2""#),
+    ("N/m", r#"kg="1" s="-2""#),
+    ("N.s/m", r#"kg="1" s="-1""#),
+    ("Pa", r#"kg="1" m="-1" s="-2""#),
+    ("dB", ""),
+];
+
+macro_rules! real_param {
+    ($name:literal, $unit:expr, $desc:literal, $field:ident) => {
+        Variable {
+            name: $name,
+            unit: $unit,
+            description: $desc,
+            access: Access::RealParam {
+                get: |c| c.params.$field,
+                set: |c, v| c.params.$field = v,
+            },
+        }
+    };
+    ($name:literal, $unit:expr, $desc:literal, $field:ident[$i:literal]) => {
+        Variable {
+            name: $name,
+            unit: $unit,
+            description: $desc,
+            access: Access::RealParam {
+                get: |c| c.params.$field[$i],
+                set: |c, v| c.params.$field[$i] = v,
+            },
+        }
+    };
+}
+
+macro_rules! real_out {
+    ($name:literal, $unit:literal, $desc:literal, $($field:tt)+) => {
+        Variable {
+            name: $name,
+            unit: Some($unit),
+            description: $desc,
+            access: Access::RealOutput(|o| o.$($field)+),
+        }
+    };
+}
+
+macro_rules! int_out {
+    ($name:literal, $desc:literal, $($field:tt)+) => {
+        Variable {
+            name: $name,
+            unit: None,
+            description: $desc,
+            access: Access::IntOutput(|o| o.$($field)+),
+        }
+    };
+}
+
+const M: Option<&str> = Some("m");
+const KG: Option<&str> = Some("kg");
+
+/// Every variable, in value-reference order (vr = index).
+pub static VARIABLES: &[Variable] = &[
+    // --- bridge (paper section 2.1) ---
+    real_param!("span", M, "Span of the simply supported beam", span),
+    Variable {
+        name: "elements",
+        unit: None,
+        description: "Number of Hermite beam elements",
+        access: Access::IntParam {
+            get: |c| c.params.elements as i32,
+            set: |c, v| Ok(c.params.elements = non_negative("elements", v)?),
+        },
+    },
+    real_param!("youngs_modulus", Some("Pa"), "Young's modulus E of the beam", youngs_modulus),
+    real_param!("density", Some("kg/m3"), "Density rho of the beam", density),
+    real_param!("area", Some("m2"), "Cross-section area A of the beam", area),
+    real_param!("inertia", Some("m4"), "Second moment of area I0 of the healthy section", inertia),
+    real_param!("depth", M, "Section depth d (Sinha crack zone lc = 1.5 d)", depth),
+    real_param!("damping_ratio", None, "Rayleigh damping ratio on the first two beam modes (eq. 4)", damping_ratio),
+    // --- damage ---
+    real_param!("damage", None, "Sinha crack: crack depth / beam depth, 0 = healthy, in [0, 1)", damage),
+    real_param!("crack_position", M, "Crack position from the left support", crack_position),
+    // --- vehicle (section 2.2, Table 1) ---
+    real_param!("body_mass", KG, "Sprung (body) mass m_s", body_mass),
+    real_param!("pitch_inertia", Some("kg.m2"), "Pitch moment of inertia of the body about its CG (not given by the paper)", pitch_inertia),
+    real_param!("axle_mass1", KG, "Front unsprung mass m_u1", axle_mass[0]),
+    real_param!("axle_mass2", KG, "Rear unsprung mass m_u2", axle_mass[1]),
+    real_param!("suspension_stiffness1", Some("N/m"), "Front suspension stiffness k_s1", suspension_stiffness[0]),
+    real_param!("suspension_stiffness2", Some("N/m"), "Rear suspension stiffness k_s2", suspension_stiffness[1]),
+    real_param!("suspension_damping1", Some("N.s/m"), "Front suspension damping c_s1", suspension_damping[0]),
+    real_param!("suspension_damping2", Some("N.s/m"), "Rear suspension damping c_s2", suspension_damping[1]),
+    real_param!("tyre_stiffness1", Some("N/m"), "Front tyre stiffness k_t1", tyre_stiffness[0]),
+    real_param!("tyre_stiffness2", Some("N/m"), "Rear tyre stiffness k_t2", tyre_stiffness[1]),
+    real_param!("axle_spacing", M, "Axle spacing; the CG is in the middle", axle_spacing),
+    real_param!("speed", Some("m/s"), "Vehicle speed; the start value of the vehicle_speed input", speed),
+    real_param!("approach_length", M, "Distance of the front axle before the left support at t = 0", approach_length),
+    real_param!("gravity", Some("m/s2"), "Gravitational acceleration", gravity),
+    // --- road (sections 2.3, 4.1) ---
+    Variable {
+        name: "road",
+        unit: None,
+        description: "Road profile: smooth | iso | file:PATH (CSV x,elevation[,elevation2...]; a relative PATH is inside the FMU's resources/, else absolute)",
+        access: Access::StringParam {
+            get: |c| c.road.clone(),
+            set: |c, v| {
+                // Checked now for the form; the path is resolved and read at initialization.
+                parse_road(v, Some(Path::new("/")))?;
+                c.road = v.to_string();
+                Ok(())
+            },
+        },
+    },
+    Variable {
+        name: "road_class",
+        unit: None,
+        description: "ISO 8608 roughness: paper (Gd(n0) = 8e-6 m3, the paper's class A) | A | B | C | D | E (class geometric means)",
+        access: Access::StringParam {
+            get: |c| c.params.road_class.name().to_string(),
+            set: |c, v| {
+                c.params.road_class = RoadClass::from_name(v).ok_or_else(|| ParamError {
+                    name: "road_class",
+                    value: format!("\"{v}\""),
+                    allowed: format!("must be one of {}", RoadClass::NAMES.join(", ")),
+                })?;
+                Ok(())
+            },
+        },
+    },
+    real_param!("tyre_patch", M, "Tyre-patch moving-average length (0 disables)", tyre_patch),
+    Variable {
+        name: "road_seed",
+        unit: None,
+        description: "Seed of the random road carpet, in [0, 2147483647]",
+        access: Access::IntParam {
+            get: |c| c.params.road_seed as i32,
+            set: |c, v| Ok(c.params.road_seed = seed("road_seed", v)?),
+        },
+    },
+    Variable {
+        name: "carpet_tracks",
+        unit: None,
+        description: "Number of transversely correlated carpet tracks",
+        access: Access::IntParam {
+            get: |c| c.params.carpet_tracks as i32,
+            set: |c, v| Ok(c.params.carpet_tracks = non_negative("carpet_tracks", v)?),
+        },
+    },
+    real_param!("carpet_spacing", M, "Transverse distance between neighbouring carpet tracks", carpet_spacing),
+    real_param!("track_sigma", M, "Standard deviation of the transverse position (track drawn per crossing)", track_sigma),
+    Variable {
+        name: "track",
+        unit: None,
+        description: "Carpet track: -1 draws it from the normal distribution (seed), 0..carpet_tracks-1 fixes it (centre = carpet_tracks / 2)",
+        access: Access::IntParam {
+            get: |c| c.params.track.map_or(-1, |t| t as i32),
+            set: |c, v| {
+                c.params.track = match v {
+                    -1 => None,
+                    v => Some(usize::try_from(v).map_err(|_| ParamError {
+                        name: "track",
+                        value: v.to_string(),
+                        allowed: "must be -1 (draw) or a track index >= 0".into(),
+                    })?),
+                };
+                Ok(())
+            },
+        },
+    },
+    // --- sensors (section 3) ---
+    Variable {
+        name: "sensors",
+        unit: None,
+        description: "TSD sensor layout: 3 (at +2, 0, -2 m from the CG) or 5 (at +2, +1, 0, -1, -2 m)",
+        access: Access::IntParam {
+            get: |c| c.params.sensors.count() as i32,
+            set: |c, v| {
+                c.params.sensors = match v {
+                    3 => SensorLayout::Three,
+                    5 => SensorLayout::Five,
+                    _ => {
+                        return Err(ParamError {
+                            name: "sensors",
+                            value: v.to_string(),
+                            allowed: "must be 3 or 5".into(),
+                        })
+                    }
+                };
+                Ok(())
+            },
+        },
+    },
+    real_param!("standoff", M, "Sensor height above the road at rest (h in eq. 8-10)", standoff),
+    real_param!("sensor_resolution", M, "Sensor resolution: readings are rounded to it; one count of h*_counts", sensor_resolution),
+    real_param!("pitch_resolution", Some("rad"), "Measured-pitch resolution, one count of pitch_counts", pitch_resolution),
+    real_param!("odometer_resolution", M, "Odometer resolution, one count of odometer_counts", odometer_resolution),
+    // --- noise (eq. 12-13) ---
+    Variable {
+        name: "snr",
+        unit: Some("dB"),
+        description: "Signal-to-noise ratio of the added white noise (eq. 13, paper: 75); 0 = off; exclusive with noise_std",
+        access: Access::RealParam {
+            get: |c| c.snr,
+            set: |c, v| c.snr = v,
+        },
+    },
+    Variable {
+        name: "noise_std",
+        unit: M,
+        description: "Absolute standard deviation of the added white noise on the sensor readings (pitch: noise_std / axle_spacing rad); 0 = off; exclusive with snr",
+        access: Access::RealParam {
+            get: |c| c.noise_std,
+            set: |c, v| c.noise_std = v,
+        },
+    },
+    Variable {
+        name: "seed",
+        unit: None,
+        description: "Seed of the crossing (track draw and noise streams), in [0, 2147483647]",
+        access: Access::IntParam {
+            get: |c| c.params.seed as i32,
+            set: |c, v| Ok(c.params.seed = seed("seed", v)?),
+        },
+    },
+    // --- integration (section 2.4) ---
+    Variable {
+        name: "integrator",
+        unit: None,
+        description: "Time integration of the coupled system (eq. 7): wilson (Wilson-theta) | newmark (average acceleration)",
+        access: Access::StringParam {
+            get: |c| match c.params.integrator {
+                Integrator::Wilson => "wilson".into(),
+                Integrator::Newmark => "newmark".into(),
+            },
+            set: |c, v| {
+                c.params.integrator = match v {
+                    "wilson" => Integrator::Wilson,
+                    "newmark" => Integrator::Newmark,
+                    _ => {
+                        return Err(ParamError {
+                            name: "integrator",
+                            value: format!("\"{v}\""),
+                            allowed: "must be \"wilson\" or \"newmark\"".into(),
+                        })
+                    }
+                };
+                Ok(())
+            },
+        },
+    },
+    real_param!("dt", Some("s"), "Internal time step of the integrator (paper: 1 ms); communication steps need not be multiples of it", dt),
+    real_param!("wilson_theta", None, "Wilson theta (paper: 1.420815)", wilson_theta),
+    real_param!("extra_time", Some("s"), "Time simulated after the rear axle leaves the bridge (sets the default stop time)", extra_time),
+    // --- input ---
+    Variable {
+        name: "vehicle_speed",
+        unit: Some("m/s"),
+        description: "Vehicle speed, may change at every communication point; the position integrates it. Follows the speed parameter unless set",
+        access: Access::SpeedInput,
+    },
+    // --- outputs: the tsd simulate CSV columns ---
+    real_out!("x_front", "m", "Front-axle position from the bridge's left support (negative on the approach)", x_front),
+    real_out!("bounce", "m", "Body bounce at the CG, up-positive", bounce),
+    real_out!("pitch", "rad", "Body pitch, positive nose-up", pitch),
+    real_out!("axle1", "m", "Front axle hop, up-positive", axle[0]),
+    real_out!("axle2", "m", "Rear axle hop, up-positive", axle[1]),
+    real_out!("force1", "N", "Front tyre contact force, total, compression positive", force[0]),
+    real_out!("force2", "N", "Rear tyre contact force, total, compression positive", force[1]),
+    real_out!("w_mid", "m", "Midspan bridge displacement, up-positive", w_mid),
+    real_out!("h1", "m", "Reading of sensor 1 (front), eq. 8-10, at the sensor resolution, with noise", h[0]),
+    real_out!("h2", "m", "Reading of sensor 2", h[1]),
+    real_out!("h3", "m", "Reading of sensor 3", h[2]),
+    real_out!("h4", "m", "Reading of sensor 4 (not used when sensors = 3)", h[3]),
+    real_out!("h5", "m", "Reading of sensor 5 (not used when sensors = 3)", h[4]),
+    real_out!("road1", "m", "Road height under sensor 1, up-positive", road[0]),
+    real_out!("road2", "m", "Road height under sensor 2", road[1]),
+    real_out!("road3", "m", "Road height under sensor 3", road[2]),
+    real_out!("road4", "m", "Road height under sensor 4 (not used when sensors = 3)", road[3]),
+    real_out!("road5", "m", "Road height under sensor 5 (not used when sensors = 3)", road[4]),
+    real_out!("bridge1", "m", "Bridge displacement under sensor 1, up-positive (0 off the bridge)", bridge[0]),
+    real_out!("bridge2", "m", "Bridge displacement under sensor 2", bridge[1]),
+    real_out!("bridge3", "m", "Bridge displacement under sensor 3", bridge[2]),
+    real_out!("bridge4", "m", "Bridge displacement under sensor 4 (not used when sensors = 3)", bridge[3]),
+    real_out!("bridge5", "m", "Bridge displacement under sensor 5 (not used when sensors = 3)", bridge[4]),
+    int_out!("h1_counts", "Reading of sensor 1 in counts of sensor_resolution (what the firmware consumes)", h_counts[0]),
+    int_out!("h2_counts", "Reading of sensor 2 in counts of sensor_resolution", h_counts[1]),
+    int_out!("h3_counts", "Reading of sensor 3 in counts of sensor_resolution", h_counts[2]),
+    int_out!("h4_counts", "Reading of sensor 4 in counts of sensor_resolution (not used when sensors = 3)", h_counts[3]),
+    int_out!("h5_counts", "Reading of sensor 5 in counts of sensor_resolution (not used when sensors = 3)", h_counts[4]),
+    real_out!("pitch_measured", "rad", "Measured pitch, at pitch_resolution, with noise", pitch_measured),
+    int_out!("pitch_counts", "Measured pitch in counts of pitch_resolution", pitch_counts),
+    int_out!("odometer_counts", "Distance travelled in counts of odometer_resolution", odometer_counts),
+];
+
+/// The row for a value reference.
+pub fn variable(vr: u32) -> Option<&'static Variable> {
+    VARIABLES.get(vr as usize)
+}
+
+/// The value reference of a name (tests and tools).
+pub fn value_reference(name: &str) -> Option<u32> {
+    VARIABLES
+        .iter()
+        .position(|v| v.name == name)
+        .map(|i| i as u32)
+}
+
+/// Checks a Real parameter value before it is stored (finite); ranges are the model's
+/// `Params::validate` at initialization.
+pub fn check_real(var: &Variable, v: f64) -> Result<f64, ParamError> {
+    finite(var.name, v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_are_unique_and_units_declared() {
+        for (i, a) in VARIABLES.iter().enumerate() {
+            for b in &VARIABLES[i + 1..] {
+                assert_ne!(a.name, b.name);
+            }
+            if let Some(u) = a.unit {
+                assert!(UNITS.iter().any(|(n, _)| *n == u), "{} unit {u}", a.name);
+                assert_eq!(a.var_type(), VarType::Real, "{}", a.name);
+            }
+        }
+    }
+
+    #[test]
+    fn setters_round_trip_through_getters() {
+        let mut c = Config::default();
+        for var in VARIABLES {
+            match var.access {
+                Access::RealParam { get, set } => {
+                    set(&mut c, 0.125);
+                    assert_eq!(get(&c), 0.125, "{}", var.name);
+                }
+                Access::IntParam { get, set } => {
+                    let v = if var.name == "sensors" { 3 } else { 7 };
+                    set(&mut c, v).unwrap();
+                    assert_eq!(get(&c), v, "{}", var.name);
+                }
+                Access::StringParam { get, set } => {
+                    let v = match var.name {
+                        "road" => "file:profiles/a.csv",
+                        "road_class" => "C",
+                        _ => "newmark",
+                    };
+                    set(&mut c, v).unwrap();
+                    assert_eq!(get(&c), v, "{}", var.name);
+                }
+                _ => {}
+            }
+        }
+    }
+
+    #[test]
+    fn composite_parameters_map_to_params() {
+        let res = Path::new("/fmu/resources");
+        let mut c = Config::default();
+        assert_eq!(c.to_params(Some(res)).unwrap(), Params::default());
+        c.road = "file:p/x.csv".into();
+        c.snr = 75.0;
+        let p = c.to_params(Some(res)).unwrap();
+        assert_eq!(p.road, RoadKind::File("/fmu/resources/p/x.csv".into()));
+        assert_eq!(p.noise, Noise::SnrDb(75.0));
+        c.road = "file:/abs/x.csv".into();
+        assert_eq!(
+            c.to_params(None).unwrap().road,
+            RoadKind::File("/abs/x.csv".into())
+        );
+        c.road = "file:rel.csv".into();
+        assert_eq!(c.to_params(None).unwrap_err().name, "road");
+        c.road = "smooth".into();
+        c.noise_std = 5e-6;
+        assert_eq!(c.to_params(None).unwrap_err().name, "snr");
+        c.snr = 0.0;
+        assert_eq!(c.to_params(None).unwrap().noise, Noise::Std(5e-6));
+    }
+
+    #[test]
+    fn bad_values_name_the_variable() {
+        let mut c = Config::default();
+        let set_int = |c: &mut Config, name: &str, v: i32| {
+            let var = &VARIABLES[value_reference(name).unwrap() as usize];
+            match var.access {
+                Access::IntParam { set, .. } => set(c, v),
+                _ => unreachable!(),
+            }
+        };
+        assert_eq!(set_int(&mut c, "sensors", 4).unwrap_err().name, "sensors");
+        assert_eq!(set_int(&mut c, "seed", -1).unwrap_err().name, "seed");
+        assert_eq!(set_int(&mut c, "track", -2).unwrap_err().name, "track");
+        assert_eq!(
+            set_int(&mut c, "elements", -2).unwrap_err().name,
+            "elements"
+        );
+        let var = &VARIABLES[value_reference("damage").unwrap() as usize];
+        assert!(check_real(var, f64::NAN)
+            .unwrap_err()
+            .to_string()
+            .contains("damage"));
+    }
+}
