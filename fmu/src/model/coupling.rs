@@ -289,3 +289,36 @@ impl Engine {
         }
     }
 }
+
+/// Midspan displacement history `(t, w_mid)` of the beam of `p` under two constant forces
+/// `forces` (N, downward positive) `axle_spacing` apart moving at `speed` from the vehicle's
+/// start position, using the same beam, integrator and time grid as the coupled model but no
+/// vehicle dynamics (tyre stiffness 0). The check against analytic moving-load solutions.
+pub fn moving_forces_midspan(
+    p: &super::Params,
+    forces: [f64; 2],
+) -> Result<Vec<(f64, f64)>, super::ModelError> {
+    p.validate()?;
+    let beam = Arc::new(Beam::new(p)?);
+    let mut car = HalfCar::new(p);
+    car.tyre_stiffness = [0.0; 2];
+    car.static_load = forces;
+    car.stiffness = HalfCar::new(&super::Params {
+        tyre_stiffness: [0.0; 2],
+        ..p.clone()
+    })
+    .stiffness;
+    let mut engine = Engine::new(beam.clone(), car, p.integrator, p.wilson_theta, p.dt);
+    let mut s = engine.rest_state([0.0; 4]);
+    let mut x = -p.approach_length;
+    let mut out = vec![(0.0, 0.0)];
+    for k in 1..=p.steps() {
+        engine.step(&mut s, x, p.speed, p.dt, &Profile::Smooth);
+        x += p.speed * p.dt;
+        out.push((
+            k as f64 * p.dt,
+            beam.displacement_at(&s.beam_u, 0.5 * p.span),
+        ));
+    }
+    Ok(out)
+}

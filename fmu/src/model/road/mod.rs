@@ -85,15 +85,15 @@ pub fn draw_track<R: Rng>(rng: &mut R, tracks: usize, spacing: f64, sigma: f64) 
 }
 
 /// The x range (m) the sensors and wheels cover during the planned crossing (start to
-/// `end_time` at `speed`), plus the tyre patch and a 5 m margin on both sides.
+/// `end_time` at `speed`), plus a 10 m margin on both sides (independent of the tyre patch,
+/// so that changing it filters the same carpet).
 pub fn planned_range(p: &Params) -> (f64, f64) {
     let reach = p.axle_spacing / 2.0
         + p.sensors
             .offsets()
             .iter()
             .fold(0.0f64, |a, &b| a.max(b.abs()))
-        + p.tyre_patch
-        + 5.0;
+        + 10.0;
     let x_cg0 = -p.approach_length - p.axle_spacing / 2.0;
     let x_cg1 = x_cg0 + p.speed * p.end_time();
     (x_cg0 - reach, x_cg1 + reach)
