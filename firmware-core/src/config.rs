@@ -196,6 +196,14 @@ impl Config {
         // Pitch term of one half in Q14 counts = pitch_counts * multiplier >> PITCH_SHIFT.
         let mult = self.sensor_spacing_m * self.pitch_resolution_rad / self.sensor_resolution_m
             * (1u64 << (INDICATOR_FRAC_BITS + PITCH_SHIFT)) as f64;
+        // |pitch counts * multiplier| must stay far from i64 overflow.
+        if !(mult * (self.pitch_max_rad / self.pitch_resolution_rad) < (1u64 << 62) as f64) {
+            return Err(ConfigError::new(
+                F::PitchMax,
+                self.pitch_max_rad,
+                "pitch_max_rad * sensor_spacing_m / sensor_resolution_m too large for the pitch term",
+            ));
+        }
         let shift = spacing_counts as u32;
         Ok(Derived {
             five_sensors: self.sensor_count == 5,
@@ -221,7 +229,7 @@ impl Default for Config {
 }
 
 /// Right shift applied after multiplying pitch counts by [`Derived::pitch_multiplier`].
-pub const PITCH_SHIFT: u32 = 16;
+pub const PITCH_SHIFT: u32 = 24;
 
 /// Integer constants derived from a valid [`Config`].
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -116,13 +116,20 @@ pub fn quantise_fixed(sections: &[Section64]) -> Vec<SectionFixed> {
         .collect()
 }
 
-/// Rounds to f32.
+/// Rounds to the f32 delta form: `k = 1 - a1 - a2`, `r = -a2`, `b0`, `b2` rounded, then
+/// `b1 = k - b0 - b2` (from the rounded values) so the DC gain is 1 up to one f32 rounding.
 pub fn quantise_float(sections: &[Section64]) -> Vec<SectionFloat> {
     sections
         .iter()
-        .map(|s| SectionFloat {
-            b: s.b.map(|v| v as f32),
-            a: s.a.map(|v| v as f32),
+        .map(|s| {
+            let k = (1.0 - s.a[0] - s.a[1]) as f32;
+            let (b0, b2) = (s.b[0] as f32, s.b[2] as f32);
+            let b1 = (k as f64 - b0 as f64 - b2 as f64) as f32;
+            SectionFloat {
+                b: [b0, b1, b2],
+                k,
+                r: (-s.a[1]) as f32,
+            }
         })
         .collect()
 }
@@ -155,12 +162,12 @@ pub fn emit_table(order: usize, cutoff_hz: f64, rate_hz: f64) -> Result<String, 
             b[0], b[1], b[2], a[0], a[1]
         );
     }
-    s += "];\n\n/// f32 sections.\n#[rustfmt::skip]\n";
+    s += "];\n\n/// f32 sections (delta form: b taps, k = 1 - a1 - a2, r = -a2).\n#[rustfmt::skip]\n";
     s += &format!("pub const SECTIONS_FLOAT: [SectionFloat; {n}] = [\n");
     for c in &float {
         s += &format!(
-            "    SectionFloat {{ b: [{:?}, {:?}, {:?}], a: [{:?}, {:?}] }},\n",
-            c.b[0], c.b[1], c.b[2], c.a[0], c.a[1]
+            "    SectionFloat {{ b: [{:?}, {:?}, {:?}], k: {:?}, r: {:?} }},\n",
+            c.b[0], c.b[1], c.b[2], c.k, c.r
         );
     }
     s += "];\n";

@@ -13,8 +13,15 @@
 //!   32-bit like Q31 but with the range +-2 that `a1` needs), 64-bit accumulator with
 //!   first-order error feedback (the rounding residue of each section is added to its next
 //!   accumulation), output saturating.
-//! - [`FloatCascade`]: transposed direct form II in f32 (its input has no stand-off: the
-//!   indicators are differences).
+//! - [`FloatCascade`]: f32 "delta" form of direct form I. With `k = 1 - a1 - a2` (the DC
+//!   denominator, small for poles near z = 1) and `r = -a2` the section is rewritten
+//!   `d = (b0 x + b1 x1 + b2 x2) - k y1 + r (y1 - y2)`, `y = y1 + d`: the large terms
+//!   `a1 y1 + a2 y2` that nearly cancel are never formed, so the rounding error reaching the
+//!   output at DC is amplified by `(1 - r) / k` (about 3) instead of `1 / k` (about 65) in
+//!   DF1/DF2T. Measured on the 531 um raw curvature: 2.3 nm rms in DF2T, see the report.
+//!   `y1 - y2` is exact (Sterbenz) whenever consecutive outputs are within a factor 2, and
+//!   the rounding error of `y1 + d` is fed back (Fast2Sum), which removes the dead band of
+//!   +-(1/2k) ulp the plain delta form has around a constant input.
 #![forbid(unsafe_code)]
 
 pub mod coefficients;
@@ -32,13 +39,15 @@ pub struct SectionFixed {
     pub a: [I2F30; 2],
 }
 
-/// One f32 section, CMSIS signs.
+/// One f32 section in delta form (see the module docs).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SectionFloat {
-    /// Feed-forward taps.
+    /// Feed-forward taps `b0, b1, b2`; `b1` is set so that `b0 + b1 + b2 = k` (DC gain 1).
     pub b: [f32; 3],
-    /// Feedback taps `a1, a2` (CMSIS sign).
-    pub a: [f32; 2],
+    /// `k = 1 - a1 - a2` (CMSIS signs).
+    pub k: f32,
+    /// `r = -a2`, the squared pole radius (0 for the first-order section).
+    pub r: f32,
 }
 
 /// Number of sections of the compiled-in table.
@@ -102,30 +111,55 @@ impl FixedCascade {
     }
 }
 
-/// State of one channel of the f32 cascade (DF2T: two state words per section).
+/// f32 section outputs smaller than this (2^-100, 7.9e-31) are flushed to 0, so a zero input
+/// settles to exactly 0 instead of a limit cycle among denormals.
+pub const FLUSH_BELOW: f32 = 7.888609e-31;
+
+/// State of one channel of the f32 cascade (like DF1: the cascade input history and each
+/// section's output history).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct FloatCascade {
-    s: [[f32; 2]; SECTIONS],
+    x: [f32; 2],
+    y: [[f32; 2]; SECTIONS],
+    residue: [f32; SECTIONS],
 }
 
 impl FloatCascade {
     /// Zero state.
     pub const fn new() -> Self {
         FloatCascade {
-            s: [[0.0; 2]; SECTIONS],
+            x: [0.0; 2],
+            y: [[0.0; 2]; SECTIONS],
+            residue: [0.0; SECTIONS],
         }
     }
 
     /// Filters one sample through `sections`.
     #[inline]
     pub fn step(&mut self, sections: &[SectionFloat; SECTIONS], x: f32) -> f32 {
-        let mut v = x;
-        for (c, s) in sections.iter().zip(self.s.iter_mut()) {
-            let y = c.b[0] * v + s[0];
-            s[0] = c.b[1] * v + c.a[0] * y + s[1];
-            s[1] = c.b[2] * v + c.a[1] * y;
-            v = y;
+        let (mut x0, mut x1, mut x2) = (x, self.x[0], self.x[1]);
+        self.x = [x, self.x[0]];
+        for ((c, y), e) in sections
+            .iter()
+            .zip(self.y.iter_mut())
+            .zip(self.residue.iter_mut())
+        {
+            let u = c.b[0] * x0 + c.b[1] * x1 + c.b[2] * x2;
+            let d = (u - c.k * y[0] + c.r * (y[0] - y[1])) + *e;
+            let mut out = y[0] + d;
+            // Fast2Sum: the exact rounding error of `y1 + d` (|d| <= |y1| in practice), fed
+            // back next step so the integrator `y = y1 + d` has no dead band around DC.
+            *e = d - (out - y[0]);
+            if out.abs() < FLUSH_BELOW {
+                // Below 1e-30 m: without this the recursion sits on a denormal limit cycle.
+                out = 0.0;
+                *e = 0.0;
+            }
+            x1 = y[0];
+            x2 = y[1];
+            *y = [out, y[0]];
+            x0 = out;
         }
-        v
+        x0
     }
 }
