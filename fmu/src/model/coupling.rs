@@ -322,3 +322,114 @@ pub fn moving_forces_midspan(
     }
     Ok(out)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{Integrator, Params};
+    use nalgebra::{DMatrix, DVector};
+
+    /// One coupled step against a dense assembly and LU solve of eq. 7 at t + τ.
+    #[test]
+    fn schur_step_matches_dense_solve_of_the_coupled_system() {
+        for integrator in [Integrator::Wilson, Integrator::Newmark] {
+            let p = Params {
+                elements: 8,
+                integrator,
+                ..Params::default()
+            };
+            let beam = Arc::new(Beam::new(&p).unwrap());
+            let car = HalfCar::new(&p);
+            let mut engine =
+                Engine::new(beam.clone(), car.clone(), integrator, p.wilson_theta, p.dt);
+            let nb = beam.dofs();
+            let mut s = engine.rest_state([1e-3, -2e-4, 3e-4, -1e-4]);
+            s.vehicle_v = [0.01, 0.002, -0.03, 0.02];
+            s.vehicle_a = [0.1, -0.05, 0.3, 0.2];
+            for i in 0..nb {
+                s.beam_u[i] = 1e-4 * ((i as f64) * 0.7).sin();
+                s.beam_v[i] = 1e-3 * ((i as f64) * 1.3).cos();
+                s.beam_a[i] = 1e-2 * ((i as f64) * 0.4).sin();
+            }
+            s.beam_active = true;
+            let road = Profile::Periodic {
+                x0: -50.0,
+                dx: 0.05,
+                h: (0..4096).map(|k| 2e-3 * (k as f64 * 0.01).sin()).collect(),
+            };
+            let (x_front, speed) = (13.3, 20.0);
+            let mut fast = s.clone();
+            engine.step(&mut fast, x_front, speed, p.dt, &road);
+
+            // Dense reference.
+            let sc = Scheme::new(integrator, p.dt, p.wilson_theta);
+            let n = 4 + nb;
+            let mut m = DMatrix::zeros(n, n);
+            let mut c = DMatrix::zeros(n, n);
+            let mut k = DMatrix::zeros(n, n);
+            for i in 0..4 {
+                for j in 0..4 {
+                    m[(i, j)] = car.mass[(i, j)];
+                    c[(i, j)] = car.damping[(i, j)];
+                    k[(i, j)] = car.stiffness[(i, j)];
+                }
+            }
+            let cb = beam.damping();
+            for i in 0..nb {
+                for j in 0..nb {
+                    m[(4 + i, 4 + j)] = beam.mass.get(i, j);
+                    c[(4 + i, 4 + j)] = cb.get(i, j);
+                    k[(4 + i, 4 + j)] = beam.stiffness.get(i, j);
+                }
+            }
+            let mut r = DVector::zeros(n);
+            let xw = engine.wheel_positions(x_front + speed * sc.tau);
+            for w in 0..2 {
+                let g = beam.point(xw[w]);
+                let kt = car.tyre_stiffness[w];
+                let rh = road.height(xw[w]);
+                let u = AXLE_DOF[w];
+                r[u] += kt * rh;
+                for a in 0..4 {
+                    let ia = 4 + g.dofs[a];
+                    r[ia] -= g.n[a] * (car.static_load[w] + kt * rh);
+                    k[(u, ia)] -= kt * g.n[a];
+                    k[(ia, u)] -= kt * g.n[a];
+                    for b in 0..4 {
+                        k[(ia, 4 + g.dofs[b])] += kt * g.n[a] * g.n[b];
+                    }
+                }
+            }
+            let cat = |v: &[f64; 4], b: &[f64]| {
+                DVector::from_iterator(n, v.iter().copied().chain(b.iter().copied()))
+            };
+            let (u, v, a) = (
+                cat(&s.vehicle_u, &s.beam_u),
+                cat(&s.vehicle_v, &s.beam_v),
+                cat(&s.vehicle_a, &s.beam_a),
+            );
+            let rhs = r
+                + &m * (&u * sc.m[0] + &v * sc.m[1] + &a * sc.m[2])
+                + &c * (&u * sc.c[0] + &v * sc.c[1] + &a * sc.c[2]);
+            let kh = k + &m * sc.km + &c * sc.kc;
+            let u_tau = kh.lu().solve(&rhs).unwrap();
+            for i in 0..n {
+                let (mut uu, mut vv, mut aa) = (u[i], v[i], a[i]);
+                sc.update(&mut uu, &mut vv, &mut aa, u_tau[i]);
+                let (fu, fv) = if i < 4 {
+                    (fast.vehicle_u[i], fast.vehicle_v[i])
+                } else {
+                    (fast.beam_u[i - 4], fast.beam_v[i - 4])
+                };
+                assert!(
+                    (fu - uu).abs() < 1e-12 * u.amax().max(1e-3),
+                    "{integrator:?} dof {i}: {fu} vs {uu}"
+                );
+                assert!(
+                    (fv - vv).abs() < 1e-9 * v.amax().max(1e-2),
+                    "{integrator:?} dof {i}: {fv} vs {vv}"
+                );
+            }
+        }
+    }
+}

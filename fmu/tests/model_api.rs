@@ -1,0 +1,446 @@
+//! The Simulation contract: sensors, noise, determinism, stepping, state, errors, CSV.
+
+use fmu::model::noise::PITCH_CHANNEL;
+use fmu::model::{ModelError, Noise, Outputs, Params, RoadKind, SensorLayout, Simulation};
+
+fn short(p: Params) -> Params {
+    // A shorter crossing for debug-mode tests: 20 m approach.
+    Params {
+        approach_length: 20.0,
+        ..p
+    }
+}
+
+#[test]
+fn sensor_readings_decompose_exactly_into_eq_8_to_10() {
+    for layout in [SensorLayout::Three, SensorLayout::Five] {
+        let p = short(Params {
+            sensors: layout,
+            ..Params::default()
+        });
+        let mut sim = Simulation::new(p.clone()).unwrap();
+        let mut on_bridge = 0;
+        while sim.time() < p.end_time() {
+            sim.step();
+            let o = *sim.outputs();
+            assert_eq!(o.n_sensors, layout.count());
+            let xs = sim.sensor_positions(o.x_front);
+            for (k, (&e, &x)) in layout.offsets().iter().zip(&xs).enumerate() {
+                assert_eq!(o.road[k], sim.road_height_at(x));
+                assert_eq!(o.bridge[k], sim.bridge_displacement_at(x));
+                assert_eq!(
+                    o.h[k],
+                    p.standoff + o.bounce + e * o.pitch - o.road[k] - o.bridge[k]
+                );
+                assert_eq!(o.h_counts[k], (o.h[k] / p.sensor_resolution).round() as i32);
+                if x <= 0.0 || x >= p.span {
+                    assert_eq!(o.bridge[k], 0.0);
+                } else {
+                    on_bridge += 1;
+                }
+            }
+            for k in layout.count()..5 {
+                assert_eq!(
+                    (o.h[k], o.road[k], o.bridge[k], o.h_counts[k]),
+                    (0.0, 0.0, 0.0, 0)
+                );
+            }
+        }
+        assert!(on_bridge > 1000);
+    }
+}
+
+#[test]
+fn bridge_under_a_sensor_follows_the_shape_functions_between_nodes() {
+    // The beam displacement read by a sensor is the Hermite interpolation of the nodal
+    // values, not the wheel value: at a node it equals w there, and it is C1 across nodes.
+    let p = short(Params {
+        road: RoadKind::Smooth,
+        ..Params::default()
+    });
+    let mut sim = Simulation::new(p.clone()).unwrap();
+    sim.advance_to(1.0 + 12.0 / p.speed).unwrap(); // front axle at 12 m
+    let w = |x: f64| sim.bridge_displacement_at(x);
+    let h = 1e-6;
+    for node in 1..20 {
+        let x = node as f64;
+        let left = (w(x) - w(x - h)) / h;
+        let right = (w(x + h) - w(x)) / h;
+        assert!(
+            (left - right).abs() < 1e-7 * w(10.0).abs().max(1e-6),
+            "slope jump at node {node}"
+        );
+    }
+    assert!(w(10.0) < -1e-3);
+}
+
+#[test]
+fn measured_snr_is_within_0_2_db_of_the_requested_value() {
+    for snr in [75.0, 40.0, 10.0] {
+        let clean = Simulation::run(short(Params::default())).unwrap();
+        let noisy = Simulation::run(short(Params {
+            noise: Noise::SnrDb(snr),
+            ..Params::default()
+        }))
+        .unwrap();
+        let var = |v: &[f64]| {
+            let m = v.iter().sum::<f64>() / v.len() as f64;
+            v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / v.len() as f64
+        };
+        for k in 0..=5 {
+            let (d, e): (Vec<f64>, Vec<f64>) = clean
+                .iter()
+                .zip(&noisy)
+                .map(|(c, n)| {
+                    if k < 5 {
+                        (c.h[k], n.h[k] - c.h[k])
+                    } else {
+                        (c.pitch, n.pitch_measured - c.pitch)
+                    }
+                })
+                .unzip();
+            let measured = 10.0 * (var(&d) / var(&e)).log10();
+            assert!(
+                (measured - snr).abs() < 0.2,
+                "channel {k}: {measured} dB vs {snr}"
+            );
+        }
+    }
+}
+
+#[test]
+fn absolute_noise_sigma_and_independent_channels() {
+    let p = short(Params {
+        noise: Noise::Std(5e-6),
+        ..Params::default()
+    });
+    let sim = Simulation::new(p.clone()).unwrap();
+    let s = sim.noise_sigma();
+    assert_eq!(s[0], 5e-6);
+    assert_eq!(s[PITCH_CHANNEL], 5e-6 / p.axle_spacing);
+    let clean = Simulation::run(Params {
+        noise: Noise::None,
+        ..p.clone()
+    })
+    .unwrap();
+    let noisy = Simulation::run(p).unwrap();
+    let e: Vec<[f64; 2]> = clean
+        .iter()
+        .zip(&noisy)
+        .map(|(c, n)| [n.h[0] - c.h[0], n.h[1] - c.h[1]])
+        .collect();
+    let n = e.len() as f64;
+    let std0 = (e.iter().map(|x| x[0] * x[0]).sum::<f64>() / n).sqrt();
+    let corr = e.iter().map(|x| x[0] * x[1]).sum::<f64>() / n / (5e-6 * 5e-6);
+    assert!((std0 / 5e-6 - 1.0).abs() < 0.05, "{std0}");
+    assert!(corr.abs() < 0.06, "channels correlated: {corr}");
+}
+
+#[test]
+fn same_parameters_and_seeds_are_bit_identical_across_runs_and_threads() {
+    let p = short(Params {
+        noise: Noise::SnrDb(75.0),
+        seed: 9,
+        ..Params::default()
+    });
+    let a = Simulation::run(p.clone()).unwrap();
+    let threads: Vec<_> = (0..2)
+        .map(|_| {
+            let p = p.clone();
+            std::thread::spawn(move || Simulation::run(p).unwrap())
+        })
+        .collect();
+    for t in threads {
+        assert_eq!(t.join().unwrap(), a);
+    }
+    // Stepping a Simulation gives exactly what run() gives (run() skips the pre-run).
+    let mut sim = Simulation::new(p.clone()).unwrap();
+    let mut stepped = vec![*sim.outputs()];
+    for _ in 0..p.steps() {
+        sim.step();
+        stepped.push(*sim.outputs());
+    }
+    assert_eq!(stepped, a);
+    // A different noise seed changes the noise but not the clean signals' sigma.
+    let b = Simulation::run(Params { seed: 10, ..p }).unwrap();
+    assert_ne!(a, b);
+}
+
+#[test]
+fn save_then_restore_continues_bit_identically() {
+    let p = short(Params {
+        noise: Noise::Std(2e-6),
+        ..Params::default()
+    });
+    let mut sim = Simulation::new(p.clone()).unwrap();
+    sim.advance_to(1.2).unwrap(); // front axle on the bridge: beam state is non-trivial
+    let saved = sim.save_state();
+    let mut original = Vec::new();
+    for _ in 0..300 {
+        sim.step();
+        original.push(*sim.outputs());
+    }
+    // Restore into the advanced simulation and into a fresh one.
+    for mut target in [sim.clone(), Simulation::new(p.clone()).unwrap()] {
+        target.restore_state(&saved).unwrap();
+        assert_eq!(target.time(), 1.2);
+        let mut again = Vec::new();
+        for _ in 0..300 {
+            target.step();
+            again.push(*target.outputs());
+        }
+        assert_eq!(again, original);
+    }
+}
+
+#[test]
+fn bad_state_bytes_are_rejected_without_changing_the_simulation() {
+    let p = short(Params::default());
+    let mut sim = Simulation::new(p.clone()).unwrap();
+    sim.advance_to(0.5).unwrap();
+    let good = sim.save_state();
+    let before = *sim.outputs();
+    let mut cases: Vec<Vec<u8>> = vec![vec![], b"hello".to_vec(), good[..good.len() / 2].to_vec()];
+    for cut in [good.len() - 1, 20, 9] {
+        cases.push(good[..cut].to_vec());
+    }
+    let mut flipped = good.clone();
+    flipped[100] ^= 0x40;
+    cases.push(flipped);
+    let mut longer = good.clone();
+    longer.push(0);
+    cases.push(longer);
+    for bytes in &cases {
+        let err = sim.restore_state(bytes).unwrap_err();
+        assert!(matches!(err, ModelError::State(_)), "{err}");
+        assert_eq!(sim.outputs(), &before);
+    }
+    let other = Simulation::new(Params { damage: 0.2, ..p }).unwrap();
+    let err = sim.restore_state(&other.save_state()).unwrap_err();
+    assert!(err.to_string().contains("different parameters"), "{err}");
+}
+
+#[test]
+fn advance_to_takes_full_steps_then_one_short_step() {
+    let p = short(Params::default());
+    let mut a = Simulation::new(p.clone()).unwrap();
+    let mut b = Simulation::new(p.clone()).unwrap();
+    // On the grid (within 1e-9 dt): identical to stepping, time exactly t.
+    a.advance_to(0.25 + 1e-13).unwrap();
+    for _ in 0..250 {
+        b.step();
+    }
+    assert_eq!(a.outputs().w_mid, b.outputs().w_mid);
+    assert_eq!(a.outputs().x_front, b.outputs().x_front);
+    assert_eq!(a.time(), 0.25 + 1e-13);
+    // Off the grid: ends exactly at t with x advanced by speed * t.
+    a.advance_to(0.2505).unwrap();
+    assert_eq!(a.time(), 0.2505);
+    assert!((a.outputs().x_front - (-p.approach_length + p.speed * 0.2505)).abs() < 1e-9);
+    assert_eq!(a.outputs().t, 0.2505);
+    a.step();
+    assert!((a.time() - 0.2515).abs() < 1e-15);
+    // Backwards is an error; advancing to now is a no-op.
+    assert!(matches!(a.advance_to(0.1), Err(ModelError::State(_))));
+    let now = a.time();
+    let o = *a.outputs();
+    a.advance_to(now).unwrap();
+    assert_eq!(*a.outputs(), o);
+    assert!(a.advance_to(f64::NAN).is_err());
+}
+
+#[test]
+fn set_speed_changes_the_position_rate_and_rejects_bad_values() {
+    let mut sim = Simulation::new(short(Params::default())).unwrap();
+    sim.set_speed(10.0).unwrap();
+    let x0 = sim.outputs().x_front;
+    sim.advance_to(0.1).unwrap();
+    assert!((sim.outputs().x_front - x0 - 1.0).abs() < 1e-12);
+    for bad in [0.0, -1.0, 100.5, f64::NAN, f64::INFINITY] {
+        let e = sim.set_speed(bad).unwrap_err();
+        assert_eq!(e.name, "vehicle_speed");
+        assert!(e.to_string().contains("(0, 100]"), "{e}");
+    }
+    assert_eq!(sim.speed(), 10.0);
+    // Odometer counts micrometres travelled.
+    assert_eq!(sim.outputs().odometer_counts, 1_000_000);
+}
+
+#[test]
+fn invalid_parameters_name_the_parameter_and_its_range() {
+    let d = Params::default;
+    let cases: Vec<(Params, &str)> = vec![
+        (
+            Params {
+                body_mass: -1.0,
+                ..d()
+            },
+            "body_mass",
+        ),
+        (
+            Params {
+                axle_mass: [700.0, -5.0],
+                ..d()
+            },
+            "axle_mass",
+        ),
+        (Params { damage: 1.0, ..d() }, "damage"),
+        (
+            Params {
+                damage: -0.1,
+                ..d()
+            },
+            "damage",
+        ),
+        (Params { elements: 0, ..d() }, "elements"),
+        (Params { speed: 0.0, ..d() }, "speed"),
+        (Params { speed: -3.0, ..d() }, "speed"),
+        (
+            Params {
+                youngs_modulus: f64::NAN,
+                ..d()
+            },
+            "youngs_modulus",
+        ),
+        (
+            Params {
+                dt: f64::NAN,
+                ..d()
+            },
+            "dt",
+        ),
+        (
+            Params {
+                crack_position: 25.0,
+                ..d()
+            },
+            "crack_position",
+        ),
+        (
+            Params {
+                tyre_stiffness: [0.0, 1e6],
+                ..d()
+            },
+            "tyre_stiffness",
+        ),
+        (
+            Params {
+                noise: Noise::SnrDb(f64::NAN),
+                ..d()
+            },
+            "snr",
+        ),
+        (
+            Params {
+                noise: Noise::Std(-1.0),
+                ..d()
+            },
+            "noise_std",
+        ),
+        (
+            Params {
+                track: Some(11),
+                ..d()
+            },
+            "track",
+        ),
+        (
+            Params {
+                wilson_theta: 1.0,
+                ..d()
+            },
+            "wilson_theta",
+        ),
+        (
+            Params {
+                tyre_patch: -0.1,
+                ..d()
+            },
+            "tyre_patch",
+        ),
+        (
+            Params {
+                approach_length: -1.0,
+                ..d()
+            },
+            "approach_length",
+        ),
+    ];
+    for (p, name) in cases {
+        let e = p.validate().unwrap_err();
+        assert_eq!(e.name, name);
+        let shown = ModelError::from(e.clone()).to_string();
+        assert!(
+            shown.starts_with(name) && shown.contains("must be") && !shown.contains('\n'),
+            "{shown}"
+        );
+        assert!(matches!(Simulation::new(p), Err(ModelError::Param(ref x)) if x == &e));
+    }
+}
+
+#[test]
+fn csv_rows_round_trip_exactly() {
+    let out = Simulation::run(short(Params {
+        sensors: SensorLayout::Three,
+        ..Params::default()
+    }))
+    .unwrap();
+    let header = Outputs::csv_header(3);
+    assert_eq!(
+        header,
+        "t,x_front,bounce,pitch,axle1,axle2,force1,force2,w_mid,h1,h2,h3,road1,road2,road3,bridge1,bridge2,bridge3"
+    );
+    let o = out[1500];
+    let mut line = Vec::new();
+    o.write_csv_row(&mut line).unwrap();
+    let line = String::from_utf8(line).unwrap();
+    assert!(line.ends_with('\n'));
+    let v: Vec<f64> = line
+        .trim_end()
+        .split(',')
+        .map(|s| s.parse().unwrap())
+        .collect();
+    assert_eq!(v.len(), header.split(',').count());
+    let want = [
+        o.t,
+        o.x_front,
+        o.bounce,
+        o.pitch,
+        o.axle[0],
+        o.axle[1],
+        o.force[0],
+        o.force[1],
+        o.w_mid,
+        o.h[0],
+        o.h[1],
+        o.h[2],
+        o.road[0],
+        o.road[1],
+        o.road[2],
+        o.bridge[0],
+        o.bridge[1],
+        o.bridge[2],
+    ];
+    for (a, b) in v.iter().zip(want) {
+        assert_eq!(a.to_bits(), b.to_bits());
+    }
+}
+
+#[test]
+fn end_time_is_when_the_rear_axle_leaves_the_bridge() {
+    let p = Params::default();
+    assert!((p.end_time() - 6.2).abs() < 1e-12);
+    let out = Simulation::run(Params {
+        road: RoadKind::Smooth,
+        ..p.clone()
+    })
+    .unwrap();
+    let last = out.last().unwrap();
+    assert!((last.t - 6.2).abs() < 1e-9);
+    assert!((last.x_front - p.axle_spacing - p.span).abs() < 1e-9);
+    let longer = Params {
+        extra_time: 0.5,
+        ..p
+    };
+    assert!((longer.end_time() - 6.7).abs() < 1e-12);
+}
