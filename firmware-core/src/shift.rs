@@ -116,20 +116,86 @@ impl<const N: usize, const W: usize> ShiftLine<N, W> {
             // Target beyond the newest entry: cannot happen while shift >= min_step.
             return None;
         }
-        let hi = ((self.cursor + 1) as usize) & Self::MASK;
-        let mut den = d(self.cursor + 1).wrapping_sub(d(self.cursor));
+        let c = self.cursor;
+        if c == oldest {
+            // The cubic needs the entry before; one more frame of warm-up.
+            return None;
+        }
+        let hi = ((c + 1) as usize) & Self::MASK;
+        let h1 = d(c + 1).wrapping_sub(d(c));
+        let mut den = h1;
         let mut num = num;
         // Weight in Q16: reduce num/den to 16 bits first so (num << 16) fits u32.
         let excess = 16u32.saturating_sub(den.leading_zeros());
         den >>= excess;
         num >>= excess;
-        let w = NonZeroU32::new(den).map_or(0, |den| (num << 16) / den) as i64;
+        let w = NonZeroU32::new(den).map_or(0, |den| (num << 16) / den) as i32;
         let mut out = [0i32; W];
-        for k in 0..W {
-            let a = self.values[lo][k] as i64;
-            let b = self.values[hi][k] as i64;
-            out[k] = (a + (((b - a) * w + (1 << 15)) >> 16)) as i32;
+        // Cubic (4-point Lagrange) when the neighbours k-1, k+2 exist and the spacing is
+        // uniform to 0.1 % (constant speed or smooth acceleration); linear otherwise (start
+        // of the line, dropouts, decimated entries at low speed).
+        let tol = h1 >> 10;
+        let uniform = c + 2 < self.written
+            && h1.abs_diff(d(c).wrapping_sub(d(c - 1))) <= tol
+            && h1.abs_diff(d(c + 2).wrapping_sub(d(c + 1))) <= tol;
+        if uniform {
+            let lm = ((c - 1) as usize) & Self::MASK;
+            let lp = ((c + 2) as usize) & Self::MASK;
+            let l = cubic_weights(w);
+            for k in 0..W {
+                let acc = l[0] as i64 * self.values[lm][k] as i64
+                    + l[1] as i64 * self.values[lo][k] as i64
+                    + l[2] as i64 * self.values[hi][k] as i64
+                    + l[3] as i64 * self.values[lp][k] as i64;
+                let v = (acc + (1 << 15)) >> 16;
+                out[k] = v.clamp(i32::MIN as i64, i32::MAX as i64) as i32;
+            }
+        } else {
+            for k in 0..W {
+                let a = self.values[lo][k] as i64;
+                let b = self.values[hi][k] as i64;
+                out[k] = (a + (((b - a) * w as i64 + (1 << 15)) >> 16)) as i32;
+            }
         }
         Some(out)
+    }
+}
+
+/// Q16 weights of 4-point Lagrange interpolation at `t = w / 2^16` in [0, 1] between nodes
+/// -1, 0, 1, 2: `-t(t-1)(t-2)/6, (t+1)(t-1)(t-2)/2, -(t+1)t(t-2)/2, (t+1)t(t-1)/6`. The
+/// third is `1 - (the others)` so they sum to exactly 2^16.
+fn cubic_weights(w: i32) -> [i32; 4] {
+    const ONE: i64 = 1 << 16;
+    let t = w as i64;
+    let tm1 = t - ONE;
+    let tm2 = t - 2 * ONE;
+    let tp1 = t + ONE;
+    let t_tm1 = (t * tm1) >> 16;
+    let lm = (-((t_tm1 * tm2) >> 16) / 6) as i32;
+    let l0 = ((((tp1 * tm1) >> 16) * tm2 >> 16) / 2) as i32;
+    let l2 = (((t_tm1 * tp1) >> 16) / 6) as i32;
+    let l1 = (ONE as i32) - lm - l0 - l2;
+    [lm, l0, l1, l2]
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn cubic_weights_reproduce_a_cubic() {
+        // f(x) = x^3 - 2x^2 + 3 at nodes -1, 0, 1, 2 interpolated at t is f(t) (to rounding).
+        let f = |x: f64| x * x * x - 2.0 * x * x + 3.0;
+        for w in [0, 1, 12345, 32768, 50000, 65535, 65536] {
+            let l = super::cubic_weights(w);
+            assert_eq!(l.iter().sum::<i32>(), 1 << 16);
+            let t = w as f64 / 65536.0;
+            let got: f64 = l
+                .iter()
+                .zip([-1.0, 0.0, 1.0, 2.0])
+                .map(|(&l, x)| l as f64 * f(x))
+                .sum::<f64>()
+                / 65536.0;
+            assert!((got - f(t)).abs() < 1e-3, "t = {t}: {got} vs {}", f(t));
+        }
+        assert_eq!(super::cubic_weights(0), [0, 1 << 16, 0, 0]);
     }
 }

@@ -32,6 +32,9 @@ pub struct Scenario {
     pub road_gd: f64,
     /// Road phases seed.
     pub road_seed: u64,
+    /// Tyre-patch moving average applied to the road, m (paper: 0.24 m; 0 = none): every
+    /// road sinusoid is scaled by `sinc(n * tyre_patch_m)`.
+    pub tyre_patch_m: f64,
     /// Bounce amplitude, m (0.956 Hz + 0.3 x amplitude at 8.83 Hz axle hop frequency).
     pub bounce_m: f64,
     /// Pitch amplitude, rad (1.651 Hz).
@@ -75,6 +78,7 @@ impl Scenario {
             acceleration_m_s2: 0.0,
             road_gd: 8e-6,
             road_seed: 1,
+            tyre_patch_m: 0.24,
             bounce_m: 2e-3,
             pitch_rad: 1e-3,
             bridge: true,
@@ -136,8 +140,10 @@ impl Scenario {
                 let n = lo * r.powf(j as f64 + 0.5);
                 let dn = lo * r.powi(j as i32) * (r - 1.0);
                 let psd = self.road_gd * (n / 0.1).powi(-2);
+                let arg = std::f64::consts::PI * n * self.tyre_patch_m;
+                let patch = if arg == 0.0 { 1.0 } else { arg.sin() / arg };
                 (
-                    (2.0 * psd * dn).sqrt(),
+                    (2.0 * psd * dn).sqrt() * patch,
                     n,
                     2.0 * std::f64::consts::PI * rng.uniform(),
                 )
@@ -145,14 +151,22 @@ impl Scenario {
             .collect()
     }
 
-    /// Largest |second derivative| the road can have, 1/m (sum of `amp (2 pi n)^2`).
+    /// Largest |second derivative| the road can have, 1/m (sum of `|amp| (2 pi n)^2`).
     pub fn road_curvature_bound(&self) -> f64 {
         if self.road_gd == 0.0 {
             return 0.0;
         }
         self.road_components()
             .iter()
-            .map(|&(a, n, _)| a * (2.0 * std::f64::consts::PI * n).powi(2))
+            .map(|&(a, n, _)| a.abs() * (2.0 * std::f64::consts::PI * n).powi(2))
+            .sum()
+    }
+
+    /// Largest |fourth derivative| the road can have, 1/m^3 (sum of `|amp| (2 pi n)^4`).
+    pub fn road_fourth_derivative_bound(&self) -> f64 {
+        self.road_components()
+            .iter()
+            .map(|&(a, n, _)| a.abs() * (2.0 * std::f64::consts::PI * n).powi(4))
             .sum()
     }
 
