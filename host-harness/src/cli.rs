@@ -341,7 +341,9 @@ fn parse_snr_list(s: &str) -> Result<SnrList, String> {
         if x == "none" {
             Ok(None)
         } else {
-            parse_f64(x).map(Some).map_err(|_| "expected a number (dB) or none".into())
+            parse_f64(x)
+                .map(Some)
+                .map_err(|_| "expected a number (dB) or none".into())
         }
     })
     .map(SnrList)
@@ -439,8 +441,14 @@ mod tests {
         for (args, needle) in [
             (vec!["simulate", "--sensors", "4"], "expected 3 or 5"),
             (vec!["simulate", "--damage", "abc"], "--damage"),
-            (vec!["simulate", "--road", "gravel"], "smooth, iso or file:PATH"),
-            (vec!["simulate", "--snr", "75", "--noise-std", "1e-6"], "--noise-std"),
+            (
+                vec!["simulate", "--road", "gravel"],
+                "smooth, iso or file:PATH",
+            ),
+            (
+                vec!["simulate", "--snr", "75", "--noise-std", "1e-6"],
+                "--noise-std",
+            ),
             (vec!["campaign", "--shard", "0/4"], "K/N"),
             (vec!["simulate", "--dampage", "0.1"], "--dampage"),
         ] {
@@ -456,7 +464,10 @@ mod tests {
     fn shard_and_lists_parse() {
         assert_eq!(parse_shard("3/8"), Ok(Shard { index: 3, count: 8 }));
         assert!(parse_shard("9/8").is_err());
-        assert_eq!(parse_snr_list("75, none").unwrap().0, vec![Some(75.0), None]);
+        assert_eq!(
+            parse_snr_list("75, none").unwrap().0,
+            vec![Some(75.0), None]
+        );
         assert_eq!(option_name("crack_position"), "--crack-position");
     }
 }

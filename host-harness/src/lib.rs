@@ -3,7 +3,12 @@
 //! Monte Carlo campaigns.
 #![deny(unsafe_op_in_unsafe_fn)]
 
-pub mod fmi2;
+pub mod campaign;
 pub mod cli;
+pub mod engine;
+pub mod fmi2;
+pub mod paper;
 pub mod plot;
+pub mod processing;
+pub mod simulate;
 pub mod stats;

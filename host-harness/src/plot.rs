@@ -115,9 +115,11 @@ pub fn ensure_font() -> Result<(), String> {
                 return Ok(path);
             }
         }
-        Err("no TrueType font found for the figures: install fonts-dejavu-core or set \
+        Err(
+            "no TrueType font found for the figures: install fonts-dejavu-core or set \
              TSD_FONT=/path/to/font.ttf"
-            .to_owned())
+                .to_owned(),
+        )
     })
     .as_ref()
     .map(|_| ())
@@ -162,9 +164,15 @@ fn draw_panel<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    let xs = panel.series.iter().flat_map(|s| s.points.iter().map(|p| p.0 * panel.x_scale));
+    let xs = panel
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.0 * panel.x_scale));
     let (x0, x1) = bounds(xs.chain(panel.vlines.iter().map(|v| v * panel.x_scale)));
-    let ys = panel.series.iter().flat_map(|s| s.points.iter().map(|p| p.1 * panel.y_scale));
+    let ys = panel
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.1 * panel.y_scale));
     let (y0, y1) = bounds(ys);
     let mut chart = ChartBuilder::on(area)
         .caption(&panel.title, (FONT_FAMILY, 20))
@@ -248,7 +256,12 @@ pub fn write_figure(fig: &Figure, dir: &Path) -> Result<PathBuf, String> {
     for panel in &fig.panels {
         for s in &panel.series {
             for &(x, y) in &s.points {
-                let _ = writeln!(csv, "{},{},{x:?},{y:?}", csv_field(&panel.title), csv_field(&s.name));
+                let _ = writeln!(
+                    csv,
+                    "{},{},{x:?},{y:?}",
+                    csv_field(&panel.title),
+                    csv_field(&s.name)
+                );
             }
         }
     }
@@ -276,7 +289,9 @@ mod tests {
         let mut p = Panel::new("sine", "x (m)", "y (mm)", 1e3);
         p.series.push(Series {
             name: "a, b".into(),
-            points: (0..100).map(|i| (i as f64 * 0.1, (i as f64 * 0.1).sin() * 1e-3)).collect(),
+            points: (0..100)
+                .map(|i| (i as f64 * 0.1, (i as f64 * 0.1).sin() * 1e-3))
+                .collect(),
             mark: Mark::Line,
         });
         p.vlines.push(5.0);
@@ -290,7 +305,11 @@ mod tests {
         assert_eq!(&bytes[1..4], b"PNG");
         let csv = std::fs::read_to_string(dir.path().join("t.csv")).unwrap();
         assert_eq!(csv.lines().count(), 1 + 200);
-        assert!(csv.lines().nth(2).unwrap().starts_with("sine,\"a, b\",0.1,"));
+        assert!(csv
+            .lines()
+            .nth(2)
+            .unwrap()
+            .starts_with("sine,\"a, b\",0.1,"));
     }
 
     #[test]

@@ -1,0 +1,497 @@
+//! Monte Carlo grids of crossings: `tsd campaign`, and the engine behind `tsd paper`.
+//!
+//! A grid is conditions (sensor layout × speed × SNR) × runs × damage levels. The unit of work
+//! is a *group*: one run of one condition, i.e. one healthy **reference** crossing plus one
+//! crossing per damage level (a level of 0 is a second, independent healthy crossing: the
+//! noise floor). Every crossing draws its carpet track and noise from its own seed, derived
+//! from the master seed, the run and the level only (common random numbers across
+//! conditions). Each crossing's filtered indicators are compared with its group's reference
+//! ([`crate::processing::compare`]): RMS over the bridge and the position of the peak.
+//!
+//! Determinism: a group's result depends on the grid and its index only. Workers (one FMU
+//! instance each) take groups from a shared counter and results are put back in index order,
+//! so the output is bit-identical whatever the thread count. `--shard K/N` keeps the groups
+//! with `index % N == K - 1`; every row carries its global crossing index and `tsd merge`
+//! sorts the shards' rows back into the unsharded order.
+
+use crate::cli::{CampaignArgs, MergeArgs};
+use crate::engine::{self, Channels, Engine, EngineChoice, HarnessError};
+use crate::processing::{self, compare, Comparison, Trace};
+use firmware_core::Indicator;
+use fmu::model::{Noise, Params, SensorLayout};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::fmt::Write as _;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+/// One condition of the grid.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Condition {
+    pub sensors: SensorLayout,
+    /// m/s.
+    pub speed: f64,
+    /// dB; `None` = no noise.
+    pub snr: Option<f64>,
+}
+
+/// A Monte Carlo grid.
+#[derive(Clone, Debug)]
+pub struct Grid {
+    /// Parameters shared by every crossing (road, carpet seed, vehicle, bridge …).
+    pub base: Params,
+    pub conditions: Vec<Condition>,
+    /// Damage levels (crack depth ratio) simulated in every group.
+    pub damage: Vec<f64>,
+    pub runs: usize,
+    pub seed: u64,
+}
+
+/// SplitMix64 finaliser: a well-mixed 64-bit hash step.
+fn mix(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// Seed of a crossing in [0, 2^31 - 1] (the FMU's Integer seeds), from the master seed, the
+/// run and the slot (0 = reference, 1 + i = damage level i).
+pub fn crossing_seed(master: u64, run: usize, slot: usize) -> u64 {
+    mix(mix(mix(master) ^ run as u64) ^ (slot as u64).wrapping_mul(0xD6E8_FEB8_6659_FD93))
+        & 0x7FFF_FFFF
+}
+
+/// Which crossings of a group to keep in full (for figures).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Keep {
+    Nothing,
+    /// The reference and every level's trace.
+    Traces,
+}
+
+/// The indicators compared, in column order.
+pub const INDICATORS: [Indicator; 3] = Indicator::ALL;
+
+/// One crossing compared with its group's reference.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Row {
+    /// Global crossing index: group * levels + level.
+    pub index: usize,
+    pub condition: Condition,
+    pub run: usize,
+    pub level: usize,
+    pub damage: f64,
+    pub seed: u64,
+    pub reference_seed: u64,
+    /// Per indicator ([`INDICATORS`] order); `None` where the layout lacks it (kurtosis with 3
+    /// sensors).
+    pub comparison: [Option<Comparison>; 3],
+}
+
+/// A group's result.
+#[derive(Clone, Debug)]
+pub struct GroupResult {
+    pub group: usize,
+    pub rows: Vec<Row>,
+    /// Reference then levels, if kept.
+    pub traces: Option<(Trace, Vec<Trace>)>,
+}
+
+impl Grid {
+    pub fn groups(&self) -> usize {
+        self.conditions.len() * self.runs
+    }
+
+    pub fn crossings_per_group(&self) -> usize {
+        self.damage.len() + 1
+    }
+
+    /// (condition index, run) of a group.
+    pub fn group_coordinates(&self, group: usize) -> (usize, usize) {
+        (group / self.runs, group % self.runs)
+    }
+
+    /// Parameters of the reference (`level = None`) or a damaged crossing of a group.
+    pub fn crossing_params(&self, group: usize, level: Option<usize>) -> Params {
+        let (c, run) = self.group_coordinates(group);
+        let cond = self.conditions[c];
+        let mut p = self.base.clone();
+        p.sensors = cond.sensors;
+        p.speed = cond.speed;
+        p.noise = cond.snr.map_or(Noise::None, Noise::SnrDb);
+        p.damage = level.map_or(0.0, |l| self.damage[l]);
+        p.seed = crossing_seed(self.seed, run, level.map_or(0, |l| l + 1));
+        p
+    }
+
+    /// Validates every distinct parameter set of the grid with the model's checks.
+    pub fn validate(&self) -> Result<(), HarnessError> {
+        if self.runs == 0 || self.conditions.is_empty() || self.damage.is_empty() {
+            return Err(HarnessError::Usage(
+                "the grid is empty (need runs >= 1, a damage level, a condition)".into(),
+            ));
+        }
+        for c in 0..self.conditions.len() {
+            engine::validate(&self.crossing_params(c * self.runs, None))?;
+            for l in 0..self.damage.len() {
+                engine::validate(&self.crossing_params(c * self.runs, Some(l)))?;
+            }
+        }
+        Ok(())
+    }
+}
+
+fn compute_group(
+    runner: &mut engine::Runner<'_>,
+    grid: &Grid,
+    group: usize,
+    delay: usize,
+    keep: Keep,
+    progress: &ProgressBar,
+) -> Result<GroupResult, HarnessError> {
+    let (c, run) = grid.group_coordinates(group);
+    let reference_params = grid.crossing_params(group, None);
+    let reference = processing::process_crossing(runner, &reference_params, Channels::Firmware)?;
+    progress.inc(1);
+    let mut rows = Vec::with_capacity(grid.damage.len());
+    let mut traces = Vec::new();
+    for level in 0..grid.damage.len() {
+        let params = grid.crossing_params(group, Some(level));
+        let trace = processing::process_crossing(runner, &params, Channels::Firmware)?;
+        let mut comparison = [None; 3];
+        for (slot, &ind) in comparison.iter_mut().zip(&INDICATORS) {
+            if trace.has(ind) {
+                *slot = Some(compare(&trace, &reference, ind, delay)?);
+            }
+        }
+        rows.push(Row {
+            index: group * grid.damage.len() + level,
+            condition: grid.conditions[c],
+            run,
+            level,
+            damage: grid.damage[level],
+            seed: params.seed,
+            reference_seed: reference_params.seed,
+            comparison,
+        });
+        if keep == Keep::Traces {
+            traces.push(trace);
+        }
+        progress.inc(1);
+    }
+    Ok(GroupResult {
+        group,
+        rows,
+        traces: (keep == Keep::Traces).then_some((reference, traces)),
+    })
+}
+
+/// A progress bar over crossings (hidden with `quiet` or when stderr is not a terminal).
+pub fn progress_bar(total: usize, quiet: bool, label: &str) -> ProgressBar {
+    if quiet {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(total as u64);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{msg:>12} [{elapsed_precise}] {bar:40.cyan/blue} {pos}/{len} crossings ({eta})",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar.set_message(label.to_owned());
+    bar
+}
+
+/// Runs `groups` of `grid` on `threads` workers (one engine runner each). Results come back
+/// in the order of `groups`. `keep(group)` says which groups keep their traces.
+pub fn run_groups(
+    engine: &Engine,
+    grid: &Grid,
+    groups: &[usize],
+    threads: usize,
+    keep: &(dyn Fn(usize) -> Keep + Sync),
+    progress: &ProgressBar,
+) -> Result<Vec<GroupResult>, HarnessError> {
+    let delay = processing::filter_group_delay_samples().round() as usize;
+    let next = AtomicUsize::new(0);
+    let abort = AtomicBool::new(false);
+    let first_error: Mutex<Option<HarnessError>> = Mutex::new(None);
+    let results: Mutex<Vec<(usize, GroupResult)>> = Mutex::new(Vec::with_capacity(groups.len()));
+    let workers = threads.max(1).min(groups.len().max(1));
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(workers)
+        .build()
+        .map_err(|e| HarnessError::Runtime(format!("cannot start {workers} threads: {e}")))?;
+    pool.scope(|s| {
+        for w in 0..workers {
+            let (next, abort, first_error, results) = (&next, &abort, &first_error, &results);
+            s.spawn(move |_| {
+                let fail = |e: HarnessError| {
+                    abort.store(true, Ordering::SeqCst);
+                    let mut slot = first_error.lock().unwrap_or_else(|p| p.into_inner());
+                    slot.get_or_insert(e);
+                };
+                let mut runner = match engine.runner(&format!("tsd-worker-{w}")) {
+                    Ok(r) => r,
+                    Err(e) => return fail(e),
+                };
+                while !abort.load(Ordering::SeqCst) {
+                    let i = next.fetch_add(1, Ordering::SeqCst);
+                    let Some(&group) = groups.get(i) else { break };
+                    match compute_group(&mut runner, grid, group, delay, keep(group), progress) {
+                        Ok(r) => results
+                            .lock()
+                            .unwrap_or_else(|p| p.into_inner())
+                            .push((i, r)),
+                        Err(e) => return fail(e),
+                    }
+                }
+            });
+        }
+    });
+    if let Some(e) = first_error.into_inner().unwrap_or_else(|p| p.into_inner()) {
+        return Err(e);
+    }
+    let mut results = results.into_inner().unwrap_or_else(|p| p.into_inner());
+    results.sort_by_key(|(i, _)| *i);
+    Ok(results.into_iter().map(|(_, r)| r).collect())
+}
+
+/// Worker threads: `--threads` or all cores.
+pub fn thread_count(requested: Option<usize>) -> usize {
+    requested.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    })
+}
+
+/// The campaign CSV header.
+pub const CSV_HEADER: &str = "index,sensors,speed,snr,run,damage,seed,reference_seed,\
+rms_curvature,rms_curvature_no_pitch,rms_kurtosis,peak_x_curvature,peak_x_curvature_no_pitch,\
+peak_x_kurtosis";
+
+/// One CSV line (no newline). Floats round-trip; empty fields where an indicator is absent.
+pub fn csv_row(r: &Row) -> String {
+    let mut s = format!(
+        "{},{},{:?},{},{},{:?},{},{}",
+        r.index,
+        r.condition.sensors.count(),
+        r.condition.speed,
+        r.condition
+            .snr
+            .map_or("none".to_owned(), |v| format!("{v:?}")),
+        r.run,
+        r.damage,
+        r.seed,
+        r.reference_seed
+    );
+    for c in &r.comparison {
+        s.push(',');
+        if let Some(c) = c {
+            let _ = write!(s, "{:?}", c.rms);
+        }
+    }
+    for c in &r.comparison {
+        s.push(',');
+        if let Some(c) = c {
+            let _ = write!(s, "{:?}", c.peak_x);
+        }
+    }
+    s
+}
+
+/// The grid of `tsd campaign`'s options.
+pub fn grid_from_args(a: &CampaignArgs) -> Grid {
+    let mut base = Params::default();
+    base.road_seed = a.road_seed;
+    base.track = None;
+    let mut conditions = Vec::new();
+    for &sensors in &a.sensors.0 {
+        for &speed in &a.speeds.0 {
+            for &snr in &a.snr.0 {
+                conditions.push(Condition {
+                    sensors,
+                    speed,
+                    snr,
+                });
+            }
+        }
+    }
+    Grid {
+        base,
+        conditions,
+        damage: a.damage.0.clone(),
+        runs: a.runs,
+        seed: a.seed,
+    }
+}
+
+/// `tsd campaign`.
+pub fn run(a: &CampaignArgs) -> Result<(), HarnessError> {
+    let grid = grid_from_args(a);
+    grid.validate()?;
+    let groups: Vec<usize> = (0..grid.groups())
+        .filter(|g| a.shard.is_none_or(|s| g % s.count == s.index - 1))
+        .collect();
+    let engine = Engine::load(&EngineChoice::from_cli(
+        a.engine.fmu.clone(),
+        a.engine.in_process,
+    ))?;
+    let bar = progress_bar(
+        groups.len() * grid.crossings_per_group(),
+        a.quiet,
+        "campaign",
+    );
+    let results = run_groups(
+        &engine,
+        &grid,
+        &groups,
+        thread_count(a.threads),
+        &|_| Keep::Nothing,
+        &bar,
+    )?;
+    bar.finish_and_clear();
+    let mut text = String::from(CSV_HEADER);
+    text.push('\n');
+    for r in results.iter().flat_map(|g| &g.rows) {
+        text.push_str(&csv_row(r));
+        text.push('\n');
+    }
+    write_output(a.out.as_deref(), &text)
+}
+
+fn write_output(path: Option<&std::path::Path>, text: &str) -> Result<(), HarnessError> {
+    match path {
+        Some(p) => std::fs::write(p, text)
+            .map_err(|e| HarnessError::Usage(format!("--out {}: cannot write: {e}", p.display()))),
+        None => {
+            use std::io::Write;
+            std::io::stdout()
+                .write_all(text.as_bytes())
+                .map_err(|e| HarnessError::Runtime(format!("cannot write to stdout: {e}")))
+        }
+    }
+}
+
+/// Merges shard CSVs: same header, rows sorted by index, no index twice.
+pub fn merge_texts(inputs: &[(String, String)]) -> Result<String, HarnessError> {
+    let mut rows: Vec<(usize, &str)> = Vec::new();
+    for (name, text) in inputs {
+        let mut lines = text.lines();
+        match lines.next() {
+            Some(h) if h == CSV_HEADER => {}
+            _ => {
+                return Err(HarnessError::Usage(format!(
+                    "{name}: not a tsd campaign CSV (the first line must be the campaign header)"
+                )))
+            }
+        }
+        for (n, line) in lines.enumerate() {
+            if line.is_empty() {
+                continue;
+            }
+            let index = line
+                .split(',')
+                .next()
+                .and_then(|f| f.parse::<usize>().ok())
+                .ok_or_else(|| {
+                    HarnessError::Usage(format!(
+                        "{name}, line {}: the first field must be the crossing index",
+                        n + 2
+                    ))
+                })?;
+            rows.push((index, line));
+        }
+    }
+    rows.sort_by_key(|r| r.0);
+    if let Some(w) = rows.windows(2).find(|w| w[0].0 == w[1].0) {
+        return Err(HarnessError::Usage(format!(
+            "crossing index {} appears in more than one input (the same shard twice?)",
+            w[0].0
+        )));
+    }
+    let mut out = String::from(CSV_HEADER);
+    out.push('\n');
+    for (_, line) in rows {
+        out.push_str(line);
+        out.push('\n');
+    }
+    Ok(out)
+}
+
+/// `tsd merge`.
+pub fn merge(a: &MergeArgs) -> Result<(), HarnessError> {
+    let mut inputs = Vec::new();
+    for p in &a.inputs {
+        let text = std::fs::read_to_string(p)
+            .map_err(|e| HarnessError::Usage(format!("{}: cannot read: {e}", p.display())))?;
+        inputs.push((p.display().to_string(), text));
+    }
+    write_output(a.out.as_deref(), &merge_texts(&inputs)?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn seeds_are_in_fmi_range_and_distinct() {
+        let mut seen = std::collections::HashSet::new();
+        for run in 0..200 {
+            for slot in 0..7 {
+                let s = crossing_seed(2017, run, slot);
+                assert!(s <= i32::MAX as u64);
+                assert!(seen.insert(s), "seed collision at run {run} slot {slot}");
+            }
+        }
+        assert_eq!(crossing_seed(1, 2, 3), crossing_seed(1, 2, 3));
+        assert_ne!(crossing_seed(1, 2, 3), crossing_seed(2, 2, 3));
+    }
+
+    #[test]
+    fn merge_sorts_and_rejects_duplicates() {
+        let a = format!("{CSV_HEADER}\n0,a\n2,c\n");
+        let b = format!("{CSV_HEADER}\n1,b\n");
+        let m = merge_texts(&[("a".into(), a.clone()), ("b".into(), b)]).unwrap();
+        assert_eq!(m, format!("{CSV_HEADER}\n0,a\n1,b\n2,c\n"));
+        assert!(merge_texts(&[("a".into(), a.clone()), ("a".into(), a)]).is_err());
+        assert!(merge_texts(&[("x".into(), "nope\n".into())]).is_err());
+    }
+
+    #[test]
+    fn grid_coordinates_and_params() {
+        let grid = Grid {
+            base: Params::default(),
+            conditions: vec![
+                Condition {
+                    sensors: SensorLayout::Three,
+                    speed: 20.0,
+                    snr: Some(75.0),
+                },
+                Condition {
+                    sensors: SensorLayout::Five,
+                    speed: 15.0,
+                    snr: None,
+                },
+            ],
+            damage: vec![0.0, 0.3],
+            runs: 4,
+            seed: 9,
+        };
+        assert_eq!(grid.groups(), 8);
+        assert_eq!(grid.group_coordinates(5), (1, 1));
+        let p = grid.crossing_params(5, Some(1));
+        assert_eq!(
+            (p.sensors, p.speed, p.noise, p.damage),
+            (SensorLayout::Five, 15.0, Noise::None, 0.3)
+        );
+        assert_eq!(p.seed, crossing_seed(9, 1, 2));
+        // common random numbers: the same run and slot has the same seed in every condition
+        assert_eq!(
+            grid.crossing_params(1, None).seed,
+            grid.crossing_params(5, None).seed
+        );
+        grid.validate().unwrap();
+    }
+}

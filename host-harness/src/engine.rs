@@ -1,0 +1,383 @@
+//! Where crossings come from: the TsdBridge FMU driven through the FMI 2.0 C ABI (the product
+//! path), or the model called in-process (the named test oracle, `--in-process`).
+//!
+//! Both produce the model's [`Outputs`] once per time step, from t = 0 (after initialization)
+//! to the crossing's end time, so everything downstream (CSV, firmware, study) is the same
+//! code whichever engine ran.
+
+use crate::fmi2::{FmiError, Fmu, Instance, VarType};
+use fmu::fmi::variables::{Access, Config as FmiConfig, VARIABLES};
+use fmu::model::{ModelError, Noise, Outputs, Params, RoadKind, Simulation};
+use std::path::{Path, PathBuf};
+
+/// An error of the harness, with the exit code the CLI uses.
+#[derive(Debug, thiserror::Error)]
+pub enum HarnessError {
+    /// Bad user input (option value out of range …): exit code 2.
+    #[error("{0}")]
+    Usage(String),
+    /// Anything else (FMU failure, I/O): exit code 1.
+    #[error("{0}")]
+    Runtime(String),
+}
+
+impl HarnessError {
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            HarnessError::Usage(_) => 2,
+            HarnessError::Runtime(_) => 1,
+        }
+    }
+}
+
+impl From<FmiError> for HarnessError {
+    fn from(e: FmiError) -> Self {
+        HarnessError::Runtime(e.to_string())
+    }
+}
+
+/// The default FMU: `target/fmu/TsdBridge.fmu` in the workspace this binary was built from
+/// (where `cargo xtask fmu` puts it).
+pub fn default_fmu_path() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join("target")
+        .join("fmu")
+        .join("TsdBridge.fmu")
+}
+
+/// Which engine to use.
+#[derive(Clone, Debug)]
+pub enum EngineChoice {
+    Fmu(PathBuf),
+    InProcess,
+}
+
+impl EngineChoice {
+    pub fn from_cli(fmu: Option<PathBuf>, in_process: bool) -> EngineChoice {
+        if in_process {
+            EngineChoice::InProcess
+        } else {
+            EngineChoice::Fmu(fmu.unwrap_or_else(default_fmu_path))
+        }
+    }
+}
+
+/// A loaded engine, shared by the workers (each creates its own [`Runner`]).
+pub enum Engine {
+    Fmu(Fmu),
+    InProcess,
+}
+
+impl Engine {
+    pub fn load(choice: &EngineChoice) -> Result<Engine, HarnessError> {
+        match choice {
+            EngineChoice::InProcess => Ok(Engine::InProcess),
+            EngineChoice::Fmu(path) => {
+                if !path.is_file() {
+                    return Err(HarnessError::Usage(format!(
+                        "--fmu {}: no such file (build it with `cargo xtask fmu`, or use \
+                         --in-process)",
+                        path.display()
+                    )));
+                }
+                Ok(Engine::Fmu(Fmu::load(path)?))
+            }
+        }
+    }
+
+    /// A runner for one worker thread (one FMU instance).
+    pub fn runner(&self, name: &str) -> Result<Runner<'_>, HarnessError> {
+        match self {
+            Engine::InProcess => Ok(Runner::InProcess),
+            Engine::Fmu(fmu) => Ok(Runner::Fmu(Box::new(FmuRunner::new(fmu, name)?))),
+        }
+    }
+
+    pub fn describe(&self) -> String {
+        match self {
+            Engine::InProcess => "the in-process model (oracle)".into(),
+            Engine::Fmu(f) => format!(
+                "{} (FMI {}, GUID {})",
+                f.path().display(),
+                f.fmi_version(),
+                f.model_description().guid
+            ),
+        }
+    }
+}
+
+/// Which outputs a crossing needs per step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Channels {
+    /// Every output (for `tsd simulate` and the component figures).
+    All,
+    /// What the firmware consumes plus the position: sensor counts, pitch counts, odometer,
+    /// x_front. Other fields of [`Outputs`] are left at 0.
+    Firmware,
+}
+
+/// Runs crossings one after the other on one thread.
+pub enum Runner<'a> {
+    Fmu(Box<FmuRunner<'a>>),
+    InProcess,
+}
+
+impl Runner<'_> {
+    /// Simulates one crossing, calling `on_sample` at t = 0 and after every step.
+    pub fn run(
+        &mut self,
+        params: &Params,
+        channels: Channels,
+        on_sample: &mut dyn FnMut(&Outputs),
+    ) -> Result<(), HarnessError> {
+        match self {
+            Runner::Fmu(r) => r.run(params, channels, on_sample),
+            Runner::InProcess => run_in_process(params, on_sample),
+        }
+    }
+}
+
+/// Checks the parameters with the model's own validation (the one place ranges are written)
+/// and turns the first violation into a usage error naming the CLI option.
+pub fn validate(params: &Params) -> Result<(), HarnessError> {
+    params.validate().map_err(|e| {
+        HarnessError::Usage(format!(
+            "{} {}: {}",
+            crate::cli::option_name(e.name),
+            e.value,
+            e.allowed
+        ))
+    })
+}
+
+/// Number of communication steps of a crossing (the model's own count: the first grid point
+/// at or after its end time).
+pub fn step_count(params: &Params) -> usize {
+    params.steps()
+}
+
+fn run_in_process(
+    params: &Params,
+    on_sample: &mut dyn FnMut(&Outputs),
+) -> Result<(), HarnessError> {
+    let record = Simulation::run(params.clone()).map_err(|e| match e {
+        ModelError::Param(p) => HarnessError::Usage(format!(
+            "{} {}: {}",
+            crate::cli::option_name(p.name),
+            p.value,
+            p.allowed
+        )),
+        other => HarnessError::Usage(other.to_string()),
+    })?;
+    for o in &record {
+        on_sample(o);
+    }
+    Ok(())
+}
+
+/// The FMI value of every parameter, from the FMU crate's own variable table (the one source
+/// of truth for names and for how a `Params` field is written in FMI terms).
+fn fmi_parameter_values(params: &Params) -> FmiConfig {
+    let (snr, noise_std) = match params.noise {
+        Noise::None => (0.0, 0.0),
+        Noise::SnrDb(db) => (db, 0.0),
+        Noise::Std(s) => (0.0, s),
+    };
+    FmiConfig {
+        params: params.clone(),
+        road: match &params.road {
+            RoadKind::Smooth => "smooth".into(),
+            RoadKind::Iso => "iso".into(),
+            RoadKind::File(p) => format!("file:{}", p.display()),
+        },
+        snr,
+        noise_std,
+        vehicle_speed: None,
+    }
+}
+
+/// Value references of the outputs, looked up by name in the FMU's modelDescription.xml.
+struct OutputRefs {
+    /// x_front, bounce, pitch, axle1, axle2, force1, force2, w_mid, pitch_measured, then
+    /// h1..h5, road1..road5, bridge1..bridge5.
+    all_real: Vec<u32>,
+    /// h1_counts..h5_counts, pitch_counts, odometer_counts.
+    ints: Vec<u32>,
+    x_front: u32,
+}
+
+const SCALAR_REAL_OUTPUTS: [&str; 9] = [
+    "x_front",
+    "bounce",
+    "pitch",
+    "axle1",
+    "axle2",
+    "force1",
+    "force2",
+    "w_mid",
+    "pitch_measured",
+];
+
+/// Drives one FMU instance through crossing after crossing (fmi2Reset between them).
+pub struct FmuRunner<'a> {
+    instance: Instance<'a>,
+    outputs: OutputRefs,
+    /// (value reference, table index) of every Real / Integer / String parameter.
+    real_params: Vec<(u32, usize)>,
+    int_params: Vec<(u32, usize)>,
+    string_params: Vec<(u32, usize)>,
+    used: bool,
+}
+
+impl<'a> FmuRunner<'a> {
+    pub fn new(fmu: &'a Fmu, name: &str) -> Result<Self, HarnessError> {
+        let md = fmu.model_description();
+        let vr = |name: &str, ty: VarType| -> Result<u32, HarnessError> {
+            md.require(name, ty)
+                .map(|v| v.value_reference)
+                .map_err(|e| HarnessError::Runtime(e.to_string()))
+        };
+        let mut all_real = Vec::new();
+        for n in SCALAR_REAL_OUTPUTS {
+            all_real.push(vr(n, VarType::Real)?);
+        }
+        for prefix in ["h", "road", "bridge"] {
+            for i in 1..=5 {
+                all_real.push(vr(&format!("{prefix}{i}"), VarType::Real)?);
+            }
+        }
+        let mut ints = Vec::new();
+        for i in 1..=5 {
+            ints.push(vr(&format!("h{i}_counts"), VarType::Integer)?);
+        }
+        ints.push(vr("pitch_counts", VarType::Integer)?);
+        ints.push(vr("odometer_counts", VarType::Integer)?);
+        let (mut real_params, mut int_params, mut string_params) = (vec![], vec![], vec![]);
+        for (i, var) in VARIABLES.iter().enumerate() {
+            match var.access {
+                Access::RealParam { .. } => real_params.push((vr(var.name, VarType::Real)?, i)),
+                Access::IntParam { .. } => int_params.push((vr(var.name, VarType::Integer)?, i)),
+                Access::StringParam { .. } => {
+                    string_params.push((vr(var.name, VarType::String)?, i))
+                }
+                _ => {}
+            }
+        }
+        let instance = fmu.instantiate(name, false, false)?;
+        Ok(FmuRunner {
+            instance,
+            outputs: OutputRefs {
+                x_front: all_real[0],
+                all_real,
+                ints,
+            },
+            real_params,
+            int_params,
+            string_params,
+            used: false,
+        })
+    }
+
+    fn set_parameters(&mut self, params: &Params) -> Result<(), HarnessError> {
+        let config = fmi_parameter_values(params);
+        let (mut vrs, mut reals) = (Vec::new(), Vec::new());
+        for &(vr, i) in &self.real_params {
+            if let Access::RealParam { get, .. } = VARIABLES[i].access {
+                vrs.push(vr);
+                reals.push(get(&config));
+            }
+        }
+        self.instance.set_real(&vrs, &reals)?;
+        let (mut vrs, mut ints) = (Vec::new(), Vec::new());
+        for &(vr, i) in &self.int_params {
+            if let Access::IntParam { get, .. } = VARIABLES[i].access {
+                vrs.push(vr);
+                ints.push(get(&config));
+            }
+        }
+        self.instance.set_integer(&vrs, &ints)?;
+        let (mut vrs, mut strings) = (Vec::new(), Vec::new());
+        for &(vr, i) in &self.string_params {
+            if let Access::StringParam { get, .. } = VARIABLES[i].access {
+                vrs.push(vr);
+                strings.push(get(&config));
+            }
+        }
+        let refs: Vec<&str> = strings.iter().map(String::as_str).collect();
+        self.instance.set_string(&vrs, &refs)?;
+        Ok(())
+    }
+
+    fn read(
+        &mut self,
+        channels: Channels,
+        t: f64,
+        n_sensors: usize,
+    ) -> Result<Outputs, HarnessError> {
+        let mut ints = [0i32; 7];
+        self.instance.get_integer(&self.outputs.ints, &mut ints)?;
+        let mut o = Outputs {
+            t,
+            h_counts: [ints[0], ints[1], ints[2], ints[3], ints[4]],
+            pitch_counts: ints[5],
+            odometer_counts: ints[6],
+            n_sensors,
+            ..Outputs::default()
+        };
+        match channels {
+            Channels::Firmware => {
+                let mut x = [0.0];
+                self.instance.get_real(&[self.outputs.x_front], &mut x)?;
+                o.x_front = x[0];
+            }
+            Channels::All => {
+                let mut r = [0.0f64; 24];
+                self.instance.get_real(&self.outputs.all_real, &mut r)?;
+                o.x_front = r[0];
+                o.bounce = r[1];
+                o.pitch = r[2];
+                o.axle = [r[3], r[4]];
+                o.force = [r[5], r[6]];
+                o.w_mid = r[7];
+                o.pitch_measured = r[8];
+                o.h.copy_from_slice(&r[9..14]);
+                o.road.copy_from_slice(&r[14..19]);
+                o.bridge.copy_from_slice(&r[19..24]);
+            }
+        }
+        Ok(o)
+    }
+
+    /// One crossing: (reset), parameters, initialization, then `step_count` steps of `dt`.
+    pub fn run(
+        &mut self,
+        params: &Params,
+        channels: Channels,
+        on_sample: &mut dyn FnMut(&Outputs),
+    ) -> Result<(), HarnessError> {
+        if self.used {
+            self.instance.reset()?;
+        }
+        self.used = true;
+        self.set_parameters(params)?;
+        let steps = step_count(params);
+        let dt = params.dt;
+        let stop = steps as f64 * dt;
+        self.instance.setup_experiment(0.0, Some(stop))?;
+        self.instance.enter_initialization_mode()?;
+        self.instance.exit_initialization_mode()?;
+        let n = params.sensors.count();
+        on_sample(&self.read(channels, 0.0, n)?);
+        // The communication point is the FMU's own clock (sum of the steps); the sample time
+        // reported is k * dt, as the model reports it.
+        let mut time = 0.0;
+        for k in 1..=steps {
+            self.instance.do_step(time, dt)?;
+            time += dt;
+            on_sample(&self.read(channels, k as f64 * dt, n)?);
+        }
+        self.instance.terminate()?;
+        Ok(())
+    }
+}

@@ -1,0 +1,261 @@
+//! The coupling: every sample of a crossing becomes a firmware-core [`Frame`] (sensor counts,
+//! measured-pitch counts, odometer counts, exactly what the FMU's Integer outputs carry) and
+//! goes through [`Processor::push`], the code that runs on the vehicle. The harness adds no
+//! indicator, shift or filter arithmetic of its own: it records the processor's outputs next
+//! to the vehicle position and compares crossings.
+
+use crate::engine::{Channels, HarnessError, Runner};
+use crate::stats;
+use firmware_core::butterworth::{coefficients, FloatCascade};
+use firmware_core::{Config as FirmwareConfig, Frame, Indicator, Output, Processor};
+use fmu::model::{Outputs, Params, SensorLayout};
+
+/// The firmware configuration matching a crossing's sensors (layout, spacing, resolutions,
+/// frame rate = 1 / dt). Everything else keeps firmware-core's defaults.
+pub fn firmware_config(params: &Params) -> FirmwareConfig {
+    let mut c = match params.sensors {
+        SensorLayout::Three => FirmwareConfig::three_sensor(),
+        SensorLayout::Five => FirmwareConfig::five_sensor(),
+    };
+    c.sensor_spacing_m = params.sensors.spacing();
+    // 1 / 0.001 is 1000 within one ulp; round to a micro-hertz so the firmware's exact
+    // comparison with its filter table's rate sees the intended value.
+    c.sample_rate_hz = (1.0 / params.dt * 1e6).round() / 1e6;
+    c.sensor_resolution_m = params.sensor_resolution;
+    c.pitch_resolution_rad = params.pitch_resolution;
+    c.odometer_resolution_m = params.odometer_resolution;
+    c
+}
+
+/// The firmware frame of one model sample (sequence number = sample index).
+pub fn frame_of(seq: u32, o: &Outputs) -> Frame {
+    Frame {
+        seq,
+        h_counts: o.h_counts,
+        pitch_counts: o.pitch_counts,
+        odometer_counts: o.odometer_counts,
+    }
+}
+
+/// One processed crossing.
+#[derive(Clone, Debug)]
+pub struct Trace {
+    pub params: Params,
+    /// Front-axle position per sample, m from the left support.
+    pub x_front: Vec<f64>,
+    /// Firmware output per sample.
+    pub firmware: Vec<Output>,
+    /// Every model output per sample (only when run with [`Channels::All`]).
+    pub outputs: Vec<Outputs>,
+}
+
+/// Simulates one crossing with `runner` and feeds it, sample by sample, to a fresh firmware
+/// [`Processor`].
+pub fn process_crossing(
+    runner: &mut Runner<'_>,
+    params: &Params,
+    channels: Channels,
+) -> Result<Trace, HarnessError> {
+    let config = firmware_config(params);
+    let mut processor = Processor::new(&config).map_err(|e| {
+        HarnessError::Usage(format!(
+            "the firmware cannot process this crossing: {e} (from --dt / --sensors / \
+             resolutions)"
+        ))
+    })?;
+    let n = crate::engine::step_count(params) + 1;
+    let mut trace = Trace {
+        params: params.clone(),
+        x_front: Vec::with_capacity(n),
+        firmware: Vec::with_capacity(n),
+        outputs: Vec::new(),
+    };
+    let mut seq = 0u32;
+    runner.run(params, channels, &mut |o| {
+        trace.firmware.push(processor.push(&frame_of(seq, o)));
+        trace.x_front.push(o.x_front);
+        if channels == Channels::All {
+            trace.outputs.push(*o);
+        }
+        seq = seq.wrapping_add(1);
+    })?;
+    Ok(trace)
+}
+
+/// Low-frequency (DC) group delay of firmware-core's compiled-in Butterworth cascade, in
+/// samples: the first moment `sum(n h[n]) / sum(h[n])` of its impulse response, measured by
+/// running an impulse through the firmware's own f32 cascade (not a re-implementation).
+/// For the 9th-order 20 Hz filter at 1 kHz this is about 36 samples (0.72 m at 20 m/s).
+pub fn filter_group_delay_samples() -> f64 {
+    let mut cascade = FloatCascade::new();
+    let (mut moment, mut area) = (0.0f64, 0.0f64);
+    for n in 0..8000 {
+        let y = cascade.step(
+            &coefficients::SECTIONS_FLOAT,
+            if n == 0 { 1.0 } else { 0.0 },
+        ) as f64;
+        moment += n as f64 * y;
+        area += y;
+    }
+    moment / area
+}
+
+/// Which firmware value of an indicator.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    /// The raw time-shifted indicator.
+    Raw,
+    /// Butterworth-filtered, fixed-point (Q31) path, plotted at the group-delay-compensated
+    /// position.
+    Filtered,
+}
+
+/// Offset from the body's CG (m, forward positive) of the point an indicator sample refers
+/// to: the midpoint of the road points it compares. At the current frame those points are
+/// under the sensors of the indicator's second half (firmware-core docs): B and C for the
+/// curvatures (eq. 11), C, D and E for the kurtosis (eq. 14).
+pub fn indicator_offset(layout: SensorLayout, indicator: Indicator) -> f64 {
+    let e = layout.offsets();
+    match indicator {
+        Indicator::Curvature | Indicator::CurvatureNoPitch => 0.5 * (e[1] + e[2]),
+        Indicator::Kurtosis => e[3.min(e.len() - 1)],
+    }
+}
+
+/// An indicator against position on the bridge.
+#[derive(Clone, Debug, Default)]
+pub struct Series {
+    /// Position of the sample on the bridge, m from the left support.
+    pub x: Vec<f64>,
+    /// Indicator value, m.
+    pub value: Vec<f64>,
+    /// Sample index in the crossing (the value of sample i came from frame `index[i]`).
+    pub index: Vec<usize>,
+}
+
+impl Trace {
+    /// Position (m from the left support) of the point an indicator refers to, per sample.
+    fn reference_position(&self, indicator: Indicator, k: usize) -> f64 {
+        // The CG is midway between the axles (model convention, fmu/src/model/mod.rs).
+        self.x_front[k] - 0.5 * self.params.axle_spacing
+            + indicator_offset(self.params.sensors, indicator)
+    }
+
+    /// The valid samples of an indicator against position. Filtered values are placed where
+    /// their input was: the sample `round(group delay)` frames earlier.
+    pub fn series(&self, indicator: Indicator, stage: Stage, delay_samples: usize) -> Series {
+        let mut s = Series::default();
+        for (k, out) in self.firmware.iter().enumerate() {
+            if !out.is_valid(indicator) {
+                continue;
+            }
+            let (x, v) = match stage {
+                Stage::Raw => (self.reference_position(indicator, k), out.raw_m(indicator)),
+                Stage::Filtered => {
+                    if k < delay_samples {
+                        continue;
+                    }
+                    (
+                        self.reference_position(indicator, k - delay_samples),
+                        out.filtered_fixed_m(indicator),
+                    )
+                }
+            };
+            s.x.push(x);
+            s.value.push(v);
+            s.index.push(k);
+        }
+        s
+    }
+
+    /// True if the layout has this indicator (kurtosis needs five sensors).
+    pub fn has(&self, indicator: Indicator) -> bool {
+        indicator != Indicator::Kurtosis || self.params.sensors == SensorLayout::Five
+    }
+}
+
+/// A damaged crossing compared with a healthy reference crossing of the same speed and layout.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Comparison {
+    /// RMS over the bridge of (damaged − healthy) filtered indicator, m (Fig. 12 / 15).
+    pub rms: f64,
+    /// Position where |damaged − healthy| peaks, m from the left support (damage location).
+    pub peak_x: f64,
+    /// Samples compared.
+    pub samples: usize,
+}
+
+/// Compares the filtered indicator of `damaged` with `reference` sample by sample over the
+/// samples whose (group-delay-compensated) position is on the bridge. Both crossings must have
+/// the same time grid and vehicle motion along the road (same speed and dt).
+pub fn compare(
+    damaged: &Trace,
+    reference: &Trace,
+    indicator: Indicator,
+    delay_samples: usize,
+) -> Result<Comparison, HarnessError> {
+    if damaged.x_front != reference.x_front {
+        return Err(HarnessError::Runtime(
+            "cannot compare crossings with different vehicle motion (speed, dt, approach)".into(),
+        ));
+    }
+    let d = damaged.series(indicator, Stage::Filtered, delay_samples);
+    let r = reference.series(indicator, Stage::Filtered, delay_samples);
+    let span = damaged.params.span;
+    let mut diffs = Vec::with_capacity(d.x.len());
+    let (mut peak, mut peak_x) = (-1.0f64, f64::NAN);
+    // Valid flags depend only on the odometer, identical for both: indices line up, but
+    // match them explicitly anyway.
+    let mut j = 0;
+    for i in 0..d.x.len() {
+        while j < r.index.len() && r.index[j] < d.index[i] {
+            j += 1;
+        }
+        if j == r.index.len() || r.index[j] != d.index[i] {
+            continue;
+        }
+        let x = d.x[i];
+        if !(0.0..=span).contains(&x) {
+            continue;
+        }
+        let diff = d.value[i] - r.value[j];
+        if diff.abs() > peak {
+            peak = diff.abs();
+            peak_x = x;
+        }
+        diffs.push(diff);
+    }
+    Ok(Comparison {
+        rms: stats::rms(diffs.iter().copied()),
+        peak_x,
+        samples: diffs.len(),
+    })
+}
+
+/// The difference curve (damaged − healthy filtered indicator) against position on the
+/// bridge, for averaging over runs.
+pub fn difference_curve(
+    damaged: &Trace,
+    reference: &Trace,
+    indicator: Indicator,
+    delay_samples: usize,
+) -> Series {
+    let d = damaged.series(indicator, Stage::Filtered, delay_samples);
+    let r = reference.series(indicator, Stage::Filtered, delay_samples);
+    let mut out = Series::default();
+    let mut j = 0;
+    for i in 0..d.x.len() {
+        while j < r.index.len() && r.index[j] < d.index[i] {
+            j += 1;
+        }
+        if j < r.index.len()
+            && r.index[j] == d.index[i]
+            && (0.0..=damaged.params.span).contains(&d.x[i])
+        {
+            out.x.push(d.x[i]);
+            out.value.push(d.value[i] - r.value[j]);
+            out.index.push(d.index[i]);
+        }
+    }
+    out
+}
