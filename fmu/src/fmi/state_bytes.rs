@@ -5,7 +5,10 @@
 //! | time f64 | vehicle_speed flag u8, f64 | n u32, then per parameter (table order):
 //!   type tag u8 (0 Real f64, 1 Integer i32, 2 String u32 length + UTF-8)
 //! | simulation flag u8, length u64, Simulation::save_state bytes
+//! | checksum: the first 8 bytes of SHA-256 of everything before it
 //! ```
+//!
+//! The checksum rejects corrupted bytes before any value reaches the model.
 //!
 //! Parameters are written through the variable table, so the format follows the table and a
 //! state can only be read by the FMU with the same GUID. Every malformed input is an error
@@ -15,6 +18,7 @@ use super::instance::{Experiment, Phase, Snapshot};
 use super::model_description::guid;
 use super::variables::{check_real, Access, Causality, Config, VARIABLES};
 use crate::model::Simulation;
+use sha2::{Digest, Sha256};
 use std::path::Path;
 
 const MAGIC: &[u8; 8] = b"TSDFMUS1";
@@ -62,7 +66,13 @@ pub fn encode(s: &Snapshot) -> Vec<u8> {
             out.extend_from_slice(&bytes);
         }
     }
+    let sum = checksum(&out);
+    out.extend_from_slice(&sum);
     out
+}
+
+fn checksum(bytes: &[u8]) -> [u8; 8] {
+    Sha256::digest(bytes)[..8].try_into().expect("8 bytes")
 }
 
 fn put_opt(out: &mut Vec<u8>, v: Option<f64>) {
@@ -127,10 +137,20 @@ pub fn decode(
     resources: Option<&Path>,
     current: Option<&Simulation>,
 ) -> Result<Snapshot, String> {
-    let mut r = Reader { bytes, at: 0 };
-    if r.take(8, "magic")? != MAGIC {
+    if bytes.len() < MAGIC.len() || &bytes[..MAGIC.len()] != MAGIC {
         return Err("not a TsdBridge FMU state (bad magic bytes)".into());
     }
+    if bytes.len() < MAGIC.len() + 8 {
+        return Err(format!("truncated: {} bytes", bytes.len()));
+    }
+    let (bytes, sum) = bytes.split_at(bytes.len() - 8);
+    if checksum(bytes) != sum {
+        return Err("checksum mismatch (corrupted or truncated bytes)".into());
+    }
+    let mut r = Reader {
+        bytes,
+        at: MAGIC.len(),
+    };
     let g = r.take(guid().len(), "GUID")?;
     if g != guid().as_bytes() {
         return Err(format!(
