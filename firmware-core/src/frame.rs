@@ -5,6 +5,9 @@
 /// Sensor slots in a frame (the 5-sensor layout; the 3-sensor layout leaves slots 3, 4 at 0).
 pub const MAX_SENSORS: usize = 5;
 
+/// Number of indicators (array length in [`Output`]).
+pub const INDICATORS: usize = 3;
+
 /// Reading code a sensor reports when it has no valid measurement (also accepted for pitch).
 pub const SENSOR_INVALID: i32 = i32::MIN;
 
@@ -51,8 +54,6 @@ impl Indicator {
         Indicator::CurvatureNoPitch,
         Indicator::Kurtosis,
     ];
-    /// Number of indicators.
-    pub const COUNT: usize = 3;
     /// Short name for files and plots.
     pub const fn name(self) -> &'static str {
         match self {
@@ -113,11 +114,11 @@ pub struct Output {
     /// Odometer counts travelled since the last restart (wrapping).
     pub travelled_counts: u32,
     /// Raw indicators, Q14 sensor counts (= Q31 of the 2^17-count full scale).
-    pub raw_q14: [i32; Indicator::COUNT],
+    pub raw_q14: [i32; INDICATORS],
     /// Butterworth-filtered indicators, fixed-point (Q31 coefficients) path, Q14 sensor counts.
-    pub filtered_fixed_q14: [i32; Indicator::COUNT],
+    pub filtered_fixed_q14: [i32; INDICATORS],
     /// Butterworth-filtered indicators, f32 path, m.
-    pub filtered_float_m: [f32; Indicator::COUNT],
+    pub filtered_float_m: [f32; INDICATORS],
     /// Metres per Q14 LSB (`sensor_resolution_m / 2^14`), for the accessors.
     pub indicator_lsb_m: f64,
     /// Metres per odometer count, for the accessors.

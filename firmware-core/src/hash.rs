@@ -18,7 +18,7 @@ pub fn fnv1a(mut h: u64, bytes: &[u8]) -> u64 {
 }
 
 /// Number of hashed streams.
-pub const STREAMS: usize = 1 + 3 * Indicator::COUNT;
+pub const STREAMS: usize = 1 + 3 * crate::frame::INDICATORS;
 
 /// Names of the streams, in [`StreamHashes::values`] order.
 pub const STREAM_NAMES: [&str; STREAMS] = [
@@ -62,7 +62,7 @@ impl StreamHashes {
         v[0] = fnv1a(v[0], &o.seq.to_le_bytes());
         v[0] = fnv1a(v[0], &o.status.to_le_bytes());
         v[0] = fnv1a(v[0], &o.travelled_counts.to_le_bytes());
-        for i in 0..Indicator::COUNT {
+        for i in 0..crate::frame::INDICATORS {
             v[1 + i] = fnv1a(v[1 + i], &o.raw_q14[i].to_le_bytes());
             v[4 + i] = fnv1a(v[4 + i], &o.filtered_fixed_q14[i].to_le_bytes());
             v[7 + i] = fnv1a(v[7 + i], &o.filtered_float_m[i].to_bits().to_le_bytes());

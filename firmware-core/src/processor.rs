@@ -5,14 +5,13 @@
 use crate::butterworth::{coefficients, FixedCascade, FloatCascade};
 use crate::config::{Config, ConfigError, Derived, PITCH_SHIFT};
 use crate::frame::{status, Frame, Indicator, Output};
-use crate::shift::ShiftLine;
+use crate::shift::ShiftLines;
 use crate::INDICATOR_FRAC_BITS;
 
-/// Entries of the curvature line (one spacing): every frame is stored from
-/// `spacing / 126` per frame up (7.9 m/s for 1 m at 1 kHz).
+/// Entries of the curvature (short) line, one spacing: see [`crate::shift`] for the speed
+/// range.
 pub const CURVATURE_LINE_ENTRIES: usize = 128;
-/// Entries of the kurtosis line (two spacings): every frame stored from `2 spacing / 254` per
-/// frame up (7.9 m/s for 1 m spacing at 1 kHz).
+/// Entries of the kurtosis (long) line, two spacings.
 pub const KURTOSIS_LINE_ENTRIES: usize = 256;
 
 /// The on-vehicle processing state. Fixed size (no heap): see [`core::mem::size_of`] in the
@@ -26,10 +25,9 @@ pub struct Processor {
     last_seq: u32,
     last_odometer: u32,
     travelled: u32,
-    curvature: ShiftLine<CURVATURE_LINE_ENTRIES, 2>,
-    kurtosis: ShiftLine<KURTOSIS_LINE_ENTRIES, 1>,
-    fixed: [FixedCascade; Indicator::COUNT],
-    float: [FloatCascade; Indicator::COUNT],
+    lines: ShiftLines<KURTOSIS_LINE_ENTRIES, CURVATURE_LINE_ENTRIES>,
+    fixed: [FixedCascade; crate::frame::INDICATORS],
+    float: [FloatCascade; crate::frame::INDICATORS],
     held: Output,
 }
 
@@ -49,10 +47,16 @@ impl Processor {
             last_seq: 0,
             last_odometer: 0,
             travelled: 0,
-            curvature: ShiftLine::new(d.curvature_shift_counts),
-            kurtosis: ShiftLine::new(d.kurtosis_shift_counts),
-            fixed: [FixedCascade::new(); Indicator::COUNT],
-            float: [FloatCascade::new(); Indicator::COUNT],
+            lines: ShiftLines::new(
+                d.curvature_shift_counts,
+                if d.five_sensors {
+                    d.kurtosis_shift_counts
+                } else {
+                    0
+                },
+            ),
+            fixed: [FixedCascade::new(); crate::frame::INDICATORS],
+            float: [FloatCascade::new(); crate::frame::INDICATORS],
             held,
         })
     }
@@ -75,8 +79,7 @@ impl Processor {
         }
         let odometer = frame.odometer_counts as u32;
         let missing = gap.wrapping_sub(1);
-        let mut restart =
-            !self.started || self.curvature.needs_restart() || self.kurtosis.needs_restart();
+        let mut restart = !self.started || self.lines.needs_restart();
         let mut step = 0u32;
         if !restart {
             if missing > self.d.max_gap_frames {
@@ -125,9 +128,9 @@ impl Processor {
         let k_second = q14((h[2] - 2 * h[3] + h[4]) << INDICATOR_FRAC_BITS);
 
         let mut raw = self.held.raw_q14;
-        let mut valid = [false; Indicator::COUNT];
-        self.curvature.push(distance, c_first);
-        match self.curvature.lookup(distance) {
+        let mut valid = [false; crate::frame::INDICATORS];
+        self.lines.push(distance, c_first, k_first);
+        match self.lines.lookup_short(distance) {
             Some(f) => {
                 raw[0] = q14(f[0] as i64 - c_second[0] as i64);
                 raw[1] = q14(f[1] as i64 - c_second[1] as i64);
@@ -138,9 +141,8 @@ impl Processor {
             None => flags |= status::WARMING_UP,
         }
         if self.d.five_sensors {
-            self.kurtosis.push(distance, [k_first]);
-            match self.kurtosis.lookup(distance) {
-                Some([f]) => {
+            match self.lines.lookup_long(distance) {
+                Some(f) => {
                     raw[2] = q14(f as i64 - k_second as i64);
                     valid[2] = true;
                     flags |= status::KURTOSIS_VALID;
@@ -151,7 +153,7 @@ impl Processor {
 
         // --- Butterworth ----------------------------------------------------------------
         let mut out = self.held;
-        for i in 0..Indicator::COUNT {
+        for i in 0..crate::frame::INDICATORS {
             if valid[i] {
                 let (y, clamped) = self.fixed[i].step(&coefficients::SECTIONS_FIXED, raw[i]);
                 sat |= clamped;
@@ -183,12 +185,11 @@ impl Processor {
 
     fn restart(&mut self) {
         self.travelled = 0;
-        self.curvature.reset();
-        self.kurtosis.reset();
-        self.fixed = [FixedCascade::new(); Indicator::COUNT];
-        self.float = [FloatCascade::new(); Indicator::COUNT];
-        self.held.raw_q14 = [0; Indicator::COUNT];
-        self.held.filtered_fixed_q14 = [0; Indicator::COUNT];
-        self.held.filtered_float_m = [0.0; Indicator::COUNT];
+        self.lines.reset();
+        self.fixed = [FixedCascade::new(); crate::frame::INDICATORS];
+        self.float = [FloatCascade::new(); crate::frame::INDICATORS];
+        self.held.raw_q14 = [0; crate::frame::INDICATORS];
+        self.held.filtered_fixed_q14 = [0; crate::frame::INDICATORS];
+        self.held.filtered_float_m = [0.0; crate::frame::INDICATORS];
     }
 }

@@ -1,54 +1,76 @@
 //! Time-shift buffers: the first half of each indicator stored against travelled distance and
-//! read back, by linear interpolation, at exactly `distance - shift`.
+//! read back at exactly `distance - shift`, by 4-point Lagrange (cubic) interpolation where
+//! the entries are uniformly spaced and linear interpolation elsewhere.
 //!
 //! # Capacity and speed range
-//! A line holds `N` entries (compile-time). An entry is stored only if the vehicle has moved
-//! at least `min_step = ceil(shift / (N - 2))` odometer counts since the previous stored entry,
-//! so the ring always spans the shift whatever the speed (down to standstill). When the
-//! vehicle covers at least `min_step` per frame every frame is stored and, at constant speed
-//! with the shift a multiple of the step, the interpolation lands exactly on a stored sample:
-//! the road cancels exactly. At lower speeds entries are spaced `min_step`..`2 min_step`
-//! apart and the road cancels up to the linear-interpolation error over that spacing.
-//! With [`crate::Processor`]'s lines at 1 kHz: kurtosis (2 m shift, 256 entries) and the
-//! 5-sensor curvature (1 m, 128 entries) store every frame from 7.9 m/s up; the 3-sensor
-//! curvature (2 m, 128 entries) from 15.9 m/s up. The upper limit is
-//! [`crate::Config::speed_max_m_s`].
+//! [`ShiftLines`] holds one ring of `N` distances with two value arrays: the long line
+//! (`N` entries, kurtosis, two spacings) and the short line (the newest `M` entries, curvature
+//! and curvature without pitch, one spacing). An entry is stored only if the vehicle has moved
+//! at least `min_step = max(ceil(long / (N - 2)), ceil(short / (M - 2)))` odometer counts since
+//! the previous one, so each line always spans its shift whatever the speed (down to
+//! standstill). When the vehicle covers at least `min_step` per frame every frame is stored;
+//! at constant speed with the shift a multiple of the step the lookup lands exactly on a
+//! stored sample and the road cancels exactly. At other speeds, and while accelerating, it
+//! cancels up to the cubic interpolation error `0.0234 dx^4 max|F''''|` (dx = step per
+//! frame, F the half's road terms). Below `min_step` per frame entries are spaced
+//! `min_step`..`2 min_step` apart and the line interpolates linearly (error
+//! `dx^2 / 8 max|F''|`).
+//!
+//! With [`crate::Processor`]'s sizes (N = 256, M = 128) at 1 kHz: 5 sensors (1 m spacing),
+//! every frame is stored from 7.94 m/s up; 3 sensors (2 m spacing, short line only) from
+//! 15.9 m/s up. The upper limit is [`crate::Config::speed_max_m_s`]; tested 5-30 m/s with
+//! acceleration up to 4 m/s^2 (tests/indicators.rs).
 #![forbid(unsafe_code)]
 
 use core::num::NonZeroU32;
 
-/// A heapless ring of `(distance, [value; W])` entries with a monotone read cursor.
-/// `N` must be a power of two. Values are Q14 indicator halves.
-#[derive(Clone, Debug)]
-pub struct ShiftLine<const N: usize, const W: usize> {
-    distance: [u32; N],
-    values: [[i32; W]; N],
-    /// Entries written since the last reset (absolute index of the next entry).
-    written: u32,
-    /// Absolute index of the entry at or before the last looked-up distance.
-    cursor: u32,
-    /// Smallest distance between stored entries, odometer counts.
-    min_step: u32,
-    /// Shift distance, odometer counts.
+/// Read position of one line: its shift and the absolute index of the entry at or before
+/// the last looked-up distance.
+#[derive(Clone, Copy, Debug)]
+struct Tap {
     shift: u32,
+    cursor: u32,
 }
 
-impl<const N: usize, const W: usize> ShiftLine<N, W> {
+/// One distance ring with a long (`N`, 1 value) and a short (`M`, 2 values) line.
+/// `N` and `M` are powers of two, `M <= N`. Values are Q14 indicator halves.
+#[derive(Clone, Debug)]
+pub struct ShiftLines<const N: usize, const M: usize> {
+    distance: [u32; N],
+    long: [[i32; 1]; N],
+    short: [[i32; 2]; M],
+    /// Entries written since the last reset (absolute index of the next entry).
+    written: u32,
+    min_step: u32,
+    long_tap: Tap,
+    short_tap: Tap,
+}
+
+impl<const N: usize, const M: usize> ShiftLines<N, M> {
     const MASK: usize = {
-        assert!(N.is_power_of_two() && N >= 4 && N <= (1 << 20));
+        assert!(N.is_power_of_two() && M.is_power_of_two() && M >= 8 && M <= N && N <= (1 << 20));
         N - 1
     };
 
-    /// An empty line for a shift of `shift_counts` odometer counts (>= 1).
-    pub const fn new(shift_counts: u32) -> Self {
-        let spaces = (N - 2) as u32;
-        ShiftLine {
+    /// Empty lines for shifts of `short_shift` and `long_shift` odometer counts (0 = unused).
+    pub const fn new(short_shift: u32, long_shift: u32) -> Self {
+        let a = long_shift.div_ceil((N - 2) as u32);
+        let b = short_shift.div_ceil((M - 2) as u32);
+        let min_step = if a > b { a } else { b };
+        ShiftLines {
             distance: [0; N],
-            values: [[0; W]; N],
+            long: [[0; 1]; N],
+            short: [[0; 2]; M],
             written: 0,
-            cursor: 0,
-            min_step: shift_counts.div_ceil(spaces),
-            shift: shift_counts,
+            min_step: if min_step == 0 { 1 } else { min_step },
+            long_tap: Tap {
+                shift: long_shift,
+                cursor: 0,
+            },
+            short_tap: Tap {
+                shift: short_shift,
+                cursor: 0,
+            },
         }
     }
 
@@ -60,105 +82,127 @@ impl<const N: usize, const W: usize> ShiftLine<N, W> {
     /// Forgets every entry.
     pub fn reset(&mut self) {
         self.written = 0;
-        self.cursor = 0;
+        self.long_tap.cursor = 0;
+        self.short_tap.cursor = 0;
     }
 
-    /// Stores `values` at `distance` (odometer counts since restart, non-decreasing, wrapping) if the
-    /// vehicle moved at least `min_step` since the last stored entry. Returns whether stored.
-    pub fn push(&mut self, distance: u32, values: [i32; W]) -> bool {
+    /// True when the entry counter is close to its limit (> 49 days at 1 kHz): restart.
+    pub fn needs_restart(&self) -> bool {
+        self.written >= u32::MAX - 1
+    }
+
+    /// Stores the halves at `distance` (odometer counts since restart, non-decreasing,
+    /// wrapping) if the vehicle moved at least `min_step` since the last stored entry.
+    /// Returns whether it stored.
+    pub fn push(&mut self, distance: u32, short: [i32; 2], long: i32) -> bool {
         if self.written > 0 {
             let last = self.distance[(self.written.wrapping_sub(1) as usize) & Self::MASK];
             if distance.wrapping_sub(last) < self.min_step {
                 return false;
             }
         }
-        let i = (self.written as usize) & Self::MASK;
-        self.distance[i] = distance;
-        self.values[i] = values;
-        // 2^32 entries is > 49 days at 1 kHz; saturate rather than wrap (the processor
-        // restarts long before, see `needs_restart`).
+        let i = self.written as usize;
+        self.distance[i & Self::MASK] = distance;
+        self.long[i & Self::MASK] = [long];
+        self.short[i & (M - 1)] = short;
         self.written = self.written.saturating_add(1);
         true
     }
 
-    /// True when the entry counter is close to its limit: restart the line.
-    pub fn needs_restart(&self) -> bool {
-        self.written >= u32::MAX - 1
+    /// The short-line halves at `distance - short_shift`, or `None` while warming up.
+    pub fn lookup_short(&mut self, distance: u32) -> Option<[i32; 2]> {
+        lookup(
+            &self.distance,
+            self.written,
+            &self.short,
+            &mut self.short_tap,
+            distance,
+        )
     }
 
-    /// The stored halves interpolated at `distance - shift`, or `None` while the line does
-    /// not reach back that far (warming up).
-    pub fn lookup(&mut self, distance: u32) -> Option<[i32; W]> {
-        if self.written == 0 {
-            return None;
-        }
-        // Distances wrap mod 2^32; everything inside a window (< 2^30 counts) is compared by
-        // wrapping differences.
-        let target = distance.wrapping_sub(self.shift);
-        let after = |a: u32, b: u32| (a.wrapping_sub(b) as i32) > 0;
-        let oldest = self.written.saturating_sub(N as u32);
-        if self.cursor < oldest {
-            self.cursor = oldest;
-        }
-        let d = |k: u32| self.distance[(k as usize) & Self::MASK];
-        if after(d(self.cursor), target) {
-            return None;
-        }
-        while self.cursor + 1 < self.written && !after(d(self.cursor + 1), target) {
-            self.cursor += 1;
-        }
-        let lo = (self.cursor as usize) & Self::MASK;
-        let num = target.wrapping_sub(d(self.cursor));
-        if num == 0 {
-            return Some(self.values[lo]);
-        }
-        if self.cursor + 1 >= self.written {
-            // Target beyond the newest entry: cannot happen while shift >= min_step.
-            return None;
-        }
-        let c = self.cursor;
-        if c == oldest {
-            // The cubic needs the entry before; one more frame of warm-up.
-            return None;
-        }
-        let hi = ((c + 1) as usize) & Self::MASK;
-        let h1 = d(c + 1).wrapping_sub(d(c));
-        let mut den = h1;
-        let mut num = num;
-        // Weight in Q16: reduce num/den to 16 bits first so (num << 16) fits u32.
-        let excess = 16u32.saturating_sub(den.leading_zeros());
-        den >>= excess;
-        num >>= excess;
-        let w = NonZeroU32::new(den).map_or(0, |den| (num << 16) / den) as i32;
-        let mut out = [0i32; W];
-        // Cubic (4-point Lagrange) when the neighbours k-1, k+2 exist and the spacing is
-        // uniform to 0.1 % (constant speed or smooth acceleration); linear otherwise (start
-        // of the line, dropouts, decimated entries at low speed).
-        let tol = h1 >> 10;
-        let uniform = c + 2 < self.written
-            && h1.abs_diff(d(c).wrapping_sub(d(c - 1))) <= tol
-            && h1.abs_diff(d(c + 2).wrapping_sub(d(c + 1))) <= tol;
-        if uniform {
-            let lm = ((c - 1) as usize) & Self::MASK;
-            let lp = ((c + 2) as usize) & Self::MASK;
-            let l = cubic_weights(w);
-            for k in 0..W {
-                let acc = l[0] as i64 * self.values[lm][k] as i64
-                    + l[1] as i64 * self.values[lo][k] as i64
-                    + l[2] as i64 * self.values[hi][k] as i64
-                    + l[3] as i64 * self.values[lp][k] as i64;
-                let v = (acc + (1 << 15)) >> 16;
-                out[k] = v.clamp(i32::MIN as i64, i32::MAX as i64) as i32;
-            }
-        } else {
-            for k in 0..W {
-                let a = self.values[lo][k] as i64;
-                let b = self.values[hi][k] as i64;
-                out[k] = (a + (((b - a) * w as i64 + (1 << 15)) >> 16)) as i32;
-            }
-        }
-        Some(out)
+    /// The long-line half at `distance - long_shift`, or `None` while warming up.
+    pub fn lookup_long(&mut self, distance: u32) -> Option<i32> {
+        lookup(
+            &self.distance,
+            self.written,
+            &self.long,
+            &mut self.long_tap,
+            distance,
+        )
+        .map(|[v]| v)
     }
+}
+
+/// Interpolates `values` (the newest `L` entries of the ring) at `distance - tap.shift`.
+fn lookup<const N: usize, const L: usize, const W: usize>(
+    dist: &[u32; N],
+    written: u32,
+    values: &[[i32; W]; L],
+    tap: &mut Tap,
+    distance: u32,
+) -> Option<[i32; W]> {
+    if written == 0 {
+        return None;
+    }
+    // Distances wrap mod 2^32; inside a window (< 2^30 counts) compare wrapping differences.
+    let target = distance.wrapping_sub(tap.shift);
+    let after = |a: u32, b: u32| (a.wrapping_sub(b) as i32) > 0;
+    let d = |k: u32| dist[(k as usize) & (N - 1)];
+    let v = |k: u32| values[(k as usize) & (L - 1)];
+    let oldest = written.saturating_sub(L as u32);
+    if tap.cursor < oldest {
+        tap.cursor = oldest;
+    }
+    if after(d(tap.cursor), target) {
+        return None;
+    }
+    while tap.cursor + 1 < written && !after(d(tap.cursor + 1), target) {
+        tap.cursor += 1;
+    }
+    let c = tap.cursor;
+    let num = target.wrapping_sub(d(c));
+    if num == 0 {
+        return Some(v(c));
+    }
+    if c + 1 >= written || c == oldest {
+        // Target beyond the newest entry (cannot happen while shift >= min_step), or the
+        // cubic's entry before is missing: one more frame of warm-up.
+        return None;
+    }
+    let h1 = d(c + 1).wrapping_sub(d(c));
+    let mut den = h1;
+    let mut num = num;
+    // Weight in Q16: reduce num/den to 16 bits first so (num << 16) fits u32.
+    let excess = 16u32.saturating_sub(den.leading_zeros());
+    den >>= excess;
+    num >>= excess;
+    let w = NonZeroU32::new(den).map_or(0, |den| (num << 16) / den) as i32;
+    let (lo, hi) = (v(c), v(c + 1));
+    let mut out = [0i32; W];
+    // Cubic (4-point Lagrange) when the entries k-1 .. k+2 are uniformly spaced to 0.1 %
+    // (constant speed or smooth acceleration); linear otherwise (dropouts, decimated
+    // entries at low speed, the newest entry).
+    let tol = h1 >> 10;
+    let uniform = c + 2 < written
+        && h1.abs_diff(d(c).wrapping_sub(d(c - 1))) <= tol
+        && h1.abs_diff(d(c + 2).wrapping_sub(d(c + 1))) <= tol;
+    if uniform {
+        let (before, next) = (v(c - 1), v(c + 2));
+        let l = cubic_weights(w);
+        for k in 0..W {
+            let acc = l[0] as i64 * before[k] as i64
+                + l[1] as i64 * lo[k] as i64
+                + l[2] as i64 * hi[k] as i64
+                + l[3] as i64 * next[k] as i64;
+            out[k] = ((acc + (1 << 15)) >> 16).clamp(i32::MIN as i64, i32::MAX as i64) as i32;
+        }
+    } else {
+        for k in 0..W {
+            let (a, b) = (lo[k] as i64, hi[k] as i64);
+            out[k] = (a + (((b - a) * w as i64 + (1 << 15)) >> 16)) as i32;
+        }
+    }
+    Some(out)
 }
 
 /// Q16 weights of 4-point Lagrange interpolation at `t = w / 2^16` in [0, 1] between nodes
