@@ -109,3 +109,35 @@ pub fn encode(sensor_count: u32, frames: &[Frame]) -> std::vec::Vec<u8> {
     }
     v
 }
+
+/// Runs every frame of `golden` through a fresh [`crate::Processor`] with
+/// [`Golden::config`] and returns the output-stream hashes and the frame count (what the host
+/// tests, the QEMU firmware and the C example all compute).
+pub fn run_hashes(
+    golden: &Golden<'_>,
+) -> Result<(crate::hash::StreamHashes, u32), crate::ConfigError> {
+    let mut p = crate::Processor::new(&golden.config())?;
+    let mut hashes = crate::hash::StreamHashes::new();
+    let mut n = 0u32;
+    for frame in golden.frames() {
+        hashes.update(&p.push(&frame));
+        n = n.wrapping_add(1);
+    }
+    Ok((hashes, n))
+}
+
+/// The expected-hash text of a golden file (`frames N` then the
+/// [`crate::hash::StreamHashes::render`] lines), as committed in `tests/golden/NAME.hashes`
+/// and printed by the QEMU firmware (host only).
+#[cfg(feature = "host")]
+pub fn hash_text(bytes: &[u8]) -> Result<std::string::String, std::string::String> {
+    use std::format;
+    let g = Golden::parse(bytes).map_err(|e| format!("bad golden file: {e:?}"))?;
+    let (hashes, n) = run_hashes(&g).map_err(|e| format!("{e}"))?;
+    let mut buf = std::vec![0u8; crate::hash::STREAMS * 48];
+    let used = hashes.render(&mut buf);
+    Ok(format!(
+        "frames {n}\n{}",
+        std::string::String::from_utf8_lossy(&buf[..used])
+    ))
+}

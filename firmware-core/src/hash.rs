@@ -2,7 +2,7 @@
 //! firmware and the C example compute them the same way, so bit-exactness is one comparison.
 #![forbid(unsafe_code)]
 
-use crate::frame::{Indicator, Output};
+use crate::frame::Output;
 
 /// FNV-1a 64-bit offset basis.
 pub const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;

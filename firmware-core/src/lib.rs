@@ -56,6 +56,18 @@ pub use config::{Config, ConfigError, ConfigField};
 pub use frame::{status, Frame, FrameQueue, Indicator, Output, MAX_SENSORS};
 pub use processor::Processor;
 
+/// Bare-metal panic handler, required because the C staticlib is a final artefact. It is
+/// never reached: the release target build contains no panic path (no `core::panicking`
+/// symbol, checked by `cargo xtask test`). A Rust firmware with its own handler enables the
+/// `external-panic-handler` feature.
+#[cfg(all(target_os = "none", not(feature = "external-panic-handler")))]
+#[panic_handler]
+fn panic(_: &core::panic::PanicInfo) -> ! {
+    loop {
+        core::hint::spin_loop();
+    }
+}
+
 /// Fractional bits of the indicator format (Q14 sensor counts, see the crate docs).
 pub const INDICATOR_FRAC_BITS: u32 = 14;
 /// Largest magnitude an indicator or a stored half may have, in whole sensor counts

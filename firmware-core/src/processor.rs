@@ -2,9 +2,11 @@
 //! indicators -> Butterworth (fixed and f32) -> [`Output`].
 #![forbid(unsafe_code)]
 
-use crate::butterworth::{coefficients, FixedCascade, FloatCascade};
+use crate::butterworth::{
+    coefficients, FixedCascade, FloatCascade, SectionFixed, SectionFloat, SECTIONS,
+};
 use crate::config::{Config, ConfigError, Derived, PITCH_SHIFT};
-use crate::frame::{status, Frame, Indicator, Output};
+use crate::frame::{status, Frame, Output};
 use crate::shift::ShiftLines;
 use crate::INDICATOR_FRAC_BITS;
 
@@ -26,6 +28,10 @@ pub struct Processor {
     last_odometer: u32,
     travelled: u32,
     lines: ShiftLines<KURTOSIS_LINE_ENTRIES, CURVATURE_LINE_ENTRIES>,
+    /// The shared coefficient tables (a reference, so the kernels load them with LDM instead
+    /// of materialising every constant).
+    fixed_table: &'static [SectionFixed; SECTIONS],
+    float_table: &'static [SectionFloat; SECTIONS],
     fixed: [FixedCascade; crate::frame::INDICATORS],
     float: [FloatCascade; crate::frame::INDICATORS],
     held: Output,
@@ -55,6 +61,8 @@ impl Processor {
                     0
                 },
             ),
+            fixed_table: &coefficients::SECTIONS_FIXED,
+            float_table: &coefficients::SECTIONS_FLOAT,
             fixed: [FixedCascade::new(); crate::frame::INDICATORS],
             float: [FloatCascade::new(); crate::frame::INDICATORS],
             held,
@@ -152,14 +160,14 @@ impl Processor {
         }
 
         // --- Butterworth ----------------------------------------------------------------
-        let mut out = self.held;
+        let out = &mut self.held;
         for i in 0..crate::frame::INDICATORS {
             if valid[i] {
-                let (y, clamped) = self.fixed[i].step(&coefficients::SECTIONS_FIXED, raw[i]);
+                let (y, clamped) = self.fixed[i].step(self.fixed_table, raw[i]);
                 sat |= clamped;
                 out.filtered_fixed_q14[i] = y;
                 out.filtered_float_m[i] =
-                    self.float[i].step(&coefficients::SECTIONS_FLOAT, raw[i] as f32 * self.lsb_f32);
+                    self.float[i].step(self.float_table, raw[i] as f32 * self.lsb_f32);
             }
         }
         if sat {
@@ -169,8 +177,7 @@ impl Processor {
         out.seq = frame.seq;
         out.travelled_counts = distance;
         out.status = flags;
-        self.held = out;
-        out
+        *out
     }
 
     fn frame_valid(&self, frame: &Frame) -> bool {

@@ -134,6 +134,7 @@ impl<const N: usize, const M: usize> ShiftLines<N, M> {
 }
 
 /// Interpolates `values` (the newest `L` entries of the ring) at `distance - tap.shift`.
+#[cfg_attr(feature = "bench-symbols", inline(never))]
 fn lookup<const N: usize, const L: usize, const W: usize>(
     dist: &[u32; N],
     written: u32,
@@ -194,7 +195,11 @@ fn lookup<const N: usize, const L: usize, const W: usize>(
                 + l[1] as i64 * lo[k] as i64
                 + l[2] as i64 * hi[k] as i64
                 + l[3] as i64 * next[k] as i64;
-            out[k] = ((acc + (1 << 15)) >> 16).clamp(i32::MIN as i64, i32::MAX as i64) as i32;
+            let v = (acc + (1 << 15)) >> 16;
+            out[k] = v as i32;
+            if out[k] as i64 != v {
+                out[k] = if v > 0 { i32::MAX } else { i32::MIN };
+            }
         }
     } else {
         for k in 0..W {
@@ -205,20 +210,23 @@ fn lookup<const N: usize, const L: usize, const W: usize>(
     Some(out)
 }
 
+#[cfg_attr(feature = "bench-symbols", inline(never))]
 /// Q16 weights of 4-point Lagrange interpolation at `t = w / 2^16` in [0, 1] between nodes
 /// -1, 0, 1, 2: `-t(t-1)(t-2)/6, (t+1)(t-1)(t-2)/2, -(t+1)t(t-2)/2, (t+1)t(t-1)/6`. The
 /// third is `1 - (the others)` so they sum to exactly 2^16.
 fn cubic_weights(w: i32) -> [i32; 4] {
-    const ONE: i64 = 1 << 16;
-    let t = w as i64;
-    let tm1 = t - ONE;
-    let tm2 = t - 2 * ONE;
-    let tp1 = t + ONE;
-    let t_tm1 = (t * tm1) >> 16;
-    let lm = (-((t_tm1 * tm2) >> 16) / 6) as i32;
-    let l0 = ((((tp1 * tm1) >> 16) * tm2 >> 16) / 2) as i32;
-    let l2 = (((t_tm1 * tp1) >> 16) / 6) as i32;
-    let l1 = (ONE as i32) - lm - l0 - l2;
+    const ONE: i32 = 1 << 16;
+    // 32 x 32 -> 64 products shifted back to 32 bits (SMULL on Cortex-M4); every
+    // intermediate is below 2^18 in magnitude.
+    let mul = |a: i32, b: i32, shift: u32| ((a as i64 * b as i64) >> shift) as i32;
+    let (t, tm1, tm2, tp1) = (w, w - ONE, w - 2 * ONE, w + ONE);
+    let t_tm1 = mul(t, tm1, 16);
+    // x / 6 as (x * 43691) >> 18 (floor): no division in the per-frame path. The weights
+    // need not be exact, only deterministic and summing to 1.
+    let lm = mul(-mul(t_tm1, tm2, 16), 43691, 18);
+    let l0 = mul(mul(tp1, tm1, 16), tm2, 17);
+    let l2 = mul(mul(t_tm1, tp1, 16), 43691, 18);
+    let l1 = ONE - lm - l0 - l2;
     [lm, l0, l1, l2]
 }
 

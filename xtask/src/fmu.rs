@@ -10,6 +10,7 @@
 //! fmpy's copy of the standard `fmi2Functions.h` and linked with the packaged binary).
 use crate::util::{self, Result};
 use fmu::fmi::model_description::{self, MODEL_IDENTIFIER};
+use fmu::fmi::variables::{Causality, VarType, VARIABLES};
 use std::fs;
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
@@ -143,8 +144,8 @@ fn extract(fmu: &Path, member: &str, dest: &Path) -> Result {
 }
 
 /// The C importer test: compile `tests/c/fmi/crossing.c` against fmpy's standard headers, link
-/// the packaged binary, run it.
-fn c_test(python: &Path, fmu: &Path) -> Result {
+/// the packaged binary; returns the executable.
+fn build_c_test(python: &Path, fmu: &Path) -> Result<PathBuf> {
     let headers = output(Command::new(python).args([
         "-c",
         "import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), 'c-code'))",
@@ -157,11 +158,35 @@ fn c_test(python: &Path, fmu: &Path) -> Result {
         &format!("binaries/linux64/{so_name}"),
         &dir.join(&so_name),
     )?;
+    // Value references for the C program, from the variable table (vr = index).
+    let names: String = VARIABLES
+        .iter()
+        .map(|v| format!("\"{}\",\n", v.name))
+        .collect();
+    fs::write(dir.join("variable_names.h"), names).map_err(|e| e.to_string())?;
+    let refs = |ty: VarType| -> String {
+        VARIABLES
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| v.causality() == Causality::Output && v.var_type() == ty)
+            .map(|(i, _)| i.to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let output_refs = format!(
+        "static const fmi2ValueReference real_outputs[] = {{{}}};\n\
+         static const fmi2ValueReference int_outputs[] = {{{}}};\n",
+        refs(VarType::Real),
+        refs(VarType::Integer)
+    );
+    fs::write(dir.join("output_refs.h"), output_refs).map_err(|e| e.to_string())?;
     let exe = dir.join("crossing");
     util::run(
         Command::new("gcc")
             .args(["-std=c99", "-O1", "-Wall", "-Wextra", "-Werror", "-I"])
             .arg(&headers)
+            .arg("-I")
+            .arg(&dir)
             .arg(util::root().join("tests/c/fmi/crossing.c"))
             .arg("-o")
             .arg(&exe)
@@ -171,7 +196,7 @@ fn c_test(python: &Path, fmu: &Path) -> Result {
             .arg("-Wl,-rpath,$ORIGIN")
             .arg("-lm"),
     )?;
-    util::run(Command::new(&exe).arg(model_description::guid()))
+    Ok(exe)
 }
 
 /// fmpy (pytest in a venv) and C-header tests against the packaged FMU.
@@ -184,6 +209,8 @@ pub fn importer_tests() -> Result {
         ));
     }
     let python = venv()?;
+    let crossing = build_c_test(&python, &fmu)?;
+    util::run(Command::new(&crossing).arg(model_description::guid()))?;
     // `tsd simulate` is the reference the fmpy results must match bit for bit.
     util::cargo(&[
         "build",
@@ -206,11 +233,12 @@ pub fn importer_tests() -> Result {
                 "tests/python",
             ])
             .env("TSD_FMU", &fmu)
-            .env("TSD_BIN", &tsd),
+            .env("TSD_BIN", &tsd)
+            .env("TSD_C_CROSSING", &crossing),
     )?;
     let timing = util::root().join("target/fmu/fmpy-timing.txt");
     if let Ok(t) = fs::read_to_string(&timing) {
         eprint!("{t}");
     }
-    c_test(&python, &fmu)
+    Ok(())
 }

@@ -4,11 +4,13 @@
 //! - `cargo xtask qemu`     run firmware-core's golden vectors on emulated Cortex-M4F and M7
 //! - `cargo xtask paper …`  package the FMU, then run `tsd paper …` on it (the main job)
 //! - `cargo xtask coeffs`   regenerate firmware-core's Butterworth table (issue 3)
+//! - `cargo xtask golden`   regenerate firmware-core's golden vectors under tests/golden (issue 3)
 //! - `cargo xtask test`     every test of the project (the README's test command)
 
 mod coeffs;
 mod firmware;
 mod fmu;
+mod golden;
 mod util;
 
 use std::process::ExitCode;
@@ -23,10 +25,11 @@ fn main() -> ExitCode {
         "fmu" => fmu::package().map(|_| ()),
         "qemu" => firmware::qemu(),
         "coeffs" => coeffs::run(rest),
+        "golden" => golden::run(rest),
         "paper" => paper(rest),
         "test" => test_all(),
         _ => {
-            eprintln!("usage: cargo xtask <fmu|qemu|coeffs [ORDER CUTOFF RATE]|paper [tsd paper options]|test>");
+            eprintln!("usage: cargo xtask <fmu|qemu|coeffs [ORDER CUTOFF RATE]|golden|paper [tsd paper options]|test>");
             return ExitCode::from(2);
         }
     };

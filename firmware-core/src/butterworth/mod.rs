@@ -80,11 +80,10 @@ impl FixedCascade {
     ///
     /// Overflow-free: with |a1| < 2, |a2| < 1 and |b0| + |b1| + |b2| < 1 (true for any
     /// unity-DC-gain low-pass section) the 64-bit accumulator stays below 2^63.
-    #[inline]
+    #[cfg_attr(feature = "bench-symbols", inline(never))]
+    #[cfg_attr(not(feature = "bench-symbols"), inline)]
     pub fn step(&mut self, sections: &[SectionFixed; SECTIONS], x: i32) -> (i32, bool) {
-        let mut x0 = x as i64;
-        let mut x1 = self.x[0] as i64;
-        let mut x2 = self.x[1] as i64;
+        let (mut x0, mut x1, mut x2) = (x, self.x[0], self.x[1]);
         self.x = [x, self.x[0]];
         let mut clamped = false;
         for ((c, y), r) in sections
@@ -92,27 +91,43 @@ impl FixedCascade {
             .zip(self.y.iter_mut())
             .zip(self.residue.iter_mut())
         {
+            // 32 x 32 -> 64 multiply-accumulates (SMLAL on Cortex-M4).
+            let mac = |coef: I2F30, v: i32| coef.to_bits() as i64 * v as i64;
             let acc = *r as i64
-                + c.b[0].to_bits() as i64 * x0
-                + c.b[1].to_bits() as i64 * x1
-                + c.b[2].to_bits() as i64 * x2
-                + c.a[0].to_bits() as i64 * y[0] as i64
-                + c.a[1].to_bits() as i64 * y[1] as i64;
+                + mac(c.b[0], x0)
+                + mac(c.b[1], x1)
+                + mac(c.b[2], x2)
+                + mac(c.a[0], y[0])
+                + mac(c.a[1], y[1]);
             let q = acc >> COEFF_FRAC_BITS;
-            *r = (acc & ((1 << COEFF_FRAC_BITS) - 1)) as u32;
-            let out = q.clamp(i32::MIN as i64, i32::MAX as i64);
-            clamped |= out != q;
-            x1 = y[0] as i64;
-            x2 = y[1] as i64;
-            *y = [out as i32, y[0]];
+            *r = (acc as u32) & ((1 << COEFF_FRAC_BITS) - 1);
+            let mut out = q as i32;
+            if out as i64 != q {
+                out = saturate(q);
+                clamped = true;
+            }
+            x1 = y[0];
+            x2 = y[1];
+            *y = [out, y[0]];
             x0 = out;
         }
-        (x0 as i32, clamped)
+        (x0, clamped)
     }
 }
 
-/// f32 section outputs smaller than this (2^-100, 7.9e-31) are flushed to 0, so a zero input
-/// settles to exactly 0 instead of a limit cycle among denormals.
+/// `q` clamped to the i32 range (the rare overflow path).
+#[cold]
+#[inline(never)]
+fn saturate(q: i64) -> i32 {
+    if q > 0 {
+        i32::MAX
+    } else {
+        i32::MIN
+    }
+}
+
+/// With a zero input, an f32 cascade whose output falls below this (2^-100 m, 7.9e-31 m) is
+/// reset to exactly 0 instead of cycling among denormals.
 pub const FLUSH_BELOW: f32 = 7.888609e-31;
 
 /// State of one channel of the f32 cascade (like DF1: the cascade input history and each
@@ -135,7 +150,8 @@ impl FloatCascade {
     }
 
     /// Filters one sample through `sections`.
-    #[inline]
+    #[cfg_attr(feature = "bench-symbols", inline(never))]
+    #[cfg_attr(not(feature = "bench-symbols"), inline)]
     pub fn step(&mut self, sections: &[SectionFloat; SECTIONS], x: f32) -> f32 {
         let (mut x0, mut x1, mut x2) = (x, self.x[0], self.x[1]);
         self.x = [x, self.x[0]];
@@ -146,19 +162,20 @@ impl FloatCascade {
         {
             let u = c.b[0] * x0 + c.b[1] * x1 + c.b[2] * x2;
             let d = (u - c.k * y[0] + c.r * (y[0] - y[1])) + *e;
-            let mut out = y[0] + d;
+            let out = y[0] + d;
             // Fast2Sum: the exact rounding error of `y1 + d` (|d| <= |y1| in practice), fed
             // back next step so the integrator `y = y1 + d` has no dead band around DC.
             *e = d - (out - y[0]);
-            if out.abs() < FLUSH_BELOW {
-                // Below 1e-30 m: without this the recursion sits on a denormal limit cycle.
-                out = 0.0;
-                *e = 0.0;
-            }
             x1 = y[0];
             x2 = y[1];
             *y = [out, y[0]];
             x0 = out;
+        }
+        if x == 0.0 && x0.abs() < FLUSH_BELOW {
+            // Zero input and an output below 1e-30 m: without this the recursion would sit on
+            // a limit cycle among denormals instead of reaching exactly 0.
+            *self = FloatCascade::new();
+            return 0.0;
         }
         x0
     }
