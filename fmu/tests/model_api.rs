@@ -76,12 +76,13 @@ fn bridge_under_a_sensor_follows_the_shape_functions_between_nodes() {
 
 #[test]
 fn measured_snr_is_within_0_2_db_of_the_requested_value() {
+    // Full paper crossing (6201 samples: the variance estimate's standard error is 0.08 dB).
+    let clean = Simulation::run(Params::default()).unwrap();
     for snr in [75.0, 40.0, 10.0] {
-        let clean = Simulation::run(short(Params::default())).unwrap();
-        let noisy = Simulation::run(short(Params {
+        let noisy = Simulation::run(Params {
             noise: Noise::SnrDb(snr),
             ..Params::default()
-        }))
+        })
         .unwrap();
         let var = |v: &[f64]| {
             let m = v.iter().sum::<f64>() / v.len() as f64;

@@ -240,7 +240,7 @@ fn track_draw_follows_the_seed_and_stays_on_the_carpet() {
     use rand::SeedableRng;
     let mut counts = [0usize; 11];
     for seed in 0..400u64 {
-        let mut rng = rand_chacha::ChaCha20Rng::seed_from_u64(seed);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
         rng.set_stream(TRACK_STREAM);
         let k = fmu::model::road::draw_track(&mut rng, 11, 0.1, 0.2);
         if seed < 5 {

@@ -62,6 +62,36 @@ impl SymBanded {
             y[i] = acc;
         }
     }
+    /// `y = self * p + other * q` in one pass (same dimension).
+    pub fn mul2_into(&self, p: &[f64], other: &SymBanded, q: &[f64], y: &mut [f64]) {
+        let n = self.dim();
+        assert!(p.len() == n && q.len() == n && y.len() == n && other.dim() == n);
+        let (a, b) = (&self.lower, &other.lower);
+        // y_i = sum over the band; lower part from row i, upper part from rows i+1..i+3.
+        for i in 0..n {
+            let mut acc = a[i][0] * p[i] + b[i][0] * q[i];
+            if i >= B {
+                acc += a[i][1] * p[i - 1] + b[i][1] * q[i - 1];
+                acc += a[i][2] * p[i - 2] + b[i][2] * q[i - 2];
+                acc += a[i][3] * p[i - 3] + b[i][3] * q[i - 3];
+            } else {
+                for k in 1..=i {
+                    acc += a[i][k] * p[i - k] + b[i][k] * q[i - k];
+                }
+            }
+            if i + B < n {
+                acc += a[i + 1][1] * p[i + 1] + b[i + 1][1] * q[i + 1];
+                acc += a[i + 2][2] * p[i + 2] + b[i + 2][2] * q[i + 2];
+                acc += a[i + 3][3] * p[i + 3] + b[i + 3][3] * q[i + 3];
+            } else {
+                for k in 1..n - i {
+                    acc += a[i + k][k] * p[i + k] + b[i + k][k] * q[i + k];
+                }
+            }
+            y[i] = acc;
+        }
+    }
+
     /// Dense copy (tests and small problems).
     pub fn to_dense(&self) -> nalgebra::DMatrix<f64> {
         let n = self.dim();
@@ -102,6 +132,38 @@ pub struct BandedCholesky {
 }
 
 impl BandedCholesky {
+    /// Solves `A X = B` in place for three right-hand sides stored row by row (`b[i][c]`);
+    /// the three independent recurrences run interleaved.
+    pub fn solve3_in_place(&self, b: &mut [[f64; 3]]) {
+        let n = self.dim();
+        assert_eq!(b.len(), n);
+        let l = &self.l;
+        for i in 0..n {
+            let mut acc = b[i];
+            for k in 1..=B.min(i) {
+                let lik = l[i][k];
+                let prev = b[i - k];
+                for c in 0..3 {
+                    acc[c] -= lik * prev[c];
+                }
+            }
+            let d = self.inv_diag[i];
+            b[i] = [acc[0] * d, acc[1] * d, acc[2] * d];
+        }
+        for i in (0..n).rev() {
+            let mut acc = b[i];
+            for k in 1..=B.min(n - 1 - i) {
+                let lki = l[i + k][k];
+                let next = b[i + k];
+                for c in 0..3 {
+                    acc[c] -= lki * next[c];
+                }
+            }
+            let d = self.inv_diag[i];
+            b[i] = [acc[0] * d, acc[1] * d, acc[2] * d];
+        }
+    }
+
     pub fn dim(&self) -> usize {
         self.l.len()
     }

@@ -225,26 +225,22 @@ fn lowest_eigenvalues(
     let mut previous = vec![f64::INFINITY; count];
     let mut col = vec![0.0; n];
     let mut tmp = vec![0.0; n];
-    for _ in 0..200 {
-        // Y = K^-1 M X
+    for _ in 0..100 {
+        // Y = K^-1 M X; then K Y = M X exactly, so the Ritz stiffness is Y^T (M X) (no
+        // round-off from the stiff K).
         let mut y = DMatrix::<f64>::zeros(n, q);
+        let mut mx = DMatrix::<f64>::zeros(n, q);
+        let mut my = DMatrix::<f64>::zeros(n, q);
         for j in 0..q {
             col.copy_from_slice(x.column(j).as_slice());
             m.mul_into(&col, &mut tmp);
+            mx.column_mut(j).copy_from_slice(&tmp);
             factor.solve_in_place(&mut tmp);
             y.column_mut(j).copy_from_slice(&tmp);
+            m.mul_into(&tmp, &mut col);
+            my.column_mut(j).copy_from_slice(&col);
         }
-        // Rayleigh–Ritz on span(Y).
-        let mut ky = DMatrix::<f64>::zeros(n, q);
-        let mut my = DMatrix::<f64>::zeros(n, q);
-        for j in 0..q {
-            col.copy_from_slice(y.column(j).as_slice());
-            k.mul_into(&col, &mut tmp);
-            ky.column_mut(j).copy_from_slice(&tmp);
-            m.mul_into(&col, &mut tmp);
-            my.column_mut(j).copy_from_slice(&tmp);
-        }
-        let kr = y.transpose() * &ky;
+        let kr = y.transpose() * &mx;
         let mr = y.transpose() * &my;
         let mr = (&mr + mr.transpose()) * 0.5;
         let kr = (&kr + kr.transpose()) * 0.5;
@@ -273,7 +269,7 @@ fn lowest_eigenvalues(
         let converged = values
             .iter()
             .zip(&previous)
-            .all(|(v, p)| ((v - p) / v).abs() < 1e-13);
+            .all(|(v, p)| ((v - p) / v).abs() < 1e-12);
         previous = values;
         if converged {
             break;

@@ -58,9 +58,11 @@ pub struct Engine {
     nominal: Arc<StepFactor>,
     other: Option<Arc<StepFactor>>,
     // scratch
+    p: Vec<f64>,
+    q: Vec<f64>,
     rhs: Vec<f64>,
-    tmp: Vec<f64>,
-    z: [Vec<f64>; 2],
+    /// Columns: z0 = B⁻¹R_b, Z_1 = B⁻¹g_1, Z_2 = B⁻¹g_2.
+    work: Vec<[f64; 3]>,
 }
 
 impl Engine {
@@ -85,9 +87,10 @@ impl Engine {
             integrator,
             theta,
             other: None,
+            p: vec![0.0; n],
+            q: vec![0.0; n],
             rhs: vec![0.0; n],
-            tmp: vec![0.0; n],
-            z: [vec![0.0; n], vec![0.0; n]],
+            work: vec![[0.0; 3]; n],
         };
         e.nominal = Arc::new(e.factor(dt));
         e
@@ -128,18 +131,11 @@ impl Engine {
         }
     }
 
-    fn factor_for(&mut self, dt: f64) -> Arc<StepFactor> {
-        if dt == self.nominal.scheme.dt {
-            return self.nominal.clone();
+    /// Makes sure a factor for `dt` exists (the nominal one or the cached other one).
+    fn prepare(&mut self, dt: f64) {
+        if dt != self.nominal.scheme.dt && self.other.as_ref().is_none_or(|f| f.scheme.dt != dt) {
+            self.other = Some(Arc::new(self.factor(dt)));
         }
-        if let Some(f) = &self.other {
-            if f.scheme.dt == dt {
-                return f.clone();
-            }
-        }
-        let f = Arc::new(self.factor(dt));
-        self.other = Some(f.clone());
-        f
     }
 
     /// Wheel positions (m from the left support), front first, for the front axle at `x_front`.
@@ -163,9 +159,15 @@ impl Engine {
 
     /// Advances `s` by `dt` with the front axle at `x_front` at the step start moving at `speed`.
     pub fn step(&mut self, s: &mut DynState, x_front: f64, speed: f64, dt: f64, road: &Profile) {
-        let f = self.factor_for(dt);
+        self.prepare(dt);
+        let f: &StepFactor = if dt == self.nominal.scheme.dt {
+            &self.nominal
+        } else {
+            self.other.as_ref().expect("prepared")
+        };
         let sc = &f.scheme;
-        let xw = self.wheel_positions(x_front + speed * sc.tau);
+        let spacing = self.car.axle_offset[0] - self.car.axle_offset[1];
+        let xw = [x_front + speed * sc.tau, x_front + speed * sc.tau - spacing];
         let r = [road.height(xw[0]), road.height(xw[1])];
         let g: [PointMap; 2] = [self.beam.point(xw[0]), self.beam.point(xw[1])];
         let k = self.car.tyre_stiffness;
@@ -195,40 +197,36 @@ impl Engine {
         }
         s.beam_active = true;
 
-        // Beam right-hand side: M p + C q - Σ g_i (P_i + k_i r_i).
+        // Beam right-hand side M p + C q - Σ g_i (P_i + k_i r_i), and g_1, g_2 beside it.
         let n = self.beam.dofs();
         for i in 0..n {
             let (bu, bv, ba) = (s.beam_u[i], s.beam_v[i], s.beam_a[i]);
-            self.tmp[i] = sc.m[0] * bu + sc.m[1] * bv + sc.m[2] * ba;
-            self.z[0][i] = sc.c[0] * bu + sc.c[1] * bv + sc.c[2] * ba;
+            self.p[i] = sc.m[0] * bu + sc.m[1] * bv + sc.m[2] * ba;
+            self.q[i] = sc.c[0] * bu + sc.c[1] * bv + sc.c[2] * ba;
         }
-        self.beam.mass.mul_into(&self.tmp, &mut self.rhs);
-        self.beam_damping.mul_into(&self.z[0], &mut self.tmp);
-        for i in 0..n {
-            self.rhs[i] += self.tmp[i];
+        self.beam
+            .mass
+            .mul2_into(&self.p, &self.beam_damping, &self.q, &mut self.rhs);
+        for (w, &r0) in self.work.iter_mut().zip(&self.rhs) {
+            *w = [r0, 0.0, 0.0];
         }
         for i in 0..2 {
-            g[i].add_scaled_to(-(self.car.static_load[i] + k[i] * r[i]), &mut self.rhs);
-        }
-        f.beam.solve_in_place(&mut self.rhs); // z0
-        let mut p = [0.0; 2];
-        let mut gm = [[0.0; 2]; 2];
-        for i in 0..2 {
-            if on[i] {
-                let zi = &mut self.z[i];
-                zi.iter_mut().for_each(|x| *x = 0.0);
-                g[i].add_scaled_to(1.0, zi);
-                f.beam.solve_in_place(zi);
-                p[i] = g[i].dot(&self.rhs);
+            let load = -(self.car.static_load[i] + k[i] * r[i]);
+            for m in 0..4 {
+                let row = &mut self.work[g[i].dofs[m]];
+                row[0] += load * g[i].n[m];
+                row[1 + i] += g[i].n[m];
             }
         }
-        for i in 0..2 {
-            for j in 0..2 {
-                if on[i] && on[j] {
-                    gm[i][j] = g[i].dot(&self.z[j]);
-                }
-            }
-        }
+        f.beam.solve3_in_place(&mut self.work);
+        let col = |c: usize, gi: &PointMap| -> f64 {
+            (0..4).map(|m| gi.n[m] * self.work[gi.dofs[m]][c]).sum()
+        };
+        let p = [col(0, &g[0]), col(0, &g[1])];
+        let gm = [
+            [col(1, &g[0]), col(2, &g[0])],
+            [col(1, &g[1]), col(2, &g[1])],
+        ];
         let h = [
             [
                 f.vehicle_inv[(AXLE_DOF[0], AXLE_DOF[0])],
@@ -277,14 +275,8 @@ impl Engine {
                 xv[d],
             );
         }
-        for i in 0..n {
-            let mut x = self.rhs[i];
-            if on[0] {
-                x -= lambda[0] * self.z[0][i];
-            }
-            if on[1] {
-                x -= lambda[1] * self.z[1][i];
-            }
+        for (i, w) in self.work.iter().enumerate() {
+            let x = w[0] - lambda[0] * w[1] - lambda[1] * w[2];
             sc.update(&mut s.beam_u[i], &mut s.beam_v[i], &mut s.beam_a[i], x);
         }
     }

@@ -1,7 +1,7 @@
 //! Additive white Gaussian noise (paper eq. 12–13): `D_poll = D + E_noise N`,
 //! `SNR = 10 log10(var(D) / E_noise²)`, on every sensor reading and on the measured pitch.
 //!
-//! Each channel has its own ChaCha20 stream (seeded with `Params::seed`; stream 1 + k for
+//! Each channel has its own ChaCha8 stream (seeded with `Params::seed`; stream 1 + k for
 //! sensor k, stream 1 + MAX_SENSORS for the pitch, stream 0 being the track draw), so channels
 //! are independent and the record does not depend on thread count or on the other channels.
 //! With an SNR, var(D) is the population variance of that channel's noiseless record of the
@@ -9,7 +9,7 @@
 
 use super::sensors::MAX_SENSORS;
 use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha20Rng;
+use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 
 /// RNG stream of the track draw.
@@ -22,7 +22,7 @@ pub const PITCH_CHANNEL: usize = MAX_SENSORS;
 /// The noise generators and their standard deviations.
 #[derive(Clone, Debug, PartialEq)]
 pub struct NoiseChannels {
-    pub rngs: Vec<ChaCha20Rng>,
+    pub rngs: Vec<ChaCha8Rng>,
     /// E_noise per channel (m for sensors, rad for pitch); all 0 for no noise.
     pub sigma: [f64; CHANNELS],
     /// False for `Noise::None` (no draws at all).
@@ -33,7 +33,7 @@ impl NoiseChannels {
     pub fn new(seed: u64, sigma: [f64; CHANNELS], enabled: bool) -> Self {
         let rngs = (0..CHANNELS)
             .map(|c| {
-                let mut r = ChaCha20Rng::seed_from_u64(seed);
+                let mut r = ChaCha8Rng::seed_from_u64(seed);
                 r.set_stream(1 + c as u64);
                 r
             })

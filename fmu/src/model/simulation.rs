@@ -8,7 +8,7 @@ use super::params::{check_speed, Noise, ParamError, Params};
 use super::road::{self, Profile};
 use super::sensors::{counts, wrapping_counts, Outputs, MAX_SENSORS};
 use rand::SeedableRng;
-use rand_chacha::ChaCha20Rng;
+use rand_chacha::ChaCha8Rng;
 use std::fmt;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -105,7 +105,7 @@ impl Simulation {
         params.validate()?;
         let beam = Arc::new(Beam::new(&params)?);
         let car = HalfCar::new(&params);
-        let mut track_rng = ChaCha20Rng::seed_from_u64(params.seed);
+        let mut track_rng = ChaCha8Rng::seed_from_u64(params.seed);
         track_rng.set_stream(TRACK_STREAM);
         let (profile, track) = road::build(&params, &mut track_rng)?;
         let engine = Engine::new(beam, car, params.integrator, params.wilson_theta, params.dt);

@@ -4,12 +4,12 @@
 //! is `ρ(κ B) = κ B K1(κ B)`, κ = 2π n (K1: modified Bessel function of the second kind). At
 //! every frequency bin the tracks are the Cholesky-correlated combination
 //! `X_j = A(n) Σ_m L_jm(n) Z_m(n)` of independent unit random-phase spectra `Z_m` (stream `m` of
-//! ChaCha20 seeded with `road_seed`), `L L^T = R(n)`, `R_ij = ρ(κ |i - j| B)`. Each row of L is
+//! ChaCha8 seeded with `road_seed`), `L L^T = R(n)`, `R_ij = ρ(κ |i - j| B)`. Each row of L is
 //! normalised to unit length so every track has exactly the ISO PSD.
 
 use super::iso8608::{amplitude, ROAD_DX};
 use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha20Rng;
+use rand_chacha::ChaCha8Rng;
 use rustfft::{num_complex::Complex64, FftPlanner};
 
 /// What to generate.
@@ -74,16 +74,35 @@ pub fn bessel_k1(x: f64) -> f64 {
 }
 
 impl CarpetSpec {
+    /// Physical track index of Cholesky row `r` (centre-out order).
+    fn track_of_rank(&self, r: usize) -> usize {
+        let c = self.tracks / 2;
+        let step = r.div_ceil(2);
+        if r % 2 == 1 && c + step < self.tracks || c < step {
+            c + step
+        } else {
+            c - step
+        }
+    }
+
     /// Heights (m) of the tracks `which` (0-based), `samples` values each at `k * ROAD_DX` from
     /// the start of the carpet. Generating a subset gives the same tracks as generating all.
     pub fn generate(&self, which: &[usize]) -> Vec<Vec<f64>> {
         let n = self.samples;
         let half = n / 2;
-        let needed = which.iter().copied().max().map_or(0, |m| m + 1);
+        let order: Vec<usize> = (0..self.tracks).map(|r| self.track_of_rank(r)).collect();
+        let rank_of = |j: usize| {
+            order
+                .iter()
+                .position(|&t| t == j)
+                .expect("track on the carpet")
+        };
+        let ranks: Vec<usize> = which.iter().map(|&j| rank_of(j)).collect();
+        let needed = ranks.iter().copied().max().map_or(0, |m| m + 1);
         // Independent unit random-phase spectra Z_m(k), k = 1 .. half-1.
         let z: Vec<Vec<Complex64>> = (0..needed)
             .map(|m| {
-                let mut rng = ChaCha20Rng::seed_from_u64(self.seed);
+                let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
                 rng.set_stream(m as u64);
                 (0..half)
                     .map(|_| {
@@ -94,9 +113,16 @@ impl CarpetSpec {
                     .collect()
             })
             .collect();
+        // Transverse distance (in spacings) between the tracks of ranks r and s.
+        let max_distance = order[..needed]
+            .iter()
+            .flat_map(|&a| order[..needed].iter().map(move |&b| a.abs_diff(b)))
+            .max()
+            .unwrap_or(0);
         let mut spectra = vec![vec![Complex64::new(0.0, 0.0); n]; which.len()];
         let dn = 1.0 / (n as f64 * ROAD_DX);
-        let mut rho = vec![0.0; needed];
+        let mut rho = vec![0.0; max_distance + 1];
+        let mut corr = vec![0.0; needed * needed];
         let mut l = vec![0.0; needed * needed];
         for k in 1..half {
             let a = amplitude(self.gd_n0, k, n, ROAD_DX);
@@ -107,8 +133,13 @@ impl CarpetSpec {
             for (d, r) in rho.iter_mut().enumerate() {
                 *r = coherence(kappa * d as f64 * self.spacing);
             }
-            cholesky_toeplitz(&rho, &mut l);
-            for (w, &j) in which.iter().enumerate() {
+            for r in 0..needed {
+                for s in 0..needed {
+                    corr[r * needed + s] = rho[order[r].abs_diff(order[s])];
+                }
+            }
+            cholesky_rows(&corr, needed, &mut l);
+            for (w, &j) in ranks.iter().enumerate() {
                 let mut acc = Complex64::new(0.0, 0.0);
                 for m in 0..=j {
                     acc += z[m][k - 1] * l[j * needed + m];
@@ -127,14 +158,13 @@ impl CarpetSpec {
     }
 }
 
-/// Cholesky factor (row-major, `rho.len()`²) of the symmetric Toeplitz matrix `R_ij =
-/// rho[|i-j|]`, with non-positive pivots clamped to 0 (fully correlated tracks at long
-/// wavelengths) and every row normalised to unit length.
-fn cholesky_toeplitz(rho: &[f64], l: &mut [f64]) {
-    let m = rho.len();
+/// Cholesky factor (row-major, m²) of the correlation matrix `r` (m × m), with non-positive
+/// pivots clamped to 0 (fully correlated tracks at long wavelengths) and every row normalised
+/// to unit length.
+fn cholesky_rows(r: &[f64], m: usize, l: &mut [f64]) {
     for i in 0..m {
         for j in 0..=i {
-            let mut sum = rho[i - j];
+            let mut sum = r[i * m + j];
             for p in 0..j {
                 sum -= l[i * m + p] * l[j * m + p];
             }
@@ -205,5 +235,11 @@ mod tests {
         let all = spec.generate(&[0, 1, 2, 3, 4]);
         let two = spec.generate(&[3]);
         assert_eq!(all[3], two[0]);
+        // Centre-out order: centre, +1, -1, +2, -2.
+        let order: Vec<usize> = (0..5).map(|r| spec.track_of_rank(r)).collect();
+        assert_eq!(order, [2, 3, 1, 4, 0]);
+        let even = CarpetSpec { tracks: 4, ..spec };
+        let order: Vec<usize> = (0..4).map(|r| even.track_of_rank(r)).collect();
+        assert_eq!(order, [2, 3, 1, 0]);
     }
 }

@@ -55,7 +55,12 @@ impl Profile {
                 let u = (x - x0) / dx;
                 let fl = u.floor();
                 let frac = u - fl;
-                let i = (fl as i64).rem_euclid(n as i64) as usize;
+                let idx = fl as i64;
+                if idx >= 0 && idx + 1 < n as i64 {
+                    let i = idx as usize;
+                    return h[i] + frac * (h[i + 1] - h[i]);
+                }
+                let i = idx.rem_euclid(n as i64) as usize;
                 let j = if i + 1 == n { 0 } else { i + 1 };
                 h[i] + frac * (h[j] - h[i])
             }

@@ -32,14 +32,33 @@ pub fn moving_average(xs: &[f64], hs: &[f64], window: f64) -> Vec<f64> {
         .collect()
 }
 
-/// Moving average of a periodic profile sampled every `dx`.
+/// Moving average of a periodic profile sampled every `dx` (same integral as
+/// [`moving_average`], with O(1) segment lookup on the uniform grid).
 pub fn moving_average_periodic(dx: f64, hs: &[f64], window: f64) -> Vec<f64> {
     let n = hs.len();
-    let pad = ((0.5 * window / dx).ceil() as usize + 1).min(n);
-    let ext: Vec<f64> = (0..n + 2 * pad).map(|k| hs[(k + n - pad) % n]).collect();
-    let xs: Vec<f64> = (0..ext.len()).map(|k| k as f64 * dx).collect();
-    let avg = moving_average(&xs, &ext, window);
-    avg[pad..pad + n].to_vec()
+    if window <= 0.0 || n < 2 {
+        return hs.to_vec();
+    }
+    // Window half-width in samples: a / dx = w + f, 0 <= f < 1.
+    let u = 0.5 * window / dx;
+    let w = u.floor() as isize;
+    let f = u - w as f64;
+    let h = |k: isize| hs[k.rem_euclid(n as isize) as usize];
+    // ∫ of the linear interpolant over segment k from its start to t (0 <= t <= 1), per dx.
+    let partial = |k: isize, t: f64| t * h(k) + 0.5 * t * t * (h(k + 1) - h(k));
+    let trap = |k: isize| 0.5 * (h(k) + h(k + 1));
+    // Full segments between samples i - w and i + w, kept as a running sum.
+    let mut full: f64 = (-w..w).map(trap).sum();
+    let mut out = Vec::with_capacity(n);
+    for i in 0..n as isize {
+        if i > 0 {
+            full += trap(i - 1 + w) - trap(i - 1 - w);
+        }
+        let right = partial(i + w, f); // from i + w to i + w + f
+        let left = trap(i - w - 1) - partial(i - w - 1, 1.0 - f); // from i - w - f to i - w
+        out.push((full + right + left) * dx / window);
+    }
+    out
 }
 
 #[cfg(test)]
@@ -63,6 +82,14 @@ mod tests {
             .map(|k| (2.0 * std::f64::consts::PI * k as f64 * dx / lambda).cos())
             .collect();
         let avg = moving_average_periodic(dx, &h, 0.5);
+        // The periodic fast path equals the general one on the wrapped profile.
+        let pad = 40;
+        let ext: Vec<f64> = (0..n + 2 * pad).map(|k| h[(k + n - pad) % n]).collect();
+        let xs: Vec<f64> = (0..ext.len()).map(|k| k as f64 * dx).collect();
+        let general = moving_average(&xs, &ext, 0.5);
+        for i in 0..n {
+            assert!((avg[i] - general[i + pad]).abs() < 1e-12, "{i}");
+        }
         let arg = std::f64::consts::PI * 0.5 / lambda;
         let gain = arg.sin() / arg;
         assert!((avg[0] - gain).abs() < 2e-4, "{} vs {gain}", avg[0]);
