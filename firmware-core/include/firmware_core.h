@@ -58,6 +58,9 @@
 // A value was clamped to the full scale.
 #define TSD_SATURATED (1 << 6)
 
+// Number of hashed streams.
+#define TSD_STREAMS (1 + (3 * TSD_INDICATORS))
+
 // The [`Config`] field an error is about. `#[repr(C)]`: the C API returns `-(field + 1)`.
 typedef enum TsdConfigField {
   // [`Config::sensor_count`]
@@ -173,6 +176,14 @@ typedef struct TsdOutput {
   double odometer_resolution_m;
 } TsdOutput;
 
+// One hash per output stream: status (with seq and travelled counts), raw Q14 indicators,
+// fixed-point filtered (Q14) and f32 filtered (IEEE bits). `#[repr(C)]`: the C API's
+// `TsdStreamHashes`.
+typedef struct TsdStreamHashes {
+  // Hashes in [`STREAM_NAMES`] order.
+  uint64_t values[TSD_STREAMS];
+} TsdStreamHashes;
+
 
 
 
@@ -200,6 +211,16 @@ int32_t tsd_processor_init(struct TsdProcessor *processor, const struct TsdConfi
 int32_t tsd_processor_push(struct TsdProcessor *processor,
                            const struct TsdFrame *frame,
                            struct TsdOutput *out);
+
+// Empties `hashes` (FNV-1a offset basis in every stream).
+int32_t tsd_hashes_init(struct TsdStreamHashes *hashes);
+
+// Appends one output to the stream hashes (what the Rust tests and the QEMU firmware hash).
+int32_t tsd_hashes_update(struct TsdStreamHashes *hashes, const struct TsdOutput *out);
+
+// Writes the `stream=hash` lines (as `StreamHashes::render`) into `buf` (`len` bytes, not
+// NUL-terminated); returns the number of bytes written (0 for NULL).
+size_t tsd_hashes_render(const struct TsdStreamHashes *hashes, uint8_t *buf, size_t len);
 
 // NUL-terminated name of the config field behind an error code of `tsd_processor_init`
 // (`"sensor_spacing_m"`), or `""` for other codes.

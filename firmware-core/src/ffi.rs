@@ -9,6 +9,7 @@
 
 use crate::config::{Config, ConfigField};
 use crate::frame::{Frame, Output};
+use crate::hash::StreamHashes;
 use crate::processor::Processor;
 use core::ffi::c_char;
 use core::mem::{align_of, size_of};
@@ -98,6 +99,47 @@ pub extern "C" fn tsd_processor_push(
     let proc_ = unsafe { &mut *(p.storage.as_mut_ptr() as *mut Processor) };
     *out = proc_.push(frame);
     TSD_OK
+}
+
+/// Empties `hashes` (FNV-1a offset basis in every stream).
+#[no_mangle]
+pub extern "C" fn tsd_hashes_init(hashes: *mut StreamHashes) -> i32 {
+    // SAFETY: NULL or a valid pointer, per the API contract.
+    let Some(h) = (unsafe { hashes.as_mut() }) else {
+        return TSD_ERR_NULL;
+    };
+    *h = StreamHashes::new();
+    TSD_OK
+}
+
+/// Appends one output to the stream hashes (what the Rust tests and the QEMU firmware hash).
+#[no_mangle]
+pub extern "C" fn tsd_hashes_update(hashes: *mut StreamHashes, out: *const Output) -> i32 {
+    // SAFETY: NULL or valid pointers, per the API contract.
+    let (Some(h), Some(o)) = (unsafe { hashes.as_mut() }, unsafe { out.as_ref() }) else {
+        return TSD_ERR_NULL;
+    };
+    h.update(o);
+    TSD_OK
+}
+
+/// Writes the `stream=hash` lines (as `StreamHashes::render`) into `buf` (`len` bytes, not
+/// NUL-terminated); returns the number of bytes written (0 for NULL).
+#[no_mangle]
+pub extern "C" fn tsd_hashes_render(
+    hashes: *const StreamHashes,
+    buf: *mut u8,
+    len: usize,
+) -> usize {
+    // SAFETY: NULL or valid pointers; `buf` has `len` writable bytes, per the API contract.
+    let Some(h) = (unsafe { hashes.as_ref() }) else {
+        return 0;
+    };
+    if buf.is_null() {
+        return 0;
+    }
+    let out = unsafe { core::slice::from_raw_parts_mut(buf, len) };
+    h.render(out)
 }
 
 /// NUL-terminated name of the config field behind an error code of `tsd_processor_init`

@@ -2,7 +2,7 @@
 //! firmware and the C example compute them the same way, so bit-exactness is one comparison.
 #![forbid(unsafe_code)]
 
-use crate::frame::Output;
+use crate::frame::{Output, INDICATORS};
 
 /// FNV-1a 64-bit offset basis.
 pub const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
@@ -18,7 +18,7 @@ pub fn fnv1a(mut h: u64, bytes: &[u8]) -> u64 {
 }
 
 /// Number of hashed streams.
-pub const STREAMS: usize = 1 + 3 * crate::frame::INDICATORS;
+pub const STREAMS: usize = 1 + 3 * INDICATORS;
 
 /// Names of the streams, in [`StreamHashes::values`] order.
 pub const STREAM_NAMES: [&str; STREAMS] = [
@@ -35,7 +35,9 @@ pub const STREAM_NAMES: [&str; STREAMS] = [
 ];
 
 /// One hash per output stream: status (with seq and travelled counts), raw Q14 indicators,
-/// fixed-point filtered (Q14) and f32 filtered (IEEE bits).
+/// fixed-point filtered (Q14) and f32 filtered (IEEE bits). `#[repr(C)]`: the C API's
+/// `TsdStreamHashes`.
+#[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct StreamHashes {
     /// Hashes in [`STREAM_NAMES`] order.

@@ -1,12 +1,371 @@
-//! firmware-core target tasks (issue 3).
-use crate::util::Result;
+//! firmware-core target tasks (issue 3): the thumbv7em build checks and the QEMU runs.
+//!
+//! - [`target_checks`]: builds the C staticlib (`cargo rustc --crate-type staticlib`), the Rust
+//!   QEMU test firmware (firmware-core/qemu-test) and the C example (arm-none-eabi-gcc
+//!   `-ffp-contract=off`) for thumbv7em-none-eabihf, fails if any linked image contains a panic
+//!   path (`core::panicking` / `panic_bounds_check` symbols, arm-none-eabi-nm), prints
+//!   arm-none-eabi-size.
+//! - [`qemu`]: runs the Rust firmware and the C example on QEMU mps2-an386 (Cortex-M4F) and
+//!   mps2-an500 (Cortex-M7) and compares every output-stream hash with the host's
+//!   (`firmware_core::golden::hash_text` of tests/golden/*.bin); fails on any difference.
+//! - [`bench`] (`cargo xtask fw-bench`): instructions per frame with ../shared/tools/qemu-insn-count.
+use crate::util::{root, Result};
+use std::path::{Path, PathBuf};
+use std::process::Command;
 
-/// Cross-builds for thumbv7em-none-eabihf, checks the release artefact has no panic path.
-pub fn target_checks() -> Result {
+const TARGET: &str = "thumbv7em-none-eabihf";
+const MACHINES: [(&str, &str, &str); 2] = [
+    ("mps2-an386", "cortex-m4", "Cortex-M4F"),
+    ("mps2-an500", "cortex-m7", "Cortex-M7"),
+];
+const PANIC_SYMBOLS: [&str; 2] = ["core::panicking", "panic_bounds_check"];
+const GOLDEN: [&str; 2] = ["crossing5", "crossing3"];
+
+/// The artefacts of a target build.
+struct Images {
+    staticlib: PathBuf,
+    rust_firmware: PathBuf,
+    rust_bench: PathBuf,
+    c_example: PathBuf,
+}
+
+fn target_dir() -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root().join("target"))
+}
+
+fn cargo_bin() -> String {
+    std::env::var("CARGO").unwrap_or_else(|_| "cargo".into())
+}
+
+/// Fails with an install hint if a tool or the rustup target is missing.
+fn require_tools() -> Result {
+    for (tool, pkg) in [
+        ("qemu-system-arm", "qemu-system-arm"),
+        (
+            "arm-none-eabi-gcc",
+            "gcc-arm-none-eabi libnewlib-arm-none-eabi",
+        ),
+        ("arm-none-eabi-nm", "binutils-arm-none-eabi"),
+        ("arm-none-eabi-size", "binutils-arm-none-eabi"),
+    ] {
+        let found = Command::new(tool)
+            .arg("--version")
+            .output()
+            .map(|o| o.status.success())
+            .unwrap_or(false);
+        if !found {
+            return Err(format!(
+                "`{tool}` not found: install it with `sudo apt-get install {pkg}`"
+            ));
+        }
+    }
+    let targets = Command::new("rustup")
+        .args(["target", "list", "--installed"])
+        .output();
+    if let Ok(out) = targets {
+        if !String::from_utf8_lossy(&out.stdout)
+            .lines()
+            .any(|l| l.trim() == TARGET)
+        {
+            return Err(format!(
+                "rust target {TARGET} not installed: run `rustup target add {TARGET}`"
+            ));
+        }
+    }
     Ok(())
 }
 
-/// Runs the golden vectors on QEMU mps2-an386 (M4F) and mps2-an500 (M7).
+fn run_in(dir: &Path, cmd: &mut Command) -> Result {
+    cmd.current_dir(dir);
+    let status = cmd
+        .status()
+        .map_err(|e| format!("cannot start {cmd:?}: {e}"))?;
+    if status.success() {
+        Ok(())
+    } else {
+        Err(format!("{cmd:?} failed with {status}"))
+    }
+}
+
+fn build() -> Result<Images> {
+    require_tools()?;
+    let root = root();
+    let target = target_dir();
+    // 1. The C staticlib (firmware-core is rlib-only in its Cargo.toml).
+    run_in(
+        &root,
+        Command::new(cargo_bin()).args([
+            "rustc",
+            "-p",
+            "firmware-core",
+            "--release",
+            "--target",
+            TARGET,
+            "--crate-type",
+            "staticlib",
+        ]),
+    )?;
+    let staticlib = target.join(TARGET).join("release/libfirmware_core.a");
+    // 2. The Rust test firmware (its own workspace, own target dir).
+    let qemu_dir = root.join("firmware-core/qemu-test");
+    let qemu_target = target.join("qemu-test");
+    run_in(
+        &qemu_dir,
+        Command::new(cargo_bin())
+            .args(["build", "--release", "--bins"])
+            .env("CARGO_TARGET_DIR", &qemu_target),
+    )?;
+    let bins = qemu_target.join(TARGET).join("release");
+    // 3. The C example against the staticlib.
+    let c_dir = root.join("firmware-core/examples/c");
+    let c_example = target.join(TARGET).join("release/c_example.elf");
+    run_in(
+        &root,
+        Command::new("arm-none-eabi-gcc")
+            .args([
+                "-mcpu=cortex-m4",
+                "-mthumb",
+                "-mfloat-abi=hard",
+                "-mfpu=fpv4-sp-d16",
+                "-O2",
+            ])
+            .args([
+                "-ffp-contract=off",
+                "-ffreestanding",
+                "-nostdlib",
+                "-Wall",
+                "-Wextra",
+                "-Werror",
+            ])
+            .arg(format!(
+                "-I{}",
+                root.join("firmware-core/include").display()
+            ))
+            .arg(format!(
+                "-DGOLDEN_DIR={}",
+                root.join("tests/golden").display()
+            ))
+            .args(["-Wl,--gc-sections", "-Wl,-z,noexecstack", "-T"])
+            .arg(c_dir.join("link.ld"))
+            .arg("-o")
+            .arg(&c_example)
+            .args(["startup.c", "main.c", "golden.S"].map(|f| c_dir.join(f)))
+            .arg(&staticlib)
+            .arg("-lgcc"),
+    )?;
+    Ok(Images {
+        staticlib,
+        rust_firmware: bins.join("firmware-core-qemu-test"),
+        rust_bench: bins.join("bench"),
+        c_example,
+    })
+}
+
+fn tool_output(cmd: &mut Command) -> Result<String> {
+    let out = cmd
+        .output()
+        .map_err(|e| format!("cannot start {cmd:?}: {e}"))?;
+    if !out.status.success() {
+        return Err(format!(
+            "{cmd:?} failed: {}",
+            String::from_utf8_lossy(&out.stderr)
+        ));
+    }
+    Ok(String::from_utf8_lossy(&out.stdout).into_owned())
+}
+
+/// Thumb release builds; fails if a linked image has a panic path; prints sizes.
+pub fn target_checks() -> Result {
+    let img = build()?;
+    let mut bad = Vec::new();
+    for elf in [&img.rust_firmware, &img.rust_bench, &img.c_example] {
+        let syms = tool_output(Command::new("arm-none-eabi-nm").arg("-C").arg(elf))?;
+        for line in syms
+            .lines()
+            .filter(|l| PANIC_SYMBOLS.iter().any(|p| l.contains(p)))
+        {
+            bad.push(format!("{}: {line}", elf.display()));
+        }
+    }
+    // The staticlib's own object must define the C API.
+    let lib_syms = tool_output(Command::new("arm-none-eabi-nm").arg(&img.staticlib))?;
+    for f in [
+        "tsd_processor_init",
+        "tsd_processor_push",
+        "tsd_config_default",
+    ] {
+        if !lib_syms.lines().any(|l| l.ends_with(&format!(" T {f}"))) {
+            bad.push(format!("{}: {f} not exported", img.staticlib.display()));
+        }
+    }
+    print!(
+        "{}",
+        tool_output(Command::new("arm-none-eabi-size").args([
+            &img.rust_firmware,
+            &img.rust_bench,
+            &img.c_example
+        ]))?
+    );
+    // Flash of the processing alone: firmware_core's functions and the builtins they call, as
+    // linked into the C example.
+    let sized = tool_output(
+        Command::new("arm-none-eabi-nm")
+            .args(["-S", "-C", "--size-sort"])
+            .arg(&img.c_example),
+    )?;
+    let mut flash = 0u64;
+    for l in sized.lines() {
+        let f: Vec<&str> = l.split_whitespace().collect();
+        if f.len() >= 4 && matches!(f[2], "t" | "T" | "r" | "R") {
+            let name = f[3..].join(" ");
+            let ours = name.starts_with("firmware_core::")
+                || name.starts_with("tsd_")
+                || name.starts_with("compiler_builtins::")
+                || name.starts_with("__aeabi")
+                || name.starts_with("libm::")
+                || name.starts_with("fixed::");
+            if ours && !name.contains("golden") {
+                flash += u64::from_str_radix(f[1], 16).unwrap_or(0);
+            }
+        }
+    }
+    eprintln!("firmware-core flash in the C example (firmware_core + builtins + libm): {flash} B");
+    if bad.is_empty() {
+        eprintln!("target checks: no panic path in the thumbv7em release images");
+        Ok(())
+    } else {
+        Err(format!(
+            "panic path in the target build:\n{}",
+            bad.join("\n")
+        ))
+    }
+}
+
+fn run_qemu(elf: &Path, machine: &str, cpu: &str) -> Result<String> {
+    let out = Command::new("timeout")
+        .args([
+            "120",
+            "qemu-system-arm",
+            "-machine",
+            machine,
+            "-cpu",
+            cpu,
+            "-nographic",
+        ])
+        .args(["-semihosting-config", "enable=on,target=native", "-kernel"])
+        .arg(elf)
+        .output()
+        .map_err(|e| format!("cannot start qemu-system-arm: {e}"))?;
+    // Semihosting text may arrive on stdout or stderr depending on the call.
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    if !out.status.success() {
+        return Err(format!(
+            "{} on {machine} exited with {}:\n{text}",
+            elf.display(),
+            out.status
+        ));
+    }
+    Ok(text)
+}
+
+/// Splits firmware output into `(name, "frames N\n" + hash lines)` per golden vector.
+fn split_by_golden(text: &str) -> Vec<(String, String)> {
+    let mut v: Vec<(String, String)> = Vec::new();
+    for line in text.lines() {
+        if let Some(rest) = line.strip_prefix("golden ") {
+            let (name, frames) = rest.split_once(' ').unwrap_or((rest, ""));
+            v.push((name.to_string(), format!("{frames}\n")));
+        } else if let Some((_, body)) = v.last_mut() {
+            if line.contains('=') {
+                body.push_str(line);
+                body.push('\n');
+            }
+        }
+    }
+    v
+}
+
+/// Golden vectors on emulated M4F and M7 (Rust firmware and C example) vs the host hashes.
 pub fn qemu() -> Result {
+    let img = build()?;
+    let mut expected = Vec::new();
+    for name in GOLDEN {
+        let path = root().join(format!("tests/golden/{name}.bin"));
+        let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        expected.push((name.to_string(), firmware_core::golden::hash_text(&bytes)?));
+    }
+    let mut failures = Vec::new();
+    for (machine, cpu, label) in MACHINES {
+        for (what, elf) in [
+            ("Rust firmware", &img.rust_firmware),
+            ("C example", &img.c_example),
+        ] {
+            let got = split_by_golden(&run_qemu(elf, machine, cpu)?);
+            if got == expected {
+                eprintln!(
+                    "qemu {machine} ({label}), {what}: all {} streams x {} vectors match the host",
+                    firmware_core::hash::STREAMS,
+                    GOLDEN.len()
+                );
+            } else {
+                failures.push(format!(
+                    "{what} on {machine}: got {got:?}\nexpected {expected:?}"
+                ));
+            }
+        }
+    }
+    if failures.is_empty() {
+        Ok(())
+    } else {
+        Err(format!(
+            "output hashes differ from the host:\n{}",
+            failures.join("\n")
+        ))
+    }
+}
+
+/// `cargo xtask fw-bench`: instructions per frame on Cortex-M4F with qemu-insn-count
+/// (`QEMU_INSN_COUNT` or ../shared/tools/qemu-insn-count/count).
+pub fn bench() -> Result {
+    let img = build()?;
+    let tool = std::env::var_os("QEMU_INSN_COUNT")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root().join("../shared/tools/qemu-insn-count/count"));
+    if !tool.exists() {
+        return Err(format!(
+            "{} not found (set QEMU_INSN_COUNT)",
+            tool.display()
+        ));
+    }
+    let regex = "bench_push|firmware_core|compiler_builtins|__aeabi|libm";
+    let text = tool_output(Command::new(&tool).arg(&img.rust_bench).arg(regex))?;
+    let frames: u64 = text
+        .lines()
+        .find_map(|l| {
+            l.strip_prefix("bench frames ")
+                .and_then(|r| r.split_whitespace().next()?.parse().ok())
+        })
+        .ok_or_else(|| format!("no frame count in:\n{text}"))?;
+    let mut per_frame = 0u64;
+    for l in text.lines() {
+        let f: Vec<&str> = l.split_whitespace().collect();
+        if f.len() == 2 && !l.starts_with("total") {
+            if let Ok(n) = f[1].parse::<u64>() {
+                // Init-time code (config derivation, f64 helpers) runs once; include it anyway.
+                per_frame += n;
+            }
+        }
+    }
+    println!("{text}");
+    println!(
+        "instructions per frame (M4F, all symbols above / {frames} frames): {:.1}",
+        per_frame as f64 / frames as f64
+    );
     Ok(())
 }

@@ -5,6 +5,8 @@
 //! - `cargo xtask paper …`  package the FMU, then run `tsd paper …` on it (the main job)
 //! - `cargo xtask coeffs`   regenerate firmware-core's Butterworth table (issue 3)
 //! - `cargo xtask golden`   regenerate firmware-core's golden vectors under tests/golden (issue 3)
+//! - `cargo xtask fw-checks` firmware-core thumb builds: no panic path, sizes (issue 3)
+//! - `cargo xtask fw-bench`  firmware-core instructions per frame on Cortex-M4F (issue 3)
 //! - `cargo xtask test`     every test of the project (the README's test command)
 
 mod coeffs;
@@ -26,10 +28,12 @@ fn main() -> ExitCode {
         "qemu" => firmware::qemu(),
         "coeffs" => coeffs::run(rest),
         "golden" => golden::run(rest),
+        "fw-bench" => firmware::bench(),
+        "fw-checks" => firmware::target_checks(),
         "paper" => paper(rest),
         "test" => test_all(),
         _ => {
-            eprintln!("usage: cargo xtask <fmu|qemu|coeffs [ORDER CUTOFF RATE]|golden|paper [tsd paper options]|test>");
+            eprintln!("usage: cargo xtask <fmu|qemu|coeffs [ORDER CUTOFF RATE]|golden|fw-checks|fw-bench|paper [tsd paper options]|test>");
             return ExitCode::from(2);
         }
     };
