@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TsdBridge" guid="{5e5ec093-d980-4c6e-dda2-1f601432a1d9}" description="A Traffic Speed Deflectometer half-car crossing a simply supported, Sinha-cracked FE beam (drive-by damage detection with time-shifted curvature)" version="0.1.0" generationTool="tsd-bridge cargo xtask fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TsdBridge" guid="{3f982516-711c-d499-a23f-a8b9280e658c}" description="A Traffic Speed Deflectometer half-car crossing a simply supported, Sinha-cracked FE beam (drive-by damage detection with time-shifted curvature)" version="0.1.0" generationTool="tsd-bridge cargo xtask fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TsdBridge" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -192,15 +192,15 @@
       <Real start="0.5" unit="m"/>
     </ScalarVariable>
     <!-- index 35 -->
-    <ScalarVariable name="sensor_resolution" valueReference="34" description="Sensor resolution: readings are rounded to it; one count of h*_counts" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="sensor_resolution" valueReference="34" description="Sensor resolution: one count of h*_counts = round(h* / sensor_resolution)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.000001" unit="m"/>
     </ScalarVariable>
     <!-- index 36 -->
-    <ScalarVariable name="pitch_resolution" valueReference="35" description="Measured-pitch resolution, one count of pitch_counts" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pitch_resolution" valueReference="35" description="Measured-pitch resolution: one count of pitch_counts = round(pitch_measured / pitch_resolution)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.00000001" unit="rad"/>
     </ScalarVariable>
     <!-- index 37 -->
-    <ScalarVariable name="odometer_resolution" valueReference="36" description="Odometer resolution, one count of odometer_counts" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="odometer_resolution" valueReference="36" description="Odometer resolution: one count of odometer_counts" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.000001" unit="m"/>
     </ScalarVariable>
     <!-- index 38 -->
@@ -268,7 +268,7 @@
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 54 -->
-    <ScalarVariable name="h1" valueReference="53" description="Reading of sensor 1 (front), eq. 8-10, at the sensor resolution, with noise" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="h1" valueReference="53" description="Reading of sensor 1 (front): distance from the sensor to the surface under it (eq. 8-10), with noise" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 55 -->
@@ -328,35 +328,35 @@
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 69 -->
-    <ScalarVariable name="h1_counts" valueReference="68" description="Reading of sensor 1 in counts of sensor_resolution (what the firmware consumes)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="h1_counts" valueReference="68" description="round(h1 / sensor_resolution), saturating: what the firmware consumes" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
     <!-- index 70 -->
-    <ScalarVariable name="h2_counts" valueReference="69" description="Reading of sensor 2 in counts of sensor_resolution" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="h2_counts" valueReference="69" description="round(h2 / sensor_resolution)" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
     <!-- index 71 -->
-    <ScalarVariable name="h3_counts" valueReference="70" description="Reading of sensor 3 in counts of sensor_resolution" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="h3_counts" valueReference="70" description="round(h3 / sensor_resolution)" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
     <!-- index 72 -->
-    <ScalarVariable name="h4_counts" valueReference="71" description="Reading of sensor 4 in counts of sensor_resolution (not used when sensors = 3)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="h4_counts" valueReference="71" description="round(h4 / sensor_resolution) (not used when sensors = 3)" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
     <!-- index 73 -->
-    <ScalarVariable name="h5_counts" valueReference="72" description="Reading of sensor 5 in counts of sensor_resolution (not used when sensors = 3)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="h5_counts" valueReference="72" description="round(h5 / sensor_resolution) (not used when sensors = 3)" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
     <!-- index 74 -->
-    <ScalarVariable name="pitch_measured" valueReference="73" description="Measured pitch, at pitch_resolution, with noise" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="pitch_measured" valueReference="73" description="Measured pitch: pitch plus its measurement noise" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
     <!-- index 75 -->
-    <ScalarVariable name="pitch_counts" valueReference="74" description="Measured pitch in counts of pitch_resolution" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="pitch_counts" valueReference="74" description="round(pitch_measured / pitch_resolution), saturating" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
     <!-- index 76 -->
-    <ScalarVariable name="odometer_counts" valueReference="75" description="Distance travelled in counts of odometer_resolution" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="odometer_counts" valueReference="75" description="round((x_front - x_front(0)) / odometer_resolution), wrapping modulo 2^32" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
   </ModelVariables>
