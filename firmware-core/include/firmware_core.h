@@ -121,7 +121,7 @@ typedef struct TsdConfig {
   // Smallest valid sensor reading, m, in [0, reading_max_m).
   double reading_min_m;
   // Largest valid sensor reading, m (readings outside are "out of range"), at most
-  // `2^30` counts.
+  // `2^28` counts (so every sum of readings fits 32 bits).
   double reading_max_m;
   // Largest valid |measured pitch|, rad, in (0, 0.5], and `spacing * pitch_max` must stay
   // below the indicator full scale (2^17 counts).

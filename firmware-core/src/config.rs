@@ -32,7 +32,7 @@ pub struct Config {
     /// Smallest valid sensor reading, m, in [0, reading_max_m).
     pub reading_min_m: f64,
     /// Largest valid sensor reading, m (readings outside are "out of range"), at most
-    /// `2^30` counts.
+    /// `2^28` counts (so every sum of readings fits 32 bits).
     pub reading_max_m: f64,
     /// Largest valid |measured pitch|, rad, in (0, 0.5], and `spacing * pitch_max` must stay
     /// below the indicator full scale (2^17 counts).
@@ -125,11 +125,11 @@ impl Config {
         )?;
         let max_counts = (1u32 << 30) as f64;
         let reading_max = self.reading_max_m / self.sensor_resolution_m;
-        if !(reading_max >= 1.0 && reading_max <= max_counts) {
+        if !(reading_max >= 1.0 && reading_max <= (1u32 << 28) as f64) {
             return Err(ConfigError::new(
                 F::ReadingMax,
                 self.reading_max_m,
-                "must be in [1, 2^30] sensor counts (reading_max_m / sensor_resolution_m)",
+                "must be in [1, 2^28] sensor counts (reading_max_m / sensor_resolution_m)",
             ));
         }
         if !(self.reading_min_m >= 0.0 && self.reading_min_m < self.reading_max_m) {
@@ -193,15 +193,20 @@ impl Config {
                 "speed_max_m_s / sample_rate_hz * (max_gap_frames + 1) must be at most 2^30 odometer counts",
             ));
         }
-        // Pitch term of one half in Q14 counts = pitch_counts * multiplier >> PITCH_SHIFT.
-        let mult = self.sensor_spacing_m * self.pitch_resolution_rad / self.sensor_resolution_m
-            * (1u64 << (INDICATOR_FRAC_BITS + PITCH_SHIFT)) as f64;
-        // |pitch counts * multiplier| must stay far from i64 overflow.
-        if !(mult * (self.pitch_max_rad / self.pitch_resolution_rad) < (1u64 << 62) as f64) {
+        // Pitch term of one half in Q14 counts = (pitch_counts * multiplier) >> pitch_shift with
+        // the largest shift that keeps the multiplier below 2^31 (a 32 x 32 -> 64 multiply).
+        let ratio = self.sensor_spacing_m * self.pitch_resolution_rad / self.sensor_resolution_m;
+        let mut pitch_shift = 32u32;
+        let mut mult = ratio * (1u64 << (INDICATOR_FRAC_BITS + pitch_shift)) as f64;
+        while mult >= (1u64 << 31) as f64 - 1.0 && pitch_shift > 1 {
+            pitch_shift -= 1;
+            mult = ratio * (1u64 << (INDICATOR_FRAC_BITS + pitch_shift)) as f64;
+        }
+        if !(mult < (1u64 << 31) as f64 - 1.0) {
             return Err(ConfigError::new(
-                F::PitchMax,
-                self.pitch_max_rad,
-                "pitch_max_rad * sensor_spacing_m / sensor_resolution_m too large for the pitch term",
+                F::PitchResolution,
+                self.pitch_resolution_rad,
+                "sensor_spacing_m * pitch_resolution_rad / sensor_resolution_m must be below 2^15",
             ));
         }
         let shift = spacing_counts as u32;
@@ -212,7 +217,8 @@ impl Config {
             reading_min_counts: libm::ceil(self.reading_min_m / self.sensor_resolution_m) as i32,
             reading_max_counts: libm::floor(reading_max) as i32,
             pitch_max_counts: libm::floor(self.pitch_max_rad / self.pitch_resolution_rad) as i32,
-            pitch_multiplier: libm::round(mult) as i64,
+            pitch_multiplier: libm::round(mult) as i32,
+            pitch_shift,
             max_step_counts: step as u32,
             max_gap_frames: self.max_gap_frames,
             indicator_lsb_m: self.sensor_resolution_m / (1u32 << INDICATOR_FRAC_BITS) as f64,
@@ -227,9 +233,6 @@ impl Default for Config {
         Config::five_sensor()
     }
 }
-
-/// Right shift applied after multiplying pitch counts by [`Derived::pitch_multiplier`].
-pub const PITCH_SHIFT: u32 = 24;
 
 /// Integer constants derived from a valid [`Config`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -246,8 +249,10 @@ pub struct Derived {
     pub reading_max_counts: i32,
     /// Largest valid |pitch|, pitch counts.
     pub pitch_max_counts: i32,
-    /// `spacing * pitch_resolution / sensor_resolution * 2^(14 + PITCH_SHIFT)`, rounded.
-    pub pitch_multiplier: i64,
+    /// `spacing * pitch_resolution / sensor_resolution * 2^(14 + pitch_shift)`, rounded, < 2^31.
+    pub pitch_multiplier: i32,
+    /// Right shift after multiplying pitch counts by `pitch_multiplier` (1..=32).
+    pub pitch_shift: u32,
     /// Largest odometer step per elapsed frame, counts.
     pub max_step_counts: u32,
     /// See [`Config::max_gap_frames`].

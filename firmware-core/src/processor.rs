@@ -5,7 +5,7 @@
 use crate::butterworth::{
     coefficients, FixedCascade, FloatCascade, SectionFixed, SectionFloat, SECTIONS,
 };
-use crate::config::{Config, ConfigError, Derived, PITCH_SHIFT};
+use crate::config::{Config, ConfigError, Derived};
 use crate::frame::{status, Frame, Output};
 use crate::shift::ShiftLines;
 use crate::INDICATOR_FRAC_BITS;
@@ -118,30 +118,33 @@ impl Processor {
         let distance = self.travelled;
 
         // --- indicator halves (Q14 counts) ---------------------------------------------
-        let h = frame.h_counts.map(|v| v as i64);
-        let pitch_q14 = (frame.pitch_counts as i64 * self.d.pitch_multiplier
-            + (1 << (PITCH_SHIFT - 1)))
-            >> PITCH_SHIFT;
+        // Readings are validated to [0, 2^28] counts, so every combination below fits i32.
+        let h = frame.h_counts;
+        let pitch_q14 = ((frame.pitch_counts as i64 * self.d.pitch_multiplier as i64
+            + (1i64 << (self.d.pitch_shift - 1)))
+            >> self.d.pitch_shift) as i32;
         let mut sat = false;
-        let mut q14 = |v: i64| -> i32 {
-            let c = v.clamp(i32::MIN as i64, i32::MAX as i64);
-            sat |= c != v;
-            c as i32
+        let first = q14(h[0] - h[1], &mut sat);
+        let second = q14(h[1] - h[2], &mut sat);
+        let c_first = [first, sub_sat(first, pitch_q14, &mut sat)];
+        let c_second = [second, sub_sat(second, pitch_q14, &mut sat)];
+        // Slots 3, 4 are unchecked (and unused) in the 3-sensor layout.
+        let (k_first, k_second) = if self.d.five_sensors {
+            (
+                q14(h[0] - 2 * h[1] + h[2], &mut sat),
+                q14(h[2] - 2 * h[3] + h[4], &mut sat),
+            )
+        } else {
+            (0, 0)
         };
-        let first = (h[0] - h[1]) << INDICATOR_FRAC_BITS;
-        let second = (h[1] - h[2]) << INDICATOR_FRAC_BITS;
-        let c_first = [q14(first), q14(first - pitch_q14)];
-        let c_second = [q14(second), q14(second - pitch_q14)];
-        let k_first = q14((h[0] - 2 * h[1] + h[2]) << INDICATOR_FRAC_BITS);
-        let k_second = q14((h[2] - 2 * h[3] + h[4]) << INDICATOR_FRAC_BITS);
 
         let mut raw = self.held.raw_q14;
         let mut valid = [false; crate::frame::INDICATORS];
         self.lines.push(distance, c_first, k_first);
         match self.lines.lookup_short(distance) {
             Some(f) => {
-                raw[0] = q14(f[0] as i64 - c_second[0] as i64);
-                raw[1] = q14(f[1] as i64 - c_second[1] as i64);
+                raw[0] = sub_sat(f[0], c_second[0], &mut sat);
+                raw[1] = sub_sat(f[1], c_second[1], &mut sat);
                 valid[0] = true;
                 valid[1] = true;
                 flags |= status::CURVATURE_VALID;
@@ -151,7 +154,7 @@ impl Processor {
         if self.d.five_sensors {
             match self.lines.lookup_long(distance) {
                 Some(f) => {
-                    raw[2] = q14(f as i64 - k_second as i64);
+                    raw[2] = sub_sat(f, k_second, &mut sat);
                     valid[2] = true;
                     flags |= status::KURTOSIS_VALID;
                 }
@@ -198,5 +201,36 @@ impl Processor {
         self.held.raw_q14 = [0; crate::frame::INDICATORS];
         self.held.filtered_fixed_q14 = [0; crate::frame::INDICATORS];
         self.held.filtered_float_m = [0.0; crate::frame::INDICATORS];
+    }
+}
+
+/// Whole counts to Q14, clamped to the full scale (2^17 counts) with `sat` set.
+#[inline(always)]
+fn q14(v: i32, sat: &mut bool) -> i32 {
+    if v.unsigned_abs() < crate::INDICATOR_LIMIT_COUNTS as u32 {
+        v << INDICATOR_FRAC_BITS
+    } else {
+        *sat = true;
+        if v > 0 {
+            i32::MAX
+        } else {
+            i32::MIN
+        }
+    }
+}
+
+/// `a - b` clamped to the i32 range with `sat` set.
+#[inline(always)]
+fn sub_sat(a: i32, b: i32, sat: &mut bool) -> i32 {
+    match a.checked_sub(b) {
+        Some(v) => v,
+        None => {
+            *sat = true;
+            if b < 0 {
+                i32::MAX
+            } else {
+                i32::MIN
+            }
+        }
     }
 }
