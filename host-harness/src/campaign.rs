@@ -2,11 +2,12 @@
 //!
 //! A grid is conditions (sensor layout × speed × SNR) × runs × damage levels. The unit of work
 //! is a *group*: one run of one condition, i.e. one healthy **reference** crossing plus one
-//! crossing per damage level (a level of 0 is a second, independent healthy crossing: the
-//! noise floor). Every crossing draws its carpet track and noise from its own seed, derived
+//! crossing per non-zero damage level (a level of exactly 0 *is* the reference: its row has
+//! no comparison). Every crossing draws its carpet track and noise from its own seed, derived
 //! from the master seed, the run and the level only (common random numbers across
-//! conditions). Each crossing's filtered indicators are compared with its group's reference
-//! ([`crate::processing::compare`]): RMS over the bridge and the position of the peak.
+//! conditions). Each damaged crossing's filtered indicators are compared with its group's
+//! reference ([`crate::processing::compare`]): RMS over the bridge and the position of the
+//! peak.
 //!
 //! Determinism: a group's result depends on the grid and its index only. Workers (one FMU
 //! instance each) take groups from a shared counter and results are put back in index order,
@@ -102,8 +103,9 @@ impl Grid {
         self.conditions.len() * self.runs
     }
 
+    /// The reference plus one crossing per non-zero level.
     pub fn crossings_per_group(&self) -> usize {
-        self.damage.len() + 1
+        1 + self.damage.iter().filter(|&&d| d != 0.0).count()
     }
 
     /// (condition index, run) of a group.
@@ -120,7 +122,9 @@ impl Grid {
         p.speed = cond.speed;
         p.noise = cond.snr.map_or(Noise::None, Noise::SnrDb);
         p.damage = level.map_or(0.0, |l| self.damage[l]);
-        p.seed = crossing_seed(self.seed, run, level.map_or(0, |l| l + 1));
+        // A zero level is the reference crossing itself (slot 0).
+        let slot = level.map_or(0, |l| if self.damage[l] == 0.0 { 0 } else { l + 1 });
+        p.seed = crossing_seed(self.seed, run, slot);
         p
     }
 
@@ -157,12 +161,22 @@ fn compute_group(
     let mut traces = Vec::new();
     for level in 0..grid.damage.len() {
         let params = grid.crossing_params(group, Some(level));
-        let trace = processing::process_crossing(runner, &params, Channels::Firmware)?;
         let mut comparison = [None; 3];
-        for (slot, &ind) in comparison.iter_mut().zip(&INDICATORS) {
-            if trace.has(ind) {
-                *slot = Some(compare(&trace, &reference, ind, delay)?);
+        if grid.damage[level] == 0.0 {
+            if keep == Keep::Traces {
+                traces.push(reference.clone());
             }
+        } else {
+            let trace = processing::process_crossing(runner, &params, Channels::Firmware)?;
+            for (slot, &ind) in comparison.iter_mut().zip(&INDICATORS) {
+                if trace.has(ind) {
+                    *slot = Some(compare(&trace, &reference, ind, delay)?);
+                }
+            }
+            if keep == Keep::Traces {
+                traces.push(trace);
+            }
+            progress.inc(1);
         }
         rows.push(Row {
             index: group * grid.damage.len() + level,
@@ -174,10 +188,6 @@ fn compute_group(
             reference_seed: reference_params.seed,
             comparison,
         });
-        if keep == Keep::Traces {
-            traces.push(trace);
-        }
-        progress.inc(1);
     }
     Ok(GroupResult {
         group,
@@ -487,6 +497,12 @@ mod tests {
             (SensorLayout::Five, 15.0, Noise::None, 0.3)
         );
         assert_eq!(p.seed, crossing_seed(9, 1, 2));
+        // a zero level is the reference crossing
+        assert_eq!(
+            grid.crossing_params(5, Some(0)).seed,
+            grid.crossing_params(5, None).seed
+        );
+        assert_eq!(grid.crossings_per_group(), 2);
         // common random numbers: the same run and slot has the same seed in every condition
         assert_eq!(
             grid.crossing_params(1, None).seed,

@@ -139,13 +139,13 @@ pub struct MergeArgs {
 #[derive(Args, Debug, Clone, Default)]
 pub struct ModelArgs {
     /// Damage level: crack depth / beam depth, 0 = healthy.
-    #[arg(long, value_name = "RATIO", value_parser = parse_f64)]
+    #[arg(long, value_name = "RATIO", value_parser = parse_f64, allow_negative_numbers = true)]
     pub damage: Option<f64>,
     /// Crack position from the left support, m.
-    #[arg(long, value_name = "M", value_parser = parse_f64)]
+    #[arg(long, value_name = "M", value_parser = parse_f64, allow_negative_numbers = true)]
     pub crack_position: Option<f64>,
     /// Vehicle speed, m/s.
-    #[arg(long, value_name = "M/S", value_parser = parse_f64)]
+    #[arg(long, value_name = "M/S", value_parser = parse_f64, allow_negative_numbers = true)]
     pub speed: Option<f64>,
     /// Road: smooth, iso (ISO 8608 random carpet) or file:PATH (CSV x,elevation[,…]).
     #[arg(long, value_name = "KIND", value_parser = parse_road)]
@@ -154,7 +154,7 @@ pub struct ModelArgs {
     #[arg(long, value_name = "CLASS", value_parser = parse_road_class)]
     pub road_class: Option<RoadClass>,
     /// Tyre-patch moving-average length, m (0 disables).
-    #[arg(long, value_name = "M", value_parser = parse_f64)]
+    #[arg(long, value_name = "M", value_parser = parse_f64, allow_negative_numbers = true)]
     pub tyre_patch: Option<f64>,
     /// Seed of the crossing (track draw and noise).
     #[arg(long, value_name = "N", value_parser = parse_u64)]
@@ -169,10 +169,10 @@ pub struct ModelArgs {
     #[arg(long, value_name = "3|5", value_parser = parse_sensors)]
     pub sensors: Option<SensorLayout>,
     /// Measurement noise as a signal-to-noise ratio, dB (eq. 13).
-    #[arg(long, value_name = "DB", value_parser = parse_f64, conflicts_with = "noise_std")]
+    #[arg(long, value_name = "DB", value_parser = parse_f64, conflicts_with = "noise_std", allow_negative_numbers = true)]
     pub snr: Option<f64>,
     /// Measurement noise as an absolute standard deviation, m.
-    #[arg(long, value_name = "M", value_parser = parse_f64)]
+    #[arg(long, value_name = "M", value_parser = parse_f64, allow_negative_numbers = true)]
     pub noise_std: Option<f64>,
     /// Time integration: wilson (Wilson-theta, paper) or newmark (average acceleration).
     #[arg(long, value_name = "NAME", value_parser = parse_integrator)]
@@ -181,19 +181,19 @@ pub struct ModelArgs {
     #[arg(long, value_name = "N", value_parser = parse_count)]
     pub elements: Option<usize>,
     /// Time step, s (= sensor sampling interval).
-    #[arg(long, value_name = "S", value_parser = parse_f64)]
+    #[arg(long, value_name = "S", value_parser = parse_f64, allow_negative_numbers = true)]
     pub dt: Option<f64>,
     /// Distance of the front axle before the left support at t = 0, m.
-    #[arg(long, value_name = "M", value_parser = parse_f64)]
+    #[arg(long, value_name = "M", value_parser = parse_f64, allow_negative_numbers = true)]
     pub approach_length: Option<f64>,
     /// Extra time simulated after the rear axle leaves the bridge, s.
-    #[arg(long, value_name = "S", value_parser = parse_f64)]
+    #[arg(long, value_name = "S", value_parser = parse_f64, allow_negative_numbers = true)]
     pub extra_time: Option<f64>,
     /// Sensor resolution, m per count.
-    #[arg(long, value_name = "M", value_parser = parse_f64)]
+    #[arg(long, value_name = "M", value_parser = parse_f64, allow_negative_numbers = true)]
     pub sensor_resolution: Option<f64>,
     /// Standard deviation of the vehicle's transverse position, m.
-    #[arg(long, value_name = "M", value_parser = parse_f64)]
+    #[arg(long, value_name = "M", value_parser = parse_f64, allow_negative_numbers = true)]
     pub track_sigma: Option<f64>,
 }
 
@@ -378,12 +378,21 @@ fn parse_shard(s: &str) -> Result<Shard, String> {
 pub fn one_line(err: &clap::Error) -> String {
     use clap::error::{ContextKind, ContextValue};
     let rendered = err.render().to_string();
-    let mut line = rendered
-        .lines()
-        .find(|l| !l.trim().is_empty())
+    let mut lines = rendered.lines().skip_while(|l| l.trim().is_empty());
+    let mut line = lines
+        .next()
         .unwrap_or("error: invalid command line")
         .trim()
         .to_owned();
+    // "the following required arguments were not provided:" lists them on the next lines.
+    if line.ends_with(':') {
+        let listed: Vec<&str> = lines
+            .take_while(|l| !l.trim().is_empty())
+            .map(str::trim)
+            .collect();
+        line.push(' ');
+        line.push_str(&listed.join(", "));
+    }
     if let Some(ContextValue::Strings(valid)) = err.get(ContextKind::ValidValue) {
         line.push_str(&format!(" (allowed: {})", valid.join(", ")));
     }
@@ -451,6 +460,7 @@ mod tests {
             ),
             (vec!["campaign", "--shard", "0/4"], "K/N"),
             (vec!["simulate", "--dampage", "0.1"], "--dampage"),
+            (vec!["paper"], "--out <DIR>"),
         ] {
             let e = parse(&args).unwrap_err();
             let line = one_line(&e);

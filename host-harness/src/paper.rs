@@ -5,11 +5,13 @@
 //! - Sections 3–4 (Fig. 3–5, 7, 8): three sensors, no noise, the centre track of the carpet,
 //!   one crossing per damage level 0, 0.1 … 0.5.
 //! - Sections 4.1 and 5 (Fig. 10–15, Table 2): a Monte Carlo grid ([`crate::campaign`]) of
-//!   SNR 75 dB crossings on a track drawn per crossing, for the 3-sensor layout (curvature
-//!   without pitch) and the 5-sensor layout (kurtosis): per run a healthy reference and one
-//!   crossing per level. The first `--runs` (15) runs are the paper's repeated crossings
-//!   (Fig. 12, 15, the normal-assumption Table 2); all `--mc-runs` (1000) runs give the
-//!   empirical failure probabilities with confidence intervals.
+//!   SNR 75 dB crossings of the 5-sensor TSD on a track drawn per crossing: per run a healthy
+//!   reference and one crossing per damage level. One crossing gives both indicators: the
+//!   curvature without pitch (sensors A, B, C; measuring pitch "assumes a minimum of 5
+//!   sensors", section 4) and the kurtosis (A..E). The first `--runs` (15) runs are the
+//!   paper's repeated crossings (Fig. 12, 15, the normal-assumption Table 2); all
+//!   `--mc-runs` (1000) runs give the empirical failure probabilities with confidence
+//!   intervals.
 //!
 //! Everything is a function of `--seed`: the same seed gives the same report, figures and
 //! tables bit for bit, whatever the thread count.
@@ -87,18 +89,14 @@ impl Study {
         base.track = None;
         Grid {
             base,
-            conditions: vec![
-                Condition {
-                    sensors: SensorLayout::Three,
-                    speed: Params::default().speed,
-                    snr: Some(PAPER_SNR_DB),
-                },
-                Condition {
-                    sensors: SensorLayout::Five,
-                    speed: Params::default().speed,
-                    snr: Some(PAPER_SNR_DB),
-                },
-            ],
+            // Sections 4.1 and 5 on the 5-sensor TSD: measuring the pitch "assumes a minimum
+            // of 5 sensors" (section 4), and one crossing then gives both indicators
+            // (curvature on sensors A, B, C; kurtosis on A..E).
+            conditions: vec![Condition {
+                sensors: SensorLayout::Five,
+                speed: Params::default().speed,
+                snr: Some(PAPER_SNR_DB),
+            }],
             damage: LEVELS.to_vec(),
             runs: self.total_runs(),
             seed: self.seed,
@@ -129,13 +127,13 @@ pub const STUDIED: [Studied; 2] = [
     Studied {
         indicator: Indicator::CurvatureNoPitch,
         condition: 0,
-        title: "time-shifted curvature without pitch (3 sensors)",
+        title: "time-shifted curvature without pitch (sensors A, B, C)",
         key: "curvature_no_pitch",
     },
     Studied {
         indicator: Indicator::Kurtosis,
-        condition: 1,
-        title: "time-shifted kurtosis (5 sensors)",
+        condition: 0,
+        title: "time-shifted kurtosis (sensors A to E)",
         key: "kurtosis",
     },
 ];
@@ -150,13 +148,21 @@ pub struct Matrix {
     pub peak: Vec<Vec<f64>>,
 }
 
-fn matrix(grid: &Grid, results: &[GroupResult], s: &Studied) -> Matrix {
-    let slot = indicator_slot(s.indicator);
+fn matrix(
+    grid: &Grid,
+    results: &[GroupResult],
+    indicator: Indicator,
+    condition: usize,
+    runs: usize,
+    delay: usize,
+) -> Result<Matrix, HarnessError> {
+    let slot = indicator_slot(indicator);
     let mut rms = vec![vec![f64::NAN; grid.runs]; grid.damage.len()];
     let mut peak = rms.clone();
+    let mut healthy: Vec<&Trace> = Vec::new();
     for g in results {
         let (c, run) = grid.group_coordinates(g.group);
-        if c != s.condition {
+        if c != condition {
             continue;
         }
         for row in &g.rows {
@@ -165,8 +171,28 @@ fn matrix(grid: &Grid, results: &[GroupResult], s: &Studied) -> Matrix {
                 peak[row.level][run] = cmp.peak_x;
             }
         }
+        if run < runs {
+            if let Some((reference, _)) = &g.traces {
+                healthy.push(reference);
+            }
+        }
     }
-    Matrix { rms, peak }
+    // Level 0: the noise floor, healthy run r against healthy run r + 1 (paper runs only).
+    if let Some(zero) = grid.damage.iter().position(|&d| d == 0.0) {
+        if healthy.len() >= 2 {
+            for r in 0..healthy.len() {
+                let cmp = processing::compare(
+                    healthy[r],
+                    healthy[(r + 1) % healthy.len()],
+                    indicator,
+                    delay,
+                )?;
+                rms[zero][r] = cmp.rms;
+                peak[zero][r] = cmp.peak_x;
+            }
+        }
+    }
+    Ok(Matrix { rms, peak })
 }
 
 /// One row of Table 2.
@@ -187,7 +213,8 @@ pub struct TableRow {
 
 fn table_rows(s: &Studied, m: &Matrix, runs: usize) -> Vec<TableRow> {
     let mut rows = Vec::new();
-    for lower in 0..LEVELS.len() - 1 {
+    // Adjacent damaged levels (the healthy level has no Monte Carlo comparison).
+    for lower in 1..LEVELS.len() - 1 {
         let (lo, hi) = (&m.rms[lower], &m.rms[lower + 1]);
         let n = lo.len();
         // Pair run r of the lower level with run r + 1 of the higher one: different
@@ -287,10 +314,11 @@ fn level_name(d: f64) -> String {
     }
 }
 
-fn peak_position(series: &PlotSeries) -> f64 {
+fn peak_position(series: &PlotSeries, lo: f64, hi: f64) -> f64 {
     series
         .points
         .iter()
+        .filter(|(x, _)| (lo..=hi).contains(x))
         .fold((f64::NAN, -1.0), |(bx, by), &(x, y)| {
             if y.abs() > by {
                 (x, y.abs())
@@ -400,7 +428,7 @@ fn indicator_figure(
 
 fn rms_figure(stem: &str, title: &str, m: &Matrix, runs: usize) -> Figure {
     let mut panel = Panel::new(
-        &format!("{runs} runs per level; healthy = second healthy crossing (noise floor)"),
+        &format!("{runs} runs per level; healthy: run r against run r + 1 (noise floor)"),
         "run",
         "RMS of (damaged - healthy) filtered indicator (um)",
         1e6,
@@ -425,7 +453,7 @@ fn rms_figure(stem: &str, title: &str, m: &Matrix, runs: usize) -> Figure {
 pub struct Outcome {
     pub table: Vec<TableRow>,
     pub location: Vec<LocationRow>,
-    pub rms_summary: Vec<(String, f64, Vec<(f64, f64)>)>,
+    pub rms_summary: Vec<(String, Vec<(f64, f64)>)>,
     pub figures: Vec<Figure>,
     pub delay_samples: f64,
 }
@@ -556,12 +584,12 @@ pub fn compute(engine: &Engine, study: &Study) -> Result<Outcome, HarnessError> 
             .map(|(_, levels)| levels.clone())
             .unwrap_or_default()
     };
-    let (three, five) = (run0(0), run0(1));
-    if !three.is_empty() && !five.is_empty() {
+    let noisy = run0(0);
+    if !noisy.is_empty() {
         figures.push(indicator_figure(
             "fig10_curvature_noise_raw",
             "Fig. 10: time-shifted curvature without pitch, SNR 75 dB, random track, raw",
-            &three,
+            &noisy,
             Indicator::CurvatureNoPitch,
             Stage::Raw,
             delay,
@@ -569,7 +597,7 @@ pub fn compute(engine: &Engine, study: &Study) -> Result<Outcome, HarnessError> 
         figures.push(indicator_figure(
             "fig11_curvature_noise_filtered",
             "Fig. 11: the same after the Butterworth low-pass",
-            &three,
+            &noisy,
             Indicator::CurvatureNoPitch,
             Stage::Filtered,
             delay,
@@ -577,7 +605,7 @@ pub fn compute(engine: &Engine, study: &Study) -> Result<Outcome, HarnessError> 
         figures.push(indicator_figure(
             "fig14_kurtosis_filtered",
             "Fig. 14: time-shifted kurtosis (eq. 14), SNR 75 dB, random track, filtered",
-            &five,
+            &noisy,
             Indicator::Kurtosis,
             Stage::Filtered,
             delay,
@@ -587,7 +615,7 @@ pub fn compute(engine: &Engine, study: &Study) -> Result<Outcome, HarnessError> 
     let mut location = Vec::new();
     let mut rms_summary = Vec::new();
     for s in &STUDIED {
-        let m = matrix(&grid, &results, s);
+        let m = matrix(&grid, &results, s.indicator, s.condition, runs, delay)?;
         let fig = if s.indicator == Indicator::Kurtosis {
             15
         } else {
@@ -622,7 +650,11 @@ pub fn compute(engine: &Engine, study: &Study) -> Result<Outcome, HarnessError> 
                 indicator: s.key,
                 damage: d,
                 true_x: grid.base.crack_position,
-                mean_curve_peak: peak_position(curve),
+                mean_curve_peak: {
+                    let layout = grid.conditions[s.condition].sensors;
+                    let margin = processing::indicator_half_span(layout, s.indicator);
+                    peak_position(curve, margin, grid.base.span - margin)
+                },
                 median_peak_runs: median(&m.peak[level][..runs]),
                 median_peak_mc: median(&m.peak[level]),
                 iqr_mc: quartiles(&m.peak[level]),
@@ -636,10 +668,19 @@ pub fn compute(engine: &Engine, study: &Study) -> Result<Outcome, HarnessError> 
         });
         rms_summary.push((
             s.title.to_owned(),
-            0.0,
             m.rms.iter().map(|r| stats::mean_sd(&r[..runs])).collect(),
         ));
     }
+    // The curvature with pitch (Fig. 7's indicator) for contrast: pitch hides the damage.
+    let with_pitch = matrix(&grid, &results, Indicator::Curvature, 0, runs, delay)?;
+    rms_summary.push((
+        "time-shifted curvature with pitch (sensors A, B, C)".to_owned(),
+        with_pitch
+            .rms
+            .iter()
+            .map(|r| stats::mean_sd(&r[..runs]))
+            .collect(),
+    ));
     Ok(Outcome {
         table,
         location,
@@ -754,7 +795,10 @@ pub fn report(study: &Study, engine_desc: &str, o: &Outcome) -> String {
         "- Road: ISO 8608 carpet, Gd(n0) = {} m3 (the paper's class A), {} tracks {} m apart, \
          tyre patch {} m, carpet seed {}. Sections 3-4 use the centre track and no noise; \
          sections 4.1 and 5 draw the track per crossing (sigma {} m) and add noise at SNR \
-         {PAPER_SNR_DB} dB (eq. 12-13) to every reading and to the measured pitch.",
+         {PAPER_SNR_DB} dB (eq. 12-13) to every reading and to the measured pitch. Sections 3-4 \
+         use the 3-sensor TSD (A, B, C at +2, 0, -2 m); sections 4.1 and 5 the 5-sensor TSD \
+         (+2, +1, 0, -1, -2 m), whose curvature uses A, B, C (1 m spacing) and whose kurtosis \
+         uses A to E, so each crossing gives both indicators.",
         p.road_class.gd_n0(),
         p.carpet_tracks,
         p.carpet_spacing,
@@ -813,7 +857,7 @@ pub fn report(study: &Study, engine_desc: &str, o: &Outcome) -> String {
             .join(" | ")
     );
     let _ = writeln!(s, "|---|{}", "---|".repeat(LEVELS.len()));
-    for (name, _, ms) in &o.rms_summary {
+    for (name, ms) in &o.rms_summary {
         let cells: Vec<String> = ms
             .iter()
             .map(|(m, sd)| format!("{:.3} ± {:.3} um", m * 1e6, sd * 1e6))
@@ -871,9 +915,15 @@ pub fn report(study: &Study, engine_desc: &str, o: &Outcome) -> String {
     let _ = writeln!(
         s,
         "Estimated as the position where |damaged - healthy| filtered indicator peaks on the \
-         bridge (delay-compensated axis): from the mean difference curve of the first {} runs, \
-         the median of the per-run peaks of those runs, and the median and quartiles over \
-         all {} Monte Carlo runs. True crack position: {} m.\n",
+         bridge (delay-compensated axis), searched where the points the indicator compares \
+         all lie on the beam (0.5 m from the supports for the curvature on A, B, C, 1 m for \
+         the kurtosis): from the mean difference curve of the first {} runs, the median of \
+         the per-run peaks of those runs, and the median and quartiles over all {} Monte \
+         Carlo runs. True crack position: {} m. The difference has two parts: a local one \
+         where the compared points straddle the crack, and a global one, because the cracked \
+         beam is softer and its lower natural frequency shifts the phase of its vibration \
+         more and more as the crossing goes on. Where the global part dominates, the peak is \
+         found late on the bridge, not at the crack (see the location figures).\n",
         study.runs,
         study.total_runs(),
         p.crack_position

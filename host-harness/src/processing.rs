@@ -85,7 +85,9 @@ pub fn process_crossing(
 /// Low-frequency (DC) group delay of firmware-core's compiled-in Butterworth cascade, in
 /// samples: the first moment `sum(n h[n]) / sum(h[n])` of its impulse response, measured by
 /// running an impulse through the firmware's own f32 cascade (not a re-implementation).
-/// For the 9th-order 20 Hz filter at 1 kHz this is about 36 samples (0.72 m at 20 m/s).
+/// For the 9th-order 20 Hz filter at 1 kHz this is 45.77 samples (0.92 m at 20 m/s), the
+/// analytic `1 / (wc sin(pi / 2n))` of a Butterworth low-pass with the bilinear transform's
+/// prewarped `wc = 2 fs tan(pi fc / fs)` (tested).
 pub fn filter_group_delay_samples() -> f64 {
     let mut cascade = FloatCascade::new();
     let (mut moment, mut area) = (0.0f64, 0.0f64);
@@ -98,6 +100,55 @@ pub fn filter_group_delay_samples() -> f64 {
         area += y;
     }
     moment / area
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn group_delay_matches_the_butterworth_formula() {
+        // DC group delay of an order-n analog Butterworth: sum over poles of -Re(1/p) =
+        // 1 / (wc sin(pi / 2n)); the bilinear transform keeps it at DC (prewarped wc).
+        let (n, fc, fs) = (
+            coefficients::ORDER as f64,
+            coefficients::CUTOFF_HZ,
+            coefficients::SAMPLE_RATE_HZ,
+        );
+        let wc = 2.0 * fs * (std::f64::consts::PI * fc / fs).tan();
+        let expected = fs / (wc * (std::f64::consts::PI / (2.0 * n)).sin());
+        let measured = filter_group_delay_samples();
+        assert!(
+            (measured / expected - 1.0).abs() < 1e-4,
+            "{measured} vs {expected}"
+        );
+    }
+
+    #[test]
+    fn indicator_geometry_of_the_paper_layouts() {
+        // 3 sensors at +2, 0, -2: curvature compares the points under B and C (0 and -2).
+        assert_eq!(
+            indicator_offset(SensorLayout::Three, Indicator::Curvature),
+            -1.0
+        );
+        assert_eq!(
+            indicator_half_span(SensorLayout::Three, Indicator::Curvature),
+            1.0
+        );
+        // 5 sensors: curvature on A, B, C (B, C at +1, 0), kurtosis on C..E (0..-2).
+        assert_eq!(
+            indicator_offset(SensorLayout::Five, Indicator::CurvatureNoPitch),
+            0.5
+        );
+        assert_eq!(
+            indicator_offset(SensorLayout::Five, Indicator::Kurtosis),
+            -1.0
+        );
+        assert_eq!(
+            indicator_half_span(SensorLayout::Five, Indicator::Kurtosis),
+            1.0
+        );
+    }
 }
 
 /// Which firmware value of an indicator.
@@ -119,6 +170,18 @@ pub fn indicator_offset(layout: SensorLayout, indicator: Indicator) -> f64 {
     match indicator {
         Indicator::Curvature | Indicator::CurvatureNoPitch => 0.5 * (e[1] + e[2]),
         Indicator::Kurtosis => e[3.min(e.len() - 1)],
+    }
+}
+
+/// Half the length of road an indicator sample spans around its reference point, m: the
+/// compared points are `reference ± this` (B to C for the curvatures, C to E for the
+/// kurtosis). Near a support a sample whose span reaches off the bridge measures the
+/// support, not the beam.
+pub fn indicator_half_span(layout: SensorLayout, indicator: Indicator) -> f64 {
+    let e = layout.offsets();
+    match indicator {
+        Indicator::Curvature | Indicator::CurvatureNoPitch => 0.5 * (e[1] - e[2]),
+        Indicator::Kurtosis => e[2.min(e.len() - 1)] - e[3.min(e.len() - 1)],
     }
 }
 
@@ -179,7 +242,9 @@ impl Trace {
 pub struct Comparison {
     /// RMS over the bridge of (damaged − healthy) filtered indicator, m (Fig. 12 / 15).
     pub rms: f64,
-    /// Position where |damaged − healthy| peaks, m from the left support (damage location).
+    /// Position where |damaged − healthy| peaks, m from the left support (damage location),
+    /// searched where the indicator's whole span is on the bridge
+    /// ([`indicator_half_span`] from either support).
     pub peak_x: f64,
     /// Samples compared.
     pub samples: usize,
@@ -202,6 +267,7 @@ pub fn compare(
     let d = damaged.series(indicator, Stage::Filtered, delay_samples);
     let r = reference.series(indicator, Stage::Filtered, delay_samples);
     let span = damaged.params.span;
+    let margin = indicator_half_span(damaged.params.sensors, indicator);
     let mut diffs = Vec::with_capacity(d.x.len());
     let (mut peak, mut peak_x) = (-1.0f64, f64::NAN);
     // Valid flags depend only on the odometer, identical for both: indices line up, but
@@ -219,7 +285,7 @@ pub fn compare(
             continue;
         }
         let diff = d.value[i] - r.value[j];
-        if diff.abs() > peak {
+        if diff.abs() > peak && (margin..=span - margin).contains(&x) {
             peak = diff.abs();
             peak_x = x;
         }

@@ -1,0 +1,358 @@
+//! End to end through the packaged FMU (built here if needed, see `fmu()`):
+//! - the FMU path's firmware indicators are bit-identical to firmware-core fed directly from
+//!   the in-process engine, and its model outputs to the engine's;
+//! - `tsd simulate` writes the same bytes through the FMU and in-process;
+//! - `tsd campaign`: shards merged equal the unsharded run, whatever the thread count;
+//! - `tsd paper --quick` writes every figure and the table, the same seed gives the same
+//!   results, and the physics comes out right (RMS grows with damage, kurtosis locates the
+//!   crack).
+//!
+//! All FMU tests live in this one test binary so the FMU is built once (`OnceLock`).
+use firmware_core::{Frame, Output, Processor};
+use fmu::model::{Noise, Params, RoadKind, SensorLayout, Simulation};
+use host_harness::engine::{Channels, Engine, EngineChoice};
+use host_harness::processing::{firmware_config, process_crossing};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::OnceLock;
+
+fn workspace() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("host-harness is in the workspace")
+        .to_path_buf()
+}
+
+/// The FMU under test: `$TSD_TEST_FMU` if set, else `cargo xtask fmu` is run (in its own
+/// target directory, so it cannot wait on the lock of the cargo running these tests) and
+/// `target/fmu/TsdBridge.fmu` is used. Rebuilding every time keeps the FMU in step with the
+/// sources; cargo makes it a no-op when nothing changed.
+fn fmu() -> &'static Path {
+    static FMU: OnceLock<PathBuf> = OnceLock::new();
+    FMU.get_or_init(|| {
+        if let Some(p) = std::env::var_os("TSD_TEST_FMU") {
+            return PathBuf::from(p);
+        }
+        let root = workspace();
+        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+        let status = Command::new(cargo)
+            .current_dir(&root)
+            .args(["run", "--quiet", "--release", "-p", "xtask", "--", "fmu"])
+            .env(
+                "CARGO_TARGET_DIR",
+                root.join("target").join("host-harness-tests"),
+            )
+            .status()
+            .expect("cargo runs");
+        assert!(status.success(), "cargo xtask fmu failed");
+        root.join("target").join("fmu").join("TsdBridge.fmu")
+    })
+}
+
+fn tsd(args: &[&str]) -> std::process::Output {
+    let out = Command::new(env!("CARGO_BIN_EXE_tsd"))
+        .args(args)
+        .output()
+        .expect("tsd runs");
+    assert!(
+        out.status.success(),
+        "tsd {args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+fn paper_crossing(damage: f64, sensors: SensorLayout, noise: Noise, seed: u64) -> Params {
+    Params {
+        damage,
+        sensors,
+        noise,
+        seed,
+        track: None,
+        ..Params::default()
+    }
+}
+
+/// The oracle: the model in-process, every sample fed straight to a firmware Processor.
+fn oracle(params: &Params) -> (Vec<fmu::model::Outputs>, Vec<Output>) {
+    let record = Simulation::run(params.clone()).expect("valid params");
+    let mut processor = Processor::new(&firmware_config(params)).expect("valid config");
+    let out = record
+        .iter()
+        .enumerate()
+        .map(|(k, o)| {
+            processor.push(&Frame {
+                seq: k as u32,
+                h_counts: o.h_counts,
+                pitch_counts: o.pitch_counts,
+                odometer_counts: o.odometer_counts,
+            })
+        })
+        .collect();
+    (record, out)
+}
+
+#[test]
+fn fmu_path_is_bit_identical_to_firmware_fed_from_the_engine() {
+    let engine = Engine::load(&EngineChoice::Fmu(fmu().to_path_buf())).unwrap();
+    let mut runner = engine.runner("bit-identity").unwrap();
+    let cases = [
+        paper_crossing(0.3, SensorLayout::Five, Noise::SnrDb(75.0), 11),
+        Params {
+            road: RoadKind::Smooth,
+            integrator: fmu::model::Integrator::Newmark,
+            ..paper_crossing(0.1, SensorLayout::Three, Noise::Std(2e-6), 12)
+        },
+        // the first case again: the runner's fmi2Reset really starts afresh
+        paper_crossing(0.3, SensorLayout::Five, Noise::SnrDb(75.0), 11),
+    ];
+    let mut first: Option<Vec<Output>> = None;
+    for params in &cases {
+        let trace = process_crossing(&mut runner, params, Channels::All).unwrap();
+        let (record, expected) = oracle(params);
+        assert_eq!(trace.outputs.len(), record.len());
+        assert_eq!(trace.outputs, record, "model outputs through the FMU");
+        assert_eq!(trace.firmware, expected, "firmware outputs");
+        let valid = expected
+            .iter()
+            .filter(|o| o.is_valid(firmware_core::Indicator::CurvatureNoPitch))
+            .count();
+        assert!(valid > record.len() * 9 / 10, "indicators valid: {valid}");
+        assert!(expected.iter().any(|o| o.filtered_fixed_q14[1] != 0));
+        if params.sensors == SensorLayout::Five {
+            match &first {
+                None => first = Some(trace.firmware.clone()),
+                Some(f) => assert_eq!(f, &trace.firmware, "same crossing after fmi2Reset"),
+            }
+        }
+    }
+}
+
+#[test]
+fn simulate_through_the_fmu_equals_in_process() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("fmu.csv"), dir.path().join("oracle.csv"));
+    let common = [
+        "--damage",
+        "0.2",
+        "--snr",
+        "75",
+        "--sensors",
+        "3",
+        "--seed",
+        "5",
+    ];
+    let fmu_arg = fmu().to_str().unwrap();
+    let mut args = vec!["simulate", "--fmu", fmu_arg, "--out", a.to_str().unwrap()];
+    args.extend(common);
+    tsd(&args);
+    let mut args = vec!["simulate", "--in-process", "--out", b.to_str().unwrap()];
+    args.extend(common);
+    tsd(&args);
+    let (fa, fb) = (std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+    assert_eq!(fa, fb);
+    let text = String::from_utf8(fa).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "t,x_front,bounce,pitch,axle1,axle2,force1,force2,w_mid,h1,h2,h3,road1,road2,road3,\
+         bridge1,bridge2,bridge3"
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    // (100 + 20 + 4) m at 20 m/s = 6.2 s at 1 ms, t = 0 included
+    assert_eq!(rows.len(), 6201);
+    assert_eq!(rows[0][1], -100.0);
+    assert!((rows[6200][0] - 6.2).abs() < 1e-12);
+    // the midspan deflection reaches about -2.8 mm (FACTS.md: -2.78 mm healthy, smooth road)
+    let w_min = rows.iter().map(|r| r[8]).fold(f64::INFINITY, f64::min);
+    assert!((-3.3e-3..-2.5e-3).contains(&w_min), "w_mid min {w_min}");
+}
+
+#[test]
+fn campaign_shards_merge_to_the_unsharded_run_whatever_the_threads() {
+    let dir = tempfile::tempdir().unwrap();
+    let fmu_arg = fmu().to_str().unwrap();
+    let grid = [
+        "campaign",
+        "--fmu",
+        fmu_arg,
+        "--runs",
+        "2",
+        "--damage",
+        "0,0.3",
+        "--snr",
+        "75,none",
+        "--sensors",
+        "3,5",
+        "--quiet",
+        "--seed",
+        "3",
+    ];
+    let run = |extra: &[&str], name: &str| -> PathBuf {
+        let path = dir.path().join(name);
+        let mut args = grid.to_vec();
+        args.extend(extra);
+        args.extend(["--out", path.to_str().unwrap()]);
+        tsd(&args);
+        path
+    };
+    let whole = std::fs::read_to_string(run(&["--threads", "2"], "whole.csv")).unwrap();
+    let single = std::fs::read_to_string(run(&["--threads", "1"], "single.csv")).unwrap();
+    assert_eq!(whole, single, "thread count changed the result");
+    let shards: Vec<PathBuf> = (1..=3)
+        .map(|k| run(&["--shard", &format!("{k}/3")], &format!("shard{k}.csv")))
+        .collect();
+    let merged = dir.path().join("merged.csv");
+    let mut args = vec!["merge", "--out", merged.to_str().unwrap()];
+    args.extend(shards.iter().map(|p| p.to_str().unwrap()));
+    tsd(&args);
+    assert_eq!(std::fs::read_to_string(merged).unwrap(), whole);
+    // 2 layouts x 2 SNR x 2 runs = 8 groups, 2 rows each (healthy reference + 30 %)
+    let rows: Vec<&str> = whole.lines().skip(1).collect();
+    assert_eq!(rows.len(), 16);
+    for r in rows {
+        let f: Vec<&str> = r.split(',').collect();
+        let damage: f64 = f[5].parse().unwrap();
+        let rms_no_pitch = f[9];
+        if damage == 0.0 {
+            assert_eq!(rms_no_pitch, "", "the reference has no comparison");
+        } else {
+            let v: f64 = rms_no_pitch.parse().unwrap();
+            assert!(v > 1e-6 && v < 1e-3, "RMS at 30 % damage: {v} m");
+        }
+        // kurtosis only with 5 sensors
+        assert_eq!(f[10].is_empty(), f[1] == "3" || damage == 0.0);
+    }
+}
+
+fn read(dir: &Path, name: &str) -> String {
+    std::fs::read_to_string(dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+/// Mean y of every series of a figure CSV (`panel,series,x,y`), in order of appearance.
+fn series_means(csv: &str) -> Vec<(String, f64)> {
+    let mut out: Vec<(String, f64, usize)> = Vec::new();
+    for line in csv.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let (name, y) = (f[1].to_owned(), f[3].parse::<f64>().unwrap());
+        match out.iter_mut().find(|s| s.0 == name) {
+            Some(s) => {
+                s.1 += y;
+                s.2 += 1;
+            }
+            None => out.push((name, y, 1)),
+        }
+    }
+    out.into_iter().map(|(n, s, c)| (n, s / c as f64)).collect()
+}
+
+#[test]
+fn paper_quick_writes_every_figure_and_the_table_deterministically() {
+    let dir = tempfile::tempdir().unwrap();
+    let fmu_arg = fmu().to_str().unwrap();
+    let run = |name: &str, seed: &str| -> PathBuf {
+        let out = dir.path().join(name);
+        tsd(&[
+            "paper",
+            "--fmu",
+            fmu_arg,
+            "--out",
+            out.to_str().unwrap(),
+            "--quick",
+            "--quiet",
+            "--mc-runs",
+            "6",
+            "--seed",
+            seed,
+        ]);
+        out
+    };
+    let a = run("a", "41");
+    let report = read(&a, "report.md");
+    let figures = [
+        "fig03_sensor_readings",
+        "fig04_bounce_pitch",
+        "fig05_bridge_under_sensors",
+        "fig07_curvature",
+        "fig08_curvature_no_pitch",
+        "fig10_curvature_noise_raw",
+        "fig11_curvature_noise_filtered",
+        "fig12_rms_curvature_no_pitch",
+        "fig14_kurtosis_filtered",
+        "fig15_rms_kurtosis",
+        "fig_location_curvature_no_pitch",
+        "fig_location_kurtosis",
+    ];
+    for f in figures {
+        let png = std::fs::read(a.join(format!("{f}.png"))).unwrap();
+        assert_eq!(&png[1..4], b"PNG", "{f}");
+        assert!(png.len() > 10_000, "{f}.png is suspiciously small");
+        assert!(
+            read(&a, &format!("{f}.csv")).lines().count() > 10,
+            "{f}.csv"
+        );
+        assert!(report.contains(&format!("]({f}.png)")), "report lacks {f}");
+    }
+    // Table 2: both indicators, the paper's four level pairs and its values side by side.
+    let table = read(&a, "table2.csv");
+    let rows: Vec<Vec<&str>> = table
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 8);
+    for (row, paper) in rows
+        .iter()
+        .zip(["0.0668", "0.00289", "0.00695", "0.01255"].iter().cycle())
+    {
+        assert_eq!(&row[2], paper);
+        let p: f64 = row[9].parse().unwrap();
+        let (lo, hi): (f64, f64) = (row[10].parse().unwrap(), row[11].parse().unwrap());
+        assert!(0.0 <= lo && lo <= p && p <= hi && hi <= 1.0, "{row:?}");
+        assert_eq!(row[8], "6", "Monte Carlo pairs");
+    }
+    assert!(report.contains("| 10% - 20% | 0.06680 |"));
+    // Physics through the whole chain: the RMS difference grows with the damage (Fig. 12),
+    // and the kurtosis difference of heavy damage peaks at the crack (13.5 m).
+    let means = series_means(&read(&a, "fig12_rms_curvature_no_pitch.csv"));
+    assert_eq!(means.len(), 6);
+    for w in means.windows(2) {
+        assert!(w[1].1 > w[0].1, "RMS not increasing with damage: {means:?}");
+    }
+    let location = read(&a, "location.csv");
+    let kurt50: Vec<f64> = location
+        .lines()
+        .find(|l| l.starts_with("kurtosis,0.5,"))
+        .unwrap()
+        .split(',')
+        .skip(2)
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert_eq!(kurt50[0], 13.5);
+    assert!(
+        (kurt50[1] - 13.5).abs() < 1.0,
+        "kurtosis locates the crack at {}",
+        kurt50[1]
+    );
+
+    // Same seed: the same report, tables and figure data, bit for bit.
+    let b = run("b", "41");
+    for name in [
+        "report.md",
+        "table2.csv",
+        "location.csv",
+        "fig12_rms_curvature_no_pitch.csv",
+        "fig14_kurtosis_filtered.csv",
+    ] {
+        assert_eq!(
+            read(&a, name),
+            read(&b, name),
+            "{name} differs between runs"
+        );
+    }
+    // Another seed: other draws.
+    let c = run("c", "42");
+    assert_ne!(read(&a, "table2.csv"), read(&c, "table2.csv"));
+}
