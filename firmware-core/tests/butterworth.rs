@@ -205,37 +205,48 @@ fn filters_meet_the_precision_targets_on_paper_indicators() {
         start_x_m: -60.0,
         ..Scenario::paper_crossing()
     };
-    let mut p = Processor::new(&Config::five_sensor()).unwrap();
-    let outs: Vec<_> = sc.frames().iter().map(|f| p.push(f)).collect();
+    let engine = std::fs::read(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../tests/golden/engine5.bin"
+    ))
+    .unwrap();
+    let engine = firmware_core::golden::Golden::parse(&engine).unwrap();
     let mut all_failures = Vec::new();
-    for ind in [
-        Indicator::Curvature,
-        Indicator::CurvatureNoPitch,
-        Indicator::Kurtosis,
+    for (source, frames) in [
+        ("synthetic", sc.frames()),
+        ("engine", engine.frames().collect()),
     ] {
-        let valid: Vec<_> = outs.iter().filter(|o| o.is_valid(ind)).collect();
-        assert!(valid.len() > 5000);
-        let raw: Vec<f64> = valid.iter().map(|o| o.raw_m(ind)).collect();
-        let want = design::filter64(&sos(), &raw);
-        let fixed: Vec<f64> = valid.iter().map(|o| o.filtered_fixed_m(ind)).collect();
-        let float: Vec<f64> = valid.iter().map(|o| o.filtered_float_m(ind)).collect();
-        let scale = want.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let mut failures = Vec::new();
-        for (name, got) in [("fixed", &fixed), ("float", &float)] {
-            let e = errors(got, &want);
-            eprintln!(
-                "{} {name}: peak {:.1} um, rms {:.3} nm, max {:.3} nm, mean {:.4} nm",
-                ind.name(),
-                scale * 1e6,
-                e.rms * 1e9,
-                e.max * 1e9,
-                e.mean * 1e9
-            );
-            if !(e.rms <= 1e-9 && e.max <= 5e-9 && e.mean.abs() <= 0.05e-9) {
-                failures.push(format!("{} {name}", ind.name()));
+        let mut p = Processor::new(&Config::five_sensor()).unwrap();
+        let outs: Vec<_> = frames.iter().map(|f| p.push(f)).collect();
+        for ind in [
+            Indicator::Curvature,
+            Indicator::CurvatureNoPitch,
+            Indicator::Kurtosis,
+        ] {
+            let valid: Vec<_> = outs.iter().filter(|o| o.is_valid(ind)).collect();
+            assert!(valid.len() > 5000);
+            let raw: Vec<f64> = valid.iter().map(|o| o.raw_m(ind)).collect();
+            let want = design::filter64(&sos(), &raw);
+            let fixed: Vec<f64> = valid.iter().map(|o| o.filtered_fixed_m(ind)).collect();
+            let float: Vec<f64> = valid.iter().map(|o| o.filtered_float_m(ind)).collect();
+            let scale = want.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let mut failures = Vec::new();
+            for (name, got) in [("fixed", &fixed), ("float", &float)] {
+                let e = errors(got, &want);
+                eprintln!(
+                    "{source} {} {name}: peak {:.1} um, rms {:.3} nm, max {:.3} nm, mean {:.4} nm",
+                    ind.name(),
+                    scale * 1e6,
+                    e.rms * 1e9,
+                    e.max * 1e9,
+                    e.mean * 1e9
+                );
+                if !(e.rms <= 1e-9 && e.max <= 5e-9 && e.mean.abs() <= 0.05e-9) {
+                    failures.push(format!("{source} {} {name}", ind.name()));
+                }
             }
+            all_failures.extend(failures);
         }
-        all_failures.extend(failures);
     }
     assert!(
         all_failures.is_empty(),

@@ -19,7 +19,7 @@ const MACHINES: [(&str, &str, &str); 2] = [
     ("mps2-an500", "cortex-m7", "Cortex-M7"),
 ];
 const PANIC_SYMBOLS: [&str; 2] = ["core::panicking", "panic_bounds_check"];
-const GOLDEN: [&str; 2] = ["crossing5", "crossing3"];
+const GOLDEN: [&str; 3] = ["engine5", "crossing5", "crossing3"];
 
 /// The artefacts of a target build.
 struct Images {

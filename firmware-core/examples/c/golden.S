@@ -3,7 +3,11 @@
 #define STR(x) STR2(x)
     .section .rodata.golden, "a"
     .balign 4
-    .global golden5_start, golden5_end, golden3_start, golden3_end
+    .global engine5_start, engine5_end, golden5_start, golden5_end, golden3_start, golden3_end
+engine5_start:
+    .incbin STR(GOLDEN_DIR/engine5.bin)
+engine5_end:
+    .balign 4
 golden5_start:
     .incbin STR(GOLDEN_DIR/crossing5.bin)
 golden5_end:

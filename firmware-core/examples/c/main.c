@@ -8,6 +8,7 @@
 #include "semihosting.h"
 
 /* The golden files, embedded by golden.S (.incbin). */
+extern const uint8_t engine5_start[], engine5_end[];
 extern const uint8_t golden5_start[], golden5_end[];
 extern const uint8_t golden3_start[], golden3_end[];
 
@@ -81,7 +82,8 @@ static int run(const char *name, const uint8_t *data, const uint8_t *end) {
 }
 
 int main(void) {
-    int fails = run("crossing5", golden5_start, golden5_end);
+    int fails = run("engine5", engine5_start, engine5_end);
+    fails += run("crossing5", golden5_start, golden5_end);
     fails += run("crossing3", golden3_start, golden3_end);
     return fails;
 }

@@ -5,7 +5,11 @@
 use cortex_m_semihosting::{debug, hio};
 
 /// The golden inputs (tests/golden/*.bin), name and bytes.
-pub const GOLDEN: [(&str, &[u8]); 2] = [
+pub const GOLDEN: [(&str, &[u8]); 3] = [
+    (
+        "engine5",
+        include_bytes!("../../../tests/golden/engine5.bin"),
+    ),
     (
         "crossing5",
         include_bytes!("../../../tests/golden/crossing5.bin"),

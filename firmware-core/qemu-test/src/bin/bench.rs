@@ -19,7 +19,7 @@ pub extern "C" fn bench_push(p: &mut Processor, f: &Frame, out: &mut Output) {
 
 #[entry]
 fn main() -> ! {
-    let Ok(golden) = Golden::parse(GOLDEN[0].1) else {
+    let Ok(golden) = Golden::parse(GOLDEN[1].1) else {
         exit(false)
     };
     let Ok(mut p) = Processor::new(&golden.config()) else {
