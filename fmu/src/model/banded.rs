@@ -120,7 +120,36 @@ impl SymBanded {
                 }
             }
         }
-        Some(BandedCholesky { l, inv_diag })
+        let fwd = (0..n)
+            .map(|i| {
+                std::array::from_fn(|k| {
+                    if k == 0 {
+                        inv_diag[i]
+                    } else {
+                        l[i][k] * inv_diag[i]
+                    }
+                })
+            })
+            .collect();
+        let bwd = (0..n)
+            .map(|i| {
+                std::array::from_fn(|k| {
+                    if k == 0 {
+                        inv_diag[i]
+                    } else if i + k < n {
+                        l[i + k][k] * inv_diag[i]
+                    } else {
+                        0.0
+                    }
+                })
+            })
+            .collect();
+        Some(BandedCholesky {
+            l,
+            inv_diag,
+            fwd,
+            bwd,
+        })
     }
 }
 
@@ -129,38 +158,41 @@ impl SymBanded {
 pub struct BandedCholesky {
     l: Vec<[f64; B + 1]>,
     inv_diag: Vec<f64>,
+    /// `[1/L_ii, L_i,i-1/L_ii, L_i,i-2/L_ii, L_i,i-3/L_ii]` (forward substitution).
+    fwd: Vec<[f64; B + 1]>,
+    /// `[1/L_ii, L_i+1,i/L_ii, L_i+2,i/L_ii, L_i+3,i/L_ii]` (back substitution).
+    bwd: Vec<[f64; B + 1]>,
 }
 
 impl BandedCholesky {
-    /// Solves `A X = B` in place for three right-hand sides stored row by row (`b[i][c]`);
-    /// the three independent recurrences run interleaved.
+    /// Solves `A X = B` in place for three right-hand sides stored row by row (`b[i][c]`).
+    /// The three recurrences run interleaved, with the row scaling folded into the factors
+    /// and the latest unknown subtracted last (short dependency chain per row).
     pub fn solve3_in_place(&self, b: &mut [[f64; 3]]) {
         let n = self.dim();
         assert_eq!(b.len(), n);
-        let l = &self.l;
+        let (fwd, bwd) = (&self.fwd, &self.bwd);
         for i in 0..n {
-            let mut acc = b[i];
-            for k in 1..=B.min(i) {
-                let lik = l[i][k];
+            let f = fwd[i];
+            let mut acc = [b[i][0] * f[0], b[i][1] * f[0], b[i][2] * f[0]];
+            for k in (1..=B.min(i)).rev() {
                 let prev = b[i - k];
                 for c in 0..3 {
-                    acc[c] -= lik * prev[c];
+                    acc[c] -= f[k] * prev[c];
                 }
             }
-            let d = self.inv_diag[i];
-            b[i] = [acc[0] * d, acc[1] * d, acc[2] * d];
+            b[i] = acc;
         }
         for i in (0..n).rev() {
-            let mut acc = b[i];
-            for k in 1..=B.min(n - 1 - i) {
-                let lki = l[i + k][k];
+            let g = bwd[i];
+            let mut acc = [b[i][0] * g[0], b[i][1] * g[0], b[i][2] * g[0]];
+            for k in (1..=B.min(n - 1 - i)).rev() {
                 let next = b[i + k];
                 for c in 0..3 {
-                    acc[c] -= lki * next[c];
+                    acc[c] -= g[k] * next[c];
                 }
             }
-            let d = self.inv_diag[i];
-            b[i] = [acc[0] * d, acc[1] * d, acc[2] * d];
+            b[i] = acc;
         }
     }
 
@@ -237,6 +269,8 @@ impl BandedCholesky {
         BandedCholesky {
             l: Vec::new(),
             inv_diag: Vec::new(),
+            fwd: Vec::new(),
+            bwd: Vec::new(),
         }
     }
 }

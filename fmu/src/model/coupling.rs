@@ -275,10 +275,11 @@ impl Engine {
                 xv[d],
             );
         }
-        for (i, w) in self.work.iter().enumerate() {
-            let x = w[0] - lambda[0] * w[1] - lambda[1] * w[2];
-            sc.update(&mut s.beam_u[i], &mut s.beam_v[i], &mut s.beam_a[i], x);
-        }
+        let solution = self
+            .work
+            .iter()
+            .map(|w| w[0] - lambda[0] * w[1] - lambda[1] * w[2]);
+        sc.update_all(&mut s.beam_u, &mut s.beam_v, &mut s.beam_a, solution);
     }
 }
 

@@ -64,20 +64,43 @@ impl Scheme {
     /// Updates one DOF from (u, v, a) at t and u_τ to t + Δt.
     #[inline]
     pub fn update(&self, u: &mut f64, v: &mut f64, a: &mut f64, u_tau: f64) {
+        self.update_all(
+            std::slice::from_mut(u),
+            std::slice::from_mut(v),
+            std::slice::from_mut(a),
+            std::iter::once(u_tau),
+        );
+    }
+
+    /// Updates whole vectors from (u, v, a) at t and u_τ to t + Δt (scheme chosen once).
+    pub fn update_all(
+        &self,
+        u: &mut [f64],
+        v: &mut [f64],
+        a: &mut [f64],
+        u_tau: impl Iterator<Item = f64>,
+    ) {
         let dt = self.dt;
-        let a_new = self.ua[0] * (u_tau - *u) + self.ua[1] * *v + self.ua[2] * *a;
+        let ua = self.ua;
+        let it = u.iter_mut().zip(v.iter_mut()).zip(a.iter_mut()).zip(u_tau);
         match self.kind {
             Integrator::Wilson => {
-                let v_new = *v + 0.5 * dt * (a_new + *a);
-                let u_new = *u + dt * *v + dt * dt / 6.0 * (a_new + 2.0 * *a);
-                *u = u_new;
-                *v = v_new;
-                *a = a_new;
+                for (((u, v), a), ut) in it {
+                    let a_new = ua[0] * (ut - *u) + ua[1] * *v + ua[2] * *a;
+                    let v_new = *v + 0.5 * dt * (a_new + *a);
+                    let u_new = *u + dt * *v + dt * dt / 6.0 * (a_new + 2.0 * *a);
+                    *u = u_new;
+                    *v = v_new;
+                    *a = a_new;
+                }
             }
             Integrator::Newmark => {
-                *v += 0.5 * dt * (*a + a_new);
-                *u = u_tau;
-                *a = a_new;
+                for (((u, v), a), ut) in it {
+                    let a_new = ua[0] * (ut - *u) + ua[1] * *v + ua[2] * *a;
+                    *v += 0.5 * dt * (*a + a_new);
+                    *u = ut;
+                    *a = a_new;
+                }
             }
         }
     }
