@@ -213,3 +213,10 @@ mod tests {
         );
     }
 }
+
+// The layouts tests/c/firmware/header_check.c asserts on the C side.
+const _: () = assert!(size_of::<Frame>() == 32 && size_of::<Output>() == 64);
+const _: () = assert!(core::mem::offset_of!(Output, filtered_float_m) == 36);
+const _: () = assert!(core::mem::offset_of!(Output, indicator_lsb_m) == 48);
+const _: () = assert!(size_of::<Config>() == 88);
+const _: () = assert!(size_of::<TsdProcessor>() == 8 + 8 * TSD_PROCESSOR_WORDS);

@@ -6,6 +6,8 @@
 //! same road point read by two sensors at two instants gives bit-identical heights; with
 //! `quantise_components` every component is rounded to counts before summing, which makes the
 //! cancellations in the indicators exact in integers.
+#![forbid(unsafe_code)]
+
 use crate::frame::{Frame, MAX_SENSORS};
 use std::vec::Vec;
 

@@ -189,6 +189,27 @@ pub fn target_checks() -> Result {
             bad.push(format!("{}: {line}", elf.display()));
         }
     }
+    // The header compiles as C99 and C++ and its layouts match Rust's (static asserts).
+    let header_check = root().join("tests/c/firmware/header_check.c");
+    for lang in [["-x", "c", "-std=c99"], ["-x", "c++", "-std=c++11"]] {
+        run_in(
+            &root(),
+            Command::new("arm-none-eabi-gcc")
+                .args([
+                    "-mcpu=cortex-m4",
+                    "-mthumb",
+                    "-mfloat-abi=hard",
+                    "-mfpu=fpv4-sp-d16",
+                ])
+                .args(["-Wall", "-Wextra", "-Werror", "-fsyntax-only"])
+                .args(lang)
+                .arg(format!(
+                    "-I{}",
+                    root().join("firmware-core/include").display()
+                ))
+                .arg(&header_check),
+        )?;
+    }
     // The staticlib's own object must define the C API.
     let lib_syms = tool_output(Command::new("arm-none-eabi-nm").arg(&img.staticlib))?;
     for f in [

@@ -6,6 +6,8 @@
 //! Section order follows scipy's `butter(..., output='sos')`: increasing pole radius (the
 //! first-order section, whose real pole is farthest from the unit circle, first), which keeps
 //! the intermediate gains at 1.
+#![forbid(unsafe_code)]
+
 use super::{SectionFixed, SectionFloat, COEFF_FRAC_BITS};
 use fixed::types::I2F30;
 use std::format;
