@@ -1,7 +1,7 @@
 //! A minimal FMI 2.0 importer over the built `libfmu.so`, loaded with libloading exactly as an
 //! importer loads `binaries/linux64/TsdBridge.so`. Shared by the `fmi_*` tests and the
 //! `fmi_dostep` benchmark (`#[path]`-included); on its own it has no tests.
-#![allow(dead_code)]
+#![allow(dead_code, clippy::not_unsafe_ptr_arg_deref)]
 
 use libloading::Library;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};

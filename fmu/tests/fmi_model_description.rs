@@ -18,6 +18,26 @@ fn committed_model_description_equals_the_generated_one() {
 }
 
 #[test]
+fn guid_is_the_sha256_of_the_description_without_it() {
+    use sha2::{Digest, Sha256};
+    let g = guid();
+    let blank = xml().replacen(&format!("guid=\"{g}\""), "guid=\"\"", 1);
+    let h: String = Sha256::digest(blank.as_bytes())[..16]
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect();
+    let expected = format!(
+        "{{{}-{}-{}-{}-{}}}",
+        &h[..8],
+        &h[8..12],
+        &h[12..16],
+        &h[16..20],
+        &h[20..]
+    );
+    assert_eq!(g, expected);
+}
+
+#[test]
 fn start_values_are_the_paper_scenario_and_names_the_product_vocabulary() {
     let x = xml();
     let p = Params::default();

@@ -274,7 +274,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
             // SAFETY: FMI contract.
             match unsafe { text(fmu_resource_location, "fmuResourceLocation") }
                 .map_err(|e| e.message)
-                .and_then(|uri| resource_dir_from_uri(uri))
+                .and_then(resource_dir_from_uri)
             {
                 Ok(p) => Some(p),
                 Err(e) => {

@@ -495,7 +495,8 @@ impl Instance {
                     set(&mut self.config, v);
                 }
                 Access::SpeedInput => {
-                    let v = check_real(var, *value)?;
+                    let v = *value;
+                    crate::model::check_speed(var.name, v)?;
                     if let Some(sim) = self.simulation.as_mut() {
                         sim.set_speed(v)?;
                     }

@@ -281,16 +281,16 @@ mod tests {
     use super::*;
 
     #[test]
-    fn guid_is_a_content_hash() {
-        let g = guid();
-        assert_eq!(g.len(), 38);
-        assert!(xml().contains(&format!("guid=\"{g}\"")));
-        // Any change of content changes it.
-        let other = Sha256::digest(xml_with_guid("").replace("20", "21").as_bytes());
-        assert_ne!(
-            &other[..16],
-            &Sha256::digest(xml_with_guid("").as_bytes())[..16]
+    fn guid_changes_with_the_content() {
+        let a = Sha256::digest(xml_with_guid("").as_bytes());
+        let b = Sha256::digest(
+            xml_with_guid("")
+                .replacen("stopTime", "stopTime ", 1)
+                .as_bytes(),
         );
+        assert_ne!(a[..16], b[..16]);
+        assert_eq!(guid().len(), 38);
+        assert!(xml().contains(&format!("guid=\"{}\"", guid())));
     }
 
     #[test]

@@ -327,7 +327,10 @@ pub static VARIABLES: &[Variable] = &[
         description: "Number of Hermite beam elements",
         access: Access::IntParam {
             get: |c| c.params.elements as i32,
-            set: |c, v| Ok(c.params.elements = non_negative("elements", v)?),
+            set: |c, v| {
+                c.params.elements = non_negative("elements", v)?;
+                Ok(())
+            },
         },
     },
     real_param!("youngs_modulus", Some("Pa"), "Young's modulus E of the beam", youngs_modulus),
@@ -392,7 +395,10 @@ pub static VARIABLES: &[Variable] = &[
         description: "Seed of the random road carpet, in [0, 2147483647]",
         access: Access::IntParam {
             get: |c| c.params.road_seed as i32,
-            set: |c, v| Ok(c.params.road_seed = seed("road_seed", v)?),
+            set: |c, v| {
+                c.params.road_seed = seed("road_seed", v)?;
+                Ok(())
+            },
         },
     },
     Variable {
@@ -401,7 +407,10 @@ pub static VARIABLES: &[Variable] = &[
         description: "Number of transversely correlated carpet tracks",
         access: Access::IntParam {
             get: |c| c.params.carpet_tracks as i32,
-            set: |c, v| Ok(c.params.carpet_tracks = non_negative("carpet_tracks", v)?),
+            set: |c, v| {
+                c.params.carpet_tracks = non_negative("carpet_tracks", v)?;
+                Ok(())
+            },
         },
     },
     real_param!("carpet_spacing", M, "Transverse distance between neighbouring carpet tracks", carpet_spacing),
@@ -477,7 +486,10 @@ pub static VARIABLES: &[Variable] = &[
         description: "Seed of the crossing (track draw and noise streams), in [0, 2147483647]",
         access: Access::IntParam {
             get: |c| c.params.seed as i32,
-            set: |c, v| Ok(c.params.seed = seed("seed", v)?),
+            set: |c, v| {
+                c.params.seed = seed("seed", v)?;
+                Ok(())
+            },
         },
     },
     // --- integration (section 2.4) ---
