@@ -110,7 +110,7 @@ impl SymBanded {
                     sum -= l[i][i - p] * l[j][j - p];
                 }
                 if j == i {
-                    if !(sum > 0.0) || !sum.is_finite() {
+                    if sum.is_nan() || sum <= 0.0 || sum.is_infinite() {
                         return None;
                     }
                     l[i][0] = sum.sqrt();
@@ -221,6 +221,18 @@ impl BandedCholesky {
     }
 }
 
+impl BandedCholesky {
+    /// An empty factor (dimension 0), replaced before use.
+    pub(crate) fn placeholder() -> Self {
+        BandedCholesky {
+            l: Vec::new(),
+            inv_diag: Vec::new(),
+            fwd: Vec::new(),
+            bwd: Vec::new(),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -260,17 +272,5 @@ mod tests {
         a.add(1, 1, 1.0);
         a.add(1, 0, 2.0);
         assert!(a.cholesky().is_none());
-    }
-}
-
-impl BandedCholesky {
-    /// An empty factor (dimension 0), replaced before use.
-    pub(crate) fn placeholder() -> Self {
-        BandedCholesky {
-            l: Vec::new(),
-            inv_diag: Vec::new(),
-            fwd: Vec::new(),
-            bwd: Vec::new(),
-        }
     }
 }

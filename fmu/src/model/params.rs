@@ -192,14 +192,15 @@ pub struct Params {
     pub carpet_spacing: f64,
     /// Standard deviation of the vehicle's transverse position, m (track drawn per crossing).
     pub track_sigma: f64,
-    /// Fixed track index (0-based, centre = carpet_tracks / 2); `None` draws it from the
-    /// normal distribution with `seed`.
+    /// Fixed track index (0-based, centre = carpet_tracks / 2; for a road file the elevation
+    /// column, 0 = first); `None` draws it from N(0, track_sigma²) with `seed`.
     pub track: Option<usize>,
     // --- sensors (section 3) ---
     pub sensors: SensorLayout,
     /// Sensor height above the road at rest, m.
     pub standoff: f64,
-    /// Sensor resolution: readings are rounded to this step (and the Integer counts use it), m.
+    /// Sensor resolution, m per count: `Outputs::h_counts = round(h / sensor_resolution)`
+    /// (the float readings `Outputs::h` are not quantised). Paper: 1 um, "nearest micron".
     pub sensor_resolution: f64,
     /// Resolution of the measured-pitch channel, rad per count.
     pub pitch_resolution: f64,

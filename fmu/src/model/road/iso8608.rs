@@ -23,7 +23,7 @@ pub fn psd(gd_n0: f64, n: f64) -> f64 {
 pub fn amplitude(gd_n0: f64, k: usize, samples: usize, dx: f64) -> f64 {
     let dn = 1.0 / (samples as f64 * dx);
     let n = k as f64 * dn;
-    if k == 0 || n < N_MIN || n >= N_MAX {
+    if k == 0 || !(N_MIN..N_MAX).contains(&n) {
         0.0
     } else {
         (2.0 * psd(gd_n0, n) * dn).sqrt()
