@@ -222,3 +222,25 @@ fn starts_in_static_equilibrium_without_transient() {
         assert!((o.force[i] - car.static_load[i]).abs() < 1e-9 * car.static_load[i]);
     }
 }
+
+#[test]
+fn subspace_iteration_agrees_with_a_dense_eigen_solve_for_any_element_count() {
+    use fmu::model::beam::dense_lowest_eigenvalues;
+    for elements in [1, 2, 3, 5, 8, 13, 20, 40, 100] {
+        let p = Params {
+            elements,
+            damage: 0.3,
+            ..Params::default()
+        };
+        let beam = Beam::new(&p).unwrap();
+        let f = beam.natural_frequencies(3);
+        let dense = dense_lowest_eigenvalues(&beam.stiffness, &beam.mass, 3);
+        assert_eq!(f.len(), 3.min(beam.dofs()));
+        for (fi, l) in f.iter().zip(dense) {
+            let fd = l.sqrt() / (2.0 * PI);
+            // The dense solve loses ~eps * lambda_max / lambda_1 (1e-9 at 100 elements).
+            assert!(rel(*fi, fd) < 1e-7, "{elements} elements: {fi} vs {fd}");
+        }
+        assert!(beam.alpha > 0.0 && beam.beta > 0.0);
+    }
+}

@@ -160,7 +160,15 @@ impl Beam {
     /// The lowest `count` undamped natural frequencies in Hz (`K φ = ω² M φ`), by subspace
     /// iteration with banded solves (converged to ~1e-13 relative).
     pub fn natural_frequencies(&self, count: usize) -> Vec<f64> {
-        lowest_eigenvalues(&self.stiffness, &self.mass, count, self.span, self.elements)
+        let n = self.dofs();
+        let count = count.min(n);
+        let values = if n <= 2 * count + 16 {
+            None
+        } else {
+            lowest_eigenvalues(&self.stiffness, &self.mass, count, self.span, self.elements)
+        };
+        values
+            .unwrap_or_else(|| dense_lowest_eigenvalues(&self.stiffness, &self.mass, count))
             .into_iter()
             .map(|l| l.sqrt() / (2.0 * std::f64::consts::PI))
             .collect()
@@ -186,15 +194,36 @@ fn element_dofs(n: usize, e: usize) -> [Option<usize>; 4] {
     ]
 }
 
+/// Lowest `count` eigenvalues of `K x = λ M x` by a dense solve (small beams and checks):
+/// `L⁻¹ K L⁻ᵀ` with `M = L Lᵀ`.
+pub fn dense_lowest_eigenvalues(k: &SymBanded, m: &SymBanded, count: usize) -> Vec<f64> {
+    let l = m
+        .to_dense()
+        .cholesky()
+        .expect("consistent mass matrix is positive definite")
+        .l();
+    let linv = l.try_inverse().expect("invertible");
+    let a = &linv * k.to_dense() * linv.transpose();
+    let a = (&a + a.transpose()) * 0.5;
+    let mut values: Vec<f64> = nalgebra::SymmetricEigen::new(a)
+        .eigenvalues
+        .iter()
+        .copied()
+        .collect();
+    values.sort_by(f64::total_cmp);
+    values.truncate(count);
+    values
+}
+
 /// Lowest `count` eigenvalues of `K x = λ M x` by subspace iteration, starting from the
-/// simply-supported sine modes sampled at the nodes.
+/// simply-supported sine modes sampled at the nodes; `None` if the Ritz basis degenerates.
 fn lowest_eigenvalues(
     k: &SymBanded,
     m: &SymBanded,
     count: usize,
     span: f64,
     elements: usize,
-) -> Vec<f64> {
+) -> Option<Vec<f64>> {
     use nalgebra::{DMatrix, SymmetricEigen};
     let n = k.dim();
     let q = (count + 4).min(n);
@@ -276,4 +305,7 @@ fn lowest_eigenvalues(
         }
     }
     previous
+        .iter()
+        .all(|v| v.is_finite() && *v > 0.0)
+        .then_some(previous)
 }
