@@ -13,6 +13,10 @@
 // (`2^17`): larger values are clamped and flagged [`status::SATURATED`].
 #define TSD_INDICATOR_LIMIT_COUNTS (1 << (31 - TSD_INDICATOR_FRAC_BITS))
 
+// Largest |input| of [`FixedCascade::step`] (Q31, 2^30: 2^16 sensor counts = 65 mm at
+// 1 um); larger inputs are clamped (the processor flags them `SATURATED`).
+#define TSD_FIXED_INPUT_LIMIT (1 << 30)
+
 // 8-byte words of storage in a [`TsdProcessor`] (3712 bytes; the Processor needs 3648).
 #define TSD_PROCESSOR_WORDS 464
 

@@ -3,7 +3,8 @@
 #![forbid(unsafe_code)]
 
 use crate::butterworth::{
-    coefficients, FixedCascade, FloatCascade, SectionFixed, SectionFloat, SECTIONS,
+    coefficients, FixedCascade, FloatCascade, SectionFixed, SectionFloat, FIXED_INPUT_LIMIT,
+    SECTIONS,
 };
 use crate::config::{Config, ConfigError, Derived};
 use crate::frame::{status, Frame, Output};
@@ -166,8 +167,8 @@ impl Processor {
         let out = &mut self.held;
         for i in 0..crate::frame::INDICATORS {
             if valid[i] {
-                let (y, clamped) = self.fixed[i].step(self.fixed_table, raw[i]);
-                sat |= clamped;
+                sat |= raw[i].unsigned_abs() > FIXED_INPUT_LIMIT as u32;
+                let y = self.fixed[i].step(self.fixed_table, raw[i]);
                 out.filtered_fixed_q14[i] = y;
                 out.filtered_float_m[i] =
                     self.float[i].step(self.float_table, raw[i] as f32 * self.lsb_f32);

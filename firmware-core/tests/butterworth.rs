@@ -110,7 +110,7 @@ fn design_matches_scipy() {
 fn run_fixed(x: &[i32]) -> Vec<i32> {
     let mut f = FixedCascade::new();
     x.iter()
-        .map(|&v| f.step(&coefficients::SECTIONS_FIXED, v).0)
+        .map(|&v| f.step(&coefficients::SECTIONS_FIXED, v))
         .collect()
 }
 
@@ -275,7 +275,7 @@ fn zero_input_settles_to_exactly_zero() {
     let mut settled_at = None;
     for k in 0..20_000 {
         last = (
-            fixed.step(&coefficients::SECTIONS_FIXED, 0).0,
+            fixed.step(&coefficients::SECTIONS_FIXED, 0),
             float.step(&coefficients::SECTIONS_FLOAT, 0.0),
         );
         if last.0 == 0 && settled_at.is_none() {
@@ -287,7 +287,47 @@ fn zero_input_settles_to_exactly_zero() {
     // No limit cycle: it stays at 0 (the error-feedback residues are < 1 LSB and cannot
     // produce an output on their own).
     for _ in 0..5000 {
-        assert_eq!(fixed.step(&coefficients::SECTIONS_FIXED, 0).0, 0);
+        assert_eq!(fixed.step(&coefficients::SECTIONS_FIXED, 0), 0);
     }
     assert_eq!(last.1, 0.0, "f32 output sticks at {:e}", last.1);
+}
+
+/// Every partial cascade (sections 1..k) has l1 gain < 2, so a Q31 input limited to 2^30 can
+/// never overflow a section output (FixedCascade has no per-section overflow check). Also
+/// drives the fixed cascade with the worst-case +-2^30 sign pattern.
+#[test]
+fn partial_cascades_cannot_overflow() {
+    let s = sos();
+    let n = 6000;
+    let mut x = vec![0.0; n];
+    x[0] = 1.0;
+    for k in 1..=s.len() {
+        let h = design::filter64(&s[..k], &x);
+        let l1: f64 = h.iter().map(|v| v.abs()).sum();
+        assert!(l1 < 1.9, "sections 1..{k}: l1 gain {l1}");
+        if k == s.len() {
+            assert!(
+                (l1 - 1.71).abs() < 0.01,
+                "FACTS.md: whole cascade 1.71, got {l1}"
+            );
+        }
+    }
+    // Worst case for the whole cascade: input = 2^30 * sign(h[n0 - m]) peaks at n0.
+    let h = design::filter64(&s, &x);
+    let n0 = 3000;
+    let worst: Vec<i32> = (0..=n0)
+        .map(|m| {
+            if h[n0 - m] >= 0.0 {
+                1 << 30
+            } else {
+                -(1 << 30)
+            }
+        })
+        .collect();
+    let y = run_fixed(&worst);
+    let peak = y.iter().map(|v| v.unsigned_abs()).max().unwrap();
+    assert!(
+        peak as f64 > 1.6 * (1u64 << 30) as f64,
+        "reaches the l1 bound: {peak}"
+    );
 }

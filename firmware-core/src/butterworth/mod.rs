@@ -75,17 +75,20 @@ impl FixedCascade {
         }
     }
 
-    /// Filters one Q31 sample through `sections`; returns the output and whether it (or an
-    /// intermediate section) had to be clamped to the i32 range.
+    /// Filters one Q31 sample through `sections`. The input is clamped to
+    /// +-[`FIXED_INPUT_LIMIT`] (half the Q31 range); then no section output can leave the i32
+    /// range, because every partial cascade of the table has an l1 (worst-case) gain below 2
+    /// (1.71 for the whole 9th-order cascade; checked by tests/butterworth.rs), so there is no
+    /// per-section overflow check.
     ///
-    /// Overflow-free: with |a1| < 2, |a2| < 1 and |b0| + |b1| + |b2| < 1 (true for any
-    /// unity-DC-gain low-pass section) the 64-bit accumulator stays below 2^63.
+    /// The 64-bit accumulator cannot overflow either: |a1| < 2, |a2| < 1 and
+    /// |b0| + |b1| + |b2| < 1 (true for any unity-DC-gain low-pass section).
     #[cfg_attr(feature = "bench-symbols", inline(never))]
     #[cfg_attr(not(feature = "bench-symbols"), inline)]
-    pub fn step(&mut self, sections: &[SectionFixed; SECTIONS], x: i32) -> (i32, bool) {
+    pub fn step(&mut self, sections: &[SectionFixed; SECTIONS], x: i32) -> i32 {
+        let x = x.clamp(-FIXED_INPUT_LIMIT, FIXED_INPUT_LIMIT);
         let (mut x0, mut x1, mut x2) = (x, self.x[0], self.x[1]);
         self.x = [x, self.x[0]];
-        let mut clamped = false;
         for ((c, y), r) in sections
             .iter()
             .zip(self.y.iter_mut())
@@ -99,32 +102,20 @@ impl FixedCascade {
                 + mac(c.b[2], x2)
                 + mac(c.a[0], y[0])
                 + mac(c.a[1], y[1]);
-            let q = acc >> COEFF_FRAC_BITS;
             *r = (acc as u32) & ((1 << COEFF_FRAC_BITS) - 1);
-            let mut out = q as i32;
-            if out as i64 != q {
-                out = saturate(q);
-                clamped = true;
-            }
+            let out = (acc >> COEFF_FRAC_BITS) as i32;
             x1 = y[0];
             x2 = y[1];
             *y = [out, y[0]];
             x0 = out;
         }
-        (x0, clamped)
+        x0
     }
 }
 
-/// `q` clamped to the i32 range (the rare overflow path).
-#[cold]
-#[inline(never)]
-fn saturate(q: i64) -> i32 {
-    if q > 0 {
-        i32::MAX
-    } else {
-        i32::MIN
-    }
-}
+/// Largest |input| of [`FixedCascade::step`] (Q31, 2^30: 2^16 sensor counts = 65 mm at
+/// 1 um); larger inputs are clamped (the processor flags them `SATURATED`).
+pub const FIXED_INPUT_LIMIT: i32 = 1 << 30;
 
 /// With a zero input, an f32 cascade whose output falls below this (2^-100 m, 7.9e-31 m) is
 /// reset to exactly 0 instead of cycling among denormals.
