@@ -204,26 +204,45 @@ extern "C" {
 
 // Writes the paper's default configuration for 3 or 5 sensors to `out`.
 // Returns `TSD_OK`, `TSD_ERR_NULL` or `TSD_ERR_SENSOR_COUNT`.
+//
+// # Safety
+// `out` is NULL or points to writable `TsdConfig` storage (the same holds for every pointer
+// argument of this API: NULL, or valid and properly aligned for its type).
 int32_t tsd_config_default(uint32_t sensor_count, struct TsdConfig *out);
 
 // Validates `config` and initialises `processor`. Returns `TSD_OK`, `TSD_ERR_NULL`, or
 // `-(field + 1)` for an invalid field (`TsdConfigField`; `tsd_error_field_name` names it).
+//
+// # Safety
+// Pointer arguments are NULL or valid (see `tsd_config_default`).
 int32_t tsd_processor_init(struct TsdProcessor *processor, const struct TsdConfig *config);
 
 // Processes one frame into `out`. Returns `TSD_OK`, `TSD_ERR_NULL` or
 // `TSD_ERR_NOT_INITIALISED`.
+//
+// # Safety
+// Pointer arguments are NULL or valid (see `tsd_config_default`).
 int32_t tsd_processor_push(struct TsdProcessor *processor,
                            const struct TsdFrame *frame,
                            struct TsdOutput *out);
 
 // Empties `hashes` (FNV-1a offset basis in every stream).
+//
+// # Safety
+// Pointer arguments are NULL or valid (see `tsd_config_default`).
 int32_t tsd_hashes_init(struct TsdStreamHashes *hashes);
 
 // Appends one output to the stream hashes (what the Rust tests and the QEMU firmware hash).
+//
+// # Safety
+// Pointer arguments are NULL or valid (see `tsd_config_default`).
 int32_t tsd_hashes_update(struct TsdStreamHashes *hashes, const struct TsdOutput *out);
 
 // Writes the `stream=hash` lines (as `StreamHashes::render`) into `buf` (`len` bytes, not
 // NUL-terminated); returns the number of bytes written (0 for NULL).
+//
+// # Safety
+// Pointer arguments are NULL or valid (see `tsd_config_default`).
 size_t tsd_hashes_render(const struct TsdStreamHashes *hashes, uint8_t *buf, size_t len);
 
 // NUL-terminated name of the config field behind an error code of `tsd_processor_init`

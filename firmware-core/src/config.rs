@@ -77,7 +77,9 @@ impl Config {
         self.derive().map(|_| ())
     }
 
-    /// Validates and computes the integer constants used per frame.
+    /// Validates and computes the integer constants used per frame. (Comparisons are written
+    /// `!(v >= lo && v <= hi)` on purpose: NaN fails them.)
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
     pub fn derive(&self) -> Result<Derived, ConfigError> {
         use ConfigField as F;
         if self.sensor_count != 3 && self.sensor_count != 5 {

@@ -41,8 +41,12 @@ const _: () =
 
 /// Writes the paper's default configuration for 3 or 5 sensors to `out`.
 /// Returns `TSD_OK`, `TSD_ERR_NULL` or `TSD_ERR_SENSOR_COUNT`.
+///
+/// # Safety
+/// `out` is NULL or points to writable `TsdConfig` storage (the same holds for every pointer
+/// argument of this API: NULL, or valid and properly aligned for its type).
 #[no_mangle]
-pub extern "C" fn tsd_config_default(sensor_count: u32, out: *mut Config) -> i32 {
+pub unsafe extern "C" fn tsd_config_default(sensor_count: u32, out: *mut Config) -> i32 {
     // SAFETY: the caller passes NULL or a pointer to writable TsdConfig storage.
     let Some(out) = (unsafe { out.as_mut() }) else {
         return TSD_ERR_NULL;
@@ -57,8 +61,14 @@ pub extern "C" fn tsd_config_default(sensor_count: u32, out: *mut Config) -> i32
 
 /// Validates `config` and initialises `processor`. Returns `TSD_OK`, `TSD_ERR_NULL`, or
 /// `-(field + 1)` for an invalid field (`TsdConfigField`; `tsd_error_field_name` names it).
+///
+/// # Safety
+/// Pointer arguments are NULL or valid (see `tsd_config_default`).
 #[no_mangle]
-pub extern "C" fn tsd_processor_init(processor: *mut TsdProcessor, config: *const Config) -> i32 {
+pub unsafe extern "C" fn tsd_processor_init(
+    processor: *mut TsdProcessor,
+    config: *const Config,
+) -> i32 {
     // SAFETY: NULL or valid pointers, per the API contract.
     let (Some(p), Some(config)) = (unsafe { processor.as_mut() }, unsafe { config.as_ref() })
     else {
@@ -78,8 +88,11 @@ pub extern "C" fn tsd_processor_init(processor: *mut TsdProcessor, config: *cons
 
 /// Processes one frame into `out`. Returns `TSD_OK`, `TSD_ERR_NULL` or
 /// `TSD_ERR_NOT_INITIALISED`.
+///
+/// # Safety
+/// Pointer arguments are NULL or valid (see `tsd_config_default`).
 #[no_mangle]
-pub extern "C" fn tsd_processor_push(
+pub unsafe extern "C" fn tsd_processor_push(
     processor: *mut TsdProcessor,
     frame: *const Frame,
     out: *mut Output,
@@ -102,8 +115,11 @@ pub extern "C" fn tsd_processor_push(
 }
 
 /// Empties `hashes` (FNV-1a offset basis in every stream).
+///
+/// # Safety
+/// Pointer arguments are NULL or valid (see `tsd_config_default`).
 #[no_mangle]
-pub extern "C" fn tsd_hashes_init(hashes: *mut StreamHashes) -> i32 {
+pub unsafe extern "C" fn tsd_hashes_init(hashes: *mut StreamHashes) -> i32 {
     // SAFETY: NULL or a valid pointer, per the API contract.
     let Some(h) = (unsafe { hashes.as_mut() }) else {
         return TSD_ERR_NULL;
@@ -113,8 +129,11 @@ pub extern "C" fn tsd_hashes_init(hashes: *mut StreamHashes) -> i32 {
 }
 
 /// Appends one output to the stream hashes (what the Rust tests and the QEMU firmware hash).
+///
+/// # Safety
+/// Pointer arguments are NULL or valid (see `tsd_config_default`).
 #[no_mangle]
-pub extern "C" fn tsd_hashes_update(hashes: *mut StreamHashes, out: *const Output) -> i32 {
+pub unsafe extern "C" fn tsd_hashes_update(hashes: *mut StreamHashes, out: *const Output) -> i32 {
     // SAFETY: NULL or valid pointers, per the API contract.
     let (Some(h), Some(o)) = (unsafe { hashes.as_mut() }, unsafe { out.as_ref() }) else {
         return TSD_ERR_NULL;
@@ -125,8 +144,11 @@ pub extern "C" fn tsd_hashes_update(hashes: *mut StreamHashes, out: *const Outpu
 
 /// Writes the `stream=hash` lines (as `StreamHashes::render`) into `buf` (`len` bytes, not
 /// NUL-terminated); returns the number of bytes written (0 for NULL).
+///
+/// # Safety
+/// Pointer arguments are NULL or valid (see `tsd_config_default`).
 #[no_mangle]
-pub extern "C" fn tsd_hashes_render(
+pub unsafe extern "C" fn tsd_hashes_render(
     hashes: *const StreamHashes,
     buf: *mut u8,
     len: usize,
@@ -170,16 +192,37 @@ fn field_cstr(f: ConfigField) -> &'static core::ffi::CStr {
     }
 }
 
+// The layouts tests/c/firmware/header_check.c asserts on the C side.
+const _: () = assert!(size_of::<Frame>() == 32 && size_of::<Output>() == 64);
+const _: () = assert!(core::mem::offset_of!(Output, filtered_float_m) == 36);
+const _: () = assert!(core::mem::offset_of!(Output, indicator_lsb_m) == 48);
+const _: () = assert!(size_of::<Config>() == 88);
+const _: () = assert!(size_of::<TsdProcessor>() == 8 + 8 * TSD_PROCESSOR_WORDS);
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    /// Calls an `unsafe extern "C"` function of this module with valid (or NULL) pointers.
+    macro_rules! unsafe_call {
+        ($f:ident, $($arg:expr),*) => {
+            // SAFETY: every pointer below is NULL or a valid local.
+            unsafe { $f($($arg),*) }
+        };
+    }
+
     #[test]
     fn ffi_round_trip() {
         let mut cfg = core::mem::MaybeUninit::<Config>::uninit();
-        assert_eq!(tsd_config_default(5, cfg.as_mut_ptr()), TSD_OK);
+        assert_eq!(
+            unsafe_call!(tsd_config_default, 5, cfg.as_mut_ptr()),
+            TSD_OK
+        );
         let mut cfg = unsafe { cfg.assume_init() };
-        assert_eq!(tsd_config_default(4, &mut cfg), TSD_ERR_SENSOR_COUNT);
+        assert_eq!(
+            unsafe_call!(tsd_config_default, 4, &mut cfg),
+            TSD_ERR_SENSOR_COUNT
+        );
         let mut p = TsdProcessor {
             magic: 0,
             storage: [0; TSD_PROCESSOR_WORDS],
@@ -190,33 +233,32 @@ mod tests {
             ..Frame::default()
         };
         assert_eq!(
-            tsd_processor_push(&mut p, &frame, &mut out),
+            unsafe_call!(tsd_processor_push, &mut p, &frame, &mut out),
             TSD_ERR_NOT_INITIALISED
         );
-        assert_eq!(tsd_processor_init(&mut p, core::ptr::null()), TSD_ERR_NULL);
+        assert_eq!(
+            unsafe_call!(tsd_processor_init, &mut p, core::ptr::null()),
+            TSD_ERR_NULL
+        );
         cfg.sensor_spacing_m = 0.0;
-        let code = tsd_processor_init(&mut p, &cfg);
+        let code = unsafe_call!(tsd_processor_init, &mut p, &cfg);
         assert_eq!(code, -(ConfigField::SensorSpacing as i32 + 1));
         let name = unsafe { core::ffi::CStr::from_ptr(tsd_error_field_name(code)) };
         assert_eq!(name.to_str().unwrap(), "sensor_spacing_m");
         assert_eq!(unsafe { *tsd_error_field_name(7) }, 0);
         cfg.sensor_spacing_m = 1.0;
-        assert_eq!(tsd_processor_init(&mut p, &cfg), TSD_OK);
-        assert_eq!(tsd_processor_push(&mut p, &frame, &mut out), TSD_OK);
+        assert_eq!(unsafe_call!(tsd_processor_init, &mut p, &cfg), TSD_OK);
+        assert_eq!(
+            unsafe_call!(tsd_processor_push, &mut p, &frame, &mut out),
+            TSD_OK
+        );
         assert_eq!(
             out.status,
             crate::status::RESTARTED | crate::status::WARMING_UP
         );
         assert_eq!(
-            tsd_processor_push(&mut p, &frame, core::ptr::null_mut()),
+            unsafe_call!(tsd_processor_push, &mut p, &frame, core::ptr::null_mut()),
             TSD_ERR_NULL
         );
     }
 }
-
-// The layouts tests/c/firmware/header_check.c asserts on the C side.
-const _: () = assert!(size_of::<Frame>() == 32 && size_of::<Output>() == 64);
-const _: () = assert!(core::mem::offset_of!(Output, filtered_float_m) == 36);
-const _: () = assert!(core::mem::offset_of!(Output, indicator_lsb_m) == 48);
-const _: () = assert!(size_of::<Config>() == 88);
-const _: () = assert!(size_of::<TsdProcessor>() == 8 + 8 * TSD_PROCESSOR_WORDS);

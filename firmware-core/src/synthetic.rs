@@ -140,7 +140,7 @@ impl Scenario {
         (0..bands)
             .map(|j| {
                 let n = lo * r.powf(j as f64 + 0.5);
-                let dn = lo * r.powi(j as i32) * (r - 1.0);
+                let dn = lo * r.powi(j) * (r - 1.0);
                 let psd = self.road_gd * (n / 0.1).powi(-2);
                 let arg = std::f64::consts::PI * n * self.tyre_patch_m;
                 let patch = if arg == 0.0 { 1.0 } else { arg.sin() / arg };

@@ -1,6 +1,8 @@
 //! Acquisition: dropouts, invalid and out-of-range readings, odometer glitches, saturation,
 //! wrapping counters, the interrupt -> main-loop queue, and config validation.
 mod common;
+
+type Edit<T> = Box<dyn Fn(&mut T)>;
 use common::*;
 use firmware_core::frame::SENSOR_INVALID;
 use firmware_core::synthetic::Scenario;
@@ -66,7 +68,7 @@ fn invalid_and_out_of_range_frames_hold_the_outputs() {
     .frames();
     let cfg = Config::five_sensor();
     let max_counts = (cfg.reading_max_m / cfg.sensor_resolution_m) as i32;
-    let bad: [(usize, Box<dyn Fn(&mut Frame)>); 5] = [
+    let bad: [(usize, Edit<Frame>); 5] = [
         (0, Box::new(|f: &mut Frame| f.h_counts[2] = SENSOR_INVALID)),
         (
             1,
@@ -221,7 +223,7 @@ fn queue_overflow_shows_up_as_a_dropout() {
 
 #[test]
 fn config_errors_name_the_field_and_range() {
-    let cases: [(ConfigField, Box<dyn Fn(&mut Config)>); 8] = [
+    let cases: [(ConfigField, Edit<Config>); 8] = [
         (ConfigField::SensorCount, Box::new(|c| c.sensor_count = 4)),
         (
             ConfigField::SensorSpacing,
