@@ -69,8 +69,16 @@ pub struct Config {
 }
 
 impl Default for Config {
+    /// The start values: the paper scenario, `Params::default()`.
     fn default() -> Self {
-        let params = Params::default();
+        Config::from_params(&Params::default())
+    }
+}
+
+impl Config {
+    /// The FMI values that stand for `params` (the inverse of [`Config::to_params`] for a road
+    /// given by an absolute path); an importer sets every parameter from this.
+    pub fn from_params(params: &Params) -> Config {
         let road = match &params.road {
             RoadKind::Smooth => "smooth".to_string(),
             RoadKind::Iso => "iso".to_string(),
@@ -82,16 +90,14 @@ impl Default for Config {
             Noise::Std(s) => (0.0, s),
         };
         Config {
-            params,
+            params: params.clone(),
             road,
             snr,
             noise_std,
             vehicle_speed: None,
         }
     }
-}
 
-impl Config {
     /// The current value of the `vehicle_speed` input, m/s.
     pub fn vehicle_speed(&self) -> f64 {
         self.vehicle_speed.unwrap_or(self.params.speed)
@@ -623,6 +629,29 @@ mod tests {
                 }
                 _ => {}
             }
+        }
+    }
+
+    #[test]
+    fn from_params_inverts_to_params() {
+        for params in [
+            Params::default(),
+            Params {
+                road: RoadKind::File("/abs/p.csv".into()),
+                noise: Noise::Std(2e-6),
+                track: Some(3),
+                ..Params::default()
+            },
+            Params {
+                road: RoadKind::Smooth,
+                noise: Noise::SnrDb(75.0),
+                ..Params::default()
+            },
+        ] {
+            assert_eq!(
+                Config::from_params(&params).to_params(None).unwrap(),
+                params
+            );
         }
     }
 
