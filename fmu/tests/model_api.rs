@@ -445,3 +445,33 @@ fn end_time_is_when_the_rear_axle_leaves_the_bridge() {
     };
     assert!((longer.end_time() - 6.7).abs() < 1e-12);
 }
+
+#[test]
+fn random_corruptions_of_a_state_never_panic() {
+    use rand::{Rng, SeedableRng};
+    let mut sim = Simulation::new(short(Params::default())).unwrap();
+    sim.advance_to(1.1).unwrap();
+    let good = sim.save_state();
+    let before = *sim.outputs();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+    for _ in 0..2000 {
+        let mut bytes = good.clone();
+        match rng.random_range(0..3) {
+            0 => {
+                let i = rng.random_range(0..bytes.len());
+                bytes[i] = rng.random();
+            }
+            1 => bytes.truncate(rng.random_range(0..bytes.len())),
+            _ => {
+                bytes = (0..rng.random_range(0..2 * good.len()))
+                    .map(|_| rng.random())
+                    .collect()
+            }
+        }
+        if bytes != good {
+            assert!(sim.restore_state(&bytes).is_err());
+        }
+    }
+    assert_eq!(*sim.outputs(), before);
+    sim.restore_state(&good).unwrap();
+}
