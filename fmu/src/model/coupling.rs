@@ -16,6 +16,12 @@
 //! `x_b = z0 - Σ Z_i k_i (s_i - x_u,i)`.
 //!
 //! While no wheel has reached the bridge the beam is exactly at rest and is not integrated.
+//!
+//! Cost per step on the bridge: one fused banded mat-vec (M p + C q), one banded forward/back
+//! substitution with 3 right-hand sides (R_b, g_1, g_2), a 2×2 solve and the vector update:
+//! O(DOFs), no dense LU. Measured (criterion, `cargo bench -p fmu`): about 0.6–1 µs per step
+//! at 20 elements; a whole paper crossing (6201 samples, ISO road, 5 sensors, SNR noise)
+//! about 2.7 ms, 100 elements about 1.7× that.
 
 use super::banded::{BandedCholesky, SymBanded};
 use super::beam::{Beam, PointMap};

@@ -290,7 +290,12 @@ impl Simulation {
         for (k, &e) in p.sensors.offsets().iter().enumerate() {
             let x = x_cg + e;
             o.road[k] = self.road.height(x);
-            o.bridge[k] = beam.displacement_at(&s.beam_u, x);
+            // The beam is exactly at rest until a wheel reaches it.
+            o.bridge[k] = if s.beam_active {
+                beam.displacement_at(&s.beam_u, x)
+            } else {
+                0.0
+            };
             o.h[k] = p.standoff + bounce + e * pitch - o.road[k] - o.bridge[k];
         }
         o.odometer_counts = wrapping_counts(self.x_front - self.x_front0, p.odometer_resolution);
