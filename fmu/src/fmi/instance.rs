@@ -9,11 +9,11 @@
 //! fmi2FreeInstance are allowed); fmi2Fatal (a caught panic) into `Fatal` (only
 //! fmi2FreeInstance).
 
-use super::ffi::{self, CallbackLogger, ComponentEnvironment, Status};
+use super::ffi::{CallbackLogger, ComponentEnvironment, Status};
 use super::model_description::LOG_CATEGORIES;
-use super::variables::{check_real, variable, Access, Causality, Config, VARIABLES};
+use super::variables::{check_real, variable, Access, Config, VARIABLES};
 use crate::model::{ModelError, Simulation};
-use std::ffi::{CStr, CString};
+use std::ffi::CString;
 use std::path::PathBuf;
 
 /// FMI 2.0 Co-Simulation phases, one bit each so a function's allowed phases are a mask.
@@ -625,23 +625,4 @@ impl Instance {
         self.time = s.time;
         self.simulation = s.simulation.clone();
     }
-
-    /// Causality check used by tests and the documentation.
-    pub fn causality_of(vr: u32) -> Option<Causality> {
-        variable(vr).map(|v| v.causality())
-    }
-
-    /// Turns `categories` (C strings) into names for [`Logger::set_debug_logging`].
-    pub fn category_names<'a>(categories: &[&'a CStr]) -> Result<Vec<&'a str>, String> {
-        categories
-            .iter()
-            .map(|c| {
-                c.to_str()
-                    .map_err(|_| "a log category is not UTF-8".to_string())
-            })
-            .collect()
-    }
 }
-
-/// fmi2GetTypesPlatform / fmi2GetVersion strings (re-exported for the ABI).
-pub use ffi::{TYPES_PLATFORM, VERSION};
