@@ -76,12 +76,23 @@ impl Engine {
             EngineChoice::Fmu(path) => {
                 if !path.is_file() {
                     return Err(HarnessError::Usage(format!(
-                        "--fmu {}: no such file (build it with `cargo xtask fmu`, or use \
-                         --in-process)",
+                        "--fmu {}: no such file (build it with `cargo xtask fmu`, run the \
+                         study with `cargo xtask paper --out DIR`, or use --in-process)",
                         path.display()
                     )));
                 }
-                Ok(Engine::Fmu(Fmu::load(path)?))
+                let fmu = Fmu::load(path)?;
+                let expected = fmu::fmi::model_description::guid();
+                if fmu.model_description().guid != expected {
+                    eprintln!(
+                        "warning: {} has GUID {}, this tsd was built with the model description \
+                         {expected}: variables are matched by name, but rebuild the FMU \
+                         (`cargo xtask fmu`) if results look wrong",
+                        path.display(),
+                        fmu.model_description().guid
+                    );
+                }
+                Ok(Engine::Fmu(fmu))
             }
         }
     }

@@ -344,6 +344,14 @@ fn reference_lines(p: &Params) -> Vec<f64> {
     vec![0.0, p.span, p.crack_position]
 }
 
+/// A panel against position on the bridge: the common window, supports and crack marked.
+fn position_panel(title: &str, y_label: &str, y_scale: f64, p: &Params) -> Panel {
+    let mut panel = Panel::new(title, X_LABEL, y_label, y_scale);
+    panel.vlines = reference_lines(p);
+    panel.x_range = Some(WINDOW);
+    panel
+}
+
 /// Position of sensor `j` for every sample (CG midway between the axles, offsets from the
 /// model's layout).
 fn sensor_x(t: &Trace, j: usize, k: usize) -> f64 {
@@ -363,17 +371,16 @@ fn per_sensor_figure(
     let n = clean[0].params.sensors.count();
     let panels = (0..n)
         .map(|j| {
-            let mut panel = Panel::new(
+            let mut panel = position_panel(
                 &format!(
-                    "sensor {} (offset {:+} m)",
+                    "sensor {} (offset {:+} m); dashed: supports, crack",
                     SENSOR_NAMES[j],
                     clean[0].params.sensors.offsets()[j]
                 ),
-                X_LABEL,
                 y_label,
                 y_scale,
+                &clean[0].params,
             );
-            panel.vlines = reference_lines(&clean[0].params);
             for t in clean {
                 panel.series.push(PlotSeries {
                     name: level_name(t.params.damage),
@@ -401,16 +408,17 @@ fn indicator_figure(
     stage: Stage,
     delay: usize,
 ) -> Figure {
-    let mut panel = Panel::new(
+    let mut panel = position_panel(
         match stage {
-            Stage::Raw => "raw",
-            Stage::Filtered => "Butterworth 9th order 20 Hz, group delay compensated",
+            Stage::Raw => "raw; dashed: supports, crack",
+            Stage::Filtered => {
+                "Butterworth 9th order 20 Hz, group delay compensated; dashed: supports, crack"
+            }
         },
-        X_LABEL,
         "indicator (um)",
         1e6,
+        &traces[0].params,
     );
-    panel.vlines = reference_lines(&traces[0].params);
     for t in traces {
         let s = t.series(indicator, stage, delay);
         panel.series.push(PlotSeries {
@@ -632,16 +640,15 @@ pub fn compute(engine: &Engine, study: &Study) -> Result<Outcome, HarnessError> 
         ));
         table.extend(table_rows(s, &m, runs));
         let curves = mean_difference_curves(&results, &grid, s, runs, delay);
-        let mut panel = Panel::new(
+        let mut panel = position_panel(
             &format!(
                 "mean over {runs} runs; dashed: supports and the true crack at {} m",
                 grid.base.crack_position
             ),
-            X_LABEL,
             "mean (damaged - healthy) filtered (um)",
             1e6,
+            &grid.base,
         );
-        panel.vlines = reference_lines(&grid.base);
         for (level, &d) in LEVELS.iter().enumerate().skip(1) {
             let Some(curve) = curves.iter().find(|c| c.name == level_name(d)) else {
                 continue;

@@ -38,6 +38,8 @@ pub struct Panel {
     pub series: Vec<Series>,
     /// Dashed vertical reference lines at these x (SI), e.g. the supports and the crack.
     pub vlines: Vec<f64>,
+    /// Fixed x range (SI); the data's range when `None`.
+    pub x_range: Option<(f64, f64)>,
 }
 
 impl Panel {
@@ -50,6 +52,7 @@ impl Panel {
             y_scale,
             series: Vec::new(),
             vlines: Vec::new(),
+            x_range: None,
         }
     }
 }
@@ -168,7 +171,10 @@ where
         .series
         .iter()
         .flat_map(|s| s.points.iter().map(|p| p.0 * panel.x_scale));
-    let (x0, x1) = bounds(xs.chain(panel.vlines.iter().map(|v| v * panel.x_scale)));
+    let (x0, x1) = match panel.x_range {
+        Some((lo, hi)) => (lo * panel.x_scale, hi * panel.x_scale),
+        None => bounds(xs.chain(panel.vlines.iter().map(|v| v * panel.x_scale))),
+    };
     let ys = panel
         .series
         .iter()
@@ -192,9 +198,9 @@ where
         let x = v * panel.x_scale;
         chart.draw_series(DashedLineSeries::new(
             [(x, y0), (x, y1)],
-            6,
-            4,
-            RGBColor(150, 150, 150).stroke_width(1),
+            8,
+            5,
+            RGBColor(90, 90, 90).stroke_width(1),
         ))?;
     }
     for (i, s) in panel.series.iter().enumerate() {
