@@ -210,8 +210,26 @@ pub fn target_checks() -> Result {
                 .arg(&header_check),
         )?;
     }
-    // The staticlib's own object must define the C API.
-    let lib_syms = tool_output(Command::new("arm-none-eabi-nm").arg(&img.staticlib))?;
+    // The staticlib's own object must define the C API and reference no panic function.
+    // (Members that are LLVM bitcode are unreadable to nm; the linked C example above covers
+    // them.)
+    let lib_syms = tool_output(
+        Command::new("arm-none-eabi-nm")
+            .arg("-C")
+            .arg(&img.staticlib),
+    )?;
+    for line in lib_syms
+        .lines()
+        .filter(|l| l.trim_start().starts_with("U "))
+    {
+        if PANIC_SYMBOLS.iter().any(|p| line.contains(p)) {
+            bad.push(format!(
+                "{}: references {}",
+                img.staticlib.display(),
+                line.trim()
+            ));
+        }
+    }
     for f in [
         "tsd_processor_init",
         "tsd_processor_push",
