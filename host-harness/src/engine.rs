@@ -81,6 +81,7 @@ impl Engine {
                         path.display()
                     )));
                 }
+                let path = &std::fs::canonicalize(path).unwrap_or_else(|_| path.clone());
                 let fmu = Fmu::load(path)?;
                 let expected = fmu::fmi::model_description::guid();
                 if fmu.model_description().guid != expected {

@@ -799,7 +799,7 @@ pub fn report(study: &Study, engine_desc: &str, o: &Outcome) -> String {
     );
     let _ = writeln!(
         s,
-        "- Road: ISO 8608 carpet, Gd(n0) = {} m3 (the paper's class A), {} tracks {} m apart, \
+        "- Road: ISO 8608 carpet, Gd(n0) = {:?} m3 (the paper's class A), {} tracks {} m apart, \
          tyre patch {} m, carpet seed {}. Sections 3-4 use the centre track and no noise; \
          sections 4.1 and 5 draw the track per crossing (sigma {} m) and add noise at SNR \
          {PAPER_SNR_DB} dB (eq. 12-13) to every reading and to the measured pitch. Sections 3-4 \
@@ -817,11 +817,33 @@ pub fn report(study: &Study, engine_desc: &str, o: &Outcome) -> String {
         s,
         "- Study seed {}: crossing seeds are derived from it, the run and the damage level \
          (`tsd campaign` uses the same derivation). {} runs per level for Fig. 12 / 15 (the \
-         paper's 15), {} runs per level for the Monte Carlo (the first {} are shared).\n",
+         paper's 15){}.",
         study.seed,
         study.runs,
-        study.total_runs(),
-        study.runs
+        if study.total_runs() > study.runs {
+            format!(
+                ", {} runs per level for the Monte Carlo (its first {} are those)",
+                study.total_runs(),
+                study.runs
+            )
+        } else {
+            ", no larger Monte Carlo (`--mc-runs 0`)".to_owned()
+        }
+    );
+    let _ = writeln!(
+        s,
+        "- Reproduce with `cargo xtask paper --out DIR --seed {}{}{}`.\n",
+        study.seed,
+        if study.runs == 15 {
+            String::new()
+        } else {
+            format!(" --runs {}", study.runs)
+        },
+        if study.mc_runs == 1000 {
+            String::new()
+        } else {
+            format!(" --mc-runs {}", study.mc_runs)
+        }
     );
     let _ = writeln!(s, "## Position axis and filter delay\n");
     let _ = writeln!(
