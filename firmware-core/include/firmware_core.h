@@ -17,7 +17,7 @@
 // 1 um); larger inputs are clamped (the processor flags them `SATURATED`).
 #define TSD_FIXED_INPUT_LIMIT (1 << 30)
 
-// 8-byte words of storage in a [`TsdProcessor`] (3712 bytes; the Processor needs 3648).
+// 8-byte words of storage in a [`TsdProcessor`] (3712 bytes; the Processor needs 3664 on a 64-bit host, less on Cortex-M).
 #define TSD_PROCESSOR_WORDS 464
 
 // Success.

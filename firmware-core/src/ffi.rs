@@ -14,7 +14,7 @@ use crate::processor::Processor;
 use core::ffi::c_char;
 use core::mem::{align_of, size_of};
 
-/// 8-byte words of storage in a [`TsdProcessor`] (3712 bytes; the Processor needs 3648).
+/// 8-byte words of storage in a [`TsdProcessor`] (3712 bytes; the Processor needs 3664 on a 64-bit host, less on Cortex-M).
 pub const TSD_PROCESSOR_WORDS: usize = 464;
 
 /// Success.

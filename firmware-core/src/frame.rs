@@ -81,8 +81,9 @@ impl Indicator {
 ///   longer than `max_gap_frames`, odometer going backwards or jumping more than
 ///   `speed_max_m_s` allows). Indicators are then invalid until the vehicle has covered their
 ///   shift distance again ([`WARMING_UP`](status::WARMING_UP)).
-/// - [`SATURATED`](status::SATURATED): a half, an indicator or a filter output exceeded the
-///   full scale (2^17 sensor counts) and was clamped.
+/// - [`SATURATED`](status::SATURATED): a half or an indicator exceeded the full scale
+///   (2^17 sensor counts, 131 mm at 1 um) and was clamped, or an indicator exceeded the
+///   fixed-point filter's input limit (2^16 counts) and was clamped for that filter.
 ///
 /// Nothing ever produces NaN or wraps an integer.
 pub mod status {
