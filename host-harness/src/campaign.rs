@@ -313,9 +313,11 @@ pub fn csv_row(r: &Row) -> String {
 
 /// The grid of `tsd campaign`'s options.
 pub fn grid_from_args(a: &CampaignArgs) -> Grid {
-    let mut base = Params::default();
-    base.road_seed = a.road_seed;
-    base.track = None;
+    let base = Params {
+        road_seed: a.road_seed,
+        track: None,
+        ..Params::default()
+    };
     let mut conditions = Vec::new();
     for &sensors in &a.sensors.0 {
         for &speed in &a.speeds.0 {

@@ -96,7 +96,7 @@ pub fn ensure_default_fmu() -> PathBuf {
 
 /// A loaded engine, shared by the workers (each creates its own [`Runner`]).
 pub enum Engine {
-    Fmu(Fmu),
+    Fmu(Box<Fmu>),
     InProcess,
 }
 
@@ -124,7 +124,7 @@ impl Engine {
                         fmu.model_description().guid
                     );
                 }
-                Ok(Engine::Fmu(fmu))
+                Ok(Engine::Fmu(Box::new(fmu)))
             }
         }
     }

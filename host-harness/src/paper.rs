@@ -268,7 +268,9 @@ fn mean_difference_curves(
     runs: usize,
     delay: usize,
 ) -> Vec<PlotSeries> {
-    let mut sums: Vec<Option<(Vec<f64>, Vec<f64>, usize)>> = vec![None; LEVELS.len()];
+    // Per level: positions, summed differences, number of runs summed.
+    type Sum = Option<(Vec<f64>, Vec<f64>, usize)>;
+    let mut sums: Vec<Sum> = vec![None; LEVELS.len()];
     for g in results {
         let (c, run) = grid.group_coordinates(g.group);
         if c != s.condition || run >= runs {
