@@ -223,7 +223,21 @@ fn queue_overflow_shows_up_as_a_dropout() {
 
 #[test]
 fn config_errors_name_the_field_and_range() {
-    let cases: [(ConfigField, Edit<Config>); 8] = [
+    let cases: [(ConfigField, Edit<Config>); 13] = [
+        (
+            ConfigField::PitchResolution,
+            Box::new(|c| c.pitch_resolution_rad = 0.0),
+        ),
+        (
+            ConfigField::OdometerResolution,
+            Box::new(|c| c.odometer_resolution_m = 1.0),
+        ),
+        (
+            ConfigField::ReadingMax,
+            Box::new(|c| c.reading_max_m = 1000.0),
+        ),
+        (ConfigField::PitchMax, Box::new(|c| c.pitch_max_rad = 0.2)), // 1 m * 0.2 rad > 2^17 um
+        (ConfigField::PitchMax, Box::new(|c| c.pitch_max_rad = -1.0)),
         (ConfigField::SensorCount, Box::new(|c| c.sensor_count = 4)),
         (
             ConfigField::SensorSpacing,

@@ -81,8 +81,28 @@ static int run(const char *name, const uint8_t *data, const uint8_t *end) {
     return 0;
 }
 
+/* The error path: an invalid field is named. Returns 0 if the API behaves as documented. */
+static int check_config_errors(void) {
+    TsdConfig config;
+    tsd_config_default(5, &config);
+    config.sensor_spacing_m = 0.0;
+    int32_t rc = tsd_processor_init(&processor, &config);
+    const char *name = tsd_error_field_name(rc);
+    const char *want = "sensor_spacing_m";
+    int i = 0;
+    while (name[i] && name[i] == want[i]) i++;
+    int ok = rc == -(TSD_CONFIG_FIELD_SENSOR_SPACING + 1) && name[i] == 0 && want[i] == 0;
+    TsdOutput out;
+    TsdFrame frame = {0};
+    ok = ok && tsd_processor_push(&processor, &frame, &out) == TSD_ERR_NOT_INITIALISED;
+    ok = ok && tsd_config_default(4, &config) == TSD_ERR_SENSOR_COUNT;
+    sh_write0(ok ? "config errors: ok\n" : "config errors: WRONG\n");
+    return ok ? 0 : 1;
+}
+
 int main(void) {
-    int fails = run("engine5", engine5_start, engine5_end);
+    int fails = check_config_errors();
+    fails += run("engine5", engine5_start, engine5_end);
     fails += run("crossing5", golden5_start, golden5_end);
     fails += run("crossing3", golden3_start, golden3_end);
     return fails;
