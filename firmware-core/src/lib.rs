@@ -19,14 +19,18 @@
 //! - **curvature without pitch** (section 4): each half has its pitch term `s * pitch` removed
 //!   using the measured pitch, `Cnp(t2) = (hA - hB - s p)(t1) - (hB - hC - s p)(t2)`, leaving
 //!   only bridge terms. (Sensor offsets differ by `s`, so `(eA - eB) p = (eB - eC) p = s p`.)
+//!   In sensor counts the term is `s * pitch_counts * pitch_resolution / sensor_resolution`
+//!   (0.01 count per pitch count for 1 m, 1e-8 rad, 1 um), computed as one 32 x 32 -> 64-bit
+//!   product with a multiplier scaled by the largest power of two that fits 31 bits
+//!   (`config::Derived::pitch_multiplier`), rounded to Q14.
 //! - **kurtosis** (eq. 14, 5 sensors A..E, shift `2 s`):
 //!   `K(t2) = (hA - 2hB + hC)(t1) - (hC - 2hD + hE)(t2)`; the pitch weights
 //!   `eA - 2 eB + eC = 0` so bounce, pitch and road all cancel.
 //!
 //! The first half of each indicator is stored against travelled distance in a heapless ring
-//! ([`shift::ShiftLine`]) and read back by linear interpolation at exactly `distance - shift`,
-//! so the road still cancels while the vehicle accelerates or brakes (the paper's
-//! "adjustment").
+//! ([`shift::ShiftLines`]) and read back by cubic (4-point Lagrange) interpolation at exactly
+//! `distance - shift`, so the road still cancels while the vehicle accelerates or brakes (the
+//! paper's "adjustment"); the speed range and the leakage bound are in [`shift`].
 //!
 //! # Number formats
 //! Indicators are `i32` in **Q14 sensor counts** (`value / 2^14` counts; with 1 um counts the
