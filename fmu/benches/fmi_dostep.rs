@@ -3,6 +3,8 @@
 //! - `fmi2DoStep` of 1 ms alone, on the paper crossing (ISO road, 5 sensors, SNR 75);
 //! - `fmi2DoStep` + every output (`fmi2GetReal` of 23 Reals, `fmi2GetInteger` of 8), fmpy's
 //!   call pattern at a 1 ms output interval;
+//! - fmi2Instantiate .. fmi2ExitInitializationMode .. fmi2FreeInstance alone (with an SNR the
+//!   model runs the noiseless crossing once to get var(D), eq. 13);
 //! - one whole paper crossing in that pattern, fmi2Instantiate to fmi2FreeInstance.
 //!
 //! Steps are timed in blocks between t = 0.5 s and 6 s; the instance is rewound with
@@ -78,6 +80,9 @@ fn bench(c: &mut Criterion) {
         })
     });
     g.sample_size(20);
+    g.bench_function("instantiate + initialize (SNR pre-run)", |b| {
+        b.iter(|| paper(&api).time())
+    });
     g.bench_function("paper crossing, fmpy pattern", |b| {
         b.iter(|| {
             let inst = paper(&api);
