@@ -17,6 +17,16 @@ pub const HEADER_BYTES: usize = 16;
 /// Bytes per frame record.
 pub const RECORD_BYTES: usize = 4 * (2 + MAX_SENSORS + 1);
 
+fn decode(r: &[u8]) -> Frame {
+    let w = |k: usize| word(r, 4 * k) as i32;
+    Frame {
+        seq: w(0) as u32,
+        h_counts: [w(1), w(2), w(3), w(4), w(5)],
+        pitch_counts: w(6),
+        odometer_counts: w(7),
+    }
+}
+
 /// A parsed golden file borrowing its bytes.
 #[derive(Clone, Copy, Debug)]
 pub struct Golden<'a> {
@@ -70,15 +80,15 @@ impl<'a> Golden<'a> {
 
     /// The frames in order.
     pub fn frames(&self) -> impl Iterator<Item = Frame> + 'a {
-        self.records.chunks_exact(RECORD_BYTES).map(|r| {
-            let w = |k: usize| word(r, 4 * k) as i32;
-            Frame {
-                seq: w(0) as u32,
-                h_counts: [w(1), w(2), w(3), w(4), w(5)],
-                pitch_counts: w(6),
-                odometer_counts: w(7),
-            }
-        })
+        self.records.chunks_exact(RECORD_BYTES).map(decode)
+    }
+
+    /// Frame `k`, if there is one.
+    pub fn frame(&self, k: usize) -> Option<Frame> {
+        let at = k.checked_mul(RECORD_BYTES)?;
+        self.records
+            .get(at..at.checked_add(RECORD_BYTES)?)
+            .map(decode)
     }
 
     /// The processing config this file is meant for.

@@ -5,8 +5,9 @@
 //!   `-ffp-contract=off`) for thumbv7em-none-eabihf, fails if any linked image contains a panic
 //!   path (`core::panicking` / `panic_bounds_check` symbols, arm-none-eabi-nm), prints
 //!   arm-none-eabi-size.
-//! - [`qemu`]: runs the Rust firmware and the C example on QEMU mps2-an386 (Cortex-M4F) and
-//!   mps2-an500 (Cortex-M7) and compares every output-stream hash with the host's
+//! - [`qemu`]: runs the Rust firmware, the C example and the interrupt-driven firmware
+//!   (SysTick -> SPSC queue -> main loop, `-icount shift=0`) on QEMU mps2-an386 (Cortex-M4F)
+//!   and mps2-an500 (Cortex-M7) and compares every output-stream hash with the host's
 //!   (`firmware_core::golden::hash_text` of tests/golden/*.bin); fails on any difference.
 //! - [`bench`] (`cargo xtask fw-bench`): instructions per frame with ../shared/tools/qemu-insn-count.
 use crate::util::{root, Result};
@@ -26,6 +27,8 @@ struct Images {
     staticlib: PathBuf,
     rust_firmware: PathBuf,
     rust_bench: PathBuf,
+    /// SysTick interrupt -> SPSC queue -> main loop, on the engine crossing.
+    rust_isr: PathBuf,
     c_example: PathBuf,
 }
 
@@ -159,6 +162,7 @@ fn build() -> Result<Images> {
         staticlib,
         rust_firmware: bins.join("firmware-core-qemu-test"),
         rust_bench: bins.join("bench"),
+        rust_isr: bins.join("isr"),
         c_example,
     })
 }
@@ -180,7 +184,12 @@ fn tool_output(cmd: &mut Command) -> Result<String> {
 pub fn target_checks() -> Result {
     let img = build()?;
     let mut bad = Vec::new();
-    for elf in [&img.rust_firmware, &img.rust_bench, &img.c_example] {
+    for elf in [
+        &img.rust_firmware,
+        &img.rust_bench,
+        &img.rust_isr,
+        &img.c_example,
+    ] {
         let syms = tool_output(Command::new("arm-none-eabi-nm").arg("-C").arg(elf))?;
         for line in syms
             .lines()
@@ -244,6 +253,7 @@ pub fn target_checks() -> Result {
         tool_output(Command::new("arm-none-eabi-size").args([
             &img.rust_firmware,
             &img.rust_bench,
+            &img.rust_isr,
             &img.c_example
         ]))?
     );
@@ -293,6 +303,9 @@ fn run_qemu(elf: &Path, machine: &str, cpu: &str) -> Result<String> {
             cpu,
             "-nographic",
         ])
+        // Deterministic virtual time (1 instruction = 1 ns): the interrupt-driven firmware
+        // sees its SysTick at the same instruction every run.
+        .args(["-icount", "shift=0"])
         .args(["-semihosting-config", "enable=on,target=native", "-kernel"])
         .arg(elf)
         .output()
@@ -357,6 +370,18 @@ pub fn qemu() -> Result {
                     "{what} on {machine}: got {got:?}\nexpected {expected:?}"
                 ));
             }
+        }
+        // The interrupt-driven acquisition path on the engine crossing.
+        let got = split_by_golden(&run_qemu(&img.rust_isr, machine, cpu)?);
+        if got.len() == 1 && got[0] == expected[0] {
+            eprintln!(
+                "qemu {machine} ({label}), SysTick -> SPSC queue -> main loop: engine5 matches the host"
+            );
+        } else {
+            failures.push(format!(
+                "interrupt-driven firmware on {machine}: got {got:?}\nexpected {:?}",
+                expected[0]
+            ));
         }
     }
     if failures.is_empty() {
