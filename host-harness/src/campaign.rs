@@ -314,7 +314,7 @@ pub fn csv_row(r: &Row) -> String {
 /// The grid of `tsd campaign`'s options.
 pub fn grid_from_args(a: &CampaignArgs) -> Grid {
     let base = Params {
-        road_seed: a.road_seed,
+        road_seed: a.road_seed.unwrap_or(a.seed) & 0x7FFF_FFFF,
         track: None,
         ..Params::default()
     };

@@ -120,9 +120,10 @@ pub struct CampaignArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
-    /// Road carpet seed (the same carpet for every crossing).
-    #[arg(long, value_name = "N", default_value_t = 1, value_parser = parse_u64)]
-    pub road_seed: u64,
+    /// Road carpet seed (the same carpet for every crossing); default: --seed, as in
+    /// `tsd paper`, so the default campaign is the paper's Monte Carlo grid.
+    #[arg(long, value_name = "N", value_parser = parse_u64)]
+    pub road_seed: Option<u64>,
 }
 
 #[derive(Args, Debug)]

@@ -78,6 +78,7 @@ impl Study {
     pub fn base_params(&self) -> Params {
         Params {
             road: RoadKind::Iso,
+            // The FMU's seeds are Integers in [0, 2^31 - 1] (tsd campaign does the same).
             road_seed: self.seed & 0x7FFF_FFFF,
             ..Params::default()
         }

@@ -337,6 +337,40 @@ fn paper_quick_writes_every_figure_and_the_table_deterministically() {
         kurt50[1]
     );
 
+    // The default campaign grid is the paper's Monte Carlo: the same crossings, the same RMS.
+    let campaign = dir.path().join("campaign.csv");
+    tsd(&[
+        "campaign",
+        "--fmu",
+        fmu_arg,
+        "--runs",
+        "3",
+        "--seed",
+        "41",
+        "--quiet",
+        "--out",
+        campaign.to_str().unwrap(),
+    ]);
+    let fig15 = read(&a, "fig15_rms_kurtosis.csv");
+    let mut matched = 0;
+    for row in read(dir.path(), "campaign.csv").lines().skip(1) {
+        let f: Vec<&str> = row.split(',').collect();
+        let (run, damage): (usize, f64) = (f[4].parse().unwrap(), f[5].parse().unwrap());
+        if damage == 0.0 {
+            continue;
+        }
+        let rms: f64 = f[10].parse().unwrap();
+        let series = format!("{:.0}% damage", damage * 100.0);
+        let in_paper = fig15
+            .lines()
+            .map(|l| l.split(',').collect::<Vec<_>>())
+            .find(|p| p[1] == series && p[2].parse::<f64>().unwrap() == (run + 1) as f64)
+            .map(|p| p[3].parse::<f64>().unwrap());
+        assert_eq!(in_paper, Some(rms), "run {run}, damage {damage}");
+        matched += 1;
+    }
+    assert_eq!(matched, 15);
+
     // Same seed: the same report, tables and figure data, bit for bit.
     let b = run("b", "41");
     for name in [
