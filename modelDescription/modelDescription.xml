@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TsdBridge" guid="{3f982516-711c-d499-a23f-a8b9280e658c}" description="A Traffic Speed Deflectometer half-car crossing a simply supported, Sinha-cracked FE beam (drive-by damage detection with time-shifted curvature)" version="0.1.0" generationTool="tsd-bridge cargo xtask fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TsdBridge" guid="{7d057426-03c1-009a-1808-eb32e55adb50}" description="A Traffic Speed Deflectometer half-car crossing a simply supported, Sinha-cracked FE beam (drive-by damage detection with time-shifted curvature)" version="0.1.0" generationTool="tsd-bridge cargo xtask fmu" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TsdBridge" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -51,7 +51,7 @@
     <Category name="logStatusWarning" description="Calls that returned fmi2Warning"/>
     <Category name="logStatusError" description="Calls that returned fmi2Error, with the function and the reason"/>
     <Category name="logStatusFatal" description="Calls that returned fmi2Fatal (a caught panic)"/>
-    <Category name="logAll" description="Everything, including a trace of every lifecycle and fmi2DoStep call"/>
+    <Category name="logAll" description="Everything, including a trace of every call, its step and every value set"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="6.2" stepSize="0.001"/>
   <ModelVariables>

@@ -3,6 +3,7 @@ communication steps, the vehicle_speed input, get/set/serialize FMU state, and t
 of fmpy's wall time (written to target/fmu/fmpy-timing.txt, not asserted)."""
 import pathlib
 import subprocess
+import sys
 import time
 
 import numpy as np
@@ -21,6 +22,10 @@ def csv_columns(n):
 
 def test_fmpy_validate_is_clean(fmu_path):
     assert validate_fmu(fmu_path) == []
+    # The command-line tool of the same venv, as a user would run it.
+    fmpy_cli = pathlib.Path(sys.executable).parent / "fmpy"
+    out = subprocess.run([str(fmpy_cli), "validate", fmu_path], capture_output=True, text=True)
+    assert out.returncode == 0 and "No problems found" in out.stdout, out.stdout + out.stderr
 
 
 def test_model_description_vocabulary(fmu_path):

@@ -485,9 +485,18 @@ impl Instance {
         }
     }
 
+    /// Under logAll, one message per value an importer sets.
+    fn trace_set(&self, name: &str, value: &dyn std::fmt::Display) {
+        if self.logger.is_on(Category::All) {
+            self.logger
+                .log(Status::Ok, Category::All, &format!("set {name} = {value}"));
+        }
+    }
+
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
         for (vr, value) in vrs.iter().zip(values) {
             let var = Self::row(*vr)?;
+            self.trace_set(var.name, value);
             match var.access {
                 Access::RealParam { set, .. } => {
                     let v = check_real(var, *value)?;
@@ -524,6 +533,7 @@ impl Instance {
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> FmiResult {
         for (vr, value) in vrs.iter().zip(values) {
             let var = Self::row(*vr)?;
+            self.trace_set(var.name, value);
             match var.access {
                 Access::IntParam { set, .. } => {
                     self.parameter_settable(var.name)?;
@@ -551,6 +561,7 @@ impl Instance {
     pub fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> FmiResult {
         for (vr, value) in vrs.iter().zip(values) {
             let var = Self::row(*vr)?;
+            self.trace_set(var.name, &format!("\"{value}\""));
             match var.access {
                 Access::StringParam { set, .. } => {
                     self.parameter_settable(var.name)?;

@@ -32,7 +32,7 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
     ),
     (
         "logAll",
-        "Everything, including a trace of every lifecycle and fmi2DoStep call",
+        "Everything, including a trace of every call, its step and every value set",
     ),
 ];
 
