@@ -134,7 +134,8 @@ impl<const N: usize, const M: usize> ShiftLines<N, M> {
 }
 
 /// Interpolates `values` (the newest `L` entries of the ring) at `distance - tap.shift`.
-#[cfg_attr(feature = "bench-symbols", inline(never))]
+/// Out of line: measured fewer instructions per frame than inlined (register pressure).
+#[inline(never)]
 fn lookup<const N: usize, const L: usize, const W: usize>(
     dist: &[u32; N],
     written: u32,
@@ -210,7 +211,7 @@ fn lookup<const N: usize, const L: usize, const W: usize>(
     Some(out)
 }
 
-#[cfg_attr(feature = "bench-symbols", inline(never))]
+#[inline(always)]
 /// Q16 weights of 4-point Lagrange interpolation at `t = w / 2^16` in [0, 1] between nodes
 /// -1, 0, 1, 2: `-t(t-1)(t-2)/6, (t+1)(t-1)(t-2)/2, -(t+1)t(t-2)/2, (t+1)t(t-1)/6`. The
 /// third is `1 - (the others)` so they sum to exactly 2^16.

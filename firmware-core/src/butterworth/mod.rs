@@ -83,8 +83,9 @@ impl FixedCascade {
     ///
     /// The 64-bit accumulator cannot overflow either: |a1| < 2, |a2| < 1 and
     /// |b0| + |b1| + |b2| < 1 (true for any unity-DC-gain low-pass section).
-    #[cfg_attr(feature = "bench-symbols", inline(never))]
-    #[cfg_attr(not(feature = "bench-symbols"), inline)]
+    // Out of line: measured fewer instructions per frame than inlined into
+    // `Processor::push` (register pressure), and a symbol of its own for the benchmark.
+    #[inline(never)]
     pub fn step(&mut self, sections: &[SectionFixed; SECTIONS], x: i32) -> i32 {
         let x = x.clamp(-FIXED_INPUT_LIMIT, FIXED_INPUT_LIMIT);
         let (mut x0, mut x1, mut x2) = (x, self.x[0], self.x[1]);
@@ -141,8 +142,9 @@ impl FloatCascade {
     }
 
     /// Filters one sample through `sections`.
-    #[cfg_attr(feature = "bench-symbols", inline(never))]
-    #[cfg_attr(not(feature = "bench-symbols"), inline)]
+    // Out of line: measured fewer instructions per frame than inlined into
+    // `Processor::push` (register pressure), and a symbol of its own for the benchmark.
+    #[inline(never)]
     pub fn step(&mut self, sections: &[SectionFloat; SECTIONS], x: f32) -> f32 {
         let (mut x0, mut x1, mut x2) = (x, self.x[0], self.x[1]);
         self.x = [x, self.x[0]];
