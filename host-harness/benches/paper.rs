@@ -37,6 +37,7 @@ fn bench(c: &mut Criterion) {
         runs: 15,
         mc_runs: 0,
         seed: 2017,
+        snr_db: 75.0,
         threads: host_harness::campaign::thread_count(None),
         quiet: true,
     };

@@ -81,6 +81,9 @@ pub struct PaperArgs {
     /// Master seed of the study: every crossing's seed is derived from it.
     #[arg(long, value_name = "N", default_value_t = 2017, value_parser = parse_u64)]
     pub seed: u64,
+    /// Noise of the repeated crossings (sections 4.1, 5), signal-to-noise ratio in dB.
+    #[arg(long, value_name = "DB", default_value_t = 75.0, value_parser = parse_f64, allow_negative_numbers = true)]
+    pub snr: f64,
     /// Worker threads (default: all cores). Results do not depend on it.
     #[arg(long, value_name = "N", value_parser = parse_positive_count)]
     pub threads: Option<usize>,

@@ -23,7 +23,7 @@ use crate::plot::{self, Figure, Mark, Panel, Series as PlotSeries};
 use crate::processing::{self, difference_curve, Stage, Trace};
 use crate::stats;
 use firmware_core::Indicator;
-use fmu::model::{Params, RoadKind, SensorLayout};
+use fmu::model::{Params, RoadKind, SensorLayout, Simulation};
 use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -52,6 +52,8 @@ pub struct Study {
     /// Runs per level of the Monte Carlo (>= runs; the first `runs` are shared).
     pub mc_runs: usize,
     pub seed: u64,
+    /// Noise of the Monte Carlo crossings, dB (paper: 75).
+    pub snr_db: f64,
     pub threads: usize,
     pub quiet: bool,
 }
@@ -64,6 +66,7 @@ impl Study {
             runs,
             mc_runs,
             seed: a.seed,
+            snr_db: a.snr,
             threads: campaign::thread_count(a.threads),
             quiet: a.quiet,
         }
@@ -96,7 +99,7 @@ impl Study {
             conditions: vec![Condition {
                 sensors: SensorLayout::Five,
                 speed: Params::default().speed,
-                snr: Some(PAPER_SNR_DB),
+                snr: Some(self.snr_db),
             }],
             damage: LEVELS.to_vec(),
             runs: self.total_runs(),
@@ -467,6 +470,9 @@ pub struct Outcome {
     pub rms_summary: Vec<(String, Vec<(f64, f64)>)>,
     pub figures: Vec<Figure>,
     pub delay_samples: f64,
+    /// Noise standard deviation per channel (sensors 1..5 in m, pitch in rad) that SNR 75 dB
+    /// gives on the first noisy crossing (model in-process, for the report only).
+    pub noise_sigma: Vec<f64>,
 }
 
 /// Damage location per level.
@@ -599,7 +605,10 @@ pub fn compute(engine: &Engine, study: &Study) -> Result<Outcome, HarnessError> 
     if !noisy.is_empty() {
         figures.push(indicator_figure(
             "fig10_curvature_noise_raw",
-            "Fig. 10: time-shifted curvature without pitch, SNR 75 dB, random track, raw",
+            &format!(
+                "Fig. 10: time-shifted curvature without pitch, SNR {} dB, random track, raw",
+                study.snr_db
+            ),
             &noisy,
             Indicator::CurvatureNoPitch,
             Stage::Raw,
@@ -615,7 +624,10 @@ pub fn compute(engine: &Engine, study: &Study) -> Result<Outcome, HarnessError> 
         ));
         figures.push(indicator_figure(
             "fig14_kurtosis_filtered",
-            "Fig. 14: time-shifted kurtosis (eq. 14), SNR 75 dB, random track, filtered",
+            &format!(
+                "Fig. 14: time-shifted kurtosis (eq. 14), SNR {} dB, random track, filtered",
+                study.snr_db
+            ),
             &noisy,
             Indicator::Kurtosis,
             Stage::Filtered,
@@ -691,12 +703,17 @@ pub fn compute(engine: &Engine, study: &Study) -> Result<Outcome, HarnessError> 
             .map(|r| stats::mean_sd(&r[..runs]))
             .collect(),
     ));
+    // What SNR 75 dB means in metres for this model (the paper: "noise of 5 microns").
+    let noise_sigma = Simulation::new(grid.crossing_params(0, Some(1)))
+        .map(|sim| sim.noise_sigma().to_vec())
+        .unwrap_or_default();
     Ok(Outcome {
         table,
         location,
         rms_summary,
         figures,
         delay_samples,
+        noise_sigma,
     })
 }
 
@@ -761,6 +778,78 @@ fn location_csv(rows: &[LocationRow]) -> String {
     s
 }
 
+/// The computed findings at the top of the report.
+fn summary(s: &mut String, study: &Study, o: &Outcome) {
+    for (name, ms) in &o.rms_summary {
+        let means: Vec<f64> = ms.iter().map(|m| m.0).collect();
+        let rising = means.windows(2).all(|w| w[1] > w[0]);
+        let _ = writeln!(
+            s,
+            "- {name}: mean RMS of (damaged - healthy) over {} runs from {:.2} um (healthy, \
+             noise floor) to {:.2} um (50 %); {}.",
+            study.runs,
+            means.first().copied().unwrap_or(f64::NAN) * 1e6,
+            means.last().copied().unwrap_or(f64::NAN) * 1e6,
+            if rising {
+                "it rises with every damage step"
+            } else {
+                "it does **not** rise monotonically with damage"
+            }
+        );
+    }
+    for st in &STUDIED {
+        let rows: Vec<&TableRow> = o.table.iter().filter(|r| r.indicator == st.key).collect();
+        let worst_normal = rows.iter().map(|r| r.p_normal_runs).fold(0.0, f64::max);
+        let failures: usize = rows.iter().map(|r| r.failures).sum();
+        let worst_upper = rows.iter().map(|r| r.ci.1).fold(0.0, f64::max);
+        let _ = writeln!(
+            s,
+            "- {}: failed-diagnosis probability between adjacent levels at most {} (normal, {} \
+             runs; the paper's Table 2: up to 0.0668); empirically {} failures in {} independent \
+             pairs, upper 95 % bound {}.",
+            st.title,
+            fmt_p(worst_normal),
+            study.runs,
+            failures,
+            rows.iter().map(|r| r.pairs).sum::<usize>(),
+            fmt_p(worst_upper)
+        );
+        let locs: Vec<&LocationRow> = o
+            .location
+            .iter()
+            .filter(|r| r.indicator == st.key)
+            .collect();
+        if let (Some(lo), Some(hi)) = (
+            locs.iter().map(|r| r.median_peak_mc).reduce(f64::min),
+            locs.iter().map(|r| r.median_peak_mc).reduce(f64::max),
+        ) {
+            let err = locs
+                .iter()
+                .map(|r| (r.median_peak_mc - r.true_x).abs())
+                .fold(0.0, f64::max);
+            let _ = writeln!(
+                s,
+                "  Damage location (median peak over all runs, 10-50 %): {lo:.2} to {hi:.2} m \
+                 for the crack at {} m (largest error {err:.2} m).",
+                locs[0].true_x
+            );
+        }
+    }
+    if let (Some(h), Some(p)) = (o.noise_sigma.first(), o.noise_sigma.last()) {
+        let _ = writeln!(
+            s,
+            "- Noise: SNR {} dB gives sigma = {:.2} um on sensor A's reading and {:.3e} rad on \
+             the measured pitch of a typical crossing; var(D) is each channel's noiseless record \
+             of the same crossing (eq. 13). The paper quotes about 5 um at SNR 75 dB for its \
+             profile; here 5 um would be SNR {:.1} dB (`--snr`).\n",
+            study.snr_db,
+            h * 1e6,
+            p,
+            study.snr_db - 20.0 * (5e-6 / h).log10()
+        );
+    }
+}
+
 /// report.md
 pub fn report(study: &Study, engine_desc: &str, o: &Outcome) -> String {
     let p = study.base_params();
@@ -805,7 +894,7 @@ pub fn report(study: &Study, engine_desc: &str, o: &Outcome) -> String {
         "- Road: ISO 8608 carpet, Gd(n0) = {:?} m3 (the paper's class A), {} tracks {} m apart, \
          tyre patch {} m, carpet seed {}. Sections 3-4 use the centre track and no noise; \
          sections 4.1 and 5 draw the track per crossing (sigma {} m) and add noise at SNR \
-         {PAPER_SNR_DB} dB (eq. 12-13) to every reading and to the measured pitch. Sections 3-4 \
+         {} dB (eq. 12-13) to every reading and to the measured pitch. Sections 3-4 \
          use the 3-sensor TSD (A, B, C at +2, 0, -2 m); sections 4.1 and 5 the 5-sensor TSD \
          (+2, +1, 0, -1, -2 m), whose curvature uses A, B, C (1 m spacing) and whose kurtosis \
          uses A to E, so each crossing gives both indicators.",
@@ -814,7 +903,8 @@ pub fn report(study: &Study, engine_desc: &str, o: &Outcome) -> String {
         p.carpet_spacing,
         p.tyre_patch,
         p.road_seed,
-        p.track_sigma
+        p.track_sigma,
+        study.snr_db
     );
     let _ = writeln!(
         s,
@@ -835,8 +925,13 @@ pub fn report(study: &Study, engine_desc: &str, o: &Outcome) -> String {
     );
     let _ = writeln!(
         s,
-        "- Reproduce with `cargo xtask paper --out DIR --seed {}{}{}`.\n",
+        "- Reproduce with `cargo xtask paper --out DIR --seed {}{}{}{}`.\n",
         study.seed,
+        if study.snr_db == PAPER_SNR_DB {
+            String::new()
+        } else {
+            format!(" --snr {}", study.snr_db)
+        },
         if study.runs == 15 {
             String::new()
         } else {
@@ -848,6 +943,8 @@ pub fn report(study: &Study, engine_desc: &str, o: &Outcome) -> String {
             format!(" --mc-runs {}", study.mc_runs)
         }
     );
+    let _ = writeln!(s, "## Summary\n");
+    summary(&mut s, study, o);
     let _ = writeln!(s, "## Position axis and filter delay\n");
     let _ = writeln!(
         s,
@@ -898,7 +995,9 @@ pub fn report(study: &Study, engine_desc: &str, o: &Outcome) -> String {
     }
     let _ = writeln!(
         s,
-        "\n(0 %: a second healthy crossing against the reference: the noise floor.)\n"
+        "\n(0 %: healthy run r against healthy run r + 1, the noise floor. The curvature with \
+         pitch is shown for contrast: the pitch term hides the damage, as in the paper's \
+         Fig. 7.)\n"
     );
     let _ = writeln!(s, "## Table 2: probability of a failed diagnosis\n");
     let _ = writeln!(
