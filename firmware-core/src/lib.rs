@@ -46,6 +46,7 @@
 extern crate std;
 
 pub mod butterworth;
+pub mod channels;
 pub mod config;
 pub mod ffi;
 pub mod frame;
@@ -56,6 +57,7 @@ pub mod shift;
 #[cfg(feature = "host")]
 pub mod synthetic;
 
+pub use channels::{Channels, Variants};
 pub use config::{Config, ConfigError, ConfigField};
 pub use frame::{status, Frame, FrameQueue, Indicator, Output, MAX_SENSORS};
 pub use processor::Processor;

@@ -6,8 +6,9 @@ use crate::butterworth::{
     coefficients, FixedCascade, FloatCascade, SectionFixed, SectionFloat, FIXED_INPUT_LIMIT,
     SECTIONS,
 };
+use crate::channels::Channels;
 use crate::config::{Config, ConfigError, Derived};
-use crate::frame::{status, Frame, Output};
+use crate::frame::{status, Frame, Indicator, Output};
 use crate::shift::ShiftLines;
 use crate::INDICATOR_FRAC_BITS;
 
@@ -35,12 +36,28 @@ pub struct Processor {
     float_table: &'static [SectionFloat; SECTIONS],
     fixed: [FixedCascade; crate::frame::INDICATORS],
     float: [FloatCascade; crate::frame::INDICATORS],
+    channels: Channels,
+    /// `channels` as one mask: bit `2 i` the fixed, bit `2 i + 1` the f32 filter of
+    /// indicator `i`.
+    channel_mask: u32,
+    /// Look up the short (curvature) / long (kurtosis) line.
+    short_on: bool,
+    long_on: bool,
+    /// `2^(pitch_shift - 1)`: the rounding term of the pitch product, hoisted out of `push`.
+    pitch_round: i64,
     held: Output,
 }
 
 impl Processor {
-    /// Validates `config` (the error names the field and its allowed range).
+    /// Validates `config` (the error names the field and its allowed range). Runs every
+    /// filter channel ([`Channels::ALL`]).
     pub fn new(config: &Config) -> Result<Processor, ConfigError> {
+        Processor::with_channels(config, Channels::ALL)
+    }
+
+    /// Like [`Processor::new`] but runs only the filter channels in `channels` (see
+    /// [`Channels`] for what the others output).
+    pub fn with_channels(config: &Config, channels: Channels) -> Result<Processor, ConfigError> {
         let d = config.derive()?;
         let held = Output {
             indicator_lsb_m: d.indicator_lsb_m,
@@ -66,8 +83,22 @@ impl Processor {
             float_table: &coefficients::SECTIONS_FLOAT,
             fixed: [FixedCascade::new(); crate::frame::INDICATORS],
             float: [FloatCascade::new(); crate::frame::INDICATORS],
+            channels,
+            channel_mask: Indicator::ALL.iter().fold(0, |m, &i| {
+                m | (channels.fixed(i) as u32) << (2 * i as u32)
+                    | (channels.float(i) as u32) << (2 * i as u32 + 1)
+            }),
+            short_on: channels.selected(Indicator::Curvature)
+                || channels.selected(Indicator::CurvatureNoPitch),
+            long_on: d.five_sensors && channels.selected(Indicator::Kurtosis),
+            pitch_round: 1i64 << (d.pitch_shift - 1),
             held,
         })
+    }
+
+    /// The filter channels this processor runs.
+    pub fn channels(&self) -> Channels {
+        self.channels
     }
 
     /// The derived integer constants (shift distances in counts, limits, scales).
@@ -122,7 +153,7 @@ impl Processor {
         // Readings are validated to [0, 2^28] counts, so every combination below fits i32.
         let h = frame.h_counts;
         let pitch_q14 = ((frame.pitch_counts as i64 * self.d.pitch_multiplier as i64
-            + (1i64 << (self.d.pitch_shift - 1)))
+            + self.pitch_round)
             >> self.d.pitch_shift) as i32;
         let mut sat = false;
         let first = q14(h[0] - h[1], &mut sat);
@@ -140,23 +171,25 @@ impl Processor {
         };
 
         let mut raw = self.held.raw_q14;
-        let mut valid = [false; crate::frame::INDICATORS];
+        // Bit 2 i / 2 i + 1: run the fixed / f32 filter of indicator i this frame.
+        let mut run = 0u32;
         self.lines.push(distance, c_first, k_first);
-        match self.lines.lookup_short(distance) {
-            Some(f) => {
-                raw[0] = sub_sat(f[0], c_second[0], &mut sat);
-                raw[1] = sub_sat(f[1], c_second[1], &mut sat);
-                valid[0] = true;
-                valid[1] = true;
-                flags |= status::CURVATURE_VALID;
+        if self.short_on {
+            match self.lines.lookup_short(distance) {
+                Some(f) => {
+                    raw[0] = sub_sat(f[0], c_second[0], &mut sat);
+                    raw[1] = sub_sat(f[1], c_second[1], &mut sat);
+                    run |= 0b1111;
+                    flags |= status::CURVATURE_VALID;
+                }
+                None => flags |= status::WARMING_UP,
             }
-            None => flags |= status::WARMING_UP,
         }
-        if self.d.five_sensors {
+        if self.long_on {
             match self.lines.lookup_long(distance) {
                 Some(f) => {
                     raw[2] = sub_sat(f, k_second, &mut sat);
-                    valid[2] = true;
+                    run |= 0b11_0000;
                     flags |= status::KURTOSIS_VALID;
                 }
                 None => flags |= status::WARMING_UP,
@@ -164,16 +197,8 @@ impl Processor {
         }
 
         // --- Butterworth ----------------------------------------------------------------
+        sat |= self.filter(&raw, run);
         let out = &mut self.held;
-        for i in 0..crate::frame::INDICATORS {
-            if valid[i] {
-                sat |= raw[i].unsigned_abs() > FIXED_INPUT_LIMIT as u32;
-                let y = self.fixed[i].step(self.fixed_table, raw[i]);
-                out.filtered_fixed_q14[i] = y;
-                out.filtered_float_m[i] =
-                    self.float[i].step(self.float_table, raw[i] as f32 * self.lsb_f32);
-            }
-        }
         if sat {
             flags |= status::SATURATED;
         }
@@ -182,6 +207,31 @@ impl Processor {
         out.travelled_counts = distance;
         out.status = flags;
         *out
+    }
+
+    /// Steps the filter channels whose bits are set in `run` (bit `2 i` fixed, `2 i + 1` f32
+    /// of indicator `i`) and are selected, storing into `held`. Returns whether an input
+    /// exceeded the fixed-point filter's input limit. Out of line: fewer instructions per
+    /// frame (register pressure in `push`).
+    #[inline(never)]
+    fn filter(&mut self, raw: &[i32; crate::frame::INDICATORS], run: u32) -> bool {
+        let mut sat = false;
+        for i in 0..crate::frame::INDICATORS {
+            if run & (0b11 << (2 * i)) != 0 {
+                sat |= raw[i].unsigned_abs() > FIXED_INPUT_LIMIT as u32;
+            }
+        }
+        let run = run & self.channel_mask;
+        for i in 0..crate::frame::INDICATORS {
+            if run & (1 << (2 * i)) != 0 {
+                self.held.filtered_fixed_q14[i] = self.fixed[i].step(self.fixed_table, raw[i]);
+            }
+            if run & (2 << (2 * i)) != 0 {
+                self.held.filtered_float_m[i] =
+                    self.float[i].step(self.float_table, raw[i] as f32 * self.lsb_f32);
+            }
+        }
+        sat
     }
 
     fn frame_valid(&self, frame: &Frame) -> bool {

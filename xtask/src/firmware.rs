@@ -27,6 +27,7 @@ struct Images {
     staticlib: PathBuf,
     rust_firmware: PathBuf,
     rust_bench: PathBuf,
+    rust_bench_issue: PathBuf,
     /// SysTick interrupt -> SPSC queue -> main loop, on the engine crossing.
     rust_isr: PathBuf,
     c_example: PathBuf,
@@ -162,6 +163,7 @@ fn build() -> Result<Images> {
         staticlib,
         rust_firmware: bins.join("firmware-core-qemu-test"),
         rust_bench: bins.join("bench"),
+        rust_bench_issue: bins.join("bench_issue"),
         rust_isr: bins.join("isr"),
         c_example,
     })
@@ -187,6 +189,7 @@ pub fn target_checks() -> Result {
     for elf in [
         &img.rust_firmware,
         &img.rust_bench,
+        &img.rust_bench_issue,
         &img.rust_isr,
         &img.c_example,
     ] {
@@ -408,28 +411,39 @@ pub fn bench() -> Result {
         ));
     }
     let regex = "bench_push|firmware_core|compiler_builtins|__aeabi|libm";
-    let text = tool_output(Command::new(&tool).arg(&img.rust_bench).arg(regex))?;
-    let frames: u64 = text
-        .lines()
-        .find_map(|l| {
-            l.strip_prefix("bench frames ")
-                .and_then(|r| r.split_whitespace().next()?.parse().ok())
-        })
-        .ok_or_else(|| format!("no frame count in:\n{text}"))?;
-    let mut per_frame = 0u64;
-    for l in text.lines() {
-        let f: Vec<&str> = l.split_whitespace().collect();
-        if f.len() == 2 && !l.starts_with("total") {
-            if let Ok(n) = f[1].parse::<u64>() {
-                // Init-time code (config derivation, f64 helpers) runs once; include it anyway.
-                per_frame += n;
+    for (elf, what) in [
+        (
+            &img.rust_bench,
+            "every channel: 3 indicators x (fixed + f32)",
+        ),
+        (
+            &img.rust_bench_issue,
+            "issue frame: curvature without pitch + kurtosis x (fixed + f32)",
+        ),
+    ] {
+        let text = tool_output(Command::new(&tool).arg(elf).arg(regex))?;
+        let frames: u64 = text
+            .lines()
+            .find_map(|l| {
+                l.strip_prefix("bench frames ")
+                    .and_then(|r| r.split_whitespace().next()?.parse().ok())
+            })
+            .ok_or_else(|| format!("no frame count in:\n{text}"))?;
+        let mut per_frame = 0u64;
+        for l in text.lines() {
+            let f: Vec<&str> = l.split_whitespace().collect();
+            if f.len() == 2 && !l.starts_with("total") {
+                if let Ok(n) = f[1].parse::<u64>() {
+                    // Init-time code (config derivation, f64 helpers) runs once; include it anyway.
+                    per_frame += n;
+                }
             }
         }
+        println!("{text}");
+        println!(
+            "{what}: instructions per frame (M4F, all symbols above / {frames} frames): {:.1}\n",
+            per_frame as f64 / frames as f64
+        );
     }
-    println!("{text}");
-    println!(
-        "instructions per frame (M4F, all symbols above / {frames} frames): {:.1}",
-        per_frame as f64 / frames as f64
-    );
     Ok(())
 }

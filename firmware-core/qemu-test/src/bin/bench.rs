@@ -2,14 +2,17 @@
 //! golden crossing goes through `bench_push`, which is never inlined, so the count of the
 //! symbols `bench_push` plus the firmware_core / compiler-builtins functions it calls divided
 //! by the frame count is the cost of one full frame (acquisition, three indicators, six filter
-//! channels).
+//! channels). `bench_issue` is the same for the issue's definition of a frame.
 #![no_std]
 #![no_main]
 
 use cortex_m_rt::entry;
 use firmware_core::golden::Golden;
-use firmware_core::{Frame, Output, Processor};
+use firmware_core::{Channels, Frame, Output, Processor};
 use firmware_core_qemu_test::{exit, print, print_u32, GOLDEN};
+
+/// Every indicator in both variants.
+const CHANNELS: Channels = Channels::ALL;
 
 #[inline(never)]
 #[no_mangle]
@@ -22,7 +25,7 @@ fn main() -> ! {
     let Ok(golden) = Golden::parse(GOLDEN[1].1) else {
         exit(false)
     };
-    let Ok(mut p) = Processor::new(&golden.config()) else {
+    let Ok(mut p) = Processor::with_channels(&golden.config(), CHANNELS) else {
         exit(false)
     };
     let mut out = Output::default();
