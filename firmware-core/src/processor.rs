@@ -108,14 +108,21 @@ impl Processor {
 
     /// Processes one frame. Never panics; see [`status`] for what happens on bad input.
     pub fn push(&mut self, frame: &Frame) -> Output {
+        *self.push_ref(frame)
+    }
+
+    /// [`Processor::push`] returning a reference to the processor's output instead of a copy
+    /// (one 64-byte copy fewer per frame; the C API and the firmware use it).
+    pub fn push_ref(&mut self, frame: &Frame) -> &Output {
         let mut flags = 0u32;
         // --- acquisition checks -------------------------------------------------------
         let gap = frame.seq.wrapping_sub(self.last_seq);
         if !self.frame_valid(frame) || (self.started && (gap == 0 || gap > (1 << 31))) {
-            let mut out = self.held;
-            out.seq = frame.seq;
-            out.status = status::INVALID_INPUT;
-            return out;
+            // Every valid frame rewrites `seq`, `status` (and `travelled_counts`), so the held
+            // output may carry the rejected frame's.
+            self.held.seq = frame.seq;
+            self.held.status = status::INVALID_INPUT;
+            return &self.held;
         }
         let odometer = frame.odometer_counts as u32;
         let missing = gap.wrapping_sub(1);
@@ -206,7 +213,7 @@ impl Processor {
         out.seq = frame.seq;
         out.travelled_counts = distance;
         out.status = flags;
-        *out
+        out
     }
 
     /// Steps the filter channels whose bits are set in `run` (bit `2 i` fixed, `2 i + 1` f32

@@ -17,7 +17,7 @@ const CHANNELS: Channels = Channels::ALL;
 #[inline(never)]
 #[no_mangle]
 pub extern "C" fn bench_push(p: &mut Processor, f: &Frame, out: &mut Output) {
-    *out = p.push(f);
+    *out = *p.push_ref(f);
 }
 
 #[entry]
