@@ -390,3 +390,27 @@ fn paper_quick_writes_every_figure_and_the_table_deterministically() {
     let c = run("c", "42");
     assert_ne!(read(&a, "table2.csv"), read(&c, "table2.csv"));
 }
+
+#[test]
+fn fmu_errors_reach_the_user_through_the_logger() {
+    // Skip the harness's own validation: the FMU itself must reject the value, and its log
+    // message (formatted by the C logger shim) must name the variable.
+    let engine = Engine::load(&EngineChoice::Fmu(fmu().to_path_buf())).unwrap();
+    let mut runner = engine.runner("errors").unwrap();
+    let bad = Params {
+        damage: 1.5,
+        ..Params::default()
+    };
+    let e = runner
+        .run(&bad, Channels::Firmware, &mut |_| {})
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("damage"), "{e}");
+    // The instance is still usable after the error (fmi2Reset on the next crossing).
+    let good = paper_crossing(0.0, SensorLayout::Three, Noise::None, 1);
+    let mut n = 0;
+    runner
+        .run(&good, Channels::Firmware, &mut |_| n += 1)
+        .unwrap();
+    assert_eq!(n, good.steps() + 1);
+}

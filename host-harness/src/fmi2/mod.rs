@@ -636,6 +636,44 @@ mod tests {
         );
     }
 
+    fn zip_with(files: &[(&str, &str)]) -> tempfile::NamedTempFile {
+        use std::io::Write;
+        let f = tempfile::Builder::new().suffix(".fmu").tempfile().unwrap();
+        let mut zip = zip::ZipWriter::new(f.reopen().unwrap());
+        for (name, text) in files {
+            zip.start_file(*name, zip::write::SimpleFileOptions::default())
+                .unwrap();
+            zip.write_all(text.as_bytes()).unwrap();
+        }
+        zip.finish().unwrap();
+        f
+    }
+
+    #[test]
+    fn broken_archives_are_clear_errors() {
+        let not_zip = tempfile::NamedTempFile::new().unwrap();
+        std::fs::write(not_zip.path(), "hello").unwrap();
+        let e = Fmu::load(not_zip.path()).err().unwrap().to_string();
+        assert!(e.contains("not a zip archive"), "{e}");
+
+        let no_md = zip_with(&[("documentation/index.html", "<p/>")]);
+        let e = Fmu::load(no_md.path()).err().unwrap().to_string();
+        assert!(e.contains("modelDescription.xml"), "{e}");
+
+        let md = r#"<fmiModelDescription fmiVersion="2.0" modelName="X" guid="{1}">
+            <CoSimulation modelIdentifier="X"/></fmiModelDescription>"#;
+        let no_binary = zip_with(&[("modelDescription.xml", md)]);
+        let e = Fmu::load(no_binary.path()).err().unwrap().to_string();
+        assert!(e.contains("no binaries/linux64/X.so"), "{e}");
+
+        let not_elf = zip_with(&[
+            ("modelDescription.xml", md),
+            ("binaries/linux64/X.so", "junk"),
+        ]);
+        let e = Fmu::load(not_elf.path()).err().unwrap().to_string();
+        assert!(e.contains("cannot load"), "{e}");
+    }
+
     #[test]
     fn missing_file_is_a_clear_error() {
         let e = Fmu::load(Path::new("/nonexistent/TsdBridge.fmu"))
