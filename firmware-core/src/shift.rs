@@ -152,26 +152,40 @@ fn lookup<const N: usize, const L: usize, const W: usize>(
     let d = |k: u32| dist[(k as usize) & (N - 1)];
     let v = |k: u32| values[(k as usize) & (L - 1)];
     let oldest = written.saturating_sub(L as u32);
-    if tap.cursor < oldest {
-        tap.cursor = oldest;
-    }
-    if after(d(tap.cursor), target) {
+    // The cursor advances in a local (one store), carrying the distances it has loaded:
+    // `dc = d(c)` and, once the scan stops before the newest entry, `dn = d(c + 1)`.
+    let mut c = if tap.cursor < oldest {
+        oldest
+    } else {
+        tap.cursor
+    };
+    let mut dc = d(c);
+    if after(dc, target) {
+        tap.cursor = c;
         return None;
     }
-    while tap.cursor + 1 < written && !after(d(tap.cursor + 1), target) {
-        tap.cursor += 1;
+    let mut dn = 0;
+    let mut has_next = false;
+    while c + 1 < written {
+        dn = d(c + 1);
+        if after(dn, target) {
+            has_next = true;
+            break;
+        }
+        c += 1;
+        dc = dn;
     }
-    let c = tap.cursor;
-    let num = target.wrapping_sub(d(c));
+    tap.cursor = c;
+    let num = target.wrapping_sub(dc);
     if num == 0 {
         return Some(v(c));
     }
-    if c + 1 >= written || c == oldest {
+    if !has_next || c == oldest {
         // Target beyond the newest entry (cannot happen while shift >= min_step), or the
         // cubic's entry before is missing: one more frame of warm-up.
         return None;
     }
-    let h1 = d(c + 1).wrapping_sub(d(c));
+    let h1 = dn.wrapping_sub(dc);
     let mut den = h1;
     let mut num = num;
     // Weight in Q16: reduce num/den to 16 bits first so (num << 16) fits u32.
@@ -186,8 +200,8 @@ fn lookup<const N: usize, const L: usize, const W: usize>(
     // entries at low speed, the newest entry).
     let tol = h1 >> 10;
     let uniform = c + 2 < written
-        && h1.abs_diff(d(c).wrapping_sub(d(c - 1))) <= tol
-        && h1.abs_diff(d(c + 2).wrapping_sub(d(c + 1))) <= tol;
+        && h1.abs_diff(dc.wrapping_sub(d(c - 1))) <= tol
+        && h1.abs_diff(d(c + 2).wrapping_sub(dn)) <= tol;
     if uniform {
         let (before, next) = (v(c - 1), v(c + 2));
         let l = cubic_weights(w);
