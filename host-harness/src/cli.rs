@@ -65,14 +65,14 @@ pub struct PaperArgs {
     /// Output directory (created): report.md, fig*.png, fig*.csv, table2.csv.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
-    /// Reduced run for tests: 3 runs per level instead of 15, a small Monte Carlo.
+    /// Reduced run for tests: 3 runs per level instead of 15, a Monte Carlo of 8 runs.
     #[arg(long)]
     pub quick: bool,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
     /// Runs per damage level of the large Monte Carlo behind the empirical failure
-    /// probabilities (0 skips it). Default 1000 (40 with --quick).
+    /// probabilities (values below --runs add nothing). Default 1000 (8 with --quick).
     #[arg(long, value_name = "N", value_parser = parse_count)]
     pub mc_runs: Option<usize>,
     /// Runs per damage level for Fig. 12 / 15 and the normal-assumption Table 2 (paper: 15).
