@@ -411,17 +411,22 @@ pub fn bench() -> Result {
         ));
     }
     let regex = "bench_push|firmware_core|compiler_builtins|__aeabi|libm";
-    for (elf, what) in [
+    // The four bench images (firmware-core/qemu-test/src/bin/bench*.rs).
+    let bins = img.rust_bench.parent().unwrap_or(Path::new("."));
+    for (bin, what) in [
         (
-            &img.rust_bench,
-            "every channel: 3 indicators x (fixed + f32)",
+            "bench",
+            "every channel (3 indicators x fixed + f32), accelerating crossing5",
         ),
         (
-            &img.rust_bench_issue,
-            "issue frame: curvature without pitch + kurtosis x (fixed + f32)",
+            "bench_issue",
+            "issue frame (curvature w/o pitch + kurtosis x fixed + f32), accelerating crossing5",
         ),
+        ("bench_const", "every channel, constant-speed engine5"),
+        ("bench_issue_const", "issue frame, constant-speed engine5"),
     ] {
-        let text = tool_output(Command::new(&tool).arg(elf).arg(regex))?;
+        let elf = bins.join(bin);
+        let text = tool_output(Command::new(&tool).arg(&elf).arg(regex))?;
         let frames: u64 = text
             .lines()
             .find_map(|l| {

@@ -53,3 +53,43 @@ pub fn exit(ok: bool) -> ! {
         cortex_m::asm::nop();
     }
 }
+
+/// The instruction-count benchmark shared by the `bench*` binaries: every frame of golden
+/// vector `golden` goes through `push` (the binary's `#[inline(never)]` wrapper, so
+/// qemu-insn-count sees its symbol), then prints `bench frames N check C`. Inlined into each
+/// binary's `main` so the golden decoding is not counted (it matches no counted symbol).
+#[inline(always)]
+pub fn run_bench(
+    golden: usize,
+    channels: firmware_core::Channels,
+    push: extern "C" fn(
+        &mut firmware_core::Processor,
+        &firmware_core::Frame,
+        &mut firmware_core::Output,
+    ),
+) -> ! {
+    use firmware_core::golden::Golden;
+    use firmware_core::{Output, Processor};
+    let Ok(g) = Golden::parse(GOLDEN[golden].1) else {
+        exit(false)
+    };
+    let Ok(mut p) = Processor::with_channels(&g.config(), channels) else {
+        exit(false)
+    };
+    let mut out = Output::default();
+    let mut n = 0u32;
+    let mut check = 0u32;
+    for frame in g.frames() {
+        push(&mut p, &frame, &mut out);
+        check = check
+            .wrapping_add(out.raw_q14[1] as u32)
+            .wrapping_add(out.filtered_fixed_q14[2] as u32);
+        n += 1;
+    }
+    print(b"bench frames ");
+    print_u32(n);
+    print(b" check ");
+    print_u32(check);
+    print(b"\n");
+    exit(true);
+}

@@ -1,19 +1,14 @@
-//! Instruction-count benchmark of the definition of a frame (acquisition,
-//! curvature without pitch and kurtosis, both filter variants: four channels); otherwise as
-//! bench.rs.
+//! Instruction-count benchmark (../shared/tools/qemu-insn-count, `cargo xtask fw-bench`): the
+//! issue's frame (acquisition, curvature without pitch + kurtosis, fixed + f32: four channels)
+//! on crossing5 (accelerating). Every frame goes through `bench_push`, which is never inlined,
+//! so the count of `bench_push` plus the firmware_core / compiler-builtins functions it calls
+//! divided by the frame count is the cost of one frame.
 #![no_std]
 #![no_main]
 
 use cortex_m_rt::entry;
-use firmware_core::golden::Golden;
 use firmware_core::{Channels, Frame, Indicator, Output, Processor, Variants};
-use firmware_core_qemu_test::{exit, print, print_u32, GOLDEN};
-
-/// The frame: curvature without pitch and kurtosis, both variants.
-const CHANNELS: Channels = Channels::new(
-    Variants::Both,
-    &[Indicator::CurvatureNoPitch, Indicator::Kurtosis],
-);
+use firmware_core_qemu_test::run_bench;
 
 #[inline(never)]
 #[no_mangle]
@@ -23,24 +18,12 @@ pub extern "C" fn bench_push(p: &mut Processor, f: &Frame, out: &mut Output) {
 
 #[entry]
 fn main() -> ! {
-    let Ok(golden) = Golden::parse(GOLDEN[1].1) else {
-        exit(false)
-    };
-    let Ok(mut p) = Processor::with_channels(&golden.config(), CHANNELS) else {
-        exit(false)
-    };
-    let mut out = Output::default();
-    let mut n = 0u32;
-    let mut check = 0u32;
-    for frame in golden.frames() {
-        bench_push(&mut p, &frame, &mut out);
-        check = check.wrapping_add(out.raw_q14[1] as u32);
-        n += 1;
-    }
-    print(b"bench frames ");
-    print_u32(n);
-    print(b" check ");
-    print_u32(check);
-    print(b"\n");
-    exit(true);
+    run_bench(
+        1,
+        Channels::new(
+            Variants::Both,
+            &[Indicator::CurvatureNoPitch, Indicator::Kurtosis],
+        ),
+        bench_push,
+    )
 }
