@@ -367,6 +367,24 @@ fn invalid_parameters_name_the_parameter_and_its_range() {
             "approach_length",
         ),
     ];
+    // Tiny positive values once passed a bare "positive" check and then broke the Ritz mass
+    // matrix / the factorisation inside `Simulation::new` (a panic): now a range error.
+    let mut cases = cases;
+    for (name, set) in [
+        (
+            "density",
+            (|p: &mut Params| p.density = 1e-300) as fn(&mut Params),
+        ),
+        ("area", |p| p.area = 1e-300),
+        ("youngs_modulus", |p| p.youngs_modulus = 1e-300),
+        ("inertia", |p| p.inertia = 1e-300),
+        ("dt", |p| p.dt = 1e-300),
+        ("tyre_stiffness", |p| p.tyre_stiffness[0] = 1e-300),
+    ] {
+        let mut p = d();
+        set(&mut p);
+        cases.push((p, name));
+    }
     for (p, name) in cases {
         let e = p.validate().unwrap_err();
         assert_eq!(e.name, name);

@@ -311,9 +311,6 @@ fn check_range(
     }
 }
 
-/// Upper limit used for "any positive" physical quantities (catches inf and absurd values).
-const HUGE: f64 = 1e15;
-
 /// Allowed speed range (m/s), also for the FMU input `vehicle_speed`.
 pub const SPEED_RANGE: (f64, f64) = (0.0, 100.0);
 
@@ -326,8 +323,10 @@ impl Params {
     /// Checks every parameter; the error names the first offending one and its allowed range.
     /// (A road file is checked when the simulation is built.)
     pub fn validate(&self) -> Result<(), ParamError> {
-        let pos = |name, v| check_range(name, v, 0.0, true, HUGE, false);
-        let nonneg = |name, v| check_range(name, v, 0.0, false, HUGE, false);
+        // Physical ranges: wide enough for any real bridge and vehicle, narrow enough that the
+        // FE matrices stay well conditioned (1e-300 would pass a mere "positive" check and then
+        // break the eigen-solver / factorisation).
+        let within = |name, v, lo, hi| check_range(name, v, lo, false, hi, false);
         check_range("span", self.span, 0.0, true, 1e4, false)?;
         if !(1..=1000).contains(&self.elements) {
             return Err(ParamError::new(
@@ -336,11 +335,11 @@ impl Params {
                 "must be in [1, 1000]",
             ));
         }
-        pos("youngs_modulus", self.youngs_modulus)?;
-        pos("density", self.density)?;
-        pos("area", self.area)?;
-        pos("inertia", self.inertia)?;
-        pos("depth", self.depth)?;
+        within("youngs_modulus", self.youngs_modulus, 1e6, 1e13)?;
+        within("density", self.density, 1.0, 1e5)?;
+        within("area", self.area, 1e-4, 1e3)?;
+        within("inertia", self.inertia, 1e-8, 1e4)?;
+        within("depth", self.depth, 1e-3, 100.0)?;
         check_range("damping_ratio", self.damping_ratio, 0.0, false, 1.0, true)?;
         check_range("damage", self.damage, 0.0, false, 1.0, true)?;
         check_range(
@@ -351,21 +350,16 @@ impl Params {
             self.span,
             false,
         )?;
-        pos("body_mass", self.body_mass)?;
-        pos("pitch_inertia", self.pitch_inertia)?;
-        for (name, values, positive) in [
-            ("axle_mass", self.axle_mass, true),
-            ("suspension_stiffness", self.suspension_stiffness, true),
-            ("suspension_damping", self.suspension_damping, false),
-            ("tyre_stiffness", self.tyre_stiffness, true),
+        within("body_mass", self.body_mass, 1.0, 1e7)?;
+        within("pitch_inertia", self.pitch_inertia, 1.0, 1e9)?;
+        for (name, values, lo, hi) in [
+            ("axle_mass", self.axle_mass, 1.0, 1e5),
+            ("suspension_stiffness", self.suspension_stiffness, 1.0, 1e10),
+            ("suspension_damping", self.suspension_damping, 0.0, 1e9),
+            ("tyre_stiffness", self.tyre_stiffness, 1e3, 1e11),
         ] {
             for v in values {
-                let r = if positive {
-                    pos(name, v)
-                } else {
-                    nonneg(name, v)
-                };
-                r.map_err(|mut e| {
+                within(name, v, lo, hi).map_err(|mut e| {
                     e.value = format!("{values:?}");
                     e.allowed = format!("each {}", e.allowed);
                     e
@@ -442,7 +436,7 @@ impl Params {
             Noise::SnrDb(s) => check_range("snr", s, -100.0, false, 300.0, false)?,
             Noise::Std(s) => check_range("noise_std", s, 0.0, false, 1.0, false)?,
         }
-        check_range("dt", self.dt, 0.0, true, 0.1, false)?;
+        within("dt", self.dt, 1e-6, 0.1)?;
         check_range("wilson_theta", self.wilson_theta, 1.37, false, 3.0, false)?;
         check_range("extra_time", self.extra_time, 0.0, false, 1e4, false)?;
         Ok(())
