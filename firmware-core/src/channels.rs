@@ -20,11 +20,12 @@ pub enum Variants {
 ///
 /// What a [`crate::Processor`] built with a selection does:
 /// - a filtered output of a channel that is not selected stays exactly 0;
-/// - an indicator group (curvature + curvature without pitch share one time-shift lookup;
-///   kurtosis has its own) none of whose indicators is selected is not looked up at all: its
-///   raw outputs stay 0 and its `*_VALID` bit stays clear;
-/// - everything else (acquisition, the raw values, filtered values and flags of the groups
-///   that are looked up) is bit-identical to the processor with [`Channels::ALL`].
+/// - an indicator selected in neither variant is not computed: its raw output stays 0 (and
+///   cannot set [`crate::status::SATURATED`]); if neither curvature indicator is selected
+///   the curvature time-shift line is not looked up (`CURVATURE_VALID` stays clear), if
+///   kurtosis is not, the kurtosis line is not (`KURTOSIS_VALID` stays clear);
+/// - everything else (acquisition, the selected indicators' raw and filtered values, the
+///   flags) is bit-identical to the processor with [`Channels::ALL`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Channels {
     /// Bit `i` set: the fixed-point filter of indicator `i` runs.

@@ -110,7 +110,7 @@ pub unsafe extern "C" fn tsd_processor_push(
     }
     // SAFETY: magic is only set after a Processor was written into storage.
     let proc_ = unsafe { &mut *(p.storage.as_mut_ptr() as *mut Processor) };
-    *out = *proc_.push_ref(frame);
+    *out = proc_.push(frame);
     TSD_OK
 }
 

@@ -40,8 +40,9 @@ pub struct Processor {
     /// `channels` as one mask: bit `2 i` the fixed, bit `2 i + 1` the f32 filter of
     /// indicator `i`.
     channel_mask: u32,
-    /// Look up the short (curvature) / long (kurtosis) line.
-    short_on: bool,
+    /// Short-line halves to look up (bit 0 curvature, bit 1 curvature without pitch; 0: no
+    /// lookup) and whether to look up the long (kurtosis) line.
+    short_select: u32,
     long_on: bool,
     /// `2^(pitch_shift - 1)`: the rounding term of the pitch product, hoisted out of `push`.
     pitch_round: i64,
@@ -88,8 +89,8 @@ impl Processor {
                 m | (channels.fixed(i) as u32) << (2 * i as u32)
                     | (channels.float(i) as u32) << (2 * i as u32 + 1)
             }),
-            short_on: channels.selected(Indicator::Curvature)
-                || channels.selected(Indicator::CurvatureNoPitch),
+            short_select: channels.selected(Indicator::Curvature) as u32
+                | (channels.selected(Indicator::CurvatureNoPitch) as u32) << 1,
             long_on: d.five_sensors && channels.selected(Indicator::Kurtosis),
             pitch_round: 1i64 << (d.pitch_shift - 1),
             held,
@@ -107,6 +108,9 @@ impl Processor {
     }
 
     /// Processes one frame. Never panics; see [`status`] for what happens on bad input.
+    // Out of line: inlined into the C API, LLVM merged the copies held -> result -> `*out`
+    // into a `memmove` call (+2.3 KB flash for compiler_builtins' memmove).
+    #[inline(never)]
     pub fn push(&mut self, frame: &Frame) -> Output {
         *self.push_ref(frame)
     }
@@ -181,11 +185,16 @@ impl Processor {
         // Bit 2 i / 2 i + 1: run the fixed / f32 filter of indicator i this frame.
         let mut run = 0u32;
         self.lines.push(distance, c_first, k_first);
-        if self.short_on {
-            match self.lines.lookup_short(distance) {
+        if self.short_select != 0 {
+            match self.lines.lookup_short(distance, self.short_select) {
                 Some(f) => {
-                    raw[0] = sub_sat(f[0], c_second[0], &mut sat);
-                    raw[1] = sub_sat(f[1], c_second[1], &mut sat);
+                    // An indicator not selected stays 0 (its filters are masked off too).
+                    if self.short_select & 1 != 0 {
+                        raw[0] = sub_sat(f[0], c_second[0], &mut sat);
+                    }
+                    if self.short_select & 2 != 0 {
+                        raw[1] = sub_sat(f[1], c_second[1], &mut sat);
+                    }
                     run |= 0b1111;
                     flags |= status::CURVATURE_VALID;
                 }

@@ -109,20 +109,28 @@ impl<const N: usize, const M: usize> ShiftLines<N, M> {
         true
     }
 
-    /// The short-line halves at `distance - short_shift`, or `None` while warming up.
-    pub fn lookup_short(&mut self, distance: u32) -> Option<[i32; 2]> {
-        lookup(
+    /// The short-line halves at `distance - short_shift`, or `None` while warming up. Only
+    /// the halves whose bit is set in `select` (bit 0: the first value, bit 1: the second)
+    /// need be interpolated; the others may be returned as 0.
+    pub fn lookup_short(&mut self, distance: u32, select: u32) -> Option<[i32; 2]> {
+        // An instance for the second half alone (curvature without pitch, the vehicle
+        // build's choice); the first half alone shares the instance for both (flash).
+        let (d, n, v, t) = (
             &self.distance,
             self.written,
             &self.short,
             &mut self.short_tap,
-            distance,
-        )
+        );
+        match select & 3 {
+            0 => None,
+            2 => lookup::<N, M, 2, 2>(d, n, v, t, distance),
+            _ => lookup::<N, M, 2, 3>(d, n, v, t, distance),
+        }
     }
 
     /// The long-line half at `distance - long_shift`, or `None` while warming up.
     pub fn lookup_long(&mut self, distance: u32) -> Option<i32> {
-        lookup(
+        lookup::<N, N, 1, 1>(
             &self.distance,
             self.written,
             &self.long,
@@ -133,10 +141,11 @@ impl<const N: usize, const M: usize> ShiftLines<N, M> {
     }
 }
 
-/// Interpolates `values` (the newest `L` entries of the ring) at `distance - tap.shift`.
+/// Interpolates `values` (the newest `L` entries of the ring) at `distance - tap.shift`,
+/// the components whose bit is set in `SELECT` (the others are 0).
 /// Out of line: measured fewer instructions per frame than inlined (register pressure).
 #[inline(never)]
-fn lookup<const N: usize, const L: usize, const W: usize>(
+fn lookup<const N: usize, const L: usize, const W: usize, const SELECT: u32>(
     dist: &[u32; N],
     written: u32,
     values: &[[i32; W]; L],
@@ -178,7 +187,13 @@ fn lookup<const N: usize, const L: usize, const W: usize>(
     tap.cursor = c;
     let num = target.wrapping_sub(dc);
     if num == 0 {
-        return Some(v(c));
+        let mut out = v(c);
+        for (k, o) in out.iter_mut().enumerate() {
+            if SELECT & (1 << k) == 0 {
+                *o = 0;
+            }
+        }
+        return Some(out);
     }
     if !has_next || c == oldest {
         // Target beyond the newest entry (cannot happen while shift >= min_step), or the
@@ -206,6 +221,9 @@ fn lookup<const N: usize, const L: usize, const W: usize>(
         let (before, next) = (v(c - 1), v(c + 2));
         let l = cubic_weights(w);
         for k in 0..W {
+            if SELECT & (1 << k) == 0 {
+                continue;
+            }
             let acc = l[0] as i64 * before[k] as i64
                 + l[1] as i64 * lo[k] as i64
                 + l[2] as i64 * hi[k] as i64
@@ -218,6 +236,9 @@ fn lookup<const N: usize, const L: usize, const W: usize>(
         }
     } else {
         for k in 0..W {
+            if SELECT & (1 << k) == 0 {
+                continue;
+            }
             let (a, b) = (lo[k] as i64, hi[k] as i64);
             out[k] = (a + (((b - a) * w as i64 + (1 << 15)) >> 16)) as i32;
         }

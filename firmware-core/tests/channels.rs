@@ -49,8 +49,12 @@ fn selected_channels_match_the_full_processor() {
                 mask &= !status::KURTOSIS_VALID;
             }
             if !short || !long {
-                // WARMING_UP / SATURATED may come from the group left out.
-                mask &= !(status::WARMING_UP | status::SATURATED);
+                // WARMING_UP may come from the group left out.
+                mask &= !status::WARMING_UP;
+            }
+            if Indicator::ALL.iter().any(|&i| !ch.selected(i)) {
+                // SATURATED may come from an indicator left out.
+                mask &= !status::SATURATED;
             }
             for (k, (a, b)) in full.iter().zip(&part).enumerate() {
                 assert_eq!(a.status & mask, b.status & mask, "{name} {ch:?} frame {k}");
@@ -61,8 +65,7 @@ fn selected_channels_match_the_full_processor() {
                 assert_eq!((a.seq, a.travelled_counts), (b.seq, b.travelled_counts));
                 for i in Indicator::ALL {
                     let u = i as usize;
-                    let looked_up = if i == Kurtosis { long } else { short };
-                    let raw = if looked_up { a.raw_q14[u] } else { 0 };
+                    let raw = if ch.selected(i) { a.raw_q14[u] } else { 0 };
                     assert_eq!(b.raw_q14[u], raw, "{name} {ch:?} frame {k} {i:?}");
                     let fixed = if ch.fixed(i) {
                         a.filtered_fixed_q14[u]
