@@ -109,6 +109,11 @@ fn build() -> Result<Images> {
             TARGET,
             "--crate-type",
             "staticlib",
+            // Tuned for the benchmark CPU like the C example's -mcpu=cortex-m4 (runs on the
+            // M7 too; bit-exactness does not depend on it: checked by `cargo xtask qemu`).
+            "--",
+            "-C",
+            "target-cpu=cortex-m4",
         ]),
     )?;
     let staticlib = target.join(TARGET).join("release/libfirmware_core.a");
