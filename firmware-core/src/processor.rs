@@ -190,10 +190,10 @@ impl Processor {
                 Some(f) => {
                     // An indicator not selected stays 0 (its filters are masked off too).
                     if self.short_select & 1 != 0 {
-                        raw[0] = sub_sat(f[0], c_second[0], &mut sat);
+                        raw[0] = indicator(f[0], c_second[0], &mut sat);
                     }
                     if self.short_select & 2 != 0 {
-                        raw[1] = sub_sat(f[1], c_second[1], &mut sat);
+                        raw[1] = indicator(f[1], c_second[1], &mut sat);
                     }
                     run |= 0b1111;
                     flags |= status::CURVATURE_VALID;
@@ -204,7 +204,7 @@ impl Processor {
         if self.long_on {
             match self.lines.lookup_long(distance) {
                 Some(f) => {
-                    raw[2] = sub_sat(f, k_second, &mut sat);
+                    raw[2] = indicator(f, k_second, &mut sat);
                     run |= 0b11_0000;
                     flags |= status::KURTOSIS_VALID;
                 }
@@ -213,7 +213,7 @@ impl Processor {
         }
 
         // --- Butterworth ----------------------------------------------------------------
-        sat |= self.filter(&raw, run);
+        self.filter(&raw, run);
         let out = &mut self.held;
         if sat {
             flags |= status::SATURATED;
@@ -226,17 +226,10 @@ impl Processor {
     }
 
     /// Steps the filter channels whose bits are set in `run` (bit `2 i` fixed, `2 i + 1` f32
-    /// of indicator `i`) and are selected, storing into `held`. Returns whether an input
-    /// exceeded the fixed-point filter's input limit. Out of line: fewer instructions per
-    /// frame (register pressure in `push`).
+    /// of indicator `i`) and are selected, storing into `held`. Out of line: fewer
+    /// instructions per frame (register pressure in `push`).
     #[inline(never)]
-    fn filter(&mut self, raw: &[i32; crate::frame::INDICATORS], run: u32) -> bool {
-        let mut sat = false;
-        for i in 0..crate::frame::INDICATORS {
-            if run & (0b11 << (2 * i)) != 0 {
-                sat |= raw[i].unsigned_abs() > FIXED_INPUT_LIMIT as u32;
-            }
-        }
+    fn filter(&mut self, raw: &[i32; crate::frame::INDICATORS], run: u32) {
         let run = run & self.channel_mask;
         for i in 0..crate::frame::INDICATORS {
             if run & (1 << (2 * i)) != 0 {
@@ -247,7 +240,6 @@ impl Processor {
                     self.float[i].step(self.float_table, raw[i] as f32 * self.lsb_f32);
             }
         }
-        sat
     }
 
     fn frame_valid(&self, frame: &Frame) -> bool {
@@ -284,6 +276,15 @@ fn q14(v: i32, sat: &mut bool) -> i32 {
             i32::MIN
         }
     }
+}
+
+/// An indicator `a - b` ([`sub_sat`]); `sat` is also set if it exceeds the fixed-point
+/// filter's input limit (the filter clamps it).
+#[inline(always)]
+fn indicator(a: i32, b: i32, sat: &mut bool) -> i32 {
+    let v = sub_sat(a, b, sat);
+    *sat |= v.unsigned_abs() > FIXED_INPUT_LIMIT as u32;
+    v
 }
 
 /// `a - b` clamped to the i32 range with `sat` set.
