@@ -252,22 +252,46 @@ fn lookup<const N: usize, const L: usize, const W: usize, const SELECT: u32>(
 /// third is `1 - (the others)` so they sum to exactly 2^16.
 fn cubic_weights(w: i32) -> [i32; 4] {
     const ONE: i32 = 1 << 16;
-    // 32 x 32 -> 64 products shifted back to 32 bits (SMULL on Cortex-M4); every
-    // intermediate is below 2^18 in magnitude.
-    let mul = |a: i32, b: i32, shift: u32| ((a as i64 * b as i64) >> shift) as i32;
+    // Products shifted back by `shift` bits (floor). `mul64` is a 32 x 32 -> 64 product
+    // (SMULL); `mul32` a 32-bit one (MUL), used where the product provably fits i32 for every
+    // w in [0, 2^16]: |t (t-1)| <= 2^30; |t (t-1)| (2-t) and |t (t-1)| (1+t) are at most
+    // 0.385 * 2^32 + 2^17 < 2^31 (max of t(1-t)(2-t) and t(1-t)(1+t) on [0, 1]); after the
+    // shift they are below 2^15 and times 43691 below 2^31. (Exhaustively equal to the
+    // all-64-bit form: test `cubic_weights_match_the_64_bit_form`.)
+    let mul64 = |a: i32, b: i32, shift: u32| ((a as i64 * b as i64) >> shift) as i32;
+    let mul32 = |a: i32, b: i32, shift: u32| a.wrapping_mul(b) >> shift;
     let (t, tm1, tm2, tp1) = (w, w - ONE, w - 2 * ONE, w + ONE);
-    let t_tm1 = mul(t, tm1, 16);
+    let t_tm1 = mul32(t, tm1, 16);
     // x / 6 as (x * 43691) >> 18 (floor): no division in the per-frame path. The weights
     // need not be exact, only deterministic and summing to 1.
-    let lm = mul(-mul(t_tm1, tm2, 16), 43691, 18);
-    let l0 = mul(mul(tp1, tm1, 16), tm2, 17);
-    let l2 = mul(mul(t_tm1, tp1, 16), 43691, 18);
+    let lm = mul32(-mul32(t_tm1, tm2, 16), 43691, 18);
+    let l0 = mul64(mul64(tp1, tm1, 16), tm2, 17);
+    let l2 = mul32(mul32(t_tm1, tp1, 16), 43691, 18);
     let l1 = ONE - lm - l0 - l2;
     [lm, l0, l1, l2]
 }
 
 #[cfg(test)]
 mod tests {
+    /// The weights with every product in 64 bits (the original form).
+    fn cubic_weights_64(w: i32) -> [i32; 4] {
+        const ONE: i32 = 1 << 16;
+        let mul = |a: i32, b: i32, shift: u32| ((a as i64 * b as i64) >> shift) as i32;
+        let (t, tm1, tm2, tp1) = (w, w - ONE, w - 2 * ONE, w + ONE);
+        let t_tm1 = mul(t, tm1, 16);
+        let lm = mul(-mul(t_tm1, tm2, 16), 43691, 18);
+        let l0 = mul(mul(tp1, tm1, 16), tm2, 17);
+        let l2 = mul(mul(t_tm1, tp1, 16), 43691, 18);
+        [lm, l0, (1 << 16) - lm - l0 - l2, l2]
+    }
+
+    #[test]
+    fn cubic_weights_match_the_64_bit_form() {
+        for w in 0..=(1 << 16) {
+            assert_eq!(super::cubic_weights(w), cubic_weights_64(w), "w = {w}");
+        }
+    }
+
     #[test]
     fn cubic_weights_reproduce_a_cubic() {
         // f(x) = x^3 - 2x^2 + 3 at nodes -1, 0, 1, 2 interpolated at t is f(t) (to rounding).
