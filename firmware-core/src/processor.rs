@@ -228,6 +228,8 @@ impl Processor {
     /// Steps the filter channels whose bits are set in `run` (bit `2 i` fixed, `2 i + 1` f32
     /// of indicator `i`) and are selected, storing into `held`. Out of line: fewer
     /// instructions per frame (register pressure in `push`).
+    // An index loop: measured 3 instructions per frame fewer than `raw.iter().enumerate()`.
+    #[allow(clippy::needless_range_loop)]
     #[inline(never)]
     fn filter(&mut self, raw: &[i32; crate::frame::INDICATORS], run: u32) {
         let run = run & self.channel_mask;
