@@ -473,6 +473,9 @@ pub struct Outcome {
     /// Noise standard deviation per channel (sensors 1..5 in m, pitch in rad) that SNR 75 dB
     /// gives on the first noisy crossing (model in-process, for the report only).
     pub noise_sigma: Vec<f64>,
+    /// Every Monte Carlo crossing as a `tsd campaign` CSV (the same grid and seeds as
+    /// `tsd campaign --runs N --seed S`, so the same bytes).
+    pub monte_carlo_csv: String,
 }
 
 /// Damage location per level.
@@ -707,6 +710,12 @@ pub fn compute(engine: &Engine, study: &Study) -> Result<Outcome, HarnessError> 
     let noise_sigma = Simulation::new(grid.crossing_params(0, Some(1)))
         .map(|sim| sim.noise_sigma().to_vec())
         .unwrap_or_default();
+    let mut monte_carlo_csv = String::from(campaign::CSV_HEADER);
+    monte_carlo_csv.push('\n');
+    for row in results.iter().flat_map(|g| &g.rows) {
+        monte_carlo_csv.push_str(&campaign::csv_row(row));
+        monte_carlo_csv.push('\n');
+    }
     Ok(Outcome {
         table,
         location,
@@ -714,6 +723,7 @@ pub fn compute(engine: &Engine, study: &Study) -> Result<Outcome, HarnessError> 
         figures,
         delay_samples,
         noise_sigma,
+        monte_carlo_csv,
     })
 }
 
@@ -1041,7 +1051,19 @@ pub fn report(study: &Study, engine_desc: &str, o: &Outcome) -> String {
         }
         let _ = writeln!(s);
     }
-    let _ = writeln!(s, "Data: [`table2.csv`](table2.csv).\n");
+    let _ = writeln!(
+        s,
+        "Data: [`table2.csv`](table2.csv); every crossing of the Monte Carlo: \
+         [`montecarlo.csv`](montecarlo.csv) (the `tsd campaign` format; `tsd campaign --runs {} \
+         --seed {}{}` writes the same file).\n",
+        study.total_runs(),
+        study.seed,
+        if study.snr_db == PAPER_SNR_DB {
+            String::new()
+        } else {
+            format!(" --snr {}", study.snr_db)
+        }
+    );
     let _ = writeln!(s, "## Damage location\n");
     let _ = writeln!(
         s,
@@ -1121,6 +1143,7 @@ pub fn write_outputs(
     };
     write("table2.csv", &table_csv(&o.table))?;
     write("location.csv", &location_csv(&o.location))?;
+    write("montecarlo.csv", &o.monte_carlo_csv)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads.max(1))
         .build()

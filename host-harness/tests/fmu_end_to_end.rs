@@ -337,26 +337,28 @@ fn paper_quick_writes_every_figure_and_the_table_deterministically() {
         kurt50[1]
     );
 
-    // The default campaign grid is the paper's Monte Carlo: the same crossings, the same RMS.
+    // The default campaign grid is the paper's Monte Carlo: the same crossings, the same RMS,
+    // the same bytes as the paper's montecarlo.csv.
     let campaign = dir.path().join("campaign.csv");
     tsd(&[
         "campaign",
         "--fmu",
         fmu_arg,
         "--runs",
-        "3",
+        "6",
         "--seed",
         "41",
         "--quiet",
         "--out",
         campaign.to_str().unwrap(),
     ]);
+    assert_eq!(read(dir.path(), "campaign.csv"), read(&a, "montecarlo.csv"));
     let fig15 = read(&a, "fig15_rms_kurtosis.csv");
     let mut matched = 0;
     for row in read(dir.path(), "campaign.csv").lines().skip(1) {
         let f: Vec<&str> = row.split(',').collect();
         let (run, damage): (usize, f64) = (f[4].parse().unwrap(), f[5].parse().unwrap());
-        if damage == 0.0 {
+        if damage == 0.0 || run >= 3 {
             continue;
         }
         let rms: f64 = f[10].parse().unwrap();
