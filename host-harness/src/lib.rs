@@ -1,6 +1,15 @@
 //! `tsd`: couples the TsdBridge FMU (the vehicle–bridge model, driven through the FMI 2.0 C
 //! ABI) with firmware-core (the on-vehicle processing), reproduces the paper's study and runs
 //! Monte Carlo campaigns.
+//!
+//! - [`fmi2`]: a small FMI 2.0 co-simulation importer (the only module with `unsafe`).
+//! - [`engine`]: crossings from the FMU (the product path) or the in-process model (oracle).
+//! - [`processing`]: samples → firmware-core frames → `Processor`; position axis, group
+//!   delay, comparison of a damaged crossing with its healthy reference.
+//! - [`campaign`]: Monte Carlo grids on worker threads (one FMU instance each), shards, merge.
+//! - [`paper`]: the paper's sections 3–5, report, figures, Table 2, damage location.
+//! - [`simulate`], [`cli`], [`plot`], [`stats`]: one-crossing CSV, command line, figures,
+//!   statistics.
 #![deny(unsafe_op_in_unsafe_fn)]
 
 pub mod campaign;

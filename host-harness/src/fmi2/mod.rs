@@ -6,7 +6,7 @@
 //!
 //! Logging: the FMU's logger callback is variadic; stable Rust cannot define one, so a 20-line C
 //! shim (`csrc/fmi2_logger.c`, compiled by build.rs with the `cc` crate) formats the message with
-//! `vsnprintf` and passes the finished line to [`log_sink`]. Messages are kept per instance (the
+//! `vsnprintf` and passes the finished line to `log_sink`. Messages are kept per instance (the
 //! last ones are attached to errors) and echoed to stderr when `echo_log` is set.
 //!
 //! This is the only module of the harness with `unsafe` code.
