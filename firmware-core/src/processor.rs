@@ -44,6 +44,12 @@ pub struct Processor {
     /// lookup) and whether to look up the long (kurtosis) line.
     short_select: u32,
     long_on: bool,
+    /// `reading_max_counts - reading_min_counts`: a reading `h` is in range iff
+    /// `(h - reading_min_counts) mod 2^32 <= reading_span`.
+    reading_span: u32,
+    /// `pitch_max_counts + 1` (exclusive limit of |pitch|); 0 if no reading can be in range
+    /// (`reading_min_counts > reading_max_counts`), so every frame is rejected as before.
+    pitch_limit: u32,
     /// `2^(pitch_shift - 1)`: the rounding term of the pitch product, hoisted out of `push`.
     pitch_round: i64,
     held: Output,
@@ -92,6 +98,12 @@ impl Processor {
             short_select: channels.selected(Indicator::Curvature) as u32
                 | (channels.selected(Indicator::CurvatureNoPitch) as u32) << 1,
             long_on: d.five_sensors && channels.selected(Indicator::Kurtosis),
+            reading_span: d.reading_max_counts.wrapping_sub(d.reading_min_counts) as u32,
+            pitch_limit: if d.reading_min_counts <= d.reading_max_counts {
+                d.pitch_max_counts as u32 + 1
+            } else {
+                0
+            },
             pitch_round: 1i64 << (d.pitch_shift - 1),
             held,
         })
@@ -245,13 +257,12 @@ impl Processor {
     }
 
     fn frame_valid(&self, frame: &Frame) -> bool {
-        let n = if self.d.five_sensors { 5 } else { 3 };
-        let readings_ok = frame
-            .h_counts
-            .iter()
-            .take(n)
-            .all(|&h| h >= self.d.reading_min_counts && h <= self.d.reading_max_counts);
-        readings_ok && frame.pitch_counts.unsigned_abs() <= self.d.pitch_max_counts as u32
+        // h in [reading_min, reading_max] as one unsigned compare (see `reading_span`).
+        let ok = |h: i32| h.wrapping_sub(self.d.reading_min_counts) as u32 <= self.reading_span;
+        let h = &frame.h_counts;
+        let readings_ok =
+            ok(h[0]) && ok(h[1]) && ok(h[2]) && (!self.d.five_sensors || (ok(h[3]) && ok(h[4])));
+        readings_ok && frame.pitch_counts.unsigned_abs() < self.pitch_limit
     }
 
     fn restart(&mut self) {

@@ -114,6 +114,77 @@ fn invalid_and_out_of_range_frames_hold_the_outputs() {
     );
 }
 
+/// The reading and pitch range checks at their exact boundaries (one frame each on a fresh
+/// processor: accepted frames restart, rejected ones are `INVALID_INPUT`), and a config
+/// whose reading range holds no whole count rejects everything.
+#[test]
+fn range_checks_are_exact_at_the_boundaries() {
+    let accepted = |cfg: &Config, h: i32, slot: usize, pitch: i32| {
+        let d = *Processor::new(cfg).unwrap().derived();
+        let mut f = Frame {
+            h_counts: [d.reading_min_counts; 5],
+            pitch_counts: pitch,
+            ..Frame::default()
+        };
+        f.h_counts[slot] = h;
+        Processor::new(cfg).unwrap().push(&f).status & status::INVALID_INPUT == 0
+    };
+    let mut cfg = Config::five_sensor();
+    cfg.reading_min_m = 0.25;
+    let d = *Processor::new(&cfg).unwrap().derived();
+    let (lo, hi, p) = (
+        d.reading_min_counts,
+        d.reading_max_counts,
+        d.pitch_max_counts,
+    );
+    assert_eq!((lo, hi, p), (250_000, 1_000_000, 5_000_000));
+    for slot in 0..5 {
+        for (h, ok) in [
+            (lo - 1, false),
+            (lo, true),
+            (hi, true),
+            (hi + 1, false),
+            (i32::MIN, false),
+            (i32::MAX, false),
+            (-1, false),
+            (0, false),
+        ] {
+            assert_eq!(accepted(&cfg, h, slot, 0), ok, "slot {slot} h {h}");
+        }
+    }
+    for (pitch, ok) in [
+        (p, true),
+        (-p, true),
+        (p + 1, false),
+        (-p - 1, false),
+        (i32::MIN, false),
+    ] {
+        assert_eq!(accepted(&cfg, lo, 0, pitch), ok, "pitch {pitch}");
+    }
+    // 3 sensors: slots 3, 4 are not checked.
+    let mut cfg3 = Config::three_sensor();
+    cfg3.reading_min_m = 0.25;
+    assert!(accepted(&cfg3, i32::MIN, 4, 0));
+    assert!(!accepted(&cfg3, i32::MIN, 2, 0));
+    // [1.5, 1.6] um at 1 um resolution: valid config, but no whole count is in range.
+    let mut empty = Config::five_sensor();
+    empty.reading_min_m = 1.5e-6;
+    empty.reading_max_m = 1.6e-6;
+    let d = *Processor::new(&empty).unwrap().derived();
+    assert!(d.reading_min_counts > d.reading_max_counts);
+    for h in [0, 1, 2, d.reading_min_counts, d.reading_max_counts] {
+        let f = Frame {
+            h_counts: [h; 5],
+            ..Frame::default()
+        };
+        assert_eq!(
+            Processor::new(&empty).unwrap().push(&f).status,
+            status::INVALID_INPUT,
+            "h {h}"
+        );
+    }
+}
+
 #[test]
 fn stale_sequence_numbers_are_rejected() {
     let frames = exact_scenario(5).frames();
