@@ -252,10 +252,12 @@ fn series_means(csv: &str) -> Vec<(String, f64)> {
 fn paper_quick_writes_every_figure_and_the_table_deterministically() {
     let dir = tempfile::tempdir().unwrap();
     let fmu_arg = fmu().to_str().unwrap();
-    let run = |name: &str, seed: &str| -> PathBuf {
+    let run = |name: &str, seed: &str, threads: &str| -> PathBuf {
         let out = dir.path().join(name);
         tsd(&[
             "paper",
+            "--threads",
+            threads,
             "--fmu",
             fmu_arg,
             "--out",
@@ -269,7 +271,7 @@ fn paper_quick_writes_every_figure_and_the_table_deterministically() {
         ]);
         out
     };
-    let a = run("a", "41");
+    let a = run("a", "41", "2");
     let report = read(&a, "report.md");
     let figures = [
         "fig03_sensor_readings",
@@ -373,14 +375,18 @@ fn paper_quick_writes_every_figure_and_the_table_deterministically() {
     }
     assert_eq!(matched, 15);
 
-    // Same seed: the same report, tables and figure data, bit for bit.
-    let b = run("b", "41");
+    // Same seed (and another thread count): the same report, tables, figure data and Monte
+    // Carlo rows, bit for bit.
+    let b = run("b", "41", "1");
     for name in [
         "report.md",
         "table2.csv",
         "location.csv",
+        "montecarlo.csv",
+        "fig03_sensor_readings.csv",
         "fig12_rms_curvature_no_pitch.csv",
         "fig14_kurtosis_filtered.csv",
+        "fig_location_kurtosis.csv",
     ] {
         assert_eq!(
             read(&a, name),
@@ -389,7 +395,7 @@ fn paper_quick_writes_every_figure_and_the_table_deterministically() {
         );
     }
     // Another seed: other draws.
-    let c = run("c", "42");
+    let c = run("c", "42", "2");
     assert_ne!(read(&a, "table2.csv"), read(&c, "table2.csv"));
 }
 
