@@ -132,8 +132,10 @@ impl Processor {
     pub fn push_ref(&mut self, frame: &Frame) -> &Output {
         let mut flags = 0u32;
         // --- acquisition checks -------------------------------------------------------
-        let gap = frame.seq.wrapping_sub(self.last_seq);
-        if !self.frame_valid(frame) || (self.started && (gap == 0 || gap > (1 << 31))) {
+        // Frames missing since the previous one; a sequence number not after the previous one
+        // (gap 0 or more than 2^31 back) wraps it to >= 2^31.
+        let missing = frame.seq.wrapping_sub(self.last_seq).wrapping_sub(1);
+        if !self.frame_valid(frame) || (self.started && missing >= (1 << 31)) {
             // Every valid frame rewrites `seq`, `status` (and `travelled_counts`), so the held
             // output may carry the rejected frame's.
             self.held.seq = frame.seq;
@@ -141,7 +143,6 @@ impl Processor {
             return &self.held;
         }
         let odometer = frame.odometer_counts as u32;
-        let missing = gap.wrapping_sub(1);
         let mut restart = !self.started || self.lines.needs_restart();
         let mut step = 0u32;
         if !restart {
@@ -279,7 +280,9 @@ impl Processor {
 /// Whole counts to Q14, clamped to the full scale (2^17 counts) with `sat` set.
 #[inline(always)]
 fn q14(v: i32, sat: &mut bool) -> i32 {
-    if v.unsigned_abs() < crate::INDICATOR_LIMIT_COUNTS as u32 {
+    // |v| < L as one unsigned compare: v + L - 1 in [0, 2 L - 2].
+    const L: i32 = crate::INDICATOR_LIMIT_COUNTS;
+    if (v.wrapping_add(L - 1) as u32) <= (2 * L - 2) as u32 {
         v << INDICATOR_FRAC_BITS
     } else {
         *sat = true;
@@ -296,7 +299,8 @@ fn q14(v: i32, sat: &mut bool) -> i32 {
 #[inline(always)]
 fn indicator(a: i32, b: i32, sat: &mut bool) -> i32 {
     let v = sub_sat(a, b, sat);
-    *sat |= v.unsigned_abs() > FIXED_INPUT_LIMIT as u32;
+    // |v| > 2^30 as one unsigned compare: v + 2^30 (wrapping) outside [0, 2^31].
+    *sat |= v.wrapping_add(FIXED_INPUT_LIMIT) as u32 > 2 * FIXED_INPUT_LIMIT as u32;
     v
 }
 
@@ -312,6 +316,37 @@ fn sub_sat(a: i32, b: i32, sat: &mut bool) -> i32 {
             } else {
                 i32::MIN
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The unsigned range compares equal the plain `|v|` ones on the boundaries and a sweep.
+    #[test]
+    fn range_compares_match_abs() {
+        let l = crate::INDICATOR_LIMIT_COUNTS;
+        let f = FIXED_INPUT_LIMIT;
+        let mut values = std::vec![0, 1, -1, i32::MIN, i32::MAX, i32::MIN + 1, i32::MAX - 1];
+        for b in [l, f] {
+            values.extend([b - 1, b, b + 1, -b - 1, -b, -b + 1]);
+        }
+        values.extend((0..200_000).map(|k: i32| k.wrapping_mul(21_475_363)));
+        for v in values {
+            let mut sat = false;
+            let got = q14(v, &mut sat);
+            let in_range = v.unsigned_abs() < l as u32;
+            assert_eq!(sat, !in_range, "q14 {v}");
+            if in_range {
+                assert_eq!(got, v << INDICATOR_FRAC_BITS);
+            } else {
+                assert_eq!(got, if v > 0 { i32::MAX } else { i32::MIN });
+            }
+            let mut sat = false;
+            assert_eq!(indicator(v, 0, &mut sat), v);
+            assert_eq!(sat, v.unsigned_abs() > f as u32, "indicator {v}");
         }
     }
 }
