@@ -150,7 +150,9 @@ impl Processor {
                 restart = true;
             } else {
                 let delta = odometer.wrapping_sub(self.last_odometer);
-                let limit = self.d.max_step_counts.saturating_mul(missing + 1);
+                // No overflow: missing <= max_gap_frames and Config::derive checks
+                // max_step_counts * (max_gap_frames + 1) <= 2^30.
+                let limit = self.d.max_step_counts.wrapping_mul(missing + 1);
                 if delta > limit {
                     // Backwards (wraps to a huge step) or faster than speed_max_m_s.
                     restart = true;
@@ -179,16 +181,15 @@ impl Processor {
         let pitch_q14 = ((frame.pitch_counts as i64 * self.d.pitch_multiplier as i64
             + self.pitch_round)
             >> self.d.pitch_shift) as i32;
-        let mut sat = false;
-        let first = q14(h[0] - h[1], &mut sat);
-        let second = q14(h[1] - h[2], &mut sat);
-        let c_first = [first, sub_sat(first, pitch_q14, &mut sat)];
-        let c_second = [second, sub_sat(second, pitch_q14, &mut sat)];
+        let first = q14(h[0] - h[1], &mut flags);
+        let second = q14(h[1] - h[2], &mut flags);
+        let c_first = [first, sub_sat(first, pitch_q14, &mut flags)];
+        let c_second = [second, sub_sat(second, pitch_q14, &mut flags)];
         // Slots 3, 4 are unchecked (and unused) in the 3-sensor layout.
         let (k_first, k_second) = if self.d.five_sensors {
             (
-                q14(h[0] - 2 * h[1] + h[2], &mut sat),
-                q14(h[2] - 2 * h[3] + h[4], &mut sat),
+                q14(h[0] - 2 * h[1] + h[2], &mut flags),
+                q14(h[2] - 2 * h[3] + h[4], &mut flags),
             )
         } else {
             (0, 0)
@@ -203,10 +204,10 @@ impl Processor {
                 Some(f) => {
                     // An indicator not selected stays 0 (its filters are masked off too).
                     if self.short_select & 1 != 0 {
-                        raw[0] = indicator(f[0], c_second[0], &mut sat);
+                        raw[0] = indicator(f[0], c_second[0], &mut flags);
                     }
                     if self.short_select & 2 != 0 {
-                        raw[1] = indicator(f[1], c_second[1], &mut sat);
+                        raw[1] = indicator(f[1], c_second[1], &mut flags);
                     }
                     run |= 0b1111;
                     flags |= status::CURVATURE_VALID;
@@ -217,7 +218,7 @@ impl Processor {
         if self.long_on {
             match self.lines.lookup_long(distance) {
                 Some(f) => {
-                    raw[2] = indicator(f, k_second, &mut sat);
+                    raw[2] = indicator(f, k_second, &mut flags);
                     run |= 0b11_0000;
                     flags |= status::KURTOSIS_VALID;
                 }
@@ -228,9 +229,6 @@ impl Processor {
         // --- Butterworth ----------------------------------------------------------------
         self.filter(&raw, run);
         let out = &mut self.held;
-        if sat {
-            flags |= status::SATURATED;
-        }
         out.raw_q14 = raw;
         out.seq = frame.seq;
         out.travelled_counts = distance;
@@ -277,15 +275,16 @@ impl Processor {
     }
 }
 
-/// Whole counts to Q14, clamped to the full scale (2^17 counts) with `sat` set.
+/// Whole counts to Q14, clamped to the full scale (2^17 counts) with [`status::SATURATED`]
+/// set in `flags`.
 #[inline(always)]
-fn q14(v: i32, sat: &mut bool) -> i32 {
+fn q14(v: i32, flags: &mut u32) -> i32 {
     // |v| < L as one unsigned compare: v + L - 1 in [0, 2 L - 2].
     const L: i32 = crate::INDICATOR_LIMIT_COUNTS;
     if (v.wrapping_add(L - 1) as u32) <= (2 * L - 2) as u32 {
         v << INDICATOR_FRAC_BITS
     } else {
-        *sat = true;
+        *flags |= status::SATURATED;
         if v > 0 {
             i32::MAX
         } else {
@@ -294,23 +293,25 @@ fn q14(v: i32, sat: &mut bool) -> i32 {
     }
 }
 
-/// An indicator `a - b` ([`sub_sat`]); `sat` is also set if it exceeds the fixed-point
+/// An indicator `a - b` ([`sub_sat`]); `SATURATED` is also set if it exceeds the fixed-point
 /// filter's input limit (the filter clamps it).
 #[inline(always)]
-fn indicator(a: i32, b: i32, sat: &mut bool) -> i32 {
-    let v = sub_sat(a, b, sat);
+fn indicator(a: i32, b: i32, flags: &mut u32) -> i32 {
+    let v = sub_sat(a, b, flags);
     // |v| > 2^30 as one unsigned compare: v + 2^30 (wrapping) outside [0, 2^31].
-    *sat |= v.wrapping_add(FIXED_INPUT_LIMIT) as u32 > 2 * FIXED_INPUT_LIMIT as u32;
+    if v.wrapping_add(FIXED_INPUT_LIMIT) as u32 > 2 * FIXED_INPUT_LIMIT as u32 {
+        *flags |= status::SATURATED;
+    }
     v
 }
 
-/// `a - b` clamped to the i32 range with `sat` set.
+/// `a - b` clamped to the i32 range with [`status::SATURATED`] set in `flags`.
 #[inline(always)]
-fn sub_sat(a: i32, b: i32, sat: &mut bool) -> i32 {
+fn sub_sat(a: i32, b: i32, flags: &mut u32) -> i32 {
     match a.checked_sub(b) {
         Some(v) => v,
         None => {
-            *sat = true;
+            *flags |= status::SATURATED;
             if b < 0 {
                 i32::MAX
             } else {
@@ -335,8 +336,9 @@ mod tests {
         }
         values.extend((0..200_000).map(|k: i32| k.wrapping_mul(21_475_363)));
         for v in values {
-            let mut sat = false;
-            let got = q14(v, &mut sat);
+            let mut flags = 0;
+            let got = q14(v, &mut flags);
+            let sat = flags == status::SATURATED;
             let in_range = v.unsigned_abs() < l as u32;
             assert_eq!(sat, !in_range, "q14 {v}");
             if in_range {
@@ -344,8 +346,9 @@ mod tests {
             } else {
                 assert_eq!(got, if v > 0 { i32::MAX } else { i32::MIN });
             }
-            let mut sat = false;
-            assert_eq!(indicator(v, 0, &mut sat), v);
+            let mut flags = 0;
+            assert_eq!(indicator(v, 0, &mut flags), v);
+            let sat = flags == status::SATURATED;
             assert_eq!(sat, v.unsigned_abs() > f as u32, "indicator {v}");
         }
     }
