@@ -228,11 +228,7 @@ fn lookup<const N: usize, const L: usize, const W: usize, const SELECT: u32>(
                 + l[1] as i64 * lo[k] as i64
                 + l[2] as i64 * hi[k] as i64
                 + l[3] as i64 * next[k] as i64;
-            let v = (acc + (1 << 15)) >> 16;
-            out[k] = v as i32;
-            if out[k] as i64 != v {
-                out[k] = if v > 0 { i32::MAX } else { i32::MIN };
-            }
+            out[k] = round_q16_saturating(acc);
         }
     } else {
         for k in 0..W {
@@ -244,6 +240,22 @@ fn lookup<const N: usize, const L: usize, const W: usize, const SELECT: u32>(
         }
     }
     Some(out)
+}
+
+/// `acc / 2^16` rounded (half up) and saturated to i32, for |acc| < 2^62. The result fits
+/// iff `t = acc + 2^15` is in [-2^47, 2^47), i.e. iff the high word of `t` is in
+/// [-2^15, 2^15): one add and compare on that word (test `rounding_matches_the_i64_form`).
+#[inline(always)]
+fn round_q16_saturating(acc: i64) -> i32 {
+    let t = acc + (1 << 15);
+    let fits = (((t >> 32) as i32 as u32).wrapping_add(1 << 15)) < (1 << 16);
+    if fits {
+        (t >> 16) as i32
+    } else if t > 0 {
+        i32::MAX
+    } else {
+        i32::MIN
+    }
 }
 
 #[inline(always)]
@@ -283,6 +295,40 @@ mod tests {
         let l0 = mul(mul(tp1, tm1, 16), tm2, 17);
         let l2 = mul(mul(t_tm1, tp1, 16), 43691, 18);
         [lm, l0, (1 << 16) - lm - l0 - l2, l2]
+    }
+
+    #[test]
+    fn rounding_matches_the_i64_form() {
+        let reference = |acc: i64| {
+            let v = (acc + (1 << 15)) >> 16;
+            if v as i32 as i64 == v {
+                v as i32
+            } else if v > 0 {
+                i32::MAX
+            } else {
+                i32::MIN
+            }
+        };
+        let mut values = std::vec![0i64, 1, -1, (1 << 62) - 1, -(1 << 62) + 1];
+        for b in [1i64 << 47, 1 << 15, 1 << 16, 1 << 31, 1 << 32, 1 << 48] {
+            for d in -3..=3 {
+                values.extend([b + d, -b + d, b - (1 << 15) + d, -b - (1 << 15) + d]);
+            }
+        }
+        let mut x = 0x9e37_79b9_7f4a_7c15u64;
+        for _ in 0..200_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            values.push((x as i64) >> (1 + (x % 40)));
+        }
+        for acc in values {
+            assert_eq!(
+                super::round_q16_saturating(acc),
+                reference(acc),
+                "acc = {acc}"
+            );
+        }
     }
 
     #[test]
