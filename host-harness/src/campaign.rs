@@ -17,7 +17,7 @@
 
 use crate::cli::{CampaignArgs, MergeArgs};
 use crate::engine::{self, Channels, Engine, EngineChoice, HarnessError};
-use crate::processing::{self, compare, Comparison, Trace};
+use crate::processing::{self, compare_with, Comparison, Trace};
 use firmware_core::Indicator;
 use fmu::model::{Noise, Params, SensorLayout};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -157,6 +157,10 @@ fn compute_group(
     let reference_params = grid.crossing_params(group, None);
     let reference = processing::process_crossing(runner, &reference_params, Channels::Firmware)?;
     progress.inc(1);
+    let reference_series: Vec<processing::Series> = INDICATORS
+        .iter()
+        .map(|&ind| reference.series(ind, processing::Stage::Filtered, delay))
+        .collect();
     let mut rows = Vec::with_capacity(grid.damage.len());
     let mut traces = Vec::new();
     for level in 0..grid.damage.len() {
@@ -168,9 +172,13 @@ fn compute_group(
             }
         } else {
             let trace = processing::process_crossing(runner, &params, Channels::Firmware)?;
-            for (slot, &ind) in comparison.iter_mut().zip(&INDICATORS) {
+            for ((slot, &ind), r) in comparison
+                .iter_mut()
+                .zip(&INDICATORS)
+                .zip(&reference_series)
+            {
                 if trace.has(ind) {
-                    *slot = Some(compare(&trace, &reference, ind, delay)?);
+                    *slot = Some(compare_with(&trace, &reference, r, ind, delay)?);
                 }
             }
             if keep == Keep::Traces {

@@ -259,13 +259,25 @@ pub fn compare(
     indicator: Indicator,
     delay_samples: usize,
 ) -> Result<Comparison, HarnessError> {
+    let r = reference.series(indicator, Stage::Filtered, delay_samples);
+    compare_with(damaged, reference, &r, indicator, delay_samples)
+}
+
+/// [`compare`] with the reference's filtered series already computed (a group compares
+/// several crossings with one reference).
+pub fn compare_with(
+    damaged: &Trace,
+    reference: &Trace,
+    r: &Series,
+    indicator: Indicator,
+    delay_samples: usize,
+) -> Result<Comparison, HarnessError> {
     if damaged.x_front != reference.x_front {
         return Err(HarnessError::Runtime(
             "cannot compare crossings with different vehicle motion (speed, dt, approach)".into(),
         ));
     }
     let d = damaged.series(indicator, Stage::Filtered, delay_samples);
-    let r = reference.series(indicator, Stage::Filtered, delay_samples);
     let span = damaged.params.span;
     let margin = indicator_half_span(damaged.params.sensors, indicator);
     let mut diffs = Vec::with_capacity(d.x.len());
