@@ -199,8 +199,9 @@ impl Processor {
         // Bit 2 i / 2 i + 1: run the fixed / f32 filter of indicator i this frame.
         let mut run = 0u32;
         self.lines.push(distance, c_first, k_first);
+        let (short, long) = self.lines.lookup(distance, self.short_select, self.long_on);
         if self.short_select != 0 {
-            match self.lines.lookup_short(distance, self.short_select) {
+            match short {
                 Some(f) => {
                     // An indicator not selected stays 0 (its filters are masked off too).
                     if self.short_select & 1 != 0 {
@@ -216,7 +217,7 @@ impl Processor {
             }
         }
         if self.long_on {
-            match self.lines.lookup_long(distance) {
+            match long {
                 Some(f) => {
                     raw[2] = indicator(f, k_second, &mut flags);
                     run |= 0b11_0000;

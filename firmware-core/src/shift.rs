@@ -109,42 +109,70 @@ impl<const N: usize, const M: usize> ShiftLines<N, M> {
         true
     }
 
-    /// The short-line halves at `distance - short_shift`, or `None` while warming up. Only
-    /// the halves whose bit is set in `select` (bit 0: the first value, bit 1: the second)
-    /// need be interpolated; the others may be returned as 0.
-    pub fn lookup_short(&mut self, distance: u32, select: u32) -> Option<[i32; 2]> {
-        // An instance for the second half alone (curvature without pitch, the vehicle
-        // build's choice); the first half alone shares the instance for both (flash).
-        let (d, n, v, t) = (
+    /// Both lines in one call: the short-line halves at `distance - short_shift` and the
+    /// long-line half at `distance - long_shift`, each `None` while warming up (or not
+    /// looked up). Only the short halves whose bit is set in `short_select` (bit 0: the
+    /// first value, bit 1: the second) need be interpolated, the others may be 0;
+    /// `short_select == 0` skips the short line, `!long` the long one.
+    pub fn lookup(
+        &mut self,
+        distance: u32,
+        short_select: u32,
+        long: bool,
+    ) -> (Option<[i32; 2]>, Option<i32>) {
+        // Two out-of-line instances, both lookups sharing the prologue and arguments: the
+        // second half alone (curvature without pitch, the vehicle build's choice) and both
+        // halves (also used for the first half alone, flash).
+        let (short, long) = match short_select & 3 {
+            0 | 2 => self.lookup_lines::<2>(distance, long),
+            _ => self.lookup_lines::<3>(distance, long),
+        };
+        (if short_select & 3 == 0 { None } else { short }, long)
+    }
+
+    // Out of line: measured fewer instructions per frame than inlined (register pressure).
+    #[inline(never)]
+    fn lookup_lines<const SHORT: u32>(
+        &mut self,
+        distance: u32,
+        long: bool,
+    ) -> (Option<[i32; 2]>, Option<i32>) {
+        let short = lookup::<N, M, 2, SHORT>(
             &self.distance,
             self.written,
             &self.short,
             &mut self.short_tap,
+            distance,
         );
-        match select & 3 {
-            0 => None,
-            2 => lookup::<N, M, 2, 2>(d, n, v, t, distance),
-            _ => lookup::<N, M, 2, 3>(d, n, v, t, distance),
-        }
+        let long = if long {
+            lookup::<N, N, 1, 1>(
+                &self.distance,
+                self.written,
+                &self.long,
+                &mut self.long_tap,
+                distance,
+            )
+            .map(|[v]| v)
+        } else {
+            None
+        };
+        (short, long)
+    }
+
+    /// The short-line halves at `distance - short_shift`, or `None` while warming up.
+    pub fn lookup_short(&mut self, distance: u32) -> Option<[i32; 2]> {
+        self.lookup(distance, 3, false).0
     }
 
     /// The long-line half at `distance - long_shift`, or `None` while warming up.
     pub fn lookup_long(&mut self, distance: u32) -> Option<i32> {
-        lookup::<N, N, 1, 1>(
-            &self.distance,
-            self.written,
-            &self.long,
-            &mut self.long_tap,
-            distance,
-        )
-        .map(|[v]| v)
+        self.lookup(distance, 0, true).1
     }
 }
 
 /// Interpolates `values` (the newest `L` entries of the ring) at `distance - tap.shift`,
 /// the components whose bit is set in `SELECT` (the others are 0).
-/// Out of line: measured fewer instructions per frame than inlined (register pressure).
-#[inline(never)]
+#[inline(always)]
 fn lookup<const N: usize, const L: usize, const W: usize, const SELECT: u32>(
     dist: &[u32; N],
     written: u32,
