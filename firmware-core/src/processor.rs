@@ -195,7 +195,8 @@ impl Processor {
             (0, 0)
         };
 
-        let mut raw = self.held.raw_q14;
+        // Raw indicators are written straight into the held output (the ones not computed
+        // this frame hold).
         // Bit 2 i / 2 i + 1: run the fixed / f32 filter of indicator i this frame.
         let mut run = 0u32;
         self.lines.push(distance, c_first, k_first);
@@ -205,10 +206,10 @@ impl Processor {
                 Some(f) => {
                     // An indicator not selected stays 0 (its filters are masked off too).
                     if self.short_select & 1 != 0 {
-                        raw[0] = indicator(f[0], c_second[0], &mut flags);
+                        self.held.raw_q14[0] = indicator(f[0], c_second[0], &mut flags);
                     }
                     if self.short_select & 2 != 0 {
-                        raw[1] = indicator(f[1], c_second[1], &mut flags);
+                        self.held.raw_q14[1] = indicator(f[1], c_second[1], &mut flags);
                     }
                     run |= 0b1111;
                     flags |= status::CURVATURE_VALID;
@@ -219,7 +220,7 @@ impl Processor {
         if self.long_on {
             match long {
                 Some(f) => {
-                    raw[2] = indicator(f, k_second, &mut flags);
+                    self.held.raw_q14[2] = indicator(f, k_second, &mut flags);
                     run |= 0b11_0000;
                     flags |= status::KURTOSIS_VALID;
                 }
@@ -228,9 +229,8 @@ impl Processor {
         }
 
         // --- Butterworth ----------------------------------------------------------------
-        self.filter(&raw, run);
+        self.filter(run);
         let out = &mut self.held;
-        out.raw_q14 = raw;
         out.seq = frame.seq;
         out.travelled_counts = distance;
         out.status = flags;
@@ -240,10 +240,11 @@ impl Processor {
     /// Steps the filter channels whose bits are set in `run` (bit `2 i` fixed, `2 i + 1` f32
     /// of indicator `i`) and are selected, storing into `held`. Out of line: fewer
     /// instructions per frame (register pressure in `push`).
-    // An index loop: measured 3 instructions per frame fewer than `raw.iter().enumerate()`.
+    // An index loop: measured fewer instructions per frame than an iterator.
     #[allow(clippy::needless_range_loop)]
     #[inline(never)]
-    fn filter(&mut self, raw: &[i32; crate::frame::INDICATORS], run: u32) {
+    fn filter(&mut self, run: u32) {
+        let raw = self.held.raw_q14;
         let run = run & self.channel_mask;
         for i in 0..crate::frame::INDICATORS {
             if run & (1 << (2 * i)) != 0 {
