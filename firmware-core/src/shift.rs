@@ -243,8 +243,8 @@ fn lookup<const N: usize, const L: usize, const W: usize, const SELECT: u32>(
     // entries at low speed, the newest entry).
     let tol = h1 >> 10;
     let uniform = c + 2 < written
-        && h1.abs_diff(dc.wrapping_sub(d(c - 1))) <= tol
-        && h1.abs_diff(d(c + 2).wrapping_sub(dn)) <= tol;
+        && within(h1, dc.wrapping_sub(d(c - 1)), tol)
+        && within(h1, d(c + 2).wrapping_sub(dn), tol);
     if uniform {
         let (before, next) = (v(c - 1), v(c + 2));
         let l = cubic_weights(w);
@@ -268,6 +268,14 @@ fn lookup<const N: usize, const L: usize, const W: usize, const SELECT: u32>(
         }
     }
     Some(out)
+}
+
+/// `|a - b| <= tol` for a, b < 2^31 and tol < 2^30 (entry spacings and their tolerance: an
+/// entry spacing is at most `max_step_counts * (max_gap_frames + 1) <= 2^30`) as one
+/// unsigned compare: `a - b + tol` in [0, 2 tol] (test `within_matches_abs_diff`).
+#[inline(always)]
+fn within(a: u32, b: u32, tol: u32) -> bool {
+    a.wrapping_sub(b).wrapping_add(tol) <= 2 * tol
 }
 
 /// `acc / 2^16` rounded (half up) and saturated to i32, for |acc| < 2^62. The result fits
@@ -323,6 +331,32 @@ mod tests {
         let l0 = mul(mul(tp1, tm1, 16), tm2, 17);
         let l2 = mul(mul(t_tm1, tp1, 16), 43691, 18);
         [lm, l0, (1 << 16) - lm - l0 - l2, l2]
+    }
+
+    #[test]
+    fn within_matches_abs_diff() {
+        let mut x = 0x2545_f491_4f6c_dd1du64;
+        let mut cases = std::vec![(0u32, 0u32, 0u32), ((1 << 31) - 1, 0, (1 << 30) - 1)];
+        for _ in 0..300_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let a = (x as u32) >> (1 + (x >> 32) as u32 % 31);
+            let tol = ((x >> 40) as u32) >> (2 + (x >> 59) as u32 % 29);
+            let b = match x % 3 {
+                0 => a.wrapping_add(tol).wrapping_sub((x >> 20) as u32 % 3),
+                1 => a.saturating_sub(tol).wrapping_add((x >> 20) as u32 % 3),
+                _ => (x >> 33) as u32 >> 1,
+            };
+            cases.push((a, b & ((1 << 31) - 1), tol));
+        }
+        for (a, b, tol) in cases {
+            assert_eq!(
+                super::within(a, b, tol),
+                a.abs_diff(b) <= tol,
+                "{a} {b} {tol}"
+            );
+        }
     }
 
     #[test]
