@@ -288,7 +288,18 @@ fn parse_road(s: &str) -> Result<RoadKind, String> {
         "smooth" => Ok(RoadKind::Smooth),
         "iso" => Ok(RoadKind::Iso),
         _ => match s.strip_prefix("file:") {
-            Some(path) if !path.is_empty() => Ok(RoadKind::File(PathBuf::from(path))),
+            // Relative to the current directory, made absolute: the FMU would otherwise
+            // look for a relative path inside its own resources/.
+            Some(path) if !path.is_empty() => {
+                let path = PathBuf::from(path);
+                Ok(RoadKind::File(if path.is_absolute() {
+                    path
+                } else {
+                    std::env::current_dir()
+                        .map(|d| d.join(&path))
+                        .unwrap_or(path)
+                }))
+            }
             _ => Err("expected smooth, iso or file:PATH".to_owned()),
         },
     }

@@ -64,10 +64,15 @@ pub fn write_csv(
             }
         }
     })?;
+    // A closed pipe (`tsd simulate | head`) is the reader's choice, not an error.
+    let quiet_pipe = |r: std::io::Result<()>| match r {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        other => other.map_err(io),
+    };
     if let Some(e) = failure {
-        return Err(io(e));
+        return quiet_pipe(Err(e));
     }
-    out.flush().map_err(io)
+    quiet_pipe(out.flush())
 }
 
 /// `tsd simulate`.

@@ -422,3 +422,48 @@ fn fmu_errors_reach_the_user_through_the_logger() {
         .unwrap();
     assert_eq!(n, good.steps() + 1);
 }
+
+#[test]
+fn a_relative_road_file_means_the_same_file_through_the_fmu() {
+    // `--road file:REL` is relative to the current directory for the user; the harness makes
+    // it absolute so the FMU (which resolves relative paths in its resources/) reads the
+    // same file as the in-process model.
+    let dir = tempfile::tempdir().unwrap();
+    let mut profile = String::from("x,elevation\n");
+    for i in 0..=1500 {
+        let x = -120.0 + 0.1 * i as f64;
+        profile.push_str(&format!("{x},{}\n", 2e-3 * (0.7 * x).sin()));
+    }
+    std::fs::write(dir.path().join("profile.csv"), profile).unwrap();
+    let run = |engine: &[&str], out: &str| -> String {
+        let mut args = vec!["simulate", "--road", "file:profile.csv", "--damage", "0.2"];
+        args.extend(engine);
+        args.extend(["--out", out]);
+        let o = Command::new(env!("CARGO_BIN_EXE_tsd"))
+            .current_dir(dir.path())
+            .args(&args)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        std::fs::read_to_string(dir.path().join(out)).unwrap()
+    };
+    let through_fmu = run(&["--fmu", fmu().to_str().unwrap()], "fmu.csv");
+    let oracle = run(&["--in-process"], "oracle.csv");
+    assert_eq!(through_fmu, oracle);
+    // Sensor 1 at t = 0 is at x = -100 m (front axle at -100, CG 2 m behind it, sensor A
+    // 2 m ahead of the CG); its road height follows the file's sine, smoothed by the 0.24 m
+    // tyre patch (attenuation ~0.1 %).
+    let first: Vec<f64> = oracle
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let road1 = first[9 + 5];
+    let expected = 2e-3 * (0.7f64 * -100.0).sin();
+    assert!(
+        (road1 - expected).abs() < 2e-5,
+        "road1 {road1} vs {expected}"
+    );
+}
