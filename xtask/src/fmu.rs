@@ -44,6 +44,12 @@ pub fn package() -> Result<PathBuf> {
         .join("modelDescription")
         .join("modelDescription.xml");
     if fs::read_to_string(&committed).ok().as_deref() != Some(xml) {
+        if std::env::var_os("CI").is_some() {
+            return Err(format!(
+                "{} is stale (differs from the variable table): run `cargo xtask fmu` and commit it",
+                committed.display()
+            ));
+        }
         fs::write(&committed, xml).map_err(|e| format!("{}: {e}", committed.display()))?;
         eprintln!(
             "xtask fmu: {} regenerated from the variable table: commit it",

@@ -70,8 +70,10 @@ fn paper(rest: &[String]) -> util::Result {
 /// firmware target checks and the QEMU golden-vector run.
 fn test_all() -> util::Result {
     util::cargo(&["fmt", "--all", "--", "--check"])?;
+    // Package first so the harness's end-to-end tests use this FMU instead of building their own.
+    let fmu = fmu::package()?;
+    std::env::set_var("TSD_TEST_FMU", &fmu);
     util::cargo(&["test", "--workspace", "--release"])?;
-    fmu::package()?;
     fmu::importer_tests()?;
     firmware::target_checks()?;
     firmware::qemu()?;
