@@ -10,7 +10,7 @@
 //!   and mps2-an500 (Cortex-M7) and compares every output-stream hash with the host's
 //!   (`firmware_core::golden::hash_text` of tests/golden/*.bin); fails on any difference.
 //! - [`bench`] (`cargo xtask fw-bench`): instructions per frame with ../shared/tools/qemu-insn-count.
-use crate::util::{root, Result};
+use crate::util::{root, run_in, Result};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -79,18 +79,6 @@ fn require_tools() -> Result {
         }
     }
     Ok(())
-}
-
-fn run_in(dir: &Path, cmd: &mut Command) -> Result {
-    cmd.current_dir(dir);
-    let status = cmd
-        .status()
-        .map_err(|e| format!("cannot start {cmd:?}: {e}"))?;
-    if status.success() {
-        Ok(())
-    } else {
-        Err(format!("{cmd:?} failed with {status}"))
-    }
 }
 
 fn build() -> Result<Images> {

@@ -1,5 +1,5 @@
 //! Small process helpers shared by the tasks.
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 pub type Result<T = ()> = std::result::Result<T, String>;
@@ -14,7 +14,12 @@ pub fn root() -> PathBuf {
 
 /// Runs a command in the workspace root, failing with its command line if it fails.
 pub fn run(cmd: &mut Command) -> Result {
-    cmd.current_dir(root());
+    run_in(&root(), cmd)
+}
+
+/// Runs a command in `dir`, failing with its command line if it fails.
+pub fn run_in(dir: &Path, cmd: &mut Command) -> Result {
+    cmd.current_dir(dir);
     let status = cmd
         .status()
         .map_err(|e| format!("cannot start {cmd:?}: {e}"))?;
