@@ -380,6 +380,9 @@ fn invalid_parameters_name_the_parameter_and_its_range() {
         ("inertia", |p| p.inertia = 1e-300),
         ("dt", |p| p.dt = 1e-300),
         ("tyre_stiffness", |p| p.tyre_stiffness[0] = 1e-300),
+        ("seed", |p| p.seed = 1 << 31),
+        ("road_seed", |p| p.road_seed = u64::MAX),
+        ("snr", |p| p.noise = Noise::SnrDb(0.0)),
     ] {
         let mut p = d();
         set(&mut p);

@@ -236,12 +236,10 @@ fn malformed_csv_names_file_line_and_problem() {
 
 #[test]
 fn track_draw_follows_the_seed_and_stays_on_the_carpet() {
-    use fmu::model::noise::TRACK_STREAM;
-    use rand::SeedableRng;
+    use fmu::model::noise::{crossing_rng, TRACK_STREAM};
     let mut counts = [0usize; 11];
     for seed in 0..400u64 {
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-        rng.set_stream(TRACK_STREAM);
+        let mut rng = crossing_rng(seed, TRACK_STREAM);
         let k = fmu::model::road::draw_track(&mut rng, 11, 0.1, 0.2);
         if seed < 5 {
             let sim = Simulation::new(Params {

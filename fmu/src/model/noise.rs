@@ -1,9 +1,11 @@
 //! Additive white Gaussian noise (paper eq. 12–13): `D_poll = D + E_noise N`,
 //! `SNR = 10 log10(var(D) / E_noise²)`, on every sensor reading and on the measured pitch.
 //!
-//! Each channel has its own ChaCha8 stream (seeded with `Params::seed`; stream 1 + k for
-//! sensor k, stream 1 + MAX_SENSORS for the pitch, stream 0 being the track draw), so channels
-//! are independent and the record does not depend on thread count or on the other channels.
+//! Each channel has its own ChaCha8 stream (keyed by [`crossing_rng`] from `Params::seed`;
+//! stream 1 + k for sensor k, stream 1 + MAX_SENSORS for the pitch, stream 0 being the track
+//! draw), so channels are independent and the record does not depend on thread count or on the
+//! other channels. The key is domain-separated from the road carpet's (`road_seed`), so noise
+//! and track stay independent of the road even when `seed == road_seed`.
 //! With an SNR, var(D) is the population variance of that channel's noiseless record of the
 //! same crossing (0 ..= end_time at the nominal dt and the parameter `speed`).
 
@@ -14,6 +16,18 @@ use rand_distr::StandardNormal;
 
 /// RNG stream of the track draw.
 pub const TRACK_STREAM: u64 = 0;
+
+/// The crossing's generator on `stream`: ChaCha8 keyed by the crossing seed and a fixed tag.
+/// The carpet uses `ChaCha8Rng::seed_from_u64(road_seed)`, a different key derivation, so the
+/// two never share a keystream.
+pub fn crossing_rng(seed: u64, stream: u64) -> ChaCha8Rng {
+    let mut key = [0u8; 32];
+    key[..8].copy_from_slice(&seed.to_le_bytes());
+    key[8..].copy_from_slice(b"tsd-bridge crossing rng!");
+    let mut rng = ChaCha8Rng::from_seed(key);
+    rng.set_stream(stream);
+    rng
+}
 /// Number of noise channels: the sensors and the pitch.
 pub const CHANNELS: usize = MAX_SENSORS + 1;
 /// Channel index of the measured pitch.
@@ -32,11 +46,7 @@ pub struct NoiseChannels {
 impl NoiseChannels {
     pub fn new(seed: u64, sigma: [f64; CHANNELS], enabled: bool) -> Self {
         let rngs = (0..CHANNELS)
-            .map(|c| {
-                let mut r = ChaCha8Rng::seed_from_u64(seed);
-                r.set_stream(1 + c as u64);
-                r
-            })
+            .map(|c| crossing_rng(seed, 1 + c as u64))
             .collect();
         NoiseChannels {
             rngs,
@@ -67,4 +77,26 @@ pub fn variance(values: impl Iterator<Item = f64> + Clone) -> f64 {
     }
     let mean = sum / count as f64;
     values.map(|v| (v - mean) * (v - mean)).sum::<f64>() / count as f64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::RngCore;
+
+    /// The crossing's streams never replay the carpet's (keyed by `road_seed` with
+    /// `seed_from_u64`), even when both seeds are equal — the defaults are seed = road_seed = 1.
+    #[test]
+    fn crossing_streams_are_not_the_carpet_streams() {
+        for seed in [0u64, 1, 2, 2017, i32::MAX as u64] {
+            for stream in 0..=CHANNELS as u64 {
+                let mut carpet = ChaCha8Rng::seed_from_u64(seed);
+                carpet.set_stream(stream);
+                let mut crossing = crossing_rng(seed, stream);
+                let a: Vec<u64> = (0..4).map(|_| carpet.next_u64()).collect();
+                let b: Vec<u64> = (0..4).map(|_| crossing.next_u64()).collect();
+                assert_ne!(a, b, "seed {seed} stream {stream}");
+            }
+        }
+    }
 }

@@ -433,8 +433,16 @@ impl Params {
         )?;
         match self.noise {
             Noise::None => {}
-            Noise::SnrDb(s) => check_range("snr", s, -100.0, false, 300.0, false)?,
+            // 0 dB is refused: the FMU's `snr = 0` means "no noise" (one vocabulary).
+            Noise::SnrDb(s) => check_range("snr", s, 0.0, true, 300.0, false)?,
             Noise::Std(s) => check_range("noise_std", s, 0.0, false, 1.0, false)?,
+        }
+        // Seeds travel as FMI Integers (i32): keep them in its non-negative range so the FMU and
+        // the in-process model see the same seed.
+        for (name, seed) in [("seed", self.seed), ("road_seed", self.road_seed)] {
+            if seed > i32::MAX as u64 {
+                return Err(ParamError::new(name, seed, "must be in [0, 2147483647]"));
+            }
         }
         within("dt", self.dt, 1e-6, 0.1)?;
         check_range("wilson_theta", self.wilson_theta, 1.37, false, 3.0, false)?;

@@ -7,8 +7,6 @@ use super::noise::{self, NoiseChannels, CHANNELS, PITCH_CHANNEL, TRACK_STREAM};
 use super::params::{check_speed, Noise, ParamError, Params};
 use super::road::{self, Profile};
 use super::sensors::{counts, wrapping_counts, Outputs, MAX_SENSORS};
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 use std::fmt;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -105,8 +103,7 @@ impl Simulation {
         params.validate()?;
         let beam = Arc::new(Beam::new(&params)?);
         let car = HalfCar::new(&params);
-        let mut track_rng = ChaCha8Rng::seed_from_u64(params.seed);
-        track_rng.set_stream(TRACK_STREAM);
+        let mut track_rng = noise::crossing_rng(params.seed, TRACK_STREAM);
         let (profile, track) = road::build(&params, &mut track_rng)?;
         let engine = Engine::new(beam, car, params.integrator, params.wilson_theta, params.dt);
         let x_front0 = -params.approach_length;
