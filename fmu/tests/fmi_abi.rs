@@ -645,3 +645,139 @@ fn road_files_from_percent_escaped_resource_locations_and_absolute_paths() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// FMU states are tracked per instance by address: the importer's pointer is never
+/// dereferenced, so double frees, freed or foreign pointers are fmi2Error with a message.
+#[test]
+fn freed_and_foreign_fmu_states_are_errors_not_undefined_behaviour() {
+    let api = load();
+    let out = outputs();
+    let a = start(&api, 0.1, 5, "iso", 0.0);
+    let b = start(&api, 0.1, 5, "iso", 0.0);
+    a.run(100, 1e-3, &out);
+    let kept = a.get_state();
+    let freed = a.get_state();
+    assert_ne!(kept, freed);
+
+    // Double free: the first one nulls the slot, a copy of the old pointer is rejected.
+    let mut slot = freed;
+    // SAFETY: valid instance and slot; the pointer is only compared by the FMU.
+    assert_eq!(unsafe { (api.free_fmu_state)(a.c, &mut slot) }, OK);
+    assert!(slot.is_null());
+    let mut again = freed;
+    assert_eq!(unsafe { (api.free_fmu_state)(a.c, &mut again) }, ERROR);
+    assert_eq!(again, freed, "a rejected free leaves the slot alone");
+    let e = a.last_error();
+    assert!(
+        e.starts_with("fmi2FreeFMUstate: *FMUstate = 0x")
+            && e.contains("not an FMU state of this instance"),
+        "{e}"
+    );
+    // The freed pointer is unusable everywhere else too.
+    assert_eq!(a.set_state(freed), ERROR);
+    assert!(a.last_error().starts_with("fmi2SetFMUstate: FMUstate = 0x"));
+    let mut n = 0usize;
+    assert_eq!(
+        unsafe { (api.serialized_fmu_state_size)(a.c, freed, &mut n) },
+        ERROR
+    );
+    let mut buf = [0 as c_char; 16];
+    assert_eq!(
+        unsafe { (api.serialize_fmu_state)(a.c, freed, buf.as_mut_ptr(), buf.len()) },
+        ERROR
+    );
+    // fmi2GetFMUstate into a slot holding a freed pointer does not write through it.
+    let mut stale = freed;
+    assert_eq!(unsafe { (api.get_fmu_state)(a.c, &mut stale) }, ERROR);
+    assert!(a.last_error().contains("not an FMU state of this instance"));
+
+    // A state of instance A is not one of instance B (serialize it to move it across).
+    let t_b = b.time();
+    assert_eq!(b.set_state(kept), ERROR);
+    assert!(b.last_error().contains("not an FMU state of this instance"));
+    assert_eq!(b.time(), t_b, "a rejected fmi2SetFMUstate changes nothing");
+    assert_eq!(
+        unsafe { (api.serialized_fmu_state_size)(b.c, kept, &mut n) },
+        ERROR
+    );
+    let mut foreign = kept;
+    assert_eq!(unsafe { (api.get_fmu_state)(b.c, &mut foreign) }, ERROR);
+    assert_eq!(unsafe { (api.free_fmu_state)(b.c, &mut foreign) }, ERROR);
+    assert_eq!(foreign, kept);
+
+    // A's state is untouched by all of the above: it still restores A at t = 0.1 s.
+    let ahead = a.run(50, 1e-3, &out);
+    assert_eq!(a.set_state(kept), OK, "{}", a.last_error());
+    assert!((a.time() - 0.1).abs() < 1e-12, "{}", a.time());
+    assert_eq!(a.run(50, 1e-3, &out), ahead);
+    // Moving it to B through the bytes is the supported way.
+    let moved = b.deserialize(&a.serialize(kept)).unwrap();
+    assert_eq!(b.set_state(moved), OK);
+    assert_eq!(b.run(50, 1e-3, &out), ahead);
+    a.free_state(kept);
+    b.free_state(moved);
+}
+
+/// fmi2FreeInstance frees the states the importer did not free (run this test under
+/// `valgrind --leak-check=full` to see no definite leak and no invalid access).
+#[test]
+fn freeing_an_instance_with_outstanding_fmu_states_frees_them() {
+    let api = load();
+    let out = outputs();
+    for _ in 0..3 {
+        let inst = start(&api, 0.2, 8, "iso", 60.0);
+        inst.run(20, 1e-3, &out);
+        let s1 = inst.get_state();
+        let bytes = inst.serialize(s1);
+        inst.run(20, 1e-3, &out);
+        let _s2 = inst.get_state();
+        let _s3 = inst.deserialize(&bytes).unwrap();
+        // A state freed before the instance is not freed twice by fmi2FreeInstance.
+        inst.free_state(s1);
+        // fmi2Reset keeps the states: one taken before it still restores the running crossing.
+        let s4 = inst.get_state();
+        assert_eq!(inst.reset(), OK);
+        assert_eq!(inst.set_state(s4), OK, "{}", inst.last_error());
+        assert!((inst.time() - 0.04).abs() < 1e-12, "{}", inst.time());
+        drop(inst); // fmi2FreeInstance with _s2, _s3 and s4 outstanding
+    }
+}
+
+/// FMI 2.0 puts no condition on fmi2SetupExperiment's tolerance: any value is accepted and
+/// ignored (fixed-step integrator), and logged under logAll.
+#[test]
+fn setup_experiment_accepts_and_ignores_any_tolerance() {
+    let api = load();
+    let out = outputs();
+    let reference = start(&api, 0.3, 2, "iso", 0.0).run(200, 1e-3, &out);
+    for tolerance in [1e-6, 0.0, -1.0, f64::NAN, f64::INFINITY] {
+        let inst =
+            Instance::try_new(&api, fmu::fmi::model_description::guid(), None, true).unwrap();
+        configure(&inst, 0.3, 2, "iso", 0.0);
+        // SAFETY: valid instance.
+        let s = unsafe { (api.setup_experiment)(inst.c, 1, tolerance, 0.0, 1, 1.0) };
+        assert_eq!(s, OK, "tolerance {tolerance}: {}", inst.last_error());
+        let logged = format!("tolerance = {tolerance} ignored");
+        assert!(
+            inst.messages()
+                .iter()
+                .any(|m| m.category == "logAll" && m.text.starts_with(&logged)),
+            "{:?}",
+            inst.messages()
+        );
+        assert_eq!(inst.enter_init(), OK);
+        assert_eq!(inst.exit_init(), OK);
+        assert_eq!(
+            inst.run(200, 1e-3, &out),
+            reference,
+            "tolerance {tolerance}"
+        );
+    }
+    // Without logging nothing is said about it.
+    let quiet = Instance::new(&api);
+    assert_eq!(
+        unsafe { (api.setup_experiment)(quiet.c, 1, -1.0, 0.0, 0, 0.0) },
+        OK
+    );
+    assert!(quiet.messages().is_empty(), "{:?}", quiet.messages());
+}

@@ -133,48 +133,24 @@ fn not_provided(reason: &str) -> FmiResult {
 
 // ---------------------------------------------------------------- FMU states
 
-/// What an `fmi2FMUstate` points to. `tag` guards against foreign or freed pointers.
-struct StateBox {
-    tag: u64,
-    snapshot: super::instance::Snapshot,
-}
-
-const STATE_TAG: u64 = 0x5453_4442_5354_4154; // "TSDBSTAT"
-
-/// # Safety
-/// A non-NULL `state` must be a pointer handed out by this FMU's fmi2GetFMUstate or
-/// fmi2DeSerializeFMUstate and not freed.
-unsafe fn state_ref<'a>(state: FmuState, what: &str) -> FmiResult<&'a mut StateBox> {
-    if state.is_null() {
-        return Err(FmiError::error(format!("{what} is NULL")));
-    }
-    // SAFETY: the caller's contract.
-    let b = unsafe { &mut *(state as *mut StateBox) };
-    if b.tag != STATE_TAG {
-        return Err(FmiError::error(format!(
-            "{what} is not an FMU state of this FMU (or was freed)"
-        )));
-    }
-    Ok(b)
-}
-
-/// Stores `snapshot` in `*slot`, reusing the state already there (FMI 2.0 allows it).
+/// Stores `snapshot` in `*slot`: a new state if `*slot` is NULL, else the state there is
+/// overwritten (FMI 2.0 allows it), which must be one this instance issued.
 ///
 /// # Safety
-/// `slot` must be writable; a non-NULL `*slot` as in [`state_ref`].
-unsafe fn put_state(slot: *mut FmuState, snapshot: super::instance::Snapshot) -> FmiResult {
+/// A non-NULL `slot` must be writable. `*slot` is only compared, never dereferenced.
+unsafe fn put_state(
+    inst: &mut Instance,
+    slot: *mut FmuState,
+    snapshot: super::instance::Snapshot,
+) -> FmiResult {
     // SAFETY: the caller's contract.
     let slot = unsafe { out(slot, "FMUstate")? };
     if slot.is_null() {
-        *slot = Box::into_raw(Box::new(StateBox {
-            tag: STATE_TAG,
-            snapshot,
-        })) as FmuState;
+        *slot = inst.fmu_states.insert(snapshot);
+        Ok(())
     } else {
-        // SAFETY: the caller's contract.
-        unsafe { state_ref(*slot, "*FMUstate")? }.snapshot = snapshot;
+        inst.fmu_states.replace(*slot, "*FMUstate", snapshot)
     }
-    Ok(())
 }
 
 // ---------------------------------------------------------------- common functions
@@ -305,6 +281,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
     result.unwrap_or(std::ptr::null_mut())
 }
 
+/// Frees the instance and every FMU state it handed out that the importer has not freed.
+///
 /// # Safety
 /// `c` is NULL or an instance from fmi2Instantiate, not used afterwards.
 #[no_mangle]
@@ -516,8 +494,9 @@ pub unsafe extern "C" fn fmi2SetString(
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: Component, state: *mut FmuState) -> Status {
     call(c, "fmi2GetFMUstate", mask::GET_FMU_STATE, |inst| {
+        let snapshot = inst.snapshot();
         // SAFETY: FMI contract.
-        unsafe { put_state(state, inst.snapshot()) }
+        unsafe { put_state(inst, state, snapshot) }
     })
 }
 
@@ -526,9 +505,8 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: Component, state: *mut FmuState) -> 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: Component, state: FmuState) -> Status {
     call(c, "fmi2SetFMUstate", mask::SET_FMU_STATE, |inst| {
-        // SAFETY: FMI contract.
-        let b = unsafe { state_ref(state, "FMUstate")? };
-        inst.restore(&b.snapshot);
+        let snapshot = inst.fmu_states.get(state, "FMUstate")?.clone();
+        inst.restore(snapshot);
         inst.logger.log(
             Status::Ok,
             Category::Events,
@@ -542,17 +520,13 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: Component, state: FmuState) -> Statu
 /// FMI 2.0 contract for every pointer argument.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: Component, state: *mut FmuState) -> Status {
-    call(c, "fmi2FreeFMUstate", mask::FREE_FMU_STATE, |_| {
+    call(c, "fmi2FreeFMUstate", mask::FREE_FMU_STATE, |inst| {
         // SAFETY: FMI contract.
         let slot = unsafe { out(state, "FMUstate")? };
         if slot.is_null() {
             return Ok(());
         }
-        // SAFETY: FMI contract.
-        let b = unsafe { state_ref(*slot, "*FMUstate")? };
-        b.tag = 0;
-        // SAFETY: checked to be a StateBox from Box::into_raw above.
-        drop(unsafe { Box::from_raw(b as *mut StateBox) });
+        inst.fmu_states.remove(*slot, "*FMUstate")?;
         *slot = std::ptr::null_mut();
         Ok(())
     })
@@ -566,10 +540,11 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     state: FmuState,
     size: *mut usize,
 ) -> Status {
-    call(c, "fmi2SerializedFMUstateSize", mask::SERIALIZE, |_| {
+    call(c, "fmi2SerializedFMUstateSize", mask::SERIALIZE, |inst| {
+        let snapshot = inst.fmu_states.get(state, "FMUstate")?;
         // SAFETY: FMI contract.
-        let (b, size) = unsafe { (state_ref(state, "FMUstate")?, out(size, "size")?) };
-        *size = state_bytes::encode(&b.snapshot).len();
+        let size = unsafe { out(size, "size")? };
+        *size = state_bytes::encode(snapshot).len();
         Ok(())
     })
 }
@@ -583,10 +558,8 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     serialized: *mut Byte,
     size: usize,
 ) -> Status {
-    call(c, "fmi2SerializeFMUstate", mask::SERIALIZE, |_| {
-        // SAFETY: FMI contract.
-        let b = unsafe { state_ref(state, "FMUstate")? };
-        let bytes = state_bytes::encode(&b.snapshot);
+    call(c, "fmi2SerializeFMUstate", mask::SERIALIZE, |inst| {
+        let bytes = state_bytes::encode(inst.fmu_states.get(state, "FMUstate")?);
         if size != bytes.len() {
             return Err(FmiError::error(format!(
                 "size = {size}, but the state takes {} bytes (fmi2SerializedFMUstateSize)",
@@ -616,7 +589,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
             state_bytes::decode(bytes, inst.resources.as_deref(), inst.simulation.as_ref())
                 .map_err(|e| FmiError::error(format!("malformed state: {e}")))?;
         // SAFETY: FMI contract.
-        unsafe { put_state(state, snapshot) }
+        unsafe { put_state(inst, state, snapshot) }
     })
 }
 
@@ -843,5 +816,54 @@ mod tests {
         // SAFETY: inst came from fmi2Instantiate-like Box::into_raw above.
         unsafe { fmi2FreeInstance(inst) };
         assert_eq!(fmi2Reset(std::ptr::null_mut()), Status::Error);
+    }
+
+    /// As the Reference-FMUs: fmi2GetFMUstate is allowed wherever fmi2FreeInstance is, the
+    /// Error phase included (not Fatal), and such a state round-trips through the bytes.
+    #[test]
+    fn fmu_states_can_be_taken_in_the_error_phase_but_not_after_fatal() {
+        let logger = Logger::new(None, std::ptr::null_mut(), "t", false);
+        let mut inst = Box::new(Instance::new(logger, None));
+        inst.phase = Phase::Error; // as after a step that failed inside the model
+        inst.time = 1.25;
+        let c = Box::into_raw(inst) as Component;
+        let phase = |c: Component| {
+            // SAFETY: c is the live instance boxed above.
+            unsafe { &*(c as *const Instance) }.phase
+        };
+        let mut st: FmuState = std::ptr::null_mut();
+        // SAFETY: c is a live instance, the out-pointers are valid.
+        unsafe {
+            assert_eq!(fmi2GetFMUstate(c, &mut st), Status::Ok);
+            assert!(!st.is_null());
+            let mut n = 0usize;
+            assert_eq!(fmi2SerializedFMUstateSize(c, st, &mut n), Status::Ok);
+            let mut bytes = vec![0 as Byte; n];
+            assert_eq!(
+                fmi2SerializeFMUstate(c, st, bytes.as_mut_ptr(), n),
+                Status::Ok
+            );
+            assert_eq!(fmi2Reset(c), Status::Ok);
+            assert_eq!(phase(c), Phase::Instantiated);
+            let mut back: FmuState = std::ptr::null_mut();
+            assert_eq!(
+                fmi2DeSerializeFMUstate(c, bytes.as_ptr(), n, &mut back),
+                Status::Ok
+            );
+            assert_eq!(fmi2SetFMUstate(c, back), Status::Ok);
+            assert_eq!(phase(c), Phase::Error, "the state's phase is restored");
+            assert_eq!((*(c as *const Instance)).time, 1.25);
+            assert_eq!(fmi2FreeFMUstate(c, &mut back), Status::Ok);
+            assert!(back.is_null());
+            assert_eq!((*(c as *const Instance)).fmu_states.len(), 1, "st is held");
+
+            // After fmi2Fatal only fmi2FreeInstance; it also frees `st`.
+            (*(c as *mut Instance)).phase = Phase::Fatal;
+            let mut none: FmuState = std::ptr::null_mut();
+            assert_eq!(fmi2GetFMUstate(c, &mut none), Status::Error);
+            assert!(none.is_null());
+            assert_eq!(fmi2FreeFMUstate(c, &mut st), Status::Error);
+            fmi2FreeInstance(c);
+        }
     }
 }

@@ -5,14 +5,15 @@
 //! allowed in ([`mask`]); a call outside its mask is an error. A call rejected for its phase or
 //! its arguments has no effect beyond the values of a vector call written before the bad one,
 //! and leaves the phase as it was (as the Reference-FMUs do). A step that fails inside the model
-//! puts the instance into `Error` (then only getters, fmi2SetFMUstate, fmi2Reset and
+//! puts the instance into `Error` (then only getters, the FMU state functions, fmi2Reset and
 //! fmi2FreeInstance are allowed); fmi2Fatal (a caught panic) into `Fatal` (only
 //! fmi2FreeInstance).
 
-use super::ffi::{CallbackLogger, ComponentEnvironment, Status};
+use super::ffi::{CallbackLogger, ComponentEnvironment, FmuState, Status};
 use super::model_description::LOG_CATEGORIES;
 use super::variables::{check_real, variable, Access, Config, VARIABLES};
 use crate::model::{ModelError, Simulation};
+use std::collections::HashMap;
 use std::ffi::CString;
 use std::path::PathBuf;
 
@@ -85,7 +86,8 @@ pub mod mask {
         | m(Terminated)
         | m(Error);
     pub const SET: u32 = m(Instantiated) | m(InitializationMode) | m(StepComplete);
-    pub const GET_FMU_STATE: u32 = ANY_BUT_FATAL & !m(Error);
+    /// As the Reference-FMUs: wherever fmi2FreeInstance is allowed, Error included.
+    pub const GET_FMU_STATE: u32 = ANY_BUT_FATAL;
     pub const SET_FMU_STATE: u32 = ANY_BUT_FATAL;
     pub const FREE_FMU_STATE: u32 = ANY_BUT_FATAL;
     pub const SERIALIZE: u32 = ANY_BUT_FATAL;
@@ -220,6 +222,77 @@ pub struct Snapshot {
     pub simulation: Option<Simulation>,
 }
 
+/// The FMU states one instance has handed out (fmi2GetFMUstate, fmi2DeSerializeFMUstate),
+/// keyed by the address given to the importer.
+///
+/// An importer's `fmi2FMUstate` is only ever compared with these keys, never dereferenced, so
+/// a pointer that is NULL, forged, already freed or issued by another instance is an error,
+/// not undefined behaviour. Dropping the instance (fmi2FreeInstance) frees the states still
+/// held. (A freed address may be reused by a later state of the same instance; the stale
+/// pointer then names that live state, which is importer misuse but memory-safe.)
+#[derive(Default)]
+pub struct FmuStates {
+    by_address: HashMap<usize, Box<Snapshot>>,
+}
+
+impl FmuStates {
+    /// Stores `snapshot` in a new state and returns its handle.
+    pub fn insert(&mut self, snapshot: Snapshot) -> FmuState {
+        let boxed = Box::new(snapshot);
+        let handle = &*boxed as *const Snapshot as FmuState;
+        self.by_address.insert(handle as usize, boxed);
+        handle
+    }
+
+    fn unknown(handle: FmuState, what: &str) -> FmiError {
+        FmiError::error(format!(
+            "{what} = {handle:p} is not an FMU state of this instance (never issued by it, \
+             already freed, or issued by another instance)"
+        ))
+    }
+
+    /// The snapshot behind `handle`, if this instance issued it and it is not freed.
+    pub fn get(&self, handle: FmuState, what: &str) -> FmiResult<&Snapshot> {
+        if handle.is_null() {
+            return Err(FmiError::error(format!("{what} is NULL")));
+        }
+        self.by_address
+            .get(&(handle as usize))
+            .map(|b| &**b)
+            .ok_or_else(|| Self::unknown(handle, what))
+    }
+
+    /// Overwrites the snapshot behind `handle` (fmi2GetFMUstate with a non-NULL `*FMUstate`).
+    pub fn replace(&mut self, handle: FmuState, what: &str, snapshot: Snapshot) -> FmiResult {
+        if handle.is_null() {
+            return Err(FmiError::error(format!("{what} is NULL")));
+        }
+        let slot = self
+            .by_address
+            .get_mut(&(handle as usize))
+            .ok_or_else(|| Self::unknown(handle, what))?;
+        **slot = snapshot;
+        Ok(())
+    }
+
+    /// Frees the state behind `handle`; a second free of the same handle is an error.
+    pub fn remove(&mut self, handle: FmuState, what: &str) -> FmiResult {
+        self.by_address
+            .remove(&(handle as usize))
+            .map(drop)
+            .ok_or_else(|| Self::unknown(handle, what))
+    }
+
+    /// Number of states not yet freed.
+    pub fn len(&self) -> usize {
+        self.by_address.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.by_address.is_empty()
+    }
+}
+
 /// An error for the importer: its status, and the message (the function name is prepended by
 /// the caller).
 #[derive(Debug)]
@@ -266,6 +339,9 @@ pub struct Instance {
     pub simulation: Option<Simulation>,
     /// Owns the strings returned by fmi2GetString until the next call.
     pub string_buffer: Vec<CString>,
+    /// The FMU states handed out and not yet freed (kept across fmi2Reset, freed with the
+    /// instance).
+    pub fmu_states: FmuStates,
 }
 
 impl Instance {
@@ -279,6 +355,7 @@ impl Instance {
             time: 0.0,
             simulation: None,
             string_buffer: Vec::new(),
+            fmu_states: FmuStates::default(),
         }
     }
 
@@ -300,12 +377,17 @@ impl Instance {
         start_time: f64,
         stop_time: Option<f64>,
     ) -> FmiResult {
+        // FMI 2.0 puts no condition on the tolerance; the integrator has a fixed step, so any
+        // value (even <= 0 or NaN) is accepted and ignored.
         if let Some(t) = tolerance {
-            if !(t.is_finite() && t > 0.0) {
-                return Err(FmiError::error(format!(
-                    "tolerance = {t}: must be finite and > 0 (the integrator has a fixed step, \
-                     the tolerance is not used)"
-                )));
+            if self.logger.is_on(Category::All) {
+                self.logger.log(
+                    Status::Ok,
+                    Category::All,
+                    &format!(
+                        "tolerance = {t} ignored (fixed-step integrator; accuracy is set by dt)"
+                    ),
+                );
             }
         }
         if !start_time.is_finite() {
@@ -629,11 +711,12 @@ impl Instance {
         }
     }
 
-    pub fn restore(&mut self, s: &Snapshot) {
+    /// Makes `s` the current state (fmi2SetFMUstate passes a copy of a stored snapshot).
+    pub fn restore(&mut self, s: Snapshot) {
         self.phase = s.phase;
-        self.config = s.config.clone();
+        self.config = s.config;
         self.experiment = s.experiment;
         self.time = s.time;
-        self.simulation = s.simulation.clone();
+        self.simulation = s.simulation;
     }
 }

@@ -161,7 +161,7 @@ pub fn decode(
     }
     let phase_bits = r.u32("phase")?;
     let phase = Phase::from_bits(phase_bits)
-        .filter(|p| !matches!(p, Phase::Fatal | Phase::Error))
+        .filter(|p| *p != Phase::Fatal)
         .ok_or_else(|| format!("phase {phase_bits:#x} is not a restorable phase"))?;
     let start_time = r.f64("start time")?;
     let stop_time = r.opt("stop time")?;
