@@ -7,7 +7,7 @@
 
 use crate::fmi2::{FmiError, Fmu, Instance, VarType};
 use fmu::fmi::variables::{Access, Config as FmiConfig, VARIABLES};
-use fmu::model::{ModelError, Noise, Outputs, Params, RoadKind, Simulation};
+use fmu::model::{ModelError, Outputs, Params, Simulation};
 use std::path::{Path, PathBuf};
 
 /// An error of the harness, with the exit code the CLI uses.
@@ -219,27 +219,6 @@ fn run_in_process(
     Ok(())
 }
 
-/// The FMI value of every parameter, from the FMU crate's own variable table (the one source
-/// of truth for names and for how a `Params` field is written in FMI terms).
-fn fmi_parameter_values(params: &Params) -> FmiConfig {
-    let (snr, noise_std) = match params.noise {
-        Noise::None => (0.0, 0.0),
-        Noise::SnrDb(db) => (db, 0.0),
-        Noise::Std(s) => (0.0, s),
-    };
-    FmiConfig {
-        params: params.clone(),
-        road: match &params.road {
-            RoadKind::Smooth => "smooth".into(),
-            RoadKind::Iso => "iso".into(),
-            RoadKind::File(p) => format!("file:{}", p.display()),
-        },
-        snr,
-        noise_std,
-        vehicle_speed: None,
-    }
-}
-
 /// Value references of the outputs, looked up by name in the FMU's modelDescription.xml.
 struct OutputRefs {
     /// x_front, bounce, pitch, axle1, axle2, force1, force2, w_mid, pitch_measured, then
@@ -323,7 +302,7 @@ impl<'a> FmuRunner<'a> {
     }
 
     fn set_parameters(&mut self, params: &Params) -> Result<(), HarnessError> {
-        let config = fmi_parameter_values(params);
+        let config = FmiConfig::from_params(params);
         let (mut vrs, mut reals) = (Vec::new(), Vec::new());
         for &(vr, i) in &self.real_params {
             if let Access::RealParam { get, .. } = VARIABLES[i].access {

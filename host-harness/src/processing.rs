@@ -18,6 +18,9 @@ pub fn firmware_config(params: &Params) -> FirmwareConfig {
         SensorLayout::Five => FirmwareConfig::five_sensor(),
     };
     c.sensor_spacing_m = params.sensors.spacing();
+    // The firmware flags a larger odometer step than speed_max_m_s allows as a glitch; the
+    // model accepts speeds up to its own limit, so the firmware must too.
+    c.speed_max_m_s = fmu::model::SPEED_RANGE.1;
     // 1 / 0.001 is 1000 within one ulp; round to a micro-hertz so the firmware's exact
     // comparison with its filter table's rate sees the intended value.
     c.sample_rate_hz = (1.0 / params.dt * 1e6).round() / 1e6;
@@ -302,6 +305,13 @@ pub fn compare_with(
             peak_x = x;
         }
         diffs.push(diff);
+    }
+    if diffs.is_empty() {
+        return Err(HarnessError::Runtime(format!(
+            "no valid {indicator:?} sample on the bridge to compare (the firmware flagged every \
+             frame; speed {} m/s)",
+            damaged.params.speed
+        )));
     }
     Ok(Comparison {
         rms: stats::rms(diffs.iter().copied()),
