@@ -525,6 +525,9 @@ fn do_step_rejects_wrong_time_bad_step_and_steps_past_the_stop_time() {
         (0.0, 0.0, "communicationStepSize = 0"),
         (0.0, -1e-3, "communicationStepSize = -0.001"),
         (0.0, f64::NAN, "communicationStepSize = NaN"),
+        (0.0, f64::INFINITY, "communicationStepSize = inf"),
+        // Finite but effectively endless (1e303 internal steps): refused, not run.
+        (0.0, 1e300, "communicationStepSize = 1000000000000000000000"),
         (0.0, 0.02, "past the stop time 0.01"),
     ] {
         assert_eq!(inst.do_step(t, h), ERROR);

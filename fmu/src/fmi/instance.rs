@@ -663,9 +663,11 @@ impl Instance {
     }
 
     pub fn do_step(&mut self, current: f64, h: f64) -> FmiResult {
-        if !(h.is_finite() && h > 0.0) {
+        // A longer step would keep the caller waiting for hours (1e5 s is 1e8 steps at 1 ms).
+        const MAX_COMMUNICATION_STEP: f64 = 1e5;
+        if !(h > 0.0 && h <= MAX_COMMUNICATION_STEP) {
             return Err(FmiError::error(format!(
-                "communicationStepSize = {h}: must be finite and > 0"
+                "communicationStepSize = {h}: must be in (0, {MAX_COMMUNICATION_STEP}] s"
             )));
         }
         if !current.is_finite() || (current - self.time).abs() > TIME_TOLERANCE {
