@@ -215,11 +215,28 @@ fn starts_in_static_equilibrium_without_transient() {
     // ISO road: the t = 0 state is the static equilibrium on the road under the wheels, so the
     // tyre forces at t = 0 equal the static loads and the first step changes the state only by
     // the road's own variation (no jump from an unbalanced start).
-    let sim = Simulation::new(Params::default()).unwrap();
-    let o = sim.outputs();
-    let car = sim.vehicle();
+    let p = Params::default();
+    let mut sim = Simulation::new(p.clone()).unwrap();
+    let o0 = *sim.outputs();
+    let car = sim.vehicle().clone();
     for i in 0..2 {
-        assert!((o.force[i] - car.static_load[i]).abs() < 1e-9 * car.static_load[i]);
+        assert!((o0.force[i] - car.static_load[i]).abs() < 1e-9 * car.static_load[i]);
+    }
+    // Over the first step the axles barely move (they start at rest), so the tyre force
+    // changes by k_t times the change of the road under the wheel (measured: within 0.05 %;
+    // asserted: 1 %). A start that ignored the road height at the wheels would instead jump by
+    // k_t * r(x0): 4 kN and 209 N here, against 64 N and 94 N of honest change.
+    sim.step();
+    let o1 = *sim.outputs();
+    for (i, x_axle) in [(0, 0.0), (1, -p.axle_spacing)] {
+        let (x0, x1) = (o0.x_front + x_axle, o1.x_front + x_axle);
+        let (r0, r1) = (sim.road_height_at(x0), sim.road_height_at(x1));
+        let expected = p.tyre_stiffness[i] * (r1 - r0);
+        let change = o1.force[i] - o0.force[i];
+        assert!(
+            (change - expected).abs() <= 0.01 * expected.abs(),
+            "wheel {i}: force change {change} N vs k_t dr = {expected} N"
+        );
     }
 }
 
