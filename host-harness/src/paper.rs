@@ -358,10 +358,9 @@ fn position_panel(title: &str, y_label: &str, y_scale: f64, p: &Params) -> Panel
     panel
 }
 
-/// Position of sensor `j` for every sample (CG midway between the axles, offsets from the
-/// model's layout).
+/// Position of sensor `j` at sample `k` (the model's CG position and layout offsets).
 fn sensor_x(t: &Trace, j: usize, k: usize) -> f64 {
-    t.x_front[k] - 0.5 * t.params.axle_spacing + t.params.sensors.offsets()[j]
+    t.params.cg_position(t.x_front[k]) + t.params.sensors.offsets()[j]
 }
 
 const SENSOR_NAMES: [&str; 5] = ["A", "B", "C", "D", "E"];

@@ -202,9 +202,7 @@ pub struct Series {
 impl Trace {
     /// Position (m from the left support) of the point an indicator refers to, per sample.
     fn reference_position(&self, indicator: Indicator, k: usize) -> f64 {
-        // The CG is midway between the axles (model convention, fmu/src/model/mod.rs).
-        self.x_front[k] - 0.5 * self.params.axle_spacing
-            + indicator_offset(self.params.sensors, indicator)
+        self.params.cg_position(self.x_front[k]) + indicator_offset(self.params.sensors, indicator)
     }
 
     /// The valid samples of an indicator against position. Filtered values are placed where

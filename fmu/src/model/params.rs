@@ -103,12 +103,11 @@ impl SensorLayout {
             SensorLayout::Five => &[2.0, 1.0, 0.0, -1.0, -2.0],
         }
     }
-    /// Distance between neighbouring sensors (m).
+    /// Distance between neighbouring sensors (m), from [`SensorLayout::offsets`] (equally
+    /// spaced).
     pub fn spacing(self) -> f64 {
-        match self {
-            SensorLayout::Three => 2.0,
-            SensorLayout::Five => 1.0,
-        }
+        let o = self.offsets();
+        o[0] - o[1]
     }
 }
 
@@ -448,6 +447,12 @@ impl Params {
         check_range("wilson_theta", self.wilson_theta, 1.37, false, 3.0, false)?;
         check_range("extra_time", self.extra_time, 0.0, false, 1e4, false)?;
         Ok(())
+    }
+
+    /// Position of the body's CG (m from the left support) for the front axle at `x_front`:
+    /// the CG is midway between the axles.
+    pub fn cg_position(&self, x_front: f64) -> f64 {
+        x_front - self.axle_spacing / 2.0
     }
 
     /// Time (s) at which the rear axle leaves the bridge at the constant `speed`, plus

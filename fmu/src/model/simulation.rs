@@ -257,7 +257,7 @@ impl Simulation {
 
     /// Sensor positions (m from the left support) for the front axle at `x_front`.
     pub fn sensor_positions(&self, x_front: f64) -> Vec<f64> {
-        let x_cg = x_front - self.params.axle_spacing / 2.0;
+        let x_cg = self.params.cg_position(x_front);
         self.params
             .sensors
             .offsets()
@@ -283,7 +283,7 @@ impl Simulation {
             n_sensors: p.sensors.count(),
             ..Outputs::default()
         };
-        let x_cg = self.x_front - p.axle_spacing / 2.0;
+        let x_cg = p.cg_position(self.x_front);
         for (k, &e) in p.sensors.offsets().iter().enumerate() {
             let x = x_cg + e;
             o.road[k] = self.road.height(x);
