@@ -5,13 +5,13 @@
 //! - Sections 3–4 (Fig. 3–5, 7, 8): three sensors, no noise, the centre track of the carpet,
 //!   one crossing per damage level 0, 0.1 … 0.5.
 //! - Sections 4.1 and 5 (Fig. 10–15, Table 2): a Monte Carlo grid ([`crate::campaign`]) of
-//!   SNR 75 dB crossings of the 5-sensor TSD on a track drawn per crossing: per run a healthy
-//!   reference and one crossing per damage level. One crossing gives both indicators: the
-//!   curvature without pitch (sensors A, B, C; measuring pitch "assumes a minimum of 5
-//!   sensors", section 4) and the kurtosis (A..E). The first `--runs` (15) runs are the
-//!   paper's repeated crossings (Fig. 12, 15, the normal-assumption Table 2); all
-//!   `--mc-runs` (1000) runs give the empirical failure probabilities with confidence
-//!   intervals.
+//!   SNR 75 dB crossings on a track drawn per crossing, per run a healthy reference and one
+//!   crossing per damage level, in two layouts with the same seeds (common random numbers):
+//!   section 4.1's curvature without pitch (Fig. 10–12, its Table 2 rows) on the 3-sensor TSD
+//!   (A, B, C at +2, 0, -2 m, as Fig. 8), section 5's kurtosis (Fig. 14, 15, its Table 2
+//!   rows) on the 5-sensor TSD (A..E). The first `--runs` (15) runs are the paper's repeated
+//!   crossings (Fig. 12, 15, the normal-assumption Table 2); all `--mc-runs` (1000) runs of
+//!   each layout give the empirical failure probabilities with confidence intervals.
 //!
 //! Everything is a function of `--seed`: the same seed gives the same report, figures and
 //! tables bit for bit, whatever the thread count.
@@ -93,14 +93,17 @@ impl Study {
         base.track = None;
         Grid {
             base,
-            // Sections 4.1 and 5 on the 5-sensor TSD: measuring the pitch "assumes a minimum
-            // of 5 sensors" (section 4), and one crossing then gives both indicators
-            // (curvature on sensors A, B, C; kurtosis on A..E).
-            conditions: vec![Condition {
-                sensors: SensorLayout::Five,
-                speed: Params::default().speed,
-                snr: Some(self.snr_db),
-            }],
+            // Section 4.1 (Fig. 10-12, the curvature's Table 2 rows) reads three sensors at
+            // +2, 0, -2 m, as Fig. 8 does; section 5's kurtosis needs five (A..E). Common
+            // random numbers: run r and level l draw the same track and noise seed in both.
+            conditions: [CURVATURE_LAYOUT, KURTOSIS_LAYOUT]
+                .into_iter()
+                .map(|sensors| Condition {
+                    sensors,
+                    speed: Params::default().speed,
+                    snr: Some(self.snr_db),
+                })
+                .collect(),
             damage: LEVELS.to_vec(),
             runs: self.total_runs(),
             seed: self.seed,
@@ -117,6 +120,14 @@ impl Study {
     }
 }
 
+/// Sensor layout of section 4.1's curvature without pitch (A, B, C at +2, 0, -2 m).
+pub const CURVATURE_LAYOUT: SensorLayout = SensorLayout::Three;
+/// Sensor layout of section 5's kurtosis (A..E at +2, +1, 0, -1, -2 m).
+pub const KURTOSIS_LAYOUT: SensorLayout = SensorLayout::Five;
+/// Condition index of each layout in [`Study::grid`].
+pub const CURVATURE_CONDITION: usize = 0;
+pub const KURTOSIS_CONDITION: usize = 1;
+
 /// The two indicators of the study and the grid condition each comes from.
 #[derive(Clone, Copy, Debug)]
 pub struct Studied {
@@ -130,14 +141,14 @@ pub struct Studied {
 pub const STUDIED: [Studied; 2] = [
     Studied {
         indicator: Indicator::CurvatureNoPitch,
-        condition: 0,
-        title: "time-shifted curvature without pitch (sensors A, B, C)",
+        condition: CURVATURE_CONDITION,
+        title: "time-shifted curvature without pitch (3-sensor TSD, A, B, C at 2 m spacing)",
         key: "curvature_no_pitch",
     },
     Studied {
         indicator: Indicator::Kurtosis,
-        condition: 0,
-        title: "time-shifted kurtosis (sensors A to E)",
+        condition: KURTOSIS_CONDITION,
+        title: "time-shifted kurtosis (5-sensor TSD, A to E at 1 m spacing)",
         key: "kurtosis",
     },
 ];
@@ -470,7 +481,7 @@ pub struct Outcome {
     pub figures: Vec<Figure>,
     pub delay_samples: f64,
     /// Noise standard deviation per channel (sensors 1..5 in m, pitch in rad) that SNR 75 dB
-    /// gives on the first noisy crossing (model in-process, for the report only).
+    /// gives on the first noisy 5-sensor crossing (model in-process, for the report only).
     pub noise_sigma: Vec<f64>,
     /// Every Monte Carlo crossing as a `tsd campaign` CSV (the same grid and seeds as
     /// `tsd campaign --runs N --seed S`, so the same bytes).
@@ -603,12 +614,13 @@ pub fn compute(engine: &Engine, study: &Study) -> Result<Outcome, HarnessError> 
             .map(|(_, levels)| levels.clone())
             .unwrap_or_default()
     };
-    let noisy = run0(0);
+    let noisy = run0(CURVATURE_CONDITION);
     if !noisy.is_empty() {
         figures.push(indicator_figure(
             "fig10_curvature_noise_raw",
             &format!(
-                "Fig. 10: time-shifted curvature without pitch, SNR {} dB, random track, raw",
+                "Fig. 10: time-shifted curvature without pitch, 3-sensor TSD, SNR {} dB, random \
+                 track, raw",
                 study.snr_db
             ),
             &noisy,
@@ -624,10 +636,14 @@ pub fn compute(engine: &Engine, study: &Study) -> Result<Outcome, HarnessError> 
             Stage::Filtered,
             delay,
         ));
+    }
+    let noisy = run0(KURTOSIS_CONDITION);
+    if !noisy.is_empty() {
         figures.push(indicator_figure(
             "fig14_kurtosis_filtered",
             &format!(
-                "Fig. 14: time-shifted kurtosis (eq. 14), SNR {} dB, random track, filtered",
+                "Fig. 14: time-shifted kurtosis (eq. 14), 5-sensor TSD, SNR {} dB, random track, \
+                 filtered",
                 study.snr_db
             ),
             &noisy,
@@ -696,9 +712,16 @@ pub fn compute(engine: &Engine, study: &Study) -> Result<Outcome, HarnessError> 
         ));
     }
     // The curvature with pitch (Fig. 7's indicator) for contrast: pitch hides the damage.
-    let with_pitch = matrix(&grid, &results, Indicator::Curvature, 0, runs, delay)?;
+    let with_pitch = matrix(
+        &grid,
+        &results,
+        Indicator::Curvature,
+        CURVATURE_CONDITION,
+        runs,
+        delay,
+    )?;
     rms_summary.push((
-        "time-shifted curvature with pitch (sensors A, B, C)".to_owned(),
+        "time-shifted curvature with pitch (3-sensor TSD, A, B, C)".to_owned(),
         with_pitch
             .rms
             .iter()
@@ -706,9 +729,10 @@ pub fn compute(engine: &Engine, study: &Study) -> Result<Outcome, HarnessError> 
             .collect(),
     ));
     // What SNR 75 dB means in metres for this model (the paper: "noise of 5 microns").
-    let noise_sigma = Simulation::new(grid.crossing_params(0, Some(1)))
-        .map(|sim| sim.noise_sigma().to_vec())
-        .unwrap_or_default();
+    let noise_sigma =
+        Simulation::new(grid.crossing_params(KURTOSIS_CONDITION * grid.runs, Some(1)))
+            .map(|sim| sim.noise_sigma().to_vec())
+            .unwrap_or_default();
     let mut monte_carlo_csv = String::from(campaign::CSV_HEADER);
     monte_carlo_csv.push('\n');
     for row in results.iter().flat_map(|g| &g.rows) {
@@ -859,6 +883,22 @@ fn summary(s: &mut String, study: &Study, o: &Outcome) {
     }
 }
 
+/// A layout's sensor offsets from the CG, m, as "+2, 0, -2".
+fn offsets_text(layout: SensorLayout) -> String {
+    layout
+        .offsets()
+        .iter()
+        .map(|&e| {
+            if e == 0.0 {
+                "0".to_owned()
+            } else {
+                format!("{e:+}")
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// report.md
 pub fn report(study: &Study, engine_desc: &str, o: &Outcome) -> String {
     let p = study.base_params();
@@ -904,16 +944,21 @@ pub fn report(study: &Study, engine_desc: &str, o: &Outcome) -> String {
          tyre patch {} m, carpet seed {}. Sections 3-4 use the centre track and no noise; \
          sections 4.1 and 5 draw the track per crossing (sigma {} m) and add noise at SNR \
          {} dB (eq. 12-13) to every reading and to the measured pitch. Sections 3-4 \
-         use the 3-sensor TSD (A, B, C at +2, 0, -2 m); sections 4.1 and 5 the 5-sensor TSD \
-         (+2, +1, 0, -1, -2 m), whose curvature uses A, B, C (1 m spacing) and whose kurtosis \
-         uses A to E, so each crossing gives both indicators.",
+         use the 3-sensor TSD (A, B, C at {curv} m, as in Fig. 8); so does section 4.1 \
+         (Fig. 10-12 and the curvature's Table 2 rows, {} m spacing). Section 5's kurtosis \
+         (Fig. 14, 15 and its Table 2 rows) needs the 5-sensor TSD (A to E at {kurt} m). Both \
+         layouts cross with the same track and noise seed for a given run and damage level \
+         (common random numbers), so the two indicators see the same draws.",
         p.road_class.gd_n0(),
         p.carpet_tracks,
         p.carpet_spacing,
         p.tyre_patch,
         p.road_seed,
         p.track_sigma,
-        study.snr_db
+        study.snr_db,
+        CURVATURE_LAYOUT.spacing(),
+        curv = offsets_text(CURVATURE_LAYOUT),
+        kurt = offsets_text(KURTOSIS_LAYOUT),
     );
     let _ = writeln!(
         s,
@@ -1053,8 +1098,10 @@ pub fn report(study: &Study, engine_desc: &str, o: &Outcome) -> String {
     let _ = writeln!(
         s,
         "Data: [`table2.csv`](table2.csv); every crossing of the Monte Carlo: \
-         [`montecarlo.csv`](montecarlo.csv) (the `tsd campaign` format; `tsd campaign --runs {} \
-         --seed {}{}` writes the same file).\n",
+         [`montecarlo.csv`](montecarlo.csv) (the `tsd campaign` format, both layouts; `tsd \
+         campaign --sensors {},{} --runs {} --seed {}{}` writes the same file).\n",
+        CURVATURE_LAYOUT.count(),
+        KURTOSIS_LAYOUT.count(),
         study.total_runs(),
         study.seed,
         if study.snr_db == PAPER_SNR_DB {
@@ -1068,14 +1115,16 @@ pub fn report(study: &Study, engine_desc: &str, o: &Outcome) -> String {
         s,
         "Estimated as the position where |damaged - healthy| filtered indicator peaks on the \
          bridge (delay-compensated axis), searched where the points the indicator compares \
-         all lie on the beam (0.5 m from the supports for the curvature on A, B, C, 1 m for \
-         the kurtosis): from the mean difference curve of the first {} runs, the median of \
+         all lie on the beam ({} m from the supports for the curvature, {} m for the \
+         kurtosis): from the mean difference curve of the first {} runs, the median of \
          the per-run peaks of those runs, and the median and quartiles over all {} Monte \
          Carlo runs. True crack position: {} m. The difference has two parts: a local one \
          where the compared points straddle the crack, and a global one, because the cracked \
          beam is softer and its lower natural frequency shifts the phase of its vibration \
          more and more as the crossing goes on. Where the global part dominates, the peak is \
          found late on the bridge, not at the crack (see the location figures).\n",
+        processing::indicator_half_span(CURVATURE_LAYOUT, Indicator::CurvatureNoPitch),
+        processing::indicator_half_span(KURTOSIS_LAYOUT, Indicator::Kurtosis),
         study.runs,
         study.total_runs(),
         p.crack_position
@@ -1155,4 +1204,60 @@ pub fn write_outputs(
     })
     .map_err(HarnessError::Runtime)?;
     write("report.md", &report(study, engine_desc, o))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn study() -> Study {
+        Study {
+            runs: 15,
+            mc_runs: 1000,
+            seed: 2017,
+            snr_db: PAPER_SNR_DB,
+            threads: 1,
+            quiet: true,
+        }
+    }
+
+    #[test]
+    fn curvature_reads_three_sensors_2_m_apart_and_kurtosis_five() {
+        let grid = study().grid();
+        let layout = |ind: Indicator| {
+            let s = STUDIED.iter().find(|s| s.indicator == ind).unwrap();
+            grid.conditions[s.condition].sensors
+        };
+        assert_eq!(
+            layout(Indicator::CurvatureNoPitch).offsets(),
+            &[2.0, 0.0, -2.0]
+        );
+        assert_eq!(
+            layout(Indicator::Kurtosis).offsets(),
+            &[2.0, 1.0, 0.0, -1.0, -2.0]
+        );
+        for c in &grid.conditions {
+            assert_eq!(c.snr, Some(75.0));
+        }
+    }
+
+    #[test]
+    fn both_layouts_draw_the_same_track_and_noise_seeds() {
+        let grid = study().grid();
+        for run in [0, 14, 999] {
+            for level in [None, Some(0), Some(3), Some(5)] {
+                let curvature = grid.crossing_params(CURVATURE_CONDITION * grid.runs + run, level);
+                let kurtosis = grid.crossing_params(KURTOSIS_CONDITION * grid.runs + run, level);
+                assert_eq!(curvature.seed, kurtosis.seed, "run {run}, level {level:?}");
+                assert_eq!(curvature.damage, kurtosis.damage);
+                assert_ne!(curvature.sensors, kurtosis.sensors);
+            }
+        }
+    }
+
+    #[test]
+    fn offsets_are_written_with_signs() {
+        assert_eq!(offsets_text(SensorLayout::Three), "+2, 0, -2");
+        assert_eq!(offsets_text(SensorLayout::Five), "+2, +1, 0, -1, -2");
+    }
 }

@@ -339,13 +339,16 @@ fn paper_quick_writes_every_figure_and_the_table_deterministically() {
         kurt50[1]
     );
 
-    // The default campaign grid is the paper's Monte Carlo: the same crossings, the same RMS,
-    // the same bytes as the paper's montecarlo.csv.
+    // The campaign grid of both layouts is the paper's Monte Carlo (curvature on the 3-sensor
+    // TSD, kurtosis on the 5-sensor one): the same crossings, the same RMS, the same bytes as
+    // the paper's montecarlo.csv.
     let campaign = dir.path().join("campaign.csv");
     tsd(&[
         "campaign",
         "--fmu",
         fmu_arg,
+        "--sensors",
+        "3,5",
         "--runs",
         "6",
         "--seed",
@@ -355,25 +358,38 @@ fn paper_quick_writes_every_figure_and_the_table_deterministically() {
         campaign.to_str().unwrap(),
     ]);
     assert_eq!(read(dir.path(), "campaign.csv"), read(&a, "montecarlo.csv"));
+    // Fig. 12 is the 3-sensor curvature without pitch (column 9), Fig. 15 the 5-sensor
+    // kurtosis (column 10).
+    let fig12 = read(&a, "fig12_rms_curvature_no_pitch.csv");
     let fig15 = read(&a, "fig15_rms_kurtosis.csv");
-    let mut matched = 0;
+    let mut matched = [0, 0];
     for row in read(dir.path(), "campaign.csv").lines().skip(1) {
         let f: Vec<&str> = row.split(',').collect();
         let (run, damage): (usize, f64) = (f[4].parse().unwrap(), f[5].parse().unwrap());
         if damage == 0.0 || run >= 3 {
             continue;
         }
-        let rms: f64 = f[10].parse().unwrap();
+        let (slot, figure, column) = match f[1] {
+            "3" => (0, &fig12, 9),
+            "5" => (1, &fig15, 10),
+            other => panic!("unexpected layout {other}"),
+        };
+        let rms: f64 = f[column].parse().unwrap();
         let series = format!("{:.0}% damage", damage * 100.0);
-        let in_paper = fig15
+        let in_paper = figure
             .lines()
             .map(|l| l.split(',').collect::<Vec<_>>())
             .find(|p| p[1] == series && p[2].parse::<f64>().unwrap() == (run + 1) as f64)
             .map(|p| p[3].parse::<f64>().unwrap());
-        assert_eq!(in_paper, Some(rms), "run {run}, damage {damage}");
-        matched += 1;
+        assert_eq!(
+            in_paper,
+            Some(rms),
+            "{}-sensor run {run}, damage {damage}",
+            f[1]
+        );
+        matched[slot] += 1;
     }
-    assert_eq!(matched, 15);
+    assert_eq!(matched, [15, 15]);
 
     // Same seed (and another thread count): the same report, tables, figure data and Monte
     // Carlo rows, bit for bit.
