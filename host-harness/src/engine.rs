@@ -219,6 +219,18 @@ fn run_in_process(
     Ok(())
 }
 
+/// The value references and values of one type's parameters: `value` reads a parameter's
+/// value from its variable-table access (`None` for another type).
+fn parameter_values<T>(
+    params: &[(u32, usize)],
+    value: impl Fn(&Access) -> Option<T>,
+) -> (Vec<u32>, Vec<T>) {
+    params
+        .iter()
+        .filter_map(|&(vr, i)| value(&VARIABLES[i].access).map(|v| (vr, v)))
+        .unzip()
+}
+
 /// Value references of the outputs, looked up by name in the FMU's modelDescription.xml.
 struct OutputRefs {
     /// x_front, bounce, pitch, axle1, axle2, force1, force2, w_mid, pitch_measured, then
@@ -303,29 +315,20 @@ impl<'a> FmuRunner<'a> {
 
     fn set_parameters(&mut self, params: &Params) -> Result<(), HarnessError> {
         let config = FmiConfig::from_params(params);
-        let (mut vrs, mut reals) = (Vec::new(), Vec::new());
-        for &(vr, i) in &self.real_params {
-            if let Access::RealParam { get, .. } = VARIABLES[i].access {
-                vrs.push(vr);
-                reals.push(get(&config));
-            }
-        }
+        let (vrs, reals) = parameter_values(&self.real_params, |access| match access {
+            Access::RealParam { get, .. } => Some(get(&config)),
+            _ => None,
+        });
         self.instance.set_real(&vrs, &reals)?;
-        let (mut vrs, mut ints) = (Vec::new(), Vec::new());
-        for &(vr, i) in &self.int_params {
-            if let Access::IntParam { get, .. } = VARIABLES[i].access {
-                vrs.push(vr);
-                ints.push(get(&config));
-            }
-        }
+        let (vrs, ints) = parameter_values(&self.int_params, |access| match access {
+            Access::IntParam { get, .. } => Some(get(&config)),
+            _ => None,
+        });
         self.instance.set_integer(&vrs, &ints)?;
-        let (mut vrs, mut strings) = (Vec::new(), Vec::new());
-        for &(vr, i) in &self.string_params {
-            if let Access::StringParam { get, .. } = VARIABLES[i].access {
-                vrs.push(vr);
-                strings.push(get(&config));
-            }
-        }
+        let (vrs, strings) = parameter_values(&self.string_params, |access| match access {
+            Access::StringParam { get, .. } => Some(get(&config)),
+            _ => None,
+        });
         let refs: Vec<&str> = strings.iter().map(String::as_str).collect();
         self.instance.set_string(&vrs, &refs)?;
         Ok(())
