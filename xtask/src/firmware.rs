@@ -21,13 +21,34 @@ const MACHINES: [(&str, &str, &str); 2] = [
 ];
 const PANIC_SYMBOLS: [&str; 2] = ["core::panicking", "panic_bounds_check"];
 const GOLDEN: [&str; 3] = ["engine5", "crossing5", "crossing3"];
+/// The bench images (firmware-core/qemu-test/src/bin/bench*.rs) and what each measures.
+const BENCHES: [(&str, &str); 6] = [
+    (
+        "bench",
+        "every channel (3 indicators x fixed + f32), accelerating crossing5",
+    ),
+    (
+        "bench_issue",
+        "issue frame (curvature w/o pitch + kurtosis x fixed + f32), accelerating crossing5",
+    ),
+    (
+        "bench_issue_fixed",
+        "issue frame, Q31 fixed-point filters only, accelerating crossing5",
+    ),
+    (
+        "bench_issue_float",
+        "issue frame, f32 filters only, accelerating crossing5",
+    ),
+    ("bench_const", "every channel, constant-speed engine5"),
+    ("bench_issue_const", "issue frame, constant-speed engine5"),
+];
 
 /// The artefacts of a target build.
 struct Images {
     staticlib: PathBuf,
     rust_firmware: PathBuf,
-    rust_bench: PathBuf,
-    rust_bench_issue: PathBuf,
+    /// The [`BENCHES`] images, in that order.
+    rust_benches: Vec<PathBuf>,
     /// SysTick interrupt -> SPSC queue -> main loop, on the engine crossing.
     rust_isr: PathBuf,
     c_example: PathBuf,
@@ -155,8 +176,7 @@ fn build() -> Result<Images> {
     Ok(Images {
         staticlib,
         rust_firmware: bins.join("firmware-core-qemu-test"),
-        rust_bench: bins.join("bench"),
-        rust_bench_issue: bins.join("bench_issue"),
+        rust_benches: BENCHES.iter().map(|(bin, _)| bins.join(bin)).collect(),
         rust_isr: bins.join("isr"),
         c_example,
     })
@@ -179,13 +199,10 @@ fn tool_output(cmd: &mut Command) -> Result<String> {
 pub fn target_checks() -> Result {
     let img = build()?;
     let mut bad = Vec::new();
-    for elf in [
-        &img.rust_firmware,
-        &img.rust_bench,
-        &img.rust_bench_issue,
-        &img.rust_isr,
-        &img.c_example,
-    ] {
+    for elf in [&img.rust_firmware, &img.rust_isr, &img.c_example]
+        .into_iter()
+        .chain(&img.rust_benches)
+    {
         let syms = tool_output(Command::new("arm-none-eabi-nm").arg("-C").arg(elf))?;
         for line in syms
             .lines()
@@ -248,7 +265,7 @@ pub fn target_checks() -> Result {
         "{}",
         tool_output(Command::new("arm-none-eabi-size").args([
             &img.rust_firmware,
-            &img.rust_bench,
+            &img.rust_benches[0],
             &img.rust_isr,
             &img.c_example
         ]))?
@@ -404,22 +421,9 @@ pub fn bench() -> Result {
         ));
     }
     let regex = "bench_push|firmware_core|compiler_builtins|__aeabi|libm";
-    // The four bench images (firmware-core/qemu-test/src/bin/bench*.rs).
-    let bins = img.rust_bench.parent().unwrap_or(Path::new("."));
-    for (bin, what) in [
-        (
-            "bench",
-            "every channel (3 indicators x fixed + f32), accelerating crossing5",
-        ),
-        (
-            "bench_issue",
-            "issue frame (curvature w/o pitch + kurtosis x fixed + f32), accelerating crossing5",
-        ),
-        ("bench_const", "every channel, constant-speed engine5"),
-        ("bench_issue_const", "issue frame, constant-speed engine5"),
-    ] {
-        let elf = bins.join(bin);
-        let text = tool_output(Command::new(&tool).arg(&elf).arg(regex))?;
+    let mut summary = Vec::new();
+    for (elf, (_, what)) in img.rust_benches.iter().zip(BENCHES) {
+        let text = tool_output(Command::new(&tool).arg(elf).arg(regex))?;
         let frames: u64 = text
             .lines()
             .find_map(|l| {
@@ -437,11 +441,16 @@ pub fn bench() -> Result {
                 }
             }
         }
+        let per_frame = per_frame as f64 / frames as f64;
         println!("{text}");
         println!(
-            "{what}: instructions per frame (M4F, all symbols above / {frames} frames): {:.1}\n",
-            per_frame as f64 / frames as f64
+            "{what}: instructions per frame (M4F, all symbols above / {frames} frames): {per_frame:.1}\n"
         );
+        summary.push((what, per_frame));
+    }
+    println!("instructions per frame on Cortex-M4F (issue 3 goal: <= 350):");
+    for (what, per_frame) in summary {
+        println!("  {per_frame:7.1}  {what}");
     }
     Ok(())
 }
