@@ -1,6 +1,7 @@
 //! FMU packaging and importer tests (issue 5).
 //!
-//! `package()` builds the release cdylib and zips `target/fmu/TsdBridge.fmu`; the
+//! `package()` builds the release cdylib (portable: linked against glibc 2.17 by cargo-zigbuild,
+//! see [`build_binary`]) and zips `target/fmu/TsdBridge.fmu`; the
 //! modelDescription.xml and documentation/index.html come from the variable table in
 //! `fmu::fmi` (the committed `modelDescription/modelDescription.xml` is rewritten when the table
 //! changed, and a test fails while they differ).
@@ -35,9 +36,19 @@ pub fn fmu_path() -> PathBuf {
 
 /// Builds `target/fmu/TsdBridge.fmu` and returns its path.
 pub fn package() -> Result<PathBuf> {
-    util::cargo(&["build", "--release", "--quiet", "-p", "fmu", "--lib"])?;
-    let so = cargo_target_dir().join("release").join("libfmu.so");
+    let so = build_binary()?;
     let binary = fs::read(&so).map_err(|e| format!("cannot read {}: {e}", so.display()))?;
+    let glibc = glibc_floor(&so)?;
+    if std::env::var_os("CI").is_some() && glibc > PORTABLE_GLIBC {
+        return Err(format!(
+            "{} needs glibc {}.{}: the CI build must be portable (glibc <= {}.{})",
+            so.display(),
+            glibc.0,
+            glibc.1,
+            PORTABLE_GLIBC.0,
+            PORTABLE_GLIBC.1
+        ));
+    }
 
     let xml = model_description::xml();
     let committed = util::root()
@@ -83,12 +94,87 @@ pub fn package() -> Result<PathBuf> {
     zip.finish()
         .map_err(|e| format!("{}: {e}", out.display()))?;
     eprintln!(
-        "xtask fmu: {} ({} kB, GUID {})",
+        "xtask fmu: {} ({} kB, GUID {}, needs glibc >= {}.{})",
         out.display(),
         fs::metadata(&out).map(|m| m.len() / 1024).unwrap_or(0),
-        model_description::guid()
+        model_description::guid(),
+        glibc.0,
+        glibc.1
     );
     Ok(out)
+}
+
+/// The glibc the portable binary is linked against (`cargo zigbuild --target
+/// x86_64-unknown-linux-gnu.2.17`): RHEL/CentOS 7, Ubuntu 14.04 and every later distro.
+const PORTABLE_GLIBC: (u32, u32) = (2, 17);
+
+/// Builds the FMU's shared library and returns its path. Portable by default: linked by zig
+/// (cargo-zigbuild and ziglang from PyPI, pinned in `xtask/zig-requirements.txt`, installed
+/// in `target/zig-venv`) against glibc 2.17, so importers on older distros can load it; the
+/// code is the same rustc output as a native build. If the tools cannot be installed (no
+/// python3-venv, no PyPI) it falls back to a native build with a warning — except in CI.
+fn build_binary() -> Result<PathBuf> {
+    let portable = venv(
+        "zig-venv",
+        &util::root().join("xtask").join("zig-requirements.txt"),
+    )
+    .and_then(|venv| {
+        let bin = venv.join("bin");
+        // cargo finds `cargo-zigbuild` on PATH, and cargo-zigbuild runs zig as
+        // `python3 -m ziglang` with the venv's python3.
+        let path = std::env::join_paths(
+            std::iter::once(bin.clone()).chain(
+                std::env::var_os("PATH")
+                    .iter()
+                    .flat_map(std::env::split_paths),
+            ),
+        )
+        .map_err(|e| e.to_string())?;
+        let target = format!(
+            "x86_64-unknown-linux-gnu.{}.{}",
+            PORTABLE_GLIBC.0, PORTABLE_GLIBC.1
+        );
+        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+        util::run(
+            Command::new(cargo)
+                .args(["zigbuild", "--release", "--quiet", "-p", "fmu", "--lib"])
+                .args(["--target", &target])
+                .env("PATH", path),
+        )?;
+        Ok(cargo_target_dir()
+            .join("x86_64-unknown-linux-gnu")
+            .join("release")
+            .join("libfmu.so"))
+    });
+    match portable {
+        Ok(so) => Ok(so),
+        Err(e) if std::env::var_os("CI").is_some() => Err(e),
+        Err(e) => {
+            eprintln!(
+                "xtask fmu: portable build unavailable ({e}); building against this machine's glibc"
+            );
+            util::cargo(&["build", "--release", "--quiet", "-p", "fmu", "--lib"])?;
+            Ok(cargo_target_dir().join("release").join("libfmu.so"))
+        }
+    }
+}
+
+/// The newest `GLIBC_x.y` symbol version `so` requires (from `objdump -T`).
+fn glibc_floor(so: &Path) -> Result<(u32, u32)> {
+    let table = output(Command::new("objdump").arg("-T").arg(so))?;
+    Ok(table
+        .split("GLIBC_")
+        .skip(1)
+        .filter_map(|rest| {
+            let version: String = rest
+                .chars()
+                .take_while(|c| c.is_ascii_digit() || *c == '.')
+                .collect();
+            let mut parts = version.split('.').map(|p| p.parse::<u32>().ok());
+            Some((parts.next()??, parts.next().flatten().unwrap_or(0)))
+        })
+        .max()
+        .unwrap_or((0, 0)))
 }
 
 /// Runs `cmd` in the workspace root and returns its stdout (trimmed).
@@ -107,12 +193,11 @@ fn output(cmd: &mut Command) -> Result<String> {
     Ok(String::from_utf8_lossy(&out.stdout).trim().to_string())
 }
 
-/// `target/venv` with the pinned requirements; reinstalled only when they change.
-fn venv() -> Result<PathBuf> {
-    let root = util::root();
-    let venv = root.join("target").join("venv");
+/// `target/<name>`: a Python venv with the pinned `requirements`, reinstalled only when they
+/// change; returns its directory.
+fn venv(name: &str, requirements: &Path) -> Result<PathBuf> {
+    let venv = util::root().join("target").join(name);
     let python = venv.join("bin").join("python");
-    let requirements = root.join("tests").join("python").join("requirements.txt");
     let wanted = fs::read_to_string(&requirements)
         .map_err(|e| format!("{}: {e}", requirements.display()))?;
     let stamp = venv.join("tsd-requirements.txt");
@@ -130,11 +215,11 @@ fn venv() -> Result<PathBuf> {
                     "--disable-pip-version-check",
                     "-r",
                 ])
-                .arg(&requirements),
+                .arg(requirements),
         )?;
         fs::write(&stamp, &wanted).map_err(|e| e.to_string())?;
     }
-    Ok(python)
+    Ok(venv)
 }
 
 /// Extracts one member of the FMU (a zip) to `dest`.
@@ -214,7 +299,15 @@ pub fn importer_tests() -> Result {
             fmu.display()
         ));
     }
-    let python = venv()?;
+    let python = venv(
+        "venv",
+        &util::root()
+            .join("tests")
+            .join("python")
+            .join("requirements.txt"),
+    )?
+    .join("bin")
+    .join("python");
     let crossing = build_c_test(&python, &fmu)?;
     util::run(Command::new(&crossing).arg(model_description::guid()))?;
     // `tsd simulate` is the reference the fmpy results must match bit for bit.
