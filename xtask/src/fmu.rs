@@ -198,8 +198,8 @@ fn output(cmd: &mut Command) -> Result<String> {
 fn venv(name: &str, requirements: &Path) -> Result<PathBuf> {
     let venv = util::root().join("target").join(name);
     let python = venv.join("bin").join("python");
-    let wanted = fs::read_to_string(&requirements)
-        .map_err(|e| format!("{}: {e}", requirements.display()))?;
+    let wanted =
+        fs::read_to_string(requirements).map_err(|e| format!("{}: {e}", requirements.display()))?;
     let stamp = venv.join("tsd-requirements.txt");
     if !python.exists() {
         util::run(Command::new("python3").args(["-m", "venv"]).arg(&venv))?;
