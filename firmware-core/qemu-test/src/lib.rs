@@ -54,6 +54,48 @@ pub fn exit(ok: bool) -> ! {
     }
 }
 
+/// Index in [`GOLDEN`] of the engine-recorded crossing (constant 20 m/s: the shift lands on
+/// stored samples).
+pub const ENGINE5: usize = 0;
+/// Index in [`GOLDEN`] of the synthetic accelerating crossing (18 m/s + 0.8 m/s^2: the
+/// lookups interpolate cubically every frame, the worst case).
+pub const CROSSING5: usize = 1;
+
+/// The issue's frame: curvature without pitch and kurtosis, filtered in `variants`.
+pub const fn issue_frame(variants: firmware_core::Variants) -> firmware_core::Channels {
+    use firmware_core::Indicator;
+    firmware_core::Channels::new(
+        variants,
+        &[Indicator::CurvatureNoPitch, Indicator::Kurtosis],
+    )
+}
+
+/// Defines a bench image (`src/bin/bench*.rs`): its `#[inline(never)]` frame wrapper
+/// `bench_push` (the symbol qemu-insn-count sees) and a `main` running [`run_bench`] on golden
+/// vector `$golden` with the filter channels `$channels`. Every frame goes through
+/// `bench_push`, so the count of `bench_push` plus the firmware_core / compiler-builtins
+/// functions it calls, divided by the frame count, is the cost of one frame. The items expand
+/// in the binary itself, as hand-written ones would (same code, same counts).
+#[macro_export]
+macro_rules! bench_image {
+    ($golden:expr, $channels:expr) => {
+        #[inline(never)]
+        #[no_mangle]
+        pub extern "C" fn bench_push(
+            p: &mut firmware_core::Processor,
+            f: &firmware_core::Frame,
+            out: &mut firmware_core::Output,
+        ) {
+            *out = *p.push_ref(f);
+        }
+
+        #[cortex_m_rt::entry]
+        fn main() -> ! {
+            $crate::run_bench($golden, $channels, bench_push)
+        }
+    };
+}
+
 /// The instruction-count benchmark shared by the `bench*` binaries: every frame of golden
 /// vector `golden` goes through `push` (the binary's `#[inline(never)]` wrapper, so
 /// qemu-insn-count sees its symbol), then prints `bench frames N check C`. Inlined into each

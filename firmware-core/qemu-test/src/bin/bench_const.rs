@@ -1,22 +1,8 @@
-//! Instruction-count benchmark (../shared/tools/qemu-insn-count, `cargo xtask fw-bench`): every
-//! channel on the engine crossing (engine5: constant 20 m/s, the shift lands on stored
-//! samples). Every frame goes through `bench_push`, which is never inlined, so the count of
-//! `bench_push` plus the firmware_core / compiler-builtins functions it calls divided by the
-//! frame count is the cost of one frame.
+//! Instruction-count benchmark (`cargo xtask fw-bench`, see `bench_image!`):
+//! every channel on the constant-speed engine5.
 #![no_std]
 #![no_main]
 
-use cortex_m_rt::entry;
-use firmware_core::{Channels, Frame, Output, Processor};
-use firmware_core_qemu_test::run_bench;
+use firmware_core_qemu_test::*;
 
-#[inline(never)]
-#[no_mangle]
-pub extern "C" fn bench_push(p: &mut Processor, f: &Frame, out: &mut Output) {
-    *out = *p.push_ref(f);
-}
-
-#[entry]
-fn main() -> ! {
-    run_bench(0, Channels::ALL, bench_push)
-}
+bench_image!(ENGINE5, firmware_core::Channels::ALL);

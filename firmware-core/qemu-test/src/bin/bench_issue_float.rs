@@ -1,30 +1,9 @@
-//! Instruction-count benchmark (../shared/tools/qemu-insn-count, `cargo xtask fw-bench`): the
-//! issue's frame with one filter variant (acquisition, curvature without pitch + kurtosis,
-//! f32 only: two channels) on crossing5 (accelerating): what a vehicle build that runs one
-//! variant costs. Every frame goes through `bench_push`, which is never inlined,
-//! so the count of `bench_push` plus the firmware_core / compiler-builtins functions it calls
-//! divided by the frame count is the cost of one frame.
+//! Instruction-count benchmark (`cargo xtask fw-bench`, see `bench_image!`):
+//! the issue's frame with f32 filters only (two channels) on the
+//! accelerating crossing5.
 #![no_std]
 #![no_main]
 
-use cortex_m_rt::entry;
-use firmware_core::{Channels, Frame, Indicator, Output, Processor, Variants};
-use firmware_core_qemu_test::run_bench;
+use firmware_core_qemu_test::*;
 
-#[inline(never)]
-#[no_mangle]
-pub extern "C" fn bench_push(p: &mut Processor, f: &Frame, out: &mut Output) {
-    *out = *p.push_ref(f);
-}
-
-#[entry]
-fn main() -> ! {
-    run_bench(
-        1,
-        Channels::new(
-            Variants::Float,
-            &[Indicator::CurvatureNoPitch, Indicator::Kurtosis],
-        ),
-        bench_push,
-    )
-}
+bench_image!(CROSSING5, issue_frame(firmware_core::Variants::Float));
