@@ -76,7 +76,8 @@ pub fn package() -> Result<PathBuf> {
         .compression_method(zip::CompressionMethod::Deflated)
         .last_modified_time(zip::DateTime::default());
     let html = model_description::index_html();
-    let entries: [(String, &[u8], u32); 3] = [
+    let windows = windows_binary()?;
+    let mut entries: Vec<(String, &[u8], u32)> = vec![
         ("modelDescription.xml".into(), xml.as_bytes(), 0o644),
         (
             format!("binaries/linux64/{MODEL_IDENTIFIER}.so"),
@@ -85,6 +86,9 @@ pub fn package() -> Result<PathBuf> {
         ),
         ("documentation/index.html".into(), html.as_bytes(), 0o644),
     ];
+    if let Some(dll) = &windows {
+        entries.push((format!("binaries/win64/{MODEL_IDENTIFIER}.dll"), dll, 0o755));
+    }
     for (name, bytes, mode) in entries {
         zip.start_file(name.as_str(), options.unix_permissions(mode))
             .map_err(|e| format!("{}: {name}: {e}", out.display()))?;
@@ -94,12 +98,13 @@ pub fn package() -> Result<PathBuf> {
     zip.finish()
         .map_err(|e| format!("{}: {e}", out.display()))?;
     eprintln!(
-        "xtask fmu: {} ({} kB, GUID {}, needs glibc >= {}.{})",
+        "xtask fmu: {} ({} kB, GUID {}; linux64 needs glibc >= {}.{}{})",
         out.display(),
         fs::metadata(&out).map(|m| m.len() / 1024).unwrap_or(0),
         model_description::guid(),
         glibc.0,
-        glibc.1
+        glibc.1,
+        if windows.is_some() { ", win64" } else { "" }
     );
     Ok(out)
 }
@@ -157,6 +162,67 @@ fn build_binary() -> Result<PathBuf> {
             Ok(cargo_target_dir().join("release").join("libfmu.so"))
         }
     }
+}
+
+/// The Rust target of the `binaries/win64` DLL (MinGW-w64; Windows 10 or later, as Rust's std
+/// requires).
+const WINDOWS_TARGET: &str = "x86_64-pc-windows-gnu";
+/// The MinGW-w64 C compiler: the DLL's linker and the Windows C importer test's compiler.
+pub const MINGW_GCC: &str = "x86_64-w64-mingw32-gcc";
+
+/// Builds the `binaries/win64` DLL if the Windows target (`rustup target add
+/// x86_64-pc-windows-gnu`) and MinGW-w64 (Debian: gcc-mingw-w64-x86-64-posix) are installed;
+/// `None` with a note otherwise — in CI their absence is an error.
+fn windows_binary() -> Result<Option<Vec<u8>>> {
+    let std_installed = output(Command::new("rustc").args([
+        "--print",
+        "target-libdir",
+        "--target",
+        WINDOWS_TARGET,
+    ]))
+    .map(|dir| {
+        fs::read_dir(dir)
+            .map(|entries| {
+                entries
+                    .flatten()
+                    .any(|e| e.file_name().to_string_lossy().starts_with("libstd-"))
+            })
+            .unwrap_or(false)
+    })
+    .unwrap_or(false);
+    let mingw = Command::new(MINGW_GCC)
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !(std_installed && mingw) {
+        let missing = format!(
+            "no win64 binary: needs `rustup target add {WINDOWS_TARGET}`{} and {MINGW_GCC}{}",
+            if std_installed { " (present)" } else { "" },
+            if mingw { " (present)" } else { "" }
+        );
+        if std::env::var_os("CI").is_some() {
+            return Err(missing);
+        }
+        eprintln!("xtask fmu: {missing}");
+        return Ok(None);
+    }
+    util::cargo(&[
+        "build",
+        "--release",
+        "--quiet",
+        "-p",
+        "fmu",
+        "--lib",
+        "--target",
+        WINDOWS_TARGET,
+    ])?;
+    let dll = cargo_target_dir()
+        .join(WINDOWS_TARGET)
+        .join("release")
+        .join("fmu.dll");
+    fs::read(&dll)
+        .map(Some)
+        .map_err(|e| format!("cannot read {}: {e}", dll.display()))
 }
 
 /// The newest `GLIBC_x.y` symbol version `so` requires (from `objdump -T`).
@@ -234,13 +300,18 @@ fn extract(fmu: &Path, member: &str, dest: &Path) -> Result {
     fs::write(dest, bytes).map_err(|e| format!("{}: {e}", dest.display()))
 }
 
+/// The directory of the standard FMI headers fmpy ships (`fmpy/c-code`).
+fn fmpy_headers(python: &Path) -> Result<String> {
+    output(Command::new(python).args([
+        "-c",
+        "import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), 'c-code'))",
+    ]))
+}
+
 /// The C importer test: compile `tests/c/fmi/crossing.c` against fmpy's standard headers, link
 /// the packaged binary; returns the executable.
 fn build_c_test(python: &Path, fmu: &Path) -> Result<PathBuf> {
-    let headers = output(Command::new(python).args([
-        "-c",
-        "import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), 'c-code'))",
-    ]))?;
+    let headers = fmpy_headers(python)?;
     let dir = util::root().join("target").join("fmu").join("c-test");
     fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
     let so_name = format!("{MODEL_IDENTIFIER}.so");
@@ -290,6 +361,83 @@ fn build_c_test(python: &Path, fmu: &Path) -> Result<PathBuf> {
     Ok(exe)
 }
 
+/// The C importer test against the FMU's `binaries/win64` DLL, compiled with MinGW-w64 and run
+/// under Wine (Debian's wine64). Skipped with a note if the FMU has no win64 binary or there is
+/// no Wine — in CI both are required. `python` has fmpy (its headers); `linux_test` is the Linux test's executable (its
+/// directory holds the generated headers).
+fn windows_c_test(python: &Path, fmu: &Path, linux_test: &Path) -> Result {
+    let ci = std::env::var_os("CI").is_some();
+    let skip = |why: String| {
+        if ci {
+            Err(why)
+        } else {
+            eprintln!("xtask: Windows C test skipped: {why}");
+            Ok(())
+        }
+    };
+    let member = format!("binaries/win64/{MODEL_IDENTIFIER}.dll");
+    let has_dll = fs::File::open(fmu)
+        .ok()
+        .and_then(|f| zip::ZipArchive::new(f).ok())
+        .is_some_and(|mut z| z.by_name(&member).is_ok());
+    if !has_dll {
+        return skip(format!("{} has no {member}", fmu.display()));
+    }
+    let Some(wine) = ["/usr/lib/wine/wine64", "wine64", "wine"]
+        .into_iter()
+        .find(|w| {
+            Command::new(w)
+                .arg("--version")
+                .output()
+                .is_ok_and(|o| o.status.success())
+        })
+    else {
+        return skip("no Wine (Debian: apt-get install wine64)".into());
+    };
+    let headers_dir = linux_test.parent().unwrap_or(Path::new("."));
+    let dir = headers_dir.join("win64");
+    fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+    // The import is recorded under the name the DLL was linked as (fmu.dll); importers load
+    // TsdBridge.dll by path, this test links it directly.
+    extract(fmu, &member, &dir.join("fmu.dll"))?;
+    let headers = fmpy_headers(python)?;
+    let gcc = format!("{MINGW_GCC}-posix");
+    util::run(
+        Command::new(&gcc)
+            .args(["-shared", "-O1", "-o"])
+            .arg(dir.join("bcryptprimitives.dll"))
+            .arg(util::root().join("tests/c/fmi/wine_process_prng.c"))
+            .arg("-ladvapi32"),
+    )?;
+    let exe = dir.join("crossing.exe");
+    util::run(
+        Command::new(&gcc)
+            .args([
+                "-std=c99", "-O1", "-Wall", "-Wextra", "-Werror", "-static", "-I",
+            ])
+            .arg(&headers)
+            .arg("-I")
+            .arg(headers_dir)
+            .arg(util::root().join("tests/c/fmi/crossing.c"))
+            .arg("-o")
+            .arg(&exe)
+            .arg("-L")
+            .arg(&dir)
+            .arg("-l:fmu.dll"),
+    )?;
+    eprintln!("xtask: Windows C importer test under {wine}");
+    util::run_in(
+        &dir,
+        Command::new(wine)
+            .arg(&exe)
+            .arg(model_description::guid())
+            .env("WINEPREFIX", util::root().join("target").join("wine"))
+            .env("WINEDEBUG", "-all")
+            // No Mono / Gecko installer dialogs when the prefix is created.
+            .env("WINEDLLOVERRIDES", "mscoree,mshtml="),
+    )
+}
+
 /// fmpy (pytest in a venv) and C-header tests against the packaged FMU.
 pub fn importer_tests() -> Result {
     let fmu = fmu_path();
@@ -310,6 +458,7 @@ pub fn importer_tests() -> Result {
     .join("python");
     let crossing = build_c_test(&python, &fmu)?;
     util::run(Command::new(&crossing).arg(model_description::guid()))?;
+    windows_c_test(&python, &fmu, &crossing)?;
     // `tsd simulate` is the reference the fmpy results must match bit for bit.
     util::cargo(&[
         "build",

@@ -2,12 +2,18 @@
 //!
 //! Importers disagree on the URI form: fmpy passes `file:///abs/path/resources`, others
 //! `file:/abs/path`, `file://localhost/abs/path`, sometimes with a trailing slash, and spaces or
-//! non-ASCII bytes percent-escaped (`%20`). All of these are accepted.
+//! non-ASCII bytes percent-escaped (`%20`). All of these are accepted. On Windows the path of
+//! `file:///C:/dir` is `C:/dir` (RFC 8089: the slash before a drive letter is not part of it).
 
 use std::path::PathBuf;
 
 /// Converts a `file:` URI of a local directory to a path. Errors name what is wrong.
 pub fn resource_dir_from_uri(uri: &str) -> Result<PathBuf, String> {
+    dir_from_uri(uri, cfg!(windows))
+}
+
+/// [`resource_dir_from_uri`] for the platform given by `windows` (both are tested on any host).
+fn dir_from_uri(uri: &str, windows: bool) -> Result<PathBuf, String> {
     let rest = uri
         .strip_prefix("file:")
         .ok_or_else(|| format!("\"{uri}\" is not a file: URI"))?;
@@ -30,7 +36,24 @@ pub fn resource_dir_from_uri(uri: &str) -> Result<PathBuf, String> {
         return Err(format!("\"{uri}\" is not an absolute file: URI"));
     }
     let decoded = percent_decode(path).map_err(|e| format!("\"{uri}\": {e}"))?;
-    let trimmed = if decoded.len() > 1 {
+    // `/C:/dir` or `/c|/dir` (an old form) names drive C: on Windows.
+    let b = decoded.as_bytes();
+    let decoded = if windows
+        && b.len() >= 3
+        && b[1].is_ascii_alphabetic()
+        && (b[2] == b':' || b[2] == b'|')
+        && b.get(3).is_none_or(|&c| c == b'/')
+    {
+        format!("{}:{}", &decoded[1..2], &decoded[3..])
+    } else {
+        decoded
+    };
+    let root_len = if windows && decoded.as_bytes().get(1) == Some(&b':') {
+        3
+    } else {
+        1
+    };
+    let trimmed = if decoded.len() > root_len {
         decoded.trim_end_matches('/').to_string()
     } else {
         decoded
@@ -81,6 +104,31 @@ mod tests {
         assert_eq!(
             resource_dir_from_uri("file:///caf%C3%A9").unwrap(),
             PathBuf::from("/café")
+        );
+    }
+
+    #[test]
+    fn windows_drive_letters() {
+        for (uri, path) in [
+            ("file:///C:/Users/a%20b/resources", "C:/Users/a b/resources"),
+            ("file:/C:/Users/x/resources/", "C:/Users/x/resources"),
+            ("file://localhost/d|/fmu/resources", "d:/fmu/resources"),
+            ("file:///C:/", "C:/"),
+        ] {
+            assert_eq!(
+                dir_from_uri(uri, true).unwrap(),
+                PathBuf::from(path),
+                "{uri}"
+            );
+        }
+        // Not a drive on Linux, and not a drive letter on Windows either.
+        assert_eq!(
+            dir_from_uri("file:///C:/x", false).unwrap(),
+            PathBuf::from("/C:/x")
+        );
+        assert_eq!(
+            dir_from_uri("file:///CD:/x", true).unwrap(),
+            PathBuf::from("/CD:/x")
         );
     }
 
