@@ -11,7 +11,7 @@
 
 use super::ffi::{CallbackLogger, ComponentEnvironment, FmuState, Status};
 use super::model_description::LOG_CATEGORIES;
-use super::variables::{check_real, variable, Access, Config, VARIABLES};
+use super::variables::{check_real, variable, Access, Config, Variable, VARIABLES};
 use crate::model::{ModelError, Simulation};
 use std::collections::HashMap;
 use std::ffi::CString;
@@ -461,7 +461,7 @@ impl Instance {
         Ok(())
     }
 
-    fn row(vr: u32) -> FmiResult<&'static super::variables::Variable> {
+    fn row(vr: u32) -> FmiResult<&'static Variable> {
         variable(vr).ok_or_else(|| {
             FmiError::error(format!(
                 "unknown value reference {vr} (valid: 0..={})",
@@ -476,62 +476,72 @@ impl Instance {
         ))
     }
 
-    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> FmiResult {
-        for (vr, value) in vrs.iter().zip(values.iter_mut()) {
-            let var = Self::row(*vr)?;
-            *value = match var.access {
-                Access::RealParam { get, .. } => get(&self.config),
-                Access::SpeedInput => self.config.vehicle_speed(),
-                Access::RealOutput(get) => get(self.simulation()?.outputs()),
-                _ => {
+    /// The loop every fmi2Get* / fmi2Set* shares: looks up each value reference (unknown ones
+    /// are an error) and hands it, its row and its value to `access`, which returns `None` if
+    /// the variable is not of `function`'s type; that becomes the error naming the variable,
+    /// its type and `function`.
+    fn each_variable<T>(
+        vrs: &[u32],
+        values: impl IntoIterator<Item = T>,
+        function: &str,
+        mut access: impl FnMut(u32, &'static Variable, T) -> Option<FmiResult>,
+    ) -> FmiResult {
+        for (&vr, value) in vrs.iter().zip(values) {
+            let var = Self::row(vr)?;
+            match access(vr, var, value) {
+                Some(result) => result?,
+                None => {
                     return Err(Self::wrong_type(
-                        *vr,
+                        vr,
                         var.name,
                         var.var_type().name(),
-                        "fmi2GetReal",
+                        function,
                     ))
                 }
-            };
+            }
         }
         Ok(())
     }
 
+    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> FmiResult {
+        Self::each_variable(vrs, values, "fmi2GetReal", |_, var, value| {
+            *value = match var.access {
+                Access::RealParam { get, .. } => get(&self.config),
+                Access::SpeedInput => self.config.vehicle_speed(),
+                Access::RealOutput(get) => match self.simulation() {
+                    Ok(sim) => get(sim.outputs()),
+                    Err(e) => return Some(Err(e)),
+                },
+                _ => return None,
+            };
+            Some(Ok(()))
+        })
+    }
+
     pub fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> FmiResult {
-        for (vr, value) in vrs.iter().zip(values.iter_mut()) {
-            let var = Self::row(*vr)?;
+        Self::each_variable(vrs, values, "fmi2GetInteger", |_, var, value| {
             *value = match var.access {
                 Access::IntParam { get, .. } => get(&self.config),
-                Access::IntOutput(get) => get(self.simulation()?.outputs()),
-                _ => {
-                    return Err(Self::wrong_type(
-                        *vr,
-                        var.name,
-                        var.var_type().name(),
-                        "fmi2GetInteger",
-                    ))
-                }
+                Access::IntOutput(get) => match self.simulation() {
+                    Ok(sim) => get(sim.outputs()),
+                    Err(e) => return Some(Err(e)),
+                },
+                _ => return None,
             };
-        }
-        Ok(())
+            Some(Ok(()))
+        })
     }
 
     /// Fills `string_buffer`; the caller hands out its pointers.
     pub fn get_string(&mut self, vrs: &[u32]) -> FmiResult {
         let mut out = Vec::with_capacity(vrs.len());
-        for vr in vrs {
-            let var = Self::row(*vr)?;
-            match var.access {
-                Access::StringParam { get, .. } => out.push(c_string(&get(&self.config))),
-                _ => {
-                    return Err(Self::wrong_type(
-                        *vr,
-                        var.name,
-                        var.var_type().name(),
-                        "fmi2GetString",
-                    ))
-                }
+        Self::each_variable(vrs, vrs, "fmi2GetString", |_, var, _| match var.access {
+            Access::StringParam { get, .. } => {
+                out.push(c_string(&get(&self.config)));
+                Some(Ok(()))
             }
-        }
+            _ => None,
+        })?;
         self.string_buffer = out;
         Ok(())
     }
@@ -575,91 +585,74 @@ impl Instance {
         }
     }
 
-    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
-        for (vr, value) in vrs.iter().zip(values) {
-            let var = Self::row(*vr)?;
-            self.trace_set(var.name, value);
-            match var.access {
-                Access::RealParam { set, .. } => {
-                    let v = check_real(var, *value)?;
-                    self.parameter_settable(var.name)?;
-                    set(&mut self.config, v);
-                }
-                Access::SpeedInput => {
-                    let v = *value;
-                    crate::model::check_speed(var.name, v)?;
-                    if let Some(sim) = self.simulation.as_mut() {
-                        sim.set_speed(v)?;
-                    }
-                    self.config.vehicle_speed = Some(v);
-                }
-                Access::RealOutput(_) => {
-                    return Err(FmiError::error(format!(
-                        "value reference {vr} ({}) is an output: it cannot be set",
-                        var.name
-                    )))
-                }
-                _ => {
-                    return Err(Self::wrong_type(
-                        *vr,
-                        var.name,
-                        var.var_type().name(),
-                        "fmi2SetReal",
-                    ))
-                }
-            }
-        }
+    /// The error for setting output `var`.
+    fn output_not_settable(vr: u32, var: &Variable) -> Option<FmiResult> {
+        Some(Err(FmiError::error(format!(
+            "value reference {vr} ({}) is an output: it cannot be set",
+            var.name
+        ))))
+    }
+
+    /// A Real parameter: finite, and settable in this phase.
+    fn set_real_parameter(
+        &mut self,
+        var: &Variable,
+        set: fn(&mut Config, f64),
+        value: f64,
+    ) -> FmiResult {
+        let v = check_real(var, value)?;
+        self.parameter_settable(var.name)?;
+        set(&mut self.config, v);
         Ok(())
+    }
+
+    /// The `vehicle_speed` input: checked, passed to a running simulation, kept for the next.
+    fn set_vehicle_speed(&mut self, name: &'static str, speed: f64) -> FmiResult {
+        crate::model::check_speed(name, speed)?;
+        if let Some(sim) = self.simulation.as_mut() {
+            sim.set_speed(speed)?;
+        }
+        self.config.vehicle_speed = Some(speed);
+        Ok(())
+    }
+
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
+        Self::each_variable(vrs, values, "fmi2SetReal", |vr, var, &value| {
+            self.trace_set(var.name, &value);
+            match var.access {
+                Access::RealParam { set, .. } => Some(self.set_real_parameter(var, set, value)),
+                Access::SpeedInput => Some(self.set_vehicle_speed(var.name, value)),
+                Access::RealOutput(_) => Self::output_not_settable(vr, var),
+                _ => None,
+            }
+        })
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> FmiResult {
-        for (vr, value) in vrs.iter().zip(values) {
-            let var = Self::row(*vr)?;
-            self.trace_set(var.name, value);
+        Self::each_variable(vrs, values, "fmi2SetInteger", |vr, var, &value| {
+            self.trace_set(var.name, &value);
             match var.access {
-                Access::IntParam { set, .. } => {
-                    self.parameter_settable(var.name)?;
-                    set(&mut self.config, *value)?;
-                }
-                Access::IntOutput(_) => {
-                    return Err(FmiError::error(format!(
-                        "value reference {vr} ({}) is an output: it cannot be set",
-                        var.name
-                    )))
-                }
-                _ => {
-                    return Err(Self::wrong_type(
-                        *vr,
-                        var.name,
-                        var.var_type().name(),
-                        "fmi2SetInteger",
-                    ))
-                }
+                Access::IntParam { set, .. } => Some(
+                    self.parameter_settable(var.name)
+                        .and_then(|()| Ok(set(&mut self.config, value)?)),
+                ),
+                Access::IntOutput(_) => Self::output_not_settable(vr, var),
+                _ => None,
             }
-        }
-        Ok(())
+        })
     }
 
     pub fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> FmiResult {
-        for (vr, value) in vrs.iter().zip(values) {
-            let var = Self::row(*vr)?;
+        Self::each_variable(vrs, values, "fmi2SetString", |_, var, &value| {
             self.trace_set(var.name, &format!("\"{value}\""));
             match var.access {
-                Access::StringParam { set, .. } => {
-                    self.parameter_settable(var.name)?;
-                    set(&mut self.config, value)?;
-                }
-                _ => {
-                    return Err(Self::wrong_type(
-                        *vr,
-                        var.name,
-                        var.var_type().name(),
-                        "fmi2SetString",
-                    ))
-                }
+                Access::StringParam { set, .. } => Some(
+                    self.parameter_settable(var.name)
+                        .and_then(|()| Ok(set(&mut self.config, value)?)),
+                ),
+                _ => None,
             }
-        }
-        Ok(())
+        })
     }
 
     pub fn do_step(&mut self, current: f64, h: f64) -> FmiResult {
