@@ -137,6 +137,45 @@ fn absolute_noise_sigma_and_independent_channels() {
     assert!(corr.abs() < 0.06, "channels correlated: {corr}");
 }
 
+/// The 3-sensor TSD is sensors A, C, E of the 5-sensor TSD: same dynamics, same readings,
+/// same noise (streams keyed by position), so its record is exactly the 5-sensor record's
+/// subset — what lets the harness run each Monte Carlo crossing once for both layouts.
+#[test]
+fn three_sensor_crossing_is_the_five_sensor_crossing_at_a_c_e() {
+    for (noise, damage, seed) in [
+        (Noise::SnrDb(75.0), 0.3, 5),
+        (Noise::Std(5e-6), 0.0, 6),
+        (Noise::None, 0.5, 7),
+    ] {
+        let five = short(Params {
+            noise,
+            damage,
+            seed,
+            sensors: SensorLayout::Five,
+            ..Params::default()
+        });
+        let three = Params {
+            sensors: SensorLayout::Three,
+            ..five.clone()
+        };
+        let a = Simulation::run(five.clone()).unwrap();
+        let b = Simulation::run(three.clone()).unwrap();
+        assert_eq!(a.len(), b.len());
+        let subset: Vec<Outputs> = a.iter().map(|o| o.three_sensor_subset().unwrap()).collect();
+        assert!(
+            subset == b,
+            "{noise:?}: 3-sensor record != A, C, E of the 5-sensor record"
+        );
+        // And through the stepping API the FMU uses (SNR pre-run in Simulation::new).
+        let mut sim = Simulation::new(three).unwrap();
+        for o in &subset[1..200] {
+            sim.step();
+            assert_eq!(sim.outputs(), o, "{noise:?}");
+        }
+        assert_eq!(b[0].three_sensor_subset(), None);
+    }
+}
+
 #[test]
 fn same_parameters_and_seeds_are_bit_identical_across_runs_and_threads() {
     let p = short(Params {

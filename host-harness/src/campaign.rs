@@ -9,11 +9,16 @@
 //! reference ([`crate::processing::compare`]): RMS over the bridge and the position of the
 //! peak.
 //!
+//! A 3-sensor group with a 5-sensor partner (same run, speed and SNR) is computed with it as
+//! one *unit*: the 3-sensor TSD is the 5-sensor TSD's sensors A, C, E, and the model gives each
+//! sensor the same noise in either layout, so one simulated crossing serves both (bit-identical
+//! to simulating the 3-sensor layout on its own, tested; half the cost).
+//!
 //! Determinism: a group's result depends on the grid and its index only. Workers (one FMU
-//! instance each) take groups from a shared counter and results are put back in index order,
+//! instance each) take units from a shared counter and results are put back in index order,
 //! so the output is bit-identical whatever the thread count. `--shard K/N` keeps the groups
-//! with `index % N == K - 1`; every row carries its global crossing index and `tsd merge`
-//! sorts the shards' rows back into the unsharded order.
+//! whose unit ([`Grid::unit_of`]) has `index % N == K - 1`; every row carries its global
+//! crossing index and `tsd merge` sorts the shards' rows back into the unsharded order.
 
 use crate::cli::{CampaignArgs, MergeArgs};
 use crate::engine::{self, Channels, Engine, EngineChoice, HarnessError};
@@ -128,6 +133,29 @@ impl Grid {
         p
     }
 
+    /// For a 3-sensor group, the 5-sensor group of the same run at the same speed and SNR, if
+    /// the grid has one: the 3-sensor TSD is that crossing's sensors A, C, E, so both groups
+    /// are computed from one set of crossings ([`processing::process_crossing_both_layouts`]).
+    pub fn five_sensor_partner(&self, group: usize) -> Option<usize> {
+        let (c, run) = self.group_coordinates(group);
+        let cond = self.conditions[c];
+        if cond.sensors != SensorLayout::Three {
+            return None;
+        }
+        self.conditions
+            .iter()
+            .position(|o| {
+                o.sensors == SensorLayout::Five && o.speed == cond.speed && o.snr == cond.snr
+            })
+            .map(|c5| c5 * self.runs + run)
+    }
+
+    /// The unit of work a group belongs to: its 5-sensor partner's index if it has one, else
+    /// its own. Groups of one unit are computed together and go to the same shard.
+    pub fn unit_of(&self, group: usize) -> usize {
+        self.five_sensor_partner(group).unwrap_or(group)
+    }
+
     /// Validates every distinct parameter set of the grid with the model's checks.
     pub fn validate(&self) -> Result<(), HarnessError> {
         if self.runs == 0 || self.conditions.is_empty() || self.damage.is_empty() {
@@ -145,63 +173,104 @@ impl Grid {
     }
 }
 
-fn compute_group(
+/// Computes the groups of one unit: `groups` is one group, or a 5-sensor group followed by
+/// the 3-sensor groups whose partner it is. With partners every crossing is simulated once as
+/// the 5-sensor TSD and also processed as the 3-sensor TSD.
+fn compute_unit(
     runner: &mut engine::Runner<'_>,
     grid: &Grid,
-    group: usize,
+    groups: &[usize],
     delay: usize,
-    keep: Keep,
+    keep: &dyn Fn(usize) -> Keep,
     progress: &ProgressBar,
-) -> Result<GroupResult, HarnessError> {
-    let (c, run) = grid.group_coordinates(group);
-    let reference_params = grid.crossing_params(group, None);
-    let reference = processing::process_crossing(runner, &reference_params, Channels::Firmware)?;
-    progress.inc(1);
-    let reference_series: Vec<processing::Series> = INDICATORS
-        .iter()
-        .map(|&ind| reference.series(ind, processing::Stage::Filtered, delay))
-        .collect();
-    let mut rows = Vec::with_capacity(grid.damage.len());
-    let mut traces = Vec::new();
-    for level in 0..grid.damage.len() {
-        let params = grid.crossing_params(group, Some(level));
-        let mut comparison = [None; 3];
-        if grid.damage[level] == 0.0 {
-            if keep == Keep::Traces {
-                traces.push(reference.clone());
-            }
+) -> Result<Vec<GroupResult>, HarnessError> {
+    let lead = groups[0];
+    // Traces of `groups` (in that order) for the reference (`None`) or a level.
+    let mut crossing = |level: Option<usize>| -> Result<Vec<Trace>, HarnessError> {
+        let params = grid.crossing_params(lead, level);
+        let traces = if groups.len() == 1 {
+            vec![processing::process_crossing(
+                runner,
+                &params,
+                Channels::Firmware,
+            )?]
         } else {
-            let trace = processing::process_crossing(runner, &params, Channels::Firmware)?;
-            for ((slot, &ind), r) in comparison
-                .iter_mut()
-                .zip(&INDICATORS)
-                .zip(&reference_series)
-            {
-                if trace.has(ind) {
-                    *slot = Some(compare_with(&trace, &reference, r, ind, delay)?);
-                }
+            let (five, three) =
+                processing::process_crossing_both_layouts(runner, &params, Channels::Firmware)?;
+            let mut traces = vec![five];
+            for &g in &groups[1..] {
+                let mut t = three.clone();
+                t.params = grid.crossing_params(g, level);
+                traces.push(t);
             }
-            if keep == Keep::Traces {
-                traces.push(trace);
-            }
-            progress.inc(1);
-        }
-        rows.push(Row {
-            index: group * grid.damage.len() + level,
-            condition: grid.conditions[c],
-            run,
-            level,
-            damage: grid.damage[level],
-            seed: params.seed,
-            reference_seed: reference_params.seed,
-            comparison,
+            traces
+        };
+        progress.inc(traces.len() as u64);
+        Ok(traces)
+    };
+    let references = crossing(None)?;
+    let mut levels: Vec<Option<Vec<Trace>>> = Vec::with_capacity(grid.damage.len());
+    for level in 0..grid.damage.len() {
+        // A zero level is the reference crossing itself.
+        levels.push(if grid.damage[level] == 0.0 {
+            None
+        } else {
+            Some(crossing(Some(level))?)
         });
     }
-    Ok(GroupResult {
-        group,
-        rows,
-        traces: (keep == Keep::Traces).then_some((reference, traces)),
-    })
+    let mut results = Vec::with_capacity(groups.len());
+    for (j, (&group, reference)) in groups.iter().zip(references).enumerate() {
+        let (c, run) = grid.group_coordinates(group);
+        let keep = keep(group);
+        let reference_seed = grid.crossing_params(group, None).seed;
+        let reference_series: Vec<processing::Series> = INDICATORS
+            .iter()
+            .map(|&ind| reference.series(ind, processing::Stage::Filtered, delay))
+            .collect();
+        let mut rows = Vec::with_capacity(grid.damage.len());
+        let mut traces = Vec::new();
+        for (level, level_traces) in levels.iter().enumerate() {
+            let mut comparison = [None; 3];
+            match level_traces {
+                None => {
+                    if keep == Keep::Traces {
+                        traces.push(reference.clone());
+                    }
+                }
+                Some(level_traces) => {
+                    let trace = &level_traces[j];
+                    for ((slot, &ind), r) in comparison
+                        .iter_mut()
+                        .zip(&INDICATORS)
+                        .zip(&reference_series)
+                    {
+                        if trace.has(ind) {
+                            *slot = Some(compare_with(trace, &reference, r, ind, delay)?);
+                        }
+                    }
+                    if keep == Keep::Traces {
+                        traces.push(trace.clone());
+                    }
+                }
+            }
+            rows.push(Row {
+                index: group * grid.damage.len() + level,
+                condition: grid.conditions[c],
+                run,
+                level,
+                damage: grid.damage[level],
+                seed: grid.crossing_params(group, Some(level)).seed,
+                reference_seed,
+                comparison,
+            });
+        }
+        results.push(GroupResult {
+            group,
+            rows,
+            traces: (keep == Keep::Traces).then_some((reference, traces)),
+        });
+    }
+    Ok(results)
 }
 
 /// A progress bar over crossings (hidden with `quiet` or when stderr is not a terminal).
@@ -231,18 +300,42 @@ pub fn run_groups(
     progress: &ProgressBar,
 ) -> Result<Vec<GroupResult>, HarnessError> {
     let delay = processing::filter_group_delay_samples().round() as usize;
+    // Units of work in the order of their first group; a 3-sensor group joins its 5-sensor
+    // partner's unit if the partner is requested too (else it is simulated on its own: the
+    // same bits, twice the cost).
+    let mut units: Vec<Vec<(usize, usize)>> = Vec::new();
+    let mut unit_slot: std::collections::HashMap<usize, usize> = std::collections::HashMap::new();
+    let requested: std::collections::HashSet<usize> = groups.iter().copied().collect();
+    for (i, &g) in groups.iter().enumerate() {
+        let unit = match grid.five_sensor_partner(g) {
+            Some(p) if requested.contains(&p) => p,
+            _ => g,
+        };
+        match unit_slot.get(&unit) {
+            Some(&u) => units[u].push((i, g)),
+            None => {
+                unit_slot.insert(unit, units.len());
+                units.push(vec![(i, g)]);
+            }
+        }
+    }
+    // The 5-sensor group leads its unit.
+    for unit in &mut units {
+        unit.sort_by_key(|&(_, g)| grid.five_sensor_partner(g).is_some());
+    }
     let next = AtomicUsize::new(0);
     let abort = AtomicBool::new(false);
     let first_error: Mutex<Option<HarnessError>> = Mutex::new(None);
     let results: Mutex<Vec<(usize, GroupResult)>> = Mutex::new(Vec::with_capacity(groups.len()));
-    let workers = threads.max(1).min(groups.len().max(1));
+    let workers = threads.max(1).min(units.len().max(1));
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(workers)
         .build()
         .map_err(|e| HarnessError::Runtime(format!("cannot start {workers} threads: {e}")))?;
     pool.scope(|s| {
         for w in 0..workers {
-            let (next, abort, first_error, results) = (&next, &abort, &first_error, &results);
+            let (next, abort, first_error, results, units) =
+                (&next, &abort, &first_error, &results, &units);
             s.spawn(move |_| {
                 let fail = |e: HarnessError| {
                     abort.store(true, Ordering::SeqCst);
@@ -254,13 +347,14 @@ pub fn run_groups(
                     Err(e) => return fail(e),
                 };
                 while !abort.load(Ordering::SeqCst) {
-                    let i = next.fetch_add(1, Ordering::SeqCst);
-                    let Some(&group) = groups.get(i) else { break };
-                    match compute_group(&mut runner, grid, group, delay, keep(group), progress) {
-                        Ok(r) => results
+                    let u = next.fetch_add(1, Ordering::SeqCst);
+                    let Some(unit) = units.get(u) else { break };
+                    let members: Vec<usize> = unit.iter().map(|&(_, g)| g).collect();
+                    match compute_unit(&mut runner, grid, &members, delay, keep, progress) {
+                        Ok(rs) => results
                             .lock()
                             .unwrap_or_else(|p| p.into_inner())
-                            .push((i, r)),
+                            .extend(unit.iter().map(|&(i, _)| i).zip(rs)),
                         Err(e) => return fail(e),
                     }
                 }
@@ -352,7 +446,10 @@ pub fn run(a: &CampaignArgs) -> Result<(), HarnessError> {
     let grid = grid_from_args(a);
     grid.validate()?;
     let groups: Vec<usize> = (0..grid.groups())
-        .filter(|g| a.shard.is_none_or(|s| g % s.count == s.index - 1))
+        .filter(|&g| {
+            a.shard
+                .is_none_or(|s| grid.unit_of(g) % s.count == s.index - 1)
+        })
         .collect();
     let engine = Engine::load(&EngineChoice::from_cli(
         a.engine.fmu.clone(),

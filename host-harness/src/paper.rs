@@ -6,7 +6,9 @@
 //!   one crossing per damage level 0, 0.1 … 0.5.
 //! - Sections 4.1 and 5 (Fig. 10–15, Table 2): a Monte Carlo grid ([`crate::campaign`]) of
 //!   SNR 75 dB crossings on a track drawn per crossing, per run a healthy reference and one
-//!   crossing per damage level, in two layouts with the same seeds (common random numbers):
+//!   crossing per damage level, in two layouts that are one TSD: the 3-sensor TSD is the
+//!   5-sensor TSD's sensors A, C, E, so each crossing is simulated once and processed as both
+//!   (the model gives a sensor the same noise in either layout; [`crate::campaign`]):
 //!   section 4.1's curvature without pitch (Fig. 10–12, its Table 2 rows) on the 3-sensor TSD
 //!   (A, B, C at +2, 0, -2 m, as Fig. 8), section 5's kurtosis (Fig. 14, 15, its Table 2
 //!   rows) on the 5-sensor TSD (A..E). The first `--runs` (15) runs are the paper's repeated
@@ -94,8 +96,8 @@ impl Study {
         Grid {
             base,
             // Section 4.1 (Fig. 10-12, the curvature's Table 2 rows) reads three sensors at
-            // +2, 0, -2 m, as Fig. 8 does; section 5's kurtosis needs five (A..E). Common
-            // random numbers: run r and level l draw the same track and noise seed in both.
+            // +2, 0, -2 m, as Fig. 8 does; section 5's kurtosis needs five (A..E). The three
+            // are the five's A, C, E: run r and level l are one crossing read by both.
             conditions: [CURVATURE_LAYOUT, KURTOSIS_LAYOUT]
                 .into_iter()
                 .map(|sensors| Condition {
@@ -946,9 +948,10 @@ pub fn report(study: &Study, engine_desc: &str, o: &Outcome) -> String {
          {} dB (eq. 12-13) to every reading and to the measured pitch. Sections 3-4 \
          use the 3-sensor TSD (A, B, C at {curv} m, as in Fig. 8); so does section 4.1 \
          (Fig. 10-12 and the curvature's Table 2 rows, {} m spacing). Section 5's kurtosis \
-         (Fig. 14, 15 and its Table 2 rows) needs the 5-sensor TSD (A to E at {kurt} m). Both \
-         layouts cross with the same track and noise seed for a given run and damage level \
-         (common random numbers), so the two indicators see the same draws.",
+         (Fig. 14, 15 and its Table 2 rows) needs the 5-sensor TSD (A to E at {kurt} m). The \
+         3-sensor TSD is the 5-sensor TSD's sensors A, C, E: each Monte Carlo crossing is \
+         simulated once and read by both (same track, same bridge and vehicle response, and the \
+         same noise on those three sensors), so the two indicators see the same draws.",
         p.road_class.gd_n0(),
         p.carpet_tracks,
         p.carpet_spacing,

@@ -52,6 +52,45 @@ pub struct Trace {
     pub outputs: Vec<Outputs>,
 }
 
+/// A trace being recorded: the crossing's firmware [`Processor`] and what it has output.
+struct Recorder {
+    processor: Processor,
+    trace: Trace,
+    seq: u32,
+}
+
+impl Recorder {
+    fn new(params: &Params) -> Result<Recorder, HarnessError> {
+        let processor = Processor::new(&firmware_config(params)).map_err(|e| {
+            HarnessError::Usage(format!(
+                "the firmware cannot process this crossing: {e} (from --dt / --sensors / \
+                 resolutions)"
+            ))
+        })?;
+        let n = crate::engine::step_count(params) + 1;
+        Ok(Recorder {
+            processor,
+            trace: Trace {
+                params: params.clone(),
+                x_front: Vec::with_capacity(n),
+                firmware: Vec::with_capacity(n),
+                outputs: Vec::new(),
+            },
+            seq: 0,
+        })
+    }
+
+    fn push(&mut self, o: &Outputs, channels: Channels) {
+        let t = &mut self.trace;
+        t.firmware.push(self.processor.push(&frame_of(self.seq, o)));
+        t.x_front.push(o.x_front);
+        if channels == Channels::All {
+            t.outputs.push(*o);
+        }
+        self.seq = self.seq.wrapping_add(1);
+    }
+}
+
 /// Simulates one crossing with `runner` and feeds it, sample by sample, to a fresh firmware
 /// [`Processor`].
 pub fn process_crossing(
@@ -59,30 +98,40 @@ pub fn process_crossing(
     params: &Params,
     channels: Channels,
 ) -> Result<Trace, HarnessError> {
-    let config = firmware_config(params);
-    let mut processor = Processor::new(&config).map_err(|e| {
-        HarnessError::Usage(format!(
-            "the firmware cannot process this crossing: {e} (from --dt / --sensors / \
-             resolutions)"
-        ))
-    })?;
-    let n = crate::engine::step_count(params) + 1;
-    let mut trace = Trace {
-        params: params.clone(),
-        x_front: Vec::with_capacity(n),
-        firmware: Vec::with_capacity(n),
-        outputs: Vec::new(),
+    let mut recorder = Recorder::new(params)?;
+    runner.run(params, channels, &mut |o| recorder.push(o, channels))?;
+    Ok(recorder.trace)
+}
+
+/// One 5-sensor crossing (`params.sensors` must be [`SensorLayout::Five`]) processed twice:
+/// as the 5-sensor TSD, and as the 3-sensor TSD its sensors A, C, E form
+/// ([`Outputs::three_sensor_subset`]), each through its own firmware [`Processor`]. The
+/// 3-sensor trace is bit-identical to [`process_crossing`] of the 3-sensor layout with the
+/// same other parameters (the model guarantees the subset; tested end to end), at half the
+/// simulation cost.
+pub fn process_crossing_both_layouts(
+    runner: &mut Runner<'_>,
+    params: &Params,
+    channels: Channels,
+) -> Result<(Trace, Trace), HarnessError> {
+    if params.sensors != SensorLayout::Five {
+        return Err(HarnessError::Runtime(
+            "process_crossing_both_layouts needs the 5-sensor layout".into(),
+        ));
+    }
+    let three = Params {
+        sensors: SensorLayout::Three,
+        ..params.clone()
     };
-    let mut seq = 0u32;
+    let mut five_recorder = Recorder::new(params)?;
+    let mut three_recorder = Recorder::new(&three)?;
     runner.run(params, channels, &mut |o| {
-        trace.firmware.push(processor.push(&frame_of(seq, o)));
-        trace.x_front.push(o.x_front);
-        if channels == Channels::All {
-            trace.outputs.push(*o);
+        five_recorder.push(o, channels);
+        if let Some(subset) = o.three_sensor_subset() {
+            three_recorder.push(&subset, channels);
         }
-        seq = seq.wrapping_add(1);
     })?;
-    Ok(trace)
+    Ok((five_recorder.trace, three_recorder.trace))
 }
 
 /// Low-frequency (DC) group delay of firmware-core's compiled-in Butterworth cascade, in

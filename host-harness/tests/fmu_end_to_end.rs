@@ -209,6 +209,25 @@ fn campaign_shards_merge_to_the_unsharded_run_whatever_the_threads() {
     args.extend(shards.iter().map(|p| p.to_str().unwrap()));
     tsd(&args);
     assert_eq!(std::fs::read_to_string(merged).unwrap(), whole);
+    // With both layouts each 3-sensor row comes from the 5-sensor crossings (sensors A, C, E);
+    // simulating the 3-sensor layout alone gives the same rows (all but the index column).
+    let mut args: Vec<&str> = grid
+        .iter()
+        .map(|&a| if a == "3,5" { "3" } else { a })
+        .collect();
+    let alone = dir.path().join("three.csv");
+    args.extend(["--out", alone.to_str().unwrap()]);
+    tsd(&args);
+    let without_index = |text: &str, three_only: bool| -> Vec<String> {
+        text.lines()
+            .skip(1)
+            .filter(|r| !three_only || r.split(',').nth(1) == Some("3"))
+            .map(|r| r.split_once(',').unwrap().1.to_string())
+            .collect()
+    };
+    let alone = std::fs::read_to_string(alone).unwrap();
+    assert_eq!(without_index(&alone, false).len(), 8);
+    assert_eq!(without_index(&alone, false), without_index(&whole, true));
     // 2 layouts x 2 SNR x 2 runs = 8 groups, 2 rows each (healthy reference + 30 %)
     let rows: Vec<&str> = whole.lines().skip(1).collect();
     assert_eq!(rows.len(), 16);

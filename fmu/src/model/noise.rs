@@ -2,13 +2,16 @@
 //! `SNR = 10 log10(var(D) / E_noise²)`, on every sensor reading and on the measured pitch.
 //!
 //! Each channel has its own ChaCha8 stream (keyed by [`crossing_rng`] from `Params::seed`;
-//! stream 1 + k for sensor k, stream 1 + MAX_SENSORS for the pitch, stream 0 being the track
-//! draw), so channels are independent and the record does not depend on thread count or on the
-//! other channels. The key is domain-separated from the road carpet's (`road_seed`), so noise
+//! stream 1 + j for the sensor at position j of the 5-sensor layout
+//! ([`SensorLayout::slots_in_five`]: the 3-sensor A, B, C use the streams of the 5-sensor A, C,
+//! E, so the same sensor gets the same noise in both layouts), stream 1 + MAX_SENSORS for the
+//! pitch, stream 0 being the track draw), so channels are independent and the record does not
+//! depend on thread count or on the other channels. The key is domain-separated from the road carpet's (`road_seed`), so noise
 //! and track stay independent of the road even when `seed == road_seed`.
 //! With an SNR, var(D) is the population variance of that channel's noiseless record of the
 //! same crossing (0 ..= end_time at the nominal dt and the parameter `speed`).
 
+use super::params::SensorLayout;
 use super::sensors::MAX_SENSORS;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -44,9 +47,19 @@ pub struct NoiseChannels {
 }
 
 impl NoiseChannels {
-    pub fn new(seed: u64, sigma: [f64; CHANNELS], enabled: bool) -> Self {
+    /// The streams of `layout`'s sensors (then unused ones up to [`MAX_SENSORS`]) and the pitch.
+    pub fn new(seed: u64, layout: SensorLayout, sigma: [f64; CHANNELS], enabled: bool) -> Self {
+        let slots = layout.slots_in_five();
         let rngs = (0..CHANNELS)
-            .map(|c| crossing_rng(seed, 1 + c as u64))
+            .map(|c| {
+                let stream = match (c, slots.get(c)) {
+                    (PITCH_CHANNEL, _) => PITCH_CHANNEL,
+                    (_, Some(&slot)) => slot,
+                    // Not a sensor of this layout (never drawn): a stream of its own.
+                    (_, None) => CHANNELS + c,
+                };
+                crossing_rng(seed, 1 + stream as u64)
+            })
             .collect();
         NoiseChannels {
             rngs,

@@ -103,6 +103,17 @@ impl SensorLayout {
             SensorLayout::Five => &[2.0, 1.0, 0.0, -1.0, -2.0],
         }
     }
+    /// Where each sensor sits in the 5-sensor layout (0 = A … 4 = E): the 3-sensor TSD's A, B,
+    /// C are at the 5-sensor TSD's A, C, E. Keys each sensor's noise stream, so a sensor gets
+    /// the same noise in either layout: a 3-sensor crossing is, bit for bit, sensors A, C, E of
+    /// the 5-sensor crossing with the same other parameters (the sensors do not touch the
+    /// dynamics).
+    pub fn slots_in_five(self) -> &'static [usize] {
+        match self {
+            SensorLayout::Three => &[0, 2, 4],
+            SensorLayout::Five => &[0, 1, 2, 3, 4],
+        }
+    }
     /// Distance between neighbouring sensors (m), from [`SensorLayout::offsets`] (equally
     /// spaced).
     pub fn spacing(self) -> f64 {

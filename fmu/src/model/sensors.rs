@@ -48,6 +48,35 @@ pub struct Outputs {
     pub n_sensors: usize,
 }
 
+impl Outputs {
+    /// What the 3-sensor TSD (A, B, C at +2, 0, -2 m) records on a crossing, from this sample
+    /// of the 5-sensor TSD (its A, C, E) on the same crossing. Bit-identical to running the
+    /// 3-sensor layout with the same other parameters: the sensors do not touch the dynamics,
+    /// and each sensor's noise stream is keyed by its position
+    /// ([`crate::model::SensorLayout::slots_in_five`]). `None` unless this is a 5-sensor sample.
+    pub fn three_sensor_subset(&self) -> Option<Outputs> {
+        use crate::model::SensorLayout;
+        if self.n_sensors != SensorLayout::Five.count() {
+            return None;
+        }
+        let mut o = Outputs {
+            h: [0.0; MAX_SENSORS],
+            road: [0.0; MAX_SENSORS],
+            bridge: [0.0; MAX_SENSORS],
+            h_counts: [0; MAX_SENSORS],
+            n_sensors: SensorLayout::Three.count(),
+            ..*self
+        };
+        for (k, &slot) in SensorLayout::Three.slots_in_five().iter().enumerate() {
+            o.h[k] = self.h[slot];
+            o.road[k] = self.road[slot];
+            o.bridge[k] = self.bridge[slot];
+            o.h_counts[k] = self.h_counts[slot];
+        }
+        Some(o)
+    }
+}
+
 /// `round(value / resolution)` as i32, saturating (NaN gives 0).
 pub fn counts(value: f64, resolution: f64) -> i32 {
     (value / resolution).round() as i32

@@ -91,7 +91,7 @@ impl Simulation {
             }
         };
         if let Some(sigma) = sigma {
-            sim.noise = NoiseChannels::new(sim.params.seed, sigma, true);
+            sim.noise = NoiseChannels::new(sim.params.seed, sim.params.sensors, sigma, true);
             let clean = sim.outputs;
             sim.outputs = finish(&sim.params, clean, &mut sim.noise);
         }
@@ -113,7 +113,7 @@ impl Simulation {
         let fingerprint = fingerprint(&params);
         let mut sim = Simulation {
             speed: params.speed,
-            noise: NoiseChannels::new(params.seed, [0.0; CHANNELS], false),
+            noise: NoiseChannels::new(params.seed, params.sensors, [0.0; CHANNELS], false),
             params,
             engine,
             road: Arc::new(profile),
@@ -147,7 +147,7 @@ impl Simulation {
             Noise::Std(s) => std_sigma(&sim.params, s),
             Noise::SnrDb(db) => snr_sigma(&record, db),
         };
-        let mut channels = NoiseChannels::new(sim.params.seed, sigma, true);
+        let mut channels = NoiseChannels::new(sim.params.seed, sim.params.sensors, sigma, true);
         for o in record.iter_mut() {
             *o = finish(&sim.params, *o, &mut channels);
         }
