@@ -176,6 +176,75 @@ fn three_sensor_crossing_is_the_five_sensor_crossing_at_a_c_e() {
     }
 }
 
+/// A shared profile cache changes nothing but the work: crossings built through it equal
+/// fresh ones, a repeated road is not generated again, and any road parameter is a new key.
+#[test]
+fn profile_cache_gives_the_fresh_results() {
+    use fmu::model::road::ProfileCache;
+    let mut cache = ProfileCache::default();
+    let base = short(Params {
+        noise: Noise::SnrDb(75.0),
+        ..Params::default()
+    });
+    let step_both = |p: Params, cache: &mut ProfileCache| {
+        let mut a = Simulation::new_cached(p.clone(), cache).unwrap();
+        let mut b = Simulation::new(p).unwrap();
+        for _ in 0..300 {
+            a.step();
+            b.step();
+            assert_eq!(a.outputs(), b.outputs());
+        }
+    };
+    for seed in [1, 2, 3, 1, 2] {
+        step_both(
+            Params {
+                seed,
+                ..base.clone()
+            },
+            &mut cache,
+        );
+    }
+    let tracks_seen = cache.len();
+    assert!((1..=3).contains(&tracks_seen), "{tracks_seen}");
+    step_both(
+        Params {
+            seed: 3,
+            ..base.clone()
+        },
+        &mut cache,
+    );
+    assert_eq!(
+        cache.len(),
+        tracks_seen,
+        "a seen road is taken from the cache"
+    );
+    for p in [
+        Params {
+            road_seed: 77,
+            seed: 3,
+            ..base.clone()
+        },
+        Params {
+            tyre_patch: 0.0,
+            seed: 3,
+            ..base.clone()
+        },
+        Params {
+            carpet_spacing: 0.2,
+            seed: 3,
+            ..base.clone()
+        },
+    ] {
+        let before = cache.len();
+        step_both(p, &mut cache);
+        assert_eq!(
+            cache.len(),
+            before + 1,
+            "a changed road parameter is a new profile"
+        );
+    }
+}
+
 #[test]
 fn same_parameters_and_seeds_are_bit_identical_across_runs_and_threads() {
     let p = short(Params {

@@ -12,6 +12,7 @@
 use super::ffi::{CallbackLogger, ComponentEnvironment, FmuState, Status};
 use super::model_description::LOG_CATEGORIES;
 use super::variables::{check_real, variable, Access, Config, Variable, VARIABLES};
+use crate::model::road::ProfileCache;
 use crate::model::{ModelError, Simulation};
 use std::collections::HashMap;
 use std::ffi::CString;
@@ -337,6 +338,9 @@ pub struct Instance {
     /// Built lazily in initialization mode (outputs are initial unknowns) and at
     /// fmi2ExitInitializationMode; rebuilt when a parameter changes before that.
     pub simulation: Option<Simulation>,
+    /// Road profiles built by this instance's crossings, kept across fmi2Reset (an importer
+    /// running many crossings on one carpet generates each track once; same results).
+    pub profiles: ProfileCache,
     /// Owns the strings returned by fmi2GetString until the next call.
     pub string_buffer: Vec<CString>,
     /// The FMU states handed out and not yet freed (kept across fmi2Reset, freed with the
@@ -354,6 +358,7 @@ impl Instance {
             experiment: Experiment::default(),
             time: 0.0,
             simulation: None,
+            profiles: ProfileCache::default(),
             string_buffer: Vec::new(),
             fmu_states: FmuStates::default(),
         }
@@ -419,7 +424,7 @@ impl Instance {
     fn simulation(&mut self) -> FmiResult<&mut Simulation> {
         if self.simulation.is_none() {
             let params = self.config.to_params(self.resources.as_deref())?;
-            let mut sim = Simulation::new(params)?;
+            let mut sim = Simulation::new_cached(params, &mut self.profiles)?;
             if let Some(v) = self.config.vehicle_speed {
                 sim.set_speed(v)?;
             }

@@ -5,7 +5,7 @@ use super::coupling::{DynState, Engine};
 use super::half_car::HalfCar;
 use super::noise::{self, NoiseChannels, CHANNELS, PITCH_CHANNEL, TRACK_STREAM};
 use super::params::{check_speed, Noise, ParamError, Params};
-use super::road::{self, Profile};
+use super::road::{self, Profile, ProfileCache};
 use super::sensors::{counts, wrapping_counts, Outputs, MAX_SENSORS};
 use std::fmt;
 use std::path::PathBuf;
@@ -76,7 +76,16 @@ impl Simulation {
     /// equilibrium at t = 0 and, for `Noise::SnrDb`, runs the same crossing without noise first
     /// to get var(D) of every channel (eq. 13).
     pub fn new(params: Params) -> Result<Simulation, ModelError> {
-        let mut sim = Self::noiseless(params)?;
+        Self::new_cached(params, &mut ProfileCache::default())
+    }
+
+    /// [`Simulation::new`] taking the road profile from `profiles` if it was built before
+    /// (for runs of many crossings on one carpet; the same results, see [`ProfileCache`]).
+    pub fn new_cached(
+        params: Params,
+        profiles: &mut ProfileCache,
+    ) -> Result<Simulation, ModelError> {
+        let mut sim = Self::noiseless(params, profiles)?;
         let sigma = match sim.params.noise {
             Noise::None => None,
             Noise::Std(s) => Some(std_sigma(&sim.params, s)),
@@ -99,16 +108,16 @@ impl Simulation {
     }
 
     /// The simulation without noise (its outputs are the clean signals D).
-    fn noiseless(params: Params) -> Result<Simulation, ModelError> {
+    fn noiseless(params: Params, profiles: &mut ProfileCache) -> Result<Simulation, ModelError> {
         params.validate()?;
         let beam = Arc::new(Beam::new(&params)?);
         let car = HalfCar::new(&params);
         let mut track_rng = noise::crossing_rng(params.seed, TRACK_STREAM);
-        let (profile, track) = road::build(&params, &mut track_rng)?;
+        let (road, track) = road::build_cached(&params, &mut track_rng, profiles)?;
         let engine = Engine::new(beam, car, params.integrator, params.wilson_theta, params.dt);
         let x_front0 = -params.approach_length;
         let xw = engine.wheel_positions(x_front0);
-        let r = [profile.height(xw[0]), profile.height(xw[1])];
+        let r = [road.height(xw[0]), road.height(xw[1])];
         let state = engine.rest_state(engine.car.static_equilibrium(r));
         let fingerprint = fingerprint(&params);
         let mut sim = Simulation {
@@ -116,7 +125,7 @@ impl Simulation {
             noise: NoiseChannels::new(params.seed, params.sensors, [0.0; CHANNELS], false),
             params,
             engine,
-            road: Arc::new(profile),
+            road,
             track,
             state,
             x_front: x_front0,
@@ -134,7 +143,7 @@ impl Simulation {
     /// `end_time` is the last sample), t = 0 included. Bit-identical to stepping a
     /// [`Simulation::new`], but runs the dynamics only once when the noise is given as an SNR.
     pub fn run(params: Params) -> Result<Vec<Outputs>, ModelError> {
-        let mut sim = Self::noiseless(params)?;
+        let mut sim = Self::noiseless(params, &mut ProfileCache::default())?;
         let steps = sim.params.steps();
         let mut record = Vec::with_capacity(steps + 1);
         record.push(sim.outputs);

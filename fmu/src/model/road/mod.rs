@@ -27,6 +27,7 @@ pub mod tyre_patch;
 use super::params::{ParamError, Params, RoadKind};
 use rand::Rng;
 use rand_distr::StandardNormal;
+use std::sync::Arc;
 
 /// One road track as heights (m, up-positive) along x (m from the left support).
 #[derive(Clone, Debug, PartialEq)]
@@ -104,12 +105,57 @@ pub fn planned_range(p: &Params) -> (f64, f64) {
     (x_cg0 - reach, x_cg1 + reach)
 }
 
+/// Everything a filtered ISO profile depends on (f64s by their bits): the carpet, where it
+/// starts, the tyre patch and the track.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct IsoKey {
+    spec: [u64; 5],
+    x0: u64,
+    tyre_patch: u64,
+    track: usize,
+}
+
+/// ISO profiles already built, by everything they depend on. Owned by whoever runs many
+/// crossings on one carpet (each FMU instance has one; no global state), so each carpet track
+/// is generated and filtered once instead of once per crossing. Generation is deterministic, so
+/// a cached profile is exactly the one [`build`] would make: results never depend on the cache.
+#[derive(Clone, Debug, Default)]
+pub struct ProfileCache {
+    entries: Vec<(IsoKey, Arc<Profile>)>,
+}
+
+impl ProfileCache {
+    /// Most profiles kept (about 0.13 MB each for the paper's crossing; the oldest goes first).
+    pub const CAPACITY: usize = 32;
+
+    /// Number of profiles held.
+    pub fn len(&self) -> usize {
+        self.entries.len()
+    }
+
+    /// Whether it holds none.
+    pub fn is_empty(&self) -> bool {
+        self.entries.is_empty()
+    }
+}
+
 /// Builds the filtered profile of the crossing's track. `track_rng` is used only if the track
 /// is drawn. Returns the profile and the track index used (None for a smooth road).
 pub fn build<R: Rng>(
     p: &Params,
     track_rng: &mut R,
 ) -> Result<(Profile, Option<usize>), super::ModelError> {
+    let (profile, track) = build_cached(p, track_rng, &mut ProfileCache::default())?;
+    Ok((Arc::unwrap_or_clone(profile), track))
+}
+
+/// [`build`], taking an ISO profile from `cache` if it was built before (and keeping a new
+/// one there). Measured profiles are always read afresh (the file may have changed).
+pub fn build_cached<R: Rng>(
+    p: &Params,
+    track_rng: &mut R,
+    cache: &mut ProfileCache,
+) -> Result<(Arc<Profile>, Option<usize>), super::ModelError> {
     let choose = |tracks: usize, rng: &mut R| -> Result<usize, ParamError> {
         match p.track {
             Some(j) if j < tracks => Ok(j),
@@ -125,7 +171,7 @@ pub fn build<R: Rng>(
         }
     };
     match &p.road {
-        RoadKind::Smooth => Ok((Profile::Smooth, None)),
+        RoadKind::Smooth => Ok((Arc::new(Profile::Smooth), None)),
         RoadKind::Iso => {
             let track = choose(p.carpet_tracks, track_rng)?;
             let (x0, x1) = planned_range(p);
@@ -136,18 +182,35 @@ pub fn build<R: Rng>(
                 seed: p.road_seed,
                 samples: carpet::samples_for_length(x1 - x0),
             };
+            let key = IsoKey {
+                spec: [
+                    spec.gd_n0.to_bits(),
+                    spec.tracks as u64,
+                    spec.spacing.to_bits(),
+                    spec.seed,
+                    spec.samples as u64,
+                ],
+                x0: x0.to_bits(),
+                tyre_patch: p.tyre_patch.to_bits(),
+                track,
+            };
+            if let Some((_, profile)) = cache.entries.iter().find(|(k, _)| *k == key) {
+                return Ok((Arc::clone(profile), Some(track)));
+            }
             let mut h = spec.generate(&[track]).pop().expect("one track");
             if p.tyre_patch > 0.0 {
                 h = tyre_patch::moving_average_periodic(iso8608::ROAD_DX, &h, p.tyre_patch);
             }
-            Ok((
-                Profile::Periodic {
-                    x0,
-                    dx: iso8608::ROAD_DX,
-                    h,
-                },
-                Some(track),
-            ))
+            let profile = Arc::new(Profile::Periodic {
+                x0,
+                dx: iso8608::ROAD_DX,
+                h,
+            });
+            if cache.entries.len() == ProfileCache::CAPACITY {
+                cache.entries.remove(0);
+            }
+            cache.entries.push((key, Arc::clone(&profile)));
+            Ok((profile, Some(track)))
         }
         RoadKind::File(path) => {
             let table = csv::read(path)?;
@@ -156,7 +219,7 @@ pub fn build<R: Rng>(
             if p.tyre_patch > 0.0 {
                 h = tyre_patch::moving_average(&table.x, &h, p.tyre_patch);
             }
-            Ok((Profile::Table { x: table.x, h }, Some(track)))
+            Ok((Arc::new(Profile::Table { x: table.x, h }), Some(track)))
         }
     }
 }
