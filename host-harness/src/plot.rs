@@ -158,6 +158,33 @@ fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// A tick value with at most three decimals and no trailing zeros ("2", "0.25", "-100").
+fn tick_label(v: f64) -> String {
+    let s = format!("{v:.3}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".to_owned()
+    } else {
+        s.to_owned()
+    }
+}
+
+/// The largest font size up to `max` (down to 10) at which `text` fits `area`'s width.
+fn fitting_font_size<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    text: &str,
+    max: u32,
+) -> u32 {
+    let width = area.dim_in_pixel().0.saturating_sub(24);
+    (10..=max)
+        .rev()
+        .find(|&size| {
+            area.estimate_text_size(text, &(FONT_FAMILY, size).into_text_style(area))
+                .is_ok_and(|(w, _)| w <= width)
+        })
+        .unwrap_or(10)
+}
+
 type DrawResult<T> = Result<T, Box<dyn std::error::Error + Send + Sync>>;
 
 fn draw_panel<DB: DrawingBackend>(
@@ -180,8 +207,17 @@ where
         .iter()
         .flat_map(|s| s.points.iter().map(|p| p.1 * panel.y_scale));
     let (y0, y1) = bounds(ys);
+    // Scatter panels (values per run) get room on the right for the legend.
+    let x1 = match (
+        panel.x_range,
+        panel.series.iter().all(|s| s.mark == Mark::Points),
+    ) {
+        (None, true) => x1 + 0.25 * (x1 - x0),
+        _ => x1,
+    };
+    let caption_size = fitting_font_size(area, &panel.title, 20);
     let mut chart = ChartBuilder::on(area)
-        .caption(&panel.title, (FONT_FAMILY, 20))
+        .caption(&panel.title, (FONT_FAMILY, caption_size))
         .margin(12)
         .x_label_area_size(42)
         .y_label_area_size(78)
@@ -191,6 +227,8 @@ where
         .x_desc(&panel.x_label)
         .y_desc(&panel.y_label)
         .label_style((FONT_FAMILY, 14))
+        .x_label_formatter(&|v| tick_label(*v))
+        .y_label_formatter(&|v| tick_label(*v))
         .axis_desc_style((FONT_FAMILY, 16))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()?;
@@ -245,7 +283,8 @@ pub fn write_figure(fig: &Figure, dir: &Path) -> Result<PathBuf, String> {
         let root = BitMapBackend::new(&png, (1100, height)).into_drawing_area();
         let draw = || -> DrawResult<()> {
             root.fill(&WHITE)?;
-            let body = root.titled(&fig.title, (FONT_FAMILY, 24))?;
+            let title_size = fitting_font_size(&root, &fig.title, 24);
+            let body = root.titled(&fig.title, (FONT_FAMILY, title_size))?;
             for (area, panel) in body
                 .split_evenly((fig.panels.len(), 1))
                 .iter()
@@ -316,6 +355,21 @@ mod tests {
             .nth(2)
             .unwrap()
             .starts_with("sine,\"a, b\",0.1,"));
+    }
+
+    #[test]
+    fn tick_labels_drop_trailing_zeros() {
+        for (v, want) in [
+            (2.0, "2"),
+            (0.25, "0.25"),
+            (-100.0, "-100"),
+            (0.30000000000000004, "0.3"),
+            (-0.0, "0"),
+            (1e-4, "0"),
+            (13.5, "13.5"),
+        ] {
+            assert_eq!(tick_label(v), want, "{v}");
+        }
     }
 
     #[test]
