@@ -10,7 +10,7 @@
 //!   and mps2-an500 (Cortex-M7) and compares every output-stream hash with the host's
 //!   (`firmware_core::golden::hash_text` of tests/golden/*.bin); fails on any difference.
 //! - [`bench`] (`cargo xtask fw-bench`): instructions per frame with ../shared/tools/qemu-insn-count.
-use crate::util::{root, run_in, Result};
+use crate::util::{self, root, run_in, Result};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -18,6 +18,13 @@ const TARGET: &str = "thumbv7em-none-eabihf";
 const MACHINES: [(&str, &str, &str); 2] = [
     ("mps2-an386", "cortex-m4", "Cortex-M4F"),
     ("mps2-an500", "cortex-m7", "Cortex-M7"),
+];
+/// arm-none-eabi-gcc's target flags for the Cortex-M4F (hard-float ABI of thumbv7em-none-eabihf).
+const M4F_GCC_FLAGS: [&str; 4] = [
+    "-mcpu=cortex-m4",
+    "-mthumb",
+    "-mfloat-abi=hard",
+    "-mfpu=fpv4-sp-d16",
 ];
 const PANIC_SYMBOLS: [&str; 2] = ["core::panicking", "panic_bounds_check"];
 const GOLDEN: [&str; 3] = ["engine5", "crossing5", "crossing3"];
@@ -75,12 +82,7 @@ fn require_tools() -> Result {
         ("arm-none-eabi-nm", "binutils-arm-none-eabi"),
         ("arm-none-eabi-size", "binutils-arm-none-eabi"),
     ] {
-        let found = Command::new(tool)
-            .arg("--version")
-            .output()
-            .map(|o| o.status.success())
-            .unwrap_or(false);
-        if !found {
+        if !util::installed(tool) {
             return Err(format!(
                 "`{tool}` not found: install it with `sudo apt-get install {pkg}`"
             ));
@@ -142,13 +144,8 @@ fn build() -> Result<Images> {
     run_in(
         &root,
         Command::new("arm-none-eabi-gcc")
-            .args([
-                "-mcpu=cortex-m4",
-                "-mthumb",
-                "-mfloat-abi=hard",
-                "-mfpu=fpv4-sp-d16",
-                "-O2",
-            ])
+            .args(M4F_GCC_FLAGS)
+            .arg("-O2")
             .args([
                 "-ffp-contract=off",
                 "-ffreestanding",
@@ -182,19 +179,6 @@ fn build() -> Result<Images> {
     })
 }
 
-fn tool_output(cmd: &mut Command) -> Result<String> {
-    let out = cmd
-        .output()
-        .map_err(|e| format!("cannot start {cmd:?}: {e}"))?;
-    if !out.status.success() {
-        return Err(format!(
-            "{cmd:?} failed: {}",
-            String::from_utf8_lossy(&out.stderr)
-        ));
-    }
-    Ok(String::from_utf8_lossy(&out.stdout).into_owned())
-}
-
 /// Thumb release builds; fails if a linked image has a panic path; prints sizes.
 pub fn target_checks() -> Result {
     let img = build()?;
@@ -203,7 +187,7 @@ pub fn target_checks() -> Result {
         .into_iter()
         .chain(&img.rust_benches)
     {
-        let syms = tool_output(Command::new("arm-none-eabi-nm").arg("-C").arg(elf))?;
+        let syms = util::output(Command::new("arm-none-eabi-nm").arg("-C").arg(elf))?;
         for line in syms
             .lines()
             .filter(|l| PANIC_SYMBOLS.iter().any(|p| l.contains(p)))
@@ -217,12 +201,7 @@ pub fn target_checks() -> Result {
         run_in(
             &root(),
             Command::new("arm-none-eabi-gcc")
-                .args([
-                    "-mcpu=cortex-m4",
-                    "-mthumb",
-                    "-mfloat-abi=hard",
-                    "-mfpu=fpv4-sp-d16",
-                ])
+                .args(M4F_GCC_FLAGS)
                 .args(["-Wall", "-Wextra", "-Werror", "-fsyntax-only"])
                 .args(lang)
                 .arg(format!(
@@ -235,7 +214,7 @@ pub fn target_checks() -> Result {
     // The staticlib's own object must define the C API and reference no panic function.
     // (Members that are LLVM bitcode are unreadable to nm; the linked C example above covers
     // them.)
-    let lib_syms = tool_output(
+    let lib_syms = util::output(
         Command::new("arm-none-eabi-nm")
             .arg("-C")
             .arg(&img.staticlib),
@@ -263,7 +242,7 @@ pub fn target_checks() -> Result {
     }
     print!(
         "{}",
-        tool_output(Command::new("arm-none-eabi-size").args([
+        util::output(Command::new("arm-none-eabi-size").args([
             &img.rust_firmware,
             &img.rust_benches[0],
             &img.rust_isr,
@@ -272,7 +251,7 @@ pub fn target_checks() -> Result {
     );
     // Flash of the processing alone: firmware_core's functions and the builtins they call, as
     // linked into the C example.
-    let sized = tool_output(
+    let sized = util::output(
         Command::new("arm-none-eabi-nm")
             .args(["-S", "-C", "--size-sort"])
             .arg(&img.c_example),
@@ -423,7 +402,7 @@ pub fn bench() -> Result {
     let regex = "bench_push|firmware_core|compiler_builtins|__aeabi|libm";
     let mut summary = Vec::new();
     for (elf, (_, what)) in img.rust_benches.iter().zip(BENCHES) {
-        let text = tool_output(Command::new(&tool).arg(elf).arg(regex))?;
+        let text = util::output(Command::new(&tool).arg(elf).arg(regex))?;
         let frames: u64 = text
             .lines()
             .find_map(|l| {

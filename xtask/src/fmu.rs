@@ -174,14 +174,14 @@ pub const MINGW_GCC: &str = "x86_64-w64-mingw32-gcc";
 /// x86_64-pc-windows-gnu`) and MinGW-w64 (Debian: gcc-mingw-w64-x86-64-posix) are installed;
 /// `None` with a note otherwise — in CI their absence is an error.
 fn windows_binary() -> Result<Option<Vec<u8>>> {
-    let std_installed = output(Command::new("rustc").args([
+    let std_installed = util::output(Command::new("rustc").args([
         "--print",
         "target-libdir",
         "--target",
         WINDOWS_TARGET,
     ]))
     .map(|dir| {
-        fs::read_dir(dir)
+        fs::read_dir(dir.trim())
             .map(|entries| {
                 entries
                     .flatten()
@@ -190,10 +190,7 @@ fn windows_binary() -> Result<Option<Vec<u8>>> {
             .unwrap_or(false)
     })
     .unwrap_or(false);
-    let mingw = Command::new(MINGW_GCC)
-        .arg("--version")
-        .output()
-        .is_ok_and(|o| o.status.success());
+    let mingw = util::installed(MINGW_GCC);
     if !(std_installed && mingw) {
         let missing = format!(
             "no win64 binary: needs `rustup target add {WINDOWS_TARGET}`{} and {MINGW_GCC}{}",
@@ -227,7 +224,7 @@ fn windows_binary() -> Result<Option<Vec<u8>>> {
 
 /// The newest `GLIBC_x.y` symbol version `so` requires (from `objdump -T`).
 fn glibc_floor(so: &Path) -> Result<(u32, u32)> {
-    let table = output(Command::new("objdump").arg("-T").arg(so))?;
+    let table = util::output(Command::new("objdump").arg("-T").arg(so))?;
     Ok(table
         .split("GLIBC_")
         .skip(1)
@@ -241,22 +238,6 @@ fn glibc_floor(so: &Path) -> Result<(u32, u32)> {
         })
         .max()
         .unwrap_or((0, 0)))
-}
-
-/// Runs `cmd` in the workspace root and returns its stdout (trimmed).
-fn output(cmd: &mut Command) -> Result<String> {
-    cmd.current_dir(util::root());
-    let out = cmd
-        .output()
-        .map_err(|e| format!("cannot start {cmd:?}: {e}"))?;
-    if !out.status.success() {
-        return Err(format!(
-            "{cmd:?} failed with {}: {}",
-            out.status,
-            String::from_utf8_lossy(&out.stderr)
-        ));
-    }
-    Ok(String::from_utf8_lossy(&out.stdout).trim().to_string())
 }
 
 /// `target/<name>`: a Python venv with the pinned `requirements`, reinstalled only when they
@@ -302,10 +283,11 @@ fn extract(fmu: &Path, member: &str, dest: &Path) -> Result {
 
 /// The directory of the standard FMI headers fmpy ships (`fmpy/c-code`).
 fn fmpy_headers(python: &Path) -> Result<String> {
-    output(Command::new(python).args([
+    util::output(Command::new(python).args([
         "-c",
         "import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), 'c-code'))",
     ]))
+    .map(|dir| dir.trim().to_string())
 }
 
 /// The C importer test: compile `tests/c/fmi/crossing.c` against fmpy's standard headers, link

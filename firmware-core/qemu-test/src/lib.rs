@@ -42,6 +42,19 @@ pub fn print_u32(mut v: u32) {
     print(&buf[i..]);
 }
 
+/// Prints one golden vector's result in the format `cargo xtask qemu` compares with the host's:
+/// `golden NAME frames N`, then one `stream=hash` line per output stream.
+pub fn print_golden_hashes(name: &str, frames: u32, hashes: &firmware_core::hash::StreamHashes) {
+    print(b"golden ");
+    print(name.as_bytes());
+    print(b" frames ");
+    print_u32(frames);
+    print(b"\n");
+    let mut buf = [0u8; firmware_core::hash::STREAMS * 48];
+    let used = hashes.render(&mut buf);
+    print(buf.get(..used).unwrap_or(&[]));
+}
+
 /// Ends the QEMU run with the exit code.
 pub fn exit(ok: bool) -> ! {
     debug::exit(if ok {

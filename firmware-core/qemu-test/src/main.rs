@@ -7,8 +7,7 @@
 
 use cortex_m_rt::entry;
 use firmware_core::golden::{run_hashes, Golden};
-use firmware_core::hash::STREAMS;
-use firmware_core_qemu_test::{exit, print, print_u32, GOLDEN};
+use firmware_core_qemu_test::{exit, print, print_golden_hashes, GOLDEN};
 
 #[entry]
 fn main() -> ! {
@@ -23,14 +22,7 @@ fn main() -> ! {
             exit(false);
         };
         ok &= n as usize == golden.len();
-        print(b"golden ");
-        print(name.as_bytes());
-        print(b" frames ");
-        print_u32(n);
-        print(b"\n");
-        let mut buf = [0u8; STREAMS * 48];
-        let used = hashes.render(&mut buf);
-        print(buf.get(..used).unwrap_or(&[]));
+        print_golden_hashes(name, n, &hashes);
     }
     exit(ok);
 }

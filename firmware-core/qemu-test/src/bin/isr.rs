@@ -12,9 +12,9 @@ use cortex_m::interrupt::Mutex;
 use cortex_m::peripheral::syst::SystClkSource;
 use cortex_m_rt::{entry, exception};
 use firmware_core::golden::Golden;
-use firmware_core::hash::{StreamHashes, STREAMS};
+use firmware_core::hash::StreamHashes;
 use firmware_core::{Frame, FrameQueue, Processor};
-use firmware_core_qemu_test::{exit, print, print_u32, GOLDEN};
+use firmware_core_qemu_test::{exit, print_golden_hashes, GOLDEN};
 use heapless::spsc::Producer;
 
 /// SysTick period in core clock ticks (25 MHz on mps2: 10 us of emulated time, ~10 000
@@ -87,13 +87,6 @@ fn main() -> ! {
         }
     }
     syst.disable_counter();
-    print(b"golden ");
-    print(GOLDEN[0].0.as_bytes());
-    print(b" frames ");
-    print_u32(n);
-    print(b"\n");
-    let mut buf = [0u8; STREAMS * 48];
-    let used = hashes.render(&mut buf);
-    print(buf.get(..used).unwrap_or(&[]));
+    print_golden_hashes(GOLDEN[0].0, n, &hashes);
     exit(n as usize == g.len());
 }
