@@ -305,19 +305,12 @@ pub fn run_groups(
     // same bits, twice the cost).
     let mut units: Vec<Vec<(usize, usize)>> = Vec::new();
     let mut unit_slot: std::collections::HashMap<usize, usize> = std::collections::HashMap::new();
-    let requested: std::collections::HashSet<usize> = groups.iter().copied().collect();
     for (i, &g) in groups.iter().enumerate() {
-        let unit = match grid.five_sensor_partner(g) {
-            Some(p) if requested.contains(&p) => p,
-            _ => g,
-        };
-        match unit_slot.get(&unit) {
-            Some(&u) => units[u].push((i, g)),
-            None => {
-                unit_slot.insert(unit, units.len());
-                units.push(vec![(i, g)]);
-            }
-        }
+        let u = *unit_slot.entry(grid.unit_of(g)).or_insert_with(|| {
+            units.push(Vec::new());
+            units.len() - 1
+        });
+        units[u].push((i, g));
     }
     // The 5-sensor group leads its unit.
     for unit in &mut units {
