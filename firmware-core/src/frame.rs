@@ -12,6 +12,33 @@ pub const INDICATORS: usize = 3;
 pub const SENSOR_INVALID: i32 = i32::MIN;
 
 /// One acquisition frame (every 1 ms by default). `#[repr(C)]`: the C API's `TsdFrame`.
+///
+/// A 3-sensor frame uses slots 0..3 (slots 3, 4 stay 0). A reading outside the configured
+/// range, or [`SENSOR_INVALID`], makes the processor reject the whole frame: the outputs hold
+/// and the frame counts as missing.
+///
+/// ```rust
+/// use firmware_core::frame::SENSOR_INVALID;
+/// use firmware_core::{status, Config, Frame, Processor};
+///
+/// let mut p = Processor::new(&Config::three_sensor()).unwrap();
+/// // Sensors A, B, C 0.5 m above the road (1 um counts), level body, at the start.
+/// let first = Frame { seq: 0, h_counts: [500_000, 500_000, 500_000, 0, 0], ..Frame::default() };
+/// let out = p.push(&first);
+/// assert!(out.status & status::RESTARTED != 0); // the first frame starts the buffers
+/// assert!(out.status & status::WARMING_UP != 0);
+///
+/// let mut bad = Frame { seq: 1, odometer_counts: 20_000, ..first };
+/// bad.h_counts[1] = SENSOR_INVALID;
+/// let out = p.push(&bad);
+/// assert!(out.status & status::INVALID_INPUT != 0);
+/// assert_eq!(out.travelled_counts, 0); // not used: the output holds
+///
+/// let next = Frame { seq: 2, odometer_counts: 40_000, ..first };
+/// let out = p.push(&next);
+/// assert!(out.status & status::DROPPED != 0); // frame 1 counts as missing
+/// assert_eq!(out.travelled_m(), 0.04);
+/// ```
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Frame {

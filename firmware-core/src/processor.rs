@@ -7,7 +7,7 @@ use crate::butterworth::{
     SECTIONS,
 };
 use crate::channels::Channels;
-use crate::config::{Config, ConfigError, Derived};
+use crate::config::{Config, ConfigError, Derived, ShiftMode};
 use crate::frame::{status, Frame, Indicator, Output};
 use crate::shift::ShiftLines;
 use crate::INDICATOR_FRAC_BITS;
@@ -29,6 +29,11 @@ pub struct Processor {
     last_seq: u32,
     last_odometer: u32,
     travelled: u32,
+    /// Frames elapsed since the last restart (wrapping): the lines' position with
+    /// [`ShiftMode::FixedFrames`].
+    frames: u32,
+    /// [`ShiftMode::FixedFrames`]: the lines are indexed by `frames`, not by `travelled`.
+    fixed_frames: bool,
     lines: ShiftLines<KURTOSIS_LINE_ENTRIES, CURVATURE_LINE_ENTRIES>,
     /// The shared coefficient tables (a reference, so the kernels load them with LDM instead
     /// of materialising every constant).
@@ -58,6 +63,16 @@ pub struct Processor {
 impl Processor {
     /// Validates `config` (the error names the field and its allowed range). Runs every
     /// filter channel ([`Channels::ALL`]).
+    ///
+    /// ```rust
+    /// use firmware_core::{Config, ConfigField, Processor};
+    ///
+    /// assert!(Processor::new(&Config::three_sensor()).is_ok());
+    /// let bad = Config { sensor_count: 4, ..Config::five_sensor() };
+    /// let e = Processor::new(&bad).unwrap_err();
+    /// assert_eq!(e.field, ConfigField::SensorCount);
+    /// assert_eq!(e.to_string(), "sensor_count = 4: must be 3 or 5");
+    /// ```
     pub fn new(config: &Config) -> Result<Processor, ConfigError> {
         Processor::with_channels(config, Channels::ALL)
     }
@@ -78,14 +93,27 @@ impl Processor {
             last_seq: 0,
             last_odometer: 0,
             travelled: 0,
-            lines: ShiftLines::new(
-                d.curvature_shift_counts,
-                if d.five_sensors {
-                    d.kurtosis_shift_counts
-                } else {
-                    0
-                },
-            ),
+            frames: 0,
+            fixed_frames: d.shift_mode == ShiftMode::FixedFrames,
+            lines: match d.shift_mode {
+                ShiftMode::Distance => ShiftLines::new(
+                    d.curvature_shift_counts,
+                    if d.five_sensors {
+                        d.kurtosis_shift_counts
+                    } else {
+                        0
+                    },
+                ),
+                // The same lines indexed by frame count: "distance" advances one per frame.
+                ShiftMode::FixedFrames => ShiftLines::new(
+                    d.curvature_shift_frames,
+                    if d.five_sensors {
+                        d.kurtosis_shift_frames
+                    } else {
+                        0
+                    },
+                ),
+            },
             fixed_table: &coefficients::SECTIONS_FIXED,
             float_table: &coefficients::SECTIONS_FLOAT,
             fixed: [FixedCascade::new(); crate::frame::INDICATORS],
@@ -120,6 +148,50 @@ impl Processor {
     }
 
     /// Processes one frame. Never panics; see [`status`] for what happens on bad input.
+    ///
+    /// A 5-sensor TSD (sensors at +2 … -2 m, 1 m apart) driving at 20 m/s (20 000 odometer
+    /// counts of 1 um per 1 ms frame) over a flat road; at frame 200 the body pitches nose-up
+    /// by 1e-4 rad and stays there. Each reading is `standoff + e * pitch` (crate docs), so
+    /// `hA - hB = s * pitch` with `s` = 1 m. The curvature (eq. 11) compares that half 1 m
+    /// (50 frames) back with the current one: it is `s * (pitch(t1) - pitch(t2))` = -100 um
+    /// for exactly the 50 frames whose `t1` is before the step, and 0 otherwise. The curvature
+    /// without pitch removes the measured pitch and the kurtosis' pitch weights cancel: both
+    /// stay 0.
+    ///
+    /// ```rust
+    /// use firmware_core::{status, Config, Frame, Indicator, Processor};
+    ///
+    /// let mut p = Processor::new(&Config::five_sensor()).unwrap();
+    /// let offsets_m = [2.0, 1.0, 0.0, -1.0, -2.0];
+    /// let frame = |k: u32| {
+    ///     let pitch_rad = if k >= 200 { 1e-4 } else { 0.0 };
+    ///     let mut h_counts = [0; 5];
+    ///     for (h, e) in h_counts.iter_mut().zip(offsets_m) {
+    ///         *h = ((0.5 + e * pitch_rad) / 1e-6_f64).round() as i32; // 1 um counts
+    ///     }
+    ///     Frame {
+    ///         seq: k,
+    ///         h_counts,
+    ///         pitch_counts: (pitch_rad / 1e-8) as i32, // 1e-8 rad counts
+    ///         odometer_counts: (k * 20_000) as i32,    // 20 mm per frame
+    ///     }
+    /// };
+    /// for k in 0..400 {
+    ///     let out = p.push(&frame(k));
+    ///     if k < 50 {
+    ///         // The vehicle has not yet covered the 1 m shift.
+    ///         assert!(out.status & status::WARMING_UP != 0);
+    ///         continue;
+    ///     }
+    ///     assert!(out.is_valid(Indicator::Curvature));
+    ///     let expected_m = if (200..250).contains(&k) { -100e-6 } else { 0.0 };
+    ///     assert!((out.raw_m(Indicator::Curvature) - expected_m).abs() < 1e-12);
+    ///     assert!(out.raw_m(Indicator::CurvatureNoPitch).abs() < 1e-12);
+    ///     if k >= 100 {
+    ///         assert_eq!(out.raw_q14[Indicator::Kurtosis as usize], 0);
+    ///     }
+    /// }
+    /// ```
     // Out of line: inlined into the C API, LLVM merged the copies held -> result -> `*out`
     // into a `memmove` call (+2.3 KB flash for compiler_builtins' memmove).
     #[inline(never)]
@@ -172,8 +244,15 @@ impl Processor {
             flags |= status::RESTARTED;
         } else {
             self.travelled = self.travelled.wrapping_add(step);
+            self.frames = self.frames.wrapping_add(missing.wrapping_add(1));
         }
         let distance = self.travelled;
+        // Where the lines store and look up: travelled distance, or elapsed frames.
+        let line_pos = if self.fixed_frames {
+            self.frames
+        } else {
+            distance
+        };
 
         // --- indicator halves (Q14 counts) ---------------------------------------------
         // Readings are validated to [0, 2^28] counts, so every combination below fits i32.
@@ -199,8 +278,8 @@ impl Processor {
         // this frame hold).
         // Bit 2 i / 2 i + 1: run the fixed / f32 filter of indicator i this frame.
         let mut run = 0u32;
-        self.lines.push(distance, c_first, k_first);
-        let (short, long) = self.lines.lookup(distance, self.short_select, self.long_on);
+        self.lines.push(line_pos, c_first, k_first);
+        let (short, long) = self.lines.lookup(line_pos, self.short_select, self.long_on);
         if self.short_select != 0 {
             match short {
                 Some(f) => {
@@ -268,6 +347,7 @@ impl Processor {
 
     fn restart(&mut self) {
         self.travelled = 0;
+        self.frames = 0;
         self.lines.reset();
         self.fixed = [FixedCascade::new(); crate::frame::INDICATORS];
         self.float = [FloatCascade::new(); crate::frame::INDICATORS];
