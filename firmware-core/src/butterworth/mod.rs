@@ -31,6 +31,18 @@ pub mod design;
 use fixed::types::I2F30;
 
 /// One fixed-point section, CMSIS signs, Q2.30.
+///
+/// The compiled-in table (`cargo xtask coeffs`): each quantised section's taps add up to
+/// exactly 1 at DC, `b0 + b1 + b2 + a1 + a2 = 2^30`.
+///
+/// ```rust
+/// use firmware_core::butterworth::{coefficients, COEFF_FRAC_BITS};
+///
+/// for s in coefficients::SECTIONS_FIXED {
+///     let sum: i64 = s.b.iter().chain(&s.a).map(|c| c.to_bits() as i64).sum();
+///     assert_eq!(sum, 1 << COEFF_FRAC_BITS);
+/// }
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct SectionFixed {
     /// Feed-forward taps.
@@ -40,6 +52,20 @@ pub struct SectionFixed {
 }
 
 /// One f32 section in delta form (see the module docs).
+///
+/// ```rust
+/// use firmware_core::butterworth::coefficients;
+///
+/// // 9th order: first the first-order section (r = 0, its real pole 1 - k = 0.8816), then
+/// // four second-order sections whose pole radii sqrt(r) grow towards the unit circle
+/// // (scipy's order), up to 0.9785.
+/// let s = coefficients::SECTIONS_FLOAT;
+/// assert_eq!(s[0].r, 0.0);
+/// assert!((1.0 - s[0].k - 0.8816).abs() < 1e-4);
+/// let radii: Vec<f32> = s.iter().map(|s| s.r.sqrt()).collect();
+/// assert!(radii.windows(2).all(|w| w[0] < w[1]));
+/// assert!((radii[4] - 0.9785).abs() < 1e-4);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SectionFloat {
     /// Feed-forward taps `b0, b1, b2`; `b1` is set so that `b0 + b1 + b2 = k` (DC gain 1).
@@ -58,6 +84,25 @@ pub const COEFF_FRAC_BITS: u32 = 30;
 
 /// State of one channel of the fixed-point cascade (DF1: the cascade input history and each
 /// section's output history, which is the next section's input history).
+///
+/// Every section has DC gain exactly 1, so a constant input settles to exactly that constant
+/// (no bias), and back to exactly 0 when the input returns to 0:
+///
+/// ```rust
+/// use firmware_core::butterworth::{coefficients, FixedCascade};
+///
+/// let mut f = FixedCascade::new();
+/// let x = 1 << 24; // Q31: 2^-7 of the full scale (1024 sensor counts as a Q14 indicator)
+/// let mut y = 0;
+/// for _ in 0..3000 {
+///     y = f.step(&coefficients::SECTIONS_FIXED, x);
+/// }
+/// assert_eq!(y, x);
+/// for _ in 0..3000 {
+///     y = f.step(&coefficients::SECTIONS_FIXED, 0);
+/// }
+/// assert_eq!(y, 0);
+/// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct FixedCascade {
     x: [i32; 2],
@@ -124,6 +169,26 @@ pub const FLUSH_BELOW: f32 = 7.888609e-31;
 
 /// State of one channel of the f32 cascade (like DF1: the cascade input history and each
 /// section's output history).
+///
+/// DC gain 1: a constant input (here 531 um, the size of a raw curvature) settles to the
+/// constant within a few f32 ulps, and a zero input afterwards reaches exactly 0
+/// ([`FLUSH_BELOW`]):
+///
+/// ```rust
+/// use firmware_core::butterworth::{coefficients, FloatCascade};
+///
+/// let mut f = FloatCascade::new();
+/// let x = 531e-6_f32;
+/// let mut y = 0.0;
+/// for _ in 0..3000 {
+///     y = f.step(&coefficients::SECTIONS_FLOAT, x);
+/// }
+/// assert!((y - x).abs() <= 4.0 * f32::EPSILON * x);
+/// for _ in 0..6000 {
+///     y = f.step(&coefficients::SECTIONS_FLOAT, 0.0);
+/// }
+/// assert_eq!(y, 0.0);
+/// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct FloatCascade {
     x: [f32; 2],
