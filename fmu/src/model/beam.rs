@@ -145,6 +145,19 @@ impl Beam {
 
     /// Nodal displacements of the static problem `K u = sum N(x_i) F_i` for point forces
     /// `(x_i, F_i)`, F up-positive in N.
+    ///
+    /// Hermite elements are exact at the nodes for point loads: the whole vehicle weight
+    /// (190 314 N) at midspan deflects it by `P L^3 / 48 E I` = 2.7190 mm.
+    ///
+    /// ```rust
+    /// use fmu::model::{beam::Beam, Params};
+    ///
+    /// let p = Params::default();
+    /// let beam = Beam::new(&p).unwrap();
+    /// let u = beam.static_deflection(&[(10.0, -190_314.0)]);
+    /// let w = beam.displacement_at(&u, 10.0);
+    /// assert!((w - -2.7190e-3).abs() < 5e-8, "{w}");
+    /// ```
     pub fn static_deflection(&self, forces: &[(f64, f64)]) -> Vec<f64> {
         let mut f = vec![0.0; self.dofs()];
         for &(x, force) in forces {
@@ -159,6 +172,18 @@ impl Beam {
 
     /// The lowest `count` undamped natural frequencies in Hz (`K φ = ω² M φ`), by subspace
     /// iteration with banded solves (converged to ~1e-13 relative).
+    ///
+    /// The paper's healthy 20 m beam against Euler-Bernoulli,
+    /// `f_n = (n pi / L)^2 sqrt(E I / m) / 2 pi` = 4.28799, 17.15194, 38.59187 Hz:
+    ///
+    /// ```rust
+    /// use fmu::model::{beam::Beam, Params};
+    ///
+    /// let f = Beam::new(&Params::default()).unwrap().natural_frequencies(3);
+    /// for (fe, analytic) in f.iter().zip([4.28799, 17.15194, 38.59187]) {
+    ///     assert!((fe / analytic - 1.0).abs() < 1e-4, "{fe} vs {analytic}");
+    /// }
+    /// ```
     pub fn natural_frequencies(&self, count: usize) -> Vec<f64> {
         let n = self.dofs();
         let count = count.min(n);

@@ -54,6 +54,34 @@ impl From<ParamError> for ModelError {
 }
 
 /// One TSD crossing of the cracked beam. `Clone + Send`; no global state, no threads.
+///
+/// Stepped one `dt` at a time (what the FMU's `fmi2DoStep` does), or run whole with
+/// [`Simulation::run`]. On a smooth road the vehicle starts in static equilibrium, so nothing
+/// moves until the front axle reaches the bridge:
+///
+/// ```rust
+/// use fmu::model::{Params, RoadKind, Simulation};
+///
+/// let p = Params { road: RoadKind::Smooth, approach_length: 1.0, ..Params::default() };
+/// let mut sim = Simulation::new(p).unwrap();
+/// for _ in 0..40 {
+///     sim.step(); // 40 ms at 20 m/s: the front axle is 0.2 m before the bridge
+/// }
+/// let o = sim.outputs();
+/// assert!((sim.time() - 0.04).abs() < 1e-12);
+/// assert!((o.x_front - -0.2).abs() < 1e-12);
+/// assert_eq!((o.w_mid, o.bounce, o.pitch), (0.0, 0.0, 0.0));
+/// assert_eq!(o.h_counts, [500_000; 5]); // 0.5 m standoff in 1 um counts
+/// ```
+///
+/// Parameters outside their range are refused with one line naming the parameter:
+///
+/// ```rust
+/// use fmu::model::{Params, Simulation};
+///
+/// let e = Simulation::new(Params { damage: 1.0, ..Params::default() }).unwrap_err();
+/// assert!(e.to_string().starts_with("damage = 1"), "{e}");
+/// ```
 #[derive(Clone, Debug)]
 pub struct Simulation {
     params: Params,
@@ -142,6 +170,29 @@ impl Simulation {
     /// Whole crossing 0 ..= end_time on the nominal grid (the first grid point at or after
     /// `end_time` is the last sample), t = 0 included. Bit-identical to stepping a
     /// [`Simulation::new`], but runs the dynamics only once when the noise is given as an SNR.
+    ///
+    /// The healthy bridge on a smooth road at 20 m/s: the midspan deflection peaks at
+    /// -2.78 mm when the CG is near midspan, 2 % above the static deflection `P L^3 / 48 E I`
+    /// = 2.7190 mm of the whole vehicle weight `P` at midspan (`docs/facts.md`). The paper's
+    /// 100 m approach is shortened to 10 m here: on a smooth road the vehicle is at rest in
+    /// static equilibrium until it reaches the bridge, so the crossing is the same, 4.5 s
+    /// earlier (the minimum is at 5.62 s with the full approach).
+    ///
+    /// ```rust
+    /// use fmu::model::{Params, RoadKind, Simulation};
+    ///
+    /// let p = Params { road: RoadKind::Smooth, approach_length: 10.0, ..Params::default() };
+    /// let weight = (p.body_mass + p.axle_mass[0] + p.axle_mass[1]) * p.gravity; // 190 314 N
+    /// let static_mid = weight * p.span.powi(3) / (48.0 * p.youngs_modulus * p.inertia);
+    /// assert!((static_mid - 2.7190e-3).abs() < 5e-8);
+    ///
+    /// let out = Simulation::run(p).unwrap();
+    /// assert_eq!(out.len(), 1701); // (10 + 4 + 20) m / 20 m/s = 1.7 s at 1 ms, t = 0 included
+    /// let min = out.iter().min_by(|a, b| a.w_mid.total_cmp(&b.w_mid)).unwrap();
+    /// assert!((min.w_mid - -2.78e-3).abs() < 0.01e-3, "{}", min.w_mid);
+    /// assert!((min.t - 1.12).abs() < 0.02, "{}", min.t);
+    /// assert!((-min.w_mid / static_mid - 1.02).abs() < 0.01); // dynamic amplification
+    /// ```
     pub fn run(params: Params) -> Result<Vec<Outputs>, ModelError> {
         let mut sim = Self::noiseless(params, &mut ProfileCache::default())?;
         let steps = sim.params.steps();
