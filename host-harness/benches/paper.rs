@@ -34,12 +34,8 @@ fn engine() -> Engine {
 fn bench(c: &mut Criterion) {
     let engine = engine();
     let study = Study {
-        runs: 15,
         mc_runs: 0,
-        seed: 2017,
-        snr_db: 75.0,
-        threads: host_harness::campaign::thread_count(None),
-        quiet: true,
+        ..Study::paper(2017, host_harness::campaign::thread_count(None))
     };
     let dir = tempfile::tempdir().unwrap();
     let mut g = c.benchmark_group("paper");
