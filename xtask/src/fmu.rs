@@ -242,7 +242,7 @@ fn glibc_floor(so: &Path) -> Result<(u32, u32)> {
 
 /// `target/<name>`: a Python venv with the pinned `requirements`, reinstalled only when they
 /// change; returns its directory.
-fn venv(name: &str, requirements: &Path) -> Result<PathBuf> {
+pub(crate) fn venv(name: &str, requirements: &Path) -> Result<PathBuf> {
     let venv = util::root().join("target").join(name);
     let python = venv.join("bin").join("python");
     let wanted =
@@ -282,7 +282,7 @@ fn extract(fmu: &Path, member: &str, dest: &Path) -> Result {
 }
 
 /// The directory of the standard FMI headers fmpy ships (`fmpy/c-code`).
-fn fmpy_headers(python: &Path) -> Result<String> {
+pub(crate) fn fmpy_headers(python: &Path) -> Result<String> {
     util::output(Command::new(python).args([
         "-c",
         "import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), 'c-code'))",
@@ -292,7 +292,7 @@ fn fmpy_headers(python: &Path) -> Result<String> {
 
 /// The C importer test: compile `tests/c/fmi/crossing.c` against fmpy's standard headers, link
 /// the packaged binary; returns the executable.
-fn build_c_test(python: &Path, fmu: &Path) -> Result<PathBuf> {
+pub(crate) fn build_c_test(python: &Path, fmu: &Path) -> Result<PathBuf> {
     let headers = fmpy_headers(python)?;
     let dir = util::root().join("target").join("fmu").join("c-test");
     fs::create_dir_all(&dir).map_err(|e| e.to_string())?;

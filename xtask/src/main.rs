@@ -7,12 +7,18 @@
 //! - `cargo xtask golden`   regenerate firmware-core's golden vectors under tests/golden (issue 3)
 //! - `cargo xtask fw-checks` firmware-core thumb builds: no panic path, sizes (issue 3)
 //! - `cargo xtask fw-bench`  firmware-core instructions per frame on Cortex-M4F (issue 3)
+//! - `cargo xtask fuzz [S]` every cargo-fuzz target of fuzz/ for S seconds (default 20)
+//! - `cargo xtask sanitize` the C importer test under gcc's ASan + UBSan
+//! - `cargo xtask miri`     the FMI ABI and firmware-core tests under Miri
 //! - `cargo xtask test`     every test of the project (the README's test command)
 
 mod coeffs;
 mod firmware;
 mod fmu;
+mod fuzz;
 mod golden;
+mod miri;
+mod sanitize;
 mod util;
 
 use std::process::ExitCode;
@@ -31,9 +37,12 @@ fn main() -> ExitCode {
         "fw-bench" => firmware::bench(),
         "fw-checks" => firmware::target_checks(),
         "paper" => paper(rest),
+        "fuzz" => fuzz::run(rest),
+        "sanitize" => sanitize::run(),
+        "miri" => miri::run(),
         "test" => test_all(),
         _ => {
-            eprintln!("usage: cargo xtask <fmu|qemu|coeffs [ORDER CUTOFF RATE]|golden|fw-checks|fw-bench|paper [tsd paper options]|test>");
+            eprintln!("usage: cargo xtask <fmu|qemu|coeffs [ORDER CUTOFF RATE]|golden|fw-checks|fw-bench|paper [tsd paper options]|fuzz [SECONDS]|sanitize|miri|test>");
             return ExitCode::from(2);
         }
     };
@@ -77,6 +86,8 @@ fn test_all() -> util::Result {
     fmu::importer_tests()?;
     firmware::target_checks()?;
     firmware::qemu()?;
+    sanitize::run()?;
+    fuzz::run(&[])?;
     eprintln!("xtask test: all passed");
     Ok(())
 }

@@ -1,0 +1,13 @@
+//! A random program of the exported fmi2* functions of TsdBridge (in-process, through the C
+//! ABI) under the oracle of `tsd_fuzz::fmi2`. Another FMU is another copy of this file with its
+//! own `api()` / `spec()`.
+#![no_main]
+use libfuzzer_sys::fuzz_target;
+use std::sync::OnceLock;
+use tsd_fuzz::{fmi2, tsd_bridge};
+
+fuzz_target!(|data: &[u8]| {
+    static FMU: OnceLock<(fmi2::Api, fmi2::Spec)> = OnceLock::new();
+    let (api, spec) = FMU.get_or_init(|| (tsd_bridge::api(), tsd_bridge::spec()));
+    fmi2::run_program(api, spec, data);
+});

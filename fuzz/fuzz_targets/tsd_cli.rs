@@ -1,0 +1,32 @@
+//! The `tsd` argument parser (`Cli::try_parse_from`) with arbitrary argument vectors (NUL
+//! separates arguments; bytes need not be UTF-8): never panics, errors render as one line, and
+//! accepted model options apply to `Params`.
+#![no_main]
+use fmu::model::Params;
+use host_harness::cli::{one_line, Cli, Command};
+use libfuzzer_sys::fuzz_target;
+use std::ffi::OsString;
+use std::os::unix::ffi::OsStringExt;
+
+fuzz_target!(|data: &[u8]| {
+    let args = std::iter::once(OsString::from("tsd")).chain(
+        data.split(|&b| b == 0)
+            .take(32)
+            .map(|a| OsString::from_vec(a.to_vec())),
+    );
+    use clap::Parser;
+    match Cli::try_parse_from(args) {
+        Ok(cli) => {
+            let base = Params::default();
+            match cli.command {
+                Command::Simulate(a) => drop(a.model.apply(&base)),
+                Command::Paper(_) | Command::Campaign(_) | Command::Merge(_) => {}
+            }
+        }
+        Err(e) => {
+            let line = one_line(&e);
+            assert!(!line.contains('\n'), "multi-line error: {line:?}");
+            let _ = e.render().to_string();
+        }
+    }
+});

@@ -1,0 +1,9 @@
+//! Shared pieces of the fuzz targets: the byte-stream reader and the generic FMI 2.0
+//! Co-Simulation driver (`fmi2`), which any FMU linked in-process can be plugged into.
+#![feature(c_variadic)]
+
+pub mod fmi2;
+pub mod input;
+pub mod tsd_bridge;
+
+pub use input::Input;

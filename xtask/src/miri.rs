@@ -1,0 +1,28 @@
+//! `cargo xtask miri`: the unsafe-heavy tests under Miri (nightly; installs the component):
+//! the FMI C ABI's unit tests in `fmu` (pointer-to-slice conversions, the FMU state table and a
+//! state serialized, reset and deserialized through the ABI, the panic guard) and
+//! firmware-core's library and acquisition/indicator/channel tests. Tests that take minutes
+//! under Miri are `#[cfg_attr(miri, ignore)]` in place.
+use crate::fuzz::{ensure_nightly, nightly};
+use crate::util::{self, Result};
+
+pub fn run() -> Result {
+    ensure_nightly(&["miri", "rust-src"])?;
+    util::run(nightly("cargo").args(["miri", "setup"]))?;
+    let test =
+        |args: &[&str]| -> Result { util::run(nightly("cargo").args(["miri", "test"]).args(args)) };
+    test(&["-p", "fmu", "--lib", "--", "fmi::"])?;
+    test(&[
+        "-p",
+        "firmware-core",
+        "--lib",
+        "--test",
+        "acquisition",
+        "--test",
+        "indicators",
+        "--test",
+        "channels",
+    ])?;
+    eprintln!("xtask miri: passed");
+    Ok(())
+}
