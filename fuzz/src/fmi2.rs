@@ -195,6 +195,9 @@ pub struct Spec {
     pub guid: CString,
     pub variables: Vec<Var>,
     pub pins: Vec<Pin>,
+    /// String parameters set after every fmi2Instantiate / fmi2Reset (fuzzed values still
+    /// reach them).
+    pub string_pins: Vec<(ValueReference, CString)>,
     /// Log category names (modelDescription `<LogCategories>`).
     pub categories: Vec<&'static str>,
     /// The categories of fmi2Error and fmi2Warning messages, and the one that switches on all.
@@ -292,7 +295,8 @@ fn log_since(mark: usize) -> Vec<Entry> {
     LOG.with(|l| l.borrow()[mark..].to_vec())
 }
 
-fn clear_log() {
+/// Forgets the logged messages (a target reusing one [`Session`] calls it per input).
+pub fn clear_log() {
     LOG.with(|l| l.borrow_mut().clear());
 }
 
@@ -489,6 +493,13 @@ impl<'a> Driver<'a> {
                 _ => panic!("pins are Real or Integer"),
             };
             assert_eq!(status, Status::Ok, "pinning {} = {}", var.name, p.value);
+        }
+        for (vr, text) in &self.spec.string_pins {
+            let p = text.as_ptr();
+            let status = self.call("fmi2SetString", |api, c| unsafe {
+                (api.set_string)(c, vr, 1, &p)
+            });
+            assert_eq!(status, Status::Ok, "pinning {vr} = {text:?}");
         }
     }
 

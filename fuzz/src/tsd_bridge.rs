@@ -35,7 +35,7 @@ fn resource_dir() -> PathBuf {
 
 /// The spec: every variable of the table; the mesh size, the lengths, the speed and `dt` are
 /// pinned so that a whole crossing is 0.2 s of model time (`(1 + 4 + 5) m / 50 m/s`) on a
-/// 2-element beam.
+/// 2-element beam, and the road starts smooth.
 pub fn spec() -> Spec {
     let variables = VARIABLES
         .iter()
@@ -107,6 +107,8 @@ pub fn spec() -> Spec {
         guid: CString::new(guid()).unwrap(),
         variables,
         pins,
+        // The ISO road costs most of an instance's set-up; "iso" is still among the strings.
+        string_pins: vec![(vr("road"), CString::new("smooth").unwrap())],
         categories: LOG_CATEGORIES.iter().map(|(n, _)| *n).collect(),
         error_category: "logStatusError",
         warning_category: "logStatusWarning",
