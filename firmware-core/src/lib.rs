@@ -1,4 +1,4 @@
-//! no_std TSD processing for the on-vehicle processor (issue 3): the code that would run on the
+//! no_std TSD processing for the on-vehicle processor: the code that would run on the
 //! TSD's embedded computer. No heap, no panic path, bit-exact on the host and on Cortex-M4F/M7.
 //!
 //! Every 1 ms a [`Frame`] arrives (sequence number, sensor readings in counts, measured pitch in

@@ -49,7 +49,7 @@ fn design_has_the_analytic_butterworth_response() {
         let dc = (sec.b[0] + sec.b[1] + sec.b[2]) / (1.0 - sec.a[0] - sec.a[1]);
         assert!((dc - 1.0).abs() < 1e-14, "section DC gain {dc}");
     }
-    // FACTS.md: pole radii 0.8816 ... 0.9785, ascending (scipy order).
+    // docs/facts.md: pole radii 0.8816 ... 0.9785, ascending (scipy order).
     let radii: Vec<f64> = s.iter().map(design::pole_radius).collect();
     assert!(
         (radii[0] - 0.8816).abs() < 1e-4 && (radii[4] - 0.9785).abs() < 1e-4,
@@ -308,7 +308,7 @@ fn partial_cascades_cannot_overflow() {
         if k == s.len() {
             assert!(
                 (l1 - 1.71).abs() < 0.01,
-                "FACTS.md: whole cascade 1.71, got {l1}"
+                "docs/facts.md: whole cascade 1.71, got {l1}"
             );
         }
     }

@@ -1,4 +1,4 @@
-//! Cost of the FMU through its C ABI (issue 5), loading the release `libfmu.so` with
+//! Cost of the FMU through its C ABI, loading the release `libfmu.so` with
 //! libloading as an importer does:
 //! - `fmi2DoStep` of 1 ms alone, on the paper crossing (ISO road, 5 sensors, SNR 75);
 //! - `fmi2DoStep` + every output (`fmi2GetReal` of 23 Reals, `fmi2GetInteger` of 8), fmpy's

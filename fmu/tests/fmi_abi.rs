@@ -1,4 +1,4 @@
-//! The FMU through its C ABI, loaded with libloading as an importer would (issue 5 tests).
+//! The FMU through its C ABI, loaded with libloading as an importer would.
 #[path = "fmi_importer.rs"]
 mod importer;
 

@@ -1,4 +1,4 @@
-//! Physics of the model room against analytic values and FACTS.md reference numbers.
+//! Physics of the model room against analytic values and the reference numbers of docs/facts.md.
 
 use fmu::model::beam::Beam;
 use fmu::model::coupling::moving_forces_midspan;
@@ -22,7 +22,7 @@ fn healthy_frequencies_match_euler_bernoulli_within_0_01_percent() {
             (n * PI / p.span).powi(2) * (p.youngs_modulus * p.inertia / m).sqrt() / (2.0 * PI);
         assert!(rel(*fi, analytic) < 1e-4, "f{} = {fi} vs {analytic}", i + 1);
     }
-    // FACTS.md: the 20-element consistent-mass FE values.
+    // docs/facts.md: the 20-element consistent-mass FE values.
     for (fi, fe) in f.iter().zip([4.28799, 17.15206, 38.59319]) {
         assert!(rel(*fi, fe) < 2e-6, "{fi} vs {fe}");
     }

@@ -165,7 +165,7 @@ fn simulate_through_the_fmu_equals_in_process() {
     assert_eq!(rows.len(), 6201);
     assert_eq!(rows[0][1], -100.0);
     assert!((rows[6200][0] - 6.2).abs() < 1e-12);
-    // the midspan deflection reaches about -2.8 mm (FACTS.md: -2.78 mm healthy, smooth road)
+    // the midspan deflection reaches about -2.8 mm (docs/facts.md: -2.78 mm healthy, smooth road)
     let w_min = rows.iter().map(|r| r[8]).fold(f64::INFINITY, f64::min);
     assert!((-3.3e-3..-2.5e-3).contains(&w_min), "w_mid min {w_min}");
 }

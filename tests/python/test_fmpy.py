@@ -1,4 +1,4 @@
-"""TsdBridge.fmu in fmpy (issue 5): validation, bit identity with `tsd simulate`, variable
+"""TsdBridge.fmu in fmpy: validation, bit identity with `tsd simulate`, variable
 communication steps, the vehicle_speed input, get/set/serialize FMU state, and the FMU's share
 of fmpy's wall time (written to target/fmu/fmpy-timing.txt, not asserted)."""
 import pathlib

@@ -1,4 +1,4 @@
-//! firmware-core target tasks (issue 3): the thumbv7em build checks and the QEMU runs.
+//! firmware-core target tasks: the thumbv7em build checks and the QEMU runs.
 //!
 //! - [`target_checks`]: builds the C staticlib (`cargo rustc --crate-type staticlib`), the Rust
 //!   QEMU test firmware (firmware-core/qemu-test) and the C example (arm-none-eabi-gcc
@@ -427,7 +427,7 @@ pub fn bench() -> Result {
         );
         summary.push((what, per_frame));
     }
-    println!("instructions per frame on Cortex-M4F (issue 3 goal: <= 350):");
+    println!("instructions per frame on Cortex-M4F (goal: <= 350):");
     for (what, per_frame) in summary {
         println!("  {per_frame:7.1}  {what}");
     }

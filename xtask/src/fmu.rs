@@ -1,4 +1,4 @@
-//! FMU packaging and importer tests (issue 5).
+//! FMU packaging and importer tests.
 //!
 //! `package()` builds the release cdylib (portable: linked against glibc 2.17 by cargo-zigbuild,
 //! see [`build_binary`]) and zips `target/fmu/TsdBridge.fmu`; the

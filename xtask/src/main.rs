@@ -3,10 +3,10 @@
 //! - `cargo xtask fmu`      build `target/fmu/TsdBridge.fmu` (release cdylib + modelDescription)
 //! - `cargo xtask qemu`     run firmware-core's golden vectors on emulated Cortex-M4F and M7
 //! - `cargo xtask paper …`  package the FMU, then run `tsd paper …` on it (the main job)
-//! - `cargo xtask coeffs`   regenerate firmware-core's Butterworth table (issue 3)
-//! - `cargo xtask golden`   regenerate firmware-core's golden vectors under tests/golden (issue 3)
-//! - `cargo xtask fw-checks` firmware-core thumb builds: no panic path, sizes (issue 3)
-//! - `cargo xtask fw-bench`  firmware-core instructions per frame on Cortex-M4F (issue 3)
+//! - `cargo xtask coeffs`   regenerate firmware-core's Butterworth table
+//! - `cargo xtask golden`   regenerate firmware-core's golden vectors under tests/golden
+//! - `cargo xtask fw-checks` firmware-core thumb builds: no panic path, sizes
+//! - `cargo xtask fw-bench`  firmware-core instructions per frame on Cortex-M4F
 //! - `cargo xtask fuzz [S]` every cargo-fuzz target of fuzz/ for S seconds (default 20)
 //! - `cargo xtask sanitize` the C importer test under gcc's ASan + UBSan
 //! - `cargo xtask miri`     the FMI ABI and firmware-core tests under Miri

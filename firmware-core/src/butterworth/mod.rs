@@ -8,7 +8,7 @@
 //! Every section has DC gain exactly 1 (in the quantised table too, see `design`).
 //!
 //! Two arithmetic variants, chosen for the precision targets (rms <= 1 nm, max <= 5 nm, no
-//! DC bias, zero input settles to exactly 0) measured in FACTS.md:
+//! DC bias, zero input settles to exactly 0; measurements in docs/facts.md):
 //! - [`FixedCascade`]: direct form I, Q31 signal, Q2.30 coefficients (`fixed::types::I2F30`,
 //!   32-bit like Q31 but with the range +-2 that `a1` needs), 64-bit accumulator with
 //!   first-order error feedback (the rounding residue of each section is added to its next

@@ -7,7 +7,7 @@
  *        SNR 75) with fmpy's call pattern (doStep, then every Real and Integer output, at 1 ms)
  *        natively, instantiation to free, median of 5; prints "fmu-seconds: X".
  *
- * Checks (numbers from shared/notes/FACTS.md): midspan minimum about -2.78 mm near t = 5.62 s;
+ * Checks (numbers from docs/facts.md, Crossings): midspan minimum about -2.78 mm near t = 5.62 s;
  * x_front = -100 + 20 t; every count is the sensor reading rounded to the 1 um resolution; the run
  * ends exactly at the stop time; a misplaced step is rejected with a logged reason. */
 #define _POSIX_C_SOURCE 199309L
@@ -95,7 +95,7 @@ int main(int argc, char **argv) {
     }
     check(steps_ok, "6200 steps of 1 ms");
     printf("w_mid minimum %.4f mm at t = %.3f s\n", w_min * 1e3, t_min);
-    check(w_min > -2.80e-3 && w_min < -2.76e-3, "midspan minimum -2.78 mm (FACTS.md)");
+    check(w_min > -2.80e-3 && w_min < -2.76e-3, "midspan minimum -2.78 mm (docs/facts.md)");
     check(t_min > 5.55 && t_min < 5.70, "midspan minimum near t = 5.62 s");
     check(worst_count_error <= 0.5e-6 * (1 + 1e-9), "h1_counts = round(h1 / 1 um)");
     check(worst_x_error < 1e-9, "x_front = -100 + 20 t");
