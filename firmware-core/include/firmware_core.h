@@ -89,6 +89,10 @@ typedef enum TsdConfigField {
   TSD_CONFIG_FIELD_SPEED_MAX = 9,
   // [`Config::max_gap_frames`]
   TSD_CONFIG_FIELD_MAX_GAP_FRAMES = 10,
+  // [`Config::shift_mode`]
+  TSD_CONFIG_FIELD_SHIFT_MODE = 11,
+  // [`Config::nominal_speed_m_s`]
+  TSD_CONFIG_FIELD_NOMINAL_SPEED = 12,
 } TsdConfigField;
 
 // The indicators, in [`Output`] array order.
@@ -100,6 +104,20 @@ typedef enum TsdIndicator {
   // Time-shifted kurtosis, eq. 14 (sensors A..E; shift two spacings). 5 sensors only.
   TSD_INDICATOR_KURTOSIS = 2,
 } TsdIndicator;
+
+// How the first half of an indicator is matched with the second (`Config::shift_mode`).
+// `#[repr(C)]`: the C API's `TsdShiftMode` values of `TsdConfig::shift_mode`.
+typedef enum TsdShiftMode {
+  // Distance-indexed: the first half is read back at exactly `distance - shift` from the
+  // odometer ([`crate::shift`]), so the road cancels at any speed, accelerating or braking.
+  TSD_SHIFT_MODE_DISTANCE = 0,
+  // Naive fixed-sample shift: the first half from a constant number of frames earlier,
+  // `round(spacing * sample_rate_hz / nominal_speed_m_s)` (twice the spacing for the
+  // kurtosis). Equals [`ShiftMode::Distance`] at constant `nominal_speed_m_s` when that is
+  // a whole number of frames; at any other speed the two halves see different road points
+  // and the road leaks into the indicator.
+  TSD_SHIFT_MODE_FIXED_FRAMES = 1,
+} TsdShiftMode;
 
 // Everything the processing needs to know about the sensors and the vehicle. SI units unless
 // the name says otherwise. `#[repr(C)]`: the C API uses this very struct (`TsdConfig`).
@@ -136,6 +154,14 @@ typedef struct TsdConfig {
   // Longest run of missing frames (sequence gap or invalid frames) bridged by interpolation,
   // in [0, 1000]; a longer gap restarts the buffers and filters.
   uint32_t max_gap_frames;
+  // How the time shift is found: a [`ShiftMode`] value, 0 = [`ShiftMode::Distance`]
+  // (default, the paper's "adjustment" for acceleration and braking) or 1 =
+  // [`ShiftMode::FixedFrames`] (a constant number of frames, correct only at
+  // `nominal_speed_m_s`).
+  uint32_t shift_mode;
+  // Speed the fixed-frame shift is sized for, m/s, in [1, 100] (default 20, the paper's
+  // speed). Used only with [`ShiftMode::FixedFrames`].
+  double nominal_speed_m_s;
 } TsdConfig;
 
 // Caller-allocated processor state (8-byte aligned through its `u64` words); treat as opaque,
@@ -146,6 +172,33 @@ typedef struct TsdProcessor {
 } TsdProcessor;
 
 // One acquisition frame (every 1 ms by default). `#[repr(C)]`: the C API's `TsdFrame`.
+//
+// A 3-sensor frame uses slots 0..3 (slots 3, 4 stay 0). A reading outside the configured
+// range, or [`SENSOR_INVALID`], makes the processor reject the whole frame: the outputs hold
+// and the frame counts as missing.
+//
+// ```rust
+// use firmware_core::frame::SENSOR_INVALID;
+// use firmware_core::{status, Config, Frame, Processor};
+//
+// let mut p = Processor::new(&Config::three_sensor()).unwrap();
+// // Sensors A, B, C 0.5 m above the road (1 um counts), level body, at the start.
+// let first = Frame { seq: 0, h_counts: [500_000, 500_000, 500_000, 0, 0], ..Frame::default() };
+// let out = p.push(&first);
+// assert!(out.status & status::RESTARTED != 0); // the first frame starts the buffers
+// assert!(out.status & status::WARMING_UP != 0);
+//
+// let mut bad = Frame { seq: 1, odometer_counts: 20_000, ..first };
+// bad.h_counts[1] = SENSOR_INVALID;
+// let out = p.push(&bad);
+// assert!(out.status & status::INVALID_INPUT != 0);
+// assert_eq!(out.travelled_counts, 0); // not used: the output holds
+//
+// let next = Frame { seq: 2, odometer_counts: 40_000, ..first };
+// let out = p.push(&next);
+// assert!(out.status & status::DROPPED != 0); // frame 1 counts as missing
+// assert_eq!(out.travelled_m(), 0.04);
+// ```
 typedef struct TsdFrame {
   // Sample index; consecutive frames differ by 1 (wrapping). A larger step is a dropout.
   uint32_t seq;
@@ -193,7 +246,7 @@ typedef struct TsdStreamHashes {
 
 
 // All fields, in declaration order.
-#define TsdConfigField_ALL { TsdConfigField_SensorCount, TsdConfigField_SensorSpacing, TsdConfigField_SampleRate, TsdConfigField_SensorResolution, TsdConfigField_PitchResolution, TsdConfigField_OdometerResolution, TsdConfigField_ReadingMin, TsdConfigField_ReadingMax, TsdConfigField_PitchMax, TsdConfigField_SpeedMax, TsdConfigField_MaxGapFrames, }
+#define TsdConfigField_ALL { TsdConfigField_SensorCount, TsdConfigField_SensorSpacing, TsdConfigField_SampleRate, TsdConfigField_SensorResolution, TsdConfigField_PitchResolution, TsdConfigField_OdometerResolution, TsdConfigField_ReadingMin, TsdConfigField_ReadingMax, TsdConfigField_PitchMax, TsdConfigField_SpeedMax, TsdConfigField_MaxGapFrames, TsdConfigField_ShiftMode, TsdConfigField_NominalSpeed, }
 
 // All indicators in array order.
 #define TsdIndicator_ALL { TsdIndicator_Curvature, TsdIndicator_CurvatureNoPitch, TsdIndicator_Kurtosis, }

@@ -43,11 +43,47 @@ pub struct Config {
     /// Longest run of missing frames (sequence gap or invalid frames) bridged by interpolation,
     /// in [0, 1000]; a longer gap restarts the buffers and filters.
     pub max_gap_frames: u32,
+    /// How the time shift is found: a [`ShiftMode`] value, 0 = [`ShiftMode::Distance`]
+    /// (default, the paper's "adjustment" for acceleration and braking) or 1 =
+    /// [`ShiftMode::FixedFrames`] (a constant number of frames, correct only at
+    /// `nominal_speed_m_s`).
+    pub shift_mode: u32,
+    /// Speed the fixed-frame shift is sized for, m/s, in [1, 100] (default 20, the paper's
+    /// speed). Used only with [`ShiftMode::FixedFrames`].
+    pub nominal_speed_m_s: f64,
+}
+
+/// How the first half of an indicator is matched with the second (`Config::shift_mode`).
+/// `#[repr(C)]`: the C API's `TsdShiftMode` values of `TsdConfig::shift_mode`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ShiftMode {
+    /// Distance-indexed: the first half is read back at exactly `distance - shift` from the
+    /// odometer ([`crate::shift`]), so the road cancels at any speed, accelerating or braking.
+    Distance = 0,
+    /// Naive fixed-sample shift: the first half from a constant number of frames earlier,
+    /// `round(spacing * sample_rate_hz / nominal_speed_m_s)` (twice the spacing for the
+    /// kurtosis). Equals [`ShiftMode::Distance`] at constant `nominal_speed_m_s` when that is
+    /// a whole number of frames; at any other speed the two halves see different road points
+    /// and the road leaks into the indicator.
+    FixedFrames = 1,
+}
+
+impl ShiftMode {
+    /// The mode encoded as `v` (a `Config::shift_mode` value), `None` if `v` is none.
+    pub const fn from_u32(v: u32) -> Option<ShiftMode> {
+        match v {
+            0 => Some(ShiftMode::Distance),
+            1 => Some(ShiftMode::FixedFrames),
+            _ => None,
+        }
+    }
 }
 
 impl Config {
     /// Paper section 5: sensors A..E at +2, +1, 0, -1, -2 m (spacing 1 m), 1 kHz, 1 um / 1e-8 rad
-    /// / 1 um resolutions, readings valid in [0, 1] m, |pitch| <= 0.05 rad, up to 40 m/s.
+    /// / 1 um resolutions, readings valid in [0, 1] m, |pitch| <= 0.05 rad, up to 40 m/s,
+    /// distance-indexed shift.
     pub const fn five_sensor() -> Config {
         Config {
             sensor_count: 5,
@@ -61,6 +97,8 @@ impl Config {
             pitch_max_rad: 0.05,
             speed_max_m_s: 40.0,
             max_gap_frames: 10,
+            shift_mode: ShiftMode::Distance as u32,
+            nominal_speed_m_s: 20.0,
         }
     }
     /// Paper section 3: sensors A, B, C at +2, 0, -2 m (spacing 2 m), otherwise as
@@ -195,6 +233,42 @@ impl Config {
                 "speed_max_m_s / sample_rate_hz * (max_gap_frames + 1) must be at most 2^30 odometer counts",
             ));
         }
+        let shift_mode = match ShiftMode::from_u32(self.shift_mode) {
+            Some(m) => m,
+            None => {
+                return Err(ConfigError::new(
+                    F::ShiftMode,
+                    self.shift_mode as f64,
+                    "must be 0 (distance-indexed) or 1 (fixed frames)",
+                ))
+            }
+        };
+        // Fixed-frame shifts: one and two spacings at the nominal speed, whole frames (at
+        // least 1; at most 2 * 10 m * 1000 Hz / 1 m/s = 20000 frames, far inside the ring).
+        let (curvature_shift_frames, kurtosis_shift_frames) = match shift_mode {
+            ShiftMode::Distance => (0, 0),
+            ShiftMode::FixedFrames => {
+                check_range(
+                    F::NominalSpeed,
+                    self.nominal_speed_m_s,
+                    1.0,
+                    100.0,
+                    "must be in [1, 100] m/s",
+                )?;
+                let frames = |spacings: f64| {
+                    let n = libm::round(
+                        spacings * self.sensor_spacing_m * self.sample_rate_hz
+                            / self.nominal_speed_m_s,
+                    );
+                    if n < 1.0 {
+                        1
+                    } else {
+                        n as u32
+                    }
+                };
+                (frames(1.0), frames(2.0))
+            }
+        };
         // Pitch term of one half in Q14 counts = (pitch_counts * multiplier) >> pitch_shift with
         // the largest shift that keeps the multiplier below 2^31 (a 32 x 32 -> 64 multiply).
         let ratio = self.sensor_spacing_m * self.pitch_resolution_rad / self.sensor_resolution_m;
@@ -216,6 +290,9 @@ impl Config {
             five_sensors: self.sensor_count == 5,
             curvature_shift_counts: shift,
             kurtosis_shift_counts: 2 * shift,
+            shift_mode,
+            curvature_shift_frames,
+            kurtosis_shift_frames,
             reading_min_counts: libm::ceil(self.reading_min_m / self.sensor_resolution_m) as i32,
             reading_max_counts: libm::floor(reading_max) as i32,
             pitch_max_counts: libm::floor(self.pitch_max_rad / self.pitch_resolution_rad) as i32,
@@ -245,6 +322,12 @@ pub struct Derived {
     pub curvature_shift_counts: u32,
     /// Kurtosis shift (two spacings), odometer counts.
     pub kurtosis_shift_counts: u32,
+    /// See [`Config::shift_mode`].
+    pub shift_mode: ShiftMode,
+    /// Curvature shift in frames ([`ShiftMode::FixedFrames`]; 0 in distance mode).
+    pub curvature_shift_frames: u32,
+    /// Kurtosis shift in frames ([`ShiftMode::FixedFrames`]; 0 in distance mode).
+    pub kurtosis_shift_frames: u32,
     /// Valid sensor readings, counts (inclusive).
     pub reading_min_counts: i32,
     /// Valid sensor readings, counts (inclusive).
@@ -306,11 +389,15 @@ pub enum ConfigField {
     SpeedMax = 9,
     /// [`Config::max_gap_frames`]
     MaxGapFrames = 10,
+    /// [`Config::shift_mode`]
+    ShiftMode = 11,
+    /// [`Config::nominal_speed_m_s`]
+    NominalSpeed = 12,
 }
 
 impl ConfigField {
     /// All fields, in declaration order.
-    pub const ALL: [ConfigField; 11] = [
+    pub const ALL: [ConfigField; 13] = [
         ConfigField::SensorCount,
         ConfigField::SensorSpacing,
         ConfigField::SampleRate,
@@ -322,6 +409,8 @@ impl ConfigField {
         ConfigField::PitchMax,
         ConfigField::SpeedMax,
         ConfigField::MaxGapFrames,
+        ConfigField::ShiftMode,
+        ConfigField::NominalSpeed,
     ];
     /// The field's name in [`Config`] (and in the C struct).
     pub const fn name(self) -> &'static str {
@@ -337,6 +426,8 @@ impl ConfigField {
             ConfigField::PitchMax => "pitch_max_rad",
             ConfigField::SpeedMax => "speed_max_m_s",
             ConfigField::MaxGapFrames => "max_gap_frames",
+            ConfigField::ShiftMode => "shift_mode",
+            ConfigField::NominalSpeed => "nominal_speed_m_s",
         }
     }
 }

@@ -189,6 +189,8 @@ fn field_cstr(f: ConfigField) -> &'static core::ffi::CStr {
         ConfigField::PitchMax => c"pitch_max_rad",
         ConfigField::SpeedMax => c"speed_max_m_s",
         ConfigField::MaxGapFrames => c"max_gap_frames",
+        ConfigField::ShiftMode => c"shift_mode",
+        ConfigField::NominalSpeed => c"nominal_speed_m_s",
     }
 }
 
@@ -196,7 +198,8 @@ fn field_cstr(f: ConfigField) -> &'static core::ffi::CStr {
 const _: () = assert!(size_of::<Frame>() == 32 && size_of::<Output>() == 64);
 const _: () = assert!(core::mem::offset_of!(Output, filtered_float_m) == 36);
 const _: () = assert!(core::mem::offset_of!(Output, indicator_lsb_m) == 48);
-const _: () = assert!(size_of::<Config>() == 88);
+const _: () = assert!(size_of::<Config>() == 96);
+const _: () = assert!(core::mem::offset_of!(Config, shift_mode) == 84);
 const _: () = assert!(size_of::<TsdProcessor>() == 8 + 8 * TSD_PROCESSOR_WORDS);
 
 #[cfg(test)]

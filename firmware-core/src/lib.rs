@@ -58,7 +58,7 @@ pub mod shift;
 pub mod synthetic;
 
 pub use channels::{Channels, Variants};
-pub use config::{Config, ConfigError, ConfigField};
+pub use config::{Config, ConfigError, ConfigField, ShiftMode};
 pub use frame::{status, Frame, FrameQueue, Indicator, Output, MAX_SENSORS};
 pub use processor::Processor;
 

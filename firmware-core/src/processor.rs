@@ -7,7 +7,7 @@ use crate::butterworth::{
     SECTIONS,
 };
 use crate::channels::Channels;
-use crate::config::{Config, ConfigError, Derived};
+use crate::config::{Config, ConfigError, Derived, ShiftMode};
 use crate::frame::{status, Frame, Indicator, Output};
 use crate::shift::ShiftLines;
 use crate::INDICATOR_FRAC_BITS;
@@ -29,6 +29,11 @@ pub struct Processor {
     last_seq: u32,
     last_odometer: u32,
     travelled: u32,
+    /// Frames elapsed since the last restart (wrapping): the lines' position with
+    /// [`ShiftMode::FixedFrames`].
+    frames: u32,
+    /// [`ShiftMode::FixedFrames`]: the lines are indexed by `frames`, not by `travelled`.
+    fixed_frames: bool,
     lines: ShiftLines<KURTOSIS_LINE_ENTRIES, CURVATURE_LINE_ENTRIES>,
     /// The shared coefficient tables (a reference, so the kernels load them with LDM instead
     /// of materialising every constant).
@@ -88,14 +93,27 @@ impl Processor {
             last_seq: 0,
             last_odometer: 0,
             travelled: 0,
-            lines: ShiftLines::new(
-                d.curvature_shift_counts,
-                if d.five_sensors {
-                    d.kurtosis_shift_counts
-                } else {
-                    0
-                },
-            ),
+            frames: 0,
+            fixed_frames: d.shift_mode == ShiftMode::FixedFrames,
+            lines: match d.shift_mode {
+                ShiftMode::Distance => ShiftLines::new(
+                    d.curvature_shift_counts,
+                    if d.five_sensors {
+                        d.kurtosis_shift_counts
+                    } else {
+                        0
+                    },
+                ),
+                // The same lines indexed by frame count: "distance" advances one per frame.
+                ShiftMode::FixedFrames => ShiftLines::new(
+                    d.curvature_shift_frames,
+                    if d.five_sensors {
+                        d.kurtosis_shift_frames
+                    } else {
+                        0
+                    },
+                ),
+            },
             fixed_table: &coefficients::SECTIONS_FIXED,
             float_table: &coefficients::SECTIONS_FLOAT,
             fixed: [FixedCascade::new(); crate::frame::INDICATORS],
@@ -226,8 +244,15 @@ impl Processor {
             flags |= status::RESTARTED;
         } else {
             self.travelled = self.travelled.wrapping_add(step);
+            self.frames = self.frames.wrapping_add(missing.wrapping_add(1));
         }
         let distance = self.travelled;
+        // Where the lines store and look up: travelled distance, or elapsed frames.
+        let line_pos = if self.fixed_frames {
+            self.frames
+        } else {
+            distance
+        };
 
         // --- indicator halves (Q14 counts) ---------------------------------------------
         // Readings are validated to [0, 2^28] counts, so every combination below fits i32.
@@ -253,8 +278,8 @@ impl Processor {
         // this frame hold).
         // Bit 2 i / 2 i + 1: run the fixed / f32 filter of indicator i this frame.
         let mut run = 0u32;
-        self.lines.push(distance, c_first, k_first);
-        let (short, long) = self.lines.lookup(distance, self.short_select, self.long_on);
+        self.lines.push(line_pos, c_first, k_first);
+        let (short, long) = self.lines.lookup(line_pos, self.short_select, self.long_on);
         if self.short_select != 0 {
             match short {
                 Some(f) => {
@@ -322,6 +347,7 @@ impl Processor {
 
     fn restart(&mut self) {
         self.travelled = 0;
+        self.frames = 0;
         self.lines.reset();
         self.fixed = [FixedCascade::new(); crate::frame::INDICATORS];
         self.float = [FloatCascade::new(); crate::frame::INDICATORS];

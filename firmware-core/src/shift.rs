@@ -20,6 +20,10 @@
 //! every frame is stored from 7.94 m/s up; 3 sensors (2 m spacing, short line only) from
 //! 15.9 m/s up. The upper limit is [`crate::Config::speed_max_m_s`]; tested 5-30 m/s with
 //! acceleration up to 4 m/s^2 (tests/indicators.rs).
+//!
+//! With [`crate::ShiftMode::FixedFrames`] the processor feeds the same lines the frame count
+//! instead of the distance (shifts in frames): the naive constant time shift, which lets the
+//! road through whenever the speed differs from the nominal one (tests/shift_mode.rs).
 #![forbid(unsafe_code)]
 
 use core::num::NonZeroU32;
