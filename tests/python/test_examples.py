@@ -1,0 +1,33 @@
+"""examples/plot_crossing.py runs against the packaged FMU and writes a real figure."""
+import importlib.util
+import pathlib
+
+import numpy as np
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+
+
+def load_example():
+    spec = importlib.util.spec_from_file_location("plot_crossing", ROOT / "examples" / "plot_crossing.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_plot_crossing_writes_the_figure_of_a_whole_crossing(fmu_path, tmp_path, capsys):
+    out = tmp_path / "crossing.png"
+    run = load_example().main(["--fmu", fmu_path, "--out", str(out), "--set", "road=smooth",
+                               "--set", "damage=0", "--set", "snr=0"])
+    r = run["result"]
+    # 100 m approach + 4 m axles + 20 m span at 20 m/s: 6.2 s at 1 ms, t = 0 included.
+    assert len(r) == 6201 and abs(r["time"][-1] - 6.2) < 1e-9
+    np.testing.assert_allclose(r["x_front"], -100.0 + 20.0 * r["time"], atol=1e-9)
+    # Smooth road, healthy bridge: the minimum of docs/facts.md (Crossings), CG near midspan.
+    assert -2.80e-3 < run["w_min"] < -2.76e-3
+    assert 11.0 < run["x_min"] < 14.0
+    # Smooth road and the bridge at rest off it: every reading is the 0.5 m standoff there.
+    assert np.all(r["h1"][r["x_front"] < -10.0] == 0.5)
+    png = out.read_bytes()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 20_000
+    printed = capsys.readouterr().out
+    assert "w_mid minimum -2.7" in printed and f"wrote {out}" in printed
