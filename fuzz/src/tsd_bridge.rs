@@ -72,6 +72,7 @@ pub fn spec() -> Spec {
         pin("approach_length", 1.0, (0.0, 5.0), (0.0, 1e4)),
         pin("extra_time", 0.0, (0.0, 0.1), (0.0, 1e4)),
         pin("dt", 1e-3, (5e-4, 0.1), (1e-6, 0.1)),
+        pin("carpet_tracks", 11.0, (1.0, 21.0), (1.0, 101.0)),
     ];
     let dir = resource_dir();
     let file = |s: &str| CString::new(s).unwrap();
@@ -128,7 +129,8 @@ const PARAMETERS_AT: usize = 8 + 38 + 4 + 8 + 9 + 8 + 9;
 
 /// Whether the parameters inside serialized `state` are cheap enough for a fuzz input: the
 /// FMU rebuilds the simulation from them. Skipped (known, reported): meshes over 64 elements
-/// (eigen-solve time grows as n^3), roads longer than 200 m, a `dt` below 1e-5 s, a `road` file
+/// (eigen-solve time grows as n^3), roads longer than 200 m, more than 21 carpet tracks (75
+/// tracks on 85 m took 9 s under ASan), a `dt` below 1e-5 s, a `road` file
 /// other than the seed's (`file:/dev/zero` would never end), and an SNR whose noiseless
 /// pre-run (`end_time / dt` steps, unbounded for a slow `speed`) exceeds 1e5 steps.
 pub fn cheap_enough(state: &[u8]) -> bool {
@@ -179,5 +181,9 @@ pub fn cheap_enough(state: &[u8]) -> bool {
     let p = &config.params;
     let length = p.approach_length + p.axle_spacing + p.span;
     let snr_steps = if config.snr != 0.0 { p.steps() } else { 0 };
-    p.elements <= 64 && length <= 200.0 && p.dt >= 1e-5 && snr_steps <= 100_000
+    p.elements <= 64
+        && length <= 200.0
+        && p.carpet_tracks <= 21
+        && p.dt >= 1e-5
+        && snr_steps <= 100_000
 }
