@@ -33,6 +33,10 @@ pub enum Command {
     Campaign(CampaignArgs),
     /// Merge the CSV shards of a campaign (`--shard K/N` outputs) into one file.
     Merge(MergeArgs),
+    /// How small a crack, how much noise, how fast, how warm: failed-diagnosis probabilities
+    /// and the minimum detectable damage over damage x noise x speed x crack position x
+    /// spread of Young's modulus, both indicators: DIR/detectability.md with figures and CSVs.
+    Detectability(DetectabilityArgs),
 }
 
 /// Where crossings are simulated.
@@ -127,6 +131,62 @@ pub struct CampaignArgs {
     /// `tsd paper`, so the default campaign is the paper's Monte Carlo grid.
     #[arg(long, value_name = "N", value_parser = parse_u64)]
     pub road_seed: Option<u64>,
+}
+
+#[derive(Args, Debug)]
+pub struct DetectabilityArgs {
+    #[command(flatten)]
+    pub engine: EngineArgs,
+    /// Output directory (created): detectability.md, PNG + CSV figures, detectability.csv,
+    /// min_detectable.csv and campaign.csv (every crossing). With --shard only campaign.csv,
+    /// this shard's crossings, for `tsd merge`.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Reduced run (about a minute): fewer runs per cell and a smaller grid.
+    #[arg(long)]
+    pub quick: bool,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Runs per grid cell: each failure probability is counted over this many independent
+    /// pairs. Default 240 (24 with --quick).
+    #[arg(long, value_name = "N", value_parser = parse_positive_count)]
+    pub runs: Option<usize>,
+    /// Damage levels, crack depth ratios > 0, increasing (the healthy reference and a second
+    /// healthy crossing for the noise floor are added). Default 0.02,0.05,0.1,0.15,0.2,0.3,0.5.
+    #[arg(long, value_name = "LIST", value_parser = parse_f64_list)]
+    pub damage: Option<F64List>,
+    /// Noise standard deviations on every sensor reading, um. Default 0.5,1,2,5,10.
+    #[arg(long, value_name = "LIST", value_parser = parse_f64_list)]
+    pub noise_std_um: Option<F64List>,
+    /// Vehicle speeds, m/s. Default 10,15,20,25,30.
+    #[arg(long, value_name = "LIST", value_parser = parse_f64_list)]
+    pub speeds: Option<F64List>,
+    /// Crack positions from the left support, m; the first is the one of the noise x speed
+    /// map, the others are run at --side-speed. Default 13.5,5,10.
+    #[arg(long, value_name = "LIST", value_parser = parse_f64_list)]
+    pub crack_positions: Option<F64List>,
+    /// Spreads of Young's modulus between crossings (relative standard deviations, 0.01 =
+    /// 1 %), run at --side-speed and the first crack position. Default 0,0.005,0.01,0.03.
+    #[arg(long, value_name = "LIST", value_parser = parse_f64_list)]
+    pub youngs_sigma: Option<F64List>,
+    /// Speed of the crack-position and Young's-modulus blocks, m/s (one of --speeds).
+    #[arg(long, value_name = "M/S", default_value_t = 20.0, value_parser = parse_f64)]
+    pub side_speed: f64,
+    /// Master seed: every crossing's seed is derived from it, the run and the level.
+    #[arg(long, value_name = "N", default_value_t = 2017, value_parser = parse_u64)]
+    pub seed: u64,
+    /// Simulate only piece K of N (1-based) and write its crossings to DIR/campaign.csv;
+    /// `tsd merge` the pieces and analyse the result with --from.
+    #[arg(long, value_name = "K/N", value_parser = parse_shard, conflicts_with = "from")]
+    pub shard: Option<Shard>,
+    /// Analyse this merged campaign CSV (written by the same grid options) instead of
+    /// simulating.
+    #[arg(long, value_name = "CSV")]
+    pub from: Option<PathBuf>,
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long, value_name = "N", value_parser = parse_positive_count)]
+    pub threads: Option<usize>,
 }
 
 #[derive(Args, Debug)]

@@ -7,6 +7,8 @@
 //! - [`processing`]: samples → firmware-core frames → `Processor`; position axis, group
 //!   delay, comparison of a damaged crossing with its healthy reference.
 //! - [`campaign`]: Monte Carlo grids on worker threads (one FMU instance each), shards, merge.
+//! - [`detectability`]: failed-diagnosis probabilities and the minimum detectable damage
+//!   over damage, noise, speed, crack position and temperature (spread of Young's modulus).
 //! - [`paper`]: the paper's sections 3–5, report, figures, Table 2, damage location.
 //! - [`simulate`], [`cli`], [`plot`], [`stats`]: one-crossing CSV, command line, figures,
 //!   statistics.
@@ -14,6 +16,7 @@
 
 pub mod campaign;
 pub mod cli;
+pub mod detectability;
 pub mod engine;
 pub mod fmi2;
 pub mod paper;

@@ -29,6 +29,7 @@ fn main() -> ExitCode {
         Command::Paper(a) => host_harness::paper::run(a),
         Command::Campaign(a) => host_harness::campaign::run(a),
         Command::Merge(a) => host_harness::campaign::merge(a),
+        Command::Detectability(a) => host_harness::detectability::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
