@@ -1,15 +1,17 @@
 //! Monte Carlo grids of crossings: `tsd campaign`, and the engine behind `tsd paper`.
 //!
-//! A grid is conditions (sensor layout × speed × SNR) × runs × damage levels. The unit of work
-//! is a *group*: one run of one condition, i.e. one healthy **reference** crossing plus one
-//! crossing per non-zero damage level (a level of exactly 0 *is* the reference: its row has
-//! no comparison). Every crossing draws its carpet track and noise from its own seed, derived
-//! from the master seed, the run and the level only (common random numbers across
-//! conditions). Each damaged crossing's filtered indicators are compared with its group's
-//! reference ([`crate::processing::compare`]): RMS over the bridge and the position of the
-//! peak.
+//! A grid is conditions (sensor layout × speed × noise × crack position × spread of Young's
+//! modulus) × runs × damage levels. The unit of work is a *group*: one run of one condition,
+//! i.e. one healthy **reference** crossing plus one crossing per other damage level (the first
+//! level of exactly 0 *is* the reference: its row has no comparison; a second 0 level is a
+//! healthy crossing of its own, the noise floor). Every crossing draws its carpet track and
+//! noise from its own seed, derived from the master seed, the run and the level only (common
+//! random numbers across conditions; with a spread of Young's modulus, E / E0 comes from the
+//! crossing's seed too, [`youngs_factor`]). Each damaged crossing's filtered indicators are
+//! compared with its group's reference ([`crate::processing::compare`]): RMS over the bridge
+//! and the position of the peak.
 //!
-//! A 3-sensor group with a 5-sensor partner (same run, speed and SNR) is computed with it as
+//! A 3-sensor group with a 5-sensor partner (same run and condition) is computed with it as
 //! one *unit*: the 3-sensor TSD is the 5-sensor TSD's sensors A, C, E, and the model gives each
 //! sensor the same noise in either layout, so one simulated crossing serves both (bit-identical
 //! to simulating the 3-sensor layout on its own, tested; half the cost).
@@ -36,9 +38,31 @@ pub struct Condition {
     pub sensors: SensorLayout,
     /// m/s.
     pub speed: f64,
-    /// dB; `None` = no noise.
-    pub snr: Option<f64>,
+    /// Measurement noise of every crossing: none, an SNR (eq. 13) or an absolute sigma.
+    pub noise: Noise,
+    /// Crack position from the left support, m (replaces the grid base's `crack_position`).
+    pub crack_position: f64,
+    /// Standard deviation of Young's modulus between crossings, relative to the base's E
+    /// (temperature, [`youngs_factor`]); 0 = every crossing has the base's E.
+    pub youngs_sigma: f64,
 }
+
+impl Default for Condition {
+    /// The paper's 5-sensor TSD at 20 m/s without noise; other dimensions at the paper's values.
+    fn default() -> Self {
+        Condition {
+            sensors: SensorLayout::Five,
+            speed: Params::default().speed,
+            noise: Noise::None,
+            crack_position: Params::default().crack_position,
+            youngs_sigma: 0.0,
+        }
+    }
+}
+
+/// Largest [`Condition::youngs_sigma`]: E stays positive (and within 3 sigma of E0 by more
+/// than a factor 2) for every draw.
+pub const YOUNGS_SIGMA_MAX: f64 = 0.1;
 
 /// A Monte Carlo grid.
 #[derive(Clone, Debug)]
@@ -65,6 +89,28 @@ fn mix(mut z: u64) -> u64 {
 pub fn crossing_seed(master: u64, run: usize, slot: usize) -> u64 {
     mix(mix(mix(master) ^ run as u64) ^ (slot as u64).wrapping_mul(0xD6E8_FEB8_6659_FD93))
         & 0x7FFF_FFFF
+}
+
+/// Stream constant of the Young's-modulus draw: its own stream of the crossing seed, so the
+/// track and noise draws (the model's streams of the same seed) are untouched.
+const YOUNGS_STREAM: u64 = 0x5DEE_CE66_D1CE_4E5B;
+
+/// E / E0 of the crossing with seed `seed` when E varies between crossings with relative
+/// standard deviation `sigma`: `1 + sigma z`, z standard normal (Box-Muller on two uniforms
+/// of the seed's own stream). Exactly 1 for `sigma = 0`. A function of the seed alone, so
+/// every condition (and both layouts) sees the same z for a run and level (common random
+/// numbers).
+pub fn youngs_factor(seed: u64, sigma: f64) -> f64 {
+    if sigma == 0.0 {
+        return 1.0;
+    }
+    let a = mix(seed ^ YOUNGS_STREAM);
+    let b = mix(a);
+    const TWO_POW_53: f64 = 9_007_199_254_740_992.0;
+    let u1 = ((a >> 11) as f64 + 0.5) / TWO_POW_53; // (0, 1)
+    let u2 = (b >> 11) as f64 / TWO_POW_53; // [0, 1)
+    let z = (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos();
+    1.0 + sigma * z
 }
 
 /// Which crossings of a group to keep in full (for figures).
@@ -108,9 +154,23 @@ impl Grid {
         self.conditions.len() * self.runs
     }
 
-    /// The reference plus one crossing per non-zero level.
+    /// The level that is the group's healthy reference crossing itself: the first level of
+    /// exactly 0, if any (its row has no comparison). A further 0 level is a healthy crossing
+    /// of its own compared with the reference: the noise floor.
+    pub fn reference_level(&self) -> Option<usize> {
+        self.damage.iter().position(|&d| d == 0.0)
+    }
+
+    /// True if `level` is the reference crossing ([`Grid::reference_level`]).
+    pub fn is_reference_level(&self, level: usize) -> bool {
+        self.reference_level() == Some(level)
+    }
+
+    /// The reference plus one crossing per other level.
     pub fn crossings_per_group(&self) -> usize {
-        1 + self.damage.iter().filter(|&&d| d != 0.0).count()
+        1 + (0..self.damage.len())
+            .filter(|&l| !self.is_reference_level(l))
+            .count()
     }
 
     /// (condition index, run) of a group.
@@ -125,16 +185,20 @@ impl Grid {
         let mut p = self.base.clone();
         p.sensors = cond.sensors;
         p.speed = cond.speed;
-        p.noise = cond.snr.map_or(Noise::None, Noise::SnrDb);
+        p.noise = cond.noise;
+        p.crack_position = cond.crack_position;
         p.damage = level.map_or(0.0, |l| self.damage[l]);
-        // A zero level is the reference crossing itself (slot 0).
-        let slot = level.map_or(0, |l| if self.damage[l] == 0.0 { 0 } else { l + 1 });
+        // The reference level is the reference crossing itself (slot 0).
+        let slot = level.map_or(0, |l| if self.is_reference_level(l) { 0 } else { l + 1 });
         p.seed = crossing_seed(self.seed, run, slot);
+        if cond.youngs_sigma != 0.0 {
+            p.youngs_modulus = self.base.youngs_modulus * youngs_factor(p.seed, cond.youngs_sigma);
+        }
         p
     }
 
-    /// For a 3-sensor group, the 5-sensor group of the same run at the same speed and SNR, if
-    /// the grid has one: the 3-sensor TSD is that crossing's sensors A, C, E, so both groups
+    /// For a 3-sensor group, the 5-sensor group of the same run and otherwise the same
+    /// condition (speed, noise, crack position, E spread), if the grid has one: the 3-sensor TSD is that crossing's sensors A, C, E, so both groups
     /// are computed from one set of crossings ([`processing::process_crossing_both_layouts`]).
     pub fn five_sensor_partner(&self, group: usize) -> Option<usize> {
         let (c, run) = self.group_coordinates(group);
@@ -145,7 +209,10 @@ impl Grid {
         self.conditions
             .iter()
             .position(|o| {
-                o.sensors == SensorLayout::Five && o.speed == cond.speed && o.snr == cond.snr
+                *o == Condition {
+                    sensors: SensorLayout::Five,
+                    ..cond
+                }
             })
             .map(|c5| c5 * self.runs + run)
     }
@@ -163,7 +230,14 @@ impl Grid {
                 "the grid is empty (need runs >= 1, a damage level, a condition)".into(),
             ));
         }
-        for c in 0..self.conditions.len() {
+        for (c, cond) in self.conditions.iter().enumerate() {
+            if !(0.0..=YOUNGS_SIGMA_MAX).contains(&cond.youngs_sigma) {
+                return Err(HarnessError::Usage(format!(
+                    "youngs_sigma (spread of Young's modulus between crossings) = {}: allowed \
+                     0 ..= {YOUNGS_SIGMA_MAX} (relative standard deviation)",
+                    cond.youngs_sigma
+                )));
+            }
             engine::validate(&self.crossing_params(c * self.runs, None))?;
             for l in 0..self.damage.len() {
                 engine::validate(&self.crossing_params(c * self.runs, Some(l)))?;
@@ -211,8 +285,8 @@ fn compute_unit(
     let references = crossing(None)?;
     let mut levels: Vec<Option<Vec<Trace>>> = Vec::with_capacity(grid.damage.len());
     for level in 0..grid.damage.len() {
-        // A zero level is the reference crossing itself.
-        levels.push(if grid.damage[level] == 0.0 {
+        // The reference level is the reference crossing itself.
+        levels.push(if grid.is_reference_level(level) {
             None
         } else {
             Some(crossing(Some(level))?)
@@ -371,21 +445,27 @@ pub fn thread_count(requested: Option<usize>) -> usize {
     })
 }
 
-/// The campaign CSV header.
-pub const CSV_HEADER: &str = "index,sensors,speed,snr,run,damage,seed,reference_seed,\
+/// The campaign CSV header. The last four columns: the condition's crack position (m) and
+/// E spread (relative), and E / E0 of the crossing and of its reference ([`youngs_factor`]).
+pub const CSV_HEADER: &str = "index,sensors,speed,snr,noise_std,run,damage,seed,reference_seed,\
 rms_curvature,rms_curvature_no_pitch,rms_kurtosis,peak_x_curvature,peak_x_curvature_no_pitch,\
-peak_x_kurtosis";
+peak_x_kurtosis,crack_position,youngs_sigma,youngs_factor,reference_youngs_factor";
 
 /// One CSV line (no newline). Floats round-trip; empty fields where an indicator is absent.
 pub fn csv_row(r: &Row) -> String {
     let mut s = format!(
-        "{},{},{:?},{},{},{:?},{},{}",
+        "{},{},{:?},{},{},{},{:?},{},{}",
         r.index,
         r.condition.sensors.count(),
         r.condition.speed,
-        r.condition
-            .snr
-            .map_or("none".to_owned(), |v| format!("{v:?}")),
+        match r.condition.noise {
+            Noise::SnrDb(v) => format!("{v:?}"),
+            _ => "none".to_owned(),
+        },
+        match r.condition.noise {
+            Noise::Std(v) => format!("{v:?}"),
+            _ => String::new(),
+        },
         r.run,
         r.damage,
         r.seed,
@@ -403,6 +483,15 @@ pub fn csv_row(r: &Row) -> String {
             let _ = write!(s, "{:?}", c.peak_x);
         }
     }
+    let sigma = r.condition.youngs_sigma;
+    let _ = write!(
+        s,
+        ",{:?},{:?},{:?},{:?}",
+        r.condition.crack_position,
+        sigma,
+        youngs_factor(r.seed, sigma),
+        youngs_factor(r.reference_seed, sigma)
+    );
     s
 }
 
@@ -416,11 +505,21 @@ pub fn grid_from_args(a: &CampaignArgs) -> Grid {
     let mut conditions = Vec::new();
     for &sensors in &a.sensors.0 {
         for &speed in &a.speeds.0 {
-            for &snr in &a.snr.0 {
+            let noises: Vec<Noise> = match &a.noise_std {
+                Some(stds) => stds.0.iter().map(|&s| Noise::Std(s)).collect(),
+                None => a
+                    .snr
+                    .0
+                    .iter()
+                    .map(|snr| snr.map_or(Noise::None, Noise::SnrDb))
+                    .collect(),
+            };
+            for noise in noises {
                 conditions.push(Condition {
                     sensors,
                     speed,
-                    snr,
+                    noise,
+                    ..Condition::default()
                 });
             }
         }
@@ -577,12 +676,14 @@ mod tests {
                 Condition {
                     sensors: SensorLayout::Three,
                     speed: 20.0,
-                    snr: Some(75.0),
+                    noise: Noise::SnrDb(75.0),
+                    ..Condition::default()
                 },
                 Condition {
                     sensors: SensorLayout::Five,
                     speed: 15.0,
-                    snr: None,
+                    noise: Noise::None,
+                    ..Condition::default()
                 },
             ],
             damage: vec![0.0, 0.3],
@@ -609,5 +710,103 @@ mod tests {
             grid.crossing_params(5, None).seed
         );
         grid.validate().unwrap();
+    }
+
+    #[test]
+    fn a_second_zero_level_is_a_healthy_crossing_of_its_own() {
+        let grid = Grid {
+            base: Params::default(),
+            conditions: vec![Condition::default()],
+            damage: vec![0.0, 0.0, 0.2],
+            runs: 2,
+            seed: 3,
+        };
+        assert_eq!(grid.reference_level(), Some(0));
+        assert!(grid.is_reference_level(0) && !grid.is_reference_level(1));
+        assert_eq!(grid.crossings_per_group(), 3);
+        let (r, floor) = (
+            grid.crossing_params(1, None),
+            grid.crossing_params(1, Some(1)),
+        );
+        assert_eq!((r.damage, floor.damage), (0.0, 0.0));
+        assert_eq!(floor.seed, crossing_seed(3, 1, 2));
+        assert_ne!(floor.seed, r.seed);
+    }
+
+    #[test]
+    fn youngs_modulus_per_crossing() {
+        let cond = |youngs_sigma: f64, crack_position: f64| Condition {
+            youngs_sigma,
+            crack_position,
+            ..Condition::default()
+        };
+        let grid = Grid {
+            base: Params::default(),
+            conditions: vec![cond(0.0, 13.5), cond(0.01, 5.0), cond(0.03, 13.5)],
+            damage: vec![0.0, 0.1],
+            runs: 2000,
+            seed: 11,
+        };
+        grid.validate().unwrap();
+        let e0 = Params::default().youngs_modulus;
+        // sigma = 0: exactly the base's E (today's crossings); the crack where the condition says
+        for run in 0..grid.runs {
+            assert_eq!(grid.crossing_params(run, Some(1)).youngs_modulus, e0);
+        }
+        assert_eq!(grid.crossing_params(0, None).crack_position, 13.5);
+        assert_eq!(grid.crossing_params(grid.runs, None).crack_position, 5.0);
+        // sigma > 0: E / E0 = 1 + sigma z, the same z in every condition (common random numbers),
+        // a different z for the reference and the damaged crossing, mean 0 and sd 1
+        let z: Vec<f64> = (0..grid.runs)
+            .map(|run| {
+                let p1 = grid.crossing_params(grid.runs + run, Some(1));
+                let p3 = grid.crossing_params(2 * grid.runs + run, Some(1));
+                let (z1, z3) = (
+                    (p1.youngs_modulus / e0 - 1.0) / 0.01,
+                    (p3.youngs_modulus / e0 - 1.0) / 0.03,
+                );
+                assert!((z1 - z3).abs() < 1e-9, "run {run}: {z1} vs {z3}");
+                assert_ne!(
+                    p1.youngs_modulus,
+                    grid.crossing_params(grid.runs + run, None).youngs_modulus
+                );
+                z1
+            })
+            .collect();
+        let mean = z.iter().sum::<f64>() / z.len() as f64;
+        let var = z.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / (z.len() - 1) as f64;
+        // 2000 draws: the mean's sd is 0.022, the variance's 0.032 (5 sigma bounds)
+        assert!(mean.abs() < 0.11, "mean {mean}");
+        assert!((var - 1.0).abs() < 0.16, "variance {var}");
+        assert_eq!(youngs_factor(12345, 0.0), 1.0);
+        let mut bad = grid.clone();
+        bad.conditions[1].youngs_sigma = 0.5;
+        let e = bad.validate().unwrap_err().to_string();
+        assert!(e.contains("youngs_sigma") && e.contains("0.1"), "{e}");
+    }
+
+    #[test]
+    fn three_sensor_partner_matches_the_whole_condition() {
+        let mut conditions = Vec::new();
+        for crack_position in [5.0, 13.5] {
+            for sensors in [SensorLayout::Three, SensorLayout::Five] {
+                conditions.push(Condition {
+                    sensors,
+                    crack_position,
+                    ..Condition::default()
+                });
+            }
+        }
+        let grid = Grid {
+            base: Params::default(),
+            conditions,
+            damage: vec![0.0, 0.1],
+            runs: 3,
+            seed: 1,
+        };
+        // condition 2 (3 sensors, 13.5 m) pairs with condition 3, not with condition 1 (5 m)
+        assert_eq!(grid.five_sensor_partner(2 * 3 + 1), Some(3 * 3 + 1));
+        assert_eq!(grid.five_sensor_partner(1), Some(3 + 1));
+        assert_eq!(grid.five_sensor_partner(3 + 1), None);
     }
 }
