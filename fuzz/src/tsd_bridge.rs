@@ -131,8 +131,9 @@ const PARAMETERS_AT: usize = 8 + 38 + 4 + 8 + 9 + 8 + 9;
 /// FMU rebuilds the simulation from them. Skipped (known, reported): meshes over 64 elements
 /// (eigen-solve time grows as n^3), roads longer than 200 m, more than 21 carpet tracks (75
 /// tracks on 85 m took 9 s under ASan), a `dt` below 1e-5 s, a `road` file
-/// other than the seed's (`file:/dev/zero` would never end), and an SNR whose noiseless
-/// pre-run (`end_time / dt` steps, unbounded for a slow `speed`) exceeds 1e5 steps.
+/// other than the seed's (`file:/dev/zero` would never end), and an SNR (any value > 0, even
+/// 4e-323 dB) whose noiseless pre-run (`end_time / dt` steps, unbounded for a slow `speed` or a
+/// long `extra_time`) times the elements exceeds 50 000 element-steps.
 pub fn cheap_enough(state: &[u8]) -> bool {
     let mut config = variables::Config::default();
     let mut at = PARAMETERS_AT + 4;
@@ -185,5 +186,5 @@ pub fn cheap_enough(state: &[u8]) -> bool {
         && length <= 200.0
         && p.carpet_tracks <= 21
         && p.dt >= 1e-5
-        && snr_steps <= 100_000
+        && snr_steps.saturating_mul(p.elements) <= 50_000
 }
