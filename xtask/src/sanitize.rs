@@ -13,10 +13,7 @@ use crate::util::{self, Result};
 use std::process::Command;
 
 pub fn run() -> Result {
-    let fmu_file = fmu::fmu_path();
-    if !fmu_file.exists() {
-        fmu::package()?;
-    }
+    let fmu_file = fmu::package()?;
     let requirements = util::root().join("tests/python/requirements.txt");
     let python = fmu::venv("venv", &requirements)?.join("bin").join("python");
     // Builds the plain test and writes its generated headers and the .so next to it.
