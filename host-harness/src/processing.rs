@@ -31,6 +31,16 @@ pub fn firmware_config(params: &Params) -> FirmwareConfig {
 }
 
 /// The firmware frame of one model sample (sequence number = sample index).
+///
+/// ```rust
+/// use fmu::model::{Params, RoadKind, Simulation};
+/// use host_harness::processing::frame_of;
+///
+/// let sim = Simulation::new(Params { road: RoadKind::Smooth, ..Params::default() }).unwrap();
+/// let frame = frame_of(0, sim.outputs());
+/// assert_eq!(frame.h_counts, [500_000; 5]); // 0.5 m standoff at rest, 1 um counts
+/// assert_eq!((frame.pitch_counts, frame.odometer_counts), (0, 0));
+/// ```
 pub fn frame_of(seq: u32, o: &Outputs) -> Frame {
     Frame {
         seq,
@@ -140,6 +150,11 @@ pub fn process_crossing_both_layouts(
 /// For the 9th-order 20 Hz filter at 1 kHz this is 45.77 samples (0.92 m at 20 m/s), the
 /// analytic `1 / (wc sin(pi / 2n))` of a Butterworth low-pass with the bilinear transform's
 /// prewarped `wc = 2 fs tan(pi fc / fs)` (tested).
+///
+/// ```rust
+/// let delay = host_harness::processing::filter_group_delay_samples();
+/// assert!((delay - 45.77).abs() < 0.005, "{delay}"); // docs/facts.md, Butterworth numerics
+/// ```
 pub fn filter_group_delay_samples() -> f64 {
     let mut cascade = FloatCascade::new();
     let (mut moment, mut area) = (0.0f64, 0.0f64);
