@@ -9,7 +9,7 @@
 //!   (SysTick -> SPSC queue -> main loop, `-icount shift=0`) on QEMU mps2-an386 (Cortex-M4F)
 //!   and mps2-an500 (Cortex-M7) and compares every output-stream hash with the host's
 //!   (`firmware_core::golden::hash_text` of tests/golden/*.bin); fails on any difference.
-//! - [`bench`] (`cargo xtask fw-bench`): instructions per frame with ../shared/tools/qemu-insn-count.
+//! - [`bench()`] (`cargo xtask fw-bench`): instructions per frame with ../shared/tools/qemu-insn-count.
 use crate::util::{self, root, run_in, Result};
 use std::path::{Path, PathBuf};
 use std::process::Command;

@@ -83,6 +83,22 @@ fn test_all() -> util::Result {
     let fmu = fmu::package()?;
     std::env::set_var("TSD_TEST_FMU", &fmu);
     util::cargo(&["test", "--workspace", "--release"])?;
+    // That ran the doc-tests too. The API docs must build without a warning (broken intra-doc
+    // links), and the in-process example must run.
+    util::run(
+        std::process::Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
+            .args(["doc", "--no-deps", "--workspace"])
+            .env("RUSTDOCFLAGS", "-D warnings"),
+    )?;
+    util::cargo(&[
+        "run",
+        "--release",
+        "--quiet",
+        "-p",
+        "host-harness",
+        "--example",
+        "one_crossing",
+    ])?;
     fmu::importer_tests()?;
     firmware::target_checks()?;
     firmware::qemu()?;
