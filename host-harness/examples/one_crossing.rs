@@ -63,5 +63,8 @@ fn peak_on_bridge(trace: &Trace, indicator: Indicator, delay: usize) -> (f64, f6
         .zip(&s.value)
         .filter(|(x, _)| (0.0..=trace.params.span).contains(*x))
         .map(|(&x, &v)| (x, v.abs()))
-        .fold((f64::NAN, -1.0), |best, p| if p.1 > best.1 { p } else { best })
+        .fold(
+            (f64::NAN, -1.0),
+            |best, p| if p.1 > best.1 { p } else { best },
+        )
 }
