@@ -10,6 +10,8 @@
 //! - [`detectability`]: failed-diagnosis probabilities and the minimum detectable damage
 //!   over damage, noise, speed, crack position and temperature (spread of Young's modulus).
 //! - [`paper`]: the paper's sections 3–5, report, figures, Table 2, damage location.
+//! - [`sensitivity`]: how firm Table 2 is: its spread over study seeds and its sensitivity to
+//!   the healthy reference, the RMS window and the filter phase.
 //! - [`simulate`], [`cli`], [`plot`], [`stats`]: one-crossing CSV, command line, figures,
 //!   statistics.
 #![deny(unsafe_op_in_unsafe_fn)]
@@ -22,5 +24,6 @@ pub mod fmi2;
 pub mod paper;
 pub mod plot;
 pub mod processing;
+pub mod sensitivity;
 pub mod simulate;
 pub mod stats;
