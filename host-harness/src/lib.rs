@@ -10,6 +10,8 @@
 //! - [`detectability`]: failed-diagnosis probabilities and the minimum detectable damage
 //!   over damage, noise, speed, crack position and temperature (spread of Young's modulus).
 //! - [`paper`]: the paper's sections 3–5, report, figures, Table 2, damage location.
+//! - [`road_figures`]: the road as the paper shows it (Fig. 2 profile and PSD, Fig. 9 carpet
+//!   and coherence), Table 1 and the table of modelling choices the paper leaves open.
 //! - [`sensitivity`]: how firm Table 2 is: its spread over study seeds and its sensitivity to
 //!   the healthy reference, the RMS window and the filter phase.
 //! - [`simulate`], [`cli`], [`plot`], [`stats`]: one-crossing CSV, command line, figures,
@@ -24,6 +26,7 @@ pub mod fmi2;
 pub mod paper;
 pub mod plot;
 pub mod processing;
+pub mod road_figures;
 pub mod sensitivity;
 pub mod simulate;
 pub mod stats;

@@ -40,8 +40,11 @@ pub struct Panel {
     pub series: Vec<Series>,
     /// Dashed vertical reference lines at these x (SI), e.g. the supports and the crack.
     pub vlines: Vec<f64>,
-    /// Fixed x range (SI); the data's range when `None`.
+    /// Fixed x / y range (SI); the data's range when `None`. Data outside is clipped.
     pub x_range: Option<(f64, f64)>,
+    pub y_range: Option<(f64, f64)>,
+    /// Corner of the legend.
+    pub legend: Legend,
     /// Logarithmic x / y axis (ticks at decades). Points with a non-positive display value
     /// are not drawn (they stay in the CSV).
     pub x_log: bool,
@@ -65,6 +68,8 @@ impl Panel {
             series: Vec::new(),
             vlines: Vec::new(),
             x_range: None,
+            y_range: None,
+            legend: Legend::UpperRight,
             x_log: false,
             y_log: false,
             heat_map: None,
@@ -77,6 +82,26 @@ impl Panel {
         Panel {
             heat_map: Some(heat_map),
             ..Panel::new(title, x_label, y_label, 1.0)
+        }
+    }
+}
+
+/// Where a panel's legend goes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Legend {
+    UpperRight,
+    UpperLeft,
+    LowerLeft,
+    LowerRight,
+}
+
+impl Legend {
+    fn position(self) -> SeriesLabelPosition {
+        match self {
+            Legend::UpperRight => SeriesLabelPosition::UpperRight,
+            Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
+            Legend::LowerLeft => SeriesLabelPosition::LowerLeft,
+            Legend::LowerRight => SeriesLabelPosition::LowerRight,
         }
     }
 }
@@ -506,7 +531,13 @@ where
         .series
         .iter()
         .flat_map(|s| s.points.iter().filter_map(|p| display(p.1, ys_, yl)));
-    let (y0, y1) = bounds(ys);
+    let (y0, y1) = match panel.y_range {
+        Some((lo, hi)) => (
+            display(lo, ys_, yl).unwrap_or(0.0),
+            display(hi, ys_, yl).unwrap_or(1.0),
+        ),
+        None => bounds(ys),
+    };
     // Scatter panels (values per run) get room on the right for the legend.
     let x1 = match (
         panel.x_range,
@@ -566,7 +597,7 @@ where
             .background_style(WHITE.mix(0.85))
             .border_style(RGBColor(180, 180, 180))
             .label_font((FONT_FAMILY, 14))
-            .position(SeriesLabelPosition::UpperRight)
+            .position(panel.legend.position())
             .draw()?;
     }
     Ok(())
@@ -726,7 +757,7 @@ where
             .background_style(WHITE.mix(0.85))
             .border_style(RGBColor(180, 180, 180))
             .label_font((FONT_FAMILY, 14))
-            .position(SeriesLabelPosition::UpperRight)
+            .position(panel.legend.position())
             .draw()?;
     }
     // Colour bar: the scale on the right, with the NaN swatch under it.
@@ -737,7 +768,7 @@ where
         .margin_right(4)
         .margin_left(8)
         .y_label_area_size(0)
-        .right_y_label_area_size(96)
+        .right_y_label_area_size(58)
         .build_cartesian_2d(0.0..1.0, v0..v1)?;
     cb.configure_mesh()
         .disable_mesh()

@@ -105,6 +105,21 @@ pub fn planned_range(p: &Params) -> (f64, f64) {
     (x_cg0 - reach, x_cg1 + reach)
 }
 
+/// The ISO carpet a crossing with `p` drives on (before the tyre patch) and the x (m) of its
+/// sample 0: [`build`] generates exactly this carpet (`spec.generate(&[track])`, sample k at
+/// `x0 + k ROAD_DX`, periodic), so analyses of the road (PSD, coherence) can regenerate it.
+pub fn iso_carpet(p: &Params) -> (carpet::CarpetSpec, f64) {
+    let (x0, x1) = planned_range(p);
+    let spec = carpet::CarpetSpec {
+        gd_n0: p.road_class.gd_n0(),
+        tracks: p.carpet_tracks,
+        spacing: p.carpet_spacing,
+        seed: p.road_seed,
+        samples: carpet::samples_for_length(x1 - x0),
+    };
+    (spec, x0)
+}
+
 /// Everything a filtered ISO profile depends on (f64s by their bits): the carpet, where it
 /// starts, the tyre patch and the track.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -174,14 +189,7 @@ pub fn build_cached<R: Rng>(
         RoadKind::Smooth => Ok((Arc::new(Profile::Smooth), None)),
         RoadKind::Iso => {
             let track = choose(p.carpet_tracks, track_rng)?;
-            let (x0, x1) = planned_range(p);
-            let spec = carpet::CarpetSpec {
-                gd_n0: p.road_class.gd_n0(),
-                tracks: p.carpet_tracks,
-                spacing: p.carpet_spacing,
-                seed: p.road_seed,
-                samples: carpet::samples_for_length(x1 - x0),
-            };
+            let (spec, x0) = iso_carpet(p);
             let key = IsoKey {
                 spec: [
                     spec.gd_n0.to_bits(),
