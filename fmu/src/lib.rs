@@ -6,7 +6,7 @@
 //!   It knows nothing of FMI.
 //! - [`fmi`]: the FMI 2.0 layer: variable table, state machine and the `extern "C"` ABI. It is
 //!   the only module that says `extern "C"` or uses `unsafe`.
-#![deny(unsafe_op_in_unsafe_fn)]
+#![deny(unsafe_code, unsafe_op_in_unsafe_fn)]
 
 pub mod fmi;
 pub mod model;

@@ -11,6 +11,7 @@ use std::sync::Mutex;
 pub type Status = c_int;
 pub const OK: Status = 0;
 pub const WARNING: Status = 1;
+pub const DISCARD: Status = 2;
 pub const ERROR: Status = 3;
 pub const FATAL: Status = 4;
 pub const CO_SIMULATION: c_int = 1;
@@ -246,6 +247,23 @@ impl<'a> Instance<'a> {
     pub fn set_integer(&self, name: &str, v: i32) -> Status {
         let r = vr(name);
         unsafe { (self.api.set_integer)(self.c, &r, 1, &v) }
+    }
+    /// One vector fmi2SetReal.
+    pub fn set_reals(&self, names: &[&str], values: &[f64]) -> Status {
+        let vrs: Vec<Vr> = names.iter().map(|n| vr(n)).collect();
+        unsafe { (self.api.set_real)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+    }
+    /// One vector fmi2SetInteger.
+    pub fn set_integers(&self, names: &[&str], values: &[i32]) -> Status {
+        let vrs: Vec<Vr> = names.iter().map(|n| vr(n)).collect();
+        unsafe { (self.api.set_integer)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+    }
+    /// One vector fmi2SetString.
+    pub fn set_strings(&self, names: &[&str], values: &[&str]) -> Status {
+        let vrs: Vec<Vr> = names.iter().map(|n| vr(n)).collect();
+        let texts: Vec<CString> = values.iter().map(|v| CString::new(*v).unwrap()).collect();
+        let ptrs: Vec<*const c_char> = texts.iter().map(|t| t.as_ptr()).collect();
+        unsafe { (self.api.set_string)(self.c, vrs.as_ptr(), vrs.len(), ptrs.as_ptr()) }
     }
     pub fn set_string(&self, name: &str, v: &str) -> Status {
         let r = vr(name);

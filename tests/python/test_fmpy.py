@@ -173,6 +173,40 @@ def test_fmpy_get_set_and_serialize_state(fmu_path, unzipped):
     fmu.freeInstance()
 
 
+def test_declared_ranges_and_the_error_state_from_fmpy(fmu_path, unzipped):
+    """fmpy sees the validity ranges as min/max (an exclusive bound in the description); an
+    out-of-range fmi2SetReal fails and leaves the instance in the error state until reset."""
+    from fmpy.fmi1 import FMICallException
+
+    md = read_model_description(fmu_path)
+    by_name = {v.name: v for v in md.modelVariables}
+    for name, lo, hi, words in [("damage", "0", "1", "0 <= damage < 1"),
+                                ("span", "0", "10000", "0 < span <= 10000"),
+                                ("vehicle_speed", "0", "100", "0 < vehicle_speed <= 100"),
+                                ("seed", "0", "2147483647", "0 <= seed <= 2147483647"),
+                                ("snr", "0", "300", "snr = 0 (off) or 0 < snr <= 300")]:
+        v = by_name[name]
+        assert (v.min, v.max) == (lo, hi), name
+        assert words in v.description, v.description
+    assert by_name["x_front"].min is None and by_name["road"].min is None
+    fmu = _slave(unzipped, md, "ranges")
+    damage, span = by_name["damage"].valueReference, by_name["span"].valueReference
+    with pytest.raises(FMICallException):
+        fmu.setReal([damage, span], [0.5, 1.0e5])
+    assert fmu.getReal([damage]) == [0.0], "the vector set changed nothing"
+    with pytest.raises(FMICallException):
+        fmu.setupExperiment(startTime=0.0)  # refused in the error state
+    fmu.reset()
+    fmu.setReal([damage, span], [0.5, 30.0])
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=1e-3)
+    assert fmu.getReal([damage, span]) == [0.5, 30.0]
+    fmu.terminate()
+    fmu.freeInstance()
+
+
 def test_fmu_share_of_fmpy_wall_time(fmu_path):
     """One paper crossing (ISO road, 5 sensors, damage 0.3, seed 7, SNR 75) at 1 ms output
     interval: fmpy.simulate_fmu's wall time against the FMU's own time for the same calls

@@ -3,12 +3,23 @@
 //! Every entry point: rejects a NULL instance (fmi2Error, nothing to log to), checks the phase
 //! mask, turns pointer + length into slices after checking for NULL, runs the safe
 //! [`Instance`] method inside `catch_unwind` (a panic becomes fmi2Fatal and the `Fatal` phase),
-//! and logs an error as `"<function>: <reason>"` under `logStatusError`.
+//! logs a failure as `"<function>: <reason>"` under its status category and applies what the
+//! status does to the phase ([`super::state_machine::StateMachine::failed`]: fmi2Error moves
+//! into the error state).
+//!
+//! One of the two ABI modules allowed to use `unsafe` (with [`super::ffi`]). Every export that
+//! takes a pointer is an `unsafe extern "C" fn`: its safety contract is the FMI 2.0 one (a
+//! non-NULL `fmi2Component` is a live instance from fmi2Instantiate, used by one thread at a
+//! time; array arguments hold the given number of elements; strings are NUL-terminated).
+#![allow(unsafe_code)]
 
+use super::error::{FmiError, FmiResult};
 use super::ffi::*;
-use super::instance::{mask, Category, FmiError, FmiResult, Instance, Logger, Phase};
+use super::instance::{Instance, Snapshot};
+use super::logger::{Category, Logger};
 use super::model_description::guid;
 use super::state_bytes;
+use super::state_machine::mask;
 use super::uri::resource_dir_from_uri;
 use std::any::Any;
 use std::ffi::{c_char, c_int, CStr};
@@ -24,19 +35,27 @@ fn panic_message(payload: &(dyn Any + Send)) -> String {
     }
 }
 
-/// Runs `body` on the instance behind `c` with the phase check, panic guard and error log.
+/// The instance behind `c` (`None` for NULL).
+///
+/// # Safety
+/// `c` is NULL or a live instance from fmi2Instantiate, used by one thread at a time and not
+/// otherwise borrowed for `'a`.
+unsafe fn instance<'a>(c: Component) -> Option<&'a mut Instance> {
+    // SAFETY: the caller's contract.
+    unsafe { (c as *mut Instance).as_mut() }
+}
+
+/// Runs `body` on `inst` with the phase check, panic guard, log and phase transition; no
+/// instance (a NULL fmi2Component) is fmi2Error with nothing to log to.
 fn call(
-    c: Component,
+    inst: Option<&mut Instance>,
     function: &'static str,
     allowed: u32,
     body: impl FnOnce(&mut Instance) -> FmiResult,
 ) -> Status {
-    if c.is_null() {
+    let Some(inst) = inst else {
         return Status::Error;
-    }
-    // SAFETY: a non-NULL fmi2Component is the pointer fmi2Instantiate returned (FMI 2.0
-    // contract), used by one thread at a time, not yet freed.
-    let inst = unsafe { &mut *(c as *mut Instance) };
+    };
     let outcome = catch_unwind(AssertUnwindSafe(|| {
         if inst.logger.is_on(Category::All) {
             inst.logger.log(Status::Ok, Category::All, function);
@@ -47,28 +66,19 @@ fn call(
     match outcome {
         Ok(Ok(())) => Status::Ok,
         Ok(Err(e)) => {
-            let category = match e.status {
-                Status::Warning => Category::StatusWarning,
-                Status::Fatal => Category::StatusFatal,
-                _ => Category::StatusError,
-            };
-            if e.status == Status::Fatal {
-                inst.phase = Phase::Fatal;
-            }
-            inst.logger
-                .log(e.status, category, &format!("{function}: {}", e.message));
+            let message = format!("{function}: {}", e.message);
+            inst.state.failed(e.status, &message);
+            inst.logger.log(e.status, Category::of(e.status), &message);
             e.status
         }
         Err(payload) => {
-            inst.phase = Phase::Fatal;
-            inst.logger.log(
-                Status::Fatal,
-                Category::StatusFatal,
-                &format!(
-                    "{function}: internal error (panic: {}); the instance can only be freed",
-                    panic_message(payload.as_ref())
-                ),
+            let message = format!(
+                "{function}: internal error (panic: {}); the instance can only be freed",
+                panic_message(payload.as_ref())
             );
+            inst.state.failed(Status::Fatal, &message);
+            inst.logger
+                .log(Status::Fatal, Category::StatusFatal, &message);
             Status::Fatal
         }
     }
@@ -125,6 +135,19 @@ unsafe fn out<'a, T>(p: *mut T, what: &str) -> FmiResult<&'a mut T> {
     }
 }
 
+/// A status query this FMU cannot answer: fmi2Discard for a valid `fmi2StatusKind` (the
+/// standard's answer when "the slave is not able to return the required status
+/// information"), fmi2Error for a value outside the enumeration.
+fn no_status(kind: c_int, reason: &str) -> FmiResult {
+    if (FMI2_DO_STEP_STATUS..=FMI2_TERMINATED).contains(&kind) {
+        Err(FmiError::discard(format!("status kind {kind}: {reason}")))
+    } else {
+        Err(FmiError::error(format!(
+            "status kind {kind} is not an fmi2StatusKind (0..={FMI2_TERMINATED})"
+        )))
+    }
+}
+
 fn not_provided(reason: &str) -> FmiResult {
     Err(FmiError::error(format!(
         "not provided by this FMU ({reason})"
@@ -138,11 +161,7 @@ fn not_provided(reason: &str) -> FmiResult {
 ///
 /// # Safety
 /// A non-NULL `slot` must be writable. `*slot` is only compared, never dereferenced.
-unsafe fn put_state(
-    inst: &mut Instance,
-    slot: *mut FmuState,
-    snapshot: super::instance::Snapshot,
-) -> FmiResult {
+unsafe fn put_state(inst: &mut Instance, slot: *mut FmuState, snapshot: Snapshot) -> FmiResult {
     // SAFETY: the caller's contract.
     let slot = unsafe { out(slot, "FMUstate")? };
     if slot.is_null() {
@@ -174,18 +193,25 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     n_categories: usize,
     categories: *const FmiString,
 ) -> Status {
-    call(c, "fmi2SetDebugLogging", mask::SET_DEBUG_LOGGING, |inst| {
-        // SAFETY: FMI contract.
-        let cats = unsafe { slice(categories, n_categories, "categories")? };
-        let mut names = Vec::with_capacity(cats.len());
-        for (i, p) in cats.iter().enumerate() {
+    // SAFETY: FMI 2.0 contract for `c`.
+    let inst = unsafe { instance(c) };
+    call(
+        inst,
+        "fmi2SetDebugLogging",
+        mask::SET_DEBUG_LOGGING,
+        |inst| {
             // SAFETY: FMI contract.
-            names.push(unsafe { text(*p, &format!("categories[{i}]"))? });
-        }
-        inst.logger
-            .set_debug_logging(logging_on != FMI2_FALSE, &names)
-            .map_err(FmiError::error)
-    })
+            let cats = unsafe { slice(categories, n_categories, "categories")? };
+            let mut names = Vec::with_capacity(cats.len());
+            for (i, p) in cats.iter().enumerate() {
+                // SAFETY: FMI contract.
+                names.push(unsafe { text(*p, &format!("categories[{i}]"))? });
+            }
+            inst.logger
+                .set_debug_logging(logging_on != FMI2_FALSE, &names)
+                .map_err(FmiError::error)
+        },
+    )
 }
 
 /// # Safety
@@ -295,8 +321,10 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: Component) {
     let _ = catch_unwind(AssertUnwindSafe(move || drop(inst)));
 }
 
+/// # Safety
+/// FMI 2.0 contract: `c` is NULL or a live instance.
 #[no_mangle]
-pub extern "C" fn fmi2SetupExperiment(
+pub unsafe extern "C" fn fmi2SetupExperiment(
     c: Component,
     tolerance_defined: Boolean,
     tolerance: Real,
@@ -304,43 +332,66 @@ pub extern "C" fn fmi2SetupExperiment(
     stop_time_defined: Boolean,
     stop_time: Real,
 ) -> Status {
-    call(c, "fmi2SetupExperiment", mask::SETUP_EXPERIMENT, |inst| {
-        inst.setup_experiment(
-            (tolerance_defined != FMI2_FALSE).then_some(tolerance),
-            start_time,
-            (stop_time_defined != FMI2_FALSE).then_some(stop_time),
-        )
-    })
+    // SAFETY: FMI 2.0 contract for `c`.
+    let inst = unsafe { instance(c) };
+    call(
+        inst,
+        "fmi2SetupExperiment",
+        mask::SETUP_EXPERIMENT,
+        |inst| {
+            inst.setup_experiment(
+                (tolerance_defined != FMI2_FALSE).then_some(tolerance),
+                start_time,
+                (stop_time_defined != FMI2_FALSE).then_some(stop_time),
+            )
+        },
+    )
 }
 
+/// # Safety
+/// FMI 2.0 contract: `c` is NULL or a live instance.
 #[no_mangle]
-pub extern "C" fn fmi2EnterInitializationMode(c: Component) -> Status {
+pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Component) -> Status {
+    // SAFETY: FMI 2.0 contract for `c`.
+    let inst = unsafe { instance(c) };
     call(
-        c,
+        inst,
         "fmi2EnterInitializationMode",
         mask::ENTER_INITIALIZATION_MODE,
         |inst| inst.enter_initialization_mode(),
     )
 }
 
+/// # Safety
+/// FMI 2.0 contract: `c` is NULL or a live instance.
 #[no_mangle]
-pub extern "C" fn fmi2ExitInitializationMode(c: Component) -> Status {
+pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Component) -> Status {
+    // SAFETY: FMI 2.0 contract for `c`.
+    let inst = unsafe { instance(c) };
     call(
-        c,
+        inst,
         "fmi2ExitInitializationMode",
         mask::EXIT_INITIALIZATION_MODE,
         |inst| inst.exit_initialization_mode(),
     )
 }
 
+/// # Safety
+/// FMI 2.0 contract: `c` is NULL or a live instance.
 #[no_mangle]
-pub extern "C" fn fmi2Terminate(c: Component) -> Status {
-    call(c, "fmi2Terminate", mask::TERMINATE, |inst| inst.terminate())
+pub unsafe extern "C" fn fmi2Terminate(c: Component) -> Status {
+    // SAFETY: FMI 2.0 contract for `c`.
+    let inst = unsafe { instance(c) };
+    call(inst, "fmi2Terminate", mask::TERMINATE, |inst| inst.terminate())
 }
 
+/// # Safety
+/// FMI 2.0 contract: `c` is NULL or a live instance.
 #[no_mangle]
-pub extern "C" fn fmi2Reset(c: Component) -> Status {
-    call(c, "fmi2Reset", mask::RESET, |inst| {
+pub unsafe extern "C" fn fmi2Reset(c: Component) -> Status {
+    // SAFETY: FMI 2.0 contract for `c`.
+    let inst = unsafe { instance(c) };
+    call(inst, "fmi2Reset", mask::RESET, |inst| {
         inst.reset()?;
         inst.logger.log(
             Status::Ok,
@@ -360,7 +411,9 @@ pub unsafe extern "C" fn fmi2GetReal(
     nvr: usize,
     value: *mut Real,
 ) -> Status {
-    call(c, "fmi2GetReal", mask::GET, |inst| {
+    // SAFETY: FMI 2.0 contract for `c`.
+    let inst = unsafe { instance(c) };
+    call(inst, "fmi2GetReal", mask::GET, |inst| {
         // SAFETY: FMI contract.
         let (vr, value) = unsafe { (slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?) };
         inst.get_real(vr, value)
@@ -376,7 +429,9 @@ pub unsafe extern "C" fn fmi2GetInteger(
     nvr: usize,
     value: *mut Integer,
 ) -> Status {
-    call(c, "fmi2GetInteger", mask::GET, |inst| {
+    // SAFETY: FMI 2.0 contract for `c`.
+    let inst = unsafe { instance(c) };
+    call(inst, "fmi2GetInteger", mask::GET, |inst| {
         // SAFETY: FMI contract.
         let (vr, value) = unsafe { (slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?) };
         inst.get_integer(vr, value)
@@ -392,7 +447,9 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     nvr: usize,
     value: *mut Boolean,
 ) -> Status {
-    call(c, "fmi2GetBoolean", mask::GET, |inst| {
+    // SAFETY: FMI 2.0 contract for `c`.
+    let inst = unsafe { instance(c) };
+    call(inst, "fmi2GetBoolean", mask::GET, |inst| {
         // SAFETY: FMI contract.
         let (vr, _) = unsafe { (slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?) };
         inst.no_booleans(vr, "fmi2GetBoolean")
@@ -409,7 +466,9 @@ pub unsafe extern "C" fn fmi2GetString(
     nvr: usize,
     value: *mut FmiString,
 ) -> Status {
-    call(c, "fmi2GetString", mask::GET, |inst| {
+    // SAFETY: FMI 2.0 contract for `c`.
+    let inst = unsafe { instance(c) };
+    call(inst, "fmi2GetString", mask::GET, |inst| {
         // SAFETY: FMI contract.
         let (vr, value) = unsafe { (slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?) };
         inst.get_string(vr)?;
@@ -429,7 +488,9 @@ pub unsafe extern "C" fn fmi2SetReal(
     nvr: usize,
     value: *const Real,
 ) -> Status {
-    call(c, "fmi2SetReal", mask::SET, |inst| {
+    // SAFETY: FMI 2.0 contract for `c`.
+    let inst = unsafe { instance(c) };
+    call(inst, "fmi2SetReal", mask::SET, |inst| {
         // SAFETY: FMI contract.
         let (vr, value) = unsafe { (slice(vr, nvr, "vr")?, slice(value, nvr, "value")?) };
         inst.set_real(vr, value)
@@ -445,7 +506,9 @@ pub unsafe extern "C" fn fmi2SetInteger(
     nvr: usize,
     value: *const Integer,
 ) -> Status {
-    call(c, "fmi2SetInteger", mask::SET, |inst| {
+    // SAFETY: FMI 2.0 contract for `c`.
+    let inst = unsafe { instance(c) };
+    call(inst, "fmi2SetInteger", mask::SET, |inst| {
         // SAFETY: FMI contract.
         let (vr, value) = unsafe { (slice(vr, nvr, "vr")?, slice(value, nvr, "value")?) };
         inst.set_integer(vr, value)
@@ -461,7 +524,9 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     nvr: usize,
     value: *const Boolean,
 ) -> Status {
-    call(c, "fmi2SetBoolean", mask::SET, |inst| {
+    // SAFETY: FMI 2.0 contract for `c`.
+    let inst = unsafe { instance(c) };
+    call(inst, "fmi2SetBoolean", mask::SET, |inst| {
         // SAFETY: FMI contract.
         let (vr, _) = unsafe { (slice(vr, nvr, "vr")?, slice(value, nvr, "value")?) };
         inst.no_booleans(vr, "fmi2SetBoolean")
@@ -477,7 +542,9 @@ pub unsafe extern "C" fn fmi2SetString(
     nvr: usize,
     value: *const FmiString,
 ) -> Status {
-    call(c, "fmi2SetString", mask::SET, |inst| {
+    // SAFETY: FMI 2.0 contract for `c`.
+    let inst = unsafe { instance(c) };
+    call(inst, "fmi2SetString", mask::SET, |inst| {
         // SAFETY: FMI contract.
         let (vr, value) = unsafe { (slice(vr, nvr, "vr")?, slice(value, nvr, "value")?) };
         let mut texts = Vec::with_capacity(nvr);
@@ -493,7 +560,9 @@ pub unsafe extern "C" fn fmi2SetString(
 /// FMI 2.0 contract for every pointer argument.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: Component, state: *mut FmuState) -> Status {
-    call(c, "fmi2GetFMUstate", mask::GET_FMU_STATE, |inst| {
+    // SAFETY: FMI 2.0 contract for `c`.
+    let inst = unsafe { instance(c) };
+    call(inst, "fmi2GetFMUstate", mask::GET_FMU_STATE, |inst| {
         let snapshot = inst.snapshot();
         // SAFETY: FMI contract.
         unsafe { put_state(inst, state, snapshot) }
@@ -504,7 +573,9 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: Component, state: *mut FmuState) -> 
 /// FMI 2.0 contract for every pointer argument.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: Component, state: FmuState) -> Status {
-    call(c, "fmi2SetFMUstate", mask::SET_FMU_STATE, |inst| {
+    // SAFETY: FMI 2.0 contract for `c`.
+    let inst = unsafe { instance(c) };
+    call(inst, "fmi2SetFMUstate", mask::SET_FMU_STATE, |inst| {
         let snapshot = inst.fmu_states.get(state, "FMUstate")?.clone();
         inst.restore(snapshot);
         inst.logger.log(
@@ -520,7 +591,9 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: Component, state: FmuState) -> Statu
 /// FMI 2.0 contract for every pointer argument.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: Component, state: *mut FmuState) -> Status {
-    call(c, "fmi2FreeFMUstate", mask::FREE_FMU_STATE, |inst| {
+    // SAFETY: FMI 2.0 contract for `c`.
+    let inst = unsafe { instance(c) };
+    call(inst, "fmi2FreeFMUstate", mask::FREE_FMU_STATE, |inst| {
         // SAFETY: FMI contract.
         let slot = unsafe { out(state, "FMUstate")? };
         if slot.is_null() {
@@ -540,13 +613,20 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     state: FmuState,
     size: *mut usize,
 ) -> Status {
-    call(c, "fmi2SerializedFMUstateSize", mask::SERIALIZE, |inst| {
-        let snapshot = inst.fmu_states.get(state, "FMUstate")?;
-        // SAFETY: FMI contract.
-        let size = unsafe { out(size, "size")? };
-        *size = state_bytes::encode(snapshot).len();
-        Ok(())
-    })
+    // SAFETY: FMI 2.0 contract for `c`.
+    let inst = unsafe { instance(c) };
+    call(
+        inst,
+        "fmi2SerializedFMUstateSize",
+        mask::SERIALIZE,
+        |inst| {
+            let snapshot = inst.fmu_states.get(state, "FMUstate")?;
+            // SAFETY: FMI contract.
+            let size = unsafe { out(size, "size")? };
+            *size = state_bytes::encode(snapshot).len();
+            Ok(())
+        },
+    )
 }
 
 /// # Safety
@@ -558,7 +638,9 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     serialized: *mut Byte,
     size: usize,
 ) -> Status {
-    call(c, "fmi2SerializeFMUstate", mask::SERIALIZE, |inst| {
+    // SAFETY: FMI 2.0 contract for `c`.
+    let inst = unsafe { instance(c) };
+    call(inst, "fmi2SerializeFMUstate", mask::SERIALIZE, |inst| {
         let bytes = state_bytes::encode(inst.fmu_states.get(state, "FMUstate")?);
         if size != bytes.len() {
             return Err(FmiError::error(format!(
@@ -582,7 +664,9 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: usize,
     state: *mut FmuState,
 ) -> Status {
-    call(c, "fmi2DeSerializeFMUstate", mask::SERIALIZE, |inst| {
+    // SAFETY: FMI 2.0 contract for `c`.
+    let inst = unsafe { instance(c) };
+    call(inst, "fmi2DeSerializeFMUstate", mask::SERIALIZE, |inst| {
         // SAFETY: FMI contract.
         let bytes = unsafe { slice(serialized as *const u8, size, "serializedState")? };
         let snapshot =
@@ -605,10 +689,12 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     _dv_known: *const Real,
     _dv_unknown: *mut Real,
 ) -> Status {
+    // SAFETY: FMI 2.0 contract for `c`.
+    let inst = unsafe { instance(c) };
     call(
-        c,
+        inst,
         "fmi2GetDirectionalDerivative",
-        mask::ANY_BUT_FATAL,
+        mask::GET_DIRECTIONAL_DERIVATIVE,
         |_| not_provided("providesDirectionalDerivative = false"),
     )
 }
@@ -625,10 +711,12 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     _order: *const Integer,
     _value: *const Real,
 ) -> Status {
+    // SAFETY: FMI 2.0 contract for `c`.
+    let inst = unsafe { instance(c) };
     call(
-        c,
+        inst,
         "fmi2SetRealInputDerivatives",
-        mask::ANY_BUT_FATAL,
+        mask::SET_REAL_INPUT_DERIVATIVES,
         |_| not_provided("canInterpolateInputs = false: inputs are held over a step"),
     )
 }
@@ -643,22 +731,28 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     _order: *const Integer,
     _value: *mut Real,
 ) -> Status {
+    // SAFETY: FMI 2.0 contract for `c`.
+    let inst = unsafe { instance(c) };
     call(
-        c,
+        inst,
         "fmi2GetRealOutputDerivatives",
-        mask::ANY_BUT_FATAL,
+        mask::GET_REAL_OUTPUT_DERIVATIVES,
         |_| not_provided("maxOutputDerivativeOrder = 0"),
     )
 }
 
+/// # Safety
+/// FMI 2.0 contract: `c` is NULL or a live instance.
 #[no_mangle]
-pub extern "C" fn fmi2DoStep(
+pub unsafe extern "C" fn fmi2DoStep(
     c: Component,
     current_communication_point: Real,
     communication_step_size: Real,
     _no_set_fmu_state_prior_to_current_point: Boolean,
 ) -> Status {
-    call(c, "fmi2DoStep", mask::DO_STEP, |inst| {
+    // SAFETY: FMI 2.0 contract for `c`.
+    let inst = unsafe { instance(c) };
+    call(inst, "fmi2DoStep", mask::DO_STEP, |inst| {
         if inst.logger.is_on(Category::All) {
             inst.logger.log(
                 Status::Ok,
@@ -673,19 +767,28 @@ pub extern "C" fn fmi2DoStep(
     })
 }
 
+/// # Safety
+/// FMI 2.0 contract: `c` is NULL or a live instance.
 #[no_mangle]
-pub extern "C" fn fmi2CancelStep(c: Component) -> Status {
-    call(c, "fmi2CancelStep", mask::ANY_BUT_FATAL, |_| {
+pub unsafe extern "C" fn fmi2CancelStep(c: Component) -> Status {
+    // SAFETY: FMI 2.0 contract for `c`.
+    let inst = unsafe { instance(c) };
+    call(inst, "fmi2CancelStep", mask::CANCEL_STEP, |_| {
         not_provided("canRunAsynchronuously = false: fmi2DoStep never returns fmi2Pending")
     })
 }
 
 /// # Safety
-/// Pointers are not used.
+/// FMI 2.0 contract: `c` is NULL or a live instance; `value` is not used.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetStatus(c: Component, _kind: c_int, _value: *mut c_int) -> Status {
-    call(c, "fmi2GetStatus", mask::GET_STATUS, |_| {
-        not_provided("fmi2DoStep never returns fmi2Pending, there is no asynchronous status")
+pub unsafe extern "C" fn fmi2GetStatus(c: Component, kind: c_int, _value: *mut c_int) -> Status {
+    // SAFETY: FMI 2.0 contract for `c`.
+    let inst = unsafe { instance(c) };
+    call(inst, "fmi2GetStatus", mask::GET_STATUS, |_| {
+        no_status(
+            kind,
+            "fmi2DoStep never returns fmi2Pending, there is no asynchronous status",
+        )
     })
 }
 
@@ -693,12 +796,16 @@ pub unsafe extern "C" fn fmi2GetStatus(c: Component, _kind: c_int, _value: *mut 
 /// FMI 2.0 contract for every pointer argument.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetRealStatus(c: Component, kind: c_int, value: *mut Real) -> Status {
-    call(c, "fmi2GetRealStatus", mask::GET_STATUS, |inst| {
+    // SAFETY: FMI 2.0 contract for `c`.
+    let inst = unsafe { instance(c) };
+    call(inst, "fmi2GetRealStatus", mask::GET_STATUS, |inst| {
         if kind != FMI2_LAST_SUCCESSFUL_TIME {
-            return Err(FmiError::error(format!(
-                "status kind {kind}: only fmi2LastSuccessfulTime ({FMI2_LAST_SUCCESSFUL_TIME}) \
-                 has a Real value"
-            )));
+            return no_status(
+                kind,
+                &format!(
+                    "only fmi2LastSuccessfulTime ({FMI2_LAST_SUCCESSFUL_TIME}) has a Real value"
+                ),
+            );
         }
         // SAFETY: FMI contract.
         *unsafe { out(value, "value")? } = inst.time;
@@ -714,10 +821,10 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(
     kind: c_int,
     _value: *mut Integer,
 ) -> Status {
-    call(c, "fmi2GetIntegerStatus", mask::GET_STATUS, |_| {
-        Err(FmiError::error(format!(
-            "status kind {kind}: FMI 2.0 defines no Integer status"
-        )))
+    // SAFETY: FMI 2.0 contract for `c`.
+    let inst = unsafe { instance(c) };
+    call(inst, "fmi2GetIntegerStatus", mask::GET_STATUS, |_| {
+        no_status(kind, "FMI 2.0 defines no Integer status")
     })
 }
 
@@ -729,11 +836,14 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
     kind: c_int,
     value: *mut Boolean,
 ) -> Status {
-    call(c, "fmi2GetBooleanStatus", mask::GET_STATUS, |inst| {
+    // SAFETY: FMI 2.0 contract for `c`.
+    let inst = unsafe { instance(c) };
+    call(inst, "fmi2GetBooleanStatus", mask::GET_STATUS, |inst| {
         if kind != FMI2_TERMINATED {
-            return Err(FmiError::error(format!(
-                "status kind {kind}: only fmi2Terminated ({FMI2_TERMINATED}) has a Boolean value"
-            )));
+            return no_status(
+                kind,
+                &format!("only fmi2Terminated ({FMI2_TERMINATED}) has a Boolean value"),
+            );
         }
         // SAFETY: FMI contract.
         *unsafe { out(value, "value")? } = if inst.crossing_done() {
@@ -753,10 +863,13 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     kind: c_int,
     _value: *mut FmiString,
 ) -> Status {
-    call(c, "fmi2GetStringStatus", mask::GET_STATUS, |_| {
-        Err(FmiError::error(format!(
-            "status kind {kind}: there is no pending step, hence no fmi2PendingStatus text"
-        )))
+    // SAFETY: FMI 2.0 contract for `c`.
+    let inst = unsafe { instance(c) };
+    call(inst, "fmi2GetStringStatus", mask::GET_STATUS, |_| {
+        no_status(
+            kind,
+            "there is no pending step, hence no fmi2PendingStatus text",
+        )
     })
 }
 
@@ -801,36 +914,42 @@ pub const EXPORTED: [&str; 34] = [
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::fmi::state_machine::Phase;
 
     #[test]
     fn a_panic_inside_becomes_fatal_and_locks_the_instance() {
         let logger = Logger::new(None, std::ptr::null_mut(), "t", false);
         let inst = Box::into_raw(Box::new(Instance::new(logger, None))) as Component;
-        let status = call(inst, "fmi2Test", mask::ANY_BUT_FATAL, |_| panic!("boom"));
-        assert_eq!(status, Status::Fatal);
-        assert_eq!(
-            fmi2Reset(inst),
-            Status::Error,
-            "only FreeInstance after Fatal"
-        );
-        // SAFETY: inst came from fmi2Instantiate-like Box::into_raw above.
-        unsafe { fmi2FreeInstance(inst) };
-        assert_eq!(fmi2Reset(std::ptr::null_mut()), Status::Error);
+        // SAFETY: inst is the live instance boxed above; NULL is allowed.
+        unsafe {
+            let status = call(instance(inst), "fmi2Test", mask::ANY_BUT_FATAL, |_| panic!("boom"));
+            assert_eq!(status, Status::Fatal);
+            assert_eq!(
+                fmi2Reset(inst),
+                Status::Error,
+                "only FreeInstance after Fatal"
+            );
+            assert_eq!((*(inst as *const Instance)).phase(), Phase::Fatal);
+            fmi2FreeInstance(inst);
+            assert_eq!(fmi2Reset(std::ptr::null_mut()), Status::Error);
+        }
     }
 
-    /// As the Reference-FMUs: fmi2GetFMUstate is allowed wherever fmi2FreeInstance is, the
-    /// Error phase included (not Fatal), and such a state round-trips through the bytes.
+    /// As the standard's table: fmi2GetFMUstate is allowed in the error state (its values for
+    /// diagnostics), not after fmi2Fatal, and such a state round-trips through the bytes.
     #[test]
     fn fmu_states_can_be_taken_in_the_error_phase_but_not_after_fatal() {
         let logger = Logger::new(None, std::ptr::null_mut(), "t", false);
         let mut inst = Box::new(Instance::new(logger, None));
-        inst.phase = Phase::Error; // as after a step that failed inside the model
+        inst.state
+            .failed(Status::Error, "fmi2DoStep: failed inside the model");
         inst.time = 1.25;
         let c = Box::into_raw(inst) as Component;
         let phase = |c: Component| {
             // SAFETY: c is the live instance boxed above.
-            unsafe { &*(c as *const Instance) }.phase
+            unsafe { &*(c as *const Instance) }.phase()
         };
+        assert_eq!(phase(c), Phase::Error);
         let mut st: FmuState = std::ptr::null_mut();
         // SAFETY: c is a live instance, the out-pointers are valid.
         unsafe {
@@ -858,7 +977,9 @@ mod tests {
             assert_eq!((*(c as *const Instance)).fmu_states.len(), 1, "st is held");
 
             // After fmi2Fatal only fmi2FreeInstance; it also frees `st`.
-            (*(c as *mut Instance)).phase = Phase::Fatal;
+            (*(c as *mut Instance))
+                .state
+                .failed(Status::Fatal, "fmi2Test: panic");
             let mut none: FmuState = std::ptr::null_mut();
             assert_eq!(fmi2GetFMUstate(c, &mut none), Status::Error);
             assert!(none.is_null());

@@ -1,8 +1,11 @@
 //! The C types of the FMI 2.0 standard headers (`fmi2TypesPlatform.h`, `fmi2FunctionTypes.h`),
 //! written out once. Enumerations that arrive *from* the importer are plain `c_int` here, so a
-//! value outside the enumeration is an error message, not undefined behaviour.
+//! value outside the enumeration is an error message, not undefined behaviour. One of the two
+//! ABI modules allowed to use `unsafe` (with [`super::abi`]): it also makes the one call into
+//! the importer, [`call_logger`].
+#![allow(unsafe_code)]
 
-use std::ffi::{c_char, c_int, c_uint, c_void};
+use std::ffi::{c_char, c_int, c_uint, c_void, CStr};
 
 /// `fmi2Component`: the instance pointer handed out by `fmi2Instantiate`.
 pub type Component = *mut c_void;
@@ -71,3 +74,28 @@ pub struct CallbackFunctions {
 pub const TYPES_PLATFORM: &std::ffi::CStr = c"default";
 /// `fmi2GetVersion()`.
 pub const VERSION: &std::ffi::CStr = c"2.0";
+
+/// Calls the importer's logger with the format `"%s"` and `message` as its one argument (a
+/// message is never used as a format string).
+pub fn call_logger(
+    callback: CallbackLogger,
+    environment: ComponentEnvironment,
+    instance_name: &CStr,
+    status: Status,
+    category: &CStr,
+    message: &CStr,
+) {
+    // SAFETY: the importer gave this callback and environment in fmi2Instantiate for the
+    // lifetime of the instance (FMI 2.0 contract); every string passed is NUL-terminated and
+    // outlives the call, and "%s" consumes exactly the one string argument given.
+    unsafe {
+        callback(
+            environment,
+            instance_name.as_ptr(),
+            status as c_int,
+            category.as_ptr(),
+            c"%s".as_ptr(),
+            message.as_ptr(),
+        )
+    }
+}

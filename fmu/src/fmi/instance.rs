@@ -1,197 +1,22 @@
-//! One FMU instance: the FMI 2.0 Co-Simulation state machine, the variable accesses and the
-//! step logic, in safe Rust. [`super::abi`] turns C pointers into the slices used here.
+//! One FMU instance of the bridge model: the variable accesses and the step logic on
+//! [`crate::model::Simulation`], in safe Rust. The generic FMI parts are elsewhere: the phases
+//! and what a failed call does ([`super::state_machine`]), the logger ([`super::logger`]), the
+//! FMU-state handles ([`super::fmu_states`]); [`super::abi`] turns C pointers into the slices
+//! used here.
 //!
-//! State machine as in the Modelica Reference-FMUs: every function names the set of phases it is
-//! allowed in ([`mask`]); a call outside its mask is an error. A call rejected for its phase or
-//! its arguments has no effect beyond the values of a vector call written before the bad one,
-//! and leaves the phase as it was (as the Reference-FMUs do). A step that fails inside the model
-//! puts the instance into `Error` (then only getters, the FMU state functions, fmi2Reset and
-//! fmi2FreeInstance are allowed); fmi2Fatal (a caught panic) into `Fatal` (only
-//! fmi2FreeInstance).
+//! A vector fmi2Set* is atomic: every value is checked (type, phase, range) on a copy of the
+//! configuration, and only if all pass does the copy replace it.
 
-use super::ffi::{CallbackLogger, ComponentEnvironment, FmuState, Status};
-use super::model_description::LOG_CATEGORIES;
-use super::variables::{check_real, variable, Access, Config, Variable, VARIABLES};
+use super::error::{FmiError, FmiResult};
+use super::ffi::Status;
+use super::fmu_states::FmuStates;
+use super::logger::{c_string, Category, Logger};
+use super::state_machine::{Phase, StateMachine};
+use super::variables::{variable, Access, Config, Variable, VARIABLES};
 use crate::model::road::ProfileCache;
 use crate::model::{ModelError, Simulation};
-use std::collections::HashMap;
 use std::ffi::CString;
 use std::path::PathBuf;
-
-/// FMI 2.0 Co-Simulation phases, one bit each so a function's allowed phases are a mask.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[repr(u32)]
-pub enum Phase {
-    Instantiated = 1 << 0,
-    InitializationMode = 1 << 1,
-    StepComplete = 1 << 2,
-    StepFailed = 1 << 3,
-    StepCanceled = 1 << 4,
-    Terminated = 1 << 5,
-    Error = 1 << 6,
-    Fatal = 1 << 7,
-}
-
-impl Phase {
-    pub fn name(self) -> &'static str {
-        match self {
-            Phase::Instantiated => "Instantiated",
-            Phase::InitializationMode => "InitializationMode",
-            Phase::StepComplete => "StepComplete",
-            Phase::StepFailed => "StepFailed",
-            Phase::StepCanceled => "StepCanceled",
-            Phase::Terminated => "Terminated",
-            Phase::Error => "Error",
-            Phase::Fatal => "Fatal",
-        }
-    }
-    pub fn from_bits(bits: u32) -> Option<Phase> {
-        [
-            Phase::Instantiated,
-            Phase::InitializationMode,
-            Phase::StepComplete,
-            Phase::StepFailed,
-            Phase::StepCanceled,
-            Phase::Terminated,
-            Phase::Error,
-            Phase::Fatal,
-        ]
-        .into_iter()
-        .find(|p| *p as u32 == bits)
-    }
-}
-
-/// Allowed phases per function (FMI 2.0 standard, table of section 4.2.4).
-pub mod mask {
-    use super::Phase::*;
-    const fn m(p: super::Phase) -> u32 {
-        p as u32
-    }
-    pub const ANY_BUT_FATAL: u32 = m(Instantiated)
-        | m(InitializationMode)
-        | m(StepComplete)
-        | m(StepFailed)
-        | m(StepCanceled)
-        | m(Terminated)
-        | m(Error);
-    pub const SET_DEBUG_LOGGING: u32 = ANY_BUT_FATAL;
-    pub const SETUP_EXPERIMENT: u32 = m(Instantiated);
-    pub const ENTER_INITIALIZATION_MODE: u32 = m(Instantiated);
-    pub const EXIT_INITIALIZATION_MODE: u32 = m(InitializationMode);
-    pub const TERMINATE: u32 = m(StepComplete) | m(StepFailed);
-    pub const RESET: u32 = ANY_BUT_FATAL;
-    pub const GET: u32 = m(InitializationMode)
-        | m(StepComplete)
-        | m(StepFailed)
-        | m(StepCanceled)
-        | m(Terminated)
-        | m(Error);
-    pub const SET: u32 = m(Instantiated) | m(InitializationMode) | m(StepComplete);
-    /// As the Reference-FMUs: wherever fmi2FreeInstance is allowed, Error included.
-    pub const GET_FMU_STATE: u32 = ANY_BUT_FATAL;
-    pub const SET_FMU_STATE: u32 = ANY_BUT_FATAL;
-    pub const FREE_FMU_STATE: u32 = ANY_BUT_FATAL;
-    pub const SERIALIZE: u32 = ANY_BUT_FATAL;
-    pub const DO_STEP: u32 = m(StepComplete);
-    pub const GET_STATUS: u32 = m(StepComplete) | m(StepFailed) | m(StepCanceled) | m(Terminated);
-}
-
-/// Log categories (index into [`LOG_CATEGORIES`]).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Category {
-    Events = 0,
-    StatusWarning = 1,
-    StatusError = 2,
-    StatusFatal = 3,
-    All = 4,
-}
-
-/// The importer's logger and which categories are switched on.
-pub struct Logger {
-    callback: Option<CallbackLogger>,
-    environment: ComponentEnvironment,
-    instance_name: CString,
-    enabled: [bool; LOG_CATEGORIES.len()],
-}
-
-impl Logger {
-    pub fn new(
-        callback: Option<CallbackLogger>,
-        environment: ComponentEnvironment,
-        instance_name: &str,
-        logging_on: bool,
-    ) -> Logger {
-        let mut enabled = [logging_on; LOG_CATEGORIES.len()];
-        enabled[Category::StatusWarning as usize] = true;
-        enabled[Category::StatusError as usize] = true;
-        enabled[Category::StatusFatal as usize] = true;
-        Logger {
-            callback,
-            environment,
-            instance_name: c_string(instance_name),
-            enabled,
-        }
-    }
-
-    pub fn is_on(&self, category: Category) -> bool {
-        self.callback.is_some()
-            && (self.enabled[category as usize] || self.enabled[Category::All as usize])
-    }
-
-    /// Sends `message` with the fixed format `"%s"` (the message is never a format string).
-    pub fn log(&self, status: Status, category: Category, message: &str) {
-        if !self.is_on(category) {
-            return;
-        }
-        let Some(callback) = self.callback else {
-            return;
-        };
-        let message = c_string(message);
-        let category = c_string(LOG_CATEGORIES[category as usize].0);
-        // SAFETY: the importer gave this callback and environment in fmi2Instantiate for the
-        // lifetime of the instance; every string passed is NUL-terminated and outlives the call.
-        unsafe {
-            callback(
-                self.environment,
-                self.instance_name.as_ptr(),
-                status as std::ffi::c_int,
-                category.as_ptr(),
-                c"%s".as_ptr(),
-                message.as_ptr(),
-            )
-        }
-    }
-
-    /// fmi2SetDebugLogging: `categories` empty = all of them.
-    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), String> {
-        if categories.is_empty() {
-            self.enabled = [on; LOG_CATEGORIES.len()];
-            return Ok(());
-        }
-        for name in categories {
-            let i = LOG_CATEGORIES
-                .iter()
-                .position(|(n, _)| n == name)
-                .ok_or_else(|| {
-                    format!(
-                        "unknown log category \"{name}\" (allowed: {})",
-                        LOG_CATEGORIES
-                            .iter()
-                            .map(|(n, _)| *n)
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    )
-                })?;
-            self.enabled[i] = on;
-        }
-        Ok(())
-    }
-}
-
-/// A C string without interior NULs (they become U+FFFD).
-pub fn c_string(s: &str) -> CString {
-    CString::new(s.replace('\0', "\u{fffd}")).expect("NULs were replaced")
-}
 
 /// fmi2SetupExperiment values.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -223,94 +48,6 @@ pub struct Snapshot {
     pub simulation: Option<Simulation>,
 }
 
-/// The FMU states one instance has handed out (fmi2GetFMUstate, fmi2DeSerializeFMUstate),
-/// keyed by the address given to the importer.
-///
-/// An importer's `fmi2FMUstate` is only ever compared with these keys, never dereferenced, so
-/// a pointer that is NULL, forged, already freed or issued by another instance is an error,
-/// not undefined behaviour. Dropping the instance (fmi2FreeInstance) frees the states still
-/// held. (A freed address may be reused by a later state of the same instance; the stale
-/// pointer then names that live state, which is importer misuse but memory-safe.)
-#[derive(Default)]
-pub struct FmuStates {
-    by_address: HashMap<usize, Box<Snapshot>>,
-}
-
-impl FmuStates {
-    /// Stores `snapshot` in a new state and returns its handle.
-    pub fn insert(&mut self, snapshot: Snapshot) -> FmuState {
-        let boxed = Box::new(snapshot);
-        let handle = &*boxed as *const Snapshot as FmuState;
-        self.by_address.insert(handle as usize, boxed);
-        handle
-    }
-
-    fn unknown(handle: FmuState, what: &str) -> FmiError {
-        FmiError::error(format!(
-            "{what} = {handle:p} is not an FMU state of this instance (never issued by it, \
-             already freed, or issued by another instance)"
-        ))
-    }
-
-    /// The snapshot behind `handle`, if this instance issued it and it is not freed.
-    pub fn get(&self, handle: FmuState, what: &str) -> FmiResult<&Snapshot> {
-        if handle.is_null() {
-            return Err(FmiError::error(format!("{what} is NULL")));
-        }
-        self.by_address
-            .get(&(handle as usize))
-            .map(|b| &**b)
-            .ok_or_else(|| Self::unknown(handle, what))
-    }
-
-    /// Overwrites the snapshot behind `handle` (fmi2GetFMUstate with a non-NULL `*FMUstate`).
-    pub fn replace(&mut self, handle: FmuState, what: &str, snapshot: Snapshot) -> FmiResult {
-        if handle.is_null() {
-            return Err(FmiError::error(format!("{what} is NULL")));
-        }
-        let slot = self
-            .by_address
-            .get_mut(&(handle as usize))
-            .ok_or_else(|| Self::unknown(handle, what))?;
-        **slot = snapshot;
-        Ok(())
-    }
-
-    /// Frees the state behind `handle`; a second free of the same handle is an error.
-    pub fn remove(&mut self, handle: FmuState, what: &str) -> FmiResult {
-        self.by_address
-            .remove(&(handle as usize))
-            .map(drop)
-            .ok_or_else(|| Self::unknown(handle, what))
-    }
-
-    /// Number of states not yet freed.
-    pub fn len(&self) -> usize {
-        self.by_address.len()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.by_address.is_empty()
-    }
-}
-
-/// An error for the importer: its status, and the message (the function name is prepended by
-/// the caller).
-#[derive(Debug)]
-pub struct FmiError {
-    pub status: Status,
-    pub message: String,
-}
-
-impl FmiError {
-    pub fn error(message: impl Into<String>) -> FmiError {
-        FmiError {
-            status: Status::Error,
-            message: message.into(),
-        }
-    }
-}
-
 impl From<crate::model::ParamError> for FmiError {
     fn from(e: crate::model::ParamError) -> Self {
         FmiError::error(e.to_string())
@@ -323,14 +60,13 @@ impl From<ModelError> for FmiError {
     }
 }
 
-pub type FmiResult<T = ()> = Result<T, FmiError>;
-
 /// One instance.
 pub struct Instance {
     pub logger: Logger,
     /// The unpacked `resources/` directory, if the importer gave a usable location.
     pub resources: Option<PathBuf>,
-    pub phase: Phase,
+    /// The phase (and, in the error state, its cause).
+    pub state: StateMachine,
     pub config: Config,
     pub experiment: Experiment,
     /// Communication time (the importer's clock), s.
@@ -345,7 +81,7 @@ pub struct Instance {
     pub string_buffer: Vec<CString>,
     /// The FMU states handed out and not yet freed (kept across fmi2Reset, freed with the
     /// instance).
-    pub fmu_states: FmuStates,
+    pub fmu_states: FmuStates<Snapshot>,
 }
 
 impl Instance {
@@ -353,7 +89,7 @@ impl Instance {
         Instance {
             logger,
             resources,
-            phase: Phase::Instantiated,
+            state: StateMachine::default(),
             config: Config::default(),
             experiment: Experiment::default(),
             time: 0.0,
@@ -364,16 +100,13 @@ impl Instance {
         }
     }
 
-    /// Fails unless the current phase is in `allowed`.
+    pub fn phase(&self) -> Phase {
+        self.state.phase()
+    }
+
+    /// Fails unless the current phase is in `allowed` (a mask of [`Phase`] bits).
     pub fn check_phase(&self, allowed: u32) -> FmiResult {
-        if self.phase as u32 & allowed != 0 {
-            Ok(())
-        } else {
-            Err(FmiError::error(format!(
-                "not allowed in phase {} (illegal call sequence)",
-                self.phase.name()
-            )))
-        }
+        self.state.check(allowed).map_err(FmiError::error)
     }
 
     pub fn setup_experiment(
@@ -416,7 +149,7 @@ impl Instance {
     }
 
     pub fn enter_initialization_mode(&mut self) -> FmiResult {
-        self.phase = Phase::InitializationMode;
+        self.state.enter(Phase::InitializationMode);
         Ok(())
     }
 
@@ -435,7 +168,7 @@ impl Instance {
 
     pub fn exit_initialization_mode(&mut self) -> FmiResult {
         self.simulation()?;
-        self.phase = Phase::StepComplete;
+        self.state.enter(Phase::StepComplete);
         self.logger.log(
             Status::Ok,
             Category::Events,
@@ -451,13 +184,13 @@ impl Instance {
     }
 
     pub fn terminate(&mut self) -> FmiResult {
-        self.phase = Phase::Terminated;
+        self.state.enter(Phase::Terminated);
         Ok(())
     }
 
     /// Back to the state right after fmi2Instantiate (logging settings are kept).
     pub fn reset(&mut self) -> FmiResult {
-        self.phase = Phase::Instantiated;
+        self.state.enter(Phase::Instantiated);
         self.config = Config::default();
         self.experiment = Experiment::default();
         self.time = 0.0;
@@ -567,14 +300,10 @@ impl Instance {
         }
     }
 
-    /// Common check before a parameter is written: only before initialization ends.
-    fn parameter_settable(&mut self, name: &str) -> FmiResult {
-        match self.phase {
-            Phase::Instantiated | Phase::InitializationMode => {
-                // A changed parameter invalidates a simulation built for initial unknowns.
-                self.simulation = None;
-                Ok(())
-            }
+    /// A fixed parameter can only be written before initialization ends.
+    fn parameter_settable(phase: Phase, name: &str) -> FmiResult {
+        match phase {
+            Phase::Instantiated | Phase::InitializationMode => Ok(()),
             _ => Err(FmiError::error(format!(
                 "{name} is a fixed parameter: it can only be set before \
                  fmi2ExitInitializationMode"
@@ -583,10 +312,9 @@ impl Instance {
     }
 
     /// Under logAll, one message per value an importer sets.
-    fn trace_set(&self, name: &str, value: &dyn std::fmt::Display) {
-        if self.logger.is_on(Category::All) {
-            self.logger
-                .log(Status::Ok, Category::All, &format!("set {name} = {value}"));
+    fn trace_set(logger: &Logger, name: &str, value: &dyn std::fmt::Display) {
+        if logger.is_on(Category::All) {
+            logger.log(Status::Ok, Category::All, &format!("set {name} = {value}"));
         }
     }
 
@@ -598,66 +326,100 @@ impl Instance {
         ))))
     }
 
-    /// A Real parameter: finite, and settable in this phase.
-    fn set_real_parameter(
+    /// The vector fmi2Set* all three share: `stage` checks one value and writes it into the
+    /// staged copy (`None`: not of `function`'s type); if every value passes, the copy becomes
+    /// the configuration, else nothing changes.
+    fn set_all<T: Copy>(
         &mut self,
-        var: &Variable,
-        set: fn(&mut Config, f64),
-        value: f64,
+        vrs: &[u32],
+        values: &[T],
+        function: &str,
+        mut stage: impl FnMut(&mut Staged, Phase, u32, &'static Variable, T) -> Option<FmiResult>,
     ) -> FmiResult {
-        let v = check_real(var, value)?;
-        self.parameter_settable(var.name)?;
-        set(&mut self.config, v);
-        Ok(())
-    }
-
-    /// The `vehicle_speed` input: checked, passed to a running simulation, kept for the next.
-    fn set_vehicle_speed(&mut self, name: &'static str, speed: f64) -> FmiResult {
-        crate::model::check_speed(name, speed)?;
-        if let Some(sim) = self.simulation.as_mut() {
+        let mut staged = Staged {
+            config: self.config.clone(),
+            parameters_changed: false,
+            speed: None,
+        };
+        let phase = self.phase();
+        let logger = &self.logger;
+        Self::each_variable(vrs, values.iter().copied(), function, |vr, var, value| {
+            let result = stage(&mut staged, phase, vr, var, value);
+            if result.as_ref().is_some_and(|r| r.is_ok()) {
+                Self::trace_set(logger, var.name, &Traced(var, &staged.config));
+            }
+            result
+        })?;
+        if staged.parameters_changed {
+            // A changed parameter invalidates a simulation built for initial unknowns.
+            self.simulation = None;
+        }
+        self.config = staged.config;
+        if let (Some(speed), Some(sim)) = (staged.speed, self.simulation.as_mut()) {
             sim.set_speed(speed)?;
         }
-        self.config.vehicle_speed = Some(speed);
         Ok(())
     }
 
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
-        Self::each_variable(vrs, values, "fmi2SetReal", |vr, var, &value| {
-            self.trace_set(var.name, &value);
-            match var.access {
-                Access::RealParam { set, .. } => Some(self.set_real_parameter(var, set, value)),
-                Access::SpeedInput => Some(self.set_vehicle_speed(var.name, value)),
+        self.set_all(
+            vrs,
+            values,
+            "fmi2SetReal",
+            |staged, phase, vr, var, value| match var.access {
+                Access::RealParam { set, .. } => Some((|| {
+                    let v = var.check(value)?;
+                    Self::parameter_settable(phase, var.name)?;
+                    set(&mut staged.config, v);
+                    staged.parameters_changed = true;
+                    Ok(())
+                })()),
+                Access::SpeedInput => Some((|| {
+                    let v = var.check(value)?;
+                    staged.config.vehicle_speed = Some(v);
+                    staged.speed = Some(v);
+                    Ok(())
+                })()),
                 Access::RealOutput(_) => Self::output_not_settable(vr, var),
                 _ => None,
-            }
-        })
+            },
+        )
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> FmiResult {
-        Self::each_variable(vrs, values, "fmi2SetInteger", |vr, var, &value| {
-            self.trace_set(var.name, &value);
-            match var.access {
-                Access::IntParam { set, .. } => Some(
-                    self.parameter_settable(var.name)
-                        .and_then(|()| Ok(set(&mut self.config, value)?)),
-                ),
+        self.set_all(
+            vrs,
+            values,
+            "fmi2SetInteger",
+            |staged, phase, vr, var, value| match var.access {
+                Access::IntParam { set, .. } => Some((|| {
+                    var.check(value as f64)?;
+                    Self::parameter_settable(phase, var.name)?;
+                    set(&mut staged.config, value)?;
+                    staged.parameters_changed = true;
+                    Ok(())
+                })()),
                 Access::IntOutput(_) => Self::output_not_settable(vr, var),
                 _ => None,
-            }
-        })
+            },
+        )
     }
 
     pub fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> FmiResult {
-        Self::each_variable(vrs, values, "fmi2SetString", |_, var, &value| {
-            self.trace_set(var.name, &format!("\"{value}\""));
-            match var.access {
-                Access::StringParam { set, .. } => Some(
-                    self.parameter_settable(var.name)
-                        .and_then(|()| Ok(set(&mut self.config, value)?)),
-                ),
+        self.set_all(
+            vrs,
+            values,
+            "fmi2SetString",
+            |staged, phase, _, var, value| match var.access {
+                Access::StringParam { set, .. } => Some((|| {
+                    Self::parameter_settable(phase, var.name)?;
+                    set(&mut staged.config, value)?;
+                    staged.parameters_changed = true;
+                    Ok(())
+                })()),
                 _ => None,
-            }
-        })
+            },
+        )
     }
 
     pub fn do_step(&mut self, current: f64, h: f64) -> FmiResult {
@@ -685,10 +447,7 @@ impl Instance {
         }
         let start = self.experiment.start_time;
         let sim = self.simulation()?;
-        if let Err(e) = sim.advance_to(target - start) {
-            self.phase = Phase::Error;
-            return Err(e.into());
-        }
+        sim.advance_to(target - start)?;
         self.time = target;
         Ok(())
     }
@@ -703,7 +462,7 @@ impl Instance {
 
     pub fn snapshot(&self) -> Snapshot {
         Snapshot {
-            phase: self.phase,
+            phase: self.state.phase(),
             config: self.config.clone(),
             experiment: self.experiment,
             time: self.time,
@@ -713,10 +472,33 @@ impl Instance {
 
     /// Makes `s` the current state (fmi2SetFMUstate passes a copy of a stored snapshot).
     pub fn restore(&mut self, s: Snapshot) {
-        self.phase = s.phase;
+        self.state.enter(s.phase);
         self.config = s.config;
         self.experiment = s.experiment;
         self.time = s.time;
         self.simulation = s.simulation;
+    }
+}
+
+/// A vector fmi2Set* in progress: the configuration with the values accepted so far.
+struct Staged {
+    config: Config,
+    parameters_changed: bool,
+    /// The `vehicle_speed` to hand to a running simulation.
+    speed: Option<f64>,
+}
+
+/// A variable's value in `config`, for the logAll trace.
+struct Traced<'a>(&'a Variable, &'a Config);
+
+impl std::fmt::Display for Traced<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.0.access {
+            Access::RealParam { get, .. } => write!(f, "{}", get(self.1)),
+            Access::SpeedInput => write!(f, "{}", self.1.vehicle_speed()),
+            Access::IntParam { get, .. } => write!(f, "{}", get(self.1)),
+            Access::StringParam { get, .. } => write!(f, "\"{}\"", get(self.1)),
+            _ => Ok(()),
+        }
     }
 }

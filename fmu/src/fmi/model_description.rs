@@ -6,7 +6,8 @@
 //! 16 bytes written as `{8-4-4-4-12}` hex. It is stable across builds and changes whenever any
 //! variable, unit, start value or flag changes.
 
-use super::variables::{Causality, VarType, Variable, UNITS, VARIABLES};
+use super::logger::LOG_CATEGORIES;
+use super::variables::{format_real, Causality, VarType, Variable, UNITS, VARIABLES};
 use crate::model::Params;
 use sha2::{Digest, Sha256};
 use std::fmt::Write;
@@ -14,27 +15,6 @@ use std::sync::OnceLock;
 
 /// `modelIdentifier` (= the shared library's base name inside the FMU).
 pub const MODEL_IDENTIFIER: &str = "TsdBridge";
-
-/// Log categories: (name, description). Index = [`super::instance::Category`] discriminant.
-pub const LOG_CATEGORIES: &[(&str, &str)] = &[
-    (
-        "logEvents",
-        "Lifecycle: instantiation, initialization, reset, termination, FMU states",
-    ),
-    ("logStatusWarning", "Calls that returned fmi2Warning"),
-    (
-        "logStatusError",
-        "Calls that returned fmi2Error, with the function and the reason",
-    ),
-    (
-        "logStatusFatal",
-        "Calls that returned fmi2Fatal (a caught panic)",
-    ),
-    (
-        "logAll",
-        "Everything, including a trace of every call, its step and every value set",
-    ),
-];
 
 /// Internal step of the default experiment, s (the paper's 1 kHz scanning rate).
 fn default_step() -> f64 {
@@ -60,7 +40,7 @@ fn scalar_variable(out: &mut String, vr: usize, v: &Variable) {
         "    <ScalarVariable name=\"{}\" valueReference=\"{vr}\" description=\"{}\" \
          causality=\"{causality}\" variability=\"{variability}\"",
         v.name,
-        escape(v.description)
+        escape(&v.full_description())
     );
     if let Some(i) = initial {
         let _ = write!(out, " initial=\"{i}\"");
@@ -72,6 +52,13 @@ fn scalar_variable(out: &mut String, vr: usize, v: &Variable) {
     }
     if let Some(u) = v.unit {
         let _ = write!(out, " unit=\"{u}\"");
+    }
+    if let Some(a) = &v.allowed {
+        for (attr, bound) in [("min", a.min()), ("max", a.max())] {
+            if let Some(b) = bound {
+                let _ = write!(out, " {attr}=\"{}\"", format_real(b));
+            }
+        }
     }
     out.push_str("/>\n    </ScalarVariable>\n");
 }
@@ -261,7 +248,7 @@ pub fn index_html() -> String {
             v.var_type().name(),
             escape(&v.start().unwrap_or_default()),
             v.unit.unwrap_or(""),
-            escape(v.description)
+            escape(&v.full_description())
         );
     }
     out.push_str("</table>\n<h2>Log categories</h2>\n<ul>\n");

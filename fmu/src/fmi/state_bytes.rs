@@ -14,8 +14,9 @@
 //! state can only be read by the FMU with the same GUID. Every malformed input is an error
 //! naming the offset and what is wrong; nothing is trusted (lengths are checked before use).
 
-use super::instance::{Experiment, Phase, Snapshot};
+use super::instance::{Experiment, Snapshot};
 use super::model_description::guid;
+use super::state_machine::Phase;
 use super::variables::{check_real, Access, Causality, Config, VARIABLES};
 use crate::model::Simulation;
 use sha2::{Digest, Sha256};

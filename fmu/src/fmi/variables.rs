@@ -17,9 +17,15 @@
 //! - Noise: `snr` (Real, dB, eq. 13) and `noise_std` (Real, m); 0 switches each off, at most one
 //!   of them may be non-zero (the CLI's `--snr` / `--noise-std`).
 //! - Seeds (`seed`, `road_seed`) are Integers in [0, 2^31 - 1].
+//!
+//! Ranges: every range `Params::validate` enforces comes from [`crate::model::ranges`]; a
+//! variable's [`Allowed`] is declared as `min`/`max` in `modelDescription.xml` (an exclusive
+//! bound is written out in the description) and checked by `fmi2Set*`, where the value alone
+//! decides. Cross-field conditions stay at `fmi2ExitInitializationMode`.
 
 use crate::model::{
-    Integrator, Noise, Outputs, ParamError, Params, RoadClass, RoadKind, SensorLayout,
+    ranges, Integrator, Noise, Outputs, ParamError, Params, Range, RoadClass, RoadKind,
+    SensorLayout,
 };
 use std::path::Path;
 
@@ -172,20 +178,72 @@ fn finite(name: &'static str, v: f64) -> Result<f64, ParamError> {
     }
 }
 
-fn non_negative(name: &'static str, v: i32) -> Result<usize, ParamError> {
-    usize::try_from(v).map_err(|_| ParamError {
-        name,
+/// An Integer parameter as a count or seed, inside `range` (whose lower bound is >= 0).
+fn count(range: Range, v: i32) -> Result<u64, ParamError> {
+    range.check(v as f64)?;
+    u64::try_from(v).map_err(|_| ParamError {
+        name: range.name,
         value: v.to_string(),
-        allowed: "must be a non-negative integer".into(),
+        allowed: range.allowed(),
     })
 }
 
-fn seed(name: &'static str, v: i32) -> Result<u64, ParamError> {
-    u64::try_from(v).map_err(|_| ParamError {
-        name,
-        value: v.to_string(),
-        allowed: "must be in [0, 2147483647]".into(),
-    })
+/// `track`: -1 draws the track, 0.. fixes it (its upper bound depends on the road: checked at
+/// initialization).
+const TRACK: Range = Range::new("track", -1.0, false, f64::INFINITY, false);
+
+/// The values a variable takes: a range, for `snr` and `noise_std` also 0 = off.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Allowed {
+    pub range: Range,
+    /// 0 is allowed too and means "off" (the range may exclude it).
+    pub zero_is_off: bool,
+}
+
+impl Allowed {
+    pub const fn within(range: Range) -> Allowed {
+        Allowed {
+            range,
+            zero_is_off: false,
+        }
+    }
+    const fn off_or(range: Range) -> Allowed {
+        Allowed {
+            range,
+            zero_is_off: true,
+        }
+    }
+    /// Declared `min` (none for -inf).
+    pub fn min(&self) -> Option<f64> {
+        Some(self.range.lo).filter(|v| v.is_finite())
+    }
+    /// Declared `max` (none for +inf).
+    pub fn max(&self) -> Option<f64> {
+        Some(self.range.hi).filter(|v| v.is_finite())
+    }
+    pub fn contains(&self, v: f64) -> bool {
+        (self.zero_is_off && v == 0.0) || self.range.contains(v)
+    }
+    /// Checks `v` for variable `name`; the error names it and the range.
+    pub fn check(&self, name: &'static str, v: f64) -> Result<(), ParamError> {
+        if self.contains(v) {
+            return Ok(());
+        }
+        let mut e = self.range.check_as(name, v).expect_err("outside");
+        if self.zero_is_off {
+            e.allowed = format!("must be 0 (off) or in {}", self.range.interval());
+        }
+        Err(e)
+    }
+    /// The sentence the variable's description ends with: "Allowed: 0 < span <= 10000."
+    pub fn sentence(&self, name: &str) -> String {
+        let condition = self.range.condition(name);
+        if self.zero_is_off {
+            format!("Allowed: {name} = 0 (off) or {condition}.")
+        } else {
+            format!("Allowed: {condition}.")
+        }
+    }
 }
 
 /// Reads and writes one variable.
@@ -217,6 +275,8 @@ pub struct Variable {
     pub unit: Option<&'static str>,
     pub description: &'static str,
     pub access: Access,
+    /// The allowed values of a parameter or input (`None`: any finite value / no range).
+    pub allowed: Option<Allowed>,
 }
 
 impl Variable {
@@ -235,6 +295,21 @@ impl Variable {
             Access::SpeedInput => Causality::Input,
             Access::RealOutput(_) | Access::IntOutput(_) => Causality::Output,
         }
+    }
+    /// The description with the allowed values appended (XML, documentation).
+    pub fn full_description(&self) -> String {
+        match &self.allowed {
+            Some(a) => format!("{}. {}", self.description, a.sentence(self.name)),
+            None => self.description.to_string(),
+        }
+    }
+    /// Checks a value before it is stored: finite (Reals) and inside [`Variable::allowed`].
+    pub fn check(&self, v: f64) -> Result<f64, ParamError> {
+        let v = finite(self.name, v)?;
+        if let Some(a) = &self.allowed {
+            a.check(self.name, v)?;
+        }
+        Ok(v)
     }
     /// The start value as it appears in the XML (`None` for outputs), from `Config::default()`.
     pub fn start(&self) -> Option<String> {
@@ -274,7 +349,7 @@ pub const UNITS: &[(&str, &str)] = &[
 ];
 
 macro_rules! real_param {
-    ($name:literal, $unit:expr, $desc:literal, $field:ident) => {
+    ($name:literal, $unit:expr, $desc:literal, $field:ident, $range:ident) => {
         Variable {
             name: $name,
             unit: $unit,
@@ -283,9 +358,10 @@ macro_rules! real_param {
                 get: |c| c.params.$field,
                 set: |c, v| c.params.$field = v,
             },
+            allowed: Some(Allowed::within(ranges::$range)),
         }
     };
-    ($name:literal, $unit:expr, $desc:literal, $field:ident[$i:literal]) => {
+    ($name:literal, $unit:expr, $desc:literal, $field:ident[$i:literal], $range:ident) => {
         Variable {
             name: $name,
             unit: $unit,
@@ -294,6 +370,7 @@ macro_rules! real_param {
                 get: |c| c.params.$field[$i],
                 set: |c, v| c.params.$field[$i] = v,
             },
+            allowed: Some(Allowed::within(ranges::$range)),
         }
     };
 }
@@ -305,6 +382,7 @@ macro_rules! real_out {
             unit: Some($unit),
             description: $desc,
             access: Access::RealOutput(|o| o.$($field)+),
+            allowed: None,
         }
     };
 }
@@ -316,6 +394,7 @@ macro_rules! int_out {
             unit: None,
             description: $desc,
             access: Access::IntOutput(|o| o.$($field)+),
+            allowed: None,
         }
     };
 }
@@ -326,7 +405,7 @@ const KG: Option<&str> = Some("kg");
 /// Every variable, in value-reference order (vr = index).
 pub static VARIABLES: &[Variable] = &[
     // --- bridge (paper section 2.1) ---
-    real_param!("span", M, "Span of the simply supported beam", span),
+    real_param!("span", M, "Span of the simply supported beam", span, SPAN),
     Variable {
         name: "elements",
         unit: None,
@@ -334,35 +413,36 @@ pub static VARIABLES: &[Variable] = &[
         access: Access::IntParam {
             get: |c| c.params.elements as i32,
             set: |c, v| {
-                c.params.elements = non_negative("elements", v)?;
+                c.params.elements = count(ranges::ELEMENTS, v)? as usize;
                 Ok(())
             },
         },
+        allowed: Some(Allowed::within(ranges::ELEMENTS)),
     },
-    real_param!("youngs_modulus", Some("Pa"), "Young's modulus E of the beam", youngs_modulus),
-    real_param!("density", Some("kg/m3"), "Density rho of the beam", density),
-    real_param!("area", Some("m2"), "Cross-section area A of the beam", area),
-    real_param!("inertia", Some("m4"), "Second moment of area I0 of the healthy section", inertia),
-    real_param!("depth", M, "Section depth d (Sinha crack zone lc = 1.5 d)", depth),
-    real_param!("damping_ratio", None, "Rayleigh damping ratio on the first two beam modes (eq. 4)", damping_ratio),
+    real_param!("youngs_modulus", Some("Pa"), "Young's modulus E of the beam", youngs_modulus, YOUNGS_MODULUS),
+    real_param!("density", Some("kg/m3"), "Density rho of the beam", density, DENSITY),
+    real_param!("area", Some("m2"), "Cross-section area A of the beam", area, AREA),
+    real_param!("inertia", Some("m4"), "Second moment of area I0 of the healthy section", inertia, INERTIA),
+    real_param!("depth", M, "Section depth d (Sinha crack zone lc = 1.5 d)", depth, DEPTH),
+    real_param!("damping_ratio", None, "Rayleigh damping ratio on the first two beam modes (eq. 4)", damping_ratio, DAMPING_RATIO),
     // --- damage ---
-    real_param!("damage", None, "Sinha crack: crack depth / beam depth, 0 = healthy, in [0, 1)", damage),
-    real_param!("crack_position", M, "Crack position from the left support", crack_position),
+    real_param!("damage", None, "Sinha crack: crack depth / beam depth, 0 = healthy", damage, DAMAGE),
+    real_param!("crack_position", M, "Crack position from the left support, at most span (checked at initialization)", crack_position, CRACK_POSITION),
     // --- vehicle (section 2.2, Table 1) ---
-    real_param!("body_mass", KG, "Sprung (body) mass m_s", body_mass),
-    real_param!("pitch_inertia", Some("kg.m2"), "Pitch moment of inertia of the body about its CG (not given by the paper)", pitch_inertia),
-    real_param!("axle_mass1", KG, "Front unsprung mass m_u1", axle_mass[0]),
-    real_param!("axle_mass2", KG, "Rear unsprung mass m_u2", axle_mass[1]),
-    real_param!("suspension_stiffness1", Some("N/m"), "Front suspension stiffness k_s1", suspension_stiffness[0]),
-    real_param!("suspension_stiffness2", Some("N/m"), "Rear suspension stiffness k_s2", suspension_stiffness[1]),
-    real_param!("suspension_damping1", Some("N.s/m"), "Front suspension damping c_s1", suspension_damping[0]),
-    real_param!("suspension_damping2", Some("N.s/m"), "Rear suspension damping c_s2", suspension_damping[1]),
-    real_param!("tyre_stiffness1", Some("N/m"), "Front tyre stiffness k_t1", tyre_stiffness[0]),
-    real_param!("tyre_stiffness2", Some("N/m"), "Rear tyre stiffness k_t2", tyre_stiffness[1]),
-    real_param!("axle_spacing", M, "Axle spacing; the CG is in the middle", axle_spacing),
-    real_param!("speed", Some("m/s"), "Vehicle speed; the start value of the vehicle_speed input", speed),
-    real_param!("approach_length", M, "Distance of the front axle before the left support at t = 0", approach_length),
-    real_param!("gravity", Some("m/s2"), "Gravitational acceleration", gravity),
+    real_param!("body_mass", KG, "Sprung (body) mass m_s", body_mass, BODY_MASS),
+    real_param!("pitch_inertia", Some("kg.m2"), "Pitch moment of inertia of the body about its CG (not given by the paper)", pitch_inertia, PITCH_INERTIA),
+    real_param!("axle_mass1", KG, "Front unsprung mass m_u1", axle_mass[0], AXLE_MASS),
+    real_param!("axle_mass2", KG, "Rear unsprung mass m_u2", axle_mass[1], AXLE_MASS),
+    real_param!("suspension_stiffness1", Some("N/m"), "Front suspension stiffness k_s1", suspension_stiffness[0], SUSPENSION_STIFFNESS),
+    real_param!("suspension_stiffness2", Some("N/m"), "Rear suspension stiffness k_s2", suspension_stiffness[1], SUSPENSION_STIFFNESS),
+    real_param!("suspension_damping1", Some("N.s/m"), "Front suspension damping c_s1", suspension_damping[0], SUSPENSION_DAMPING),
+    real_param!("suspension_damping2", Some("N.s/m"), "Rear suspension damping c_s2", suspension_damping[1], SUSPENSION_DAMPING),
+    real_param!("tyre_stiffness1", Some("N/m"), "Front tyre stiffness k_t1", tyre_stiffness[0], TYRE_STIFFNESS),
+    real_param!("tyre_stiffness2", Some("N/m"), "Rear tyre stiffness k_t2", tyre_stiffness[1], TYRE_STIFFNESS),
+    real_param!("axle_spacing", M, "Axle spacing; the CG is in the middle", axle_spacing, AXLE_SPACING),
+    real_param!("speed", Some("m/s"), "Vehicle speed; the start value of the vehicle_speed input", speed, SPEED),
+    real_param!("approach_length", M, "Distance of the front axle before the left support at t = 0", approach_length, APPROACH_LENGTH),
+    real_param!("gravity", Some("m/s2"), "Gravitational acceleration", gravity, GRAVITY),
     // --- road (sections 2.3, 4.1) ---
     Variable {
         name: "road",
@@ -377,6 +457,7 @@ pub static VARIABLES: &[Variable] = &[
                 Ok(())
             },
         },
+        allowed: None,
     },
     Variable {
         name: "road_class",
@@ -393,19 +474,21 @@ pub static VARIABLES: &[Variable] = &[
                 Ok(())
             },
         },
+        allowed: None,
     },
-    real_param!("tyre_patch", M, "Tyre-patch moving-average length (0 disables)", tyre_patch),
+    real_param!("tyre_patch", M, "Tyre-patch moving-average length (0 disables)", tyre_patch, TYRE_PATCH),
     Variable {
         name: "road_seed",
         unit: None,
-        description: "Seed of the random road carpet, in [0, 2147483647]",
+        description: "Seed of the random road carpet",
         access: Access::IntParam {
             get: |c| c.params.road_seed as i32,
             set: |c, v| {
-                c.params.road_seed = seed("road_seed", v)?;
+                c.params.road_seed = count(ranges::ROAD_SEED, v)?;
                 Ok(())
             },
         },
+        allowed: Some(Allowed::within(ranges::ROAD_SEED)),
     },
     Variable {
         name: "carpet_tracks",
@@ -414,13 +497,14 @@ pub static VARIABLES: &[Variable] = &[
         access: Access::IntParam {
             get: |c| c.params.carpet_tracks as i32,
             set: |c, v| {
-                c.params.carpet_tracks = non_negative("carpet_tracks", v)?;
+                c.params.carpet_tracks = count(ranges::CARPET_TRACKS, v)? as usize;
                 Ok(())
             },
         },
+        allowed: Some(Allowed::within(ranges::CARPET_TRACKS)),
     },
-    real_param!("carpet_spacing", M, "Transverse distance between neighbouring carpet tracks", carpet_spacing),
-    real_param!("track_sigma", M, "Standard deviation of the transverse position (track drawn per crossing)", track_sigma),
+    real_param!("carpet_spacing", M, "Transverse distance between neighbouring carpet tracks", carpet_spacing, CARPET_SPACING),
+    real_param!("track_sigma", M, "Standard deviation of the transverse position (track drawn per crossing)", track_sigma, TRACK_SIGMA),
     Variable {
         name: "track",
         unit: None,
@@ -428,17 +512,12 @@ pub static VARIABLES: &[Variable] = &[
         access: Access::IntParam {
             get: |c| c.params.track.map_or(-1, |t| t as i32),
             set: |c, v| {
-                c.params.track = match v {
-                    -1 => None,
-                    v => Some(usize::try_from(v).map_err(|_| ParamError {
-                        name: "track",
-                        value: v.to_string(),
-                        allowed: "must be -1 (draw) or a track index >= 0".into(),
-                    })?),
-                };
+                TRACK.check(v as f64)?;
+                c.params.track = usize::try_from(v).ok();
                 Ok(())
             },
         },
+        allowed: Some(Allowed::within(TRACK)),
     },
     // --- sensors (section 3) ---
     Variable {
@@ -462,11 +541,12 @@ pub static VARIABLES: &[Variable] = &[
                 Ok(())
             },
         },
+        allowed: None,
     },
-    real_param!("standoff", M, "Sensor height above the road at rest (h in eq. 8-10)", standoff),
-    real_param!("sensor_resolution", M, "Sensor resolution: one count of h*_counts = round(h* / sensor_resolution)", sensor_resolution),
-    real_param!("pitch_resolution", Some("rad"), "Measured-pitch resolution: one count of pitch_counts = round(pitch_measured / pitch_resolution)", pitch_resolution),
-    real_param!("odometer_resolution", M, "Odometer resolution: one count of odometer_counts", odometer_resolution),
+    real_param!("standoff", M, "Sensor height above the road at rest (h in eq. 8-10)", standoff, STANDOFF),
+    real_param!("sensor_resolution", M, "Sensor resolution: one count of h*_counts = round(h* / sensor_resolution)", sensor_resolution, SENSOR_RESOLUTION),
+    real_param!("pitch_resolution", Some("rad"), "Measured-pitch resolution: one count of pitch_counts = round(pitch_measured / pitch_resolution)", pitch_resolution, PITCH_RESOLUTION),
+    real_param!("odometer_resolution", M, "Odometer resolution: one count of odometer_counts", odometer_resolution, ODOMETER_RESOLUTION),
     // --- noise (eq. 12-13) ---
     Variable {
         name: "snr",
@@ -476,6 +556,7 @@ pub static VARIABLES: &[Variable] = &[
             get: |c| c.snr,
             set: |c, v| c.snr = v,
         },
+        allowed: Some(Allowed::off_or(ranges::SNR)),
     },
     Variable {
         name: "noise_std",
@@ -485,18 +566,20 @@ pub static VARIABLES: &[Variable] = &[
             get: |c| c.noise_std,
             set: |c, v| c.noise_std = v,
         },
+        allowed: Some(Allowed::off_or(ranges::NOISE_STD)),
     },
     Variable {
         name: "seed",
         unit: None,
-        description: "Seed of the crossing (track draw and noise streams), in [0, 2147483647]",
+        description: "Seed of the crossing (track draw and noise streams)",
         access: Access::IntParam {
             get: |c| c.params.seed as i32,
             set: |c, v| {
-                c.params.seed = seed("seed", v)?;
+                c.params.seed = count(ranges::SEED, v)?;
                 Ok(())
             },
         },
+        allowed: Some(Allowed::within(ranges::SEED)),
     },
     // --- integration (section 2.4) ---
     Variable {
@@ -523,16 +606,18 @@ pub static VARIABLES: &[Variable] = &[
                 Ok(())
             },
         },
+        allowed: None,
     },
-    real_param!("dt", Some("s"), "Internal time step of the integrator (paper: 1 ms); communication steps need not be multiples of it", dt),
-    real_param!("wilson_theta", None, "Wilson theta (paper: 1.420815)", wilson_theta),
-    real_param!("extra_time", Some("s"), "Time simulated after the rear axle leaves the bridge (sets the default stop time)", extra_time),
+    real_param!("dt", Some("s"), "Internal time step of the integrator (paper: 1 ms); communication steps need not be multiples of it", dt, DT),
+    real_param!("wilson_theta", None, "Wilson theta (paper: 1.420815)", wilson_theta, WILSON_THETA),
+    real_param!("extra_time", Some("s"), "Time simulated after the rear axle leaves the bridge (sets the default stop time)", extra_time, EXTRA_TIME),
     // --- input ---
     Variable {
         name: "vehicle_speed",
         unit: Some("m/s"),
         description: "Vehicle speed, may change at every communication point; the position integrates it. Follows the speed parameter unless set",
         access: Access::SpeedInput,
+        allowed: Some(Allowed::within(ranges::SPEED)),
     },
     // --- outputs: the tsd simulate CSV columns ---
     real_out!("x_front", "m", "Front-axle position from the bridge's left support (negative on the approach)", x_front),
@@ -581,10 +666,9 @@ pub fn value_reference(name: &str) -> Option<u32> {
         .map(|i| i as u32)
 }
 
-/// Checks a Real parameter value before it is stored (finite); ranges are the model's
-/// `Params::validate` at initialization.
+/// Checks a Real parameter or input value before it is stored ([`Variable::check`]).
 pub fn check_real(var: &Variable, v: f64) -> Result<f64, ParamError> {
-    finite(var.name, v)
+    var.check(v)
 }
 
 #[cfg(test)]

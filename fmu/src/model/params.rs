@@ -298,112 +298,248 @@ impl ParamError {
     }
 }
 
-/// Checks `lo <(=) value <(=) hi` (NaN always fails).
-fn check_range(
-    name: &'static str,
-    value: f64,
-    lo: f64,
-    lo_open: bool,
-    hi: f64,
-    hi_open: bool,
-) -> Result<(), ParamError> {
-    let above = if lo_open { value > lo } else { value >= lo };
-    let below = if hi_open { value < hi } else { value <= hi };
-    if above && below {
-        Ok(())
-    } else {
-        let range = format!(
-            "must be in {}{lo}, {hi}{}",
-            if lo_open { "(" } else { "[" },
-            if hi_open { ")" } else { "]" }
-        );
-        Err(ParamError::new(name, value, range))
+/// An allowed interval `lo <(=) value <(=) hi`; an infinite `hi` means no upper bound.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Range {
+    /// Parameter name (the `Params` field; for an array field, each element).
+    pub name: &'static str,
+    pub lo: f64,
+    /// `lo` itself is not allowed.
+    pub lo_open: bool,
+    pub hi: f64,
+    /// `hi` itself is not allowed.
+    pub hi_open: bool,
+}
+
+impl Range {
+    pub const fn new(name: &'static str, lo: f64, lo_open: bool, hi: f64, hi_open: bool) -> Range {
+        Range {
+            name,
+            lo,
+            lo_open,
+            hi,
+            hi_open,
+        }
+    }
+    /// `[lo, hi]`.
+    pub const fn closed(name: &'static str, lo: f64, hi: f64) -> Range {
+        Range::new(name, lo, false, hi, false)
+    }
+    /// `(lo, hi]`.
+    pub const fn above(name: &'static str, lo: f64, hi: f64) -> Range {
+        Range::new(name, lo, true, hi, false)
+    }
+
+    /// Whether `v` is inside (NaN never is).
+    pub fn contains(&self, v: f64) -> bool {
+        let above = if self.lo_open {
+            v > self.lo
+        } else {
+            v >= self.lo
+        };
+        let below = if self.hi_open {
+            v < self.hi
+        } else {
+            v <= self.hi
+        };
+        above && below
+    }
+
+    /// The interval as written in errors: `[0, 1)`, `(0, 10000]`, `>= -1`.
+    pub fn interval(&self) -> String {
+        let lo = if self.lo_open { "(" } else { "[" };
+        if self.hi.is_infinite() {
+            format!("{} {}", if self.lo_open { ">" } else { ">=" }, self.lo)
+        } else {
+            let hi = if self.hi_open { ")" } else { "]" };
+            format!("{lo}{}, {}{hi}", self.lo, self.hi)
+        }
+    }
+
+    /// The condition in words for `name`: `0 < span <= 10000` (exclusive bounds are `<`).
+    pub fn condition(&self, name: &str) -> String {
+        let lo = if self.lo_open { "<" } else { "<=" };
+        if self.hi.is_infinite() {
+            format!("{} {lo} {name}", self.lo)
+        } else {
+            let hi = if self.hi_open { "<" } else { "<=" };
+            format!("{} {lo} {name} {hi} {}", self.lo, self.hi)
+        }
+    }
+
+    /// "must be in [lo, hi]" (or "must be >= lo" without an upper bound).
+    pub fn allowed(&self) -> String {
+        if self.hi.is_infinite() {
+            format!("must be {}", self.interval())
+        } else {
+            format!("must be in {}", self.interval())
+        }
+    }
+
+    /// Checks `v`, the error naming `name` (a variable such as `axle_mass1` for this range).
+    pub fn check_as(&self, name: &'static str, v: f64) -> Result<(), ParamError> {
+        if self.contains(v) {
+            Ok(())
+        } else {
+            Err(ParamError::new(name, v, self.allowed()))
+        }
+    }
+
+    /// Checks `v` under this range's own name.
+    pub fn check(&self, v: f64) -> Result<(), ParamError> {
+        self.check_as(self.name, v)
+    }
+
+    /// Checks a count or seed (shown as the integer it is).
+    pub fn check_count(&self, v: u64) -> Result<(), ParamError> {
+        if self.contains(v as f64) {
+            Ok(())
+        } else {
+            Err(ParamError::new(self.name, v, self.allowed()))
+        }
     }
 }
 
+/// The ranges [`Params::validate`] enforces, one constant per parameter; the FMU declares them
+/// as `min`/`max` and checks them at `fmi2Set*` (`fmu::fmi::variables`). Physical ranges: wide
+/// enough for any real bridge and vehicle, narrow enough that the FE matrices stay well
+/// conditioned (1e-300 would pass a mere "positive" check and then break the eigen-solver /
+/// factorisation). Cross-field conditions (`crack_position <= span`, `track < carpet_tracks`,
+/// one noise kind) are checked by `validate` alone.
+pub mod ranges {
+    use super::Range;
+
+    pub const SPAN: Range = Range::above("span", 0.0, 1e4);
+    pub const ELEMENTS: Range = Range::closed("elements", 1.0, 1000.0);
+    pub const YOUNGS_MODULUS: Range = Range::closed("youngs_modulus", 1e6, 1e13);
+    pub const DENSITY: Range = Range::closed("density", 1.0, 1e5);
+    pub const AREA: Range = Range::closed("area", 1e-4, 1e3);
+    pub const INERTIA: Range = Range::closed("inertia", 1e-8, 1e4);
+    pub const DEPTH: Range = Range::closed("depth", 1e-3, 100.0);
+    pub const DAMPING_RATIO: Range = Range::new("damping_ratio", 0.0, false, 1.0, true);
+    pub const DAMAGE: Range = Range::new("damage", 0.0, false, 1.0, true);
+    /// Also at most `span` (cross-field); statically at most the largest span.
+    pub const CRACK_POSITION: Range = Range::closed("crack_position", 0.0, SPAN.hi);
+    pub const BODY_MASS: Range = Range::closed("body_mass", 1.0, 1e7);
+    pub const PITCH_INERTIA: Range = Range::closed("pitch_inertia", 1.0, 1e9);
+    pub const AXLE_MASS: Range = Range::closed("axle_mass", 1.0, 1e5);
+    pub const SUSPENSION_STIFFNESS: Range = Range::closed("suspension_stiffness", 1.0, 1e10);
+    pub const SUSPENSION_DAMPING: Range = Range::closed("suspension_damping", 0.0, 1e9);
+    pub const TYRE_STIFFNESS: Range = Range::closed("tyre_stiffness", 1e3, 1e11);
+    pub const AXLE_SPACING: Range = Range::above("axle_spacing", 0.0, 100.0);
+    /// Also the FMU input `vehicle_speed`.
+    pub const SPEED: Range = Range::above("speed", 0.0, 100.0);
+    pub const APPROACH_LENGTH: Range = Range::closed("approach_length", 0.0, 1e4);
+    pub const GRAVITY: Range = Range::closed("gravity", 0.0, 100.0);
+    pub const TYRE_PATCH: Range = Range::closed("tyre_patch", 0.0, 10.0);
+    pub const CARPET_TRACKS: Range = Range::closed("carpet_tracks", 1.0, 101.0);
+    pub const CARPET_SPACING: Range = Range::above("carpet_spacing", 0.0, 10.0);
+    pub const TRACK_SIGMA: Range = Range::closed("track_sigma", 0.0, 100.0);
+    pub const STANDOFF: Range = Range::closed("standoff", -1e3, 1e3);
+    pub const SENSOR_RESOLUTION: Range = Range::above("sensor_resolution", 0.0, 1.0);
+    pub const PITCH_RESOLUTION: Range = Range::above("pitch_resolution", 0.0, 1.0);
+    pub const ODOMETER_RESOLUTION: Range = Range::above("odometer_resolution", 0.0, 1e3);
+    /// `Noise::SnrDb`; 0 dB is refused: the FMU's `snr = 0` means "no noise".
+    pub const SNR: Range = Range::above("snr", 0.0, 300.0);
+    /// `Noise::Std`, m.
+    pub const NOISE_STD: Range = Range::closed("noise_std", 0.0, 1.0);
+    /// Seeds travel as FMI Integers (i32): kept in its non-negative range so the FMU and the
+    /// in-process model see the same seed.
+    pub const SEED: Range = Range::closed("seed", 0.0, i32::MAX as f64);
+    pub const ROAD_SEED: Range = Range::closed("road_seed", 0.0, i32::MAX as f64);
+    pub const DT: Range = Range::closed("dt", 1e-6, 0.1);
+    pub const WILSON_THETA: Range = Range::closed("wilson_theta", 1.37, 3.0);
+    pub const EXTRA_TIME: Range = Range::closed("extra_time", 0.0, 1e4);
+
+    /// Every range above (tests, tools).
+    pub const ALL: &[Range] = &[
+        SPAN,
+        ELEMENTS,
+        YOUNGS_MODULUS,
+        DENSITY,
+        AREA,
+        INERTIA,
+        DEPTH,
+        DAMPING_RATIO,
+        DAMAGE,
+        CRACK_POSITION,
+        BODY_MASS,
+        PITCH_INERTIA,
+        AXLE_MASS,
+        SUSPENSION_STIFFNESS,
+        SUSPENSION_DAMPING,
+        TYRE_STIFFNESS,
+        AXLE_SPACING,
+        SPEED,
+        APPROACH_LENGTH,
+        GRAVITY,
+        TYRE_PATCH,
+        CARPET_TRACKS,
+        CARPET_SPACING,
+        TRACK_SIGMA,
+        STANDOFF,
+        SENSOR_RESOLUTION,
+        PITCH_RESOLUTION,
+        ODOMETER_RESOLUTION,
+        SNR,
+        NOISE_STD,
+        SEED,
+        ROAD_SEED,
+        DT,
+        WILSON_THETA,
+        EXTRA_TIME,
+    ];
+}
+
 /// Allowed speed range (m/s), also for the FMU input `vehicle_speed`.
-pub const SPEED_RANGE: (f64, f64) = (0.0, 100.0);
+pub const SPEED_RANGE: (f64, f64) = (ranges::SPEED.lo, ranges::SPEED.hi);
 
 /// Checks a vehicle speed: (0, 100] m/s; `name` is used in the error.
 pub fn check_speed(name: &'static str, speed: f64) -> Result<(), ParamError> {
-    check_range(name, speed, SPEED_RANGE.0, true, SPEED_RANGE.1, false)
+    ranges::SPEED.check_as(name, speed)
 }
 
 impl Params {
-    /// Checks every parameter; the error names the first offending one and its allowed range.
-    /// (A road file is checked when the simulation is built.)
+    /// Checks every parameter against [`ranges`] and the cross-field conditions; the error
+    /// names the first offending one and its allowed range. (A road file is checked when the
+    /// simulation is built.)
     pub fn validate(&self) -> Result<(), ParamError> {
-        // Physical ranges: wide enough for any real bridge and vehicle, narrow enough that the
-        // FE matrices stay well conditioned (1e-300 would pass a mere "positive" check and then
-        // break the eigen-solver / factorisation).
-        let within = |name, v, lo, hi| check_range(name, v, lo, false, hi, false);
-        check_range("span", self.span, 0.0, true, 1e4, false)?;
-        if !(1..=1000).contains(&self.elements) {
-            return Err(ParamError::new(
-                "elements",
-                self.elements,
-                "must be in [1, 1000]",
-            ));
-        }
-        within("youngs_modulus", self.youngs_modulus, 1e6, 1e13)?;
-        within("density", self.density, 1.0, 1e5)?;
-        within("area", self.area, 1e-4, 1e3)?;
-        within("inertia", self.inertia, 1e-8, 1e4)?;
-        within("depth", self.depth, 1e-3, 100.0)?;
-        check_range("damping_ratio", self.damping_ratio, 0.0, false, 1.0, true)?;
-        check_range("damage", self.damage, 0.0, false, 1.0, true)?;
-        check_range(
-            "crack_position",
-            self.crack_position,
-            0.0,
-            false,
-            self.span,
-            false,
-        )?;
-        within("body_mass", self.body_mass, 1.0, 1e7)?;
-        within("pitch_inertia", self.pitch_inertia, 1.0, 1e9)?;
-        for (name, values, lo, hi) in [
-            ("axle_mass", self.axle_mass, 1.0, 1e5),
-            ("suspension_stiffness", self.suspension_stiffness, 1.0, 1e10),
-            ("suspension_damping", self.suspension_damping, 0.0, 1e9),
-            ("tyre_stiffness", self.tyre_stiffness, 1e3, 1e11),
+        use ranges::*;
+        SPAN.check(self.span)?;
+        ELEMENTS.check_count(self.elements as u64)?;
+        YOUNGS_MODULUS.check(self.youngs_modulus)?;
+        DENSITY.check(self.density)?;
+        AREA.check(self.area)?;
+        INERTIA.check(self.inertia)?;
+        DEPTH.check(self.depth)?;
+        DAMPING_RATIO.check(self.damping_ratio)?;
+        DAMAGE.check(self.damage)?;
+        CRACK_POSITION.check(self.crack_position)?;
+        Range::closed("crack_position", 0.0, self.span).check(self.crack_position)?;
+        BODY_MASS.check(self.body_mass)?;
+        PITCH_INERTIA.check(self.pitch_inertia)?;
+        for (range, values) in [
+            (AXLE_MASS, self.axle_mass),
+            (SUSPENSION_STIFFNESS, self.suspension_stiffness),
+            (SUSPENSION_DAMPING, self.suspension_damping),
+            (TYRE_STIFFNESS, self.tyre_stiffness),
         ] {
             for v in values {
-                within(name, v, lo, hi).map_err(|mut e| {
+                range.check(v).map_err(|mut e| {
                     e.value = format!("{values:?}");
                     e.allowed = format!("each {}", e.allowed);
                     e
                 })?;
             }
         }
-        check_range("axle_spacing", self.axle_spacing, 0.0, true, 100.0, false)?;
-        check_speed("speed", self.speed)?;
-        check_range(
-            "approach_length",
-            self.approach_length,
-            0.0,
-            false,
-            1e4,
-            false,
-        )?;
-        check_range("gravity", self.gravity, 0.0, false, 100.0, false)?;
-        check_range("tyre_patch", self.tyre_patch, 0.0, false, 10.0, false)?;
-        if !(1..=101).contains(&self.carpet_tracks) {
-            return Err(ParamError::new(
-                "carpet_tracks",
-                self.carpet_tracks,
-                "must be in [1, 101]",
-            ));
-        }
-        check_range(
-            "carpet_spacing",
-            self.carpet_spacing,
-            0.0,
-            true,
-            10.0,
-            false,
-        )?;
-        check_range("track_sigma", self.track_sigma, 0.0, false, 100.0, false)?;
+        AXLE_SPACING.check(self.axle_spacing)?;
+        SPEED.check(self.speed)?;
+        APPROACH_LENGTH.check(self.approach_length)?;
+        GRAVITY.check(self.gravity)?;
+        TYRE_PATCH.check(self.tyre_patch)?;
+        CARPET_TRACKS.check_count(self.carpet_tracks as u64)?;
+        CARPET_SPACING.check(self.carpet_spacing)?;
+        TRACK_SIGMA.check(self.track_sigma)?;
         if let (Some(t), RoadKind::Iso) = (self.track, &self.road) {
             if t >= self.carpet_tracks {
                 return Err(ParamError::new(
@@ -416,47 +552,20 @@ impl Params {
                 ));
             }
         }
-        check_range("standoff", self.standoff, -1e3, false, 1e3, false)?;
-        check_range(
-            "sensor_resolution",
-            self.sensor_resolution,
-            0.0,
-            true,
-            1.0,
-            false,
-        )?;
-        check_range(
-            "pitch_resolution",
-            self.pitch_resolution,
-            0.0,
-            true,
-            1.0,
-            false,
-        )?;
-        check_range(
-            "odometer_resolution",
-            self.odometer_resolution,
-            0.0,
-            true,
-            1e3,
-            false,
-        )?;
+        STANDOFF.check(self.standoff)?;
+        SENSOR_RESOLUTION.check(self.sensor_resolution)?;
+        PITCH_RESOLUTION.check(self.pitch_resolution)?;
+        ODOMETER_RESOLUTION.check(self.odometer_resolution)?;
         match self.noise {
             Noise::None => {}
-            // 0 dB is refused: the FMU's `snr = 0` means "no noise" (one vocabulary).
-            Noise::SnrDb(s) => check_range("snr", s, 0.0, true, 300.0, false)?,
-            Noise::Std(s) => check_range("noise_std", s, 0.0, false, 1.0, false)?,
+            Noise::SnrDb(s) => SNR.check(s)?,
+            Noise::Std(s) => NOISE_STD.check(s)?,
         }
-        // Seeds travel as FMI Integers (i32): keep them in its non-negative range so the FMU and
-        // the in-process model see the same seed.
-        for (name, seed) in [("seed", self.seed), ("road_seed", self.road_seed)] {
-            if seed > i32::MAX as u64 {
-                return Err(ParamError::new(name, seed, "must be in [0, 2147483647]"));
-            }
-        }
-        within("dt", self.dt, 1e-6, 0.1)?;
-        check_range("wilson_theta", self.wilson_theta, 1.37, false, 3.0, false)?;
-        check_range("extra_time", self.extra_time, 0.0, false, 1e4, false)?;
+        SEED.check_count(self.seed)?;
+        ROAD_SEED.check_count(self.road_seed)?;
+        DT.check(self.dt)?;
+        WILSON_THETA.check(self.wilson_theta)?;
+        EXTRA_TIME.check(self.extra_time)?;
         Ok(())
     }
 

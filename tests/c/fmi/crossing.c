@@ -9,7 +9,9 @@
  *
  * Checks (numbers from docs/facts.md, Crossings): midspan minimum about -2.78 mm near t = 5.62 s;
  * x_front = -100 + 20 t; every count is the sensor reading rounded to the 1 um resolution; the run
- * ends exactly at the stop time; a misplaced step is rejected with a logged reason. */
+ * ends exactly at the stop time; a misplaced step is rejected with a logged reason and leaves
+ * the instance in the error state (fmi2Terminate refused), from which fmi2SetFMUstate of a
+ * state taken before brings it back. */
 #define _POSIX_C_SOURCE 199309L
 #include <math.h>
 #include <stdarg.h>
@@ -104,12 +106,18 @@ int main(int argc, char **argv) {
     check(fmi2GetRealStatus(c, fmi2LastSuccessfulTime, &t_end) == fmi2OK && t_end == stop,
           "ends exactly at the stop time");
 
+    fmi2FMUstate before = NULL;
+    const fmi2Status got_state = fmi2GetFMUstate(c, &before);
     last_message[0] = 0;
     check(fmi2DoStep(c, 1.0, h, fmi2True) == fmi2Error, "a step from the wrong time is an error");
     check(strstr(last_message, "fmi2DoStep") && strstr(last_message, "currentCommunicationPoint"),
           "the error is logged with the function and the reason");
 
-    check(fmi2Terminate(c) == fmi2OK, "terminate");
+    const fmi2Status refused = fmi2Terminate(c);
+    check(got_state == fmi2OK && refused == fmi2Error && strstr(last_message, "phase Error") &&
+              fmi2SetFMUstate(c, before) == fmi2OK && fmi2Terminate(c) == fmi2OK,
+          "error state: terminate refused, fmi2SetFMUstate recovers, terminate");
+    fmi2FreeFMUstate(c, &before);
     fmi2FreeInstance(c);
     printf("c-fmi: %d passed, %d failed\n", passed, failed);
     return failed ? 1 : 0;
