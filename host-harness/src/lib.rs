@@ -16,7 +16,7 @@
 //!   the healthy reference, the RMS window and the filter phase.
 //! - [`simulate`], [`cli`], [`plot`], [`stats`]: one-crossing CSV, command line, figures,
 //!   statistics.
-#![deny(unsafe_op_in_unsafe_fn)]
+#![deny(unsafe_code, unsafe_op_in_unsafe_fn)]
 
 pub mod campaign;
 pub mod cli;

@@ -1,4 +1,5 @@
 //! `tsd`: see `tsd --help` and the crate docs of host_harness.
+#![forbid(unsafe_code)]
 use clap::error::ErrorKind;
 use clap::Parser;
 use host_harness::cli::{one_line, Cli, Command};

@@ -11,6 +11,7 @@
 //! - `cargo xtask sanitize` the C importer test under gcc's ASan + UBSan
 //! - `cargo xtask miri`     the FMI ABI and firmware-core tests under Miri
 //! - `cargo xtask test`     every test of the project (the README's test command)
+#![forbid(unsafe_code)]
 
 mod coeffs;
 mod firmware;

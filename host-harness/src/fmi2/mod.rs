@@ -10,6 +10,7 @@
 //! last ones are attached to errors) and echoed to stderr when `echo_log` is set.
 //!
 //! This is the only module of the harness with `unsafe` code.
+#![allow(unsafe_code)]
 
 pub mod model_description;
 
