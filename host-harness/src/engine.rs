@@ -160,6 +160,132 @@ pub enum Channels {
     Firmware,
 }
 
+/// A crossing whose speed changes along the road, driven through the FMU's `vehicle_speed`
+/// input (in-process: [`Simulation::set_speed`]): `start_speed` until the front axle reaches
+/// `start_x`, constant acceleration (or deceleration) `(end_speed^2 - start_speed^2) /
+/// (2 (end_x - start_x))` up to `end_x`, then `end_speed`. Positions in m from the bridge's
+/// left support, speeds in m/s. Before each step the input is set to the speed at the front
+/// axle's position at the step's start ([`SpeedProfile::speed_at`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpeedProfile {
+    pub start_speed: f64,
+    pub end_speed: f64,
+    pub start_x: f64,
+    pub end_x: f64,
+}
+
+impl SpeedProfile {
+    /// Allowed speeds of a profile, m/s (the model allows (0, 100]; below 1 m/s a crossing
+    /// would take minutes of simulated time).
+    pub const SPEED_RANGE: (f64, f64) = (1.0, 100.0);
+
+    /// Speed changing from `start_speed` to `end_speed` while the TSD is over the bridge:
+    /// from the front axle (sensor A) entering, x_front = 0, to the rear axle leaving,
+    /// x_front = span + axle_spacing.
+    pub fn over_the_bridge(params: &Params, start_speed: f64, end_speed: f64) -> SpeedProfile {
+        SpeedProfile {
+            start_speed,
+            end_speed,
+            start_x: 0.0,
+            end_x: params.span + params.axle_spacing,
+        }
+    }
+
+    /// Constant acceleration between `start_x` and `end_x`, m/s^2 (negative: braking).
+    pub fn acceleration(&self) -> f64 {
+        (self.end_speed.powi(2) - self.start_speed.powi(2)) / (2.0 * (self.end_x - self.start_x))
+    }
+
+    /// Speed with the front axle at `x_front`, m/s: `v^2 = v0^2 + 2 a (x - start_x)`.
+    pub fn speed_at(&self, x_front: f64) -> f64 {
+        if x_front <= self.start_x {
+            self.start_speed
+        } else if x_front >= self.end_x {
+            self.end_speed
+        } else {
+            (self.start_speed.powi(2) + 2.0 * self.acceleration() * (x_front - self.start_x)).sqrt()
+        }
+    }
+
+    /// Checks the speeds ([`SpeedProfile::SPEED_RANGE`]) and `start_x < end_x`; the error
+    /// names the field.
+    pub fn validate(&self) -> Result<(), HarnessError> {
+        let (lo, hi) = Self::SPEED_RANGE;
+        for (name, v) in [
+            ("start_speed", self.start_speed),
+            ("end_speed", self.end_speed),
+        ] {
+            if !(lo..=hi).contains(&v) {
+                return Err(HarnessError::Usage(format!(
+                    "speed profile {name} = {v}: must be in [{lo}, {hi}] m/s"
+                )));
+            }
+        }
+        if !(self.start_x.is_finite() && self.end_x.is_finite() && self.start_x < self.end_x) {
+            return Err(HarnessError::Usage(format!(
+                "speed profile end_x = {}: must be finite and after start_x = {} m",
+                self.end_x, self.start_x
+            )));
+        }
+        Ok(())
+    }
+
+    /// The crossing's parameters: `params` with `speed` (the FMU's start value of
+    /// `vehicle_speed`, and the speed of the noiseless pre-run that sizes SNR noise) set to
+    /// `start_speed`.
+    pub fn params(&self, params: &Params) -> Params {
+        Params {
+            speed: self.start_speed,
+            ..params.clone()
+        }
+    }
+}
+
+/// When a speed-profile crossing ends: at the first sample with the rear axle off the bridge
+/// (x_front >= span + axle_spacing, as [`Params::end_time`] at constant speed), then
+/// `extra_time` more, whole steps.
+struct ProfileEnd {
+    end_x: f64,
+    extra_steps: usize,
+    /// Upper bound on the steps (the slowest speed all the way): an error beyond it.
+    max_steps: usize,
+}
+
+impl ProfileEnd {
+    fn new(params: &Params, profile: &SpeedProfile) -> ProfileEnd {
+        let distance = params.approach_length + params.axle_spacing + params.span;
+        let slowest = profile.start_speed.min(profile.end_speed);
+        let extra_steps = (params.extra_time / params.dt - 1e-9).ceil().max(0.0) as usize;
+        ProfileEnd {
+            end_x: params.span + params.axle_spacing,
+            extra_steps,
+            max_steps: (distance / slowest / params.dt).ceil() as usize + extra_steps + 2,
+        }
+    }
+
+    /// Whether the crossing goes on after sample `k` at `x_front`; `over` counts the
+    /// samples since the end position was reached.
+    fn more(&self, k: usize, x_front: f64, over: &mut Option<usize>) -> Result<bool, HarnessError> {
+        if k >= self.max_steps {
+            return Err(HarnessError::Runtime(format!(
+                "speed-profile crossing did not end within {} steps",
+                self.max_steps
+            )));
+        }
+        if over.is_none() && x_front >= self.end_x {
+            *over = Some(0);
+        }
+        Ok(match over {
+            None => true,
+            Some(n) if *n < self.extra_steps => {
+                *n += 1;
+                true
+            }
+            Some(_) => false,
+        })
+    }
+}
+
 /// Runs crossings one after the other on one thread.
 pub enum Runner<'a> {
     Fmu(Box<FmuRunner<'a>>),
@@ -177,6 +303,25 @@ impl Runner<'_> {
         match self {
             Runner::Fmu(r) => r.run(params, channels, on_sample),
             Runner::InProcess => run_in_process(params, on_sample),
+        }
+    }
+
+    /// [`Runner::run`] with the speed following `profile` (through the FMU's
+    /// `vehicle_speed` input; in-process [`Simulation::set_speed`], bit-identical). The
+    /// crossing runs with [`SpeedProfile::params`] and ends as [`ProfileEnd`] says.
+    pub fn run_profile(
+        &mut self,
+        params: &Params,
+        profile: &SpeedProfile,
+        channels: Channels,
+        on_sample: &mut dyn FnMut(&Outputs),
+    ) -> Result<(), HarnessError> {
+        profile.validate()?;
+        let params = &profile.params(params);
+        validate(params)?;
+        match self {
+            Runner::Fmu(r) => r.run_profile(params, profile, channels, on_sample),
+            Runner::InProcess => run_profile_in_process(params, profile, on_sample),
         }
     }
 }
@@ -200,11 +345,8 @@ pub fn step_count(params: &Params) -> usize {
     params.steps()
 }
 
-fn run_in_process(
-    params: &Params,
-    on_sample: &mut dyn FnMut(&Outputs),
-) -> Result<(), HarnessError> {
-    let record = Simulation::run(params.clone()).map_err(|e| match e {
+fn model_error(e: ModelError) -> HarnessError {
+    match e {
         ModelError::Param(p) => HarnessError::Usage(format!(
             "{} {}: {}",
             crate::cli::option_name(p.name),
@@ -212,9 +354,39 @@ fn run_in_process(
             p.allowed
         )),
         other => HarnessError::Usage(other.to_string()),
-    })?;
+    }
+}
+
+fn run_in_process(
+    params: &Params,
+    on_sample: &mut dyn FnMut(&Outputs),
+) -> Result<(), HarnessError> {
+    let record = Simulation::run(params.clone()).map_err(model_error)?;
     for o in &record {
         on_sample(o);
+    }
+    Ok(())
+}
+
+/// The oracle of [`FmuRunner::run_profile`]: what the FMU does, in-process (a simulation
+/// built as at initialization, the speed set before every step).
+fn run_profile_in_process(
+    params: &Params,
+    profile: &SpeedProfile,
+    on_sample: &mut dyn FnMut(&Outputs),
+) -> Result<(), HarnessError> {
+    let mut sim = Simulation::new(params.clone()).map_err(model_error)?;
+    let end = ProfileEnd::new(params, profile);
+    let mut over = None;
+    on_sample(sim.outputs());
+    let mut k = 0;
+    while end.more(k, sim.outputs().x_front, &mut over)? {
+        let v = profile.speed_at(sim.outputs().x_front);
+        sim.set_speed(v)
+            .map_err(|e| model_error(ModelError::Param(e)))?;
+        sim.step();
+        k += 1;
+        on_sample(sim.outputs());
     }
     Ok(())
 }
@@ -239,6 +411,8 @@ struct OutputRefs {
     /// h1_counts..h5_counts, pitch_counts, odometer_counts.
     ints: Vec<u32>,
     x_front: u32,
+    /// The `vehicle_speed` input (None if the FMU has none: no speed profiles).
+    vehicle_speed: Option<u32>,
 }
 
 const SCALAR_REAL_OUTPUTS: [&str; 9] = [
@@ -305,6 +479,10 @@ impl<'a> FmuRunner<'a> {
                 x_front: all_real[0],
                 all_real,
                 ints,
+                vehicle_speed: md
+                    .require("vehicle_speed", VarType::Real)
+                    .ok()
+                    .map(|v| v.value_reference),
             },
             real_params,
             int_params,
@@ -401,6 +579,49 @@ impl<'a> FmuRunner<'a> {
             self.instance.do_step(time, dt)?;
             time += dt;
             on_sample(&self.read(channels, k as f64 * dt, n)?);
+        }
+        self.instance.terminate()?;
+        Ok(())
+    }
+
+    /// One crossing with the `vehicle_speed` input following `profile` (set before every
+    /// step from the front-axle position just read); no stop time (the end is found from
+    /// the position, see [`ProfileEnd`]).
+    pub fn run_profile(
+        &mut self,
+        params: &Params,
+        profile: &SpeedProfile,
+        channels: Channels,
+        on_sample: &mut dyn FnMut(&Outputs),
+    ) -> Result<(), HarnessError> {
+        let Some(speed_vr) = self.outputs.vehicle_speed else {
+            return Err(HarnessError::Runtime(
+                "this FMU has no Real input vehicle_speed: no speed profiles".into(),
+            ));
+        };
+        if self.used {
+            self.instance.reset()?;
+        }
+        self.used = true;
+        self.set_parameters(params)?;
+        let dt = params.dt;
+        self.instance.setup_experiment(0.0, None)?;
+        self.instance.enter_initialization_mode()?;
+        self.instance.exit_initialization_mode()?;
+        let n = params.sensors.count();
+        let end = ProfileEnd::new(params, profile);
+        let mut over = None;
+        let mut o = self.read(channels, 0.0, n)?;
+        on_sample(&o);
+        let (mut time, mut k) = (0.0, 0);
+        while end.more(k, o.x_front, &mut over)? {
+            self.instance
+                .set_real(&[speed_vr], &[profile.speed_at(o.x_front)])?;
+            self.instance.do_step(time, dt)?;
+            time += dt;
+            k += 1;
+            o = self.read(channels, k as f64 * dt, n)?;
+            on_sample(&o);
         }
         self.instance.terminate()?;
         Ok(())
