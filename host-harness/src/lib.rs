@@ -29,4 +29,5 @@ pub mod processing;
 pub mod road_figures;
 pub mod sensitivity;
 pub mod simulate;
+pub mod speed_adjustment;
 pub mod stats;
