@@ -165,10 +165,10 @@ fn more_noise_never_makes_detection_easier() {
             );
         }
     }
-    // The effect is real, not 0 >= 0: the kurtosis at 2 % is buried in 10 um of noise (P
-    // near the coin toss of zero damage) and clearly seen at 1 um.
-    let (quiet, noisy) = (p("kurtosis", 1e-6, 0), p("kurtosis", 10e-6, 0));
-    assert!(noisy.p > 0.2, "kurtosis 2 %, 10 um: P = {}", noisy.p);
+    // The effect is real, not 0 >= 0: the kurtosis at 10 % is buried in 10 um of noise and
+    // clearly seen at 1 um (at 2 % even 1 um fails often: P about 0.4 at either noise).
+    let (quiet, noisy) = (p("kurtosis", 1e-6, 1), p("kurtosis", 10e-6, 1));
+    assert!(noisy.p > 0.2, "kurtosis 10 %, 10 um: P = {}", noisy.p);
     assert!(noisy.ci.0 > quiet.ci.1, "{noisy:?} vs {quiet:?}");
 }
 
