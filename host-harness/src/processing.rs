@@ -25,6 +25,12 @@ pub fn firmware_config(params: &Params) -> FirmwareConfig {
     // comparison with its filter table's rate sees the intended value.
     c.sample_rate_hz = (1.0 / params.dt * 1e6).round() / 1e6;
     c.sensor_resolution_m = params.sensor_resolution;
+    // The firmware holds a half's pitch term within INDICATOR_LIMIT_COUNTS sensor counts:
+    // with sensors finer than the paper's 1 um the measurable pitch range shrinks to what
+    // fits (90 % of it); at 1 um the default range is kept.
+    let fits = 0.9 * firmware_core::INDICATOR_LIMIT_COUNTS as f64 * c.sensor_resolution_m
+        / c.sensor_spacing_m;
+    c.pitch_max_rad = c.pitch_max_rad.min(fits);
     c.pitch_resolution_rad = params.pitch_resolution;
     c.odometer_resolution_m = params.odometer_resolution;
     c

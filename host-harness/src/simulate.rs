@@ -2,64 +2,29 @@
 //!
 //! Columns `t,x_front,bounce,pitch,axle1,axle2,force1,force2,w_mid,h1..hN,road1..roadN,
 //! bridge1..bridgeN` (SI units, meaning and signs in fmu/src/model/mod.rs), one row per time
-//! step from t = 0. Floats are printed with Rust's shortest round-trip formatting, so parsing
-//! a value gives back the exact f64.
+//! step from t = 0, written by the model's own [`Outputs::csv_header`] /
+//! [`Outputs::write_csv_row`]. Floats are printed with Rust's shortest round-trip formatting,
+//! so parsing a value gives back the exact f64.
 
 use crate::cli::SimulateArgs;
 use crate::engine::{self, Channels, Engine, EngineChoice, HarnessError};
 use fmu::model::{Outputs, Params};
 use std::io::Write;
 
-/// The CSV header for `n` sensors.
-pub fn header(n: usize) -> String {
-    let mut cols: Vec<String> = [
-        "t", "x_front", "bounce", "pitch", "axle1", "axle2", "force1", "force2", "w_mid",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
-    for prefix in ["h", "road", "bridge"] {
-        cols.extend((1..=n).map(|i| format!("{prefix}{i}")));
-    }
-    cols.join(",")
-}
-
-/// One CSV row (no newline).
-pub fn row(o: &Outputs, n: usize) -> String {
-    use std::fmt::Write as _;
-    let mut s = String::with_capacity(32 * (9 + 3 * n));
-    let scalars = [
-        o.t, o.x_front, o.bounce, o.pitch, o.axle[0], o.axle[1], o.force[0], o.force[1], o.w_mid,
-    ];
-    for (i, v) in scalars
-        .iter()
-        .chain(&o.h[..n])
-        .chain(&o.road[..n])
-        .chain(&o.bridge[..n])
-        .enumerate()
-    {
-        if i > 0 {
-            s.push(',');
-        }
-        let _ = write!(s, "{v:?}");
-    }
-    s
-}
-
 /// Writes one crossing of `params` as CSV to `out`.
 pub fn write_csv(
     engine: &Engine,
     params: &Params,
-    out: &mut dyn Write,
+    mut out: &mut dyn Write,
 ) -> Result<(), HarnessError> {
     let n = params.sensors.count();
     let io = |e: std::io::Error| HarnessError::Runtime(format!("cannot write the CSV: {e}"));
-    writeln!(out, "{}", header(n)).map_err(io)?;
+    writeln!(out, "{}", Outputs::csv_header(n)).map_err(io)?;
     let mut runner = engine.runner("tsd-simulate")?;
     let mut failure: Option<std::io::Error> = None;
     runner.run(params, Channels::All, &mut |o| {
         if failure.is_none() {
-            if let Err(e) = writeln!(out, "{}", row(o, n)) {
+            if let Err(e) = o.write_csv_row(&mut out) {
                 failure = Some(e);
             }
         }
@@ -108,11 +73,11 @@ mod tests {
     #[test]
     fn header_lists_sensor_columns() {
         assert_eq!(
-            header(3),
+            Outputs::csv_header(3),
             "t,x_front,bounce,pitch,axle1,axle2,force1,force2,w_mid,h1,h2,h3,road1,road2,road3,\
              bridge1,bridge2,bridge3"
         );
-        assert_eq!(header(5).split(',').count(), 24);
+        assert_eq!(Outputs::csv_header(5).split(',').count(), 24);
     }
 
     #[test]
@@ -122,10 +87,17 @@ mod tests {
             x_front: -98.0,
             pitch: 1.0 / 3.0,
             h: [0.5000013, 1e-20, 0.0, 0.0, 0.0],
+            n_sensors: 3,
             ..Outputs::default()
         };
-        let r = row(&o, 3);
-        let back: Vec<f64> = r.split(',').map(|v| v.parse().unwrap()).collect();
+        let mut line = Vec::new();
+        o.write_csv_row(&mut line).unwrap();
+        let line = String::from_utf8(line).unwrap();
+        let back: Vec<f64> = line
+            .trim_end()
+            .split(',')
+            .map(|v| v.parse().unwrap())
+            .collect();
         assert_eq!(back.len(), 18);
         assert_eq!(back[0], 0.1);
         assert_eq!(back[3], 1.0 / 3.0);

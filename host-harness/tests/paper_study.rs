@@ -77,13 +77,14 @@ fn quasi_static_kurtosis_difference_is_local_to_the_crack_zone() {
     };
     let healthy = trace(0.0, &mut runner);
     let cracked = trace(0.3, &mut runner);
+    assert_eq!(healthy.params.sensor_resolution, 1e-7);
     let p = &healthy.params;
     let delay = processing::filter_group_delay_samples().round() as usize;
     let d = processing::difference_curve(&cracked, &healthy, Indicator::Kurtosis, delay);
     // The kurtosis sample at x compares points x - 1, x, x + 1 (m); the Sinha zone is
     // xc +- 1.5 d. Outside the union the bridge part of both crossings is the same (the
-    // bending moment does not depend on EI), so only the 1 um rounding of the six readings
-    // (weights 1, 2, 1, 1, 2, 1: at most 4 um, far less after the low-pass) is left.
+    // bending moment does not depend on EI), so only the rounding of the six readings to the
+    // control's resolution (weights 1, 2, 1, 1, 2, 1: at most 4 LSB) is left.
     let half_span = processing::indicator_half_span(SensorLayout::Five, Indicator::Kurtosis);
     let zone = (
         p.crack_position - 1.5 * p.depth - half_span,

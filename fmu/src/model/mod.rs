@@ -40,6 +40,7 @@ pub mod road;
 pub mod sensors;
 pub mod simulation;
 pub mod sinha_crack;
+pub mod spellings;
 
 pub use params::*;
 pub use sensors::Outputs;

@@ -83,6 +83,12 @@ pub struct Outcome {
     /// Every Monte Carlo crossing as a `tsd campaign` CSV (the same grid and seeds as
     /// `tsd campaign --runs N --seed S` with the study's conditions, so the same bytes).
     pub monte_carlo_csv: String,
+    /// Fig. 2 / Fig. 9's paragraph (Gd(n0) estimate, carpet coherence).
+    pub road_text: String,
+    /// Table 2's spread over study seeds and its sensitivity to the open choices.
+    pub sensitivity: crate::sensitivity::Sensitivity,
+    /// The speed adjustment: distance-indexed vs fixed-frame shift while braking / accelerating.
+    pub speed: crate::speed_adjustment::SpeedAdjustment,
 }
 
 fn pool(threads: usize) -> Result<rayon::ThreadPool, HarnessError> {
@@ -420,6 +426,17 @@ pub fn compute(engine: &Engine, study: &Study) -> Result<Outcome, HarnessError> 
             noise_sigma,
         });
     }
+    // Fig. 2 and Fig. 9: the road and the carpet of the study.
+    let (road_figures, road_text) = crate::road_figures::figures(study.seed)?;
+    figures.extend(road_figures);
+    // How firm Table 2 is, and the speed adjustment (their own crossings).
+    let sensitivity = crate::sensitivity::compute(engine, study.seed, study.threads, study.quick)?;
+    let speed = if study.quick {
+        crate::speed_adjustment::compute_runs(engine, study.seed, 2, study.threads)?
+    } else {
+        crate::speed_adjustment::compute(engine, study.seed, study.threads)?
+    };
+    figures.extend(speed.figures.iter().cloned());
     let mut monte_carlo_csv = String::from(campaign::CSV_HEADER);
     monte_carlo_csv.push('\n');
     for row in results.iter().flat_map(|g| &g.rows) {
@@ -434,6 +451,9 @@ pub fn compute(engine: &Engine, study: &Study) -> Result<Outcome, HarnessError> 
         signal_readings: signal_readings(&clean[0]),
         same_track_contrast,
         monte_carlo_csv,
+        road_text,
+        sensitivity,
+        speed,
     })
 }
 
@@ -488,6 +508,9 @@ pub fn write_outputs(
         &csv::write(&statistics::LOCATION_COLUMNS, &o.location),
     )?;
     write("montecarlo.csv", &o.monte_carlo_csv)?;
+    for (name, text) in crate::sensitivity::csv_files(&o.sensitivity) {
+        write(name, &text)?;
+    }
     pool(threads)?
         .install(|| {
             o.figures

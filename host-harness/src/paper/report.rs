@@ -332,18 +332,32 @@ fn location(s: &mut String, study: &Study, o: &Outcome) {
          kurtosis): from the mean difference curve of the first {} runs, the median of the \
          per-run peaks of those runs, and the median and quartiles over all {} Monte Carlo \
          runs. True crack position: {} m (Sinha zone {:.1} to {:.1} m). The *quasi-static* \
-         rows are the control: smooth road, {} m/s, no noise, one crossing per level against \
-         the healthy one; there the bridge follows the load statically and nothing is \
-         dynamic.\n",
+         rows are the control: smooth road, {} m/s, no noise, sensors read to {} nm, one \
+         crossing per level against the healthy one; there the bridge follows the load \
+         statically and nothing is dynamic.\n",
         study.runs,
         study.total_runs(),
         p.crack_position,
         p.crack_position - lc,
         p.crack_position + lc,
         super::study::QUASI_STATIC_SPEED,
+        super::study::QUASI_STATIC_RESOLUTION * 1e9,
     );
     let qs_c = locations(o, "quasi-static", STUDIED[CURVATURE].key);
     let (qlo, qhi) = span(&qs_c, |r| r.mean_curve_peak);
+    // Per level: the noisy crossings' median peak minus the control's peak (first block).
+    let extra = o.blocks.first().map_or((f64::NAN, f64::NAN), |b| {
+        locations(o, &b.block.label, STUDIED[CURVATURE].key)
+            .iter()
+            .filter_map(|r| {
+                qs_c.iter()
+                    .find(|q| q.damage == r.damage)
+                    .map(|q| r.median_peak_mc - q.mean_curve_peak)
+            })
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                (lo.min(v), hi.max(v))
+            })
+    });
     let qs_k = locations(o, "quasi-static", STUDIED[KURTOSIS].key);
     let (klo, khi) = span(&qs_k, |r| r.mean_curve_peak);
     let _ = writeln!(
@@ -354,18 +368,25 @@ fn location(s: &mut String, study: &Study, o: &Outcome) {
          **kurtosis** (eq. 14) is a second difference of the readings over 1 m at the same road \
          points at two times: its bridge part is a local average of w'' over +-{k} m, which \
          changes only where those points straddle the zone; the quasi-static control peaks \
-         at {klo:.2} to {khi:.2} m and its difference vanishes outside the zone (to the 1 um \
-         quantisation), and the noisy crossings peak there too. The **curvature without \
+         at {klo:.2} to {khi:.2} m and its difference vanishes outside the zone (to the \
+         quantisation) except where its points reach past a support, whose rotation the crack \
+         changes (outside the search window); the noisy crossings peak at the crack too. The **curvature without \
          pitch** (eq. 11 minus the measured pitch) is a first difference: a chord slope of \
          the deflected bridge over one sensor spacing ({} m), at the same road points \
          at two times, i.e. at two load positions. A slope w' = theta(0) + integral of M / EI \
          changes everywhere past the crack (and at the support rotation theta(0)), so the \
          difference is not local: it keeps growing past the crack and peaks where the \
          time-differenced slope change is largest, late on the span. The quasi-static \
-         control shows exactly this without any dynamics: its curvature difference peaks at \
-         {qlo:.2} to {qhi:.2} m. The late peak of the noisy crossings is therefore built into \
-         eq. 11 without pitch, not into the cracked beam's changed dynamics.\n",
+         control shows this without any dynamics: its curvature difference peaks at {qlo:.2} \
+         to {qhi:.2} m, {:.1} m past the crack. The crossings at speed peak a further {:.2} \
+         to {:.2} m later (median over the Monte Carlo runs minus the control, per level, \
+         growing with damage): only that remainder comes from the cracked beam's changed \
+         dynamics. The late peak is built into eq. 11 without pitch; the curvature detects \
+         the damage but does not locate it.\n",
         STUDIED[CURVATURE].layout.spacing(),
+        qlo - p.crack_position,
+        extra.0,
+        extra.1,
     );
     let _ = writeln!(
         s,
@@ -402,6 +423,72 @@ fn location(s: &mut String, study: &Study, o: &Outcome) {
         );
     }
     let _ = writeln!(s, "\nData: [`location.csv`](location.csv).\n");
+}
+
+fn speed_adjustment(s: &mut String, o: &Outcome) {
+    let _ = writeln!(s, "## The speed adjustment (section 3)\n");
+    let _ = writeln!(
+        s,
+        "The paper: \"In the event of an acceleration or deceleration of the TSD, an adjustment \
+         will be made to ensure that the subtraction process continues to remove the influence \
+         of the road profile.\" firmware-core's time-shift lines are indexed by travelled \
+         distance (odometer), which is that adjustment; the naive alternative shifts by a \
+         fixed number of frames set for a nominal speed (firmware-core's `ShiftMode::FixedFrames`, \
+         the same code configured that way). The speed is driven through the FMU's \
+         `vehicle_speed` input.\n"
+    );
+    let _ = writeln!(s, "{}\n", o.speed.paragraph);
+    let _ = writeln!(s, "{}", o.speed.table);
+}
+
+fn detectability(s: &mut String, study: &Study) {
+    let _ = writeln!(s, "## Beyond the paper: detection limits\n");
+    let _ = writeln!(
+        s,
+        "How small a crack, how much noise, how fast and how warm: `tsd detectability --out \
+         DIR` runs a grid of damage (2 to 50 %), noise sigma (0.5 to 10 um), speed (10 to 30 \
+         m/s), crack position and the spread of Young's modulus between crossings \
+         (temperature) on `tsd campaign`'s machinery and writes the minimum detectable damage \
+         per noise and speed as a heat map and curves, with the CSVs behind them. `cargo \
+         xtask paper` runs it after this study into [`detectability/`](detectability/\
+         detectability.md) (seed {}).\n",
+        study.seed
+    );
+}
+
+fn open_choices(s: &mut String, study: &Study, o: &Outcome) {
+    let p = study.base_params();
+    let _ = writeln!(s, "## The road and the carpet (Fig. 2, Fig. 9)\n");
+    let _ = writeln!(s, "{}\n", o.road_text);
+    let _ = writeln!(s, "## Table 1: the vehicle\n");
+    let _ = writeln!(s, "{}", crate::road_figures::table1(&p));
+    let _ = writeln!(
+        s,
+        "## What the paper does not give, and the values chosen\n"
+    );
+    // The table's noise row names the paper's stated noise, not the noiseless base.
+    let noisy = fmu::model::Params {
+        noise: study.blocks[0].noise,
+        ..p.clone()
+    };
+    let _ = writeln!(s, "{}", crate::road_figures::assumptions_table(&noisy));
+    let _ = writeln!(
+        s,
+        "Choices of the comparison (their effect on Table 2: *sensitivity* above):\n\n\
+         | choice | the study's value | alternatives in the sensitivity table |\n\
+         |---|---|---|\n\
+         | healthy reference | a noisy healthy crossing per run (its own track and noise) | one \
+         noiseless healthy crossing; one shared noisy healthy crossing |\n\
+         | RMS window | filtered samples whose delay-compensated position is on the bridge, 0 \
+         to {} m | the vehicle on the bridge; the whole record |\n\
+         | filter phase | causal (as on the vehicle), plotted {:.0} samples earlier (the DC group \
+         delay) | zero-phase: firmware-core's cascade forward, then over the reversed signal |\n\
+         | level 0 (noise floor) | healthy run r against healthy run r + 1 | - |\n\
+         | failed-diagnosis pairs (empirical) | run r of the lower level against run r + 1 of \
+         the higher | - |\n",
+        p.span,
+        o.delay_samples.round()
+    );
 }
 
 fn position_axis(s: &mut String, study: &Study, o: &Outcome) {
@@ -516,7 +603,12 @@ pub fn report(study: &Study, engine_desc: &str, o: &Outcome) -> String {
     summary(&mut s, study, o);
     reconciliation(&mut s, o);
     table2(&mut s, study, o);
+    s.push_str(&crate::sensitivity::markdown(&o.sensitivity));
+    s.push('\n');
     location(&mut s, study, o);
+    speed_adjustment(&mut s, o);
+    detectability(&mut s, study);
+    open_choices(&mut s, study, o);
     position_axis(&mut s, study, o);
     figures_and_rms(&mut s, study, o);
     s

@@ -32,6 +32,12 @@ pub const QUASI_STATIC_SPEED: f64 = 0.5;
 /// Approach of the quasi-static control crossing, m (a smooth road needs no run-in).
 pub const QUASI_STATIC_APPROACH: f64 = 10.0;
 
+/// Sensor resolution of the quasi-static control, m per count: fine enough that the 1 um
+/// rounding of the paper's sensors does not hide the few-um static kurtosis signal (the
+/// firmware's measurable pitch range shrinks with it, to 5.9 mrad; the control's pitch stays
+/// below 1 mrad).
+pub const QUASI_STATIC_RESOLUTION: f64 = 1e-7;
+
 /// One of the paper's two statements of its noise level.
 #[derive(Clone, Debug, PartialEq)]
 pub struct NoiseBlock {
@@ -213,13 +219,14 @@ impl Study {
         p
     }
 
-    /// The quasi-static control: smooth road, [`QUASI_STATIC_SPEED`], no noise, the 5-sensor
-    /// TSD (its A, C, E are the 3-sensor TSD).
+    /// The quasi-static control: smooth road, [`QUASI_STATIC_SPEED`], no noise, sensors read
+    /// to [`QUASI_STATIC_RESOLUTION`], the 5-sensor TSD (its A, C, E are the 3-sensor TSD).
     pub fn quasi_static_params(&self, damage: f64) -> Params {
         Params {
             road: RoadKind::Smooth,
             speed: QUASI_STATIC_SPEED,
             approach_length: QUASI_STATIC_APPROACH,
+            sensor_resolution: QUASI_STATIC_RESOLUTION,
             sensors: SensorLayout::Five,
             damage,
             ..self.base_params()
