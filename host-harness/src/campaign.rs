@@ -24,6 +24,7 @@
 
 use crate::cli::{CampaignArgs, MergeArgs};
 use crate::engine::{self, Channels, Engine, EngineChoice, HarnessError};
+use crate::journal;
 use crate::processing::{self, compare_with, Comparison, Trace};
 use firmware_core::Indicator;
 use fmu::model::{Noise, Params, SensorLayout};
@@ -373,6 +374,20 @@ pub fn run_groups(
     keep: &(dyn Fn(usize) -> Keep + Sync),
     progress: &ProgressBar,
 ) -> Result<Vec<GroupResult>, HarnessError> {
+    run_groups_with(engine, grid, groups, threads, keep, progress, &|_| Ok(()))
+}
+
+/// [`run_groups`], calling `finished` with the results of each unit as soon as it is computed
+/// (on the worker's thread; an error stops the run and is returned).
+pub fn run_groups_with(
+    engine: &Engine,
+    grid: &Grid,
+    groups: &[usize],
+    threads: usize,
+    keep: &(dyn Fn(usize) -> Keep + Sync),
+    progress: &ProgressBar,
+    finished: &(dyn Fn(&[GroupResult]) -> Result<(), HarnessError> + Sync),
+) -> Result<Vec<GroupResult>, HarnessError> {
     let delay = processing::filter_group_delay_samples().round() as usize;
     // Units of work in the order of their first group; a 3-sensor group joins its 5-sensor
     // partner's unit if the partner is requested too (else it is simulated on its own: the
@@ -417,7 +432,9 @@ pub fn run_groups(
                     let u = next.fetch_add(1, Ordering::SeqCst);
                     let Some(unit) = units.get(u) else { break };
                     let members: Vec<usize> = unit.iter().map(|&(_, g)| g).collect();
-                    match compute_unit(&mut runner, grid, &members, delay, keep, progress) {
+                    match compute_unit(&mut runner, grid, &members, delay, keep, progress)
+                        .and_then(|rs| finished(&rs).map(|()| rs))
+                    {
                         Ok(rs) => results
                             .lock()
                             .unwrap_or_else(|p| p.into_inner())
@@ -533,7 +550,10 @@ pub fn grid_from_args(a: &CampaignArgs) -> Grid {
     }
 }
 
-/// `tsd campaign`.
+/// `tsd campaign`. With `--out` the run keeps a journal (`OUT.journal`, see
+/// [`crate::journal`]): each finished unit's rows are appended durably, a rerun of the same
+/// command computes only the units it lacks, and the final file is written atomically. With
+/// `--shard K/N` the output starts with the shard line `tsd merge` checks.
 pub fn run(a: &CampaignArgs) -> Result<(), HarnessError> {
     let grid = grid_from_args(a);
     grid.validate()?;
@@ -543,37 +563,95 @@ pub fn run(a: &CampaignArgs) -> Result<(), HarnessError> {
                 .is_none_or(|s| grid.unit_of(g) % s.count == s.index - 1)
         })
         .collect();
-    let engine = Engine::load(&EngineChoice::from_cli(
-        a.engine.fmu.clone(),
-        a.engine.in_process,
-    ))?;
-    let bar = progress_bar(
-        groups.len() * grid.crossings_per_group(),
-        a.quiet,
-        "campaign",
-    );
-    let results = run_groups(
-        &engine,
-        &grid,
-        &groups,
-        thread_count(a.threads),
-        &|_| Keep::Nothing,
-        &bar,
-    )?;
-    bar.finish_and_clear();
-    let mut text = String::from(CSV_HEADER);
-    text.push('\n');
-    for r in results.iter().flat_map(|g| &g.rows) {
-        text.push_str(&csv_row(r));
+    let identity = journal::Identity::of(&grid);
+    let shard = a
+        .shard
+        .map_or("all".to_owned(), |s| format!("{}/{}", s.index, s.count));
+    let levels = grid.damage.len();
+    // The journal first: an unwritable --out fails before any crossing is computed.
+    let (journal, mut done) = match &a.out {
+        Some(out) => {
+            let (j, done) = journal::Journal::open(out, &identity, &shard, levels, a.restart)?;
+            (Some(Mutex::new(j)), done)
+        }
+        None => (None, journal::DoneRows::new()),
+    };
+    done.retain(|g, _| groups.binary_search(g).is_ok());
+    if let (Some(out), false) = (&a.out, done.is_empty()) {
+        eprintln!(
+            "tsd campaign: resuming from {}: {} of {} groups done",
+            journal::journal_path(out).display(),
+            done.len(),
+            groups.len()
+        );
+    }
+    let todo: Vec<usize> = groups
+        .iter()
+        .copied()
+        .filter(|g| !done.contains_key(g))
+        .collect();
+    if !todo.is_empty() {
+        let engine = Engine::load(&EngineChoice::from_cli(
+            a.engine.fmu.clone(),
+            a.engine.in_process,
+        ))?;
+        let bar = progress_bar(todo.len() * grid.crossings_per_group(), a.quiet, "campaign");
+        let record = |unit: &[GroupResult]| -> Result<(), HarnessError> {
+            let Some(j) = &journal else { return Ok(()) };
+            let rows: Vec<(usize, Vec<String>)> = unit
+                .iter()
+                .map(|g| (g.group, g.rows.iter().map(csv_row).collect()))
+                .collect();
+            let refs: Vec<(usize, &[String])> =
+                rows.iter().map(|(g, r)| (*g, r.as_slice())).collect();
+            j.lock().unwrap_or_else(|p| p.into_inner()).append(&refs)
+        };
+        let results = run_groups_with(
+            &engine,
+            &grid,
+            &todo,
+            thread_count(a.threads),
+            &|_| Keep::Nothing,
+            &bar,
+            &record,
+        )?;
+        bar.finish_and_clear();
+        for g in results {
+            done.insert(g.group, g.rows.iter().map(csv_row).collect());
+        }
+    }
+    let mut text = String::new();
+    if a.shard.is_some() {
+        text.push_str(&journal::shard_line(
+            &identity,
+            grid.seed,
+            &shard,
+            groups.len() * levels,
+            grid.groups() * levels,
+        ));
         text.push('\n');
     }
-    write_output(a.out.as_deref(), &text)
+    text.push_str(CSV_HEADER);
+    text.push('\n');
+    for rows in done.values() {
+        for r in rows {
+            text.push_str(r);
+            text.push('\n');
+        }
+    }
+    match (journal, &a.out) {
+        (Some(j), Some(out)) => j
+            .into_inner()
+            .unwrap_or_else(|p| p.into_inner())
+            .finish(out, &text),
+        _ => write_output(None, &text),
+    }
 }
 
+/// Writes `text` to `path` atomically, or to stdout.
 fn write_output(path: Option<&std::path::Path>, text: &str) -> Result<(), HarnessError> {
     match path {
-        Some(p) => std::fs::write(p, text)
-            .map_err(|e| HarnessError::Usage(format!("--out {}: cannot write: {e}", p.display()))),
+        Some(p) => journal::write_atomically(p, text),
         None => {
             use std::io::Write;
             std::io::stdout()
@@ -583,19 +661,81 @@ fn write_output(path: Option<&std::path::Path>, text: &str) -> Result<(), Harnes
     }
 }
 
-/// Merges shard CSVs: same header, rows sorted by index, no index twice.
+/// Crossing indices as ranges, the first few (`3-5, 9, 12-14, … (40 in all)`).
+fn index_ranges(indices: &[usize]) -> String {
+    let mut ranges: Vec<(usize, usize)> = Vec::new();
+    for &i in indices {
+        match ranges.last_mut() {
+            Some((_, hi)) if *hi + 1 == i => *hi = i,
+            _ => ranges.push((i, i)),
+        }
+    }
+    let mut parts: Vec<String> = ranges
+        .iter()
+        .take(8)
+        .map(|&(lo, hi)| {
+            if lo == hi {
+                format!("{lo}")
+            } else {
+                format!("{lo}-{hi}")
+            }
+        })
+        .collect();
+    if ranges.len() > 8 {
+        parts.push(format!("… ({} in all)", indices.len()));
+    }
+    parts.join(", ")
+}
+
+/// Merges the shards of one campaign (`(name, text)` each) into the unsharded file: every
+/// input must carry the shard line of the same grid and seed, each shard 1..N exactly once
+/// with all its rows; rows are sorted by crossing index.
 pub fn merge_texts(inputs: &[(String, String)]) -> Result<String, HarnessError> {
+    let usage = |m: String| HarnessError::Usage(m);
+    let mut shards: Vec<(&str, journal::ShardLine)> = Vec::new();
     let mut rows: Vec<(usize, &str)> = Vec::new();
     for (name, text) in inputs {
         let mut lines = text.lines();
-        match lines.next() {
-            Some(h) if h == CSV_HEADER => {}
-            _ => {
-                return Err(HarnessError::Usage(format!(
-                    "{name}: not a tsd campaign CSV (the first line must be the campaign header)"
-                )))
+        let shard = lines
+            .next()
+            .and_then(journal::parse_shard_line)
+            .ok_or_else(|| {
+                usage(format!(
+                    "{name}: not a campaign shard (its first line must be the '{}grid=…' line of `tsd campaign --shard K/N`)",
+                    journal::SHARD_LINE_PREFIX
+                ))
+            })?;
+        if lines.next() != Some(CSV_HEADER) {
+            return Err(usage(format!(
+                "{name}: the second line is not this tsd's campaign CSV header"
+            )));
+        }
+        if let Some((first, f)) = shards.first() {
+            let what = if f.seed != shard.seed {
+                Some(format!("seed {} there, {} here", f.seed, shard.seed))
+            } else if f.count != shard.count {
+                Some(format!(
+                    "shard {}/{} there, {}/{} here",
+                    f.index, f.count, shard.index, shard.count
+                ))
+            } else if f.grid != shard.grid {
+                Some(format!("grid {} there, {} here", f.grid, shard.grid))
+            } else {
+                None
+            };
+            if let Some(what) = what {
+                return Err(usage(format!(
+                    "{name} is from another campaign than {first} ({what})"
+                )));
             }
         }
+        if let Some((other, _)) = shards.iter().find(|(_, s)| s.index == shard.index) {
+            return Err(usage(format!(
+                "shard {}/{} is given twice: {other} and {name}",
+                shard.index, shard.count
+            )));
+        }
+        let before = rows.len();
         for (n, line) in lines.enumerate() {
             if line.is_empty() {
                 continue;
@@ -605,19 +745,50 @@ pub fn merge_texts(inputs: &[(String, String)]) -> Result<String, HarnessError> 
                 .next()
                 .and_then(|f| f.parse::<usize>().ok())
                 .ok_or_else(|| {
-                    HarnessError::Usage(format!(
+                    usage(format!(
                         "{name}, line {}: the first field must be the crossing index",
-                        n + 2
+                        n + 3
                     ))
                 })?;
             rows.push((index, line));
         }
+        if rows.len() - before != shard.rows {
+            return Err(usage(format!(
+                "{name} (shard {}/{}): {} rows, it was written with {}",
+                shard.index,
+                shard.count,
+                rows.len() - before,
+                shard.rows
+            )));
+        }
+        shards.push((name, shard));
     }
+    let Some((_, first)) = shards.first() else {
+        return Err(usage("no shards to merge".into()));
+    };
     rows.sort_by_key(|r| r.0);
     if let Some(w) = rows.windows(2).find(|w| w[0].0 == w[1].0) {
-        return Err(HarnessError::Usage(format!(
-            "crossing index {} appears in more than one input (the same shard twice?)",
+        return Err(usage(format!(
+            "crossing index {} appears in more than one input",
             w[0].0
+        )));
+    }
+    let missing_shards: Vec<String> = (1..=first.count)
+        .filter(|k| !shards.iter().any(|(_, s)| s.index == *k))
+        .map(|k| format!("{k}/{}", first.count))
+        .collect();
+    let present: std::collections::HashSet<usize> = rows.iter().map(|r| r.0).collect();
+    let missing: Vec<usize> = (0..first.of).filter(|i| !present.contains(i)).collect();
+    if !missing_shards.is_empty() || !missing.is_empty() || rows.len() != first.of {
+        return Err(usage(format!(
+            "incomplete campaign: shard{} {} missing; crossings not in any input: {}",
+            if missing_shards.len() == 1 { "" } else { "s" },
+            if missing_shards.is_empty() {
+                "none".to_owned()
+            } else {
+                missing_shards.join(", ")
+            },
+            index_ranges(&missing)
         )));
     }
     let mut out = String::from(CSV_HEADER);
@@ -659,13 +830,38 @@ mod tests {
     }
 
     #[test]
-    fn merge_sorts_and_rejects_duplicates() {
-        let a = format!("{CSV_HEADER}\n0,a\n2,c\n");
-        let b = format!("{CSV_HEADER}\n1,b\n");
-        let m = merge_texts(&[("a".into(), a.clone()), ("b".into(), b)]).unwrap();
-        assert_eq!(m, format!("{CSV_HEADER}\n0,a\n1,b\n2,c\n"));
-        assert!(merge_texts(&[("a".into(), a.clone()), ("a".into(), a)]).is_err());
-        assert!(merge_texts(&[("x".into(), "nope\n".into())]).is_err());
+    fn merge_sorts_and_refuses_other_grids_duplicates_and_gaps() {
+        let shard = |k: usize, n: usize, grid: &str, seed: u64, rows: &[usize]| -> String {
+            let mut t = format!(
+                "{}grid={grid} seed={seed} shard={k}/{n} rows={} of=4\n{CSV_HEADER}\n",
+                journal::SHARD_LINE_PREFIX,
+                rows.len()
+            );
+            for r in rows {
+                t.push_str(&format!("{r},x{r}\n"));
+            }
+            t
+        };
+        let a = ("a".to_owned(), shard(1, 2, "g", 1, &[0, 2]));
+        let b = ("b".to_owned(), shard(2, 2, "g", 1, &[1, 3]));
+        let m = merge_texts(&[a.clone(), b.clone()]).unwrap();
+        assert_eq!(m, format!("{CSV_HEADER}\n0,x0\n1,x1\n2,x2\n3,x3\n"));
+        let err = |inputs: &[(String, String)]| merge_texts(inputs).unwrap_err().to_string();
+        assert!(err(&[a.clone(), a.clone()]).contains("shard 1/2 is given twice: a and a"));
+        assert!(err(&[a.clone()]).contains("shard 2/2 missing; crossings not in any input: 1, 3"));
+        let other_seed = ("c".to_owned(), shard(2, 2, "h", 7, &[1, 3]));
+        assert!(err(&[a.clone(), other_seed])
+            .contains("c is from another campaign than a (seed 1 there, 7 here)"));
+        let other_grid = ("d".to_owned(), shard(2, 2, "h", 1, &[1, 3]));
+        assert!(err(&[a.clone(), other_grid]).contains("(grid g there, h here)"));
+        let short = (
+            "e".to_owned(),
+            shard(2, 2, "g", 1, &[1, 3]).replace("3,x3\n", ""),
+        );
+        assert!(err(&[a.clone(), short]).contains("e (shard 2/2): 1 rows, it was written with 2"));
+        assert!(err(&[("x".into(), format!("{CSV_HEADER}\n0,a\n"))])
+            .contains("x: not a campaign shard"));
+        assert_eq!(index_ranges(&[1, 2, 3, 7, 9, 10]), "1-3, 7, 9-10");
     }
 
     #[test]

@@ -131,6 +131,11 @@ pub struct CampaignArgs {
     /// `tsd paper`, so the default campaign is the paper's Monte Carlo grid.
     #[arg(long, value_name = "N", value_parser = parse_u64)]
     pub road_seed: Option<u64>,
+    /// Discard the journal of an interrupted run (OUT.journal next to --out) and start again.
+    /// Without it a rerun of the same command continues from the journal, computing only the
+    /// crossings it lacks; a journal of another grid or shard is refused.
+    #[arg(long)]
+    pub restart: bool,
 }
 
 #[derive(Args, Debug)]

@@ -7,6 +7,7 @@
 //! - [`processing`]: samples → firmware-core frames → `Processor`; position axis, group
 //!   delay, comparison of a damaged crossing with its healthy reference.
 //! - [`campaign`]: Monte Carlo grids on worker threads (one FMU instance each), shards, merge.
+//! - [`journal`]: campaign output that survives kills: grid identity, journal, atomic files.
 //! - [`detectability`]: failed-diagnosis probabilities and the minimum detectable damage
 //!   over damage, noise, speed, crack position and temperature (spread of Young's modulus).
 //! - [`paper`]: the paper's sections 3–5, report, figures, Table 2, damage location.
@@ -23,6 +24,7 @@ pub mod cli;
 pub mod detectability;
 pub mod engine;
 pub mod fmi2;
+pub mod journal;
 pub mod paper;
 pub mod plot;
 pub mod processing;
