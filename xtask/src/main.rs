@@ -10,6 +10,7 @@
 //! - `cargo xtask fuzz [S]` every cargo-fuzz target of fuzz/ for S seconds (default 20)
 //! - `cargo xtask sanitize` the C importer test under gcc's ASan + UBSan
 //! - `cargo xtask miri`     the FMI ABI and firmware-core tests under Miri
+//! - `cargo xtask slurm`    the README's Slurm array job on a one-node cluster started here
 //! - `cargo xtask test`     every test of the project (the README's test command)
 #![forbid(unsafe_code)]
 
@@ -18,6 +19,7 @@ mod firmware;
 mod fmu;
 mod fuzz;
 mod golden;
+mod slurm;
 mod miri;
 mod sanitize;
 mod util;
@@ -41,9 +43,10 @@ fn main() -> ExitCode {
         "fuzz" => fuzz::run(rest),
         "sanitize" => sanitize::run(),
         "miri" => miri::run(),
+        "slurm" => slurm::run(),
         "test" => test_all(),
         _ => {
-            eprintln!("usage: cargo xtask <fmu|qemu|coeffs [ORDER CUTOFF RATE]|golden|fw-checks|fw-bench|paper [tsd paper options]|fuzz [SECONDS]|sanitize|miri|test>");
+            eprintln!("usage: cargo xtask <fmu|qemu|coeffs [ORDER CUTOFF RATE]|golden|fw-checks|fw-bench|paper [tsd paper options]|fuzz [SECONDS]|sanitize|miri|slurm|test>");
             return ExitCode::from(2);
         }
     };
