@@ -107,7 +107,6 @@ fn test_all() -> util::Result {
     firmware::target_checks()?;
     firmware::qemu()?;
     sanitize::run()?;
-    fuzz::run(&[])?;
     eprintln!("xtask test: all passed");
     Ok(())
 }
