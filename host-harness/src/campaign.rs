@@ -522,15 +522,20 @@ pub fn grid_from_args(a: &CampaignArgs) -> Grid {
     let mut conditions = Vec::new();
     for &sensors in &a.sensors.0 {
         for &speed in &a.speeds.0 {
-            let noises: Vec<Noise> = match &a.noise_std {
-                Some(stds) => stds.0.iter().map(|&s| Noise::Std(s)).collect(),
-                None => a
-                    .snr
-                    .0
+            // The SNRs, then the absolute sigmas; SNR 75 dB when neither is given.
+            let mut noises: Vec<Noise> = a
+                .snr
+                .iter()
+                .flat_map(|l| l.0.iter().map(|snr| snr.map_or(Noise::None, Noise::SnrDb)))
+                .collect();
+            noises.extend(
+                a.noise_std
                     .iter()
-                    .map(|snr| snr.map_or(Noise::None, Noise::SnrDb))
-                    .collect(),
-            };
+                    .flat_map(|l| l.0.iter().map(|&s| Noise::Std(s))),
+            );
+            if noises.is_empty() {
+                noises.push(Noise::SnrDb(crate::paper::PAPER_SNR_DB));
+            }
             for noise in noises {
                 conditions.push(Condition {
                     sensors,

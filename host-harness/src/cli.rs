@@ -88,6 +88,10 @@ pub struct PaperArgs {
     /// Noise of the repeated crossings (sections 4.1, 5), signal-to-noise ratio in dB.
     #[arg(long, value_name = "DB", default_value_t = 75.0, value_parser = parse_f64, allow_negative_numbers = true)]
     pub snr: f64,
+    /// Noise of the repeated crossings as an absolute standard deviation, m (replaces --snr:
+    /// every sensor reading gets this sigma, the measured pitch sigma / axle spacing).
+    #[arg(long, value_name = "M", value_parser = parse_f64)]
+    pub noise_std: Option<f64>,
     /// Worker threads (default: all cores). Results do not depend on it.
     #[arg(long, value_name = "N", value_parser = parse_positive_count)]
     pub threads: Option<usize>,
@@ -109,9 +113,14 @@ pub struct CampaignArgs {
     /// Vehicle speeds, m/s (comma-separated).
     #[arg(long, value_name = "LIST", default_value = "20", value_parser = parse_f64_list)]
     pub speeds: F64List,
-    /// Signal-to-noise ratios, dB (comma-separated; "none" for no noise).
-    #[arg(long, value_name = "LIST", default_value = "75", value_parser = parse_snr_list)]
-    pub snr: SnrList,
+    /// Signal-to-noise ratios, dB (comma-separated; "none" for no noise). Default 75, unless
+    /// --noise-std is given.
+    #[arg(long, value_name = "LIST", value_parser = parse_snr_list)]
+    pub snr: Option<SnrList>,
+    /// Noise as absolute standard deviations, m (comma-separated; after the --snr values):
+    /// every sensor reading gets this sigma, the measured pitch sigma / axle spacing.
+    #[arg(long, value_name = "LIST", value_parser = parse_f64_list)]
+    pub noise_std: Option<F64List>,
     /// Sensor layouts (comma-separated, 3 and/or 5).
     #[arg(long, value_name = "LIST", default_value = "5", value_parser = parse_sensors_list)]
     pub sensors: SensorsList,
@@ -349,25 +358,10 @@ fn parse_track(s: &str) -> Result<TrackChoice, String> {
 }
 
 fn parse_road(s: &str) -> Result<RoadKind, String> {
-    match s {
-        "smooth" => Ok(RoadKind::Smooth),
-        "iso" => Ok(RoadKind::Iso),
-        _ => match s.strip_prefix("file:") {
-            // Relative to the current directory, made absolute: the FMU would otherwise
-            // look for a relative path inside its own resources/.
-            Some(path) if !path.is_empty() => {
-                let path = PathBuf::from(path);
-                Ok(RoadKind::File(if path.is_absolute() {
-                    path
-                } else {
-                    std::env::current_dir()
-                        .map(|d| d.join(&path))
-                        .unwrap_or(path)
-                }))
-            }
-            _ => Err("expected smooth, iso or file:PATH".to_owned()),
-        },
-    }
+    // A relative file is relative to the current directory, made absolute: the FMU would
+    // otherwise look for it inside its own resources/.
+    let cwd = std::env::current_dir().ok();
+    RoadKind::parse(s, Some(cwd.as_deref().unwrap_or(std::path::Path::new("."))))
 }
 
 fn parse_road_class(s: &str) -> Result<RoadClass, String> {
@@ -376,19 +370,15 @@ fn parse_road_class(s: &str) -> Result<RoadClass, String> {
 }
 
 fn parse_sensors(s: &str) -> Result<SensorLayout, String> {
-    match s.trim() {
-        "3" => Ok(SensorLayout::Three),
-        "5" => Ok(SensorLayout::Five),
-        _ => Err("expected 3 or 5".to_owned()),
-    }
+    s.trim()
+        .parse::<i64>()
+        .ok()
+        .and_then(SensorLayout::from_count)
+        .ok_or_else(|| format!("expected {}", SensorLayout::COUNTS))
 }
 
 fn parse_integrator(s: &str) -> Result<Integrator, String> {
-    match s {
-        "wilson" => Ok(Integrator::Wilson),
-        "newmark" => Ok(Integrator::Newmark),
-        _ => Err("expected wilson or newmark".to_owned()),
-    }
+    Integrator::from_name(s).ok_or_else(|| format!("expected {}", Integrator::NAMES.join(" or ")))
 }
 
 /// A comma-separated list of numbers (a newtype so clap treats it as one value).

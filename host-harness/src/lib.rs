@@ -7,20 +7,21 @@
 //! - [`processing`]: samples → firmware-core frames → `Processor`; position axis, group
 //!   delay, comparison of a damaged crossing with its healthy reference.
 //! - [`campaign`]: Monte Carlo grids on worker threads (one FMU instance each), shards, merge.
-//! - [`journal`]: campaign output that survives kills: grid identity, journal, atomic files.
 //! - [`detectability`]: failed-diagnosis probabilities and the minimum detectable damage
 //!   over damage, noise, speed, crack position and temperature (spread of Young's modulus).
+//! - [`journal`]: campaign output that survives kills: grid identity, journal, atomic files.
 //! - [`paper`]: the paper's sections 3–5, report, figures, Table 2, damage location.
 //! - [`road_figures`]: the road as the paper shows it (Fig. 2 profile and PSD, Fig. 9 carpet
 //!   and coherence), Table 1 and the table of modelling choices the paper leaves open.
 //! - [`sensitivity`]: how firm Table 2 is: its spread over study seeds and its sensitivity to
 //!   the healthy reference, the RMS window and the filter phase.
-//! - [`simulate`], [`cli`], [`plot`], [`stats`]: one-crossing CSV, command line, figures,
-//!   statistics.
+//! - [`simulate`], [`cli`], [`plot`], [`stats`], [`csv`]: one-crossing CSV, command line,
+//!   figures, statistics, the study's CSV writer.
 #![deny(unsafe_code, unsafe_op_in_unsafe_fn)]
 
 pub mod campaign;
 pub mod cli;
+pub mod csv;
 pub mod detectability;
 pub mod engine;
 pub mod fmi2;

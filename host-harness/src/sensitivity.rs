@@ -497,7 +497,7 @@ pub fn compute_with(
     }
 
     // References (b) and (c), simulated as the 5-sensor TSD and also read as the 3-sensor.
-    let lead = paper::KURTOSIS_CONDITION * grid.runs;
+    let lead = paper::study::KURTOSIS * grid.runs;
     let mut noiseless = grid.crossing_params(lead, None);
     noiseless.noise = Noise::None;
     noiseless.track = Some(noiseless.carpet_tracks / 2);

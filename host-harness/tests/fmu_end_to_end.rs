@@ -233,8 +233,8 @@ fn campaign_shards_merge_to_the_unsharded_run_whatever_the_threads() {
     assert_eq!(rows.len(), 16);
     for r in rows {
         let f: Vec<&str> = r.split(',').collect();
-        let damage: f64 = f[5].parse().unwrap();
-        let rms_no_pitch = f[9];
+        let damage: f64 = f[6].parse().unwrap();
+        let rms_no_pitch = f[10];
         if damage == 0.0 {
             assert_eq!(rms_no_pitch, "", "the reference has no comparison");
         } else {
@@ -242,7 +242,7 @@ fn campaign_shards_merge_to_the_unsharded_run_whatever_the_threads() {
             assert!(v > 1e-6 && v < 1e-3, "RMS at 30 % damage: {v} m");
         }
         // kurtosis only with 5 sensors
-        assert_eq!(f[10].is_empty(), f[1] == "3" || damage == 0.0);
+        assert_eq!(f[11].is_empty(), f[1] == "3" || damage == 0.0);
     }
 }
 
@@ -292,21 +292,33 @@ fn paper_quick_writes_every_figure_and_the_table_deterministically() {
     };
     let a = run("a", "41", "2");
     let report = read(&a, "report.md");
-    let figures = [
-        "fig03_sensor_readings",
-        "fig04_bounce_pitch",
-        "fig05_bridge_under_sensors",
-        "fig07_curvature",
-        "fig08_curvature_no_pitch",
-        "fig10_curvature_noise_raw",
-        "fig11_curvature_noise_filtered",
-        "fig12_rms_curvature_no_pitch",
-        "fig14_kurtosis_filtered",
-        "fig15_rms_kurtosis",
-        "fig_location_curvature_no_pitch",
-        "fig_location_kurtosis",
+    let mut figures = vec![
+        "fig02_road_profile".to_owned(),
+        "fig03_sensor_readings".to_owned(),
+        "fig04_bounce_pitch".to_owned(),
+        "fig05_bridge_under_sensors".to_owned(),
+        "fig07_curvature".to_owned(),
+        "fig07_curvature_contrast".to_owned(),
+        "fig08_curvature_no_pitch".to_owned(),
+        "fig09_carpet".to_owned(),
+        "fig_location_quasi_static".to_owned(),
+        "fig_speed_braking_leakage".to_owned(),
     ];
-    for f in figures {
+    // Fig. 10-15 and the location figures once per noise statement (75 dB, 5 um).
+    for block in ["snr", "std"] {
+        for f in [
+            "fig10_curvature_noise_raw",
+            "fig11_curvature_noise_filtered",
+            "fig12_rms_curvature_no_pitch",
+            "fig14_kurtosis_filtered",
+            "fig15_rms_kurtosis",
+            "fig_location_curvature_no_pitch",
+            "fig_location_kurtosis",
+        ] {
+            figures.push(format!("{f}_{block}"));
+        }
+    }
+    for f in &figures {
         let png = std::fs::read(a.join(format!("{f}.png"))).unwrap();
         assert_eq!(&png[1..4], b"PNG", "{f}");
         assert!(png.len() > 10_000, "{f}.png is suspiciously small");
@@ -316,28 +328,36 @@ fn paper_quick_writes_every_figure_and_the_table_deterministically() {
         );
         assert!(report.contains(&format!("]({f}.png)")), "report lacks {f}");
     }
-    // Table 2: both indicators, the paper's four level pairs and its values side by side.
+    // Table 2: both noise blocks x both indicators x the paper's four level pairs; the
+    // paper's values next to the kurtosis (its Table 2 is Fig. 15's kurtosis) only.
     let table = read(&a, "table2.csv");
+    assert!(table.starts_with("block,noise,indicator,levels,paper,runs,p_normal_runs,"));
     let rows: Vec<Vec<&str>> = table
         .lines()
         .skip(1)
         .map(|l| l.split(',').collect())
         .collect();
-    assert_eq!(rows.len(), 8);
+    assert_eq!(rows.len(), 16);
     for (row, paper) in rows
         .iter()
         .zip(["0.0668", "0.00289", "0.00695", "0.01255"].iter().cycle())
     {
-        assert_eq!(&row[2], paper);
-        let p: f64 = row[9].parse().unwrap();
-        let (lo, hi): (f64, f64) = (row[10].parse().unwrap(), row[11].parse().unwrap());
+        if row[2] == "kurtosis" {
+            assert_eq!(&row[4], paper);
+        } else {
+            assert_eq!(row[2], "curvature_no_pitch");
+            assert_eq!(row[4], "", "the curvature has no paper value");
+        }
+        let p: f64 = row[11].parse().unwrap();
+        let (lo, hi): (f64, f64) = (row[12].parse().unwrap(), row[13].parse().unwrap());
         assert!(0.0 <= lo && lo <= p && p <= hi && hi <= 1.0, "{row:?}");
-        assert_eq!(row[8], "6", "Monte Carlo pairs");
+        assert_eq!(row[10], "6", "Monte Carlo pairs");
     }
+    assert_eq!(rows.iter().filter(|r| r[0] == "std").count(), 8);
     assert!(report.contains("| 10% - 20% | 0.06680 |"));
     // Physics through the whole chain: the RMS difference grows with the damage (Fig. 12),
     // and the kurtosis difference of heavy damage peaks at the crack (13.5 m).
-    let means = series_means(&read(&a, "fig12_rms_curvature_no_pitch.csv"));
+    let means = series_means(&read(&a, "fig12_rms_curvature_no_pitch_snr.csv"));
     assert_eq!(means.len(), 6);
     for w in means.windows(2) {
         assert!(w[1].1 > w[0].1, "RMS not increasing with damage: {means:?}");
@@ -345,10 +365,10 @@ fn paper_quick_writes_every_figure_and_the_table_deterministically() {
     let location = read(&a, "location.csv");
     let kurt50: Vec<f64> = location
         .lines()
-        .find(|l| l.starts_with("kurtosis,0.5,"))
+        .find(|l| l.starts_with("75 dB,kurtosis,0.5,"))
         .unwrap()
         .split(',')
-        .skip(2)
+        .skip(3)
         .map(|v| v.parse().unwrap())
         .collect();
     assert_eq!(kurt50[0], 13.5);
@@ -368,6 +388,10 @@ fn paper_quick_writes_every_figure_and_the_table_deterministically() {
         fmu_arg,
         "--sensors",
         "3,5",
+        "--snr",
+        "75",
+        "--noise-std",
+        "5e-6",
         "--runs",
         "6",
         "--seed",
@@ -377,22 +401,22 @@ fn paper_quick_writes_every_figure_and_the_table_deterministically() {
         campaign.to_str().unwrap(),
     ]);
     assert_eq!(read(dir.path(), "campaign.csv"), read(&a, "montecarlo.csv"));
-    // Fig. 12 is the 3-sensor curvature without pitch (column 9), Fig. 15 the 5-sensor
-    // kurtosis (column 10).
-    let fig12 = read(&a, "fig12_rms_curvature_no_pitch.csv");
-    let fig15 = read(&a, "fig15_rms_kurtosis.csv");
+    // Fig. 12 is the 3-sensor curvature without pitch (column 10), Fig. 15 the 5-sensor
+    // kurtosis (column 11), each once per noise block (the snr column says which).
     let mut matched = [0, 0];
     for row in read(dir.path(), "campaign.csv").lines().skip(1) {
         let f: Vec<&str> = row.split(',').collect();
-        let (run, damage): (usize, f64) = (f[4].parse().unwrap(), f[5].parse().unwrap());
+        let (run, damage): (usize, f64) = (f[5].parse().unwrap(), f[6].parse().unwrap());
         if damage == 0.0 || run >= 3 {
             continue;
         }
-        let (slot, figure, column) = match f[1] {
-            "3" => (0, &fig12, 9),
-            "5" => (1, &fig15, 10),
+        let block = if f[3] == "none" { "std" } else { "snr" };
+        let (slot, stem, column) = match f[1] {
+            "3" => (0, "fig12_rms_curvature_no_pitch", 10),
+            "5" => (1, "fig15_rms_kurtosis", 11),
             other => panic!("unexpected layout {other}"),
         };
+        let figure = read(&a, &format!("{stem}_{block}.csv"));
         let rms: f64 = f[column].parse().unwrap();
         let series = format!("{:.0}% damage", damage * 100.0);
         let in_paper = figure
@@ -403,12 +427,12 @@ fn paper_quick_writes_every_figure_and_the_table_deterministically() {
         assert_eq!(
             in_paper,
             Some(rms),
-            "{}-sensor run {run}, damage {damage}",
+            "{}-sensor run {run}, damage {damage}, {block}",
             f[1]
         );
         matched[slot] += 1;
     }
-    assert_eq!(matched, [15, 15]);
+    assert_eq!(matched, [30, 30]);
 
     // Same seed (and another thread count): the same report, tables, figure data and Monte
     // Carlo rows, bit for bit.
@@ -419,9 +443,10 @@ fn paper_quick_writes_every_figure_and_the_table_deterministically() {
         "location.csv",
         "montecarlo.csv",
         "fig03_sensor_readings.csv",
-        "fig12_rms_curvature_no_pitch.csv",
-        "fig14_kurtosis_filtered.csv",
-        "fig_location_kurtosis.csv",
+        "fig12_rms_curvature_no_pitch_std.csv",
+        "fig14_kurtosis_filtered_snr.csv",
+        "fig_location_kurtosis_std.csv",
+        "sensitivity.csv",
     ] {
         assert_eq!(
             read(&a, name),

@@ -70,7 +70,7 @@ fn todays_cell_is_the_paper_studys_table2() {
 #[test]
 fn the_standalone_cascade_is_the_firmwares() {
     let grid = sensitivity::study_grid(SEED, &NoiseBlock::std(PAPER_NOISE_STD_M), 2);
-    let params = grid.crossing_params(paper::KURTOSIS_CONDITION * grid.runs, Some(3));
+    let params = grid.crossing_params(paper::study::KURTOSIS * grid.runs, Some(3));
     assert_eq!(params.sensors, SensorLayout::Five);
     let mut runner = Engine::InProcess.runner("test").unwrap();
     let trace = processing::process_crossing(&mut runner, &params, Channels::Firmware).unwrap();

@@ -2,15 +2,15 @@
 //!
 //! - `cargo xtask fmu`      build `target/fmu/TsdBridge.fmu` (release cdylib + modelDescription)
 //! - `cargo xtask qemu`     run firmware-core's golden vectors on emulated Cortex-M4F and M7
-//! - `cargo xtask paper …`  package the FMU, then run `tsd paper …` on it (the main job)
+//! - `cargo xtask paper …`  package the FMU, run `tsd paper …` and `tsd detectability` on it (the main job)
 //! - `cargo xtask coeffs`   regenerate firmware-core's Butterworth table
 //! - `cargo xtask golden`   regenerate firmware-core's golden vectors under tests/golden
 //! - `cargo xtask fw-checks` firmware-core thumb builds: no panic path, sizes
 //! - `cargo xtask fw-bench`  firmware-core instructions per frame on Cortex-M4F
+//! - `cargo xtask slurm`    the README's Slurm array job on a one-node cluster started here
 //! - `cargo xtask fuzz [S]` every cargo-fuzz target of fuzz/ for S seconds (default 20)
 //! - `cargo xtask sanitize` the C importer test under gcc's ASan + UBSan
 //! - `cargo xtask miri`     the FMI ABI and firmware-core tests under Miri
-//! - `cargo xtask slurm`    the README's Slurm array job on a one-node cluster started here
 //! - `cargo xtask test`     every test of the project (the README's test command)
 #![forbid(unsafe_code)]
 
@@ -19,9 +19,9 @@ mod firmware;
 mod fmu;
 mod fuzz;
 mod golden;
-mod slurm;
 mod miri;
 mod sanitize;
+mod slurm;
 mod util;
 
 use std::process::ExitCode;
@@ -40,13 +40,13 @@ fn main() -> ExitCode {
         "fw-bench" => firmware::bench(),
         "fw-checks" => firmware::target_checks(),
         "paper" => paper(rest),
+        "slurm" => slurm::run(),
         "fuzz" => fuzz::run(rest),
         "sanitize" => sanitize::run(),
         "miri" => miri::run(),
-        "slurm" => slurm::run(),
         "test" => test_all(),
         _ => {
-            eprintln!("usage: cargo xtask <fmu|qemu|coeffs [ORDER CUTOFF RATE]|golden|fw-checks|fw-bench|paper [tsd paper options]|fuzz [SECONDS]|sanitize|miri|slurm|test>");
+            eprintln!("usage: cargo xtask <fmu|qemu|coeffs [ORDER CUTOFF RATE]|golden|fw-checks|fw-bench|paper [tsd paper options]|slurm|fuzz [SECONDS]|sanitize|miri|test>");
             return ExitCode::from(2);
         }
     };
@@ -59,24 +59,48 @@ fn main() -> ExitCode {
     }
 }
 
-/// The main job: package the FMU, then run the paper study through it.
+/// The main job: package the FMU, run the paper study through it, then the detection-limit
+/// study (`tsd detectability`) into `OUT/detectability` (its `--quick` with `--quick`).
 fn paper(rest: &[String]) -> util::Result {
     let fmu = fmu::package()?;
-    let mut args = vec![
-        "run",
-        "--release",
-        "--quiet",
-        "-p",
-        "host-harness",
-        "--bin",
-        "tsd",
-        "--",
-        "paper",
-    ];
     let fmu_arg = fmu.to_string_lossy().into_owned();
-    args.extend(["--fmu", fmu_arg.as_str()]);
-    args.extend(rest.iter().map(String::as_str));
-    util::cargo(&args)
+    let tsd = |sub: &str, extra: &[String]| {
+        let mut args = vec![
+            "run",
+            "--release",
+            "--quiet",
+            "-p",
+            "host-harness",
+            "--bin",
+            "tsd",
+            "--",
+            sub,
+        ];
+        args.extend(["--fmu", fmu_arg.as_str()]);
+        args.extend(extra.iter().map(String::as_str));
+        util::cargo(&args)
+    };
+    tsd("paper", rest)?;
+    // The options both studies share; the paper's own (--runs, --snr, ...) stay with it.
+    let mut shared = Vec::new();
+    let mut it = rest.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--quick" | "--quiet" => shared.push(a.clone()),
+            "--seed" | "--threads" => {
+                shared.push(a.clone());
+                shared.extend(it.next().cloned());
+            }
+            "--out" => {
+                if let Some(dir) = it.next() {
+                    shared.push("--out".into());
+                    shared.push(format!("{dir}/detectability"));
+                }
+            }
+            _ => {}
+        }
+    }
+    tsd("detectability", &shared)
 }
 
 /// Every test: Rust unit/integration tests, FMU packaging + importer tests (fmpy, C),

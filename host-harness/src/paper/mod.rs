@@ -29,8 +29,7 @@ pub mod study;
 
 pub use statistics::{LocationRow, TableRow};
 pub use study::{
-    NoiseBlock, Studied, Study, CURVATURE_CONDITION, KURTOSIS_CONDITION, LEVELS, PAPER_NOISE_STD_M,
-    PAPER_SNR_DB, PAPER_TABLE2, STUDIED,
+    NoiseBlock, Studied, Study, LEVELS, PAPER_NOISE_STD_M, PAPER_SNR_DB, PAPER_TABLE2, STUDIED,
 };
 
 use crate::campaign::{self, Keep};

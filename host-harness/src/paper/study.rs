@@ -108,11 +108,6 @@ pub const CURVATURE: usize = 0;
 /// Index of the kurtosis (5-sensor) in [`STUDIED`].
 pub const KURTOSIS: usize = 1;
 
-/// Condition index in [`Study::grid`] of the first noise block's curvature (3 sensors).
-pub const CURVATURE_CONDITION: usize = CURVATURE;
-/// Condition index in [`Study::grid`] of the first noise block's kurtosis (5 sensors).
-pub const KURTOSIS_CONDITION: usize = KURTOSIS;
-
 /// Study settings.
 #[derive(Clone, Debug)]
 pub struct Study {
@@ -179,18 +174,18 @@ impl Study {
         }
     }
 
-    /// The Monte Carlo grid of sections 4.1 and 5: per noise block, one condition per
-    /// [`STUDIED`] indicator (condition index [`Study::condition`]).
+    /// The Monte Carlo grid of sections 4.1 and 5: per [`STUDIED`] indicator (its layout),
+    /// one condition per noise block (condition index [`Study::condition`]), the order of
+    /// `tsd campaign --sensors 3,5 --snr DB --noise-std SIGMA`.
     pub fn grid(&self) -> Grid {
         let mut base = self.base_params();
         base.track = None;
         Grid {
             base,
-            conditions: self
-                .blocks
+            conditions: STUDIED
                 .iter()
-                .flat_map(|b| {
-                    STUDIED.iter().map(|s| Condition {
+                .flat_map(|s| {
+                    self.blocks.iter().map(|b| Condition {
                         sensors: s.layout,
                         speed: Params::default().speed,
                         noise: b.noise,
@@ -207,7 +202,7 @@ impl Study {
     /// Condition index in [`Study::grid`] of noise block `block` and studied indicator
     /// `studied` (an index into [`STUDIED`]).
     pub fn condition(&self, block: usize, studied: usize) -> usize {
-        block * STUDIED.len() + studied
+        studied * self.blocks.len() + block
     }
 
     /// Section 3's noiseless single-track crossing at `damage` (3 sensors, centre track).
@@ -276,7 +271,9 @@ mod tests {
             assert_eq!(c.noise, k.noise);
         }
         assert_eq!(grid.conditions[0].noise, Noise::SnrDb(75.0));
-        assert_eq!(grid.conditions[2].noise, Noise::Std(5e-6));
+        assert_eq!(grid.conditions[1].noise, Noise::Std(5e-6));
+        assert_eq!(study.condition(0, KURTOSIS), 2);
+        assert_eq!(study.condition(1, CURVATURE), 1);
     }
 
     #[test]
@@ -292,12 +289,12 @@ mod tests {
                     assert_eq!(q.seed, p[0].seed, "run {run}, level {level:?}");
                     assert_eq!(q.damage, p[0].damage);
                 }
-                assert_ne!(p[0].sensors, p[1].sensors);
+                assert_ne!(p[0].sensors, p[2].sensors);
             }
         }
         // Each 3-sensor condition is computed with the 5-sensor one of its noise block.
-        assert_eq!(grid.five_sensor_partner(0), Some(grid.runs));
-        assert_eq!(grid.five_sensor_partner(2 * grid.runs), Some(3 * grid.runs));
+        assert_eq!(grid.five_sensor_partner(0), Some(2 * grid.runs));
+        assert_eq!(grid.five_sensor_partner(grid.runs), Some(3 * grid.runs));
     }
 
     #[test]
