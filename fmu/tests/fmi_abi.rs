@@ -1179,3 +1179,24 @@ fn setup_experiment_accepts_and_ignores_any_tolerance() {
     );
     assert!(quiet.messages().is_empty(), "{:?}", quiet.messages());
 }
+
+/// A state whose time disagrees with its simulation's time (start time moved to -5.7e250 s,
+/// checksum recomputed) is refused at fmi2DeSerializeFMUstate: restored, the next
+/// fmi2DoStep would have advanced the model by 5.7e250 s (a hang found by fuzzing).
+#[test]
+fn a_state_whose_time_disagrees_with_its_simulation_is_refused() {
+    use sha2::{Digest, Sha256};
+    let api = load();
+    let out = outputs();
+    let inst = start(&api, 0.0, 1, "smooth", 0.0);
+    inst.run(20, 1e-3, &out);
+    let state = inst.get_state();
+    let mut bytes = inst.serialize(state);
+    // magic (8) | GUID (38) | phase (4) | start time (8) ... | checksum (8)
+    bytes[50..58].copy_from_slice(&(-5.7e250f64).to_le_bytes());
+    let body = bytes.len() - 8;
+    let sum = Sha256::digest(&bytes[..body]);
+    bytes[body..].copy_from_slice(&sum[..8]);
+    let e = inst.deserialize(&bytes).unwrap_err();
+    assert!(e.contains("simulation state is at"), "{e}");
+}

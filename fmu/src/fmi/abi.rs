@@ -382,7 +382,9 @@ pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Component) -> Status {
 pub unsafe extern "C" fn fmi2Terminate(c: Component) -> Status {
     // SAFETY: FMI 2.0 contract for `c`.
     let inst = unsafe { instance(c) };
-    call(inst, "fmi2Terminate", mask::TERMINATE, |inst| inst.terminate())
+    call(inst, "fmi2Terminate", mask::TERMINATE, |inst| {
+        inst.terminate()
+    })
 }
 
 /// # Safety
@@ -922,7 +924,9 @@ mod tests {
         let inst = Box::into_raw(Box::new(Instance::new(logger, None))) as Component;
         // SAFETY: inst is the live instance boxed above; NULL is allowed.
         unsafe {
-            let status = call(instance(inst), "fmi2Test", mask::ANY_BUT_FATAL, |_| panic!("boom"));
+            let status = call(instance(inst), "fmi2Test", mask::ANY_BUT_FATAL, |_| {
+                panic!("boom")
+            });
             assert_eq!(status, Status::Fatal);
             assert_eq!(
                 fmi2Reset(inst),

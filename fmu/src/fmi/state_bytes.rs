@@ -221,6 +221,17 @@ pub fn decode(
             _ => Simulation::new(params).map_err(|e| e.to_string())?,
         };
         sim.restore_state(sim_bytes).map_err(|e| e.to_string())?;
+        // The FMU's time is the experiment's start plus the simulation's own time: a state
+        // where they disagree would make the next fmi2DoStep advance the model to a time
+        // that has nothing to do with the step (found by fuzzing: start time -5.7e250 s).
+        let expected = time - start_time;
+        if !((sim.time() - expected).abs() <= 1e-6 + 1e-12 * expected.abs()) {
+            return Err(format!(
+                "time {time} s minus start time {start_time} s is {expected} s, but the \
+                 simulation state is at {} s",
+                sim.time()
+            ));
+        }
         Some(sim)
     } else {
         None
