@@ -362,6 +362,7 @@ fn parse_road(s: &str) -> Result<RoadKind, String> {
     // otherwise look for it inside its own resources/.
     let cwd = std::env::current_dir().ok();
     RoadKind::parse(s, Some(cwd.as_deref().unwrap_or(std::path::Path::new("."))))
+        .map_err(|_| format!("expected {}", RoadKind::SPELLINGS))
 }
 
 fn parse_road_class(s: &str) -> Result<RoadClass, String> {

@@ -23,6 +23,7 @@
 //! bound is written out in the description) and checked by `fmi2Set*`, where the value alone
 //! decides. Cross-field conditions stay at `fmi2ExitInitializationMode`.
 
+use crate::model::spellings::RoadSpellingError;
 use crate::model::{
     ranges, Integrator, Noise, Outputs, ParamError, Params, Range, RoadClass, RoadKind,
     SensorLayout,
@@ -85,11 +86,7 @@ impl Config {
     /// The FMI values that stand for `params` (the inverse of [`Config::to_params`] for a road
     /// given by an absolute path); an importer sets every parameter from this.
     pub fn from_params(params: &Params) -> Config {
-        let road = match &params.road {
-            RoadKind::Smooth => "smooth".to_string(),
-            RoadKind::Iso => "iso".to_string(),
-            RoadKind::File(p) => format!("file:{}", p.display()),
-        };
+        let road = params.road.spelling();
         let (snr, noise_std) = match params.noise {
             Noise::None => (0.0, 0.0),
             Noise::SnrDb(db) => (db, 0.0),
@@ -136,34 +133,18 @@ const ROAD_ALLOWED: &str = "must be \"smooth\", \"iso\" or \"file:PATH\" (PATH r
                             FMU's resources/ or absolute)";
 
 fn parse_road(text: &str, resources: Option<&Path>) -> Result<RoadKind, ParamError> {
-    let err = |allowed: String| ParamError {
+    RoadKind::parse(text, resources).map_err(|e| ParamError {
         name: "road",
         value: format!("\"{text}\""),
-        allowed,
-    };
-    match text {
-        "smooth" => Ok(RoadKind::Smooth),
-        "iso" => Ok(RoadKind::Iso),
-        _ => {
-            let path = text
-                .strip_prefix("file:")
-                .filter(|p| !p.is_empty())
-                .ok_or_else(|| err(ROAD_ALLOWED.into()))?;
-            let path = Path::new(path);
-            if path.is_absolute() {
-                Ok(RoadKind::File(path.to_path_buf()))
-            } else {
-                let dir = resources.ok_or_else(|| {
-                    err(
-                        "a relative profile path needs the FMU's resource location, and \
-                         fmi2Instantiate got none (give an absolute path)"
-                            .into(),
-                    )
-                })?;
-                Ok(RoadKind::File(dir.join(path)))
+        allowed: match e {
+            RoadSpellingError::Unknown => ROAD_ALLOWED.into(),
+            RoadSpellingError::RelativeWithoutBase => {
+                "a relative profile path needs the FMU's resource location, and \
+                 fmi2Instantiate got none (give an absolute path)"
+                    .into()
             }
-        }
-    }
+        },
+    })
 }
 
 fn finite(name: &'static str, v: f64) -> Result<f64, ParamError> {
@@ -527,10 +508,9 @@ pub static VARIABLES: &[Variable] = &[
         access: Access::IntParam {
             get: |c| c.params.sensors.count() as i32,
             set: |c, v| {
-                c.params.sensors = match v {
-                    3 => SensorLayout::Three,
-                    5 => SensorLayout::Five,
-                    _ => {
+                c.params.sensors = match SensorLayout::from_count(v.into()) {
+                    Some(layout) => layout,
+                    None => {
                         return Err(ParamError {
                             name: "sensors",
                             value: v.to_string(),
@@ -587,15 +567,11 @@ pub static VARIABLES: &[Variable] = &[
         unit: None,
         description: "Time integration of the coupled system (eq. 7): wilson (Wilson-theta) | newmark (average acceleration)",
         access: Access::StringParam {
-            get: |c| match c.params.integrator {
-                Integrator::Wilson => "wilson".into(),
-                Integrator::Newmark => "newmark".into(),
-            },
+            get: |c| c.params.integrator.name().into(),
             set: |c, v| {
-                c.params.integrator = match v {
-                    "wilson" => Integrator::Wilson,
-                    "newmark" => Integrator::Newmark,
-                    _ => {
+                c.params.integrator = match Integrator::from_name(v) {
+                    Some(i) => i,
+                    None => {
                         return Err(ParamError {
                             name: "integrator",
                             value: format!("\"{v}\""),

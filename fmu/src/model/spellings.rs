@@ -6,6 +6,15 @@
 use super::params::{Integrator, RoadKind, SensorLayout};
 use std::path::Path;
 
+/// Why a road text is not a [`RoadKind`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RoadSpellingError {
+    /// Not `smooth`, `iso` or `file:PATH` with a non-empty PATH.
+    Unknown,
+    /// `file:PATH` with a relative PATH and no base directory to resolve it against.
+    RelativeWithoutBase,
+}
+
 impl RoadKind {
     /// What [`RoadKind::parse`] accepts, for error messages.
     pub const SPELLINGS: &'static str = "smooth, iso or file:PATH";
@@ -14,17 +23,21 @@ impl RoadKind {
     /// current directory, the FMU's resources folder); without a `base` it is an error.
     ///
     /// ```
-    /// use fmu::model::RoadKind;
+    /// use fmu::model::{spellings::RoadSpellingError, RoadKind};
     /// use std::path::Path;
     /// assert_eq!(RoadKind::parse("iso", None), Ok(RoadKind::Iso));
     /// assert_eq!(
     ///     RoadKind::parse("file:a.csv", Some(Path::new("/r"))),
     ///     Ok(RoadKind::File("/r/a.csv".into()))
     /// );
-    /// assert!(RoadKind::parse("file:a.csv", None).is_err());
+    /// assert_eq!(
+    ///     RoadKind::parse("file:a.csv", None),
+    ///     Err(RoadSpellingError::RelativeWithoutBase)
+    /// );
+    /// assert_eq!(RoadKind::parse("gravel", None), Err(RoadSpellingError::Unknown));
     /// assert_eq!(RoadKind::File("/r/a.csv".into()).spelling(), "file:/r/a.csv");
     /// ```
-    pub fn parse(text: &str, base: Option<&Path>) -> Result<RoadKind, String> {
+    pub fn parse(text: &str, base: Option<&Path>) -> Result<RoadKind, RoadSpellingError> {
         match text {
             "smooth" => Ok(RoadKind::Smooth),
             "iso" => Ok(RoadKind::Iso),
@@ -32,15 +45,13 @@ impl RoadKind {
                 let path = text
                     .strip_prefix("file:")
                     .filter(|p| !p.is_empty())
-                    .ok_or_else(|| format!("expected {}", Self::SPELLINGS))?;
+                    .ok_or(RoadSpellingError::Unknown)?;
                 let path = Path::new(path);
                 if path.is_absolute() {
                     Ok(RoadKind::File(path.to_path_buf()))
                 } else {
-                    base.map(|b| RoadKind::File(b.join(path))).ok_or_else(|| {
-                        "a relative profile path needs a base directory (give an absolute path)"
-                            .to_owned()
-                    })
+                    base.map(|b| RoadKind::File(b.join(path)))
+                        .ok_or(RoadSpellingError::RelativeWithoutBase)
                 }
             }
         }
