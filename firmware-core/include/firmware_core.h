@@ -124,6 +124,20 @@ typedef enum TsdShiftMode {
 //
 // Build one with [`Config::five_sensor`] / [`Config::three_sensor`] (the paper's layouts),
 // change fields, and let [`Config::validate`] (called by `Processor::new`) check them.
+//
+// ```rust
+// use firmware_core::{Config, ConfigField};
+//
+// let mut c = Config::three_sensor(); // A, B, C at +2, 0, -2 m
+// assert_eq!((c.sensor_count, c.sensor_spacing_m), (3, 2.0));
+// // The curvature shift is one spacing: 2 m = 2e6 odometer counts of 1 um.
+// assert_eq!(c.derive().unwrap().curvature_shift_counts, 2_000_000);
+//
+// c.sensor_spacing_m = 0.0;
+// let e = c.validate().unwrap_err();
+// assert_eq!(e.field, ConfigField::SensorSpacing);
+// assert_eq!(e.to_string(), "sensor_spacing_m = 0: must be in [0.1, 10] m");
+// ```
 typedef struct TsdConfig {
   // Number of sensors: 3 (A, B, C: curvature, section 3) or 5 (A..E: curvature on A, B, C
   // and kurtosis on A..E, section 5). Front sensor first in [`crate::Frame::h_counts`].
