@@ -308,7 +308,7 @@ impl Runner<'_> {
 
     /// [`Runner::run`] with the speed following `profile` (through the FMU's
     /// `vehicle_speed` input; in-process [`Simulation::set_speed`], bit-identical). The
-    /// crossing runs with [`SpeedProfile::params`] and ends as [`ProfileEnd`] says.
+    /// crossing runs with [`SpeedProfile::params`] and ends as `ProfileEnd` says.
     pub fn run_profile(
         &mut self,
         params: &Params,
@@ -586,7 +586,7 @@ impl<'a> FmuRunner<'a> {
 
     /// One crossing with the `vehicle_speed` input following `profile` (set before every
     /// step from the front-axle position just read); no stop time (the end is found from
-    /// the position, see [`ProfileEnd`]).
+    /// the position, see `ProfileEnd`).
     pub fn run_profile(
         &mut self,
         params: &Params,

@@ -194,7 +194,7 @@ fn replace_file(path: &Path, text: &str) -> std::io::Result<()> {
     sync_dir(path)
 }
 
-/// [`replace_file`] for `--out PATH`, the error naming it.
+/// `replace_file` for `--out PATH`, the error naming it.
 pub fn write_atomically(path: &Path, text: &str) -> Result<(), HarnessError> {
     replace_file(path, text).map_err(|e| io_error(path, "write", e))
 }
