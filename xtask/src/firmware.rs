@@ -108,24 +108,29 @@ fn build() -> Result<Images> {
     require_tools()?;
     let root = root();
     let target = target_dir();
-    // 1. The C staticlib (firmware-core is rlib-only in its Cargo.toml).
+    // 1. The C staticlib (firmware-core is rlib-only in its Cargo.toml), link-time optimised
+    //    as one codegen unit: LTO is what drops core's unused panicking code from the archive
+    //    (the workspace's release profile has no LTO, for build speed on the host).
     run_in(
         &root,
-        Command::new(cargo_bin()).args([
-            "rustc",
-            "-p",
-            "firmware-core",
-            "--release",
-            "--target",
-            TARGET,
-            "--crate-type",
-            "staticlib",
-            // Tuned for the benchmark CPU like the C example's -mcpu=cortex-m4 (runs on the
-            // M7 too; bit-exactness does not depend on it: checked by `cargo xtask qemu`).
-            "--",
-            "-C",
-            "target-cpu=cortex-m4",
-        ]),
+        Command::new(cargo_bin())
+            .args([
+                "rustc",
+                "-p",
+                "firmware-core",
+                "--release",
+                "--target",
+                TARGET,
+                "--crate-type",
+                "staticlib",
+                // Tuned for the benchmark CPU like the C example's -mcpu=cortex-m4 (runs on the
+                // M7 too; bit-exactness does not depend on it: checked by `cargo xtask qemu`).
+                "--",
+                "-C",
+                "target-cpu=cortex-m4",
+            ])
+            .env("CARGO_PROFILE_RELEASE_LTO", "thin")
+            .env("CARGO_PROFILE_RELEASE_CODEGEN_UNITS", "1"),
     )?;
     let staticlib = target.join(TARGET).join("release/libfirmware_core.a");
     // 2. The Rust test firmware (its own workspace, own target dir).
