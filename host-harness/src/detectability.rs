@@ -55,6 +55,7 @@ use crate::cli::DetectabilityArgs;
 use crate::csv::{self as csvw, column, Column};
 use crate::engine::{Engine, EngineChoice, HarnessError};
 use crate::journal;
+use crate::paper::statistics::median;
 use crate::plot::{self, Figure, GridAxis, HeatMap, Mark, Panel, Series};
 use crate::stats;
 use firmware_core::Indicator;
@@ -694,20 +695,6 @@ pub fn levels_csv(o: &Outcome) -> String {
 /// min_detectable.csv: one row per indicator and cell.
 pub fn min_csv(o: &Outcome) -> String {
     csvw::write(&MIN_COLUMNS, &o.results)
-}
-
-fn median(xs: &[f64]) -> f64 {
-    let mut v: Vec<f64> = xs.iter().copied().filter(|x| x.is_finite()).collect();
-    if v.is_empty() {
-        return f64::NAN;
-    }
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
 }
 
 // ---- figures -------------------------------------------------------------------------------

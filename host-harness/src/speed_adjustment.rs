@@ -27,7 +27,7 @@
 
 use crate::campaign::crossing_seed;
 use crate::engine::{Channels, Engine, HarnessError, Runner, SpeedProfile};
-use crate::plot::{Figure, Mark, Panel, Series as PlotSeries};
+use crate::plot::{Figure, Mark, Series as PlotSeries};
 use crate::processing::{self, difference_curve, firmware_config, frame_of, Trace};
 use crate::stats;
 use firmware_core::{Indicator, Processor, ShiftMode};
@@ -310,7 +310,7 @@ pub fn compute_runs(
                 floor_max: [0.0; 2],
                 p_fail: [0.0; 2],
             };
-            let mut panel = position_panel(
+            let mut panel = crate::paper::figures::position_panel(
                 &format!(
                     "{}: filtered, track +{:.1} m minus centre track, healthy, no noise; \
                      dashed: supports, crack",
@@ -318,6 +318,7 @@ pub fn compute_runs(
                     LEAKAGE_TRACK_OFFSET as f64 * base.carpet_spacing
                 ),
                 "indicator difference (um)",
+                1e6,
                 &base,
             );
             for m in 0..2 {
@@ -369,13 +370,14 @@ pub fn compute_runs(
     let mut panels = Vec::new();
     for &(indicator, layout) in &INDICATORS {
         let l = layout_index(layout);
-        let mut panel = position_panel(
+        let mut panel = crate::paper::figures::position_panel(
             &format!(
                 "{}, {}: run 0, SNR {SNR_DB} dB, drawn tracks",
                 indicator_name(indicator),
                 CASES[0].name
             ),
             "filtered difference (um)",
+            1e6,
             &base,
         );
         for m in 0..2 {
@@ -413,19 +415,6 @@ pub fn compute_runs(
         table,
         paragraph,
     })
-}
-
-/// A panel against position on the bridge: window -4 .. 24 m, supports and crack dashed.
-fn position_panel(title: &str, y_label: &str, p: &Params) -> Panel {
-    let mut panel = Panel::new(
-        title,
-        "position on the bridge (m from the left support)",
-        y_label,
-        1e6,
-    );
-    panel.vlines = vec![0.0, p.span, p.crack_position];
-    panel.x_range = Some((-4.0, p.span + 4.0));
-    panel
 }
 
 fn mode_name(m: ShiftMode) -> &'static str {
