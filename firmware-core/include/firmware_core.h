@@ -13,7 +13,7 @@
 // (`2^17`): larger values are clamped and flagged [`status::SATURATED`].
 #define TSD_INDICATOR_LIMIT_COUNTS (1 << (31 - TSD_INDICATOR_FRAC_BITS))
 
-// Largest |input| of [`FixedCascade::step`] (Q31, 2^30: 2^16 sensor counts = 65 mm at
+// Largest |input| of [`FixedCascadeState::step`] (Q31, 2^30: 2^16 sensor counts = 65 mm at
 // 1 um); larger inputs are clamped (the processor flags them `SATURATED`).
 #define TSD_FIXED_INPUT_LIMIT (1 << 30)
 

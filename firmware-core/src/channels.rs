@@ -8,9 +8,9 @@ use crate::frame::{Indicator, INDICATORS};
 /// The Butterworth arithmetic variant(s) to run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Variants {
-    /// Q31 fixed point only ([`crate::butterworth::FixedCascade`]).
+    /// Q31 fixed point only ([`crate::butterworth::FixedCascadeState`]).
     Fixed,
-    /// f32 only ([`crate::butterworth::FloatCascade`]).
+    /// f32 only ([`crate::butterworth::FloatCascadeState`]).
     Float,
     /// Both (the default).
     Both,

@@ -3,8 +3,8 @@
 #![forbid(unsafe_code)]
 
 use crate::butterworth::{
-    coefficients, FixedCascade, FloatCascade, SectionFixed, SectionFloat, FIXED_INPUT_LIMIT,
-    SECTIONS,
+    coefficients, FixedCascadeState, FixedSectionCoefficients, FloatCascadeState,
+    FloatSectionCoefficients, FIXED_INPUT_LIMIT, SECTIONS,
 };
 use crate::channels::Channels;
 use crate::config::{Config, ConfigError, Derived, ShiftMode};
@@ -37,10 +37,10 @@ pub struct Processor {
     lines: ShiftLines<KURTOSIS_LINE_ENTRIES, CURVATURE_LINE_ENTRIES>,
     /// The shared coefficient tables (a reference, so the kernels load them with LDM instead
     /// of materialising every constant).
-    fixed_table: &'static [SectionFixed; SECTIONS],
-    float_table: &'static [SectionFloat; SECTIONS],
-    fixed: [FixedCascade; crate::frame::INDICATORS],
-    float: [FloatCascade; crate::frame::INDICATORS],
+    fixed_table: &'static [FixedSectionCoefficients; SECTIONS],
+    float_table: &'static [FloatSectionCoefficients; SECTIONS],
+    fixed: [FixedCascadeState; crate::frame::INDICATORS],
+    float: [FloatCascadeState; crate::frame::INDICATORS],
     channels: Channels,
     /// `channels` as one mask: bit `2 i` the fixed, bit `2 i + 1` the f32 filter of
     /// indicator `i`.
@@ -116,8 +116,8 @@ impl Processor {
             },
             fixed_table: &coefficients::SECTIONS_FIXED,
             float_table: &coefficients::SECTIONS_FLOAT,
-            fixed: [FixedCascade::new(); crate::frame::INDICATORS],
-            float: [FloatCascade::new(); crate::frame::INDICATORS],
+            fixed: [FixedCascadeState::new(); crate::frame::INDICATORS],
+            float: [FloatCascadeState::new(); crate::frame::INDICATORS],
             channels,
             channel_mask: Indicator::ALL.iter().fold(0, |m, &i| {
                 m | (channels.fixed(i) as u32) << (2 * i as u32)
@@ -349,8 +349,8 @@ impl Processor {
         self.travelled = 0;
         self.frames = 0;
         self.lines.reset();
-        self.fixed = [FixedCascade::new(); crate::frame::INDICATORS];
-        self.float = [FloatCascade::new(); crate::frame::INDICATORS];
+        self.fixed = [FixedCascadeState::new(); crate::frame::INDICATORS];
+        self.float = [FloatCascadeState::new(); crate::frame::INDICATORS];
         self.held.raw_q14 = [0; crate::frame::INDICATORS];
         self.held.filtered_fixed_q14 = [0; crate::frame::INDICATORS];
         self.held.filtered_float_m = [0.0; crate::frame::INDICATORS];

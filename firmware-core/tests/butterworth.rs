@@ -1,6 +1,6 @@
 //! Butterworth design (analytic response, scipy reference), the committed table, and both
 //! arithmetic variants against the f64 design.
-use firmware_core::butterworth::{coefficients, design, FixedCascade, FloatCascade};
+use firmware_core::butterworth::{coefficients, design, FixedCascadeState, FloatCascadeState};
 use firmware_core::synthetic::Scenario;
 use firmware_core::{Config, Indicator, Processor};
 
@@ -108,7 +108,7 @@ fn design_matches_scipy() {
 }
 
 fn run_fixed(x: &[i32]) -> Vec<i32> {
-    let mut f = FixedCascade::new();
+    let mut f = FixedCascadeState::new();
     x.iter()
         .map(|&v| f.step(&coefficients::SECTIONS_FIXED, v))
         .collect()
@@ -161,7 +161,7 @@ fn fixed_step_and_impulse_follow_the_f64_design() {
 #[test]
 fn float_step_follows_the_f64_design() {
     let n = 3000;
-    let mut f = FloatCascade::new();
+    let mut f = FloatCascadeState::new();
     let got: Vec<f32> = (0..n)
         .map(|_| f.step(&coefficients::SECTIONS_FLOAT, 1e-4))
         .collect();
@@ -265,8 +265,8 @@ fn zero_input_settles_to_exactly_zero() {
         .filter(|o| o.is_valid(Indicator::Kurtosis))
         .map(|o| o.raw_q14[Indicator::Kurtosis as usize])
         .collect();
-    let mut fixed = FixedCascade::new();
-    let mut float = FloatCascade::new();
+    let mut fixed = FixedCascadeState::new();
+    let mut float = FloatCascadeState::new();
     for &v in &raw {
         fixed.step(&coefficients::SECTIONS_FIXED, v);
         float.step(&coefficients::SECTIONS_FLOAT, v as f32 * 6.1e-11);
@@ -293,7 +293,7 @@ fn zero_input_settles_to_exactly_zero() {
 }
 
 /// Every partial cascade (sections 1..k) has l1 gain < 2, so a Q31 input limited to 2^30 can
-/// never overflow a section output (FixedCascade has no per-section overflow check). Also
+/// never overflow a section output (FixedCascadeState has no per-section overflow check). Also
 /// drives the fixed cascade with the worst-case +-2^30 sign pattern.
 #[test]
 fn partial_cascades_cannot_overflow() {

@@ -6,7 +6,7 @@
 
 use crate::engine::{Channels, HarnessError, Runner};
 use crate::stats;
-use firmware_core::butterworth::{coefficients, FloatCascade};
+use firmware_core::butterworth::{coefficients, FloatCascadeState};
 use firmware_core::{Config as FirmwareConfig, Frame, Indicator, Output, Processor};
 use fmu::model::{Outputs, Params, SensorLayout};
 
@@ -162,7 +162,7 @@ pub fn process_crossing_both_layouts(
 /// assert!((delay - 45.77).abs() < 0.005, "{delay}"); // docs/facts.md, Butterworth numerics
 /// ```
 pub fn filter_group_delay_samples() -> f64 {
-    let mut cascade = FloatCascade::new();
+    let mut cascade = FloatCascadeState::new();
     let (mut moment, mut area) = (0.0f64, 0.0f64);
     for n in 0..8000 {
         let y = cascade.step(

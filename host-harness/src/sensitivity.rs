@@ -19,7 +19,7 @@
 //!     ([`zero_phase_fixed`]).
 //!
 //! The harness still does no filter arithmetic: the zero-phase variant steps firmware-core's
-//! own fixed-point cascade ([`FixedCascade`] with the compiled-in [`coefficients`] table, the
+//! own fixed-point cascade ([`FixedCascadeState`] with the compiled-in [`coefficients`] table, the
 //! code and table [`firmware_core::Processor`] uses for `filtered_fixed_q14`) over the raw Q14
 //! indicator, reverses, and steps a fresh cascade again.
 
@@ -30,7 +30,7 @@ use crate::paper::statistics::{fmt_p, pair_label, paper_value};
 use crate::paper::{self, NoiseBlock, Studied, LEVELS, PAPER_NOISE_STD_M, STUDIED};
 use crate::processing::{self, Stage, Trace};
 use crate::stats;
-use firmware_core::butterworth::{coefficients, FixedCascade};
+use firmware_core::butterworth::{coefficients, FixedCascadeState};
 use fmu::model::{Noise, Params, SensorLayout};
 use indicatif::ProgressBar;
 use std::fmt::Write as _;
@@ -198,7 +198,7 @@ pub const ZERO_PHASE_PAD: usize = 1000;
 /// Zero-phase Butterworth of a raw Q14 indicator sequence (`Output::raw_q14`, the fixed
 /// cascade's Q31 input): the sequence is extended at each end by its odd reflection
 /// (`2 x[0] - x[i]`, [`ZERO_PHASE_PAD`] samples, fewer for short inputs), run forward
-/// through a fresh [`FixedCascade`] with the firmware's [`coefficients::SECTIONS_FIXED`],
+/// through a fresh [`FixedCascadeState`] with the firmware's [`coefficients::SECTIONS_FIXED`],
 /// reversed, run through a second fresh cascade, reversed back and trimmed. Output in the
 /// input's format (Q14 counts), one value per input sample.
 pub fn zero_phase_fixed(x: &[i32]) -> Vec<i32> {
@@ -215,9 +215,9 @@ pub fn zero_phase_fixed(x: &[i32]) -> Vec<i32> {
     ext.extend_from_slice(x);
     ext.extend((1..=pad).map(|i| odd(x[n - 1], x[n - 1 - i])));
     let table = &coefficients::SECTIONS_FIXED;
-    let mut forward = FixedCascade::new();
+    let mut forward = FixedCascadeState::new();
     let ext: Vec<i32> = ext.iter().map(|&v| forward.step(table, v)).collect();
-    let mut backward = FixedCascade::new();
+    let mut backward = FixedCascadeState::new();
     let mut out: Vec<i32> = ext.iter().rev().map(|&v| backward.step(table, v)).collect();
     out.reverse();
     out.truncate(pad + n);
@@ -1009,7 +1009,7 @@ mod tests {
         assert!(asymmetry < 100, "asymmetry {asymmetry} of {}", zero[n0]);
         // The causal cascade alone lags by about its group delay (45.8 samples at DC; the
         // pulse peaks 49 samples late).
-        let mut c = FixedCascade::new();
+        let mut c = FixedCascadeState::new();
         let causal: Vec<i32> = x
             .iter()
             .map(|&v| c.step(&coefficients::SECTIONS_FIXED, v))

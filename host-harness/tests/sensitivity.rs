@@ -1,5 +1,5 @@
 //! The seed spread and sensitivity study against the paper study itself, in-process.
-use firmware_core::butterworth::{coefficients, FixedCascade};
+use firmware_core::butterworth::{coefficients, FixedCascadeState};
 use firmware_core::Indicator;
 use fmu::model::SensorLayout;
 use host_harness::engine::{Channels, Engine};
@@ -66,7 +66,7 @@ fn todays_cell_is_the_paper_studys_table2() {
 }
 
 /// The zero-phase variant steps the very cascade the firmware runs: one forward pass of
-/// `FixedCascade` over a crossing's raw indicator is the firmware's filtered output.
+/// `FixedCascadeState` over a crossing's raw indicator is the firmware's filtered output.
 #[test]
 fn the_standalone_cascade_is_the_firmwares() {
     let grid = sensitivity::study_grid(SEED, &NoiseBlock::std(PAPER_NOISE_STD_M), 2);
@@ -75,7 +75,7 @@ fn the_standalone_cascade_is_the_firmwares() {
     let mut runner = Engine::InProcess.runner("test").unwrap();
     let trace = processing::process_crossing(&mut runner, &params, Channels::Firmware).unwrap();
     for ind in [Indicator::Kurtosis, Indicator::CurvatureNoPitch] {
-        let mut cascade = FixedCascade::new();
+        let mut cascade = FixedCascadeState::new();
         let mut checked = 0;
         for out in trace.firmware.iter().filter(|o| o.is_valid(ind)) {
             let y = cascade.step(&coefficients::SECTIONS_FIXED, out.raw_q14[ind as usize]);

@@ -3,7 +3,7 @@
 //! CMSIS signs, each with DC gain 1. Regenerate: `cargo xtask coeffs ORDER CUTOFF_HZ RATE_HZ`.
 #![forbid(unsafe_code)]
 
-use super::{SectionFixed, SectionFloat};
+use super::{FixedSectionCoefficients, FloatSectionCoefficients};
 use fixed::types::I2F30;
 
 /// Filter order.
@@ -19,20 +19,20 @@ const fn q(bits: i32) -> I2F30 {
 
 /// Q2.30 sections (raw bits; value = bits / 2^30).
 #[rustfmt::skip]
-pub const SECTIONS_FIXED: [SectionFixed; 5] = [
-    SectionFixed { b: [q(63555534), q(63555535), q(0)], a: [q(946630755), q(0)] },
-    SectionFixed { b: [q(3787335), q(7574671), q(3787335)], a: [q(1906063959), q(-847471476)] },
-    SectionFixed { b: [q(3862542), q(7725082), q(3862542)], a: [q(1943913368), q(-885621710)] },
-    SectionFixed { b: [q(3983740), q(7967480), q(3983740)], a: [q(2004909220), q(-947102356)] },
-    SectionFixed { b: [q(4143215), q(8286430), q(4143215)], a: [q(2085168720), q(-1027999756)] },
+pub const SECTIONS_FIXED: [FixedSectionCoefficients; 5] = [
+    FixedSectionCoefficients { b: [q(63555534), q(63555535), q(0)], a: [q(946630755), q(0)] },
+    FixedSectionCoefficients { b: [q(3787335), q(7574671), q(3787335)], a: [q(1906063959), q(-847471476)] },
+    FixedSectionCoefficients { b: [q(3862542), q(7725082), q(3862542)], a: [q(1943913368), q(-885621710)] },
+    FixedSectionCoefficients { b: [q(3983740), q(7967480), q(3983740)], a: [q(2004909220), q(-947102356)] },
+    FixedSectionCoefficients { b: [q(4143215), q(8286430), q(4143215)], a: [q(2085168720), q(-1027999756)] },
 ];
 
 /// f32 sections (delta form: b taps, k = 1 - a1 - a2, r = -a2).
 #[rustfmt::skip]
-pub const SECTIONS_FLOAT: [SectionFloat; 5] = [
-    SectionFloat { b: [0.059190705, 0.059190705, 0.0], k: 0.11838141, r: -0.0 },
-    SectionFloat { b: [0.0035272308, 0.0070544616, 0.0035272308], k: 0.014108923, r: 0.7892693 },
-    SectionFloat { b: [0.0035972723, 0.0071945447, 0.0035972723], k: 0.014389089, r: 0.8247995 },
-    SectionFloat { b: [0.003710147, 0.007420294, 0.003710147], k: 0.014840588, r: 0.8820578 },
-    SectionFloat { b: [0.0038586697, 0.0077173393, 0.0038586697], k: 0.015434679, r: 0.95739937 },
+pub const SECTIONS_FLOAT: [FloatSectionCoefficients; 5] = [
+    FloatSectionCoefficients { b: [0.059190705, 0.059190705, 0.0], k: 0.11838141, r: -0.0 },
+    FloatSectionCoefficients { b: [0.0035272308, 0.0070544616, 0.0035272308], k: 0.014108923, r: 0.7892693 },
+    FloatSectionCoefficients { b: [0.0035972723, 0.0071945447, 0.0035972723], k: 0.014389089, r: 0.8247995 },
+    FloatSectionCoefficients { b: [0.003710147, 0.007420294, 0.003710147], k: 0.014840588, r: 0.8820578 },
+    FloatSectionCoefficients { b: [0.0038586697, 0.0077173393, 0.0038586697], k: 0.015434679, r: 0.95739937 },
 ];

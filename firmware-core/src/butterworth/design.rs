@@ -8,7 +8,7 @@
 //! the intermediate gains at 1.
 #![forbid(unsafe_code)]
 
-use super::{SectionFixed, SectionFloat, COEFF_FRAC_BITS};
+use super::{FixedSectionCoefficients, FloatSectionCoefficients, COEFF_FRAC_BITS};
 use fixed::types::I2F30;
 use std::format;
 use std::string::String;
@@ -101,7 +101,7 @@ fn q30(v: f64) -> i32 {
 /// Quantises to Q2.30, keeping each section's DC gain exactly 1: the feedback taps and `b0`,
 /// `b2` are rounded, then `b1 = 1 - a1 - a2 - b0 - b2` exactly in integers (this removes the DC
 /// bias and lets a zero input settle to exactly 0 together with the error feedback).
-pub fn quantise_fixed(sections: &[Section64]) -> Vec<SectionFixed> {
+pub fn quantise_fixed(sections: &[Section64]) -> Vec<FixedSectionCoefficients> {
     let one = 1i64 << COEFF_FRAC_BITS;
     sections
         .iter()
@@ -110,7 +110,7 @@ pub fn quantise_fixed(sections: &[Section64]) -> Vec<SectionFixed> {
             let b0 = q30(s.b[0]);
             let b2 = q30(s.b[2]);
             let b1 = (one - a[0] as i64 - a[1] as i64 - b0 as i64 - b2 as i64) as i32;
-            SectionFixed {
+            FixedSectionCoefficients {
                 b: [b0, b1, b2].map(I2F30::from_bits),
                 a: a.map(I2F30::from_bits),
             }
@@ -120,14 +120,14 @@ pub fn quantise_fixed(sections: &[Section64]) -> Vec<SectionFixed> {
 
 /// Rounds to the f32 delta form: `k = 1 - a1 - a2`, `r = -a2`, `b0`, `b2` rounded, then
 /// `b1 = k - b0 - b2` (from the rounded values) so the DC gain is 1 up to one f32 rounding.
-pub fn quantise_float(sections: &[Section64]) -> Vec<SectionFloat> {
+pub fn quantise_float(sections: &[Section64]) -> Vec<FloatSectionCoefficients> {
     sections
         .iter()
         .map(|s| {
             let k = (1.0 - s.a[0] - s.a[1]) as f32;
             let (b0, b2) = (s.b[0] as f32, s.b[2] as f32);
             let b1 = (k as f64 - b0 as f64 - b2 as f64) as f32;
-            SectionFloat {
+            FloatSectionCoefficients {
                 b: [b0, b1, b2],
                 k,
                 r: (-s.a[1]) as f32,
@@ -149,26 +149,26 @@ pub fn emit_table(order: usize, cutoff_hz: f64, rate_hz: f64) -> Result<String, 
     );
     s += "//! CMSIS signs, each with DC gain 1. Regenerate: `cargo xtask coeffs ORDER CUTOFF_HZ RATE_HZ`.\n";
     s += "#![forbid(unsafe_code)]\n\n";
-    s += "use super::{SectionFixed, SectionFloat};\nuse fixed::types::I2F30;\n\n";
+    s += "use super::{FixedSectionCoefficients, FloatSectionCoefficients};\nuse fixed::types::I2F30;\n\n";
     s += &format!("/// Filter order.\npub const ORDER: usize = {order};\n");
     s += &format!("/// -3 dB cutoff, Hz.\npub const CUTOFF_HZ: f64 = {cutoff_hz:?};\n");
     s += &format!("/// Sample rate the table was designed for, Hz.\npub const SAMPLE_RATE_HZ: f64 = {rate_hz:?};\n\n");
     s += "const fn q(bits: i32) -> I2F30 {\n    I2F30::from_bits(bits)\n}\n\n";
     s += "/// Q2.30 sections (raw bits; value = bits / 2^30).\n#[rustfmt::skip]\n";
-    s += &format!("pub const SECTIONS_FIXED: [SectionFixed; {n}] = [\n");
+    s += &format!("pub const SECTIONS_FIXED: [FixedSectionCoefficients; {n}] = [\n");
     for c in &fixed {
         let b = c.b.map(|v| v.to_bits());
         let a = c.a.map(|v| v.to_bits());
         s += &format!(
-            "    SectionFixed {{ b: [q({}), q({}), q({})], a: [q({}), q({})] }},\n",
+            "    FixedSectionCoefficients {{ b: [q({}), q({}), q({})], a: [q({}), q({})] }},\n",
             b[0], b[1], b[2], a[0], a[1]
         );
     }
     s += "];\n\n/// f32 sections (delta form: b taps, k = 1 - a1 - a2, r = -a2).\n#[rustfmt::skip]\n";
-    s += &format!("pub const SECTIONS_FLOAT: [SectionFloat; {n}] = [\n");
+    s += &format!("pub const SECTIONS_FLOAT: [FloatSectionCoefficients; {n}] = [\n");
     for c in &float {
         s += &format!(
-            "    SectionFloat {{ b: [{:?}, {:?}, {:?}], k: {:?}, r: {:?} }},\n",
+            "    FloatSectionCoefficients {{ b: [{:?}, {:?}, {:?}], k: {:?}, r: {:?} }},\n",
             c.b[0], c.b[1], c.b[2], c.k, c.r
         );
     }

@@ -1,5 +1,8 @@
 //! Butterworth low-pass as a cascade of second-order sections (one first-order for odd
-//! orders), coefficients separate from state so one table serves several channels.
+//! orders), coefficients separate from state so one table serves several channels. The names
+//! say which is which: [`FixedSectionCoefficients`] / [`FloatSectionCoefficients`] are one
+//! section's taps (the compiled-in tables of [`coefficients`]), [`FixedCascadeState`] /
+//! [`FloatCascadeState`] one channel's filter memory, stepped with a table.
 //!
 //! Sign convention (CMSIS, written once here): a section computes
 //! `y[n] = b0 x[n] + b1 x[n-1] + b2 x[n-2] + a1 y[n-1] + a2 y[n-2]`,
@@ -9,11 +12,11 @@
 //!
 //! Two arithmetic variants, chosen for the precision targets (rms <= 1 nm, max <= 5 nm, no
 //! DC bias, zero input settles to exactly 0; measurements in docs/facts.md):
-//! - [`FixedCascade`]: direct form I, Q31 signal, Q2.30 coefficients (`fixed::types::I2F30`,
+//! - [`FixedCascadeState`]: direct form I, Q31 signal, Q2.30 coefficients (`fixed::types::I2F30`,
 //!   32-bit like Q31 but with the range +-2 that `a1` needs), 64-bit accumulator with
 //!   first-order error feedback (the rounding residue of each section is added to its next
 //!   accumulation), output saturating.
-//! - [`FloatCascade`]: f32 "delta" form of direct form I. With `k = 1 - a1 - a2` (the DC
+//! - [`FloatCascadeState`]: f32 "delta" form of direct form I. With `k = 1 - a1 - a2` (the DC
 //!   denominator, small for poles near z = 1) and `r = -a2` the section is rewritten
 //!   `d = (b0 x + b1 x1 + b2 x2) - k y1 + r (y1 - y2)`, `y = y1 + d`: the large terms
 //!   `a1 y1 + a2 y2` that nearly cancel are never formed, so the rounding error reaching the
@@ -44,7 +47,7 @@ use fixed::types::I2F30;
 /// }
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct SectionFixed {
+pub struct FixedSectionCoefficients {
     /// Feed-forward taps.
     pub b: [I2F30; 3],
     /// Feedback taps `a1, a2` (CMSIS sign).
@@ -67,7 +70,7 @@ pub struct SectionFixed {
 /// assert!((radii[4] - 0.9785).abs() < 1e-4);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SectionFloat {
+pub struct FloatSectionCoefficients {
     /// Feed-forward taps `b0, b1, b2`; `b1` is set so that `b0 + b1 + b2 = k` (DC gain 1).
     pub b: [f32; 3],
     /// `k = 1 - a1 - a2` (CMSIS signs).
@@ -89,9 +92,9 @@ pub const COEFF_FRAC_BITS: u32 = 30;
 /// (no bias), and back to exactly 0 when the input returns to 0:
 ///
 /// ```rust
-/// use firmware_core::butterworth::{coefficients, FixedCascade};
+/// use firmware_core::butterworth::{coefficients, FixedCascadeState};
 ///
-/// let mut f = FixedCascade::new();
+/// let mut f = FixedCascadeState::new();
 /// let x = 1 << 24; // Q31: 2^-7 of the full scale (1024 sensor counts as a Q14 indicator)
 /// let mut y = 0;
 /// for _ in 0..3000 {
@@ -104,16 +107,16 @@ pub const COEFF_FRAC_BITS: u32 = 30;
 /// assert_eq!(y, 0);
 /// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct FixedCascade {
+pub struct FixedCascadeState {
     x: [i32; 2],
     y: [[i32; 2]; SECTIONS],
     residue: [u32; SECTIONS],
 }
 
-impl FixedCascade {
+impl FixedCascadeState {
     /// Zero state.
     pub const fn new() -> Self {
-        FixedCascade {
+        FixedCascadeState {
             x: [0; 2],
             y: [[0; 2]; SECTIONS],
             residue: [0; SECTIONS],
@@ -131,7 +134,7 @@ impl FixedCascade {
     // Out of line: measured fewer instructions per frame than inlined into
     // `Processor::push` (register pressure), and a symbol of its own for the benchmark.
     #[inline(never)]
-    pub fn step(&mut self, sections: &[SectionFixed; SECTIONS], x: i32) -> i32 {
+    pub fn step(&mut self, sections: &[FixedSectionCoefficients; SECTIONS], x: i32) -> i32 {
         let x = x.clamp(-FIXED_INPUT_LIMIT, FIXED_INPUT_LIMIT);
         let (mut x0, mut x1, mut x2) = (x, self.x[0], self.x[1]);
         self.x = [x, self.x[0]];
@@ -159,7 +162,7 @@ impl FixedCascade {
     }
 }
 
-/// Largest |input| of [`FixedCascade::step`] (Q31, 2^30: 2^16 sensor counts = 65 mm at
+/// Largest |input| of [`FixedCascadeState::step`] (Q31, 2^30: 2^16 sensor counts = 65 mm at
 /// 1 um); larger inputs are clamped (the processor flags them `SATURATED`).
 pub const FIXED_INPUT_LIMIT: i32 = 1 << 30;
 
@@ -175,9 +178,9 @@ pub const FLUSH_BELOW: f32 = 7.888609e-31;
 /// ([`FLUSH_BELOW`]):
 ///
 /// ```rust
-/// use firmware_core::butterworth::{coefficients, FloatCascade};
+/// use firmware_core::butterworth::{coefficients, FloatCascadeState};
 ///
-/// let mut f = FloatCascade::new();
+/// let mut f = FloatCascadeState::new();
 /// let x = 531e-6_f32;
 /// let mut y = 0.0;
 /// for _ in 0..3000 {
@@ -190,16 +193,16 @@ pub const FLUSH_BELOW: f32 = 7.888609e-31;
 /// assert_eq!(y, 0.0);
 /// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct FloatCascade {
+pub struct FloatCascadeState {
     x: [f32; 2],
     y: [[f32; 2]; SECTIONS],
     residue: [f32; SECTIONS],
 }
 
-impl FloatCascade {
+impl FloatCascadeState {
     /// Zero state.
     pub const fn new() -> Self {
-        FloatCascade {
+        FloatCascadeState {
             x: [0.0; 2],
             y: [[0.0; 2]; SECTIONS],
             residue: [0.0; SECTIONS],
@@ -210,7 +213,7 @@ impl FloatCascade {
     // Out of line: measured fewer instructions per frame than inlined into
     // `Processor::push` (register pressure), and a symbol of its own for the benchmark.
     #[inline(never)]
-    pub fn step(&mut self, sections: &[SectionFloat; SECTIONS], x: f32) -> f32 {
+    pub fn step(&mut self, sections: &[FloatSectionCoefficients; SECTIONS], x: f32) -> f32 {
         let (mut x0, mut x1, mut x2) = (x, self.x[0], self.x[1]);
         self.x = [x, self.x[0]];
         for ((c, y), e) in sections
@@ -232,7 +235,7 @@ impl FloatCascade {
         if x == 0.0 && x0.abs() < FLUSH_BELOW {
             // Zero input and an output below 1e-30 m: without this the recursion would sit on
             // a limit cycle among denormals instead of reaching exactly 0.
-            *self = FloatCascade::new();
+            *self = FloatCascadeState::new();
             return 0.0;
         }
         x0
