@@ -11,7 +11,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use firmware_core::{Frame, Processor};
 use fmu::model::{Noise, Params, Simulation};
-use host_harness::engine::{default_fmu_path, Channels, Engine, EngineChoice};
+use host_harness::engine::{default_fmu_path, Engine, EngineChoice, RecordedOutputs};
 use host_harness::paper::{self, Study};
 use host_harness::processing::{firmware_config, process_crossing};
 use std::time::Duration;
@@ -64,11 +64,11 @@ fn bench(c: &mut Criterion) {
     g.sample_size(30);
     let mut runner = engine.runner("bench").unwrap();
     g.bench_function("engine_snr75_with_firmware", |b| {
-        b.iter(|| process_crossing(&mut runner, &params, Channels::Firmware).unwrap())
+        b.iter(|| process_crossing(&mut runner, &params, RecordedOutputs::Firmware).unwrap())
     });
     let mut in_process = Engine::InProcess.runner("bench").unwrap();
     g.bench_function("in_process_snr75_with_firmware", |b| {
-        b.iter(|| process_crossing(&mut in_process, &params, Channels::Firmware).unwrap())
+        b.iter(|| process_crossing(&mut in_process, &params, RecordedOutputs::Firmware).unwrap())
     });
     g.finish();
 

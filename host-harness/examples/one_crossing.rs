@@ -12,7 +12,7 @@
 
 use firmware_core::Indicator;
 use fmu::model::{Params, SensorLayout};
-use host_harness::engine::{Channels, Runner};
+use host_harness::engine::{RecordedOutputs, Runner};
 use host_harness::processing::{self, Stage, Trace};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -25,8 +25,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ..healthy.clone()
     };
     let mut runner = Runner::InProcess;
-    let reference = processing::process_crossing(&mut runner, &healthy, Channels::Firmware)?;
-    let cracked = processing::process_crossing(&mut runner, &damaged, Channels::Firmware)?;
+    let reference = processing::process_crossing(&mut runner, &healthy, RecordedOutputs::Firmware)?;
+    let cracked = processing::process_crossing(&mut runner, &damaged, RecordedOutputs::Firmware)?;
     let delay = processing::filter_group_delay_samples();
     println!(
         "{} frames per crossing ({:.3} s at 1 kHz); Butterworth group delay {delay:.2} samples",

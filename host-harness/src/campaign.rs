@@ -23,7 +23,7 @@
 //! crossing index and `tsd merge` sorts the shards' rows back into the unsharded order.
 
 use crate::cli::{CampaignArgs, MergeArgs};
-use crate::engine::{self, Channels, Engine, EngineChoice, HarnessError};
+use crate::engine::{self, Engine, EngineChoice, HarnessError, RecordedOutputs};
 use crate::journal;
 use crate::processing::{self, compare_with, Comparison, Trace};
 use firmware_core::Indicator;
@@ -267,11 +267,14 @@ fn compute_unit(
             vec![processing::process_crossing(
                 runner,
                 &params,
-                Channels::Firmware,
+                RecordedOutputs::Firmware,
             )?]
         } else {
-            let (five, three) =
-                processing::process_crossing_both_layouts(runner, &params, Channels::Firmware)?;
+            let (five, three) = processing::process_crossing_both_layouts(
+                runner,
+                &params,
+                RecordedOutputs::Firmware,
+            )?;
             let mut traces = vec![five];
             for &g in &groups[1..] {
                 let mut t = three.clone();

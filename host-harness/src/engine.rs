@@ -150,9 +150,10 @@ impl Engine {
     }
 }
 
-/// Which outputs a crossing needs per step.
+/// Which model outputs a crossing records per step (not to be confused with firmware-core's
+/// `Channels`, the filter channels a `Processor` runs).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Channels {
+pub enum RecordedOutputs {
     /// Every output (for `tsd simulate` and the component figures).
     All,
     /// What the firmware consumes plus the position: sensor counts, pitch counts, odometer,
@@ -297,7 +298,7 @@ impl Runner<'_> {
     pub fn run(
         &mut self,
         params: &Params,
-        channels: Channels,
+        channels: RecordedOutputs,
         on_sample: &mut dyn FnMut(&Outputs),
     ) -> Result<(), HarnessError> {
         match self {
@@ -313,7 +314,7 @@ impl Runner<'_> {
         &mut self,
         params: &Params,
         profile: &SpeedProfile,
-        channels: Channels,
+        channels: RecordedOutputs,
         on_sample: &mut dyn FnMut(&Outputs),
     ) -> Result<(), HarnessError> {
         profile.validate()?;
@@ -514,7 +515,7 @@ impl<'a> FmuRunner<'a> {
 
     fn read(
         &mut self,
-        channels: Channels,
+        channels: RecordedOutputs,
         t: f64,
         n_sensors: usize,
     ) -> Result<Outputs, HarnessError> {
@@ -529,12 +530,12 @@ impl<'a> FmuRunner<'a> {
             ..Outputs::default()
         };
         match channels {
-            Channels::Firmware => {
+            RecordedOutputs::Firmware => {
                 let mut x = [0.0];
                 self.instance.get_real(&[self.outputs.x_front], &mut x)?;
                 o.x_front = x[0];
             }
-            Channels::All => {
+            RecordedOutputs::All => {
                 let mut r = [0.0f64; 24];
                 self.instance.get_real(&self.outputs.all_real, &mut r)?;
                 o.x_front = r[0];
@@ -556,7 +557,7 @@ impl<'a> FmuRunner<'a> {
     pub fn run(
         &mut self,
         params: &Params,
-        channels: Channels,
+        channels: RecordedOutputs,
         on_sample: &mut dyn FnMut(&Outputs),
     ) -> Result<(), HarnessError> {
         if self.used {
@@ -591,7 +592,7 @@ impl<'a> FmuRunner<'a> {
         &mut self,
         params: &Params,
         profile: &SpeedProfile,
-        channels: Channels,
+        channels: RecordedOutputs,
         on_sample: &mut dyn FnMut(&Outputs),
     ) -> Result<(), HarnessError> {
         let Some(speed_vr) = self.outputs.vehicle_speed else {

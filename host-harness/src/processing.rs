@@ -4,7 +4,7 @@
 //! indicator, shift or filter arithmetic of its own: it records the processor's outputs next
 //! to the vehicle position and compares crossings.
 
-use crate::engine::{Channels, HarnessError, Runner};
+use crate::engine::{HarnessError, RecordedOutputs, Runner};
 use crate::stats;
 use firmware_core::butterworth::{coefficients, FloatCascadeState};
 use firmware_core::{Config as FirmwareConfig, Frame, Indicator, Output, Processor};
@@ -64,7 +64,7 @@ pub struct Trace {
     pub x_front: Vec<f64>,
     /// Firmware output per sample.
     pub firmware: Vec<Output>,
-    /// Every model output per sample (only when run with [`Channels::All`]).
+    /// Every model output per sample (only when run with [`RecordedOutputs::All`]).
     pub outputs: Vec<Outputs>,
 }
 
@@ -96,11 +96,11 @@ impl Recorder {
         })
     }
 
-    fn push(&mut self, o: &Outputs, channels: Channels) {
+    fn push(&mut self, o: &Outputs, channels: RecordedOutputs) {
         let t = &mut self.trace;
         t.firmware.push(self.processor.push(&frame_of(self.seq, o)));
         t.x_front.push(o.x_front);
-        if channels == Channels::All {
+        if channels == RecordedOutputs::All {
             t.outputs.push(*o);
         }
         self.seq = self.seq.wrapping_add(1);
@@ -112,7 +112,7 @@ impl Recorder {
 pub fn process_crossing(
     runner: &mut Runner<'_>,
     params: &Params,
-    channels: Channels,
+    channels: RecordedOutputs,
 ) -> Result<Trace, HarnessError> {
     let mut recorder = Recorder::new(params)?;
     runner.run(params, channels, &mut |o| recorder.push(o, channels))?;
@@ -128,7 +128,7 @@ pub fn process_crossing(
 pub fn process_crossing_both_layouts(
     runner: &mut Runner<'_>,
     params: &Params,
-    channels: Channels,
+    channels: RecordedOutputs,
 ) -> Result<(Trace, Trace), HarnessError> {
     if params.sensors != SensorLayout::Five {
         return Err(HarnessError::Runtime(

@@ -25,7 +25,7 @@
 
 use crate::campaign::{self, Grid, GroupResult, Keep};
 use crate::csv::{self, column, Column};
-use crate::engine::{Channels, Engine, HarnessError};
+use crate::engine::{Engine, HarnessError, RecordedOutputs};
 use crate::paper::statistics::{fmt_p, pair_label, paper_value};
 use crate::paper::{self, NoiseBlock, Studied, LEVELS, PAPER_NOISE_STD_M, STUDIED};
 use crate::processing::{self, Stage, Trace};
@@ -505,7 +505,8 @@ pub fn compute_with(
     shared.seed = campaign::crossing_seed(seed, settings.runs, 0);
     let mut runner = engine.runner("tsd-sensitivity")?;
     let mut both = |p: &Params| {
-        let t = processing::process_crossing_both_layouts(&mut runner, p, Channels::Firmware)?;
+        let t =
+            processing::process_crossing_both_layouts(&mut runner, p, RecordedOutputs::Firmware)?;
         progress.inc(1);
         Ok::<_, HarnessError>(t)
     };

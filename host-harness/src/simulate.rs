@@ -7,7 +7,7 @@
 //! so parsing a value gives back the exact f64.
 
 use crate::cli::SimulateArgs;
-use crate::engine::{self, Channels, Engine, EngineChoice, HarnessError};
+use crate::engine::{self, Engine, EngineChoice, HarnessError, RecordedOutputs};
 use fmu::model::{Outputs, Params};
 use std::io::Write;
 
@@ -22,7 +22,7 @@ pub fn write_csv(
     writeln!(out, "{}", Outputs::csv_header(n)).map_err(io)?;
     let mut runner = engine.runner("tsd-simulate")?;
     let mut failure: Option<std::io::Error> = None;
-    runner.run(params, Channels::All, &mut |o| {
+    runner.run(params, RecordedOutputs::All, &mut |o| {
         if failure.is_none() {
             if let Err(e) = o.write_csv_row(&mut out) {
                 failure = Some(e);

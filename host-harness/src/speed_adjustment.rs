@@ -26,7 +26,7 @@
 //! 5-sensor TSD (A..E), each crossing simulated once as the 5-sensor TSD.
 
 use crate::campaign::crossing_seed;
-use crate::engine::{Channels, Engine, HarnessError, Runner, SpeedProfile};
+use crate::engine::{Engine, HarnessError, RecordedOutputs, Runner, SpeedProfile};
 use crate::plot::{Figure, Mark, Series as PlotSeries};
 use crate::processing::{self, difference_curve, firmware_config, frame_of, Trace};
 use crate::stats;
@@ -182,19 +182,24 @@ pub fn process(
     };
     let mut traces = [[empty(&three), empty(&three)], [empty(&five), empty(&five)]];
     let mut seq = 0u32;
-    runner.run_profile(&five, profile, Channels::Firmware, &mut |o: &Outputs| {
-        let subset = o.three_sensor_subset();
-        for (layout, sample) in [(0, subset.as_ref()), (1, Some(o))] {
-            let Some(sample) = sample else { continue };
-            for mode in 0..2 {
-                let t = &mut traces[layout][mode];
-                t.firmware
-                    .push(procs[2 * layout + mode].push(&frame_of(seq, sample)));
-                t.x_front.push(sample.x_front);
+    runner.run_profile(
+        &five,
+        profile,
+        RecordedOutputs::Firmware,
+        &mut |o: &Outputs| {
+            let subset = o.three_sensor_subset();
+            for (layout, sample) in [(0, subset.as_ref()), (1, Some(o))] {
+                let Some(sample) = sample else { continue };
+                for mode in 0..2 {
+                    let t = &mut traces[layout][mode];
+                    t.firmware
+                        .push(procs[2 * layout + mode].push(&frame_of(seq, sample)));
+                    t.x_front.push(sample.x_front);
+                }
             }
-        }
-        seq = seq.wrapping_add(1);
-    })?;
+            seq = seq.wrapping_add(1);
+        },
+    )?;
     Ok(traces)
 }
 

@@ -10,7 +10,7 @@
 //! All FMU tests live in this one test binary so the FMU is built once (`OnceLock`).
 use firmware_core::{Frame, Output, Processor};
 use fmu::model::{Noise, Params, RoadKind, SensorLayout, Simulation};
-use host_harness::engine::{Channels, Engine, EngineChoice};
+use host_harness::engine::{Engine, EngineChoice, RecordedOutputs};
 use host_harness::processing::{firmware_config, process_crossing};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -108,7 +108,7 @@ fn fmu_path_is_bit_identical_to_firmware_fed_from_the_engine() {
     ];
     let mut first: Option<Vec<Output>> = None;
     for params in &cases {
-        let trace = process_crossing(&mut runner, params, Channels::All).unwrap();
+        let trace = process_crossing(&mut runner, params, RecordedOutputs::All).unwrap();
         let (record, expected) = oracle(params);
         assert_eq!(trace.outputs.len(), record.len());
         assert_eq!(trace.outputs, record, "model outputs through the FMU");
@@ -470,7 +470,7 @@ fn fmu_errors_reach_the_user_through_the_logger() {
         ..Params::default()
     };
     let e = runner
-        .run(&bad, Channels::Firmware, &mut |_| {})
+        .run(&bad, RecordedOutputs::Firmware, &mut |_| {})
         .unwrap_err()
         .to_string();
     assert!(e.contains("damage"), "{e}");
@@ -478,7 +478,7 @@ fn fmu_errors_reach_the_user_through_the_logger() {
     let good = paper_crossing(0.0, SensorLayout::Three, Noise::None, 1);
     let mut n = 0;
     runner
-        .run(&good, Channels::Firmware, &mut |_| n += 1)
+        .run(&good, RecordedOutputs::Firmware, &mut |_| n += 1)
         .unwrap();
     assert_eq!(n, good.steps() + 1);
 }

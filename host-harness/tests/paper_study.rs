@@ -8,7 +8,7 @@ use clap::Parser;
 use firmware_core::Indicator;
 use fmu::model::{Noise, Params, SensorLayout};
 use host_harness::cli::{Cli, Command};
-use host_harness::engine::{Channels, Engine};
+use host_harness::engine::{Engine, RecordedOutputs};
 use host_harness::paper::{study::KURTOSIS, Study};
 use host_harness::processing;
 
@@ -25,7 +25,7 @@ fn record(params: &Params) -> Vec<fmu::model::Outputs> {
     let mut out = Vec::new();
     let mut runner = Engine::InProcess.runner("test").unwrap();
     runner
-        .run(params, Channels::All, &mut |o| out.push(*o))
+        .run(params, RecordedOutputs::All, &mut |o| out.push(*o))
         .unwrap();
     out
 }
@@ -73,7 +73,8 @@ fn quasi_static_kurtosis_difference_is_local_to_the_crack_zone() {
     let s = study(&["--quick"]);
     let mut runner = Engine::InProcess.runner("test").unwrap();
     let trace = |d: f64, r: &mut host_harness::engine::Runner<'_>| {
-        processing::process_crossing(r, &s.quasi_static_params(d), Channels::Firmware).unwrap()
+        processing::process_crossing(r, &s.quasi_static_params(d), RecordedOutputs::Firmware)
+            .unwrap()
     };
     let healthy = trace(0.0, &mut runner);
     let cracked = trace(0.3, &mut runner);

@@ -2,7 +2,7 @@
 use firmware_core::butterworth::{coefficients, FixedCascadeState};
 use firmware_core::Indicator;
 use fmu::model::SensorLayout;
-use host_harness::engine::{Channels, Engine};
+use host_harness::engine::{Engine, RecordedOutputs};
 use host_harness::paper::{self, NoiseBlock, Study, PAPER_NOISE_STD_M, STUDIED};
 use host_harness::processing;
 use host_harness::sensitivity::{
@@ -73,7 +73,8 @@ fn the_standalone_cascade_is_the_firmwares() {
     let params = grid.crossing_params(paper::study::KURTOSIS * grid.runs, Some(3));
     assert_eq!(params.sensors, SensorLayout::Five);
     let mut runner = Engine::InProcess.runner("test").unwrap();
-    let trace = processing::process_crossing(&mut runner, &params, Channels::Firmware).unwrap();
+    let trace =
+        processing::process_crossing(&mut runner, &params, RecordedOutputs::Firmware).unwrap();
     for ind in [Indicator::Kurtosis, Indicator::CurvatureNoPitch] {
         let mut cascade = FixedCascadeState::new();
         let mut checked = 0;

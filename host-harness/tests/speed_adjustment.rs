@@ -5,7 +5,7 @@
 //! - the naive fixed-frame shift leaks the road into the indicators while braking, the
 //!   distance-indexed one does not; at a constant 20 m/s both are the same bits.
 use fmu::model::{Noise, Params, SensorLayout};
-use host_harness::engine::{Channels, Engine, EngineChoice, SpeedProfile};
+use host_harness::engine::{Engine, EngineChoice, RecordedOutputs, SpeedProfile};
 use host_harness::speed_adjustment::{self, base_params, process, Row, CASES};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -58,7 +58,7 @@ fn speed_profile_through_the_fmu_equals_in_process() {
         let record = |runner: &mut host_harness::engine::Runner<'_>| {
             let mut out = Vec::new();
             runner
-                .run_profile(&base, &profile, Channels::All, &mut |o| out.push(*o))
+                .run_profile(&base, &profile, RecordedOutputs::All, &mut |o| out.push(*o))
                 .unwrap();
             out
         };
@@ -79,10 +79,11 @@ fn speed_profile_through_the_fmu_equals_in_process() {
         sensors: SensorLayout::Three,
         ..base.clone()
     };
-    let t = host_harness::processing::process_crossing(&mut fmu_runner, &p, Channels::Firmware)
+    let t =
+        host_harness::processing::process_crossing(&mut fmu_runner, &p, RecordedOutputs::Firmware)
+            .unwrap();
+    let o = host_harness::processing::process_crossing(&mut oracle, &p, RecordedOutputs::Firmware)
         .unwrap();
-    let o =
-        host_harness::processing::process_crossing(&mut oracle, &p, Channels::Firmware).unwrap();
     assert_eq!(t.x_front, o.x_front);
     assert_eq!(t.firmware, o.firmware);
 }
@@ -101,7 +102,7 @@ fn braking_profile_moves_the_vehicle_as_specified() {
     let mut runner = Engine::InProcess.runner("t").unwrap();
     let mut x = Vec::new();
     runner
-        .run_profile(&base, &profile, Channels::Firmware, &mut |o| {
+        .run_profile(&base, &profile, RecordedOutputs::Firmware, &mut |o| {
             x.push(o.x_front)
         })
         .unwrap();
@@ -121,7 +122,7 @@ fn braking_profile_moves_the_vehicle_as_specified() {
         ..profile
     };
     let e = runner
-        .run_profile(&base, &bad, Channels::Firmware, &mut |_| {})
+        .run_profile(&base, &bad, RecordedOutputs::Firmware, &mut |_| {})
         .unwrap_err();
     assert_eq!(
         e.to_string(),

@@ -35,7 +35,7 @@ pub use study::{
 use crate::campaign::{self, Keep};
 use crate::cli::PaperArgs;
 use crate::csv;
-use crate::engine::{self, Channels, Engine, EngineChoice, HarnessError};
+use crate::engine::{self, Engine, EngineChoice, HarnessError, RecordedOutputs};
 use crate::plot::{self, Figure};
 use crate::processing::{self, Stage, Trace};
 use crate::stats;
@@ -177,7 +177,7 @@ pub fn compute(engine: &Engine, study: &Study) -> Result<Outcome, HarnessError> 
     // Sections 3-4: noiseless, single track, all outputs.
     let clean_params: Vec<_> = LEVELS.iter().map(|&d| study.clean_params(d)).collect();
     let clean: Vec<Trace> = crossings(engine, study.threads, &clean_params, &bar, |r, p| {
-        processing::process_crossing(r, p, Channels::All)
+        processing::process_crossing(r, p, RecordedOutputs::All)
     })?;
     // The quasi-static control, read by both layouts.
     let qs_params: Vec<_> = LEVELS
@@ -186,7 +186,7 @@ pub fn compute(engine: &Engine, study: &Study) -> Result<Outcome, HarnessError> 
         .collect();
     let quasi_static: Vec<(Trace, Trace)> =
         crossings(engine, study.threads, &qs_params, &bar, |r, p| {
-            processing::process_crossing_both_layouts(r, p, Channels::Firmware)
+            processing::process_crossing_both_layouts(r, p, RecordedOutputs::Firmware)
         })?;
     let qs_five: Vec<Trace> = quasi_static.iter().map(|(f, _)| f.clone()).collect();
     let qs_three: Vec<Trace> = quasi_static.into_iter().map(|(_, t)| t).collect();
