@@ -7,49 +7,33 @@ use super::noise::{self, NoiseChannels, CHANNELS, PITCH_CHANNEL, TRACK_STREAM};
 use super::params::{check_speed, Noise, ParamError, Params};
 use super::road::{self, Profile, ProfileCache};
 use super::sensors::{counts, wrapping_counts, Outputs, MAX_SENSORS};
-use std::fmt;
 use std::path::PathBuf;
 use std::sync::Arc;
 
 /// Why a simulation could not be built or driven.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum ModelError {
     /// A parameter outside its range.
-    Param(ParamError),
+    #[error(transparent)]
+    Param(#[from] ParamError),
     /// A malformed road profile file (`line` is 1-based; 0 for the whole file).
+    #[error("road file {}{}: {message}", .path.display(), at_line(*.line))]
     RoadFile {
         path: PathBuf,
         line: usize,
         message: String,
     },
     /// Bad state bytes or an impossible request (e.g. advancing backwards in time).
+    #[error("state: {0}")]
     State(String),
 }
 
-impl fmt::Display for ModelError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            ModelError::Param(e) => write!(f, "{e}"),
-            ModelError::RoadFile {
-                path,
-                line: 0,
-                message,
-            } => write!(f, "road file {}: {message}", path.display()),
-            ModelError::RoadFile {
-                path,
-                line,
-                message,
-            } => write!(f, "road file {}, line {line}: {message}", path.display()),
-            ModelError::State(m) => write!(f, "state: {m}"),
-        }
-    }
-}
-
-impl std::error::Error for ModelError {}
-
-impl From<ParamError> for ModelError {
-    fn from(e: ParamError) -> Self {
-        ModelError::Param(e)
+/// `", line N"` for a 1-based line, nothing for 0 (the whole file).
+fn at_line(line: usize) -> String {
+    if line == 0 {
+        String::new()
+    } else {
+        format!(", line {line}")
     }
 }
 
