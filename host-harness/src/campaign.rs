@@ -65,7 +65,38 @@ impl Default for Condition {
 /// than a factor 2) for every draw.
 pub const YOUNGS_SIGMA_MAX: f64 = 0.1;
 
-/// A Monte Carlo grid.
+/// A Monte Carlo grid: conditions x runs groups, each a healthy reference crossing plus one
+/// crossing per damage level, every crossing with its own seed.
+///
+/// ```rust
+/// use fmu::model::{Params, SensorLayout};
+/// use host_harness::campaign::{crossing_seed, Condition, Grid};
+///
+/// let grid = Grid {
+///     base: Params::default(),
+///     conditions: vec![
+///         Condition { sensors: SensorLayout::Three, ..Condition::default() },
+///         Condition::default(), // 5 sensors
+///     ],
+///     damage: vec![0.0, 0.1, 0.3],
+///     runs: 2,
+///     seed: 2017,
+/// };
+/// grid.validate().unwrap();
+/// assert_eq!(grid.groups(), 4); // conditions x runs
+/// assert_eq!(grid.reference_level(), Some(0)); // damage 0 is the reference crossing itself
+/// assert_eq!(grid.crossings_per_group(), 3);
+/// // Group 1 is (3 sensors, run 1); its sensors A, C, E are those of group 3 (5 sensors, run 1).
+/// assert_eq!(grid.group_coordinates(1), (0, 1));
+/// assert_eq!(grid.five_sensor_partner(1), Some(3));
+/// assert_eq!(grid.unit_of(1), 3);
+/// // A crossing's parameters: the condition, the level's damage, the run's and slot's seed.
+/// let p = grid.crossing_params(1, Some(2));
+/// assert_eq!((p.sensors, p.damage), (SensorLayout::Three, 0.3));
+/// assert_eq!(p.seed, crossing_seed(2017, 1, 3));
+/// assert_eq!(grid.crossing_params(1, None).seed, crossing_seed(2017, 1, 0));
+/// assert!(p.seed < 1 << 31);
+/// ```
 #[derive(Clone, Debug)]
 pub struct Grid {
     /// Parameters shared by every crossing (road, carpet seed, vehicle, bridge …).
