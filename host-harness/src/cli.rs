@@ -6,6 +6,7 @@
 //! *range* of every model parameter is checked by the model itself (`Params::validate`), so
 //! the ranges are written once, in fmu/src/model.
 
+use crate::processed::Filter;
 use clap::{Args, Parser, Subcommand};
 use fmu::model::{Integrator, Noise, Params, RoadClass, RoadKind, SensorLayout};
 use std::path::PathBuf;
@@ -60,6 +61,15 @@ pub struct SimulateArgs {
     /// Output CSV file (stdout when absent).
     #[arg(long, value_name = "PATH")]
     pub out: Option<PathBuf>,
+    /// Add firmware-core's outputs per sample (each sample pushed through the Processor as
+    /// `tsd paper` does), named as TsdProcessor.fmu's outputs: curvature_raw,
+    /// curvature_filtered, curvature_no_pitch_raw, curvature_no_pitch_filtered, kurtosis_raw,
+    /// kurtosis_filtered, status, frame_count, travelled, filter_group_delay.
+    #[arg(long)]
+    pub processed: bool,
+    /// The filter arithmetic of the _filtered columns: q31 (fixed point) or f32.
+    #[arg(long, value_name = "q31|f32", default_value = "q31", value_parser = parse_filter)]
+    pub filter: Filter,
 }
 
 #[derive(Args, Debug)]
@@ -376,6 +386,10 @@ fn parse_sensors(s: &str) -> Result<SensorLayout, String> {
         .ok()
         .and_then(SensorLayout::from_count)
         .ok_or_else(|| format!("expected {}", SensorLayout::COUNTS))
+}
+
+fn parse_filter(s: &str) -> Result<Filter, String> {
+    Filter::from_name(s).ok_or_else(|| format!("expected {}", Filter::NAMES.join(" or ")))
 }
 
 fn parse_integrator(s: &str) -> Result<Integrator, String> {

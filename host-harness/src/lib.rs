@@ -15,6 +15,8 @@
 //!   and coherence), Table 1 and the table of modelling choices the paper leaves open.
 //! - [`sensitivity`]: how firm Table 2 is: its spread over study seeds and its sensitivity to
 //!   the healthy reference, the RMS window and the filter phase.
+//! - [`processed`]: the processor's outputs by TsdProcessor.fmu's names (`tsd simulate
+//!   --processed`).
 //! - [`simulate`], [`cli`], [`plot`], [`stats`], [`csv`]: one-crossing CSV, command line,
 //!   figures, statistics, the study's CSV writer.
 #![deny(unsafe_code, unsafe_op_in_unsafe_fn)]
@@ -28,6 +30,7 @@ pub mod fmi2;
 pub mod journal;
 pub mod paper;
 pub mod plot;
+pub mod processed;
 pub mod processing;
 pub mod road_figures;
 pub mod sensitivity;
