@@ -38,6 +38,13 @@ pub enum Command {
     /// and the minimum detectable damage over damage x noise x speed x crack position x
     /// spread of Young's modulus, both indicators: DIR/detectability.md with figures and CSVs.
     Detectability(DetectabilityArgs),
+    /// Couple TsdBridge.fmu and TsdProcessor.fmu (1 ms steps, the bridge's frame outputs into
+    /// the processor's inputs) and write the processor outputs as CSV: t (the frame's time),
+    /// then the columns `simulate --processed` adds.
+    Cosim(CosimArgs),
+    /// Write an SSP 1.0 package (TsdSystem.ssp) of both FMUs connected, with the crossing's
+    /// parameters bound for both.
+    Ssp(SspArgs),
 }
 
 /// Where crossings are simulated.
@@ -70,6 +77,42 @@ pub struct SimulateArgs {
     /// The filter arithmetic of the _filtered columns: q31 (fixed point) or f32.
     #[arg(long, value_name = "q31|f32", default_value = "q31", value_parser = parse_filter)]
     pub filter: Filter,
+}
+
+#[derive(Args, Debug)]
+pub struct CosimArgs {
+    /// The bridge FMU (target/fmu/TsdBridge.fmu after `cargo xtask fmu`).
+    #[arg(long, value_name = "PATH")]
+    pub bridge: PathBuf,
+    /// The processor FMU (target/fmu/TsdProcessor.fmu after `cargo xtask fmu`).
+    #[arg(long, value_name = "PATH")]
+    pub processor: PathBuf,
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// The processor's filter arithmetic: q31 (fixed point) or f32.
+    #[arg(long, value_name = "q31|f32", default_value = "q31", value_parser = parse_filter)]
+    pub filter: Filter,
+    /// Output CSV file (stdout when absent).
+    #[arg(long, value_name = "PATH")]
+    pub out: Option<PathBuf>,
+}
+
+#[derive(Args, Debug)]
+pub struct SspArgs {
+    /// The bridge FMU, copied into the package.
+    #[arg(long, value_name = "PATH")]
+    pub bridge: PathBuf,
+    /// The processor FMU, copied into the package.
+    #[arg(long, value_name = "PATH")]
+    pub processor: PathBuf,
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// The processor's filter arithmetic: q31 (fixed point) or f32.
+    #[arg(long, value_name = "q31|f32", default_value = "q31", value_parser = parse_filter)]
+    pub filter: Filter,
+    /// The .ssp file to write.
+    #[arg(long, value_name = "PATH")]
+    pub out: PathBuf,
 }
 
 #[derive(Args, Debug)]

@@ -17,12 +17,16 @@
 //!   the healthy reference, the RMS window and the filter phase.
 //! - [`processed`]: the processor's outputs by TsdProcessor.fmu's names (`tsd simulate
 //!   --processed`).
+//! - [`coupling`], [`cosim`], [`ssp`]: TsdBridge.fmu coupled with TsdProcessor.fmu: by
+//!   `tsd cosim` (this importer as the master) and as an SSP package (`tsd ssp`).
 //! - [`simulate`], [`cli`], [`plot`], [`stats`], [`csv`]: one-crossing CSV, command line,
 //!   figures, statistics, the study's CSV writer.
 #![deny(unsafe_code, unsafe_op_in_unsafe_fn)]
 
 pub mod campaign;
 pub mod cli;
+pub mod cosim;
+pub mod coupling;
 pub mod csv;
 pub mod detectability;
 pub mod engine;
@@ -36,4 +40,5 @@ pub mod road_figures;
 pub mod sensitivity;
 pub mod simulate;
 pub mod speed_adjustment;
+pub mod ssp;
 pub mod stats;

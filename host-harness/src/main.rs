@@ -31,6 +31,8 @@ fn main() -> ExitCode {
         Command::Campaign(a) => host_harness::campaign::run(a),
         Command::Merge(a) => host_harness::campaign::merge(a),
         Command::Detectability(a) => host_harness::detectability::run(a),
+        Command::Cosim(a) => host_harness::cosim::run(a),
+        Command::Ssp(a) => host_harness::ssp::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

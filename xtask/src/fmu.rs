@@ -106,6 +106,7 @@ pub fn package() -> Result<PathBuf> {
         glibc.1,
         if windows.is_some() { ", win64" } else { "" }
     );
+    crate::ssp::package(&out)?;
     Ok(out)
 }
 

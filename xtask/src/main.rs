@@ -22,6 +22,7 @@ mod golden;
 mod miri;
 mod sanitize;
 mod slurm;
+mod ssp;
 mod util;
 
 use std::process::ExitCode;

@@ -1,0 +1,216 @@
+//! How TsdBridge.fmu and TsdProcessor.fmu are coupled, from their variable lists: every input
+//! of the processor is the bridge output of the same name and type (the seven frame values
+//! `h1_counts`…`h5_counts`, `pitch_counts`, `odometer_counts`), and the parameter values of
+//! both for a crossing: the bridge's from its own variable table ([`VARIABLES`]), the
+//! processor's from [`firmware_config`] (the Config field names) and the filter variant. Used
+//! by `tsd cosim` and by the SSP generator, so both couple the same way.
+
+use crate::engine::HarnessError;
+use crate::fmi2::{ModelDescription, VarType};
+use crate::processed::Filter;
+use crate::processing::firmware_config;
+use firmware_core::{Config, ConfigField};
+use fmu::fmi::variables::{Access, Config as FmiConfig, VARIABLES};
+use fmu::model::Params;
+
+/// A parameter value as an importer sets it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ParamValue {
+    Real(f64),
+    Integer(i32),
+    String(String),
+}
+
+impl ParamValue {
+    pub fn var_type(&self) -> VarType {
+        match self {
+            ParamValue::Real(_) => VarType::Real,
+            ParamValue::Integer(_) => VarType::Integer,
+            ParamValue::String(_) => VarType::String,
+        }
+    }
+
+    /// The value as text that reads back exactly (shortest round-trip float).
+    pub fn text(&self) -> String {
+        match self {
+            ParamValue::Real(v) => fmu::fmi::variables::format_real(*v),
+            ParamValue::Integer(v) => v.to_string(),
+            ParamValue::String(s) => s.clone(),
+        }
+    }
+}
+
+/// The processor's String parameter choosing the filter variant.
+pub const FILTER_PARAMETER: &str = "filter";
+
+/// One connection: a bridge output feeding the processor input of the same name.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Connection {
+    pub name: String,
+    pub ty: VarType,
+}
+
+/// The connections, one per processor input, in the processor's variable order. An input
+/// the bridge has no output of the same name and type for is an error naming it.
+pub fn connections(
+    bridge: &ModelDescription,
+    processor: &ModelDescription,
+) -> Result<Vec<Connection>, HarnessError> {
+    let mut out = Vec::new();
+    for v in processor
+        .variables
+        .iter()
+        .filter(|v| v.causality == "input")
+    {
+        match bridge.variable(&v.name) {
+            Some(b) if b.causality == "output" && b.ty == v.ty => out.push(Connection {
+                name: v.name.clone(),
+                ty: v.ty,
+            }),
+            Some(b) => {
+                return Err(HarnessError::Runtime(format!(
+                    "processor input {} ({}) cannot be connected: the bridge's {} is a {} {}",
+                    v.name, v.ty, b.name, b.ty, b.causality
+                )))
+            }
+            None => {
+                return Err(HarnessError::Runtime(format!(
+                    "processor input {} ({}) cannot be connected: the bridge ({}) has no \
+                     output of that name",
+                    v.name, v.ty, bridge.model_name
+                )))
+            }
+        }
+    }
+    if out.is_empty() {
+        return Err(HarnessError::Runtime(format!(
+            "{} has no inputs: not the processor FMU",
+            processor.model_name
+        )));
+    }
+    Ok(out)
+}
+
+/// The bridge's value of `name` at a sample (its Integer outputs, from its variable table).
+pub fn bridge_integer_output(name: &str, o: &fmu::model::Outputs) -> Option<i32> {
+    VARIABLES
+        .iter()
+        .find(|v| v.name == name)
+        .and_then(|v| match v.access {
+            Access::IntOutput(get) => Some(get(o)),
+            _ => None,
+        })
+}
+
+/// Every bridge parameter for `params`, from the FMU's variable table, in table order.
+pub fn bridge_parameters(params: &Params) -> Vec<(&'static str, ParamValue)> {
+    let config = FmiConfig::from_params(params);
+    VARIABLES
+        .iter()
+        .filter_map(|v| {
+            let value = match v.access {
+                Access::RealParam { get, .. } => ParamValue::Real(get(&config)),
+                Access::IntParam { get, .. } => ParamValue::Integer(get(&config)),
+                Access::StringParam { get, .. } => ParamValue::String(get(&config)),
+                _ => return None,
+            };
+            Some((v.name, value))
+        })
+        .collect()
+}
+
+/// A firmware-core Config field's value (u32 fields as their integer value).
+fn config_value(c: &Config, field: ConfigField) -> f64 {
+    match field {
+        ConfigField::SensorCount => c.sensor_count as f64,
+        ConfigField::SensorSpacing => c.sensor_spacing_m,
+        ConfigField::SampleRate => c.sample_rate_hz,
+        ConfigField::SensorResolution => c.sensor_resolution_m,
+        ConfigField::PitchResolution => c.pitch_resolution_rad,
+        ConfigField::OdometerResolution => c.odometer_resolution_m,
+        ConfigField::ReadingMin => c.reading_min_m,
+        ConfigField::ReadingMax => c.reading_max_m,
+        ConfigField::PitchMax => c.pitch_max_rad,
+        ConfigField::SpeedMax => c.speed_max_m_s,
+        ConfigField::MaxGapFrames => c.max_gap_frames as f64,
+        ConfigField::ShiftMode => c.shift_mode as f64,
+        ConfigField::NominalSpeed => c.nominal_speed_m_s,
+    }
+}
+
+/// The processor's parameters for a crossing of `params`: every Config field the processor
+/// declares, from [`firmware_config`] (the configuration `tsd paper` processes that crossing
+/// with), typed as the processor declares it, and `filter`. `sensor_count` and `filter` must
+/// be declared (else this is not the processor FMU).
+pub fn processor_parameters(
+    processor: &ModelDescription,
+    params: &Params,
+    filter: Filter,
+) -> Result<Vec<(String, ParamValue)>, HarnessError> {
+    let config = firmware_config(params);
+    let mut out = Vec::new();
+    for field in ConfigField::ALL {
+        let Some(v) = processor.variable(field.name()) else {
+            if field == ConfigField::SensorCount {
+                return Err(HarnessError::Runtime(format!(
+                    "{} has no parameter {}: not the processor FMU",
+                    processor.model_name,
+                    field.name()
+                )));
+            }
+            continue;
+        };
+        let x = config_value(&config, field);
+        let value = match v.ty {
+            VarType::Real => ParamValue::Real(x),
+            VarType::Integer => ParamValue::Integer(x as i32),
+            other => {
+                return Err(HarnessError::Runtime(format!(
+                    "processor parameter {} is a {other}, expected Real or Integer",
+                    v.name
+                )))
+            }
+        };
+        out.push((v.name.clone(), value));
+    }
+    processor
+        .require(FILTER_PARAMETER, VarType::String)
+        .map_err(|e| HarnessError::Runtime(e.to_string()))?;
+    out.push((
+        FILTER_PARAMETER.into(),
+        ParamValue::String(filter.name().into()),
+    ));
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bridge_parameters_cover_the_table() {
+        let p = bridge_parameters(&Params {
+            damage: 0.3,
+            sensors: fmu::model::SensorLayout::Three,
+            ..Params::default()
+        });
+        assert!(p.contains(&("damage", ParamValue::Real(0.3))));
+        assert!(p.contains(&("sensors", ParamValue::Integer(3))));
+        assert!(p.contains(&("road", ParamValue::String("iso".into()))));
+        assert_eq!(ParamValue::Real(0.1 + 0.2).text(), "0.30000000000000004");
+    }
+
+    #[test]
+    fn bridge_outputs_by_name() {
+        let sim = fmu::model::Simulation::new(Params::default()).unwrap();
+        assert_eq!(
+            bridge_integer_output("h3_counts", sim.outputs()),
+            Some(500_000)
+        );
+        assert_eq!(
+            bridge_integer_output("odometer_counts", sim.outputs()),
+            Some(0)
+        );
+        assert_eq!(bridge_integer_output("h3", sim.outputs()), None);
+    }
+}
