@@ -17,6 +17,18 @@ def fmu_path():
 
 
 @pytest.fixture(scope="session")
+def processor_fmu(fmu_path):
+    """TsdProcessor.fmu, packaged by `cargo xtask fmu` next to TsdBridge.fmu. Skipped only in a
+    tree without the processor-fmu crate."""
+    path = pathlib.Path(fmu_path).parent / "TsdProcessor.fmu"
+    if not path.exists():
+        if not (ROOT / "processor-fmu").is_dir():
+            pytest.skip("no processor-fmu crate in this tree: no TsdProcessor.fmu to couple")
+        pytest.fail(f"{path} missing: run `cargo xtask fmu` first")
+    return str(path)
+
+
+@pytest.fixture(scope="session")
 def tsd_bin():
     path = os.environ.get("TSD_BIN")
     if not path:
