@@ -144,8 +144,6 @@ impl Config {
         check_range(
             F::SensorSpacing,
             self.sensor_spacing_m,
-            0.1,
-            10.0,
             "must be in [0.1, 10] m",
         )?;
         let rate = coefficients::SAMPLE_RATE_HZ;
@@ -159,27 +157,21 @@ impl Config {
         check_range(
             F::SensorResolution,
             self.sensor_resolution_m,
-            1e-9,
-            1e-3,
             "must be in [1e-9, 1e-3] m",
         )?;
         check_range(
             F::PitchResolution,
             self.pitch_resolution_rad,
-            1e-12,
-            1e-3,
             "must be in [1e-12, 1e-3] rad",
         )?;
         check_range(
             F::OdometerResolution,
             self.odometer_resolution_m,
-            1e-9,
-            1e-2,
             "must be in [1e-9, 1e-2] m",
         )?;
         let max_counts = (1u32 << 30) as f64;
         let reading_max = self.reading_max_m / self.sensor_resolution_m;
-        if !(reading_max >= 1.0 && reading_max <= (1u32 << 28) as f64) {
+        if !(reading_max >= 1.0 && reading_max <= READING_MAX_COUNTS) {
             return Err(ConfigError::new(
                 F::ReadingMax,
                 self.reading_max_m,
@@ -193,13 +185,7 @@ impl Config {
                 "must be in [0, reading_max_m) m",
             ));
         }
-        check_range(
-            F::PitchMax,
-            self.pitch_max_rad,
-            1e-9,
-            0.5,
-            "must be in (0, 0.5] rad",
-        )?;
+        check_range(F::PitchMax, self.pitch_max_rad, "must be in (0, 0.5] rad")?;
         let pitch_term_max = self.sensor_spacing_m * self.pitch_max_rad / self.sensor_resolution_m;
         if !(pitch_term_max < crate::INDICATOR_LIMIT_COUNTS as f64) {
             return Err(ConfigError::new(
@@ -215,14 +201,8 @@ impl Config {
                 "must be at most 2^30 pitch counts (pitch_max_rad / pitch_resolution_rad)",
             ));
         }
-        check_range(
-            F::SpeedMax,
-            self.speed_max_m_s,
-            1e-3,
-            100.0,
-            "must be in (0, 100] m/s",
-        )?;
-        if self.max_gap_frames > 1000 {
+        check_range(F::SpeedMax, self.speed_max_m_s, "must be in (0, 100] m/s")?;
+        if !(self.max_gap_frames as f64 <= F::MaxGapFrames.bounds().max) {
             return Err(ConfigError::new(
                 F::MaxGapFrames,
                 self.max_gap_frames as f64,
@@ -265,8 +245,6 @@ impl Config {
                 check_range(
                     F::NominalSpeed,
                     self.nominal_speed_m_s,
-                    1.0,
-                    100.0,
                     "must be in [1, 100] m/s",
                 )?;
                 let frames = |spacings: f64| {
@@ -362,19 +340,31 @@ pub struct Derived {
     pub odometer_resolution_m: f64,
 }
 
-fn check_range(
-    field: ConfigField,
-    v: f64,
-    lo: f64,
-    hi: f64,
-    allowed: &'static str,
-) -> Result<(), ConfigError> {
+/// Checks `v` against `field`'s [`ConfigField::bounds`].
+fn check_range(field: ConfigField, v: f64, allowed: &'static str) -> Result<(), ConfigError> {
+    let Bounds { min, max } = field.bounds();
     // Written so that NaN fails.
-    if v >= lo && v <= hi {
+    if v >= min && v <= max {
         Ok(())
     } else {
         Err(ConfigError::new(field, v, allowed))
     }
+}
+
+/// Largest `reading_max_m / sensor_resolution_m`, sensor counts (`2^28`: every sum of
+/// readings the indicators form fits 32 bits).
+pub const READING_MAX_COUNTS: f64 = (1u32 << 28) as f64;
+
+/// The closed interval a [`Config`] field must lie in on its own, as [`Config::derive`]
+/// checks it. Conditions involving other fields come on top (the field's docs; the error
+/// names the field): a value inside its bounds can still be rejected, one outside never
+/// passes. An importer (the processor FMU) declares these as the fields' `min` / `max`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bounds {
+    /// Smallest allowed value (inclusive).
+    pub min: f64,
+    /// Largest allowed value (inclusive).
+    pub max: f64,
 }
 
 /// The [`Config`] field an error is about. `#[repr(C)]`: the C API returns `-(field + 1)`.
@@ -410,6 +400,41 @@ pub enum ConfigField {
 }
 
 impl ConfigField {
+    /// The interval the field must lie in on its own ([`Bounds`]), in the field's unit.
+    /// `sensor_count` must moreover be 3 or 5; `reading_min_m` and `reading_max_m` are
+    /// bounded here by what any allowed `sensor_resolution_m` permits (`reading_max_m` from
+    /// one count at the finest resolution to [`READING_MAX_COUNTS`] at the coarsest);
+    /// `nominal_speed_m_s` is checked only with [`ShiftMode::FixedFrames`].
+    ///
+    /// ```rust
+    /// use firmware_core::config::{Bounds, ConfigField};
+    ///
+    /// assert_eq!(ConfigField::SensorSpacing.bounds(), Bounds { min: 0.1, max: 10.0 });
+    /// assert_eq!(ConfigField::SampleRate.bounds(), Bounds { min: 1000.0, max: 1000.0 });
+    /// ```
+    pub const fn bounds(self) -> Bounds {
+        const SENSOR_RESOLUTION: (f64, f64) = (1e-9, 1e-3);
+        let (min, max) = match self {
+            ConfigField::SensorCount => (3.0, 5.0),
+            ConfigField::SensorSpacing => (0.1, 10.0),
+            ConfigField::SampleRate => (coefficients::SAMPLE_RATE_HZ, coefficients::SAMPLE_RATE_HZ),
+            ConfigField::SensorResolution => SENSOR_RESOLUTION,
+            ConfigField::PitchResolution => (1e-12, 1e-3),
+            ConfigField::OdometerResolution => (1e-9, 1e-2),
+            ConfigField::ReadingMin => (0.0, READING_MAX_COUNTS * SENSOR_RESOLUTION.1),
+            ConfigField::ReadingMax => (
+                SENSOR_RESOLUTION.0,
+                READING_MAX_COUNTS * SENSOR_RESOLUTION.1,
+            ),
+            ConfigField::PitchMax => (1e-9, 0.5),
+            ConfigField::SpeedMax => (1e-3, 100.0),
+            ConfigField::MaxGapFrames => (0.0, 1000.0),
+            ConfigField::ShiftMode => (0.0, 1.0),
+            ConfigField::NominalSpeed => (1.0, 100.0),
+        };
+        Bounds { min, max }
+    }
+
     /// All fields, in declaration order.
     pub const ALL: [ConfigField; 13] = [
         ConfigField::SensorCount,

@@ -54,6 +54,7 @@ pub mod golden;
 pub mod hash;
 pub mod processor;
 pub mod shift;
+pub mod state;
 #[cfg(feature = "host")]
 pub mod synthetic;
 

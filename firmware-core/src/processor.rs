@@ -357,6 +357,58 @@ impl Processor {
     }
 }
 
+impl Processor {
+    /// The run-time fields in [`crate::state`]'s order (after the magic).
+    pub(crate) fn save_fields(&self, w: &mut crate::state::Writer<'_>) {
+        w.u32(self.started as u32);
+        w.u32(self.last_seq);
+        w.u32(self.last_odometer);
+        w.u32(self.travelled);
+        w.u32(self.frames);
+        self.lines.save(w);
+        for f in &self.fixed {
+            f.save(w);
+        }
+        for f in &self.float {
+            f.save(w);
+        }
+        let o = &self.held;
+        w.u32(o.seq);
+        w.u32(o.status);
+        w.u32(o.travelled_counts);
+        w.i32s(&o.raw_q14);
+        w.i32s(&o.filtered_fixed_q14);
+        w.f32s(&o.filtered_float_m);
+    }
+
+    /// Reads what [`Processor::save_fields`] wrote.
+    pub(crate) fn load_fields(
+        &mut self,
+        r: &mut crate::state::Reader<'_>,
+    ) -> Result<(), crate::state::StateError> {
+        self.started = r.flag()?;
+        self.last_seq = r.u32();
+        self.last_odometer = r.u32();
+        self.travelled = r.u32();
+        self.frames = r.u32();
+        self.lines.load(r)?;
+        for f in &mut self.fixed {
+            f.load(r);
+        }
+        for f in &mut self.float {
+            f.load(r);
+        }
+        let o = &mut self.held;
+        o.seq = r.u32();
+        o.status = r.u32();
+        o.travelled_counts = r.u32();
+        r.i32s(&mut o.raw_q14);
+        r.i32s(&mut o.filtered_fixed_q14);
+        r.f32s(&mut o.filtered_float_m);
+        Ok(())
+    }
+}
+
 /// Whole counts to Q14, clamped to the full scale (2^17 counts) with [`status::SATURATED`]
 /// set in `flags`.
 #[inline(always)]

@@ -163,6 +163,49 @@ impl<const N: usize, const M: usize> ShiftLines<N, M> {
         (short, long)
     }
 
+    /// Writes the header (shifts, ring step), the entry counter, the cursors and both rings.
+    pub(crate) fn save(&self, w: &mut crate::state::Writer<'_>) {
+        w.u32(self.short_tap.shift);
+        w.u32(self.long_tap.shift);
+        w.u32(self.min_step);
+        w.u32(self.written);
+        w.u32(self.long_tap.cursor);
+        w.u32(self.short_tap.cursor);
+        for &d in &self.distance {
+            w.u32(d);
+        }
+        for v in &self.long {
+            w.i32s(v);
+        }
+        for v in &self.short {
+            w.i32s(v);
+        }
+    }
+
+    /// Reads what [`ShiftLines::save`] wrote; the header must match these lines'.
+    pub(crate) fn load(
+        &mut self,
+        r: &mut crate::state::Reader<'_>,
+    ) -> Result<(), crate::state::StateError> {
+        let header = [r.u32(), r.u32(), r.u32()];
+        if header != [self.short_tap.shift, self.long_tap.shift, self.min_step] {
+            return Err(crate::state::StateError::Configuration);
+        }
+        self.written = r.u32();
+        self.long_tap.cursor = r.u32();
+        self.short_tap.cursor = r.u32();
+        for d in &mut self.distance {
+            *d = r.u32();
+        }
+        for v in &mut self.long {
+            r.i32s(v);
+        }
+        for v in &mut self.short {
+            r.i32s(v);
+        }
+        Ok(())
+    }
+
     /// The short-line halves at `distance - short_shift`, or `None` while warming up.
     pub fn lookup_short(&mut self, distance: u32) -> Option<[i32; 2]> {
         self.lookup(distance, 3, false).0

@@ -59,6 +59,24 @@ fn design_has_the_analytic_butterworth_response() {
 }
 
 #[test]
+fn group_delay_matches_the_butterworth_formula() {
+    // DC group delay of an order-n analog Butterworth: sum over poles of -Re(1/p) =
+    // 1 / (wc sin(pi / 2n)); the bilinear transform keeps it at DC (prewarped wc).
+    let (n, fc, fs) = (
+        coefficients::ORDER as f64,
+        coefficients::CUTOFF_HZ,
+        coefficients::SAMPLE_RATE_HZ,
+    );
+    let wc = 2.0 * fs * (std::f64::consts::PI * fc / fs).tan();
+    let expected = fs / (wc * (std::f64::consts::PI / (2.0 * n)).sin());
+    let measured = firmware_core::butterworth::group_delay_samples();
+    assert!(
+        (measured / expected - 1.0).abs() < 1e-4,
+        "{measured} vs {expected}"
+    );
+}
+
+#[test]
 fn quantised_sections_have_dc_gain_exactly_one() {
     for c in coefficients::SECTIONS_FIXED {
         let sum_b: i64 = c.b.iter().map(|v| v.to_bits() as i64).sum();

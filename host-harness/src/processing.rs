@@ -6,7 +6,6 @@
 
 use crate::engine::{Channels, HarnessError, Runner};
 use crate::stats;
-use firmware_core::butterworth::{coefficients, FloatCascade};
 use firmware_core::{Config as FirmwareConfig, Frame, Indicator, Output, Processor};
 use fmu::model::{Outputs, Params, SensorLayout};
 
@@ -151,51 +150,13 @@ pub fn process_crossing_both_layouts(
 }
 
 /// Low-frequency (DC) group delay of firmware-core's compiled-in Butterworth cascade, in
-/// samples: the first moment `sum(n h[n]) / sum(h[n])` of its impulse response, measured by
-/// running an impulse through the firmware's own f32 cascade (not a re-implementation).
-/// For the 9th-order 20 Hz filter at 1 kHz this is 45.77 samples (0.92 m at 20 m/s), the
-/// analytic `1 / (wc sin(pi / 2n))` of a Butterworth low-pass with the bilinear transform's
-/// prewarped `wc = 2 fs tan(pi fc / fs)` (tested).
-///
-/// ```rust
-/// let delay = host_harness::processing::filter_group_delay_samples();
-/// assert!((delay - 45.77).abs() < 0.005, "{delay}"); // docs/facts.md, Butterworth numerics
-/// ```
-pub fn filter_group_delay_samples() -> f64 {
-    let mut cascade = FloatCascade::new();
-    let (mut moment, mut area) = (0.0f64, 0.0f64);
-    for n in 0..8000 {
-        let y = cascade.step(
-            &coefficients::SECTIONS_FLOAT,
-            if n == 0 { 1.0 } else { 0.0 },
-        ) as f64;
-        moment += n as f64 * y;
-        area += y;
-    }
-    moment / area
-}
+/// samples (45.77 for the 9th-order 20 Hz filter at 1 kHz): firmware-core computes it, with
+/// its own f32 cascade.
+pub use firmware_core::butterworth::group_delay_samples as filter_group_delay_samples;
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn group_delay_matches_the_butterworth_formula() {
-        // DC group delay of an order-n analog Butterworth: sum over poles of -Re(1/p) =
-        // 1 / (wc sin(pi / 2n)); the bilinear transform keeps it at DC (prewarped wc).
-        let (n, fc, fs) = (
-            coefficients::ORDER as f64,
-            coefficients::CUTOFF_HZ,
-            coefficients::SAMPLE_RATE_HZ,
-        );
-        let wc = 2.0 * fs * (std::f64::consts::PI * fc / fs).tan();
-        let expected = fs / (wc * (std::f64::consts::PI / (2.0 * n)).sin());
-        let measured = filter_group_delay_samples();
-        assert!(
-            (measured / expected - 1.0).abs() < 1e-4,
-            "{measured} vs {expected}"
-        );
-    }
 
     #[test]
     fn indicator_geometry_of_the_paper_layouts() {

@@ -159,6 +159,29 @@ impl FixedCascade {
     }
 }
 
+impl FixedCascade {
+    /// Writes the state (input history, section outputs, residues).
+    pub(crate) fn save(&self, w: &mut crate::state::Writer<'_>) {
+        w.i32s(&self.x);
+        for y in &self.y {
+            w.i32s(y);
+        }
+        for &r in &self.residue {
+            w.u32(r);
+        }
+    }
+    /// Reads what [`FixedCascade::save`] wrote.
+    pub(crate) fn load(&mut self, r: &mut crate::state::Reader<'_>) {
+        r.i32s(&mut self.x);
+        for y in &mut self.y {
+            r.i32s(y);
+        }
+        for v in &mut self.residue {
+            *v = r.u32();
+        }
+    }
+}
+
 /// Largest |input| of [`FixedCascade::step`] (Q31, 2^30: 2^16 sensor counts = 65 mm at
 /// 1 um); larger inputs are clamped (the processor flags them `SATURATED`).
 pub const FIXED_INPUT_LIMIT: i32 = 1 << 30;
@@ -237,4 +260,52 @@ impl FloatCascade {
         }
         x0
     }
+}
+
+impl FloatCascade {
+    /// Writes the state (input history, section outputs, residues; f32 bit patterns).
+    pub(crate) fn save(&self, w: &mut crate::state::Writer<'_>) {
+        w.f32s(&self.x);
+        for y in &self.y {
+            w.f32s(y);
+        }
+        w.f32s(&self.residue);
+    }
+    /// Reads what [`FloatCascade::save`] wrote.
+    pub(crate) fn load(&mut self, r: &mut crate::state::Reader<'_>) {
+        r.f32s(&mut self.x);
+        for y in &mut self.y {
+            r.f32s(y);
+        }
+        r.f32s(&mut self.residue);
+    }
+}
+
+/// Impulse-response samples [`group_delay_samples`] sums (the response has decayed below
+/// 1e-12 of its peak long before: slowest pole radius 0.9785).
+const GROUP_DELAY_SPAN: usize = 8000;
+
+/// Low-frequency (DC) group delay of the compiled-in cascade, in samples: the first moment
+/// `sum(n h[n]) / sum(h[n])` of its impulse response `h`, measured by running an impulse
+/// through the f32 cascade ([`FloatCascade`], the firmware's own arithmetic) over
+/// 8000 samples, summed in f64. For the 9th-order 20 Hz filter at 1 kHz this
+/// is 45.77 samples (45.77 ms; 0.92 m at 20 m/s), the analytic `1 / (wc sin(pi / 2n))` of a
+/// Butterworth low-pass with the bilinear transform's prewarped `wc = 2 fs tan(pi fc / fs)`
+/// (tests/butterworth.rs).
+///
+/// ```rust
+/// let delay = firmware_core::butterworth::group_delay_samples();
+/// assert!((delay - 45.77).abs() < 0.005, "{delay}");
+/// ```
+pub fn group_delay_samples() -> f64 {
+    let mut cascade = FloatCascade::new();
+    let (mut moment, mut area) = (0.0f64, 0.0f64);
+    let mut input = 1.0f32;
+    for n in 0..GROUP_DELAY_SPAN {
+        let y = cascade.step(&coefficients::SECTIONS_FLOAT, input) as f64;
+        input = 0.0;
+        moment += n as f64 * y;
+        area += y;
+    }
+    moment / area
 }
