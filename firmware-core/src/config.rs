@@ -84,6 +84,19 @@ pub enum ShiftMode {
 }
 
 impl ShiftMode {
+    /// The mode's name as configuration text: `distance` or `fixed_frames`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            ShiftMode::Distance => "distance",
+            ShiftMode::FixedFrames => "fixed_frames",
+        }
+    }
+    /// The mode called `name` ([`ShiftMode::name`]).
+    pub fn from_name(name: &str) -> Option<ShiftMode> {
+        [ShiftMode::Distance, ShiftMode::FixedFrames]
+            .into_iter()
+            .find(|m| m.name() == name)
+    }
     /// The mode encoded as `v` (a `Config::shift_mode` value), `None` if `v` is none.
     pub const fn from_u32(v: u32) -> Option<ShiftMode> {
         match v {

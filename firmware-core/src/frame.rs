@@ -89,6 +89,27 @@ impl Indicator {
             Indicator::Kurtosis => "kurtosis",
         }
     }
+    /// Name of the raw indicator as a column or variable: [`Indicator::name`] + `_raw`.
+    pub const fn raw_name(self) -> &'static str {
+        match self {
+            Indicator::Curvature => "curvature_raw",
+            Indicator::CurvatureNoPitch => "curvature_no_pitch_raw",
+            Indicator::Kurtosis => "kurtosis_raw",
+        }
+    }
+    /// Name of the filtered indicator as a column or variable: [`Indicator::name`] +
+    /// `_filtered`.
+    pub const fn filtered_name(self) -> &'static str {
+        match self {
+            Indicator::Curvature => "curvature_filtered",
+            Indicator::CurvatureNoPitch => "curvature_no_pitch_filtered",
+            Indicator::Kurtosis => "kurtosis_filtered",
+        }
+    }
+    /// The indicator whose [`Indicator::name`] is `name`.
+    pub fn from_name(name: &str) -> Option<Indicator> {
+        Indicator::ALL.into_iter().find(|i| i.name() == name)
+    }
 }
 
 /// Bit flags of [`Output::status`].
@@ -177,5 +198,20 @@ impl Output {
             Indicator::Kurtosis => status::KURTOSIS_VALID,
         };
         self.status & bit != 0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn output_names_are_the_indicator_name_and_a_stage_suffix() {
+        for i in Indicator::ALL {
+            assert_eq!(i.raw_name(), std::format!("{}_raw", i.name()));
+            assert_eq!(i.filtered_name(), std::format!("{}_filtered", i.name()));
+            assert_eq!(Indicator::from_name(i.name()), Some(i));
+        }
+        assert_eq!(Indicator::from_name("curvature_raw"), None);
     }
 }

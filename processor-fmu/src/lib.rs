@@ -1,0 +1,20 @@
+//! firmware-core's on-vehicle [`firmware_core::Processor`] as an FMI 2.0 Co-Simulation FMU,
+//! `TsdProcessor.fmu`: connected to `TsdBridge.fmu`'s Integer outputs (name for name) it
+//! processes the simulated TSD frames exactly as the `tsd` harness and the vehicle do.
+//!
+//! The model room knows nothing of FMI:
+//! - [`parameters`]: the parameters (firmware-core's `Config` fields, `filter`,
+//!   `indicators`) and their defaults, the paper scenario as the harness runs it.
+//! - [`variables`]: the variable table (names, types, units, ranges, start values).
+//! - [`run`]: the processing run and the timing rule (a step of k frame periods pushes k
+//!   frames with the held inputs).
+//! - [`model`]: one instance's parameters, inputs and run, as get/set/step.
+//! - [`state_bytes`]: the serialized model state (exact: firmware-core's state codec).
+#![deny(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod model;
+pub mod parameters;
+pub mod run;
+pub mod state_bytes;
+pub mod variables;

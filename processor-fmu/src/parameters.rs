@@ -1,0 +1,243 @@
+//! The FMU's parameters: firmware-core's [`Config`] (every field under its Rust name), which
+//! filtered value the `*_filtered` outputs carry ([`Filter`]) and which indicators are
+//! computed ([`Parameters::indicators`]). Start values are the paper scenario as the
+//! `tsd` harness runs it ([`Parameters::default`]).
+
+use firmware_core::{Channels, Config, ConfigError, Indicator, ShiftMode, Variants};
+use std::fmt;
+
+/// Which Butterworth arithmetic the `*_filtered` outputs carry. Only that variant is run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Filter {
+    /// Q31 fixed point (`Output::filtered_fixed_q14`, what the harness plots).
+    Q31,
+    /// f32 (`Output::filtered_float_m`).
+    F32,
+}
+
+impl Filter {
+    /// Both variants.
+    pub const ALL: [Filter; 2] = [Filter::Q31, Filter::F32];
+    /// The spelling of the `filter` parameter: `q31` or `f32`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Filter::Q31 => "q31",
+            Filter::F32 => "f32",
+        }
+    }
+    /// The variant spelled `name`.
+    pub fn from_name(name: &str) -> Option<Filter> {
+        Filter::ALL.into_iter().find(|f| f.name() == name)
+    }
+    /// The firmware-core variant to run.
+    pub const fn variants(self) -> Variants {
+        match self {
+            Filter::Q31 => Variants::Fixed,
+            Filter::F32 => Variants::Float,
+        }
+    }
+}
+
+/// A parameter value outside its allowed values. Displays as one line naming the variable:
+/// `sensor_spacing_m = 0: must be in [0.1, 10] m`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParamError {
+    /// The variable.
+    pub name: &'static str,
+    /// The value as given (strings quoted).
+    pub value: String,
+    /// The allowed values.
+    pub allowed: String,
+}
+
+impl fmt::Display for ParamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} = {}: {}", self.name, self.value, self.allowed)
+    }
+}
+
+impl std::error::Error for ParamError {}
+
+impl From<ConfigError> for ParamError {
+    /// firmware-core's message: it names the field (= the variable) and its range.
+    fn from(e: ConfigError) -> Self {
+        ParamError {
+            name: e.field.name(),
+            value: format!("{}", e.value),
+            allowed: e.allowed.to_string(),
+        }
+    }
+}
+
+/// Every parameter of the FMU.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Parameters {
+    /// firmware-core's configuration, field by field one parameter each.
+    pub config: Config,
+    /// The `filter` parameter.
+    pub filter: Filter,
+    /// The `indicators` parameter: bit `i` set = [`Indicator::ALL`]`[i]` is computed.
+    pub indicators: u8,
+}
+
+impl Default for Parameters {
+    /// The paper scenario as the harness runs it: 5 sensors 1 m apart, 1 kHz, 1 um / 1e-8
+    /// rad / 1 um resolutions, speeds up to the bridge model's 100 m/s limit, every indicator,
+    /// the Q31 filter. (host-harness tests that `config` equals its `firmware_config` of the
+    /// default crossing, field by field.)
+    fn default() -> Self {
+        Parameters {
+            config: Config {
+                speed_max_m_s: 100.0,
+                ..Config::five_sensor()
+            },
+            filter: Filter::Q31,
+            indicators: ALL_INDICATORS,
+        }
+    }
+}
+
+/// Mask of every indicator.
+pub const ALL_INDICATORS: u8 = (1 << Indicator::ALL.len()) - 1;
+
+impl Parameters {
+    /// The firmware channels to run: the selected indicators in the selected variant.
+    pub fn channels(&self) -> Channels {
+        let selected: Vec<Indicator> = Indicator::ALL
+            .into_iter()
+            .filter(|&i| self.indicators & (1 << i as u8) != 0)
+            .collect();
+        Channels::new(self.filter.variants(), &selected)
+    }
+
+    /// Cross-field validity: firmware-core's [`Config::validate`] (its message names the
+    /// field and range).
+    pub fn validate(&self) -> Result<(), ParamError> {
+        Ok(self.config.validate()?)
+    }
+
+    /// The `shift_mode` text (`distance` / `fixed_frames`; a value no setter can produce
+    /// shows as its number).
+    pub fn shift_mode_name(&self) -> String {
+        match ShiftMode::from_u32(self.config.shift_mode) {
+            Some(m) => m.name().to_string(),
+            None => self.config.shift_mode.to_string(),
+        }
+    }
+
+    /// Sets `shift_mode` from its text.
+    pub fn set_shift_mode(&mut self, text: &str) -> Result<(), ParamError> {
+        let mode = ShiftMode::from_name(text).ok_or_else(|| ParamError {
+            name: "shift_mode",
+            value: format!("\"{text}\""),
+            allowed: SHIFT_MODE_ALLOWED.into(),
+        })?;
+        self.config.shift_mode = mode as u32;
+        Ok(())
+    }
+
+    /// Sets `filter` from its text.
+    pub fn set_filter(&mut self, text: &str) -> Result<(), ParamError> {
+        self.filter = Filter::from_name(text).ok_or_else(|| ParamError {
+            name: "filter",
+            value: format!("\"{text}\""),
+            allowed: FILTER_ALLOWED.into(),
+        })?;
+        Ok(())
+    }
+
+    /// The `indicators` text: the selected [`Indicator::name`]s, comma-separated, in
+    /// [`Indicator::ALL`] order.
+    pub fn indicators_text(&self) -> String {
+        Indicator::ALL
+            .into_iter()
+            .filter(|&i| self.indicators & (1 << i as u8) != 0)
+            .map(Indicator::name)
+            .collect::<Vec<_>>()
+            .join(",")
+    }
+
+    /// Sets `indicators` from its text: one or more indicator names, comma-separated (any
+    /// order, spaces around names ignored).
+    pub fn set_indicators(&mut self, text: &str) -> Result<(), ParamError> {
+        let error = || ParamError {
+            name: "indicators",
+            value: format!("\"{text}\""),
+            allowed: INDICATORS_ALLOWED.into(),
+        };
+        let mut mask = 0u8;
+        for part in text.split(',') {
+            let i = Indicator::from_name(part.trim()).ok_or_else(error)?;
+            mask |= 1 << i as u8;
+        }
+        self.indicators = mask;
+        Ok(())
+    }
+}
+
+/// The allowed values of `shift_mode`.
+pub const SHIFT_MODE_ALLOWED: &str =
+    "must be \"distance\" (distance-indexed shift) or \"fixed_frames\" (fixed frame count)";
+/// The allowed values of `filter`.
+pub const FILTER_ALLOWED: &str = "must be \"q31\" (fixed point) or \"f32\"";
+/// The allowed values of `indicators`.
+pub const INDICATORS_ALLOWED: &str = "must be a comma-separated list of one or more of \
+                                      curvature, curvature_no_pitch, kurtosis";
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn text_parameters_round_trip_and_name_themselves() {
+        let mut p = Parameters::default();
+        assert_eq!(p.indicators_text(), "curvature,curvature_no_pitch,kurtosis");
+        assert_eq!(
+            p.channels(),
+            Channels::new(Variants::Fixed, &Indicator::ALL)
+        );
+        p.set_indicators(" kurtosis ,curvature").unwrap();
+        assert_eq!(p.indicators_text(), "curvature,kurtosis");
+        assert_eq!(
+            p.channels(),
+            Channels::new(
+                Variants::Fixed,
+                &[Indicator::Curvature, Indicator::Kurtosis]
+            )
+        );
+        let e = p.set_indicators("").unwrap_err();
+        assert_eq!(e.name, "indicators");
+        assert_eq!(p.indicators_text(), "curvature,kurtosis");
+        assert_eq!(
+            p.set_indicators("curvature,pitch").unwrap_err().name,
+            "indicators"
+        );
+
+        p.set_filter("f32").unwrap();
+        assert_eq!(p.filter, Filter::F32);
+        assert_eq!(p.channels().float(Indicator::Curvature), true);
+        assert_eq!(p.channels().fixed(Indicator::Curvature), false);
+        assert_eq!(
+            p.set_filter("Q31").unwrap_err().to_string(),
+            "filter = \"Q31\": must be \"q31\" (fixed point) or \"f32\""
+        );
+
+        assert_eq!(p.shift_mode_name(), "distance");
+        p.set_shift_mode("fixed_frames").unwrap();
+        assert_eq!(p.config.shift_mode, ShiftMode::FixedFrames as u32);
+        assert_eq!(p.shift_mode_name(), "fixed_frames");
+        assert_eq!(p.set_shift_mode("1").unwrap_err().name, "shift_mode");
+    }
+
+    #[test]
+    fn cross_field_errors_are_firmware_cores_message() {
+        let mut p = Parameters::default();
+        assert!(p.validate().is_ok());
+        p.config.sensor_spacing_m = 10.0; // 10 m * 0.05 rad = 5e5 counts > 2^17
+        assert_eq!(
+            p.validate().unwrap_err().to_string(),
+            "pitch_max_rad = 0.05: sensor_spacing_m * pitch_max_rad must be below 2^17 sensor \
+             counts"
+        );
+    }
+}
