@@ -10,9 +10,17 @@
 //!   frames with the held inputs).
 //! - [`model`]: one instance's parameters, inputs and run, as get/set/step.
 //! - [`state_bytes`]: the serialized model state (exact: firmware-core's state codec).
+//!
+//! The FMI side:
+//! - [`fmi`]: [`fmi::TsdProcessor`], the shared `fmi2` layer's `Model` on [`model::Model`];
+//!   the model description and documentation from the variable table.
+//! - `abi`: the 34 `fmi2*` exports, one `fmi2::export_fmi2!` line (the only unsafe code is
+//!   the layer's).
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
 
+mod abi;
+pub mod fmi;
 pub mod model;
 pub mod parameters;
 pub mod run;
