@@ -783,7 +783,7 @@ fn declared(xml: &str, name: &str) -> (String, Option<f64>, Option<f64>) {
 /// and the range, while the bound itself (or just inside an exclusive one) is accepted.
 #[test]
 fn declared_min_max_are_the_validate_ranges_and_values_just_outside_are_refused_at_set() {
-    use fmu::fmi::variables::{Access, VarType, VARIABLES};
+    use fmu::fmi::variables::{Access, BaseType, VARIABLES};
     use fmu::model::ranges;
     let xml = fmu::fmi::model_description::xml();
     let api = load();
@@ -820,7 +820,7 @@ fn declared_min_max_are_the_validate_ranges_and_values_just_outside_are_refused_
             var.name
         );
         // Just outside / on or just inside each bound.
-        let integer = var.var_type() == VarType::Integer;
+        let integer = var.var_type() == BaseType::Integer;
         let mut probes = vec![];
         let step_down = |v: f64| if integer { v - 1.0 } else { v.next_down() };
         let step_up = |v: f64| if integer { v + 1.0 } else { v.next_up() };

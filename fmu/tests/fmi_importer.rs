@@ -398,20 +398,20 @@ pub struct Outputs {
 }
 
 pub fn outputs() -> Outputs {
-    use fmu::fmi::variables::{Causality, VarType, VARIABLES};
+    use fmu::fmi::variables::{BaseType, Causality, VARIABLES};
     let mut o = Outputs {
         real: vec![],
         int: vec![],
         names: vec![],
     };
     for (i, v) in VARIABLES.iter().enumerate() {
-        if v.causality() == Causality::Output && v.var_type() == VarType::Real {
+        if v.causality() == Causality::Output && v.var_type() == BaseType::Real {
             o.real.push(i as Vr);
             o.names.push(v.name);
         }
     }
     for (i, v) in VARIABLES.iter().enumerate() {
-        if v.causality() == Causality::Output && v.var_type() == VarType::Integer {
+        if v.causality() == Causality::Output && v.var_type() == BaseType::Integer {
             o.int.push(i as Vr);
             o.names.push(v.name);
         }

@@ -6,7 +6,7 @@
 //! code whichever engine ran.
 
 use crate::fmi2::{FmiError, Fmu, Instance, VarType};
-use fmu::fmi::variables::{Access, Config as FmiConfig, VARIABLES};
+use fmu::fmi::variables::{Access, ParameterValues, VARIABLES};
 use fmu::model::{ModelError, Outputs, Params, Simulation};
 use std::path::{Path, PathBuf};
 
@@ -492,7 +492,7 @@ impl<'a> FmuRunner<'a> {
     }
 
     fn set_parameters(&mut self, params: &Params) -> Result<(), HarnessError> {
-        let config = FmiConfig::from_params(params);
+        let config = ParameterValues::from_params(params);
         let (vrs, reals) = parameter_values(&self.real_params, |access| match access {
             Access::RealParam { get, .. } => Some(get(&config)),
             _ => None,

@@ -11,7 +11,7 @@
 //! fmpy's copy of the standard `fmi2Functions.h` and linked with the packaged binary).
 use crate::util::{self, Result};
 use fmu::fmi::model_description::{self, MODEL_IDENTIFIER};
-use fmu::fmi::variables::{Causality, VarType, VARIABLES};
+use fmu::fmi::variables::{BaseType, Causality, VARIABLES};
 use std::fs;
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
@@ -308,7 +308,7 @@ pub(crate) fn build_c_test(python: &Path, fmu: &Path) -> Result<PathBuf> {
         .map(|v| format!("\"{}\",\n", v.name))
         .collect();
     fs::write(dir.join("variable_names.h"), names).map_err(|e| e.to_string())?;
-    let refs = |ty: VarType| -> String {
+    let refs = |ty: BaseType| -> String {
         VARIABLES
             .iter()
             .enumerate()
@@ -320,8 +320,8 @@ pub(crate) fn build_c_test(python: &Path, fmu: &Path) -> Result<PathBuf> {
     let output_refs = format!(
         "static const fmi2ValueReference real_outputs[] = {{{}}};\n\
          static const fmi2ValueReference int_outputs[] = {{{}}};\n",
-        refs(VarType::Real),
-        refs(VarType::Integer)
+        refs(BaseType::Real),
+        refs(BaseType::Integer)
     );
     fs::write(dir.join("output_refs.h"), output_refs).map_err(|e| e.to_string())?;
     let exe = dir.join("crossing");

@@ -1,5 +1,5 @@
 //! `cargo xtask miri`: the unsafe-heavy tests under Miri (nightly; installs the component):
-//! the FMI C ABI's unit tests in `fmu` (pointer-to-slice conversions, the FMU state table and a
+//! the FMI layer's unit tests in `fmi2` (pointer-to-slice conversions, the FMU state table and a
 //! state serialized, reset and deserialized through the ABI, the panic guard) and
 //! firmware-core's library and acquisition/indicator/channel tests. Tests that take minutes
 //! under Miri are `#[cfg_attr(miri, ignore)]` in place.
@@ -11,7 +11,7 @@ pub fn run() -> Result {
     util::run(nightly("cargo").args(["miri", "setup"]))?;
     let test =
         |args: &[&str]| -> Result { util::run(nightly("cargo").args(["miri", "test"]).args(args)) };
-    test(&["-p", "fmu", "--lib", "--", "fmi::"])?;
+    test(&["-p", "fmi2", "--lib"])?;
     test(&[
         "-p",
         "firmware-core",

@@ -1,6 +1,7 @@
 //! The FMU's variable table: the one source of truth for every FMI variable (name, value
 //! reference, type, causality, unit, description, start value, and how it reads and writes the
-//! model). `modelDescription.xml` is generated from it ([`super::model_description`]); start
+//! model). `modelDescription.xml` is generated from it ([`super::model_description`], through
+//! the layer's descriptors, [`scalar_variables`]); start
 //! values are read from `Params::default()` (the paper scenario), never written twice.
 //!
 //! Value references are the row index in [`VARIABLES`]. Names follow the product vocabulary:
@@ -28,44 +29,18 @@ use crate::model::{
     ranges, Integrator, Noise, Outputs, ParamError, Params, Range, RoadClass, RoadKind,
     SensorLayout,
 };
+use fmi2::description::{format_real, BaseUnit, Initial, ScalarVariable, Unit, Variability};
 use std::path::Path;
 
-/// FMI causality of a variable.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Causality {
-    /// `causality="parameter" variability="fixed"`: set before `fmi2ExitInitializationMode`.
-    Parameter,
-    /// `causality="input" variability="continuous"`: settable at every communication point.
-    Input,
-    /// `causality="output"`, `initial="calculated"`.
-    Output,
-}
-
-/// FMI base type of a variable.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum VarType {
-    Real,
-    Integer,
-    String,
-}
-
-impl VarType {
-    pub fn name(self) -> &'static str {
-        match self {
-            VarType::Real => "Real",
-            VarType::Integer => "Integer",
-            VarType::String => "String",
-        }
-    }
-}
+pub use fmi2::description::{BaseType, Causality};
 
 /// What the FMU's parameters look like to an importer: the FMI-side values, some of which are
-/// combined when the model's [`Params`] are built ([`Config::to_params`]).
+/// combined when the model's [`Params`] are built ([`ParameterValues::to_params`]).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Config {
+pub struct ParameterValues {
     /// Every plain parameter lives here directly.
     pub params: Params,
-    /// `road` as given (`smooth`, `iso`, `file:PATH`); resolved by [`Config::to_params`].
+    /// `road` as given (`smooth`, `iso`, `file:PATH`); resolved by [`ParameterValues::to_params`].
     pub road: String,
     /// `snr` in dB; 0 = off.
     pub snr: f64,
@@ -75,24 +50,24 @@ pub struct Config {
     pub vehicle_speed: Option<f64>,
 }
 
-impl Default for Config {
+impl Default for ParameterValues {
     /// The start values: the paper scenario, `Params::default()`.
     fn default() -> Self {
-        Config::from_params(&Params::default())
+        ParameterValues::from_params(&Params::default())
     }
 }
 
-impl Config {
-    /// The FMI values that stand for `params` (the inverse of [`Config::to_params`] for a road
+impl ParameterValues {
+    /// The FMI values that stand for `params` (the inverse of [`ParameterValues::to_params`] for a road
     /// given by an absolute path); an importer sets every parameter from this.
-    pub fn from_params(params: &Params) -> Config {
+    pub fn from_params(params: &Params) -> ParameterValues {
         let road = params.road.spelling();
         let (snr, noise_std) = match params.noise {
             Noise::None => (0.0, 0.0),
             Noise::SnrDb(db) => (db, 0.0),
             Noise::Std(s) => (0.0, s),
         };
-        Config {
+        ParameterValues {
             params: params.clone(),
             road,
             snr,
@@ -231,16 +206,16 @@ impl Allowed {
 #[derive(Clone, Copy)]
 pub enum Access {
     RealParam {
-        get: fn(&Config) -> f64,
-        set: fn(&mut Config, f64),
+        get: fn(&ParameterValues) -> f64,
+        set: fn(&mut ParameterValues, f64),
     },
     IntParam {
-        get: fn(&Config) -> i32,
-        set: fn(&mut Config, i32) -> Result<(), ParamError>,
+        get: fn(&ParameterValues) -> i32,
+        set: fn(&mut ParameterValues, i32) -> Result<(), ParamError>,
     },
     StringParam {
-        get: fn(&Config) -> String,
-        set: fn(&mut Config, &str) -> Result<(), ParamError>,
+        get: fn(&ParameterValues) -> String,
+        set: fn(&mut ParameterValues, &str) -> Result<(), ParamError>,
     },
     /// The one input, `vehicle_speed`.
     SpeedInput,
@@ -261,13 +236,15 @@ pub struct Variable {
 }
 
 impl Variable {
-    pub fn var_type(&self) -> VarType {
+    pub fn var_type(&self) -> BaseType {
         match self.access {
-            Access::RealParam { .. } | Access::SpeedInput | Access::RealOutput(_) => VarType::Real,
-            Access::IntParam { .. } | Access::IntOutput(_) => VarType::Integer,
-            Access::StringParam { .. } => VarType::String,
+            Access::RealParam { .. } | Access::SpeedInput | Access::RealOutput(_) => BaseType::Real,
+            Access::IntParam { .. } | Access::IntOutput(_) => BaseType::Integer,
+            Access::StringParam { .. } => BaseType::String,
         }
     }
+    /// `parameter` (fixed, set before `fmi2ExitInitializationMode`), `input` (continuous,
+    /// settable at every communication point) or `output` (`initial="calculated"`).
     pub fn causality(&self) -> Causality {
         match self.access {
             Access::RealParam { .. } | Access::IntParam { .. } | Access::StringParam { .. } => {
@@ -292,9 +269,9 @@ impl Variable {
         }
         Ok(v)
     }
-    /// The start value as it appears in the XML (`None` for outputs), from `Config::default()`.
+    /// The start value as it appears in the XML (`None` for outputs), from `ParameterValues::default()`.
     pub fn start(&self) -> Option<String> {
-        let c = Config::default();
+        let c = ParameterValues::default();
         match self.access {
             Access::RealParam { get, .. } => Some(format_real(get(&c))),
             Access::SpeedInput => Some(format_real(c.vehicle_speed())),
@@ -303,30 +280,75 @@ impl Variable {
             Access::RealOutput(_) | Access::IntOutput(_) => None,
         }
     }
+
+    /// The `<ScalarVariable>` written for this row with value reference `vr`.
+    pub fn scalar_variable(&self, vr: u32) -> ScalarVariable {
+        let (variability, initial) = match (self.causality(), self.var_type()) {
+            (Causality::Parameter, _) => (Variability::Fixed, Some(Initial::Exact)),
+            (Causality::Output, BaseType::Real) => {
+                (Variability::Continuous, Some(Initial::Calculated))
+            }
+            (Causality::Output, _) => (Variability::Discrete, Some(Initial::Calculated)),
+            _ => (Variability::Continuous, None),
+        };
+        ScalarVariable {
+            name: self.name.to_string(),
+            value_reference: vr,
+            description: self.full_description(),
+            causality: self.causality(),
+            variability,
+            initial,
+            base_type: self.var_type(),
+            start: self.start(),
+            unit: self.unit.map(str::to_string),
+            min: self.allowed.and_then(|a| a.min()),
+            max: self.allowed.and_then(|a| a.max()),
+        }
+    }
 }
 
-/// Shortest decimal text that reads back to the same f64 (Rust's `Display` guarantees it).
-pub fn format_real(v: f64) -> String {
-    format!("{v}")
+/// The table as the layer's scalar-variable descriptors, in value-reference order.
+pub fn scalar_variables() -> Vec<ScalarVariable> {
+    VARIABLES
+        .iter()
+        .enumerate()
+        .map(|(vr, v)| v.scalar_variable(vr as u32))
+        .collect()
 }
 
-/// Units used by the table: (name, SI base-unit exponents kg, m, s as written in the XML).
-pub const UNITS: &[(&str, &str)] = &[
-    ("m", r#"m="1""#),
-    ("m2", r#"m="2""#),
-    ("m4", r#"m="4""#),
-    ("s", r#"s="1""#),
-    ("m/s", r#"m="1" s="-1""#),
-    ("m/s2", r#"m="1" s="-2""#),
-    ("rad", r#"rad="1""#),
-    ("kg", r#"kg="1""#),
-    ("kg/m3", r#"kg="1" m="-3""#),
-    ("kg.m2", r#"kg="1" m="2""#),
-    ("N", r#"kg="1" m="1" s="-2""#),
-    ("N/m", r#"kg="1" s="-2""#),
-    ("N.s/m", r#"kg="1" s="-1""#),
-    ("Pa", r#"kg="1" m="-1" s="-2""#),
-    ("dB", ""),
+const fn unit(name: &'static str, kg: i8, m: i8, s: i8, rad: i8) -> Unit {
+    Unit {
+        name,
+        base: BaseUnit {
+            kg,
+            m,
+            s,
+            a: 0,
+            k: 0,
+            mol: 0,
+            cd: 0,
+            rad,
+        },
+    }
+}
+
+/// Units used by the table, with their SI base-unit exponents (kg, m, s, rad).
+pub const UNITS: &[Unit] = &[
+    unit("m", 0, 1, 0, 0),
+    unit("m2", 0, 2, 0, 0),
+    unit("m4", 0, 4, 0, 0),
+    unit("s", 0, 0, 1, 0),
+    unit("m/s", 0, 1, -1, 0),
+    unit("m/s2", 0, 1, -2, 0),
+    unit("rad", 0, 0, 0, 1),
+    unit("kg", 1, 0, 0, 0),
+    unit("kg/m3", 1, -3, 0, 0),
+    unit("kg.m2", 1, 2, 0, 0),
+    unit("N", 1, 1, -2, 0),
+    unit("N/m", 1, 0, -2, 0),
+    unit("N.s/m", 1, 0, -1, 0),
+    unit("Pa", 1, -1, -2, 0),
+    unit("dB", 0, 0, 0, 0),
 ];
 
 macro_rules! real_param {
@@ -658,15 +680,15 @@ mod tests {
                 assert_ne!(a.name, b.name);
             }
             if let Some(u) = a.unit {
-                assert!(UNITS.iter().any(|(n, _)| *n == u), "{} unit {u}", a.name);
-                assert_eq!(a.var_type(), VarType::Real, "{}", a.name);
+                assert!(UNITS.iter().any(|x| x.name == u), "{} unit {u}", a.name);
+                assert_eq!(a.var_type(), BaseType::Real, "{}", a.name);
             }
         }
     }
 
     #[test]
     fn setters_round_trip_through_getters() {
-        let mut c = Config::default();
+        let mut c = ParameterValues::default();
         for var in VARIABLES {
             match var.access {
                 Access::RealParam { get, set } => {
@@ -709,7 +731,9 @@ mod tests {
             },
         ] {
             assert_eq!(
-                Config::from_params(&params).to_params(None).unwrap(),
+                ParameterValues::from_params(&params)
+                    .to_params(None)
+                    .unwrap(),
                 params
             );
         }
@@ -718,7 +742,7 @@ mod tests {
     #[test]
     fn composite_parameters_map_to_params() {
         let res = Path::new("/fmu/resources");
-        let mut c = Config::default();
+        let mut c = ParameterValues::default();
         assert_eq!(c.to_params(Some(res)).unwrap(), Params::default());
         c.road = "file:p/x.csv".into();
         c.snr = 75.0;
@@ -741,8 +765,8 @@ mod tests {
 
     #[test]
     fn bad_values_name_the_variable() {
-        let mut c = Config::default();
-        let set_int = |c: &mut Config, name: &str, v: i32| {
+        let mut c = ParameterValues::default();
+        let set_int = |c: &mut ParameterValues, name: &str, v: i32| {
             let var = &VARIABLES[value_reference(name).unwrap() as usize];
             match var.access {
                 Access::IntParam { set, .. } => set(c, v),

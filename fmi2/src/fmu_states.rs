@@ -1,8 +1,8 @@
 //! The FMU states one instance has handed out (fmi2GetFMUstate, fmi2DeSerializeFMUstate),
 //! keyed by the address given to the importer; independent of what a state holds.
 
-use super::error::{FmiError, FmiResult};
-use super::ffi::FmuState;
+use crate::error::{CallError, CallResult};
+use crate::ffi::FmuState;
 use std::collections::HashMap;
 
 /// An importer's `fmi2FMUstate` is only ever compared with these keys, never dereferenced, so
@@ -31,17 +31,17 @@ impl<S> FmuStates<S> {
         handle
     }
 
-    fn unknown(handle: FmuState, what: &str) -> FmiError {
-        FmiError::error(format!(
+    fn unknown(handle: FmuState, what: &str) -> CallError {
+        CallError::error(format!(
             "{what} = {handle:p} is not an FMU state of this instance (never issued by it, \
              already freed, or issued by another instance)"
         ))
     }
 
     /// The snapshot behind `handle`, if this instance issued it and it is not freed.
-    pub fn get(&self, handle: FmuState, what: &str) -> FmiResult<&S> {
+    pub fn get(&self, handle: FmuState, what: &str) -> CallResult<&S> {
         if handle.is_null() {
-            return Err(FmiError::error(format!("{what} is NULL")));
+            return Err(CallError::error(format!("{what} is NULL")));
         }
         self.by_address
             .get(&(handle as usize))
@@ -50,9 +50,9 @@ impl<S> FmuStates<S> {
     }
 
     /// Overwrites the snapshot behind `handle` (fmi2GetFMUstate with a non-NULL `*FMUstate`).
-    pub fn replace(&mut self, handle: FmuState, what: &str, snapshot: S) -> FmiResult {
+    pub fn replace(&mut self, handle: FmuState, what: &str, snapshot: S) -> CallResult {
         if handle.is_null() {
-            return Err(FmiError::error(format!("{what} is NULL")));
+            return Err(CallError::error(format!("{what} is NULL")));
         }
         let slot = self
             .by_address
@@ -63,7 +63,7 @@ impl<S> FmuStates<S> {
     }
 
     /// Frees the state behind `handle`; a second free of the same handle is an error.
-    pub fn remove(&mut self, handle: FmuState, what: &str) -> FmiResult {
+    pub fn remove(&mut self, handle: FmuState, what: &str) -> CallResult {
         self.by_address
             .remove(&(handle as usize))
             .map(drop)

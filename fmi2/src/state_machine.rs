@@ -41,7 +41,7 @@
 //! checked completely before any value is stored. fmi2Discard (a status value the FMU cannot
 //! give) leaves the phase as it is; fmi2Fatal moves into `Fatal`.
 
-use super::ffi::Status;
+use crate::ffi::Status;
 
 /// FMI 2.0 Co-Simulation phases, one bit each so a function's allowed phases are a mask.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -108,7 +108,7 @@ impl Phase {
 
 /// Allowed phases per function: the standard's table (module doc).
 pub mod mask {
-    use super::Phase::*;
+    use crate::Phase::*;
     const fn m(p: super::Phase) -> u32 {
         p as u32
     }

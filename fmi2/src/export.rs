@@ -1,0 +1,116 @@
+//! [`export_fmi2!`](crate::export_fmi2): the 34 unmangled `extern "C"` functions of one model,
+//! each delegating to its generic counterpart in [`crate::abi`].
+
+/// Exports the 34 FMI 2.0 common and Co-Simulation functions (`fmi2GetTypesPlatform` …
+/// `fmi2GetStringStatus`, [`crate::ffi::FUNCTION_NAMES`]) for the [`crate::Model`] given, as
+/// `#[no_mangle] pub unsafe extern "C" fn`s of the crate the macro is used in (its cdylib is the
+/// FMU's binary). Use it once per cdylib, in its ABI module:
+///
+/// ```ignore
+/// fmi2::export_fmi2!(crate::fmi::instance::Bridge);
+/// ```
+///
+/// Every function but the two that take no pointer is `unsafe`: its contract is the FMI 2.0
+/// one (see [`crate::abi`]). No panic crosses the ABI (the generic functions catch them).
+#[macro_export]
+macro_rules! export_fmi2 {
+    ($model:ty) => {
+        /// `fmi2GetTypesPlatform`: `"default"`.
+        #[no_mangle]
+        #[allow(unsafe_code)]
+        pub extern "C" fn fmi2GetTypesPlatform() -> *const ::std::ffi::c_char {
+            $crate::abi::fmi2GetTypesPlatform()
+        }
+
+        /// `fmi2GetVersion`: `"2.0"`.
+        #[no_mangle]
+        #[allow(unsafe_code)]
+        pub extern "C" fn fmi2GetVersion() -> *const ::std::ffi::c_char {
+            $crate::abi::fmi2GetVersion()
+        }
+
+        $crate::__export_fmi2_functions! { $model;
+            fmi2SetDebugLogging(c: $crate::ffi::Component, logging_on: $crate::ffi::Boolean,
+                n_categories: usize, categories: *const $crate::ffi::FmiString) -> $crate::ffi::Status;
+            fmi2Instantiate(instance_name: $crate::ffi::FmiString, fmu_type: ::std::ffi::c_int,
+                fmu_guid: $crate::ffi::FmiString, fmu_resource_location: $crate::ffi::FmiString,
+                functions: *const $crate::ffi::CallbackFunctions, visible: $crate::ffi::Boolean,
+                logging_on: $crate::ffi::Boolean) -> $crate::ffi::Component;
+            fmi2FreeInstance(c: $crate::ffi::Component) -> ();
+            fmi2SetupExperiment(c: $crate::ffi::Component, tolerance_defined: $crate::ffi::Boolean,
+                tolerance: $crate::ffi::Real, start_time: $crate::ffi::Real,
+                stop_time_defined: $crate::ffi::Boolean, stop_time: $crate::ffi::Real) -> $crate::ffi::Status;
+            fmi2EnterInitializationMode(c: $crate::ffi::Component) -> $crate::ffi::Status;
+            fmi2ExitInitializationMode(c: $crate::ffi::Component) -> $crate::ffi::Status;
+            fmi2Terminate(c: $crate::ffi::Component) -> $crate::ffi::Status;
+            fmi2Reset(c: $crate::ffi::Component) -> $crate::ffi::Status;
+            fmi2GetReal(c: $crate::ffi::Component, vr: *const $crate::ffi::ValueReference,
+                nvr: usize, value: *mut $crate::ffi::Real) -> $crate::ffi::Status;
+            fmi2GetInteger(c: $crate::ffi::Component, vr: *const $crate::ffi::ValueReference,
+                nvr: usize, value: *mut $crate::ffi::Integer) -> $crate::ffi::Status;
+            fmi2GetBoolean(c: $crate::ffi::Component, vr: *const $crate::ffi::ValueReference,
+                nvr: usize, value: *mut $crate::ffi::Boolean) -> $crate::ffi::Status;
+            fmi2GetString(c: $crate::ffi::Component, vr: *const $crate::ffi::ValueReference,
+                nvr: usize, value: *mut $crate::ffi::FmiString) -> $crate::ffi::Status;
+            fmi2SetReal(c: $crate::ffi::Component, vr: *const $crate::ffi::ValueReference,
+                nvr: usize, value: *const $crate::ffi::Real) -> $crate::ffi::Status;
+            fmi2SetInteger(c: $crate::ffi::Component, vr: *const $crate::ffi::ValueReference,
+                nvr: usize, value: *const $crate::ffi::Integer) -> $crate::ffi::Status;
+            fmi2SetBoolean(c: $crate::ffi::Component, vr: *const $crate::ffi::ValueReference,
+                nvr: usize, value: *const $crate::ffi::Boolean) -> $crate::ffi::Status;
+            fmi2SetString(c: $crate::ffi::Component, vr: *const $crate::ffi::ValueReference,
+                nvr: usize, value: *const $crate::ffi::FmiString) -> $crate::ffi::Status;
+            fmi2GetFMUstate(c: $crate::ffi::Component, state: *mut $crate::ffi::FmuState) -> $crate::ffi::Status;
+            fmi2SetFMUstate(c: $crate::ffi::Component, state: $crate::ffi::FmuState) -> $crate::ffi::Status;
+            fmi2FreeFMUstate(c: $crate::ffi::Component, state: *mut $crate::ffi::FmuState) -> $crate::ffi::Status;
+            fmi2SerializedFMUstateSize(c: $crate::ffi::Component, state: $crate::ffi::FmuState,
+                size: *mut usize) -> $crate::ffi::Status;
+            fmi2SerializeFMUstate(c: $crate::ffi::Component, state: $crate::ffi::FmuState,
+                serialized: *mut $crate::ffi::Byte, size: usize) -> $crate::ffi::Status;
+            fmi2DeSerializeFMUstate(c: $crate::ffi::Component, serialized: *const $crate::ffi::Byte,
+                size: usize, state: *mut $crate::ffi::FmuState) -> $crate::ffi::Status;
+            fmi2GetDirectionalDerivative(c: $crate::ffi::Component,
+                v_unknown_ref: *const $crate::ffi::ValueReference, n_unknown: usize,
+                v_known_ref: *const $crate::ffi::ValueReference, n_known: usize,
+                dv_known: *const $crate::ffi::Real, dv_unknown: *mut $crate::ffi::Real) -> $crate::ffi::Status;
+            fmi2SetRealInputDerivatives(c: $crate::ffi::Component, vr: *const $crate::ffi::ValueReference,
+                nvr: usize, order: *const $crate::ffi::Integer, value: *const $crate::ffi::Real) -> $crate::ffi::Status;
+            fmi2GetRealOutputDerivatives(c: $crate::ffi::Component, vr: *const $crate::ffi::ValueReference,
+                nvr: usize, order: *const $crate::ffi::Integer, value: *mut $crate::ffi::Real) -> $crate::ffi::Status;
+            fmi2DoStep(c: $crate::ffi::Component, current_communication_point: $crate::ffi::Real,
+                communication_step_size: $crate::ffi::Real,
+                no_set_fmu_state_prior_to_current_point: $crate::ffi::Boolean) -> $crate::ffi::Status;
+            fmi2CancelStep(c: $crate::ffi::Component) -> $crate::ffi::Status;
+            fmi2GetStatus(c: $crate::ffi::Component, kind: ::std::ffi::c_int,
+                value: *mut ::std::ffi::c_int) -> $crate::ffi::Status;
+            fmi2GetRealStatus(c: $crate::ffi::Component, kind: ::std::ffi::c_int,
+                value: *mut $crate::ffi::Real) -> $crate::ffi::Status;
+            fmi2GetIntegerStatus(c: $crate::ffi::Component, kind: ::std::ffi::c_int,
+                value: *mut $crate::ffi::Integer) -> $crate::ffi::Status;
+            fmi2GetBooleanStatus(c: $crate::ffi::Component, kind: ::std::ffi::c_int,
+                value: *mut $crate::ffi::Boolean) -> $crate::ffi::Status;
+            fmi2GetStringStatus(c: $crate::ffi::Component, kind: ::std::ffi::c_int,
+                value: *mut $crate::ffi::FmiString) -> $crate::ffi::Status;
+        }
+    };
+}
+
+/// The 32 exports that take pointers (used by [`export_fmi2!`](crate::export_fmi2)).
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __export_fmi2_functions {
+    ($model:ty; $($name:ident($($arg:ident: $ty:ty),* $(,)?) -> $ret:ty;)*) => {
+        $(
+            #[doc = concat!("`", stringify!($name), "` of FMI 2.0, for this crate's model.")]
+            ///
+            /// # Safety
+            /// The FMI 2.0 contract for every pointer argument.
+            #[no_mangle]
+            #[allow(unsafe_code)]
+            pub unsafe extern "C" fn $name($($arg: $ty),*) -> $ret {
+                // SAFETY: the caller's FMI 2.0 contract is the generic function's.
+                unsafe { $crate::abi::$name::<$model>($($arg),*) }
+            }
+        )*
+    };
+}
