@@ -3,7 +3,8 @@
 //! in `tsd simulate` ([`FmuRunner`]); at every sample k (t = k dt, k = 0 ..= steps) the
 //! processor's inputs are set to the bridge outputs of the same names
 //! ([`coupling::connections`]), the processor steps from k dt to (k + 1) dt (pushing frame k)
-//! and its outputs are written as CSV row k: `t` = k dt, the time of the frame, then the
+//! and its outputs are written as CSV row k (a `constant` output is read once, after
+//! initialization): `t` = k dt, the time of the frame, then the
 //! processor outputs in [`processed::outputs`] order, as `tsd simulate --processed` writes
 //! them for the same crossing and filter.
 
@@ -23,8 +24,9 @@ struct Processor<'a> {
     inputs: Vec<(u32, String)>,
     reals: Vec<u32>,
     integers: Vec<u32>,
-    /// Per output column: Real (index into `reals`) or Integer (into `integers`).
-    columns: Vec<(Kind, usize)>,
+    /// Per output column: its text if the output is a constant (read once, after
+    /// initialization), else Real (index into `reals`) or Integer (into `integers`).
+    columns: Vec<(Option<String>, Kind, usize)>,
 }
 
 fn set_parameters(
@@ -68,6 +70,14 @@ impl<'a> Processor<'a> {
             let vr = md.variable(&c.name).expect("connected").value_reference;
             inputs.push((vr, c.name.clone()));
         }
+        let mut instance = fmu.instantiate("processor", false, false)?;
+        let values = coupling::processor_parameters(md, params, filter)?;
+        set_parameters(&mut instance, fmu, &values)?;
+        // One step per bridge sample: steps + 1 frames.
+        let stop = (step_count(params) + 1) as f64 * params.dt;
+        instance.setup_experiment(0.0, Some(stop))?;
+        instance.enter_initialization_mode()?;
+        instance.exit_initialization_mode()?;
         let (mut reals, mut integers, mut columns) = (vec![], vec![], vec![]);
         for (name, kind) in processed::outputs() {
             let ty = match kind {
@@ -77,21 +87,30 @@ impl<'a> Processor<'a> {
             let v = md
                 .require(&name, ty)
                 .map_err(|e| HarnessError::Runtime(format!("processor: {e}")))?;
+            let vr = v.value_reference;
+            if v.variability == "constant" {
+                let text = match kind {
+                    Kind::Real => {
+                        let mut x = [0.0];
+                        instance.get_real(&[vr], &mut x)?;
+                        format!("{:?}", x[0])
+                    }
+                    Kind::Integer => {
+                        let mut x = [0];
+                        instance.get_integer(&[vr], &mut x)?;
+                        x[0].to_string()
+                    }
+                };
+                columns.push((Some(text), kind, 0));
+                continue;
+            }
             let list = match kind {
                 Kind::Real => &mut reals,
                 Kind::Integer => &mut integers,
             };
-            columns.push((kind, list.len()));
-            list.push(v.value_reference);
+            columns.push((None, kind, list.len()));
+            list.push(vr);
         }
-        let mut instance = fmu.instantiate("processor", false, false)?;
-        let values = coupling::processor_parameters(md, params, filter)?;
-        set_parameters(&mut instance, fmu, &values)?;
-        // One step per bridge sample: steps + 1 frames.
-        let stop = (step_count(params) + 1) as f64 * params.dt;
-        instance.setup_experiment(0.0, Some(stop))?;
-        instance.enter_initialization_mode()?;
-        instance.exit_initialization_mode()?;
         Ok(Processor {
             instance,
             inputs,
@@ -124,11 +143,12 @@ impl<'a> Processor<'a> {
         let mut integers = vec![0; self.integers.len()];
         self.instance.get_real(&self.reals, &mut reals)?;
         self.instance.get_integer(&self.integers, &mut integers)?;
-        for &(kind, i) in &self.columns {
+        for (constant, kind, i) in &self.columns {
             line.push(',');
-            match kind {
-                Kind::Real => line.push_str(&format!("{:?}", reals[i])),
-                Kind::Integer => line.push_str(&integers[i].to_string()),
+            match (constant, kind) {
+                (Some(text), _) => line.push_str(text),
+                (None, Kind::Real) => line.push_str(&format!("{:?}", reals[*i])),
+                (None, Kind::Integer) => line.push_str(&integers[*i].to_string()),
             }
         }
         Ok(())

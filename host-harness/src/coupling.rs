@@ -9,8 +9,8 @@ use crate::engine::HarnessError;
 use crate::fmi2::{ModelDescription, VarType};
 use crate::processed::Filter;
 use crate::processing::firmware_config;
-use firmware_core::{Config, ConfigField};
-use fmu::fmi::variables::{Access, Config as FmiConfig, VARIABLES};
+use firmware_core::{Config, ConfigField, ShiftMode};
+use fmu::fmi::variables::{Access, ParameterValues, VARIABLES};
 use fmu::model::Params;
 
 /// A parameter value as an importer sets it.
@@ -33,11 +33,16 @@ impl ParamValue {
     /// The value as text that reads back exactly (shortest round-trip float).
     pub fn text(&self) -> String {
         match self {
-            ParamValue::Real(v) => fmu::fmi::variables::format_real(*v),
+            ParamValue::Real(v) => real_text(*v),
             ParamValue::Integer(v) => v.to_string(),
             ParamValue::String(s) => s.clone(),
         }
     }
+}
+
+/// A float as the shortest decimal text that reads back to the same f64 (Rust's `Display`).
+pub fn real_text(v: f64) -> String {
+    format!("{v}")
 }
 
 /// The processor's String parameter choosing the filter variant.
@@ -104,7 +109,7 @@ pub fn bridge_integer_output(name: &str, o: &fmu::model::Outputs) -> Option<i32>
 
 /// Every bridge parameter for `params`, from the FMU's variable table, in table order.
 pub fn bridge_parameters(params: &Params) -> Vec<(&'static str, ParamValue)> {
-    let config = FmiConfig::from_params(params);
+    let config = ParameterValues::from_params(params);
     VARIABLES
         .iter()
         .filter_map(|v| {
@@ -164,9 +169,17 @@ pub fn processor_parameters(
         let value = match v.ty {
             VarType::Real => ParamValue::Real(x),
             VarType::Integer => ParamValue::Integer(x as i32),
+            // The shift mode by its name (`ShiftMode::name`).
+            VarType::String if field == ConfigField::ShiftMode => {
+                let mode = ShiftMode::from_u32(config.shift_mode).ok_or_else(|| {
+                    HarnessError::Runtime(format!("shift_mode {} unknown", config.shift_mode))
+                })?;
+                ParamValue::String(mode.name().into())
+            }
             other => {
                 return Err(HarnessError::Runtime(format!(
-                    "processor parameter {} is a {other}, expected Real or Integer",
+                    "processor parameter {} is a {other}, expected Real or Integer (String: \
+                     shift_mode)",
                     v.name
                 )))
             }

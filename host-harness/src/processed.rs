@@ -7,6 +7,7 @@
 
 use crate::engine::HarnessError;
 use crate::processing::{filter_group_delay_samples, firmware_config, Stage};
+use firmware_core::butterworth::coefficients;
 use firmware_core::{Indicator, Output, Processor};
 use fmu::model::Params;
 
@@ -57,13 +58,13 @@ pub enum Kind {
     Integer,
 }
 
-/// The name of an indicator's output: `curvature_raw`, `kurtosis_filtered`, ….
-pub fn indicator_output(indicator: Indicator, stage: Stage) -> String {
-    let suffix = match stage {
-        Stage::Raw => "raw",
-        Stage::Filtered => "filtered",
-    };
-    format!("{}_{suffix}", indicator.name())
+/// The name of an indicator's output: `curvature_raw`, `kurtosis_filtered`, … (firmware-core's
+/// [`Indicator::raw_name`] / [`Indicator::filtered_name`], which TsdProcessor.fmu uses too).
+pub fn indicator_output(indicator: Indicator, stage: Stage) -> &'static str {
+    match stage {
+        Stage::Raw => indicator.raw_name(),
+        Stage::Filtered => indicator.filtered_name(),
+    }
 }
 
 /// Status flags (firmware-core `status`), Integer.
@@ -72,7 +73,8 @@ pub const STATUS: &str = "status";
 pub const FRAME_COUNT: &str = "frame_count";
 /// Distance travelled since the last restart, m.
 pub const TRAVELLED: &str = "travelled";
-/// DC group delay of the Butterworth filter, s.
+/// DC group delay of the Butterworth filter, s (firmware-core's, in samples, over the filter
+/// table's sample rate).
 pub const FILTER_GROUP_DELAY: &str = "filter_group_delay";
 
 /// Every output, in column order, with its type.
@@ -80,7 +82,7 @@ pub fn outputs() -> Vec<(String, Kind)> {
     let mut v = Vec::new();
     for i in Indicator::ALL {
         for stage in [Stage::Raw, Stage::Filtered] {
-            v.push((indicator_output(i, stage), Kind::Real));
+            v.push((indicator_output(i, stage).to_string(), Kind::Real));
         }
     }
     v.push((STATUS.into(), Kind::Integer));
@@ -137,7 +139,7 @@ impl ProcessedOutputs {
         Ok(ProcessedOutputs {
             processor,
             filter,
-            delay_s: filter_group_delay_samples() / config.sample_rate_hz,
+            delay_s: filter_group_delay_samples() / coefficients::SAMPLE_RATE_HZ,
             frames: 0,
         })
     }

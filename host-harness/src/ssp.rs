@@ -180,7 +180,7 @@ pub fn ssd(
     let _ = writeln!(
         s,
         "  <ssd:DefaultExperiment startTime=\"0\" stopTime=\"{}\"/>",
-        fmu::fmi::variables::format_real(stop)
+        coupling::real_text(stop)
     );
     s.push_str("</ssd:SystemStructureDescription>\n");
     Ok(s)
