@@ -3,7 +3,8 @@
 //! (TsdProcessor.fmu); every processor input is connected to the bridge output of the same
 //! name ([`coupling::connections`]); the bridge's `x_front` and every processor output are
 //! connectors too, so importers that record connectors record them. Each component's
-//! ParameterBinding holds an inline parameter set with the values of one crossing: every
+//! ParameterBinding holds an inline parameter set, both named [`PARAMETER_SET`], with the
+//! values of one crossing: every
 //! bridge parameter of the crossing and the processor's configuration for its sensors
 //! ([`coupling::processor_parameters`]). Everything is generated from the two FMUs' model
 //! descriptions and the crossing's [`Params`]; `cargo xtask fmu` packages the paper
@@ -21,6 +22,9 @@ use std::path::Path;
 /// Component names in the SSD.
 pub const BRIDGE: &str = "bridge";
 pub const PROCESSOR: &str = "processor";
+/// The name of the parameter set both components' bindings belong to (ecos applies a set by
+/// name: `init(parameter_set="crossing")`).
+pub const PARAMETER_SET: &str = "crossing";
 /// The bridge output every importer should also record (the position axis of the figures).
 const BRIDGE_POSITION: &str = "x_front";
 
@@ -139,9 +143,9 @@ pub fn ssd(
          processed by TsdProcessor.fmu (firmware-core), one frame per 1 ms step\">\n",
     );
     s.push_str("    <ssd:Elements>\n");
-    for (name, fmu, connectors, values, set) in [
-        (BRIDGE, bridge, true, &bridge_values, "crossing"),
-        (PROCESSOR, processor, false, &processor_values, "firmware"),
+    for (name, fmu, connectors, values) in [
+        (BRIDGE, bridge, true, &bridge_values),
+        (PROCESSOR, processor, false, &processor_values),
     ] {
         let _ = writeln!(
             s,
@@ -164,7 +168,7 @@ pub fn ssd(
             }
         }
         s.push_str("      </ssd:Connectors>\n");
-        parameter_binding(&mut s, set, values);
+        parameter_binding(&mut s, PARAMETER_SET, values);
         s.push_str("      </ssd:Component>\n");
     }
     s.push_str("    </ssd:Elements>\n    <ssd:Connections>\n");

@@ -24,8 +24,9 @@ import pytest
 from fmpy import read_model_description
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-# The crossing: the paper scenario (defaults) cracked and noisy; both layouts, both filters.
-SCENARIO = ["--damage", "0.3", "--snr", "75", "--seed", "3"]
+# The crossing: the paper scenario cracked and noisy, with a 20 m approach (2.2 s instead of 6.2 s:
+# the approach only delays the bridge); both layouts, both filters.
+SCENARIO = ["--damage", "0.3", "--snr", "75", "--seed", "3", "--approach-length", "20"]
 CASES = [(sensors, f) for sensors in (3, 5) for f in ("q31", "f32")]
 DT = 1e-3
 # Status bit of a processor frame whose kurtosis was computed (firmware-core status).
@@ -44,6 +45,12 @@ def read_csv(path):
 def processor_outputs(processor_fmu):
     md = read_model_description(processor_fmu)
     return [(v.name, v.type) for v in md.modelVariables if v.causality == "output"]
+
+
+def constant_outputs(processor_fmu):
+    md = read_model_description(processor_fmu)
+    return {v.name for v in md.modelVariables
+            if v.causality == "output" and v.variability == "constant"}
 
 
 def assert_bit_identical(name, got, expected, what):
@@ -93,7 +100,9 @@ def ssp_of(tsd_bin, fmu_path, processor_fmu, workdir):
 
 # ---- the importers, each returning {output name: values after steps 1..steps} -------------
 
-def run_ecos(ssp, names, steps):
+def run_ecos(ssp, names, steps, constants=()):
+    """ecospy: the SSD's parameter set by name, then one step and a read per output (a
+    constant output once)."""
     from ecospy import EcosSimulation
 
     values = {n: np.empty(steps) for n, _ in names}
@@ -101,6 +110,10 @@ def run_ecos(ssp, names, steps):
         sim.init(parameter_set="crossing")
         getters = [(n, sim.get_integer if t == "Integer" else sim.get_real, f"processor::{n}")
                    for n, t in names]
+        for n, get, ident in getters:
+            if n in constants:
+                values[n][:] = get(ident)
+        getters = [g for g in getters if g[0] not in constants]
         for k in range(steps):
             sim.step(1)
             for n, get, ident in getters:
@@ -109,7 +122,7 @@ def run_ecos(ssp, names, steps):
     return values
 
 
-def run_libcosim(ssp, names, steps):
+def run_libcosim(ssp, names, steps, constants=()):
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     from libcosimpy.CosimObserver import CosimObserver
@@ -143,7 +156,7 @@ def test_ssp_in_importer_equals_tsd_simulate_processed(importer, sensors, filt, 
     names = processor_outputs(processor_fmu)
     assert {n for n, _ in names} <= set(ref), "tsd simulate --processed lacks a processor output"
     steps = len(ref["t"]) - 1
-    got = IMPORTERS[importer](ssp_of(sensors, filt), names, steps)
+    got = IMPORTERS[importer](ssp_of(sensors, filt), names, steps, constant_outputs(processor_fmu))
     for n, _ in names:
         assert_bit_identical(n, got[n], ref[n][:steps], importer)
     # Not vacuous: the crossing was processed and the filter variant matters.
