@@ -31,3 +31,31 @@ def test_plot_crossing_writes_the_figure_of_a_whole_crossing(fmu_path, tmp_path,
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 20_000
     printed = capsys.readouterr().out
     assert "w_mid minimum -2.7" in printed and f"wrote {out}" in printed
+
+
+def test_couple_fmus_is_the_paper_path(fmu_path, processor_fmu, tsd_bin, tmp_path, capsys):
+    """examples/couple_fmus.py, a master written by hand with FMU2Slave, gives the kurtosis
+    `tsd simulate --processed` gives, bit for bit, and plots it."""
+    import subprocess
+
+    spec = importlib.util.spec_from_file_location("couple_fmus", ROOT / "examples" / "couple_fmus.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    out = tmp_path / "kurtosis.png"
+    run = module.main(["--bridge", fmu_path, "--processor", processor_fmu, "--damage", "0.3",
+                       "--approach-length", "20", "--filter", "f32", "--out", str(out)])
+    csv = tmp_path / "ref.csv"
+    subprocess.run([tsd_bin, "simulate", "--fmu", fmu_path, "--processed", "--filter", "f32",
+                    "--damage", "0.3", "--snr", "75", "--approach-length", "20",
+                    "--out", str(csv)], check=True, cwd=ROOT)
+    ref = np.genfromtxt(csv, delimiter=",", names=True)
+    n = len(ref)
+    # The example stops once x_front has passed span + axle spacing (a summed float): at the
+    # crossing's last sample or one after it.
+    assert len(run["kurtosis"]) in (n, n + 1)
+    assert np.array_equal(run["x_front"][:n], ref["x_front"])
+    assert np.array_equal(run["kurtosis"][:n], ref["kurtosis_filtered"])
+    assert run["valid"].sum() > n // 2
+    png = out.read_bytes()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10_000
+    assert f"wrote {out}" in capsys.readouterr().out
