@@ -352,10 +352,21 @@ def test_broken_connection_errors(ssp_of, tmp_path):
     ssp = rewrite(ssp_of(5, "q31"), tmp_path / "broken.ssp", ssd_edit=misspelt)
     with pytest.raises(Exception) as ecos:
         EcosSimulation(ssp_path=ssp, step_size=DT)
-    assert "No such int property: processor::h3_count" in str(ecos.value)
+    assert str(ecos.value) == "No such int property: processor::h3_count"
     with pytest.raises(KeyError) as fmpy:
         simulate_ssp(ssp, stop_time=2 * DT, step_size=DT)
     assert fmpy.value.args == ("h3_count",)
+    assert_libcosim_refuses(ssp)
+
+
+def assert_libcosim_refuses(ssp):
+    # libcosimpy says only that the execution could not be created (no name, no reason).
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+
+    log_output_level(CosimLogLevel.ERROR)
+    with pytest.raises(AssertionError, match="Unable to create execution from path"):
+        CosimExecution.from_ssp_file(ssp, step_size=int(round(DT * 1e9)))
 
 
 def test_missing_fmu_errors(ssp_of, tmp_path):
@@ -365,10 +376,11 @@ def test_missing_fmu_errors(ssp_of, tmp_path):
     ssp = rewrite(ssp_of(5, "q31"), tmp_path / "missing.ssp", drop="resources/TsdProcessor.fmu")
     with pytest.raises(Exception) as ecos:
         EcosSimulation(ssp_path=ssp, step_size=DT)
-    assert "resources/TsdProcessor.fmu" in str(ecos.value)
-    with pytest.raises(Exception) as fmpy:
+    assert str(ecos.value) == "Could not resolve model: resources/TsdProcessor.fmu"
+    with pytest.raises(FileNotFoundError) as fmpy:
         simulate_ssp(ssp, stop_time=2 * DT, step_size=DT)
-    assert "TsdProcessor.fmu" in str(fmpy.value)
+    assert str(fmpy.value).endswith("/resources/TsdProcessor.fmu'")
+    assert_libcosim_refuses(ssp)
 
 
 def test_packaged_ssp_is_the_paper_scenario(processor_fmu, fmu_path):
