@@ -1,14 +1,17 @@
 //! FMU packaging and importer tests.
 //!
-//! `package()` builds the release cdylib (portable: linked against glibc 2.17 by cargo-zigbuild,
-//! see [`build_binary`]) and zips `target/fmu/TsdBridge.fmu`; the
-//! modelDescription.xml and documentation/index.html come from the variable table in
-//! `fmu::fmi` (the committed `modelDescription/modelDescription.xml` is rewritten when the table
-//! changed, and a test fails while they differ).
+//! `package()` builds the release cdylibs (portable: linked against glibc 2.17 by
+//! cargo-zigbuild, see [`build_binaries`]) and zips `target/fmu/TsdBridge.fmu` and
+//! `target/fmu/TsdProcessor.fmu` ([`FMUS`]); each modelDescription.xml and
+//! documentation/index.html comes from its crate's variable table (`fmu::fmi`,
+//! `processor_fmu::fmi`; the committed contracts `modelDescription/modelDescription.xml` and
+//! `modelDescription/TsdProcessor.xml` are rewritten when a table changed, and a test fails
+//! while they differ).
 //!
 //! `importer_tests()` runs the fmpy tests (pytest in `target/venv`, versions pinned in
-//! `tests/python/requirements.txt`) and the C test (`tests/c/fmi/crossing.c` built against
-//! fmpy's copy of the standard `fmi2Functions.h` and linked with the packaged binary).
+//! `tests/python/requirements.txt`) and the C tests (`tests/c/fmi/crossing.c` and
+//! `tests/c/fmi/processor.c` built against fmpy's copy of the standard `fmi2Functions.h`, each
+//! linked with its packaged binary).
 use crate::util::{self, Result};
 use fmu::fmi::model_description::{self, MODEL_IDENTIFIER};
 use fmu::fmi::variables::{BaseType, Causality, VARIABLES};
@@ -26,19 +29,77 @@ fn cargo_target_dir() -> PathBuf {
     }
 }
 
-/// The packaged FMU, always `<workspace>/target/fmu/TsdBridge.fmu`.
-pub fn fmu_path() -> PathBuf {
+/// One FMU of the workspace.
+struct Fmu {
+    /// `modelIdentifier`: the archive's and the binaries' base name.
+    identifier: &'static str,
+    /// The cargo package of its cdylib.
+    package: &'static str,
+    /// The cdylib's file stem (`lib<stem>.so`, `<stem>.dll`).
+    lib: &'static str,
+    /// The committed contract, relative to the workspace root.
+    committed: &'static str,
+    xml: fn() -> &'static str,
+    guid: fn() -> &'static str,
+    index_html: fn() -> String,
+}
+
+/// The FMUs `package()` builds: the bridge model and the firmware processor.
+const FMUS: [Fmu; 2] = [
+    Fmu {
+        identifier: MODEL_IDENTIFIER,
+        package: "fmu",
+        lib: "fmu",
+        committed: "modelDescription/modelDescription.xml",
+        xml: model_description::xml,
+        guid: model_description::guid,
+        index_html: model_description::index_html,
+    },
+    Fmu {
+        identifier: processor_fmu::fmi::MODEL_IDENTIFIER,
+        package: "processor-fmu",
+        lib: "processor_fmu",
+        committed: "modelDescription/TsdProcessor.xml",
+        xml: || processor_fmu::fmi::description().xml.as_str(),
+        guid: || processor_fmu::fmi::description().guid.as_str(),
+        index_html: processor_fmu::fmi::index_html,
+    },
+];
+
+/// `<workspace>/target/fmu/<identifier>.fmu`.
+fn packaged(identifier: &str) -> PathBuf {
     util::root()
         .join("target")
         .join("fmu")
-        .join(format!("{MODEL_IDENTIFIER}.fmu"))
+        .join(format!("{identifier}.fmu"))
 }
 
-/// Builds `target/fmu/TsdBridge.fmu` and returns its path.
+/// The packaged bridge FMU, always `<workspace>/target/fmu/TsdBridge.fmu`.
+pub fn fmu_path() -> PathBuf {
+    packaged(MODEL_IDENTIFIER)
+}
+
+/// The packaged processor FMU, always `<workspace>/target/fmu/TsdProcessor.fmu`.
+pub fn processor_fmu_path() -> PathBuf {
+    packaged(processor_fmu::fmi::MODEL_IDENTIFIER)
+}
+
+/// Builds `target/fmu/TsdBridge.fmu` and `target/fmu/TsdProcessor.fmu`; returns the
+/// bridge's path ([`processor_fmu_path`] is the other).
 pub fn package() -> Result<PathBuf> {
-    let so = build_binary()?;
-    let binary = fs::read(&so).map_err(|e| format!("cannot read {}: {e}", so.display()))?;
-    let glibc = glibc_floor(&so)?;
+    let linux = build_binaries()?;
+    let windows = windows_binaries()?;
+    for (k, fmu) in FMUS.iter().enumerate() {
+        package_one(fmu, &linux[k], windows.as_ref().map(|w| w[k].as_slice()))?;
+    }
+    Ok(fmu_path())
+}
+
+/// Zips one FMU from its linux64 library `so` and win64 DLL bytes.
+fn package_one(fmu: &Fmu, so: &Path, windows: Option<&[u8]>) -> Result {
+    let id = fmu.identifier;
+    let binary = fs::read(so).map_err(|e| format!("cannot read {}: {e}", so.display()))?;
+    let glibc = glibc_floor(so)?;
     if std::env::var_os("CI").is_some() && glibc > PORTABLE_GLIBC {
         return Err(format!(
             "{} needs glibc {}.{}: the CI build must be portable (glibc <= {}.{})",
@@ -50,10 +111,8 @@ pub fn package() -> Result<PathBuf> {
         ));
     }
 
-    let xml = model_description::xml();
-    let committed = util::root()
-        .join("modelDescription")
-        .join("modelDescription.xml");
+    let xml = (fmu.xml)();
+    let committed = util::root().join(fmu.committed);
     if fs::read_to_string(&committed).ok().as_deref() != Some(xml) {
         if std::env::var_os("CI").is_some() {
             return Err(format!(
@@ -68,26 +127,21 @@ pub fn package() -> Result<PathBuf> {
         );
     }
 
-    let out = fmu_path();
+    let out = packaged(id);
     fs::create_dir_all(out.parent().expect("has a parent")).map_err(|e| e.to_string())?;
     let file = fs::File::create(&out).map_err(|e| format!("{}: {e}", out.display()))?;
     let mut zip = zip::ZipWriter::new(file);
     let options = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
         .last_modified_time(zip::DateTime::default());
-    let html = model_description::index_html();
-    let windows = windows_binary()?;
+    let html = (fmu.index_html)();
     let mut entries: Vec<(String, &[u8], u32)> = vec![
         ("modelDescription.xml".into(), xml.as_bytes(), 0o644),
-        (
-            format!("binaries/linux64/{MODEL_IDENTIFIER}.so"),
-            &binary,
-            0o755,
-        ),
+        (format!("binaries/linux64/{id}.so"), &binary, 0o755),
         ("documentation/index.html".into(), html.as_bytes(), 0o644),
     ];
-    if let Some(dll) = &windows {
-        entries.push((format!("binaries/win64/{MODEL_IDENTIFIER}.dll"), dll, 0o755));
+    if let Some(dll) = windows {
+        entries.push((format!("binaries/win64/{id}.dll"), dll, 0o755));
     }
     for (name, bytes, mode) in entries {
         zip.start_file(name.as_str(), options.unix_permissions(mode))
@@ -101,24 +155,35 @@ pub fn package() -> Result<PathBuf> {
         "xtask fmu: {} ({} kB, GUID {}; linux64 needs glibc >= {}.{}{})",
         out.display(),
         fs::metadata(&out).map(|m| m.len() / 1024).unwrap_or(0),
-        model_description::guid(),
+        (fmu.guid)(),
         glibc.0,
         glibc.1,
         if windows.is_some() { ", win64" } else { "" }
     );
-    Ok(out)
+    Ok(())
 }
 
 /// The glibc the portable binary is linked against (`cargo zigbuild --target
 /// x86_64-unknown-linux-gnu.2.17`): RHEL/CentOS 7, Ubuntu 14.04 and every later distro.
 const PORTABLE_GLIBC: (u32, u32) = (2, 17);
 
-/// Builds the FMU's shared library and returns its path. Portable by default: linked by zig
-/// (cargo-zigbuild and ziglang from PyPI, pinned in `xtask/zig-requirements.txt`, installed
-/// in `target/zig-venv`) against glibc 2.17, so importers on older distros can load it; the
-/// code is the same rustc output as a native build. If the tools cannot be installed (no
-/// python3-venv, no PyPI) it falls back to a native build with a warning — except in CI.
-fn build_binary() -> Result<PathBuf> {
+/// `-p PACKAGE` for every FMU's package.
+fn package_args() -> Vec<&'static str> {
+    FMUS.iter().flat_map(|f| ["-p", f.package]).collect()
+}
+
+/// Builds every FMU's shared library (one cargo run) and returns their paths, in [`FMUS`]
+/// order. Portable by default: linked by zig (cargo-zigbuild and ziglang from PyPI, pinned in
+/// `xtask/zig-requirements.txt`, installed in `target/zig-venv`) against glibc 2.17, so
+/// importers on older distros can load them; the code is the same rustc output as a native
+/// build. If the tools cannot be installed (no python3-venv, no PyPI) it falls back to a
+/// native build with a warning — except in CI.
+fn build_binaries() -> Result<Vec<PathBuf>> {
+    let libs = |dir: PathBuf| -> Vec<PathBuf> {
+        FMUS.iter()
+            .map(|f| dir.join(format!("lib{}.so", f.lib)))
+            .collect()
+    };
     let portable = venv(
         "zig-venv",
         &util::root().join("xtask").join("zig-requirements.txt"),
@@ -142,14 +207,16 @@ fn build_binary() -> Result<PathBuf> {
         let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
         util::run(
             Command::new(cargo)
-                .args(["zigbuild", "--release", "--quiet", "-p", "fmu", "--lib"])
+                .args(["zigbuild", "--release", "--quiet", "--lib"])
+                .args(package_args())
                 .args(["--target", &target])
                 .env("PATH", path),
         )?;
-        Ok(cargo_target_dir()
-            .join("x86_64-unknown-linux-gnu")
-            .join("release")
-            .join("libfmu.so"))
+        Ok(libs(
+            cargo_target_dir()
+                .join("x86_64-unknown-linux-gnu")
+                .join("release"),
+        ))
     });
     match portable {
         Ok(so) => Ok(so),
@@ -158,8 +225,10 @@ fn build_binary() -> Result<PathBuf> {
             eprintln!(
                 "xtask fmu: portable build unavailable ({e}); building against this machine's glibc"
             );
-            util::cargo(&["build", "--release", "--quiet", "-p", "fmu", "--lib"])?;
-            Ok(cargo_target_dir().join("release").join("libfmu.so"))
+            let mut args = vec!["build", "--release", "--quiet", "--lib"];
+            args.extend(package_args());
+            util::cargo(&args)?;
+            Ok(libs(cargo_target_dir().join("release")))
         }
     }
 }
@@ -170,10 +239,11 @@ const WINDOWS_TARGET: &str = "x86_64-pc-windows-gnu";
 /// The MinGW-w64 C compiler: the DLL's linker and the Windows C importer test's compiler.
 pub const MINGW_GCC: &str = "x86_64-w64-mingw32-gcc";
 
-/// Builds the `binaries/win64` DLL if the Windows target (`rustup target add
-/// x86_64-pc-windows-gnu`) and MinGW-w64 (Debian: gcc-mingw-w64-x86-64-posix) are installed;
-/// `None` with a note otherwise — in CI their absence is an error.
-fn windows_binary() -> Result<Option<Vec<u8>>> {
+/// Builds every FMU's `binaries/win64` DLL (in [`FMUS`] order) if the Windows target
+/// (`rustup target add x86_64-pc-windows-gnu`) and MinGW-w64 (Debian:
+/// gcc-mingw-w64-x86-64-posix) are installed; `None` with a note otherwise — in CI their
+/// absence is an error.
+fn windows_binaries() -> Result<Option<Vec<Vec<u8>>>> {
     let std_installed = util::output(Command::new("rustc").args([
         "--print",
         "target-libdir",
@@ -203,23 +273,20 @@ fn windows_binary() -> Result<Option<Vec<u8>>> {
         eprintln!("xtask fmu: {missing}");
         return Ok(None);
     }
-    util::cargo(&[
-        "build",
-        "--release",
-        "--quiet",
-        "-p",
-        "fmu",
-        "--lib",
-        "--target",
-        WINDOWS_TARGET,
-    ])?;
-    let dll = cargo_target_dir()
-        .join(WINDOWS_TARGET)
-        .join("release")
-        .join("fmu.dll");
-    fs::read(&dll)
+    let mut args = vec!["build", "--release", "--quiet", "--lib"];
+    args.extend(package_args());
+    args.extend(["--target", WINDOWS_TARGET]);
+    util::cargo(&args)?;
+    FMUS.iter()
+        .map(|f| {
+            let dll = cargo_target_dir()
+                .join(WINDOWS_TARGET)
+                .join("release")
+                .join(format!("{}.dll", f.lib));
+            fs::read(&dll).map_err(|e| format!("cannot read {}: {e}", dll.display()))
+        })
+        .collect::<Result<Vec<_>>>()
         .map(Some)
-        .map_err(|e| format!("cannot read {}: {e}", dll.display()))
 }
 
 /// The newest `GLIBC_x.y` symbol version `so` requires (from `objdump -T`).
@@ -343,6 +410,46 @@ pub(crate) fn build_c_test(python: &Path, fmu: &Path) -> Result<PathBuf> {
     Ok(exe)
 }
 
+/// The processor's C importer test: compile `tests/c/fmi/processor.c` against fmpy's standard
+/// headers, link the packaged `TsdProcessor.so`; returns the executable.
+pub(crate) fn build_processor_c_test(python: &Path, fmu: &Path) -> Result<PathBuf> {
+    let headers = fmpy_headers(python)?;
+    let dir = util::root()
+        .join("target")
+        .join("fmu")
+        .join("c-test-processor");
+    fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+    let so_name = format!("{}.so", processor_fmu::fmi::MODEL_IDENTIFIER);
+    extract(
+        fmu,
+        &format!("binaries/linux64/{so_name}"),
+        &dir.join(&so_name),
+    )?;
+    // Value references for the C program, from the variable table (vr = index).
+    let names: String = processor_fmu::variables::variables()
+        .iter()
+        .map(|v| format!("\"{}\",\n", v.name))
+        .collect();
+    fs::write(dir.join("processor_variable_names.h"), names).map_err(|e| e.to_string())?;
+    let exe = dir.join("processor");
+    util::run(
+        Command::new("gcc")
+            .args(["-std=c99", "-O1", "-Wall", "-Wextra", "-Werror", "-I"])
+            .arg(&headers)
+            .arg("-I")
+            .arg(&dir)
+            .arg(util::root().join("tests/c/fmi/processor.c"))
+            .arg("-o")
+            .arg(&exe)
+            .arg("-L")
+            .arg(&dir)
+            .arg(format!("-l:{so_name}"))
+            .arg("-Wl,-rpath,$ORIGIN")
+            .arg("-lm"),
+    )?;
+    Ok(exe)
+}
+
 /// The C importer test against the FMU's `binaries/win64` DLL, compiled with MinGW-w64 and run
 /// under Wine (Debian's wine64). Skipped with a note if the FMU has no win64 binary or there is
 /// no Wine — in CI both are required. `python` has fmpy (its headers); `linux_test` is the Linux test's executable (its
@@ -420,7 +527,7 @@ fn windows_c_test(python: &Path, fmu: &Path, linux_test: &Path) -> Result {
     )
 }
 
-/// fmpy (pytest in a venv) and C-header tests against the packaged FMU.
+/// fmpy (pytest in a venv) and C-header tests against the packaged FMUs.
 pub fn importer_tests() -> Result {
     let fmu = fmu_path();
     if !fmu.exists() {
@@ -440,6 +547,9 @@ pub fn importer_tests() -> Result {
     .join("python");
     let crossing = build_c_test(&python, &fmu)?;
     util::run(Command::new(&crossing).arg(model_description::guid()))?;
+    let processor_fmu = processor_fmu_path();
+    let processor = build_processor_c_test(&python, &processor_fmu)?;
+    util::run(Command::new(&processor).arg(&processor_fmu::fmi::description().guid))?;
     windows_c_test(&python, &fmu, &crossing)?;
     // `tsd simulate` is the reference the fmpy results must match bit for bit.
     util::cargo(&[
@@ -463,6 +573,7 @@ pub fn importer_tests() -> Result {
                 "tests/python",
             ])
             .env("TSD_FMU", &fmu)
+            .env("TSD_PROCESSOR_FMU", &processor_fmu)
             .env("TSD_BIN", &tsd)
             .env("TSD_C_CROSSING", &crossing),
     )?;
