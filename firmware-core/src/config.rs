@@ -184,7 +184,7 @@ impl Config {
         )?;
         let max_counts = (1u32 << 30) as f64;
         let reading_max = self.reading_max_m / self.sensor_resolution_m;
-        if !(reading_max >= 1.0 && reading_max <= READING_MAX_COUNTS) {
+        if !(1.0..=READING_MAX_COUNTS).contains(&reading_max) {
             return Err(ConfigError::new(
                 F::ReadingMax,
                 self.reading_max_m,

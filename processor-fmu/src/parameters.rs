@@ -215,8 +215,8 @@ mod tests {
 
         p.set_filter("f32").unwrap();
         assert_eq!(p.filter, Filter::F32);
-        assert_eq!(p.channels().float(Indicator::Curvature), true);
-        assert_eq!(p.channels().fixed(Indicator::Curvature), false);
+        assert!(p.channels().float(Indicator::Curvature));
+        assert!(!p.channels().fixed(Indicator::Curvature));
         assert_eq!(
             p.set_filter("Q31").unwrap_err().to_string(),
             "filter = \"Q31\": must be \"q31\" (fixed point) or \"f32\""
