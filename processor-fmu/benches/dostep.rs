@@ -6,10 +6,13 @@
 //! - `doStep 1 frame`: fmi2SetInteger of the 7 inputs + fmi2DoStep(h = 1 ms);
 //! - `doStep 1 frame + outputs`: the same + fmi2GetReal of the 8 Real outputs and
 //!   fmi2GetInteger of the 2 Integer ones (an importer's pattern at a 1 ms interval);
-//! - `doStep 100 frames`: fmi2DoStep(h = 100 ms) with held inputs, per frame.
+//! - `push, inputs held 100 frames`: the baseline of the next one, `Processor::push` of each
+//!   frame with the inputs held for 100 frames (the vehicle stands still between the
+//!   communication points: cheaper processing than a moving stream);
+//! - `doStep 100 frames`: fmi2SetInteger + fmi2DoStep(h = 100 ms) with held inputs, per frame.
 //!
-//! After criterion's report it prints each variant's time per frame and its ratio to `push`
-//! (medians of 7 interleaved repetitions).
+//! After criterion's report it prints each variant's time per frame and its ratio to its
+//! baseline (medians of 7 interleaved repetitions).
 use criterion::{criterion_group, Criterion};
 use firmware_core::{Frame, Processor};
 use processor_fmu::parameters::Parameters;
@@ -70,6 +73,20 @@ fn push(s: &Setup, iters: u64) -> Duration {
     t0.elapsed()
 }
 
+/// `iters` frames of `Processor::push` with the inputs held for 100 frames (what
+/// [`do_step_100`] pushes).
+fn push_held(s: &Setup, iters: u64) -> Duration {
+    let params = Parameters::default();
+    let mut p = Processor::with_channels(&params.config, params.channels()).unwrap();
+    let t0 = Instant::now();
+    for i in 0..iters {
+        let mut f = s.frames[(i as usize / 100 * 100) % FRAMES];
+        f.seq = i as u32;
+        black_box(p.push(black_box(&f)));
+    }
+    t0.elapsed()
+}
+
 /// `iters` 1-frame steps through the C ABI (with the outputs read if `outputs`).
 fn do_step(api: &Api, s: &Setup, iters: u64, outputs: bool) -> Duration {
     let inst = Instance::new(api);
@@ -114,6 +131,9 @@ fn bench(c: &mut Criterion) {
     g.bench_function("doStep 1 frame + outputs", |b| {
         b.iter_custom(|n| do_step(&api, &s, n, true))
     });
+    g.bench_function("push, inputs held 100 frames", |b| {
+        b.iter_custom(|n| push_held(&s, n))
+    });
     g.bench_function("doStep 100 frames", |b| {
         b.iter_custom(|n| do_step_100(&api, &s, n))
     });
@@ -126,13 +146,14 @@ fn ratios() {
     let api = load();
     let s = setup();
     const N: u64 = 30_000;
-    let mut t: [Vec<f64>; 4] = Default::default();
+    let mut t: [Vec<f64>; 5] = Default::default();
     for _ in 0..7 {
         let ns = |d: Duration| d.as_secs_f64() * 1e9 / N as f64;
         t[0].push(ns(push(&s, N)));
         t[1].push(ns(do_step(&api, &s, N, false)));
         t[2].push(ns(do_step(&api, &s, N, true)));
-        t[3].push(ns(do_step_100(&api, &s, N)));
+        t[3].push(ns(push_held(&s, N)));
+        t[4].push(ns(do_step_100(&api, &s, N)));
     }
     let median = |v: &mut Vec<f64>| {
         v.sort_by(f64::total_cmp);
@@ -140,16 +161,22 @@ fn ratios() {
     };
     let m: Vec<f64> = t.iter_mut().map(median).collect();
     println!("\nper frame (median of 7 x {N} frames, same session):");
-    for (name, v) in [
-        "Processor::push",
-        "doStep 1 frame",
-        "doStep 1 frame + outputs",
-        "doStep 100 frames",
-    ]
-    .iter()
-    .zip(&m)
-    {
-        println!("  {name:<26} {v:8.1} ns   x{:.2} of push", v / m[0]);
+    for (name, v, base) in [
+        ("Processor::push", m[0], 0),
+        ("doStep 1 frame", m[1], 0),
+        ("doStep 1 frame + outputs", m[2], 0),
+        ("push, inputs held 100", m[3], 3),
+        ("doStep 100 frames", m[4], 3),
+    ] {
+        println!(
+            "  {name:<26} {v:8.1} ns   x{:.2} of {}",
+            v / m[base],
+            if base == 0 {
+                "push"
+            } else {
+                "push, inputs held"
+            }
+        );
     }
 }
 

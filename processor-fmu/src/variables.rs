@@ -294,9 +294,12 @@ fn filtered(v: &OutputView, i: Indicator) -> f64 {
 }
 
 /// The constant `filter_group_delay`, s: firmware-core's DC group delay of the cascade
-/// divided by the table's sample rate.
+/// divided by the table's sample rate (computed once: it runs the cascade 8000 steps).
 pub fn filter_group_delay_s() -> f64 {
-    butterworth::group_delay_samples() / butterworth::coefficients::SAMPLE_RATE_HZ
+    static DELAY: OnceLock<f64> = OnceLock::new();
+    *DELAY.get_or_init(|| {
+        butterworth::group_delay_samples() / butterworth::coefficients::SAMPLE_RATE_HZ
+    })
 }
 
 /// Names of the inputs, in [`crate::run::Inputs`] order: the bridge FMU's Integer outputs.

@@ -452,9 +452,15 @@ pub(crate) fn build_processor_c_test(python: &Path, fmu: &Path) -> Result<PathBu
 
 /// The C importer test against the FMU's `binaries/win64` DLL, compiled with MinGW-w64 and run
 /// under Wine (Debian's wine64). Skipped with a note if the FMU has no win64 binary or there is
-/// no Wine — in CI both are required. `python` has fmpy (its headers); `linux_test` is the Linux test's executable (its
-/// directory holds the generated headers).
-fn windows_c_test(python: &Path, fmu: &Path, linux_test: &Path) -> Result {
+/// no Wine — in CI both are required. `python` has fmpy (its headers); `linux_test` is the Linux
+/// test's executable (its directory holds the generated headers; the program is
+/// `tests/c/fmi/<its name>.c`); `fmu_spec` says which FMU it drives.
+fn windows_c_test(python: &Path, fmu: &Path, linux_test: &Path, fmu_spec: &Fmu) -> Result {
+    let program = linux_test
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let dll_name = format!("{}.dll", fmu_spec.lib);
     let ci = std::env::var_os("CI").is_some();
     let skip = |why: String| {
         if ci {
@@ -464,7 +470,7 @@ fn windows_c_test(python: &Path, fmu: &Path, linux_test: &Path) -> Result {
             Ok(())
         }
     };
-    let member = format!("binaries/win64/{MODEL_IDENTIFIER}.dll");
+    let member = format!("binaries/win64/{}.dll", fmu_spec.identifier);
     let has_dll = fs::File::open(fmu)
         .ok()
         .and_then(|f| zip::ZipArchive::new(f).ok())
@@ -486,9 +492,9 @@ fn windows_c_test(python: &Path, fmu: &Path, linux_test: &Path) -> Result {
     let headers_dir = linux_test.parent().unwrap_or(Path::new("."));
     let dir = headers_dir.join("win64");
     fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
-    // The import is recorded under the name the DLL was linked as (fmu.dll); importers load
-    // TsdBridge.dll by path, this test links it directly.
-    extract(fmu, &member, &dir.join("fmu.dll"))?;
+    // The import is recorded under the name the DLL was linked as (fmu.dll,
+    // processor_fmu.dll); importers load TsdBridge.dll by path, this test links it directly.
+    extract(fmu, &member, &dir.join(&dll_name))?;
     let headers = fmpy_headers(python)?;
     let gcc = format!("{MINGW_GCC}-posix");
     util::run(
@@ -498,7 +504,7 @@ fn windows_c_test(python: &Path, fmu: &Path, linux_test: &Path) -> Result {
             .arg(util::root().join("tests/c/fmi/wine_process_prng.c"))
             .arg("-ladvapi32"),
     )?;
-    let exe = dir.join("crossing.exe");
+    let exe = dir.join(format!("{program}.exe"));
     util::run(
         Command::new(&gcc)
             .args([
@@ -507,19 +513,19 @@ fn windows_c_test(python: &Path, fmu: &Path, linux_test: &Path) -> Result {
             .arg(&headers)
             .arg("-I")
             .arg(headers_dir)
-            .arg(util::root().join("tests/c/fmi/crossing.c"))
+            .arg(util::root().join(format!("tests/c/fmi/{program}.c")))
             .arg("-o")
             .arg(&exe)
             .arg("-L")
             .arg(&dir)
-            .arg("-l:fmu.dll"),
+            .arg(format!("-l:{dll_name}")),
     )?;
-    eprintln!("xtask: Windows C importer test under {wine}");
+    eprintln!("xtask: Windows C importer test {program} under {wine}");
     util::run_in(
         &dir,
         Command::new(wine)
             .arg(&exe)
-            .arg(model_description::guid())
+            .arg((fmu_spec.guid)())
             .env("WINEPREFIX", util::root().join("target").join("wine"))
             .env("WINEDEBUG", "-all")
             // No Mono / Gecko installer dialogs when the prefix is created.
@@ -550,7 +556,8 @@ pub fn importer_tests() -> Result {
     let processor_fmu = processor_fmu_path();
     let processor = build_processor_c_test(&python, &processor_fmu)?;
     util::run(Command::new(&processor).arg(&processor_fmu::fmi::description().guid))?;
-    windows_c_test(&python, &fmu, &crossing)?;
+    windows_c_test(&python, &fmu, &crossing, &FMUS[0])?;
+    windows_c_test(&python, &processor_fmu, &processor, &FMUS[1])?;
     // `tsd simulate` is the reference the fmpy results must match bit for bit.
     util::cargo(&[
         "build",
