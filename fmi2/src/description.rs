@@ -140,6 +140,12 @@ impl Initial {
             Initial::Calculated => "calculated",
         }
     }
+
+    pub fn from_name(name: &str) -> Option<Initial> {
+        [Initial::Exact, Initial::Approx, Initial::Calculated]
+            .into_iter()
+            .find(|i| i.name() == name)
+    }
 }
 
 /// One `<ScalarVariable>` as written: everything the XML and the documentation say of it.

@@ -145,6 +145,15 @@ pub(crate) fn call_logger(
 }
 
 // ---------------------------------------------------------------- the importer's view
+//
+// One type per function of `fmi2FunctionTypes.h`. The exports of [`crate::export_fmi2!`] have
+// exactly these types (the macro checks it at compile time), so an importer in Rust, in
+// process or through `dlsym`, calls them through the same declaration. A returned `fmi2Status`
+// is a [`StatusCode`], a plain `c_int`: it comes from the other side, and a value outside the
+// enumeration must be an error ([`Status::from_c`]), not undefined behaviour.
+
+/// `fmi2Status` as it crosses the ABI: [`Status`]`::X as c_int`.
+pub type StatusCode = c_int;
 
 /// `fmi2GetTypesPlatformTYPE`.
 pub type GetTypesPlatformFn = unsafe extern "C" fn() -> *const c_char;
@@ -152,7 +161,7 @@ pub type GetTypesPlatformFn = unsafe extern "C" fn() -> *const c_char;
 pub type GetVersionFn = unsafe extern "C" fn() -> *const c_char;
 /// `fmi2SetDebugLoggingTYPE`: `(c, loggingOn, nCategories, categories)`.
 pub type SetDebugLoggingFn =
-    unsafe extern "C" fn(Component, Boolean, usize, *const FmiString) -> Status;
+    unsafe extern "C" fn(Component, Boolean, usize, *const FmiString) -> StatusCode;
 /// `fmi2InstantiateTYPE`: `(instanceName, fmuType, fmuGUID, fmuResourceLocation, functions,
 /// visible, loggingOn)`.
 pub type InstantiateFn = unsafe extern "C" fn(
@@ -169,53 +178,54 @@ pub type FreeInstanceFn = unsafe extern "C" fn(Component);
 /// `fmi2SetupExperimentTYPE`: `(c, toleranceDefined, tolerance, startTime, stopTimeDefined,
 /// stopTime)`.
 pub type SetupExperimentFn =
-    unsafe extern "C" fn(Component, Boolean, Real, Real, Boolean, Real) -> Status;
+    unsafe extern "C" fn(Component, Boolean, Real, Real, Boolean, Real) -> StatusCode;
 /// `fmi2EnterInitializationModeTYPE`.
-pub type EnterInitializationModeFn = unsafe extern "C" fn(Component) -> Status;
+pub type EnterInitializationModeFn = unsafe extern "C" fn(Component) -> StatusCode;
 /// `fmi2ExitInitializationModeTYPE`.
-pub type ExitInitializationModeFn = unsafe extern "C" fn(Component) -> Status;
+pub type ExitInitializationModeFn = unsafe extern "C" fn(Component) -> StatusCode;
 /// `fmi2TerminateTYPE`.
-pub type TerminateFn = unsafe extern "C" fn(Component) -> Status;
+pub type TerminateFn = unsafe extern "C" fn(Component) -> StatusCode;
 /// `fmi2ResetTYPE`.
-pub type ResetFn = unsafe extern "C" fn(Component) -> Status;
+pub type ResetFn = unsafe extern "C" fn(Component) -> StatusCode;
 /// `fmi2GetRealTYPE`: `(c, vr, nvr, value)`.
 pub type GetRealFn =
-    unsafe extern "C" fn(Component, *const ValueReference, usize, *mut Real) -> Status;
+    unsafe extern "C" fn(Component, *const ValueReference, usize, *mut Real) -> StatusCode;
 /// `fmi2GetIntegerTYPE`.
 pub type GetIntegerFn =
-    unsafe extern "C" fn(Component, *const ValueReference, usize, *mut Integer) -> Status;
+    unsafe extern "C" fn(Component, *const ValueReference, usize, *mut Integer) -> StatusCode;
 /// `fmi2GetBooleanTYPE`.
 pub type GetBooleanFn =
-    unsafe extern "C" fn(Component, *const ValueReference, usize, *mut Boolean) -> Status;
+    unsafe extern "C" fn(Component, *const ValueReference, usize, *mut Boolean) -> StatusCode;
 /// `fmi2GetStringTYPE`.
 pub type GetStringFn =
-    unsafe extern "C" fn(Component, *const ValueReference, usize, *mut FmiString) -> Status;
+    unsafe extern "C" fn(Component, *const ValueReference, usize, *mut FmiString) -> StatusCode;
 /// `fmi2SetRealTYPE`.
 pub type SetRealFn =
-    unsafe extern "C" fn(Component, *const ValueReference, usize, *const Real) -> Status;
+    unsafe extern "C" fn(Component, *const ValueReference, usize, *const Real) -> StatusCode;
 /// `fmi2SetIntegerTYPE`.
 pub type SetIntegerFn =
-    unsafe extern "C" fn(Component, *const ValueReference, usize, *const Integer) -> Status;
+    unsafe extern "C" fn(Component, *const ValueReference, usize, *const Integer) -> StatusCode;
 /// `fmi2SetBooleanTYPE`.
 pub type SetBooleanFn =
-    unsafe extern "C" fn(Component, *const ValueReference, usize, *const Boolean) -> Status;
+    unsafe extern "C" fn(Component, *const ValueReference, usize, *const Boolean) -> StatusCode;
 /// `fmi2SetStringTYPE`.
 pub type SetStringFn =
-    unsafe extern "C" fn(Component, *const ValueReference, usize, *const FmiString) -> Status;
+    unsafe extern "C" fn(Component, *const ValueReference, usize, *const FmiString) -> StatusCode;
 /// `fmi2GetFMUstateTYPE`.
-pub type GetFmuStateFn = unsafe extern "C" fn(Component, *mut FmuState) -> Status;
+pub type GetFmuStateFn = unsafe extern "C" fn(Component, *mut FmuState) -> StatusCode;
 /// `fmi2SetFMUstateTYPE`.
-pub type SetFmuStateFn = unsafe extern "C" fn(Component, FmuState) -> Status;
+pub type SetFmuStateFn = unsafe extern "C" fn(Component, FmuState) -> StatusCode;
 /// `fmi2FreeFMUstateTYPE`.
-pub type FreeFmuStateFn = unsafe extern "C" fn(Component, *mut FmuState) -> Status;
+pub type FreeFmuStateFn = unsafe extern "C" fn(Component, *mut FmuState) -> StatusCode;
 /// `fmi2SerializedFMUstateSizeTYPE`.
-pub type SerializedFmuStateSizeFn = unsafe extern "C" fn(Component, FmuState, *mut usize) -> Status;
+pub type SerializedFmuStateSizeFn =
+    unsafe extern "C" fn(Component, FmuState, *mut usize) -> StatusCode;
 /// `fmi2SerializeFMUstateTYPE`.
 pub type SerializeFmuStateFn =
-    unsafe extern "C" fn(Component, FmuState, *mut Byte, usize) -> Status;
+    unsafe extern "C" fn(Component, FmuState, *mut Byte, usize) -> StatusCode;
 /// `fmi2DeSerializeFMUstateTYPE`.
 pub type DeSerializeFmuStateFn =
-    unsafe extern "C" fn(Component, *const Byte, usize, *mut FmuState) -> Status;
+    unsafe extern "C" fn(Component, *const Byte, usize, *mut FmuState) -> StatusCode;
 /// `fmi2GetDirectionalDerivativeTYPE`: `(c, vUnknown_ref, nUnknown, vKnown_ref, nKnown,
 /// dvKnown, dvUnknown)`.
 pub type GetDirectionalDerivativeFn = unsafe extern "C" fn(
@@ -226,7 +236,7 @@ pub type GetDirectionalDerivativeFn = unsafe extern "C" fn(
     usize,
     *const Real,
     *mut Real,
-) -> Status;
+) -> StatusCode;
 /// `fmi2SetRealInputDerivativesTYPE`: `(c, vr, nvr, order, value)`.
 pub type SetRealInputDerivativesFn = unsafe extern "C" fn(
     Component,
@@ -234,7 +244,7 @@ pub type SetRealInputDerivativesFn = unsafe extern "C" fn(
     usize,
     *const Integer,
     *const Real,
-) -> Status;
+) -> StatusCode;
 /// `fmi2GetRealOutputDerivativesTYPE`: `(c, vr, nvr, order, value)`.
 pub type GetRealOutputDerivativesFn = unsafe extern "C" fn(
     Component,
@@ -242,22 +252,22 @@ pub type GetRealOutputDerivativesFn = unsafe extern "C" fn(
     usize,
     *const Integer,
     *mut Real,
-) -> Status;
+) -> StatusCode;
 /// `fmi2DoStepTYPE`: `(c, currentCommunicationPoint, communicationStepSize,
 /// noSetFMUStatePriorToCurrentPoint)`.
-pub type DoStepFn = unsafe extern "C" fn(Component, Real, Real, Boolean) -> Status;
+pub type DoStepFn = unsafe extern "C" fn(Component, Real, Real, Boolean) -> StatusCode;
 /// `fmi2CancelStepTYPE`.
-pub type CancelStepFn = unsafe extern "C" fn(Component) -> Status;
+pub type CancelStepFn = unsafe extern "C" fn(Component) -> StatusCode;
 /// `fmi2GetStatusTYPE`: `(c, fmi2StatusKind, value)`; `value` is an `fmi2Status`.
-pub type GetStatusFn = unsafe extern "C" fn(Component, c_int, *mut c_int) -> Status;
+pub type GetStatusFn = unsafe extern "C" fn(Component, c_int, *mut c_int) -> StatusCode;
 /// `fmi2GetRealStatusTYPE`.
-pub type GetRealStatusFn = unsafe extern "C" fn(Component, c_int, *mut Real) -> Status;
+pub type GetRealStatusFn = unsafe extern "C" fn(Component, c_int, *mut Real) -> StatusCode;
 /// `fmi2GetIntegerStatusTYPE`.
-pub type GetIntegerStatusFn = unsafe extern "C" fn(Component, c_int, *mut Integer) -> Status;
+pub type GetIntegerStatusFn = unsafe extern "C" fn(Component, c_int, *mut Integer) -> StatusCode;
 /// `fmi2GetBooleanStatusTYPE`.
-pub type GetBooleanStatusFn = unsafe extern "C" fn(Component, c_int, *mut Boolean) -> Status;
+pub type GetBooleanStatusFn = unsafe extern "C" fn(Component, c_int, *mut Boolean) -> StatusCode;
 /// `fmi2GetStringStatusTYPE`.
-pub type GetStringStatusFn = unsafe extern "C" fn(Component, c_int, *mut FmiString) -> Status;
+pub type GetStringStatusFn = unsafe extern "C" fn(Component, c_int, *mut FmiString) -> StatusCode;
 
 /// The names of the 34 functions of FMI 2.0 common + Co-Simulation, as exported by
 /// [`crate::export_fmi2!`] and looked up by an importer.

@@ -184,6 +184,11 @@ mod importer {
 
     pub type Log = Mutex<Vec<(c_int, String, String)>>;
 
+    /// A returned status code as [`Status`] (anything else fails the test).
+    fn status(code: StatusCode) -> Status {
+        Status::from_c(code).unwrap_or_else(|| panic!("{code} is not an fmi2Status"))
+    }
+
     type Record = unsafe extern "C" fn(
         *mut c_void,
         *const c_char,
@@ -239,29 +244,29 @@ mod importer {
 
     pub fn set_integer(c: Component, vr: u32, v: i32) -> Status {
         // SAFETY: valid pointers for one element.
-        unsafe { super::abi::fmi2SetInteger(c, &vr, 1, &v) }
+        unsafe { status(super::abi::fmi2SetInteger(c, &vr, 1, &v)) }
     }
     pub fn set_boolean(c: Component, vr: u32, v: bool) -> Status {
         let v = if v { FMI2_TRUE } else { FMI2_FALSE };
         // SAFETY: valid pointers for one element.
-        unsafe { super::abi::fmi2SetBoolean(c, &vr, 1, &v) }
+        unsafe { status(super::abi::fmi2SetBoolean(c, &vr, 1, &v)) }
     }
     pub fn get_boolean(c: Component, vr: u32) -> (Status, Boolean) {
         let mut v = -1;
         // SAFETY: valid pointers for one element.
-        let s = unsafe { super::abi::fmi2GetBoolean(c, &vr, 1, &mut v) };
+        let s = unsafe { status(super::abi::fmi2GetBoolean(c, &vr, 1, &mut v)) };
         (s, v)
     }
     pub fn set_string(c: Component, vr: u32, v: &CStr) -> Status {
         let p = v.as_ptr();
         // SAFETY: valid pointers for one element.
-        unsafe { super::abi::fmi2SetString(c, &vr, 1, &p) }
+        unsafe { status(super::abi::fmi2SetString(c, &vr, 1, &p)) }
     }
     pub fn get_string(c: Component, vr: u32) -> (Status, String) {
         let mut p: FmiString = std::ptr::null();
         // SAFETY: valid pointers; the string is valid until the next call.
         unsafe {
-            let s = super::abi::fmi2GetString(c, &vr, 1, &mut p);
+            let s = status(super::abi::fmi2GetString(c, &vr, 1, &mut p));
             let text = if p.is_null() {
                 String::new()
             } else {
@@ -273,34 +278,48 @@ mod importer {
     pub fn get_real(c: Component, vr: u32) -> (Status, f64) {
         let mut v = f64::NAN;
         // SAFETY: valid pointers for one element.
-        let s = unsafe { super::abi::fmi2GetReal(c, &vr, 1, &mut v) };
+        let s = unsafe { status(super::abi::fmi2GetReal(c, &vr, 1, &mut v)) };
         (s, v)
     }
     pub fn initialize(c: Component) {
         // SAFETY: c is live.
         unsafe {
             assert_eq!(
-                super::abi::fmi2SetupExperiment(c, FMI2_FALSE, 0.0, 0.0, FMI2_FALSE, 0.0),
+                status(super::abi::fmi2SetupExperiment(
+                    c, FMI2_FALSE, 0.0, 0.0, FMI2_FALSE, 0.0
+                )),
                 Status::Ok
             );
-            assert_eq!(super::abi::fmi2EnterInitializationMode(c), Status::Ok);
-            assert_eq!(super::abi::fmi2ExitInitializationMode(c), Status::Ok);
+            assert_eq!(
+                status(super::abi::fmi2EnterInitializationMode(c)),
+                Status::Ok
+            );
+            assert_eq!(
+                status(super::abi::fmi2ExitInitializationMode(c)),
+                Status::Ok
+            );
         }
     }
     pub fn do_step(c: Component, t: f64, h: f64) -> Status {
         // SAFETY: c is live.
-        unsafe { super::abi::fmi2DoStep(c, t, h, FMI2_TRUE) }
+        unsafe { status(super::abi::fmi2DoStep(c, t, h, FMI2_TRUE)) }
     }
     pub fn terminated(c: Component) -> (Status, Boolean) {
         let mut v = -1;
         // SAFETY: c is live, v writable.
-        let s = unsafe { super::abi::fmi2GetBooleanStatus(c, FMI2_TERMINATED, &mut v) };
+        let s = unsafe { status(super::abi::fmi2GetBooleanStatus(c, FMI2_TERMINATED, &mut v)) };
         (s, v)
     }
     pub fn last_time(c: Component) -> (Status, f64) {
         let mut v = f64::NAN;
         // SAFETY: c is live, v writable.
-        let s = unsafe { super::abi::fmi2GetRealStatus(c, FMI2_LAST_SUCCESSFUL_TIME, &mut v) };
+        let s = unsafe {
+            status(super::abi::fmi2GetRealStatus(
+                c,
+                FMI2_LAST_SUCCESSFUL_TIME,
+                &mut v,
+            ))
+        };
         (s, v)
     }
     pub fn serialize(c: Component) -> Vec<Byte> {
@@ -308,17 +327,22 @@ mod importer {
         let mut n = 0;
         // SAFETY: c is live, out-pointers valid.
         unsafe {
-            assert_eq!(super::abi::fmi2GetFMUstate(c, &mut st), Status::Ok);
+            assert_eq!(status(super::abi::fmi2GetFMUstate(c, &mut st)), Status::Ok);
             assert_eq!(
-                super::abi::fmi2SerializedFMUstateSize(c, st, &mut n),
+                status(super::abi::fmi2SerializedFMUstateSize(c, st, &mut n)),
                 Status::Ok
             );
             let mut bytes = vec![0; n];
             assert_eq!(
-                super::abi::fmi2SerializeFMUstate(c, st, bytes.as_mut_ptr(), n),
+                status(super::abi::fmi2SerializeFMUstate(
+                    c,
+                    st,
+                    bytes.as_mut_ptr(),
+                    n
+                )),
                 Status::Ok
             );
-            assert_eq!(super::abi::fmi2FreeFMUstate(c, &mut st), Status::Ok);
+            assert_eq!(status(super::abi::fmi2FreeFMUstate(c, &mut st)), Status::Ok);
             bytes
         }
     }
@@ -326,23 +350,35 @@ mod importer {
         let mut st: FmuState = std::ptr::null_mut();
         // SAFETY: c is live, bytes valid.
         unsafe {
-            let s = super::abi::fmi2DeSerializeFMUstate(c, bytes.as_ptr(), bytes.len(), &mut st);
+            let s = status(super::abi::fmi2DeSerializeFMUstate(
+                c,
+                bytes.as_ptr(),
+                bytes.len(),
+                &mut st,
+            ));
             if s != Status::Ok {
                 return s;
             }
-            let s = super::abi::fmi2SetFMUstate(c, st);
-            assert_eq!(super::abi::fmi2FreeFMUstate(c, &mut st), Status::Ok);
+            let s = status(super::abi::fmi2SetFMUstate(c, st));
+            assert_eq!(status(super::abi::fmi2FreeFMUstate(c, &mut st)), Status::Ok);
             s
         }
     }
     pub fn reset(c: Component) -> Status {
         // SAFETY: c is live.
-        unsafe { super::abi::fmi2Reset(c) }
+        unsafe { status(super::abi::fmi2Reset(c)) }
     }
     pub fn set_debug_logging(c: Component, on: bool, categories: &[&CStr]) -> Status {
         let ptrs: Vec<FmiString> = categories.iter().map(|c| c.as_ptr()).collect();
         // SAFETY: c is live, the pointers valid.
-        unsafe { super::abi::fmi2SetDebugLogging(c, on as Boolean, ptrs.len(), ptrs.as_ptr()) }
+        unsafe {
+            status(super::abi::fmi2SetDebugLogging(
+                c,
+                on as Boolean,
+                ptrs.len(),
+                ptrs.as_ptr(),
+            ))
+        }
     }
     pub fn free(c: Component) {
         // SAFETY: c is live and not used afterwards.

@@ -3,30 +3,20 @@
 //! `fmi_dostep` benchmark (`#[path]`-included); on its own it has no tests.
 #![allow(dead_code, clippy::not_unsafe_ptr_arg_deref)]
 
+use fmi2::ffi::{self, CallbackFunctions, CallbackLogger, Component, ValueReference as Vr};
 use libloading::Library;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::path::PathBuf;
 use std::sync::Mutex;
 
-pub type Status = c_int;
-pub const OK: Status = 0;
-pub const WARNING: Status = 1;
-pub const DISCARD: Status = 2;
-pub const ERROR: Status = 3;
-pub const FATAL: Status = 4;
-pub const CO_SIMULATION: c_int = 1;
-
-type Component = *mut c_void;
-type Vr = u32;
-
-#[repr(C)]
-pub struct CallbackFunctions {
-    logger: *const c_void,
-    allocate_memory: *const c_void,
-    free_memory: *const c_void,
-    step_finished: *const c_void,
-    component_environment: *mut c_void,
-}
+/// An `fmi2Status` as the functions return it.
+pub type Status = ffi::StatusCode;
+pub const OK: Status = ffi::Status::Ok as Status;
+pub const WARNING: Status = ffi::Status::Warning as Status;
+pub const DISCARD: Status = ffi::Status::Discard as Status;
+pub const ERROR: Status = ffi::Status::Error as Status;
+pub const FATAL: Status = ffi::Status::Fatal as Status;
+pub const CO_SIMULATION: c_int = ffi::FMI2_CO_SIMULATION;
 
 /// One logged message: status, category, text.
 #[derive(Clone, Debug)]
@@ -59,19 +49,33 @@ unsafe extern "C" fn logger(
     }
 }
 
+/// [`logger`] as the variadic `fmi2CallbackLogger` (see its comment).
+fn callback_logger() -> CallbackLogger {
+    type Fixed = unsafe extern "C" fn(
+        *mut c_void,
+        *const c_char,
+        c_int,
+        *const c_char,
+        *const c_char,
+        *const c_char,
+    );
+    // SAFETY: the FMU calls it with exactly the six arguments `logger` takes.
+    unsafe { std::mem::transmute::<Fixed, CallbackLogger>(logger) }
+}
+
 macro_rules! api {
-    ($($field:ident : $sym:literal : fn($($arg:ty),*) $(-> $ret:ty)?;)*) => {
-        /// The loaded library and its functions.
+    ($($field:ident : $sym:literal : $ty:ident;)*) => {
+        /// The loaded library and its functions (the types of `fmi2::ffi`).
         pub struct Api {
             _lib: Library,
-            $(pub $field: unsafe extern "C" fn($($arg),*) $(-> $ret)?,)*
+            $(pub $field: ffi::$ty,)*
         }
         impl Api {
             fn load(lib: Library) -> Api {
                 // SAFETY: the symbols have these C signatures (fmi2FunctionTypes.h).
                 unsafe {
                     Api {
-                        $($field: *lib.get($sym).unwrap_or_else(|e| panic!("{}: {e}", stringify!($sym))),)*
+                        $($field: *lib.get::<ffi::$ty>($sym).unwrap_or_else(|e| panic!("{}: {e}", stringify!($sym))),)*
                         _lib: lib,
                     }
                 }
@@ -81,40 +85,40 @@ macro_rules! api {
 }
 
 api! {
-    get_types_platform: b"fmi2GetTypesPlatform": fn() -> *const c_char;
-    get_version: b"fmi2GetVersion": fn() -> *const c_char;
-    set_debug_logging: b"fmi2SetDebugLogging": fn(Component, c_int, usize, *const *const c_char) -> Status;
-    instantiate: b"fmi2Instantiate": fn(*const c_char, c_int, *const c_char, *const c_char, *const CallbackFunctions, c_int, c_int) -> Component;
-    free_instance: b"fmi2FreeInstance": fn(Component);
-    setup_experiment: b"fmi2SetupExperiment": fn(Component, c_int, f64, f64, c_int, f64) -> Status;
-    enter_initialization_mode: b"fmi2EnterInitializationMode": fn(Component) -> Status;
-    exit_initialization_mode: b"fmi2ExitInitializationMode": fn(Component) -> Status;
-    terminate: b"fmi2Terminate": fn(Component) -> Status;
-    reset: b"fmi2Reset": fn(Component) -> Status;
-    get_real: b"fmi2GetReal": fn(Component, *const Vr, usize, *mut f64) -> Status;
-    get_integer: b"fmi2GetInteger": fn(Component, *const Vr, usize, *mut c_int) -> Status;
-    get_boolean: b"fmi2GetBoolean": fn(Component, *const Vr, usize, *mut c_int) -> Status;
-    get_string: b"fmi2GetString": fn(Component, *const Vr, usize, *mut *const c_char) -> Status;
-    set_real: b"fmi2SetReal": fn(Component, *const Vr, usize, *const f64) -> Status;
-    set_integer: b"fmi2SetInteger": fn(Component, *const Vr, usize, *const c_int) -> Status;
-    set_boolean: b"fmi2SetBoolean": fn(Component, *const Vr, usize, *const c_int) -> Status;
-    set_string: b"fmi2SetString": fn(Component, *const Vr, usize, *const *const c_char) -> Status;
-    get_fmu_state: b"fmi2GetFMUstate": fn(Component, *mut *mut c_void) -> Status;
-    set_fmu_state: b"fmi2SetFMUstate": fn(Component, *mut c_void) -> Status;
-    free_fmu_state: b"fmi2FreeFMUstate": fn(Component, *mut *mut c_void) -> Status;
-    serialized_fmu_state_size: b"fmi2SerializedFMUstateSize": fn(Component, *mut c_void, *mut usize) -> Status;
-    serialize_fmu_state: b"fmi2SerializeFMUstate": fn(Component, *mut c_void, *mut c_char, usize) -> Status;
-    deserialize_fmu_state: b"fmi2DeSerializeFMUstate": fn(Component, *const c_char, usize, *mut *mut c_void) -> Status;
-    get_directional_derivative: b"fmi2GetDirectionalDerivative": fn(Component, *const Vr, usize, *const Vr, usize, *const f64, *mut f64) -> Status;
-    set_real_input_derivatives: b"fmi2SetRealInputDerivatives": fn(Component, *const Vr, usize, *const c_int, *const f64) -> Status;
-    get_real_output_derivatives: b"fmi2GetRealOutputDerivatives": fn(Component, *const Vr, usize, *const c_int, *mut f64) -> Status;
-    do_step: b"fmi2DoStep": fn(Component, f64, f64, c_int) -> Status;
-    cancel_step: b"fmi2CancelStep": fn(Component) -> Status;
-    get_status: b"fmi2GetStatus": fn(Component, c_int, *mut c_int) -> Status;
-    get_real_status: b"fmi2GetRealStatus": fn(Component, c_int, *mut f64) -> Status;
-    get_integer_status: b"fmi2GetIntegerStatus": fn(Component, c_int, *mut c_int) -> Status;
-    get_boolean_status: b"fmi2GetBooleanStatus": fn(Component, c_int, *mut c_int) -> Status;
-    get_string_status: b"fmi2GetStringStatus": fn(Component, c_int, *mut *const c_char) -> Status;
+    get_types_platform: b"fmi2GetTypesPlatform": GetTypesPlatformFn;
+    get_version: b"fmi2GetVersion": GetVersionFn;
+    set_debug_logging: b"fmi2SetDebugLogging": SetDebugLoggingFn;
+    instantiate: b"fmi2Instantiate": InstantiateFn;
+    free_instance: b"fmi2FreeInstance": FreeInstanceFn;
+    setup_experiment: b"fmi2SetupExperiment": SetupExperimentFn;
+    enter_initialization_mode: b"fmi2EnterInitializationMode": EnterInitializationModeFn;
+    exit_initialization_mode: b"fmi2ExitInitializationMode": ExitInitializationModeFn;
+    terminate: b"fmi2Terminate": TerminateFn;
+    reset: b"fmi2Reset": ResetFn;
+    get_real: b"fmi2GetReal": GetRealFn;
+    get_integer: b"fmi2GetInteger": GetIntegerFn;
+    get_boolean: b"fmi2GetBoolean": GetBooleanFn;
+    get_string: b"fmi2GetString": GetStringFn;
+    set_real: b"fmi2SetReal": SetRealFn;
+    set_integer: b"fmi2SetInteger": SetIntegerFn;
+    set_boolean: b"fmi2SetBoolean": SetBooleanFn;
+    set_string: b"fmi2SetString": SetStringFn;
+    get_fmu_state: b"fmi2GetFMUstate": GetFmuStateFn;
+    set_fmu_state: b"fmi2SetFMUstate": SetFmuStateFn;
+    free_fmu_state: b"fmi2FreeFMUstate": FreeFmuStateFn;
+    serialized_fmu_state_size: b"fmi2SerializedFMUstateSize": SerializedFmuStateSizeFn;
+    serialize_fmu_state: b"fmi2SerializeFMUstate": SerializeFmuStateFn;
+    deserialize_fmu_state: b"fmi2DeSerializeFMUstate": DeSerializeFmuStateFn;
+    get_directional_derivative: b"fmi2GetDirectionalDerivative": GetDirectionalDerivativeFn;
+    set_real_input_derivatives: b"fmi2SetRealInputDerivatives": SetRealInputDerivativesFn;
+    get_real_output_derivatives: b"fmi2GetRealOutputDerivatives": GetRealOutputDerivativesFn;
+    do_step: b"fmi2DoStep": DoStepFn;
+    cancel_step: b"fmi2CancelStep": CancelStepFn;
+    get_status: b"fmi2GetStatus": GetStatusFn;
+    get_real_status: b"fmi2GetRealStatus": GetRealStatusFn;
+    get_integer_status: b"fmi2GetIntegerStatus": GetIntegerStatusFn;
+    get_boolean_status: b"fmi2GetBooleanStatus": GetBooleanStatusFn;
+    get_string_status: b"fmi2GetStringStatus": GetStringStatusFn;
 }
 
 /// Path of the cdylib cargo built for this test or bench binary. `cargo test` refreshes
@@ -163,10 +167,10 @@ impl<'a> Instance<'a> {
     ) -> Result<Instance<'a>, Vec<Message>> {
         let log = Box::new(Mutex::new(Vec::new()));
         let callbacks = Box::new(CallbackFunctions {
-            logger: logger as *const c_void,
-            allocate_memory: std::ptr::null(),
-            free_memory: std::ptr::null(),
-            step_finished: std::ptr::null(),
+            logger: Some(callback_logger()),
+            allocate_memory: None,
+            free_memory: None,
+            step_finished: None,
             component_environment: &*log as *const Mutex<Vec<Message>> as *mut c_void,
         });
         let name = CString::new("test").unwrap();

@@ -5,7 +5,7 @@
 //! to the crossing's end time, so everything downstream (CSV, firmware, study) is the same
 //! code whichever engine ran.
 
-use crate::fmi2::{FmiError, Fmu, Instance, VarType};
+use crate::fmi2::{BaseType, Fmu, ImportError, Instance};
 use fmu::fmi::variables::{Access, ParameterValues, VARIABLES};
 use fmu::model::{ModelError, Outputs, Params, Simulation};
 use std::path::{Path, PathBuf};
@@ -30,8 +30,8 @@ impl HarnessError {
     }
 }
 
-impl From<FmiError> for HarnessError {
-    fn from(e: FmiError) -> Self {
+impl From<ImportError> for HarnessError {
+    fn from(e: ImportError) -> Self {
         HarnessError::Runtime(e.to_string())
     }
 }
@@ -441,33 +441,33 @@ pub struct FmuRunner<'a> {
 impl<'a> FmuRunner<'a> {
     pub fn new(fmu: &'a Fmu, name: &str) -> Result<Self, HarnessError> {
         let md = fmu.model_description();
-        let vr = |name: &str, ty: VarType| -> Result<u32, HarnessError> {
+        let vr = |name: &str, ty: BaseType| -> Result<u32, HarnessError> {
             md.require(name, ty)
                 .map(|v| v.value_reference)
                 .map_err(|e| HarnessError::Runtime(e.to_string()))
         };
         let mut all_real = Vec::new();
         for n in SCALAR_REAL_OUTPUTS {
-            all_real.push(vr(n, VarType::Real)?);
+            all_real.push(vr(n, BaseType::Real)?);
         }
         for prefix in ["h", "road", "bridge"] {
             for i in 1..=5 {
-                all_real.push(vr(&format!("{prefix}{i}"), VarType::Real)?);
+                all_real.push(vr(&format!("{prefix}{i}"), BaseType::Real)?);
             }
         }
         let mut ints = Vec::new();
         for i in 1..=5 {
-            ints.push(vr(&format!("h{i}_counts"), VarType::Integer)?);
+            ints.push(vr(&format!("h{i}_counts"), BaseType::Integer)?);
         }
-        ints.push(vr("pitch_counts", VarType::Integer)?);
-        ints.push(vr("odometer_counts", VarType::Integer)?);
+        ints.push(vr("pitch_counts", BaseType::Integer)?);
+        ints.push(vr("odometer_counts", BaseType::Integer)?);
         let (mut real_params, mut int_params, mut string_params) = (vec![], vec![], vec![]);
         for (i, var) in VARIABLES.iter().enumerate() {
             match var.access {
-                Access::RealParam { .. } => real_params.push((vr(var.name, VarType::Real)?, i)),
-                Access::IntParam { .. } => int_params.push((vr(var.name, VarType::Integer)?, i)),
+                Access::RealParam { .. } => real_params.push((vr(var.name, BaseType::Real)?, i)),
+                Access::IntParam { .. } => int_params.push((vr(var.name, BaseType::Integer)?, i)),
                 Access::StringParam { .. } => {
-                    string_params.push((vr(var.name, VarType::String)?, i))
+                    string_params.push((vr(var.name, BaseType::String)?, i))
                 }
                 _ => {}
             }
@@ -480,7 +480,7 @@ impl<'a> FmuRunner<'a> {
                 all_real,
                 ints,
                 vehicle_speed: md
-                    .require("vehicle_speed", VarType::Real)
+                    .require("vehicle_speed", BaseType::Real)
                     .ok()
                     .map(|v| v.value_reference),
             },
@@ -552,6 +552,14 @@ impl<'a> FmuRunner<'a> {
         Ok(o)
     }
 
+    /// The FMU's warnings of the crossing just run, on stderr (fmi2Warning is success, but the
+    /// user should see what the FMU said).
+    fn report_warnings(&mut self) {
+        for w in self.instance.take_warnings() {
+            eprintln!("warning: {w}");
+        }
+    }
+
     /// One crossing: (reset), parameters, initialization, then `step_count` steps of `dt`.
     pub fn run(
         &mut self,
@@ -581,6 +589,7 @@ impl<'a> FmuRunner<'a> {
             on_sample(&self.read(channels, k as f64 * dt, n)?);
         }
         self.instance.terminate()?;
+        self.report_warnings();
         Ok(())
     }
 
@@ -624,6 +633,7 @@ impl<'a> FmuRunner<'a> {
             on_sample(&o);
         }
         self.instance.terminate()?;
+        self.report_warnings();
         Ok(())
     }
 }

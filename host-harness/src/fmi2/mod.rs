@@ -1,118 +1,76 @@
 //! A small FMI 2.0 Co-Simulation importer: unzip the `.fmu` to a temporary directory, load
 //! `binaries/linux64/<modelIdentifier>.so` with libloading, and drive instances through the
-//! standard's C functions (fmi2Functions.h types: `fmi2Component = void*`, `fmi2ValueReference =
-//! unsigned int`, `fmi2Real = double`, `fmi2Integer = int`, `fmi2Boolean = int`, `fmi2Status` an
-//! `int` enum).
+//! standard's C functions, declared once in the FMI layer (`fmi2::ffi`: the types and one
+//! function-pointer type per function, the same the FMUs export).
 //!
 //! Logging: the FMU's logger callback is variadic; stable Rust cannot define one, so a 20-line C
 //! shim (`csrc/fmi2_logger.c`, compiled by build.rs with the `cc` crate) formats the message with
 //! `vsnprintf` and passes the finished line to `log_sink`. Messages are kept per instance (the
 //! last ones are attached to errors) and echoed to stderr when `echo_log` is set.
 //!
+//! Statuses: fmi2OK is success; fmi2Warning is success too, but the call and the FMU's last
+//! message are kept on the instance ([`Instance::warnings`]) for the caller to report; any other
+//! status is an [`ImportError::Call`].
+//!
 //! This is the only module of the harness with `unsafe` code.
 #![allow(unsafe_code)]
 
 pub mod model_description;
 
-pub use model_description::{ModelDescription, ModelDescriptionError, VarType, Variable};
+pub use model_description::{BaseType, ModelDescription, ModelDescriptionError, ScalarVariable};
 
+use fmi2::ffi::{
+    self, CallbackFunctions, Component, Status, StatusCode, FMI2_CO_SIMULATION, FMI2_FALSE,
+    FMI2_TRUE,
+};
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::fmt;
 use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-/// fmi2Status values.
-pub const FMI2_OK: c_int = 0;
-pub const FMI2_WARNING: c_int = 1;
-const FMI2_TRUE: c_int = 1;
-const FMI2_FALSE: c_int = 0;
-const FMI2_COSIMULATION: c_int = 1;
-
-fn status_name(status: c_int) -> &'static str {
-    match status {
-        0 => "fmi2OK",
-        1 => "fmi2Warning",
-        2 => "fmi2Discard",
-        3 => "fmi2Error",
-        4 => "fmi2Fatal",
-        5 => "fmi2Pending",
-        _ => "an unknown fmi2Status",
-    }
+/// The standard's name of a returned status code.
+fn status_name(status: StatusCode) -> &'static str {
+    Status::from_c(status).map_or("an unknown fmi2Status", Status::name)
 }
 
-/// An error from loading an FMU or from one of its functions.
-#[derive(Debug)]
-pub enum FmiError {
+/// The last log line of a call, after ": " (nothing if the FMU logged none).
+fn last_line(log: &[String]) -> String {
+    log.last().map(|l| format!(": {l}")).unwrap_or_default()
+}
+
+/// An error of the importer: loading an FMU, or one of its functions failing.
+#[derive(Debug, thiserror::Error)]
+pub enum ImportError {
     /// The .fmu archive or its files could not be read.
+    #[error("{0}")]
     Archive(String),
-    ModelDescription(ModelDescriptionError),
-    /// The shared library or one of the 34 fmi2 symbols could not be loaded.
+    #[error(transparent)]
+    ModelDescription(#[from] ModelDescriptionError),
+    /// The shared library or one of the fmi2 symbols could not be loaded.
+    #[error("{0}")]
     Load(String),
     /// A function returned a status other than fmi2OK / fmi2Warning.
+    #[error("{function} returned {}{}", status_name(*status), last_line(log))]
     Call {
         function: &'static str,
-        status: c_int,
+        status: StatusCode,
         /// The instance's last log messages (the FMU's explanation).
         log: Vec<String>,
     },
     /// A value handed to the importer cannot be passed to C (e.g. a string with a NUL byte).
+    #[error("{0}")]
     Argument(String),
-}
-
-impl fmt::Display for FmiError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            FmiError::Archive(m) | FmiError::Load(m) | FmiError::Argument(m) => f.write_str(m),
-            FmiError::ModelDescription(e) => write!(f, "{e}"),
-            FmiError::Call {
-                function,
-                status,
-                log,
-            } => {
-                write!(f, "{function} returned {}", status_name(*status))?;
-                if let Some(last) = log.last() {
-                    write!(f, ": {last}")?;
-                }
-                Ok(())
-            }
-        }
-    }
-}
-
-impl std::error::Error for FmiError {}
-
-impl From<ModelDescriptionError> for FmiError {
-    fn from(e: ModelDescriptionError) -> Self {
-        FmiError::ModelDescription(e)
-    }
-}
-
-// ---------------------------------------------------------------------------------------------
-// C types of fmi2FunctionTypes.h
-
-type Fmi2Component = *mut c_void;
-type LoggerFn =
-    unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...);
-
-/// `fmi2CallbackFunctions`.
-#[repr(C)]
-struct CallbackFunctions {
-    logger: LoggerFn,
-    allocate_memory: unsafe extern "C" fn(usize, usize) -> *mut c_void,
-    free_memory: unsafe extern "C" fn(*mut c_void),
-    step_finished: Option<unsafe extern "C" fn(*mut c_void, c_int)>,
-    component_environment: *mut c_void,
 }
 
 extern "C" {
     /// The C shim of csrc/fmi2_logger.c.
     fn tsd_harness_fmi2_logger(
-        env: *mut c_void,
-        instance: *const c_char,
+        env: ffi::ComponentEnvironment,
+        instance: ffi::FmiString,
         status: c_int,
-        category: *const c_char,
-        format: *const c_char,
+        category: ffi::FmiString,
+        format: ffi::FmiString,
         ...
     );
     fn calloc(n: usize, size: usize) -> *mut c_void;
@@ -182,17 +140,17 @@ extern "C" fn log_sink(
 }
 
 macro_rules! fmi_api {
-    ($( $field:ident : $sym:literal => fn($($arg:ty),*) -> $ret:ty; )*) => {
+    ($( $field:ident : $sym:literal => $ty:ident; )*) => {
         /// The fmi2 functions of the loaded binary.
-        struct Api { $( $field: unsafe extern "C" fn($($arg),*) -> $ret, )* }
+        struct Api { $( $field: ffi::$ty, )* }
         impl Api {
             /// Resolves every function, failing with the first missing symbol's name.
-            fn load(lib: &libloading::Library) -> Result<Api, FmiError> {
+            fn load(lib: &libloading::Library) -> Result<Api, ImportError> {
                 Ok(Api { $( $field: {
                     // SAFETY: the symbol type is the one fmi2FunctionTypes.h declares.
-                    let sym: libloading::Symbol<unsafe extern "C" fn($($arg),*) -> $ret> =
+                    let sym: libloading::Symbol<ffi::$ty> =
                         unsafe { lib.get(concat!($sym, "\0").as_bytes()) }
-                        .map_err(|e| FmiError::Load(format!("missing symbol {}: {e}", $sym)))?;
+                        .map_err(|e| ImportError::Load(format!("missing symbol {}: {e}", $sym)))?;
                     *sym
                 }, )* })
             }
@@ -201,27 +159,23 @@ macro_rules! fmi_api {
 }
 
 fmi_api! {
-    get_version: "fmi2GetVersion" => fn() -> *const c_char;
-    instantiate: "fmi2Instantiate" => fn(*const c_char, c_int, *const c_char, *const c_char,
-        *const CallbackFunctions, c_int, c_int) -> Fmi2Component;
-    free_instance: "fmi2FreeInstance" => fn(Fmi2Component) -> ();
-    setup_experiment: "fmi2SetupExperiment" => fn(Fmi2Component, c_int, f64, f64, c_int, f64)
-        -> c_int;
-    enter_initialization_mode: "fmi2EnterInitializationMode" => fn(Fmi2Component) -> c_int;
-    exit_initialization_mode: "fmi2ExitInitializationMode" => fn(Fmi2Component) -> c_int;
-    terminate: "fmi2Terminate" => fn(Fmi2Component) -> c_int;
-    reset: "fmi2Reset" => fn(Fmi2Component) -> c_int;
-    get_real: "fmi2GetReal" => fn(Fmi2Component, *const u32, usize, *mut f64) -> c_int;
-    get_integer: "fmi2GetInteger" => fn(Fmi2Component, *const u32, usize, *mut c_int) -> c_int;
-    get_boolean: "fmi2GetBoolean" => fn(Fmi2Component, *const u32, usize, *mut c_int) -> c_int;
-    get_string: "fmi2GetString" => fn(Fmi2Component, *const u32, usize, *mut *const c_char)
-        -> c_int;
-    set_real: "fmi2SetReal" => fn(Fmi2Component, *const u32, usize, *const f64) -> c_int;
-    set_integer: "fmi2SetInteger" => fn(Fmi2Component, *const u32, usize, *const c_int) -> c_int;
-    set_boolean: "fmi2SetBoolean" => fn(Fmi2Component, *const u32, usize, *const c_int) -> c_int;
-    set_string: "fmi2SetString" => fn(Fmi2Component, *const u32, usize, *const *const c_char)
-        -> c_int;
-    do_step: "fmi2DoStep" => fn(Fmi2Component, f64, f64, c_int) -> c_int;
+    get_version: "fmi2GetVersion" => GetVersionFn;
+    instantiate: "fmi2Instantiate" => InstantiateFn;
+    free_instance: "fmi2FreeInstance" => FreeInstanceFn;
+    setup_experiment: "fmi2SetupExperiment" => SetupExperimentFn;
+    enter_initialization_mode: "fmi2EnterInitializationMode" => EnterInitializationModeFn;
+    exit_initialization_mode: "fmi2ExitInitializationMode" => ExitInitializationModeFn;
+    terminate: "fmi2Terminate" => TerminateFn;
+    reset: "fmi2Reset" => ResetFn;
+    get_real: "fmi2GetReal" => GetRealFn;
+    get_integer: "fmi2GetInteger" => GetIntegerFn;
+    get_boolean: "fmi2GetBoolean" => GetBooleanFn;
+    get_string: "fmi2GetString" => GetStringFn;
+    set_real: "fmi2SetReal" => SetRealFn;
+    set_integer: "fmi2SetInteger" => SetIntegerFn;
+    set_boolean: "fmi2SetBoolean" => SetBooleanFn;
+    set_string: "fmi2SetString" => SetStringFn;
+    do_step: "fmi2DoStep" => DoStepFn;
 }
 
 /// An unpacked, loaded FMU. Instances borrow it; it is `Sync`, so worker threads can each
@@ -252,9 +206,9 @@ fn file_uri(path: &Path) -> String {
 
 impl Fmu {
     /// Unzips `path` to a temporary directory and loads its linux64 binary.
-    pub fn load(path: &Path) -> Result<Fmu, FmiError> {
+    pub fn load(path: &Path) -> Result<Fmu, ImportError> {
         let archive_error = |what: &str, e: &dyn fmt::Display| {
-            FmiError::Archive(format!("{}: {what}: {e}", path.display()))
+            ImportError::Archive(format!("{}: {what}: {e}", path.display()))
         };
         let file = std::fs::File::open(path).map_err(|e| archive_error("cannot open", &e))?;
         let mut zip =
@@ -275,7 +229,7 @@ impl Fmu {
             .join("binaries/linux64")
             .join(format!("{}.so", model_description.model_identifier));
         if !binary.is_file() {
-            return Err(FmiError::Load(format!(
+            return Err(ImportError::Load(format!(
                 "{}: no binaries/linux64/{}.so in the archive",
                 path.display(),
                 model_description.model_identifier
@@ -284,12 +238,12 @@ impl Fmu {
         // SAFETY: loading a shared library runs its initialisers; an FMU binary is trusted code
         // chosen by the user, exactly as in any FMI importer.
         let library = unsafe { libloading::Library::new(&binary) }
-            .map_err(|e| FmiError::Load(format!("cannot load {}: {e}", binary.display())))?;
+            .map_err(|e| ImportError::Load(format!("cannot load {}: {e}", binary.display())))?;
         let api = Api::load(&library)?;
         // SAFETY: fmi2GetVersion takes no argument and returns a static string.
         let fmi_version = c_str_or(unsafe { (api.get_version)() }, "").into_owned();
         if fmi_version != "2.0" {
-            return Err(FmiError::Load(format!(
+            return Err(ImportError::Load(format!(
                 "{}: fmi2GetVersion returned \"{fmi_version}\", expected \"2.0\"",
                 binary.display()
             )));
@@ -332,7 +286,7 @@ impl Fmu {
         instance_name: &str,
         logging_on: bool,
         echo_log: bool,
-    ) -> Result<Instance<'_>, FmiError> {
+    ) -> Result<Instance<'_>, ImportError> {
         let log_state = Box::new(LogState {
             echo: echo_log,
             lines: Mutex::new(Vec::new()),
@@ -342,14 +296,15 @@ impl Fmu {
             context: &*log_state,
         });
         let callbacks = Box::new(CallbackFunctions {
-            logger: tsd_harness_fmi2_logger,
-            allocate_memory: calloc,
-            free_memory: free,
+            logger: Some(tsd_harness_fmi2_logger),
+            allocate_memory: Some(calloc),
+            free_memory: Some(free),
             step_finished: None,
             component_environment: &*log_env as *const LogEnv as *mut c_void,
         });
         let cstr = |s: &str, what: &str| {
-            CString::new(s).map_err(|_| FmiError::Argument(format!("{what} contains a NUL byte")))
+            CString::new(s)
+                .map_err(|_| ImportError::Argument(format!("{what} contains a NUL byte")))
         };
         let name = cstr(instance_name, "the instance name")?;
         let guid = cstr(&self.model_description.guid, "the GUID")?;
@@ -359,7 +314,7 @@ impl Fmu {
         let component = unsafe {
             (self.api.instantiate)(
                 name.as_ptr(),
-                FMI2_COSIMULATION,
+                FMI2_CO_SIMULATION,
                 guid.as_ptr(),
                 resources.as_ptr(),
                 &*callbacks,
@@ -373,9 +328,9 @@ impl Fmu {
                 .lock()
                 .map(|l| l.clone())
                 .unwrap_or_default();
-            return Err(FmiError::Call {
+            return Err(ImportError::Call {
                 function: "fmi2Instantiate",
-                status: 3,
+                status: Status::Error as StatusCode,
                 log,
             });
         }
@@ -385,19 +340,43 @@ impl Fmu {
             _callbacks: callbacks,
             _log_env: log_env,
             log_state,
+            warnings: Vec::new(),
         })
+    }
+}
+
+/// What `status` returned by `function` means: fmi2OK `Ok(None)`, fmi2Warning `Ok(Some(the
+/// warning))`, anything else the error; `log` gives the instance's messages.
+fn outcome(
+    function: &'static str,
+    status: StatusCode,
+    log: impl FnOnce() -> Vec<String>,
+) -> Result<Option<String>, ImportError> {
+    match Status::from_c(status) {
+        Some(Status::Ok) => Ok(None),
+        Some(Status::Warning) => Ok(Some(format!(
+            "{function} returned fmi2Warning{}",
+            last_line(&log())
+        ))),
+        _ => Err(ImportError::Call {
+            function,
+            status,
+            log: log(),
+        }),
     }
 }
 
 /// One FMU instance. Freed (fmi2FreeInstance) on drop.
 pub struct Instance<'a> {
     fmu: &'a Fmu,
-    component: Fmi2Component,
+    component: Component,
     // Referenced by the component until it is freed; declared after `component` only for
     // readability: Drop frees the component first.
     _callbacks: Box<CallbackFunctions>,
     _log_env: Box<LogEnv>,
     log_state: Box<LogState>,
+    /// The calls that returned fmi2Warning, with the FMU's last message (at most the last 64).
+    warnings: Vec<String>,
 }
 
 // SAFETY: the TsdBridge FMU declares canBeInstantiatedOnlyOncePerProcess="false" and keeps no
@@ -426,30 +405,40 @@ impl<'a> Instance<'a> {
             .unwrap_or_default()
     }
 
-    fn check(&self, function: &'static str, status: c_int) -> Result<(), FmiError> {
-        if status == FMI2_OK || status == FMI2_WARNING {
-            Ok(())
-        } else {
-            Err(FmiError::Call {
-                function,
-                status,
-                log: self.log(),
-            })
-        }
+    /// The calls so far that returned fmi2Warning: `"<function> returned fmi2Warning: <the
+    /// FMU's last message>"`, oldest first (at most the last 64).
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
     }
 
-    fn check_len(function: &'static str, vrs: usize, values: usize) -> Result<(), FmiError> {
+    /// [`Instance::warnings`], emptied.
+    pub fn take_warnings(&mut self) -> Vec<String> {
+        std::mem::take(&mut self.warnings)
+    }
+
+    /// fmi2OK and fmi2Warning (kept in [`Instance::warnings`]) are success.
+    fn check(&mut self, function: &'static str, status: StatusCode) -> Result<(), ImportError> {
+        if let Some(warning) = outcome(function, status, || self.log())? {
+            if self.warnings.len() == MAX_LOG_LINES {
+                self.warnings.remove(0);
+            }
+            self.warnings.push(warning);
+        }
+        Ok(())
+    }
+
+    fn check_len(function: &'static str, vrs: usize, values: usize) -> Result<(), ImportError> {
         if vrs == values {
             Ok(())
         } else {
-            Err(FmiError::Argument(format!(
+            Err(ImportError::Argument(format!(
                 "{function}: {vrs} value references but {values} values"
             )))
         }
     }
 
     /// `fmi2SetupExperiment(no tolerance, start, stop if given)`.
-    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), FmiError> {
+    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), ImportError> {
         // SAFETY: valid component; scalar arguments.
         let s = unsafe {
             (self.fmu.api.setup_experiment)(
@@ -468,39 +457,39 @@ impl<'a> Instance<'a> {
         self.check("fmi2SetupExperiment", s)
     }
 
-    pub fn enter_initialization_mode(&mut self) -> Result<(), FmiError> {
+    pub fn enter_initialization_mode(&mut self) -> Result<(), ImportError> {
         // SAFETY: valid component.
         let s = unsafe { (self.fmu.api.enter_initialization_mode)(self.component) };
         self.check("fmi2EnterInitializationMode", s)
     }
 
-    pub fn exit_initialization_mode(&mut self) -> Result<(), FmiError> {
+    pub fn exit_initialization_mode(&mut self) -> Result<(), ImportError> {
         // SAFETY: valid component.
         let s = unsafe { (self.fmu.api.exit_initialization_mode)(self.component) };
         self.check("fmi2ExitInitializationMode", s)
     }
 
-    pub fn terminate(&mut self) -> Result<(), FmiError> {
+    pub fn terminate(&mut self) -> Result<(), ImportError> {
         // SAFETY: valid component.
         let s = unsafe { (self.fmu.api.terminate)(self.component) };
         self.check("fmi2Terminate", s)
     }
 
     /// `fmi2Reset`: back to the just-instantiated state, parameters at their start values.
-    pub fn reset(&mut self) -> Result<(), FmiError> {
+    pub fn reset(&mut self) -> Result<(), ImportError> {
         // SAFETY: valid component.
         let s = unsafe { (self.fmu.api.reset)(self.component) };
         self.check("fmi2Reset", s)
     }
 
     /// `fmi2DoStep(t, h, noSetFMUStatePriorToCurrentPoint = true)`.
-    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), FmiError> {
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), ImportError> {
         // SAFETY: valid component; scalar arguments.
         let s = unsafe { (self.fmu.api.do_step)(self.component, t, h, FMI2_TRUE) };
         self.check("fmi2DoStep", s)
     }
 
-    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), FmiError> {
+    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), ImportError> {
         Self::check_len("fmi2GetReal", vrs.len(), values.len())?;
         // SAFETY: both buffers hold vrs.len() elements.
         let s = unsafe {
@@ -509,7 +498,7 @@ impl<'a> Instance<'a> {
         self.check("fmi2GetReal", s)
     }
 
-    pub fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<(), FmiError> {
+    pub fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<(), ImportError> {
         Self::check_len("fmi2GetInteger", vrs.len(), values.len())?;
         // SAFETY: both buffers hold vrs.len() elements; fmi2Integer is C int = i32.
         let s = unsafe {
@@ -518,7 +507,7 @@ impl<'a> Instance<'a> {
         self.check("fmi2GetInteger", s)
     }
 
-    pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [bool]) -> Result<(), FmiError> {
+    pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [bool]) -> Result<(), ImportError> {
         Self::check_len("fmi2GetBoolean", vrs.len(), values.len())?;
         let mut raw = vec![FMI2_FALSE; vrs.len()];
         // SAFETY: both buffers hold vrs.len() elements.
@@ -534,7 +523,7 @@ impl<'a> Instance<'a> {
 
     /// `fmi2GetString`, copied out immediately (the FMU's pointers are only valid until the
     /// next call).
-    pub fn get_string(&mut self, vrs: &[u32]) -> Result<Vec<String>, FmiError> {
+    pub fn get_string(&mut self, vrs: &[u32]) -> Result<Vec<String>, ImportError> {
         let mut raw: Vec<*const c_char> = vec![std::ptr::null(); vrs.len()];
         // SAFETY: both buffers hold vrs.len() elements.
         let s = unsafe {
@@ -547,7 +536,7 @@ impl<'a> Instance<'a> {
             .collect())
     }
 
-    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), FmiError> {
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), ImportError> {
         Self::check_len("fmi2SetReal", vrs.len(), values.len())?;
         // SAFETY: both buffers hold vrs.len() elements.
         let s = unsafe {
@@ -556,7 +545,7 @@ impl<'a> Instance<'a> {
         self.check("fmi2SetReal", s)
     }
 
-    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), FmiError> {
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), ImportError> {
         Self::check_len("fmi2SetInteger", vrs.len(), values.len())?;
         // SAFETY: both buffers hold vrs.len() elements.
         let s = unsafe {
@@ -565,7 +554,7 @@ impl<'a> Instance<'a> {
         self.check("fmi2SetInteger", s)
     }
 
-    pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), FmiError> {
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), ImportError> {
         Self::check_len("fmi2SetBoolean", vrs.len(), values.len())?;
         let raw: Vec<c_int> = values
             .iter()
@@ -578,13 +567,13 @@ impl<'a> Instance<'a> {
         self.check("fmi2SetBoolean", s)
     }
 
-    pub fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> Result<(), FmiError> {
+    pub fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> Result<(), ImportError> {
         Self::check_len("fmi2SetString", vrs.len(), values.len())?;
         let owned = values
             .iter()
             .map(|v| {
                 CString::new(*v)
-                    .map_err(|_| FmiError::Argument(format!("string value {v:?} contains NUL")))
+                    .map_err(|_| ImportError::Argument(format!("string value {v:?} contains NUL")))
             })
             .collect::<Result<Vec<_>, _>>()?;
         let ptrs: Vec<*const c_char> = owned.iter().map(|c| c.as_ptr()).collect();
@@ -599,6 +588,22 @@ impl<'a> Instance<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn warnings_are_kept_errors_carry_the_last_message() {
+        let log = || vec!["[i] fmi2Warning logStatusWarning: fmi2DoStep: n clamped".to_string()];
+        assert_eq!(outcome("fmi2DoStep", 0, log).unwrap(), None);
+        assert_eq!(
+            outcome("fmi2DoStep", 1, log).unwrap().as_deref(),
+            Some("fmi2DoStep returned fmi2Warning: [i] fmi2Warning logStatusWarning: fmi2DoStep: n clamped")
+        );
+        let e = outcome("fmi2SetReal", 3, log).unwrap_err().to_string();
+        assert!(e.starts_with("fmi2SetReal returned fmi2Error: [i]"), "{e}");
+        let e = outcome("fmi2SetReal", 9, Vec::new).unwrap_err().to_string();
+        assert_eq!(e, "fmi2SetReal returned an unknown fmi2Status");
+        let e = outcome("fmi2GetReal", 2, Vec::new).unwrap_err().to_string();
+        assert_eq!(e, "fmi2GetReal returned fmi2Discard");
+    }
 
     #[test]
     fn file_uri_escapes_like_fmpy_expects() {

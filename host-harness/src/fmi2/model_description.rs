@@ -1,46 +1,10 @@
 //! The parts of an FMI 2.0 `modelDescription.xml` an importer needs: GUID, model identifier,
-//! capability flags and the variable table (name → value reference, type, causality, start).
-//! Value references are always taken from here, never hard-coded.
+//! capability flags and the variables, read into the FMI layer's own descriptor
+//! ([`ScalarVariable`], the one the FMUs' descriptions are written from). Value references are
+//! always taken from here, never hard-coded.
 
+pub use fmi2::description::{BaseType, Causality, Initial, ScalarVariable, Variability};
 use std::collections::HashMap;
-use std::fmt;
-
-/// The FMI 2.0 base type of a scalar variable.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum VarType {
-    Real,
-    Integer,
-    Boolean,
-    String,
-    Enumeration,
-}
-
-impl fmt::Display for VarType {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            VarType::Real => "Real",
-            VarType::Integer => "Integer",
-            VarType::Boolean => "Boolean",
-            VarType::String => "String",
-            VarType::Enumeration => "Enumeration",
-        })
-    }
-}
-
-/// One `<ScalarVariable>`.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Variable {
-    pub name: String,
-    pub value_reference: u32,
-    pub ty: VarType,
-    /// `parameter`, `input`, `output`, `local`, `independent`, `calculatedParameter`.
-    pub causality: String,
-    pub variability: String,
-    /// The `start` attribute as written, if any.
-    pub start: Option<String>,
-    pub description: Option<String>,
-    pub unit: Option<String>,
-}
 
 /// The parsed model description.
 #[derive(Clone, Debug)]
@@ -55,7 +19,8 @@ pub struct ModelDescription {
     pub default_start_time: Option<f64>,
     pub default_stop_time: Option<f64>,
     pub default_step_size: Option<f64>,
-    pub variables: Vec<Variable>,
+    /// In `<ModelVariables>` order.
+    pub variables: Vec<ScalarVariable>,
     by_name: HashMap<String, usize>,
 }
 
@@ -63,6 +28,24 @@ pub struct ModelDescription {
 #[derive(Debug, thiserror::Error)]
 #[error("modelDescription.xml: {0}")]
 pub struct ModelDescriptionError(pub String);
+
+/// An enumeration attribute of variable `name`, or its default when absent.
+fn enum_attr<T>(
+    node: roxmltree::Node,
+    attr: &str,
+    name: &str,
+    default: Option<T>,
+    parse: fn(&str) -> Option<T>,
+) -> Result<Option<T>, ModelDescriptionError> {
+    match node.attribute(attr) {
+        None => Ok(default),
+        Some(text) => parse(text).map(Some).ok_or_else(|| {
+            ModelDescriptionError(format!(
+                "variable {name}: {attr}=\"{text}\" is not an FMI 2.0 {attr}"
+            ))
+        }),
+    }
+}
 
 fn bool_attr(node: roxmltree::Node, name: &str) -> bool {
     matches!(node.attribute(name), Some("true") | Some("1"))
@@ -142,30 +125,40 @@ impl ModelDescription {
                 let type_node = sv.children().find(|n| n.is_element()).ok_or_else(|| {
                     ModelDescriptionError(format!("variable {name} has no type element"))
                 })?;
-                let ty = match type_node.tag_name().name() {
-                    "Real" => VarType::Real,
-                    "Integer" => VarType::Integer,
-                    "Boolean" => VarType::Boolean,
-                    "String" => VarType::String,
-                    "Enumeration" => VarType::Enumeration,
-                    other => {
-                        return Err(ModelDescriptionError(format!(
-                            "variable {name} has unknown type <{other}>"
-                        )))
-                    }
+                let tag = type_node.tag_name().name();
+                let base_type = BaseType::from_name(tag).ok_or_else(|| {
+                    ModelDescriptionError(format!("variable {name} has unknown type <{tag}>"))
+                })?;
+                let bound = |attr: &str| {
+                    f64_attr(type_node, attr)
+                        .map_err(|e| ModelDescriptionError(format!("variable {name}: {}", e.0)))
                 };
-                let var = Variable {
+                let var = ScalarVariable {
                     name: name.clone(),
                     value_reference,
-                    ty,
-                    causality: sv.attribute("causality").unwrap_or("local").to_owned(),
-                    variability: sv
-                        .attribute("variability")
-                        .unwrap_or("continuous")
-                        .to_owned(),
+                    description: sv.attribute("description").unwrap_or("").to_owned(),
+                    causality: enum_attr(
+                        sv,
+                        "causality",
+                        &name,
+                        Some(Causality::Local),
+                        Causality::from_name,
+                    )?
+                    .expect("has a default"),
+                    variability: enum_attr(
+                        sv,
+                        "variability",
+                        &name,
+                        Some(Variability::Continuous),
+                        Variability::from_name,
+                    )?
+                    .expect("has a default"),
+                    initial: enum_attr(sv, "initial", &name, None, Initial::from_name)?,
+                    base_type,
                     start: type_node.attribute("start").map(str::to_owned),
-                    description: sv.attribute("description").map(str::to_owned),
                     unit: type_node.attribute("unit").map(str::to_owned),
+                    min: bound("min")?,
+                    max: bound("max")?,
                 };
                 if by_name.insert(name.clone(), variables.len()).is_some() {
                     return Err(ModelDescriptionError(format!(
@@ -194,22 +187,26 @@ impl ModelDescription {
     }
 
     /// The variable called `name`, if the FMU has one.
-    pub fn variable(&self, name: &str) -> Option<&Variable> {
+    pub fn variable(&self, name: &str) -> Option<&ScalarVariable> {
         self.by_name.get(name).map(|&i| &self.variables[i])
     }
 
     /// The variable called `name` with base type `ty`, or an error naming it.
-    pub fn require(&self, name: &str, ty: VarType) -> Result<&Variable, ModelDescriptionError> {
+    pub fn require(
+        &self,
+        name: &str,
+        ty: BaseType,
+    ) -> Result<&ScalarVariable, ModelDescriptionError> {
         let v = self.variable(name).ok_or_else(|| {
             ModelDescriptionError(format!(
                 "the FMU {} has no variable named {name}",
                 self.model_name
             ))
         })?;
-        if v.ty != ty {
+        if v.base_type != ty {
             return Err(ModelDescriptionError(format!(
                 "variable {name} is {}, expected {ty}",
-                v.ty
+                v.base_type
             )));
         }
         Ok(v)
@@ -229,7 +226,7 @@ mod tests {
       <Real start="0" unit="1"/>
     </ScalarVariable>
     <ScalarVariable name="h1_counts" valueReference="3" causality="output">
-      <Integer/>
+      <Integer min="-5"/>
     </ScalarVariable>
     <ScalarVariable name="road" valueReference="1" causality="parameter" variability="fixed">
       <String start="iso"/>
@@ -244,21 +241,46 @@ mod tests {
         assert_eq!(md.model_identifier, "M");
         assert!(md.can_handle_variable_step);
         assert_eq!(md.default_stop_time, Some(6.2));
-        let d = md.require("damage", VarType::Real).unwrap();
+        let d = md.require("damage", BaseType::Real).unwrap();
         assert_eq!((d.value_reference, d.start.as_deref()), (7, Some("0")));
         assert_eq!(
-            md.require("h1_counts", VarType::Integer)
+            md.require("h1_counts", BaseType::Integer)
                 .unwrap()
                 .value_reference,
             3
         );
-        assert_eq!(md.variable("road").unwrap().ty, VarType::String);
+        let road = md.variable("road").unwrap();
+        assert_eq!(road.base_type, BaseType::String);
+        assert_eq!(
+            (road.causality, road.variability),
+            (Causality::Parameter, Variability::Fixed)
+        );
+        let counts = md.variable("h1_counts").unwrap();
+        assert_eq!(
+            (counts.causality, counts.variability, counts.min),
+            (Causality::Output, Variability::Continuous, Some(-5.0))
+        );
         let e = md
-            .require("damage", VarType::Integer)
+            .require("damage", BaseType::Integer)
             .unwrap_err()
             .to_string();
         assert!(e.contains("damage is Real"), "{e}");
-        assert!(md.require("nope", VarType::Real).is_err());
+        assert!(md.require("nope", BaseType::Real).is_err());
+    }
+
+    #[test]
+    fn rejects_unknown_causalities_and_bad_bounds_naming_the_variable() {
+        let e = ModelDescription::parse(&XML.replace("\"output\"", "\"outptu\""))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("h1_counts") && e.contains("causality=\"outptu\""),
+            "{e}"
+        );
+        let e = ModelDescription::parse(&XML.replace("min=\"-5\"", "min=\"x\""))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("h1_counts") && e.contains("min"), "{e}");
     }
 
     #[test]
