@@ -1,7 +1,7 @@
 //! Writes the state_bytes seeds: serialized FMU states of TsdBridge from real runs (mode byte
 //! 3: the fuzz target refreshes GUID and checksum), `seeds/state_bytes/*.bin`. Run from fuzz/:
 //! `cargo +nightly run --example state_seeds` (again whenever the state format changes).
-use fmu::fmi::ffi::{Byte, FmiString, FmuState, Status, FMI2_TRUE};
+use ::fmi2::ffi::{Byte, FmiString, FmuState, Status, FMI2_TRUE};
 use tsd_fuzz::{fmi2, tsd_bridge};
 
 fn main() {

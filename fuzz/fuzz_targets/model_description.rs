@@ -1,6 +1,6 @@
 //! The harness's modelDescription.xml reader: never panics; what it accepts can be queried.
 #![no_main]
-use host_harness::fmi2::{ModelDescription, VarType};
+use host_harness::fmi2::{BaseType, ModelDescription};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
@@ -10,7 +10,7 @@ fuzz_target!(|data: &[u8]| {
     if let Ok(md) = ModelDescription::parse(xml) {
         for name in ["w_mid", "road", "elements", "", "\u{0}"] {
             let _ = md.variable(name);
-            for ty in [VarType::Real, VarType::Integer, VarType::String] {
+            for ty in [BaseType::Real, BaseType::Integer, BaseType::String] {
                 let _ = md.require(name, ty);
             }
         }

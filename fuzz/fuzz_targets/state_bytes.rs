@@ -7,7 +7,7 @@
 //! over bytes 8..46; bit 1: it recomputes the trailing checksum (SHA-256, first 8 bytes), so
 //! that mutations reach the parser behind the checksum.
 #![no_main]
-use fmu::fmi::ffi::{Byte, FmuState, Status, FMI2_TRUE};
+use ::fmi2::ffi::{Byte, FmuState, Status, FMI2_TRUE};
 use libfuzzer_sys::fuzz_target;
 use sha2::{Digest, Sha256};
 use std::cell::RefCell;

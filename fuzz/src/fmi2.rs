@@ -18,92 +18,53 @@
 //! stops after [`MAX_CALLS`] calls.
 
 use crate::Input;
-use fmu::fmi::ffi::{
-    Boolean, Byte, CallbackFunctions, Component, FmiString, FmuState, Integer, Real, Status,
+use fmi2::ffi::{
+    self, Boolean, Byte, CallbackFunctions, Component, FmiString, FmuState, Status, StatusCode,
     ValueReference, FMI2_CO_SIMULATION, FMI2_FALSE, FMI2_TRUE,
 };
 use std::cell::RefCell;
-use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use std::ffi::{c_int, c_void, CStr, CString};
 
 /// Calls per program.
 pub const MAX_CALLS: usize = 48;
 
-/// The exported functions of one FMU (the standard's types, `fmu::fmi::ffi`).
-#[allow(clippy::type_complexity)]
+/// The exported functions of one FMU, with the types of the FMI layer (`fmi2::ffi`), which
+/// the exports of `fmi2::export_fmi2!` have.
 pub struct Api {
-    pub get_types_platform: unsafe extern "C" fn() -> *const c_char,
-    pub get_version: unsafe extern "C" fn() -> *const c_char,
-    pub set_debug_logging:
-        unsafe extern "C" fn(Component, Boolean, usize, *const FmiString) -> Status,
-    pub instantiate: unsafe extern "C" fn(
-        FmiString,
-        c_int,
-        FmiString,
-        FmiString,
-        *const CallbackFunctions,
-        Boolean,
-        Boolean,
-    ) -> Component,
-    pub free_instance: unsafe extern "C" fn(Component),
-    pub setup_experiment:
-        unsafe extern "C" fn(Component, Boolean, Real, Real, Boolean, Real) -> Status,
-    pub enter_initialization_mode: unsafe extern "C" fn(Component) -> Status,
-    pub exit_initialization_mode: unsafe extern "C" fn(Component) -> Status,
-    pub terminate: unsafe extern "C" fn(Component) -> Status,
-    pub reset: unsafe extern "C" fn(Component) -> Status,
-    pub get_real:
-        unsafe extern "C" fn(Component, *const ValueReference, usize, *mut Real) -> Status,
-    pub get_integer:
-        unsafe extern "C" fn(Component, *const ValueReference, usize, *mut Integer) -> Status,
-    pub get_boolean:
-        unsafe extern "C" fn(Component, *const ValueReference, usize, *mut Boolean) -> Status,
-    pub get_string:
-        unsafe extern "C" fn(Component, *const ValueReference, usize, *mut FmiString) -> Status,
-    pub set_real:
-        unsafe extern "C" fn(Component, *const ValueReference, usize, *const Real) -> Status,
-    pub set_integer:
-        unsafe extern "C" fn(Component, *const ValueReference, usize, *const Integer) -> Status,
-    pub set_boolean:
-        unsafe extern "C" fn(Component, *const ValueReference, usize, *const Boolean) -> Status,
-    pub set_string:
-        unsafe extern "C" fn(Component, *const ValueReference, usize, *const FmiString) -> Status,
-    pub get_fmu_state: unsafe extern "C" fn(Component, *mut FmuState) -> Status,
-    pub set_fmu_state: unsafe extern "C" fn(Component, FmuState) -> Status,
-    pub free_fmu_state: unsafe extern "C" fn(Component, *mut FmuState) -> Status,
-    pub serialized_fmu_state_size: unsafe extern "C" fn(Component, FmuState, *mut usize) -> Status,
-    pub serialize_fmu_state: unsafe extern "C" fn(Component, FmuState, *mut Byte, usize) -> Status,
-    pub deserialize_fmu_state:
-        unsafe extern "C" fn(Component, *const Byte, usize, *mut FmuState) -> Status,
-    pub get_directional_derivative: unsafe extern "C" fn(
-        Component,
-        *const ValueReference,
-        usize,
-        *const ValueReference,
-        usize,
-        *const Real,
-        *mut Real,
-    ) -> Status,
-    pub set_real_input_derivatives: unsafe extern "C" fn(
-        Component,
-        *const ValueReference,
-        usize,
-        *const Integer,
-        *const Real,
-    ) -> Status,
-    pub get_real_output_derivatives: unsafe extern "C" fn(
-        Component,
-        *const ValueReference,
-        usize,
-        *const Integer,
-        *mut Real,
-    ) -> Status,
-    pub do_step: unsafe extern "C" fn(Component, Real, Real, Boolean) -> Status,
-    pub cancel_step: unsafe extern "C" fn(Component) -> Status,
-    pub get_status: unsafe extern "C" fn(Component, c_int, *mut c_int) -> Status,
-    pub get_real_status: unsafe extern "C" fn(Component, c_int, *mut Real) -> Status,
-    pub get_integer_status: unsafe extern "C" fn(Component, c_int, *mut Integer) -> Status,
-    pub get_boolean_status: unsafe extern "C" fn(Component, c_int, *mut Boolean) -> Status,
-    pub get_string_status: unsafe extern "C" fn(Component, c_int, *mut FmiString) -> Status,
+    pub get_types_platform: ffi::GetTypesPlatformFn,
+    pub get_version: ffi::GetVersionFn,
+    pub set_debug_logging: ffi::SetDebugLoggingFn,
+    pub instantiate: ffi::InstantiateFn,
+    pub free_instance: ffi::FreeInstanceFn,
+    pub setup_experiment: ffi::SetupExperimentFn,
+    pub enter_initialization_mode: ffi::EnterInitializationModeFn,
+    pub exit_initialization_mode: ffi::ExitInitializationModeFn,
+    pub terminate: ffi::TerminateFn,
+    pub reset: ffi::ResetFn,
+    pub get_real: ffi::GetRealFn,
+    pub get_integer: ffi::GetIntegerFn,
+    pub get_boolean: ffi::GetBooleanFn,
+    pub get_string: ffi::GetStringFn,
+    pub set_real: ffi::SetRealFn,
+    pub set_integer: ffi::SetIntegerFn,
+    pub set_boolean: ffi::SetBooleanFn,
+    pub set_string: ffi::SetStringFn,
+    pub get_fmu_state: ffi::GetFmuStateFn,
+    pub set_fmu_state: ffi::SetFmuStateFn,
+    pub free_fmu_state: ffi::FreeFmuStateFn,
+    pub serialized_fmu_state_size: ffi::SerializedFmuStateSizeFn,
+    pub serialize_fmu_state: ffi::SerializeFmuStateFn,
+    pub deserialize_fmu_state: ffi::DeSerializeFmuStateFn,
+    pub get_directional_derivative: ffi::GetDirectionalDerivativeFn,
+    pub set_real_input_derivatives: ffi::SetRealInputDerivativesFn,
+    pub get_real_output_derivatives: ffi::GetRealOutputDerivativesFn,
+    pub do_step: ffi::DoStepFn,
+    pub cancel_step: ffi::CancelStepFn,
+    pub get_status: ffi::GetStatusFn,
+    pub get_real_status: ffi::GetRealStatusFn,
+    pub get_integer_status: ffi::GetIntegerStatusFn,
+    pub get_boolean_status: ffi::GetBooleanStatusFn,
+    pub get_string_status: ffi::GetStringStatusFn,
 }
 
 /// `fmi2_api!(path::to::module)`: the [`Api`] of the `fmi2*` functions in that module.
@@ -329,14 +290,7 @@ fn trace() -> bool {
 }
 
 fn status_name(s: Status) -> &'static str {
-    match s {
-        Status::Ok => "fmi2OK",
-        Status::Warning => "fmi2Warning",
-        Status::Discard => "fmi2Discard",
-        Status::Error => "fmi2Error",
-        Status::Fatal => "fmi2Fatal",
-        Status::Pending => "fmi2Pending",
-    }
+    s.name()
 }
 
 impl<'a> Driver<'a> {
@@ -393,10 +347,12 @@ impl<'a> Driver<'a> {
         status
     }
 
-    /// Runs one call under the oracle.
-    fn call(&mut self, function: &str, f: impl FnOnce(&Api, Component) -> Status) -> Status {
+    /// Runs one call under the oracle; the code it returns must be an fmi2Status.
+    fn call(&mut self, function: &str, f: impl FnOnce(&Api, Component) -> StatusCode) -> Status {
         let mark = log_len();
-        let status = f(self.api, self.c);
+        let code = f(self.api, self.c);
+        let status = Status::from_c(code)
+            .unwrap_or_else(|| panic!("{function} returned {code}, not an fmi2Status"));
         self.check(function, mark, status)
     }
 
@@ -590,12 +546,10 @@ impl<'a> Driver<'a> {
 
     fn refresh_time(&mut self) {
         let mut t = f64::NAN;
-        let mark = log_len();
         // SAFETY: a live instance and a valid out-pointer.
-        let s = unsafe {
-            (self.api.get_real_status)(self.c, fmu::fmi::ffi::FMI2_LAST_SUCCESSFUL_TIME, &mut t)
-        };
-        self.check("fmi2GetRealStatus", mark, s);
+        let s = self.call("fmi2GetRealStatus", |api, c| unsafe {
+            (api.get_real_status)(c, ffi::FMI2_LAST_SUCCESSFUL_TIME, &mut t)
+        });
         if s == Status::Ok {
             self.t = t;
         }
@@ -1052,7 +1006,7 @@ fn reference_run(api: &Api, spec: &Spec, c: Component) -> Vec<u64> {
 fn callbacks() -> CallbackFunctions {
     // SAFETY: the logger has the standard's signature; the variadic part is read as one
     // string for "%s", as the type documents.
-    let logger: fmu::fmi::ffi::CallbackLogger = logger;
+    let logger: ffi::CallbackLogger = logger;
     CallbackFunctions {
         logger: Some(logger),
         allocate_memory: None,
@@ -1208,7 +1162,10 @@ pub fn run_program(api: &Api, spec: &Spec, data: &[u8]) {
         // A NULL instance is an error for every function taking one, with nowhere to log.
         // SAFETY: NULL is allowed.
         unsafe {
-            assert_eq!((api.reset)(std::ptr::null_mut()), Status::Error);
+            assert_eq!(
+                (api.reset)(std::ptr::null_mut()),
+                Status::Error as StatusCode
+            );
             (api.free_instance)(std::ptr::null_mut());
         }
     }
@@ -1248,7 +1205,11 @@ impl<'a> Session<'a> {
     }
 
     /// One call, checked by the oracle (module doc).
-    pub fn call(&mut self, function: &str, f: impl FnOnce(&Api, Component) -> Status) -> Status {
+    pub fn call(
+        &mut self,
+        function: &str,
+        f: impl FnOnce(&Api, Component) -> StatusCode,
+    ) -> Status {
         self.d.call(function, f)
     }
 

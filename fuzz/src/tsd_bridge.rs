@@ -3,7 +3,7 @@
 
 use crate::fmi2::{Api, Causality, Pin, Spec, Ty, Var};
 use fmu::fmi::model_description::{guid, LOG_CATEGORIES};
-use fmu::fmi::variables::{self, Access, VarType, VARIABLES};
+use fmu::fmi::variables::{self, Access, BaseType, VARIABLES};
 use std::ffi::CString;
 use std::path::PathBuf;
 
@@ -44,14 +44,17 @@ pub fn spec() -> Spec {
             vr: i as u32,
             name: v.name,
             ty: match v.var_type() {
-                VarType::Real => Ty::Real,
-                VarType::Integer => Ty::Integer,
-                VarType::String => Ty::String,
+                BaseType::Real => Ty::Real,
+                BaseType::Integer => Ty::Integer,
+                BaseType::Boolean => Ty::Boolean,
+                BaseType::String => Ty::String,
+                BaseType::Enumeration => unreachable!("the bridge has no Enumerations"),
             },
             causality: match v.causality() {
                 variables::Causality::Parameter => Causality::Parameter,
                 variables::Causality::Input => Causality::Input,
                 variables::Causality::Output => Causality::Output,
+                other => unreachable!("the bridge has no {} variables", other.name()),
             },
             start: v.start().and_then(|s| s.parse().ok()).unwrap_or(0.0),
         })
@@ -135,7 +138,7 @@ const PARAMETERS_AT: usize = 8 + 38 + 4 + 8 + 9 + 8 + 9;
 /// 4e-323 dB) whose noiseless pre-run (`end_time / dt` steps, unbounded for a slow `speed` or a
 /// long `extra_time`) times the elements exceeds 50 000 element-steps.
 pub fn cheap_enough(state: &[u8]) -> bool {
-    let mut config = variables::Config::default();
+    let mut config = variables::ParameterValues::default();
     let mut at = PARAMETERS_AT + 4;
     let take = |at: &mut usize, n: usize| -> Option<&[u8]> {
         let s = state.get(*at..*at + n)?;
