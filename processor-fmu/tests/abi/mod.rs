@@ -3,24 +3,16 @@
 //! with the standard's C signatures. Shared by `tests/c_abi.rs` and `benches/dostep.rs`.
 #![allow(dead_code)]
 
+use fmi2::ffi::{self, CallbackFunctions, CallbackLogger, Component};
 use libloading::Library;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::path::PathBuf;
 use std::sync::Mutex;
 
-pub type Status = c_int;
-pub const OK: Status = 0;
-pub const ERROR: Status = 3;
-type Component = *mut c_void;
-
-#[repr(C)]
-pub struct CallbackFunctions {
-    logger: *const c_void,
-    allocate_memory: *const c_void,
-    free_memory: *const c_void,
-    step_finished: *const c_void,
-    component_environment: *mut c_void,
-}
+/// An `fmi2Status` as the functions return it.
+pub type Status = ffi::StatusCode;
+pub const OK: Status = ffi::Status::Ok as Status;
+pub const ERROR: Status = ffi::Status::Error as Status;
 
 /// The logger. fmi2CallbackLogger is variadic; the layer always calls it with the format
 /// "%s" and one string argument, which on x86-64 Linux arrives as this sixth fixed argument.
@@ -41,19 +33,33 @@ unsafe extern "C" fn logger(
     }
 }
 
+/// [`logger`] as the variadic `fmi2CallbackLogger` (see its comment).
+fn callback_logger() -> CallbackLogger {
+    type Fixed = unsafe extern "C" fn(
+        *mut c_void,
+        *const c_char,
+        c_int,
+        *const c_char,
+        *const c_char,
+        *const c_char,
+    );
+    // SAFETY: the FMU calls it with exactly the six arguments `logger` takes.
+    unsafe { std::mem::transmute::<Fixed, CallbackLogger>(logger) }
+}
+
 macro_rules! api {
-    ($($field:ident : $sym:literal : fn($($arg:ty),*) $(-> $ret:ty)?;)*) => {
-        /// The loaded library and its functions.
+    ($($field:ident : $sym:literal : $ty:ident;)*) => {
+        /// The loaded library and its functions (the types of `fmi2::ffi`).
         pub struct Api {
             _lib: Library,
-            $(pub $field: unsafe extern "C" fn($($arg),*) $(-> $ret)?,)*
+            $(pub $field: ffi::$ty,)*
         }
         impl Api {
             fn from(lib: Library) -> Api {
                 // SAFETY: the symbols have these C signatures (fmi2FunctionTypes.h).
                 unsafe {
                     Api {
-                        $($field: *lib.get($sym).unwrap_or_else(|e| panic!("{}: {e}", stringify!($sym))),)*
+                        $($field: *lib.get::<ffi::$ty>($sym).unwrap_or_else(|e| panic!("{}: {e}", stringify!($sym))),)*
                         _lib: lib,
                     }
                 }
@@ -63,24 +69,24 @@ macro_rules! api {
 }
 
 api! {
-    instantiate: b"fmi2Instantiate": fn(*const c_char, c_int, *const c_char, *const c_char, *const CallbackFunctions, c_int, c_int) -> Component;
-    free_instance: b"fmi2FreeInstance": fn(Component);
-    setup_experiment: b"fmi2SetupExperiment": fn(Component, c_int, f64, f64, c_int, f64) -> Status;
-    enter_initialization_mode: b"fmi2EnterInitializationMode": fn(Component) -> Status;
-    exit_initialization_mode: b"fmi2ExitInitializationMode": fn(Component) -> Status;
-    get_real: b"fmi2GetReal": fn(Component, *const u32, usize, *mut f64) -> Status;
-    get_integer: b"fmi2GetInteger": fn(Component, *const u32, usize, *mut c_int) -> Status;
-    set_real: b"fmi2SetReal": fn(Component, *const u32, usize, *const f64) -> Status;
-    set_integer: b"fmi2SetInteger": fn(Component, *const u32, usize, *const c_int) -> Status;
-    set_string: b"fmi2SetString": fn(Component, *const u32, usize, *const *const c_char) -> Status;
-    get_fmu_state: b"fmi2GetFMUstate": fn(Component, *mut *mut c_void) -> Status;
-    set_fmu_state: b"fmi2SetFMUstate": fn(Component, *mut c_void) -> Status;
-    free_fmu_state: b"fmi2FreeFMUstate": fn(Component, *mut *mut c_void) -> Status;
-    serialized_fmu_state_size: b"fmi2SerializedFMUstateSize": fn(Component, *mut c_void, *mut usize) -> Status;
-    serialize_fmu_state: b"fmi2SerializeFMUstate": fn(Component, *mut c_void, *mut c_char, usize) -> Status;
-    deserialize_fmu_state: b"fmi2DeSerializeFMUstate": fn(Component, *const c_char, usize, *mut *mut c_void) -> Status;
-    do_step: b"fmi2DoStep": fn(Component, f64, f64, c_int) -> Status;
-    reset: b"fmi2Reset": fn(Component) -> Status;
+    instantiate: b"fmi2Instantiate": InstantiateFn;
+    free_instance: b"fmi2FreeInstance": FreeInstanceFn;
+    setup_experiment: b"fmi2SetupExperiment": SetupExperimentFn;
+    enter_initialization_mode: b"fmi2EnterInitializationMode": EnterInitializationModeFn;
+    exit_initialization_mode: b"fmi2ExitInitializationMode": ExitInitializationModeFn;
+    get_real: b"fmi2GetReal": GetRealFn;
+    get_integer: b"fmi2GetInteger": GetIntegerFn;
+    set_real: b"fmi2SetReal": SetRealFn;
+    set_integer: b"fmi2SetInteger": SetIntegerFn;
+    set_string: b"fmi2SetString": SetStringFn;
+    get_fmu_state: b"fmi2GetFMUstate": GetFmuStateFn;
+    set_fmu_state: b"fmi2SetFMUstate": SetFmuStateFn;
+    free_fmu_state: b"fmi2FreeFMUstate": FreeFmuStateFn;
+    serialized_fmu_state_size: b"fmi2SerializedFMUstateSize": SerializedFmuStateSizeFn;
+    serialize_fmu_state: b"fmi2SerializeFMUstate": SerializeFmuStateFn;
+    deserialize_fmu_state: b"fmi2DeSerializeFMUstate": DeSerializeFmuStateFn;
+    do_step: b"fmi2DoStep": DoStepFn;
+    reset: b"fmi2Reset": ResetFn;
 }
 
 /// The cdylib cargo built next to this test or bench binary (the newer of `deps/` and the
@@ -120,10 +126,10 @@ impl<'a> Instance<'a> {
     pub fn new(api: &'a Api) -> Instance<'a> {
         let log = Box::new(Mutex::new(Vec::new()));
         let callbacks = Box::new(CallbackFunctions {
-            logger: logger as *const c_void,
-            allocate_memory: std::ptr::null(),
-            free_memory: std::ptr::null(),
-            step_finished: std::ptr::null(),
+            logger: Some(callback_logger()),
+            allocate_memory: None,
+            free_memory: None,
+            step_finished: None,
             component_environment: &*log as *const Mutex<Vec<String>> as *mut c_void,
         });
         let guid = CString::new(processor_fmu::fmi::description().guid.as_str()).unwrap();
@@ -131,7 +137,7 @@ impl<'a> Instance<'a> {
         let c = unsafe {
             (api.instantiate)(
                 c"test".as_ptr(),
-                1,
+                ffi::FMI2_CO_SIMULATION,
                 guid.as_ptr(),
                 std::ptr::null(),
                 &*callbacks,
