@@ -11,7 +11,8 @@
 use crate::cli::CosimArgs;
 use crate::coupling::{self, ParamValue};
 use crate::engine::{self, step_count, Channels, FmuRunner, HarnessError};
-use crate::fmi2::{Fmu, Instance, VarType};
+use crate::fmi2::model_description::Variability;
+use crate::fmi2::{BaseType, Fmu, Instance};
 use crate::processed::{self, Filter, Kind};
 use fmu::model::Params;
 use std::io::Write;
@@ -60,11 +61,11 @@ impl<'a> Processor<'a> {
         let connections = coupling::connections(bridge.model_description(), md)?;
         let mut inputs = Vec::new();
         for c in &connections {
-            if c.ty != VarType::Integer {
+            if c.base_type != BaseType::Integer {
                 return Err(HarnessError::Runtime(format!(
                     "processor input {} is a {}: tsd cosim connects the bridge's Integer \
                      outputs",
-                    c.name, c.ty
+                    c.name, c.base_type
                 )));
             }
             let vr = md.variable(&c.name).expect("connected").value_reference;
@@ -81,14 +82,14 @@ impl<'a> Processor<'a> {
         let (mut reals, mut integers, mut columns) = (vec![], vec![], vec![]);
         for (name, kind) in processed::outputs() {
             let ty = match kind {
-                Kind::Real => VarType::Real,
-                Kind::Integer => VarType::Integer,
+                Kind::Real => BaseType::Real,
+                Kind::Integer => BaseType::Integer,
             };
             let v = md
                 .require(&name, ty)
                 .map_err(|e| HarnessError::Runtime(format!("processor: {e}")))?;
             let vr = v.value_reference;
-            if v.variability == "constant" {
+            if v.variability == Variability::Constant {
                 let text = match kind {
                     Kind::Real => {
                         let mut x = [0.0];

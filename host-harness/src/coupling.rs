@@ -6,7 +6,8 @@
 //! by `tsd cosim` and by the SSP generator, so both couple the same way.
 
 use crate::engine::HarnessError;
-use crate::fmi2::{ModelDescription, VarType};
+use crate::fmi2::model_description::Causality;
+use crate::fmi2::{BaseType, ModelDescription};
 use crate::processed::Filter;
 use crate::processing::firmware_config;
 use firmware_core::{Config, ConfigField, ShiftMode};
@@ -22,11 +23,11 @@ pub enum ParamValue {
 }
 
 impl ParamValue {
-    pub fn var_type(&self) -> VarType {
+    pub fn var_type(&self) -> BaseType {
         match self {
-            ParamValue::Real(_) => VarType::Real,
-            ParamValue::Integer(_) => VarType::Integer,
-            ParamValue::String(_) => VarType::String,
+            ParamValue::Real(_) => BaseType::Real,
+            ParamValue::Integer(_) => BaseType::Integer,
+            ParamValue::String(_) => BaseType::String,
         }
     }
 
@@ -40,9 +41,10 @@ impl ParamValue {
     }
 }
 
-/// A float as the shortest decimal text that reads back to the same f64 (Rust's `Display`).
+/// A float as the shortest decimal text that reads back to the same f64 (the FMI layer's, as
+/// in the model descriptions).
 pub fn real_text(v: f64) -> String {
-    format!("{v}")
+    fmi2::description::format_real(v)
 }
 
 /// The processor's String parameter choosing the filter variant.
@@ -52,7 +54,7 @@ pub const FILTER_PARAMETER: &str = "filter";
 #[derive(Clone, Debug, PartialEq)]
 pub struct Connection {
     pub name: String,
-    pub ty: VarType,
+    pub base_type: BaseType,
 }
 
 /// The connections, one per processor input, in the processor's variable order. An input
@@ -65,24 +67,30 @@ pub fn connections(
     for v in processor
         .variables
         .iter()
-        .filter(|v| v.causality == "input")
+        .filter(|v| v.causality == Causality::Input)
     {
         match bridge.variable(&v.name) {
-            Some(b) if b.causality == "output" && b.ty == v.ty => out.push(Connection {
-                name: v.name.clone(),
-                ty: v.ty,
-            }),
+            Some(b) if b.causality == Causality::Output && b.base_type == v.base_type => {
+                out.push(Connection {
+                    name: v.name.clone(),
+                    base_type: v.base_type,
+                })
+            }
             Some(b) => {
                 return Err(HarnessError::Runtime(format!(
                     "processor input {} ({}) cannot be connected: the bridge's {} is a {} {}",
-                    v.name, v.ty, b.name, b.ty, b.causality
+                    v.name,
+                    v.base_type,
+                    b.name,
+                    b.base_type,
+                    b.causality.name()
                 )))
             }
             None => {
                 return Err(HarnessError::Runtime(format!(
                     "processor input {} ({}) cannot be connected: the bridge ({}) has no \
                      output of that name",
-                    v.name, v.ty, bridge.model_name
+                    v.name, v.base_type, bridge.model_name
                 )))
             }
         }
@@ -166,11 +174,11 @@ pub fn processor_parameters(
             continue;
         };
         let x = config_value(&config, field);
-        let value = match v.ty {
-            VarType::Real => ParamValue::Real(x),
-            VarType::Integer => ParamValue::Integer(x as i32),
+        let value = match v.base_type {
+            BaseType::Real => ParamValue::Real(x),
+            BaseType::Integer => ParamValue::Integer(x as i32),
             // The shift mode by its name (`ShiftMode::name`).
-            VarType::String if field == ConfigField::ShiftMode => {
+            BaseType::String if field == ConfigField::ShiftMode => {
                 let mode = ShiftMode::from_u32(config.shift_mode).ok_or_else(|| {
                     HarnessError::Runtime(format!("shift_mode {} unknown", config.shift_mode))
                 })?;
@@ -187,7 +195,7 @@ pub fn processor_parameters(
         out.push((v.name.clone(), value));
     }
     processor
-        .require(FILTER_PARAMETER, VarType::String)
+        .require(FILTER_PARAMETER, BaseType::String)
         .map_err(|e| HarnessError::Runtime(e.to_string()))?;
     out.push((
         FILTER_PARAMETER.into(),

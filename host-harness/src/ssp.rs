@@ -12,7 +12,8 @@
 
 use crate::coupling::{self, ParamValue};
 use crate::engine::{step_count, HarnessError};
-use crate::fmi2::{ModelDescription, VarType};
+use crate::fmi2::model_description::Causality;
+use crate::fmi2::{BaseType, ModelDescription};
 use crate::processed::Filter;
 use fmu::model::Params;
 use std::fmt::Write as _;
@@ -67,17 +68,17 @@ fn xml_escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-fn type_element(ty: VarType) -> &'static str {
+fn type_element(ty: BaseType) -> &'static str {
     match ty {
-        VarType::Real => "Real",
-        VarType::Integer => "Integer",
-        VarType::Boolean => "Boolean",
-        VarType::String => "String",
-        VarType::Enumeration => "Enumeration",
+        BaseType::Real => "Real",
+        BaseType::Integer => "Integer",
+        BaseType::Boolean => "Boolean",
+        BaseType::String => "String",
+        BaseType::Enumeration => "Enumeration",
     }
 }
 
-fn connector(s: &mut String, name: &str, kind: &str, ty: VarType) {
+fn connector(s: &mut String, name: &str, kind: &str, ty: BaseType) {
     let _ = writeln!(
         s,
         "        <ssd:Connector name=\"{}\" kind=\"{kind}\"><ssc:{}/></ssd:Connector>",
@@ -125,7 +126,7 @@ pub fn ssd(
         .collect();
     let processor_values = coupling::processor_parameters(pmd, params, filter)?;
     let position = bmd
-        .require(BRIDGE_POSITION, VarType::Real)
+        .require(BRIDGE_POSITION, BaseType::Real)
         .map_err(|e| HarnessError::Runtime(e.to_string()))?;
     let stop = step_count(params) as f64 * params.dt;
 
@@ -156,15 +157,19 @@ pub fn ssd(
         s.push_str("      <ssd:Connectors>\n");
         if connectors {
             for c in &connections {
-                connector(&mut s, &c.name, "output", c.ty);
+                connector(&mut s, &c.name, "output", c.base_type);
             }
-            connector(&mut s, &position.name, "output", position.ty);
+            connector(&mut s, &position.name, "output", position.base_type);
         } else {
             for c in &connections {
-                connector(&mut s, &c.name, "input", c.ty);
+                connector(&mut s, &c.name, "input", c.base_type);
             }
-            for v in pmd.variables.iter().filter(|v| v.causality == "output") {
-                connector(&mut s, &v.name, "output", v.ty);
+            for v in pmd
+                .variables
+                .iter()
+                .filter(|v| v.causality == Causality::Output)
+            {
+                connector(&mut s, &v.name, "output", v.base_type);
             }
         }
         s.push_str("      </ssd:Connectors>\n");
