@@ -24,9 +24,9 @@ import pytest
 from fmpy import read_model_description
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-# The crossing: the paper scenario cracked and noisy, with a 20 m approach (2.2 s instead of 6.2 s:
-# the approach only delays the bridge); both layouts, both filters.
-SCENARIO = ["--damage", "0.3", "--snr", "75", "--seed", "3", "--approach-length", "20"]
+# The crossing: the paper scenario (100 m approach, 6.2 s, 6200 steps) cracked and noisy; both
+# layouts, both filters. The whole file takes about a minute.
+SCENARIO = ["--damage", "0.3", "--snr", "75", "--seed", "3"]
 CASES = [(sensors, f) for sensors in (3, 5) for f in ("q31", "f32")]
 DT = 1e-3
 # Status bit of a processor frame whose kurtosis was computed (firmware-core status).
