@@ -223,7 +223,12 @@ mod tests {
 
     #[test]
     fn bridge_outputs_by_name() {
-        let sim = fmu::model::Simulation::new(Params::default()).unwrap();
+        let sim = fmu::model::Simulation::new(Params {
+            road: fmu::model::RoadKind::Smooth,
+            ..Params::default()
+        })
+        .unwrap();
+        // At rest on a smooth road: the 0.5 m standoff in 1 um counts.
         assert_eq!(
             bridge_integer_output("h3_counts", sim.outputs()),
             Some(500_000)
