@@ -15,10 +15,13 @@
 //! - [`fmi`]: [`fmi::TsdProcessor`], the shared `fmi2` layer's `Model` on [`model::Model`];
 //!   the model description and documentation from the variable table.
 //! - `abi`: the 34 `fmi2*` exports, one `fmi2::export_fmi2!` line (the only unsafe code is
-//!   the layer's).
+//!   the layer's), compiled with the `export` feature only: the FMU's cdylib
+//!   (`cargo xtask fmu`) has it; as a library next to `fmu` (whose exports have the same
+//!   names) the crate leaves it out.
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
 
+#[cfg(feature = "export")]
 mod abi;
 pub mod fmi;
 pub mod model;

@@ -167,9 +167,12 @@ fn package_one(fmu: &Fmu, so: &Path, windows: Option<&[u8]>) -> Result {
 /// x86_64-unknown-linux-gnu.2.17`): RHEL/CentOS 7, Ubuntu 14.04 and every later distro.
 const PORTABLE_GLIBC: (u32, u32) = (2, 17);
 
-/// `-p PACKAGE` for every FMU's package.
+/// `-p PACKAGE` for every FMU's package, and the features that compile the processor's C
+/// exports (off by default, see processor-fmu/Cargo.toml).
 fn package_args() -> Vec<&'static str> {
-    FMUS.iter().flat_map(|f| ["-p", f.package]).collect()
+    let mut args: Vec<&str> = FMUS.iter().flat_map(|f| ["-p", f.package]).collect();
+    args.extend(["--features", "processor-fmu/export"]);
+    args
 }
 
 /// Builds every FMU's shared library (one cargo run) and returns their paths, in [`FMUS`]
@@ -553,6 +556,19 @@ pub fn importer_tests() -> Result {
     .join("python");
     let crossing = build_c_test(&python, &fmu)?;
     util::run(Command::new(&crossing).arg(model_description::guid()))?;
+    // The processor's Rust C-ABI test and bench need its exports (a feature `cargo test
+    // --workspace` leaves off).
+    util::cargo(&[
+        "test",
+        "--release",
+        "--quiet",
+        "-p",
+        "processor-fmu",
+        "--features",
+        "export",
+        "--test",
+        "c_abi",
+    ])?;
     let processor_fmu = processor_fmu_path();
     let processor = build_processor_c_test(&python, &processor_fmu)?;
     util::run(Command::new(&processor).arg(&processor_fmu::fmi::description().guid))?;
