@@ -15,12 +15,18 @@
 //!   and coherence), Table 1 and the table of modelling choices the paper leaves open.
 //! - [`sensitivity`]: how firm Table 2 is: its spread over study seeds and its sensitivity to
 //!   the healthy reference, the RMS window and the filter phase.
+//! - [`processed`]: the processor's outputs by TsdProcessor.fmu's names (`tsd simulate
+//!   --processed`).
+//! - [`coupling`], [`cosim`], [`ssp`]: TsdBridge.fmu coupled with TsdProcessor.fmu: by
+//!   `tsd cosim` (this importer as the master) and as an SSP package (`tsd ssp`).
 //! - [`simulate`], [`cli`], [`plot`], [`stats`], [`csv`]: one-crossing CSV, command line,
 //!   figures, statistics, the study's CSV writer.
 #![deny(unsafe_code, unsafe_op_in_unsafe_fn)]
 
 pub mod campaign;
 pub mod cli;
+pub mod cosim;
+pub mod coupling;
 pub mod csv;
 pub mod detectability;
 pub mod engine;
@@ -28,9 +34,11 @@ pub mod fmi2;
 pub mod journal;
 pub mod paper;
 pub mod plot;
+pub mod processed;
 pub mod processing;
 pub mod road_figures;
 pub mod sensitivity;
 pub mod simulate;
 pub mod speed_adjustment;
+pub mod ssp;
 pub mod stats;
