@@ -20,7 +20,10 @@ fuzz_target!(|data: &[u8]| {
             let base = Params::default();
             match cli.command {
                 Command::Simulate(a) => drop(a.model.apply(&base)),
-                Command::Paper(_) | Command::Campaign(_) | Command::Merge(_) => {}
+                Command::Paper(_)
+                | Command::Campaign(_)
+                | Command::Merge(_)
+                | Command::Detectability(_) => {}
             }
         }
         Err(e) => {

@@ -2,7 +2,8 @@
 //! its [`Spec`] built from the variable table, and the cost filter of the state-bytes target.
 
 use crate::fmi2::{Api, Causality, Pin, Spec, Ty, Var};
-use fmu::fmi::model_description::{guid, LOG_CATEGORIES};
+use fmu::fmi::logger::LOG_CATEGORIES;
+use fmu::fmi::model_description::guid;
 use fmu::fmi::variables::{self, Access, VarType, VARIABLES};
 use std::ffi::CString;
 use std::path::PathBuf;
