@@ -14,7 +14,7 @@ use crate::util::{self, root, run_in, Result};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-const TARGET: &str = "thumbv7em-none-eabihf";
+pub(crate) const TARGET: &str = "thumbv7em-none-eabihf";
 const MACHINES: [(&str, &str, &str); 2] = [
     ("mps2-an386", "cortex-m4", "Cortex-M4F"),
     ("mps2-an500", "cortex-m7", "Cortex-M7"),

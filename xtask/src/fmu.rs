@@ -166,7 +166,7 @@ fn build_binary() -> Result<PathBuf> {
 
 /// The Rust target of the `binaries/win64` DLL (MinGW-w64; Windows 10 or later, as Rust's std
 /// requires).
-const WINDOWS_TARGET: &str = "x86_64-pc-windows-gnu";
+pub(crate) const WINDOWS_TARGET: &str = "x86_64-pc-windows-gnu";
 /// The MinGW-w64 C compiler: the DLL's linker and the Windows C importer test's compiler.
 pub const MINGW_GCC: &str = "x86_64-w64-mingw32-gcc";
 

@@ -1,67 +1,36 @@
-//! `cargo xtask fuzz [SECONDS]`: builds the cargo-fuzz targets of `fuzz/` (libFuzzer +
-//! AddressSanitizer, nightly) and runs each for SECONDS (default 20) from its committed seeds
-//! (`fuzz/seeds/<target>`) plus the working corpus (`fuzz/corpus/<target>`, not committed);
-//! fails on any crash, panic, oracle failure, timeout or out-of-memory. Installs the nightly
-//! toolchain (rustup) and cargo-fuzz (`cargo install --locked`) when missing. Prints the
-//! executions and executions per second of each target.
+//! The cargo-fuzz targets of `fuzz/` (libFuzzer + AddressSanitizer, nightly; cargo-fuzz and
+//! nightly installed when missing). Both entry points build every target, run each, fail on
+//! any crash, panic, oracle failure, timeout or out-of-memory and print the executions and
+//! executions per second of each target.
+//!
+//! - [`run`] (`cargo xtask fuzz [SECONDS]`): each target for SECONDS (default 20) from its
+//!   committed seeds (`fuzz/seeds/<target>`) plus the growing working corpus
+//!   (`fuzz/corpus/<target>`, not committed).
+//! - [`smoke`] (the fuzz step of `cargo xtask test`): a fixed number of executions per target
+//!   with libFuzzer seed 1 from the committed seeds alone, so the same build repeats the same
+//!   inputs.
+use crate::setup::{ensure_cargo_fuzz, nightly};
 use crate::util::{self, Result};
-use std::process::Command;
+use std::path::Path;
+use std::time::Instant;
 
-/// The targets, in the order they run (`fuzz/fuzz_targets/<name>.rs`).
-pub const TARGETS: [&str; 6] = [
-    "state_bytes",
-    "fmi_calls",
-    "road_csv",
-    "model_description",
-    "tsd_cli",
-    "processor_push",
+/// The targets, in the order they run (`fuzz/fuzz_targets/<name>.rs`), with the executions
+/// each gets in the test command (a few seconds to half a minute each on an idle core).
+pub const TARGETS: [(&str, u64); 6] = [
+    ("state_bytes", 20_000),
+    ("fmi_calls", 10_000),
+    ("road_csv", 200_000),
+    ("model_description", 50_000),
+    ("tsd_cli", 100_000),
+    ("processor_push", 50_000),
 ];
 
-/// Seconds per target when none are given.
+/// Seconds per target of `cargo xtask fuzz` when none are given.
 const DEFAULT_SECONDS: u32 = 20;
 
-/// `rustup run nightly <program>`.
-pub fn nightly(program: &str) -> Command {
-    let mut cmd = Command::new("rustup");
-    cmd.args(["run", "nightly", program]);
-    cmd
-}
-
-/// Installs the nightly toolchain (minimal profile) and `components` if missing.
-pub fn ensure_nightly(components: &[&str]) -> Result {
-    let have = nightly("rustc")
-        .arg("--version")
-        .output()
-        .is_ok_and(|o| o.status.success());
-    if !have {
-        util::run(Command::new("rustup").args([
-            "toolchain",
-            "install",
-            "nightly",
-            "--profile",
-            "minimal",
-        ]))?;
-    }
-    if !components.is_empty() {
-        util::run(
-            Command::new("rustup")
-                .args(["component", "add", "--toolchain", "nightly"])
-                .args(components),
-        )?;
-    }
-    Ok(())
-}
-
-fn ensure_cargo_fuzz() -> Result {
-    let have = nightly("cargo")
-        .args(["fuzz", "--version"])
-        .output()
-        .is_ok_and(|o| o.status.success());
-    if !have {
-        util::run(Command::new("cargo").args(["install", "cargo-fuzz", "--locked"]))?;
-    }
-    Ok(())
-}
+/// The test command's cap per target, s: on a slow or loaded machine a target stops here
+/// (fewer executions, no longer the same inputs) so the step stays within minutes.
+const SMOKE_CAP_SECONDS: u32 = 90;
 
 /// The value of libFuzzer's final `stat::NAME:` line.
 fn stat(log: &str, name: &str) -> Option<u64> {
@@ -70,6 +39,7 @@ fn stat(log: &str, name: &str) -> Option<u64> {
         .and_then(|v| v.trim().parse().ok())
 }
 
+/// `cargo xtask fuzz [SECONDS]`.
 pub fn run(rest: &[String]) -> Result {
     let seconds = match rest.first() {
         None => DEFAULT_SECONDS,
@@ -79,50 +49,65 @@ pub fn run(rest: &[String]) -> Result {
             .filter(|&n| n > 0)
             .ok_or_else(|| format!("SECONDS = {s}: expected a whole number >= 1"))?,
     };
-    ensure_nightly(&[])?;
+    let dir = util::root().join("fuzz");
+    fuzz_all(|target| {
+        let corpus = dir.join("corpus").join(target);
+        std::fs::create_dir_all(&corpus).map_err(|e| format!("{}: {e}", corpus.display()))?;
+        Ok((
+            corpus,
+            vec![format!("-max_total_time={seconds}")],
+            format!("{seconds} s"),
+        ))
+    })
+}
+
+/// The fuzz step of `cargo xtask test`.
+pub fn smoke() -> Result {
+    let scratch = util::root().join("fuzz/target/smoke");
+    fuzz_all(|target| {
+        let runs = TARGETS
+            .iter()
+            .find(|(t, _)| *t == target)
+            .map_or(0, |&(_, n)| n);
+        let corpus = scratch.join(target);
+        if corpus.exists() {
+            std::fs::remove_dir_all(&corpus).map_err(|e| format!("{}: {e}", corpus.display()))?;
+        }
+        std::fs::create_dir_all(&corpus).map_err(|e| format!("{}: {e}", corpus.display()))?;
+        Ok((
+            corpus,
+            vec![
+                "-seed=1".into(),
+                format!("-runs={runs}"),
+                format!("-max_total_time={SMOKE_CAP_SECONDS}"),
+            ],
+            format!("{runs} executions, seed 1"),
+        ))
+    })
+}
+
+/// Builds the targets and runs each; `plan(target)` gives the corpus directory libFuzzer
+/// writes to (the committed seeds are read after it), the budget flags and their description.
+fn fuzz_all(plan: impl Fn(&str) -> Result<(std::path::PathBuf, Vec<String>, String)>) -> Result {
     ensure_cargo_fuzz()?;
     let dir = util::root().join("fuzz");
-    let started = std::time::Instant::now();
+    let started = Instant::now();
     util::run_in(&dir, nightly("cargo").args(["fuzz", "build"]))?;
     eprintln!(
         "xtask fuzz: built in {:.0} s",
         started.elapsed().as_secs_f64()
     );
     let mut summary = Vec::new();
-    for target in TARGETS {
-        let corpus = dir.join("corpus").join(target);
-        std::fs::create_dir_all(&corpus).map_err(|e| format!("{}: {e}", corpus.display()))?;
-        eprintln!("xtask fuzz: {target} for {seconds} s");
-        let out = nightly("cargo")
-            .current_dir(&dir)
-            .args(["fuzz", "run", target])
-            .arg(&corpus)
-            .arg(dir.join("seeds").join(target))
-            .args([
-                "--",
-                &format!("-max_total_time={seconds}"),
-                "-timeout=10",
-                "-rss_limit_mb=2048",
-                "-print_final_stats=1",
-            ])
-            .output()
-            .map_err(|e| format!("cannot start cargo fuzz: {e}"))?;
-        let log = String::from_utf8_lossy(&out.stderr);
-        if !out.status.success() {
-            let tail: Vec<&str> = log.lines().rev().take(80).collect();
-            for line in tail.into_iter().rev() {
-                eprintln!("{line}");
-            }
-            return Err(format!(
-                "fuzz target {target} failed ({}); the input is in fuzz/artifacts/{target}/, \
-                 reproduce with `cargo +nightly fuzz run {target} <file>` in fuzz/",
-                out.status
-            ));
-        }
+    for (target, _) in TARGETS {
+        let (corpus, budget, what) = plan(target)?;
+        eprintln!("xtask fuzz: {target} ({what})");
+        let t0 = Instant::now();
+        let log = run_target(&dir, target, &corpus, &budget)?;
         let execs = stat(&log, "number_of_executed_units").unwrap_or(0);
         let per_second = stat(&log, "average_exec_per_sec").unwrap_or(0);
         summary.push(format!(
-            "{target:>18}: {execs:>10} executions, {per_second:>7} exec/s"
+            "{target:>18}: {execs:>10} executions, {per_second:>7} exec/s, {:>4.0} s",
+            t0.elapsed().as_secs_f64()
         ));
     }
     for line in summary {
@@ -134,4 +119,32 @@ pub fn run(rest: &[String]) -> Result {
         started.elapsed().as_secs_f64()
     );
     Ok(())
+}
+
+/// One libFuzzer run of `target`; its log (stderr) on success, the tail of it and where the
+/// failing input is on failure.
+fn run_target(dir: &Path, target: &str, corpus: &Path, budget: &[String]) -> Result<String> {
+    let out = nightly("cargo")
+        .current_dir(dir)
+        .args(["fuzz", "run", target])
+        .arg(corpus)
+        .arg(dir.join("seeds").join(target))
+        .arg("--")
+        .args(budget)
+        .args(["-timeout=10", "-rss_limit_mb=2048", "-print_final_stats=1"])
+        .output()
+        .map_err(|e| format!("cannot start cargo fuzz: {e}"))?;
+    let log = String::from_utf8_lossy(&out.stderr).into_owned();
+    if !out.status.success() {
+        let tail: Vec<&str> = log.lines().rev().take(80).collect();
+        for line in tail.into_iter().rev() {
+            eprintln!("{line}");
+        }
+        return Err(format!(
+            "fuzz target {target} failed ({}); the input is in fuzz/artifacts/{target}/, \
+             reproduce with `cargo +nightly fuzz run {target} <file>` in fuzz/",
+            out.status
+        ));
+    }
+    Ok(log)
 }

@@ -11,7 +11,8 @@
 //! - `cargo xtask fuzz [S]` every cargo-fuzz target of fuzz/ for S seconds (default 20)
 //! - `cargo xtask sanitize` the C importer test under gcc's ASan + UBSan
 //! - `cargo xtask miri`     the FMI ABI and firmware-core tests under Miri
-//! - `cargo xtask test`     every test of the project (the README's test command)
+//! - `cargo xtask setup`    install what the tasks need (Debian packages as root, rustup parts, cargo-fuzz)
+//! - `cargo xtask test`     set-up, then every test of the project (the README's test command)
 #![forbid(unsafe_code)]
 
 mod coeffs;
@@ -21,6 +22,7 @@ mod fuzz;
 mod golden;
 mod miri;
 mod sanitize;
+mod setup;
 mod slurm;
 mod util;
 
@@ -44,9 +46,10 @@ fn main() -> ExitCode {
         "fuzz" => fuzz::run(rest),
         "sanitize" => sanitize::run(),
         "miri" => miri::run(),
+        "setup" => setup::all(),
         "test" => test_all(),
         _ => {
-            eprintln!("usage: cargo xtask <fmu|qemu|coeffs [ORDER CUTOFF RATE]|golden|fw-checks|fw-bench|paper [tsd paper options]|slurm|fuzz [SECONDS]|sanitize|miri|test>");
+            eprintln!("usage: cargo xtask <fmu|qemu|coeffs [ORDER CUTOFF RATE]|golden|fw-checks|fw-bench|paper [tsd paper options]|slurm|fuzz [SECONDS]|sanitize|miri|setup|test>");
             return ExitCode::from(2);
         }
     };
@@ -103,34 +106,68 @@ fn paper(rest: &[String]) -> util::Result {
     tsd("detectability", &shared)
 }
 
-/// Every test: Rust unit/integration tests, FMU packaging + importer tests (fmpy, C),
-/// firmware target checks and the QEMU golden-vector run.
+/// Every test, after installing what is missing ([`setup::all`]): formatting, clippy, Rust
+/// unit/integration tests and docs, FMU packaging + importer tests (fmpy, C), firmware target
+/// checks and the QEMU golden-vector run, the sanitizers, every fuzz target briefly, the Slurm
+/// array job. Prints the wall time of each step.
 fn test_all() -> util::Result {
-    util::cargo(&["fmt", "--all", "--", "--check"])?;
-    // Package first so the harness's end-to-end tests use this FMU instead of building their own.
-    let fmu = fmu::package()?;
-    std::env::set_var("TSD_TEST_FMU", &fmu);
-    util::cargo(&["test", "--workspace", "--release"])?;
-    // That ran the doc-tests too. The API docs must build without a warning (broken intra-doc
-    // links), and the in-process example must run.
-    util::run(
-        std::process::Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
-            .args(["doc", "--no-deps", "--workspace"])
-            .env("RUSTDOCFLAGS", "-D warnings"),
-    )?;
-    util::cargo(&[
-        "run",
-        "--release",
-        "--quiet",
-        "-p",
-        "host-harness",
-        "--example",
-        "one_crossing",
-    ])?;
-    fmu::importer_tests()?;
-    firmware::target_checks()?;
-    firmware::qemu()?;
-    sanitize::run()?;
-    eprintln!("xtask test: all passed");
+    let started = std::time::Instant::now();
+    let mut times = Vec::new();
+    let mut step = |name: &'static str, f: &mut dyn FnMut() -> util::Result| {
+        let t0 = std::time::Instant::now();
+        let r = f();
+        times.push((name, t0.elapsed().as_secs_f64()));
+        r.map_err(|e| format!("{name}: {e}"))
+    };
+    step("setup", &mut setup::all)?;
+    step("fmt", &mut || {
+        util::cargo(&["fmt", "--all", "--", "--check"])
+    })?;
+    step("clippy", &mut || {
+        util::cargo(&[
+            "clippy",
+            "--workspace",
+            "--all-targets",
+            "--",
+            "-D",
+            "warnings",
+        ])
+    })?;
+    step("cargo test", &mut || {
+        // Package first so the harness's end-to-end tests use this FMU instead of building
+        // their own.
+        let fmu = fmu::package()?;
+        std::env::set_var("TSD_TEST_FMU", &fmu);
+        util::cargo(&["test", "--workspace", "--release"])?;
+        // That ran the doc-tests too. The API docs must build without a warning (broken
+        // intra-doc links), and the in-process example must run.
+        util::run(
+            std::process::Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
+                .args(["doc", "--no-deps", "--workspace"])
+                .env("RUSTDOCFLAGS", "-D warnings"),
+        )?;
+        util::cargo(&[
+            "run",
+            "--release",
+            "--quiet",
+            "-p",
+            "host-harness",
+            "--example",
+            "one_crossing",
+        ])
+    })?;
+    step("importers", &mut fmu::importer_tests)?;
+    step("fw-checks", &mut firmware::target_checks)?;
+    step("qemu", &mut firmware::qemu)?;
+    step("sanitize", &mut sanitize::run)?;
+    step("fuzz", &mut fuzz::smoke)?;
+    step("slurm", &mut slurm::run)?;
+    for (name, s) in &times {
+        eprintln!("xtask test: {name:>10} {s:>6.0} s");
+    }
+    eprintln!(
+        "xtask test: all passed ({:.0} s)",
+        started.elapsed().as_secs_f64()
+    );
     Ok(())
 }

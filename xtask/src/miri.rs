@@ -3,7 +3,7 @@
 //! state serialized, reset and deserialized through the ABI, the panic guard) and
 //! firmware-core's library and acquisition/indicator/channel tests. Tests that take minutes
 //! under Miri are `#[cfg_attr(miri, ignore)]` in place.
-use crate::fuzz::{ensure_nightly, nightly};
+use crate::setup::{ensure_nightly, nightly};
 use crate::util::{self, Result};
 
 pub fn run() -> Result {

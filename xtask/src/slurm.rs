@@ -1,8 +1,8 @@
 //! `cargo xtask slurm`: the README's Slurm array job on a real one-node Slurm cluster started
 //! on this machine.
 //!
-//! Installs `slurm-wlm` and `munge` if missing (apt-get, as root; otherwise it prints the
-//! command), starts munged with a generated key and slurmctld + slurmd on localhost from a
+//! Installs `slurm-wlm` and `munge` if missing (`setup::apt`: as root; otherwise it prints
+//! the command), starts munged with a generated key and slurmctld + slurmd on localhost from a
 //! minimal `slurm.conf` in `target/slurm-test` (no cgroups, state and logs there too), submits
 //! the job script of `host-harness/README.md` (4 tasks instead of 32, 200 runs instead of
 //! 1000, `tsd` = `target/release/tsd`, `TsdBridge.fmu` = `target/fmu/TsdBridge.fmu`), cancels
@@ -24,7 +24,7 @@ const KILLED: usize = 2;
 
 pub fn run() -> Result {
     let start = Instant::now();
-    install()?;
+    crate::setup::apt(&crate::setup::SLURM)?;
     util::cargo(&["build", "--release", "-p", "host-harness", "--bin", "tsd"])?;
     let fmu = crate::fmu::package()?;
     let target = target_dir();
@@ -60,50 +60,6 @@ fn target_dir() -> PathBuf {
         Some(d) if !d.is_empty() => root().join(d),
         _ => root().join("target"),
     }
-}
-
-/// Installs slurm-wlm and munge with apt-get when missing (root only).
-fn install() -> Result {
-    let missing: Vec<&str> = ["slurmctld", "slurmd", "sbatch", "munged"]
-        .into_iter()
-        .filter(|t| !on_path(t))
-        .collect();
-    if missing.is_empty() {
-        return Ok(());
-    }
-    let command = "apt-get update && apt-get install -y slurm-wlm munge";
-    if !is_root() {
-        return Err(format!(
-            "{} not installed; as root run: {command}",
-            missing.join(", ")
-        ));
-    }
-    eprintln!("xtask slurm: installing slurm-wlm and munge ({command})");
-    util::run(Command::new("apt-get").arg("update"))?;
-    util::run(
-        Command::new("apt-get")
-            .args([
-                "install",
-                "-y",
-                "-o",
-                "DPkg::Lock::Timeout=600",
-                "slurm-wlm",
-                "munge",
-            ])
-            .env("DEBIAN_FRONTEND", "noninteractive"),
-    )
-}
-
-fn on_path(tool: &str) -> bool {
-    std::env::var_os("PATH").is_some_and(|p| {
-        std::env::split_paths(&p)
-            .chain(["/usr/sbin".into(), "/sbin".into()])
-            .any(|d| d.join(tool).is_file())
-    })
-}
-
-fn is_root() -> bool {
-    util::output(Command::new("id").arg("-u")).is_ok_and(|u| u.trim() == "0")
 }
 
 fn symlink(target: &Path, link: &Path) -> Result {
