@@ -853,7 +853,8 @@ mod tests {
         assert_eq!(m, format!("{CSV_HEADER}\n0,x0\n1,x1\n2,x2\n3,x3\n"));
         let err = |inputs: &[(String, String)]| merge_texts(inputs).unwrap_err().to_string();
         assert!(err(&[a.clone(), a.clone()]).contains("shard 1/2 is given twice: a and a"));
-        assert!(err(&[a.clone()]).contains("shard 2/2 missing; crossings not in any input: 1, 3"));
+        assert!(err(std::slice::from_ref(&a))
+            .contains("shard 2/2 missing; crossings not in any input: 1, 3"));
         let other_seed = ("c".to_owned(), shard(2, 2, "h", 7, &[1, 3]));
         assert!(err(&[a.clone(), other_seed])
             .contains("c is from another campaign than a (seed 1 there, 7 here)"));

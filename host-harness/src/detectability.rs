@@ -699,7 +699,13 @@ pub fn min_csv(o: &Outcome) -> String {
 
 // ---- figures -------------------------------------------------------------------------------
 
-fn find<'a>(o: &'a Outcome, k: usize, pred: impl Fn(&Cell) -> bool) -> Vec<&'a CellResult> {
+/// One plotted series' points, (x, y).
+type Points = Vec<(f64, f64)>;
+
+/// Which cells one row of a table summarises.
+type CellFilter = Box<dyn Fn(&Cell) -> bool>;
+
+fn find(o: &Outcome, k: usize, pred: impl Fn(&Cell) -> bool) -> Vec<&CellResult> {
     o.results
         .iter()
         .filter(|r| r.studied == k && pred(&r.cell))
@@ -715,7 +721,7 @@ fn pct(v: f64) -> String {
     s.trim_end_matches('0').trim_end_matches('.').to_owned()
 }
 
-fn map_cell<'a>(o: &'a Outcome, k: usize, speed: f64, noise: f64) -> Option<&'a CellResult> {
+fn map_cell(o: &Outcome, k: usize, speed: f64, noise: f64) -> Option<&CellResult> {
     o.results.iter().find(|r| {
         r.studied == k
             && r.cell.block == Block::Map
@@ -741,7 +747,8 @@ fn min_vs_noise_panel(
     );
     panel.x_scale = 1e6;
     panel.x_log = true;
-    let mut groups: Vec<(f64, String, Vec<(f64, f64)>)> = Vec::new();
+    // (key value, series name, points)
+    let mut groups: Vec<(f64, String, Points)> = Vec::new();
     for r in find(o, k, pred) {
         let (kv, name) = key(&r.cell);
         let entry = match groups.iter_mut().position(|g| g.0 == kv) {
@@ -1051,7 +1058,7 @@ pub fn markdown_section(o: &Outcome, link_prefix: &str) -> String {
     m.push('\n');
     let crack0 = s.crack_positions[0];
     for (k, st) in STUDIED.iter().enumerate() {
-        let mut rowset: Vec<(String, Box<dyn Fn(&Cell) -> bool>)> = Vec::new();
+        let mut rowset: Vec<(String, CellFilter)> = Vec::new();
         let mut sigmas = s.youngs_sigma.clone();
         if !sigmas.contains(&0.0) {
             sigmas.insert(0, 0.0);

@@ -288,7 +288,10 @@ impl HeatMap {
         }
         for axis in [&self.x, &self.y] {
             if let GridAxis::Values(v) = axis {
-                if v.windows(2).any(|w| !(w[1] > w[0])) || v.iter().any(|x| !x.is_finite()) {
+                if v.windows(2)
+                    .any(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
+                    || v.iter().any(|x| !x.is_finite())
+                {
                     return Err("heat map: numeric axis values must increase strictly".into());
                 }
             }

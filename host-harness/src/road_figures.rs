@@ -183,7 +183,7 @@ pub fn fit_gd_n0(pg: &[(f64, f64)]) -> GdFit {
         .filter(|(i, (n, _))| {
             let k = i + 1;
             k >= FIT_FIRST_BIN
-                && (k - FIT_FIRST_BIN) % 2 == 0
+                && (k - FIT_FIRST_BIN).is_multiple_of(2)
                 && k + 1 < pg.len()
                 && (iso8608::N_MIN..iso8608::N_MAX).contains(n)
         })

@@ -321,7 +321,7 @@ pub fn compute_runs(
                 1e6,
                 &base,
             );
-            for m in 0..2 {
+            for (m, &mode) in MODES.iter().enumerate() {
                 let (a, b) = (
                     &find(c, Role::Leakage(0))[l][m],
                     &find(c, Role::Leakage(1))[l][m],
@@ -329,7 +329,7 @@ pub fn compute_runs(
                 row.leakage[m] = processing::compare(b, a, indicator, delay)?.rms;
                 let curve = difference_curve(b, a, indicator, delay);
                 panel.series.push(PlotSeries {
-                    name: mode_name(MODES[m]).into(),
+                    name: mode_name(mode).into(),
                     points: curve.x.into_iter().zip(curve.value).collect(),
                     mark: Mark::Line,
                 });
@@ -380,7 +380,7 @@ pub fn compute_runs(
             1e6,
             &base,
         );
-        for m in 0..2 {
+        for (m, &mode) in MODES.iter().enumerate() {
             let h = &find(0, Role::Healthy(0))[l][m];
             for (what, other) in [
                 ("10 % - healthy", &find(0, Role::Damaged(0))[l][m]),
@@ -391,7 +391,7 @@ pub fn compute_runs(
             ] {
                 let curve = difference_curve(other, h, indicator, delay);
                 panel.series.push(PlotSeries {
-                    name: format!("{}: {what}", mode_name(MODES[m])),
+                    name: format!("{}: {what}", mode_name(mode)),
                     points: curve.x.into_iter().zip(curve.value).collect(),
                     mark: Mark::Line,
                 });

@@ -129,7 +129,7 @@ fn braking_profile_moves_the_vehicle_as_specified() {
     );
 }
 
-fn row<'a>(rows: &'a [Row], case: usize, ind: firmware_core::Indicator) -> &'a Row {
+fn row(rows: &[Row], case: usize, ind: firmware_core::Indicator) -> &Row {
     rows.iter()
         .find(|r| r.case.name == CASES[case].name && r.indicator == ind)
         .unwrap()
