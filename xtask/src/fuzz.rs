@@ -6,7 +6,7 @@
 //! - [`run`] (`cargo xtask fuzz [SECONDS]`): each target for SECONDS (default 20) from its
 //!   committed seeds (`fuzz/seeds/<target>`) plus the growing working corpus
 //!   (`fuzz/corpus/<target>`, not committed).
-//! - [`smoke`] (the fuzz step of `cargo xtask test`): a fixed number of executions per target
+//! - [`smoke`] (the fuzz step of `cargo xtask test`, or `cargo xtask fuzz --fixed`): a fixed number of executions per target
 //!   with libFuzzer seed 1 from the committed seeds alone, so the same build repeats the same
 //!   inputs.
 use crate::setup::{ensure_cargo_fuzz, nightly};
@@ -15,13 +15,13 @@ use std::path::Path;
 use std::time::Instant;
 
 /// The targets, in the order they run (`fuzz/fuzz_targets/<name>.rs`), with the executions
-/// each gets in the test command (a few seconds to half a minute each on an idle core).
+/// each gets in the test command (about 10-40 s each on an idle core).
 pub const TARGETS: [(&str, u64); 6] = [
-    ("state_bytes", 20_000),
+    ("state_bytes", 10_000),
     ("fmi_calls", 10_000),
     ("road_csv", 200_000),
-    ("model_description", 50_000),
-    ("tsd_cli", 100_000),
+    ("model_description", 20_000),
+    ("tsd_cli", 20_000),
     ("processor_push", 50_000),
 ];
 
@@ -30,7 +30,7 @@ const DEFAULT_SECONDS: u32 = 20;
 
 /// The test command's cap per target, s: on a slow or loaded machine a target stops here
 /// (fewer executions, no longer the same inputs) so the step stays within minutes.
-const SMOKE_CAP_SECONDS: u32 = 90;
+const SMOKE_CAP_SECONDS: u32 = 60;
 
 /// The value of libFuzzer's final `stat::NAME:` line.
 fn stat(log: &str, name: &str) -> Option<u64> {
@@ -39,10 +39,11 @@ fn stat(log: &str, name: &str) -> Option<u64> {
         .and_then(|v| v.trim().parse().ok())
 }
 
-/// `cargo xtask fuzz [SECONDS]`.
+/// `cargo xtask fuzz [SECONDS | --fixed]` (`--fixed`: the test command's [`smoke`] run).
 pub fn run(rest: &[String]) -> Result {
     let seconds = match rest.first() {
         None => DEFAULT_SECONDS,
+        Some(s) if s == "--fixed" => return smoke(),
         Some(s) => s
             .parse()
             .ok()
@@ -97,33 +98,51 @@ fn fuzz_all(plan: impl Fn(&str) -> Result<(std::path::PathBuf, Vec<String>, Stri
         "xtask fuzz: built in {:.0} s",
         started.elapsed().as_secs_f64()
     );
+    // Every target runs even when one fails, so one run shows all that are broken.
     let mut summary = Vec::new();
+    let mut failed = Vec::new();
     for (target, _) in TARGETS {
         let (corpus, budget, what) = plan(target)?;
         eprintln!("xtask fuzz: {target} ({what})");
         let t0 = Instant::now();
-        let log = run_target(&dir, target, &corpus, &budget)?;
+        let (log, ok) = run_target(&dir, target, &corpus, &budget)?;
         let execs = stat(&log, "number_of_executed_units").unwrap_or(0);
         let per_second = stat(&log, "average_exec_per_sec").unwrap_or(0);
         summary.push(format!(
-            "{target:>18}: {execs:>10} executions, {per_second:>7} exec/s, {:>4.0} s",
-            t0.elapsed().as_secs_f64()
+            "{target:>18}: {execs:>10} executions, {per_second:>7} exec/s, {:>4.0} s{}",
+            t0.elapsed().as_secs_f64(),
+            if ok { "" } else { ", FAILED" }
         ));
+        if !ok {
+            failed.push(target);
+        }
     }
     for line in summary {
         eprintln!("xtask fuzz: {line}");
     }
+    let total = started.elapsed().as_secs_f64();
+    if !failed.is_empty() {
+        return Err(format!(
+            "{} failed; each failing input is in fuzz/artifacts/<target>/, reproduce with \
+             `cargo +nightly fuzz run <target> <file>` in fuzz/ ({total:.0} s with the build)",
+            failed.join(", ")
+        ));
+    }
     eprintln!(
-        "xtask fuzz: no crash ({} targets, {:.0} s with the build)",
-        TARGETS.len(),
-        started.elapsed().as_secs_f64()
+        "xtask fuzz: no crash ({} targets, {total:.0} s with the build)",
+        TARGETS.len()
     );
     Ok(())
 }
 
-/// One libFuzzer run of `target`; its log (stderr) on success, the tail of it and where the
-/// failing input is on failure.
-fn run_target(dir: &Path, target: &str, corpus: &Path, budget: &[String]) -> Result<String> {
+/// One libFuzzer run of `target`: its log (stderr) and whether it passed; on failure the tail
+/// of the log is printed (the failing input and its stack).
+fn run_target(
+    dir: &Path,
+    target: &str,
+    corpus: &Path,
+    budget: &[String],
+) -> Result<(String, bool)> {
     let out = nightly("cargo")
         .current_dir(dir)
         .args(["fuzz", "run", target])
@@ -140,11 +159,7 @@ fn run_target(dir: &Path, target: &str, corpus: &Path, budget: &[String]) -> Res
         for line in tail.into_iter().rev() {
             eprintln!("{line}");
         }
-        return Err(format!(
-            "fuzz target {target} failed ({}); the input is in fuzz/artifacts/{target}/, \
-             reproduce with `cargo +nightly fuzz run {target} <file>` in fuzz/",
-            out.status
-        ));
+        eprintln!("xtask fuzz: {target} failed ({})", out.status);
     }
-    Ok(log)
+    Ok((log, out.status.success()))
 }

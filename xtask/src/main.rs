@@ -8,7 +8,7 @@
 //! - `cargo xtask fw-checks` firmware-core thumb builds: no panic path, sizes
 //! - `cargo xtask fw-bench`  firmware-core instructions per frame on Cortex-M4F
 //! - `cargo xtask slurm`    the README's Slurm array job on a one-node cluster started here
-//! - `cargo xtask fuzz [S]` every cargo-fuzz target of fuzz/ for S seconds (default 20)
+//! - `cargo xtask fuzz [S]` every cargo-fuzz target of fuzz/ for S seconds (default 20); `--fixed`: the test's run
 //! - `cargo xtask sanitize` the C importer test under gcc's ASan + UBSan
 //! - `cargo xtask miri`     the FMI ABI and firmware-core tests under Miri
 //! - `cargo xtask setup`    install what the tasks need (Debian packages as root, rustup parts, cargo-fuzz)
@@ -49,7 +49,7 @@ fn main() -> ExitCode {
         "setup" => setup::all(),
         "test" => test_all(),
         _ => {
-            eprintln!("usage: cargo xtask <fmu|qemu|coeffs [ORDER CUTOFF RATE]|golden|fw-checks|fw-bench|paper [tsd paper options]|slurm|fuzz [SECONDS]|sanitize|miri|setup|test>");
+            eprintln!("usage: cargo xtask <fmu|qemu|coeffs [ORDER CUTOFF RATE]|golden|fw-checks|fw-bench|paper [tsd paper options]|slurm|fuzz [SECONDS|--fixed]|sanitize|miri|setup|test>");
             return ExitCode::from(2);
         }
     };
