@@ -90,18 +90,47 @@ pub fn package() -> Result<PathBuf> {
     let linux = build_binaries()?;
     let windows = windows_binaries()?;
     for (k, fmu) in FMUS.iter().enumerate() {
-        package_one(fmu, &linux[k], windows.as_ref().map(|w| w[k].as_slice()))?;
+        package_one(
+            fmu,
+            &linux[k],
+            windows.as_ref().map(|w| w[k].as_slice()),
+            true,
+        )?;
     }
     crate::ssp::package(&fmu_path(), &processor_fmu_path())?;
     Ok(fmu_path())
 }
 
-/// Zips one FMU from its linux64 library `so` and win64 DLL bytes.
-fn package_one(fmu: &Fmu, so: &Path, windows: Option<&[u8]>) -> Result {
+/// The main job's bridge FMU: `target/fmu/TsdBridge.fmu` with only a linux64 binary for this
+/// machine's glibc, built by the same cargo run as `tsd` (`cargo build --release -p fmu --lib
+/// -p host-harness --bin tsd`), so the model and its dependencies compile once. Same code and
+/// bits as [`package`]'s portable binary; no processor FMU, no SSP, no win64 DLL (the main job
+/// loads none of them).
+pub fn package_bridge_for_this_machine() -> Result<PathBuf> {
+    util::cargo(&[
+        "build",
+        "--release",
+        "--quiet",
+        "-p",
+        "fmu",
+        "--lib",
+        "-p",
+        "host-harness",
+        "--bin",
+        "tsd",
+    ])?;
+    let so = cargo_target_dir().join("release").join("libfmu.so");
+    package_one(&FMUS[0], &so, None, false)?;
+    Ok(fmu_path())
+}
+
+/// Zips one FMU from its linux64 library `so` and win64 DLL bytes. A `portable` build must
+/// need at most glibc 2.17 in CI.
+fn package_one(fmu: &Fmu, so: &Path, windows: Option<&[u8]>, portable: bool) -> Result {
     let id = fmu.identifier;
     let binary = fs::read(so).map_err(|e| format!("cannot read {}: {e}", so.display()))?;
     let glibc = glibc_floor(so)?;
-    if std::env::var_os("CI").is_some() && glibc > PORTABLE_GLIBC {
+    if portable && std::env::var_os("CI").is_some() && glibc > PORTABLE_GLIBC {
         return Err(format!(
             "{} needs glibc {}.{}: the CI build must be portable (glibc <= {}.{})",
             so.display(),

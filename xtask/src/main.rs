@@ -66,7 +66,7 @@ fn main() -> ExitCode {
 /// The main job: package the FMU, run the paper study through it, then the detection-limit
 /// study (`tsd detectability`) into `OUT/detectability` (its `--quick` with `--quick`).
 fn paper(rest: &[String]) -> util::Result {
-    let fmu = fmu::package()?;
+    let fmu = fmu::package_bridge_for_this_machine()?;
     let fmu_arg = fmu.to_string_lossy().into_owned();
     let tsd = |sub: &str, extra: &[String]| {
         let mut args = vec![
