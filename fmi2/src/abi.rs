@@ -330,7 +330,17 @@ pub unsafe fn fmi2Instantiate<M: Model>(
             ),
         );
         match Instance::<M>::new(logger, resources) {
-            Ok(inst) => Box::into_raw(Box::new(inst)) as Component,
+            Ok(mut inst) => {
+                // fmi2Instantiate has no status to return: a model's warnings are only logged.
+                for w in inst.take_warnings() {
+                    inst.logger().log(
+                        Status::Warning,
+                        Category::StatusWarning,
+                        &format!("fmi2Instantiate: {w}"),
+                    );
+                }
+                Box::into_raw(Box::new(inst)) as Component
+            }
             Err(e) => {
                 // The logger moved into the failed instance: report through a new one.
                 let logger = Logger::new(
