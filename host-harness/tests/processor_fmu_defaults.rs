@@ -45,13 +45,13 @@ fn fmu_start_values_equal_the_harness_firmware_config() {
 /// not computed, everything else is bit-identical.)
 #[test]
 fn one_ms_steps_reproduce_the_harness_firmware_trace() {
-    use host_harness::engine::{Channels, Runner};
+    use host_harness::engine::{RecordedOutputs, Runner};
     use host_harness::processing::process_crossing;
     use processor_fmu::model::Model;
     use processor_fmu::run::Inputs;
 
     let params = Params::default();
-    let trace = process_crossing(&mut Runner::InProcess, &params, Channels::All).unwrap();
+    let trace = process_crossing(&mut Runner::InProcess, &params, RecordedOutputs::All).unwrap();
     let mut model = Model::default();
     model.initialize().unwrap();
     for (n, o) in trace.outputs.iter().enumerate() {

@@ -1,5 +1,8 @@
 //! Butterworth low-pass as a cascade of second-order sections (one first-order for odd
-//! orders), coefficients separate from state so one table serves several channels.
+//! orders), coefficients separate from state so one table serves several channels. The names
+//! say which is which: [`FixedSectionCoefficients`] / [`FloatSectionCoefficients`] are one
+//! section's taps (the compiled-in tables of [`coefficients`]), [`FixedCascadeState`] /
+//! [`FloatCascadeState`] one channel's filter memory, stepped with a table.
 //!
 //! Sign convention (CMSIS, written once here): a section computes
 //! `y[n] = b0 x[n] + b1 x[n-1] + b2 x[n-2] + a1 y[n-1] + a2 y[n-2]`,
@@ -9,11 +12,11 @@
 //!
 //! Two arithmetic variants, chosen for the precision targets (rms <= 1 nm, max <= 5 nm, no
 //! DC bias, zero input settles to exactly 0; measurements in docs/facts.md):
-//! - [`FixedCascade`]: direct form I, Q31 signal, Q2.30 coefficients (`fixed::types::I2F30`,
+//! - [`FixedCascadeState`]: direct form I, Q31 signal, Q2.30 coefficients (`fixed::types::I2F30`,
 //!   32-bit like Q31 but with the range +-2 that `a1` needs), 64-bit accumulator with
 //!   first-order error feedback (the rounding residue of each section is added to its next
 //!   accumulation), output saturating.
-//! - [`FloatCascade`]: f32 "delta" form of direct form I. With `k = 1 - a1 - a2` (the DC
+//! - [`FloatCascadeState`]: f32 "delta" form of direct form I. With `k = 1 - a1 - a2` (the DC
 //!   denominator, small for poles near z = 1) and `r = -a2` the section is rewritten
 //!   `d = (b0 x + b1 x1 + b2 x2) - k y1 + r (y1 - y2)`, `y = y1 + d`: the large terms
 //!   `a1 y1 + a2 y2` that nearly cancel are never formed, so the rounding error reaching the
@@ -44,7 +47,7 @@ use fixed::types::I2F30;
 /// }
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct SectionFixed {
+pub struct FixedSectionCoefficients {
     /// Feed-forward taps.
     pub b: [I2F30; 3],
     /// Feedback taps `a1, a2` (CMSIS sign).
@@ -67,7 +70,7 @@ pub struct SectionFixed {
 /// assert!((radii[4] - 0.9785).abs() < 1e-4);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SectionFloat {
+pub struct FloatSectionCoefficients {
     /// Feed-forward taps `b0, b1, b2`; `b1` is set so that `b0 + b1 + b2 = k` (DC gain 1).
     pub b: [f32; 3],
     /// `k = 1 - a1 - a2` (CMSIS signs).
@@ -89,9 +92,9 @@ pub const COEFF_FRAC_BITS: u32 = 30;
 /// (no bias), and back to exactly 0 when the input returns to 0:
 ///
 /// ```rust
-/// use firmware_core::butterworth::{coefficients, FixedCascade};
+/// use firmware_core::butterworth::{coefficients, FixedCascadeState};
 ///
-/// let mut f = FixedCascade::new();
+/// let mut f = FixedCascadeState::new();
 /// let x = 1 << 24; // Q31: 2^-7 of the full scale (1024 sensor counts as a Q14 indicator)
 /// let mut y = 0;
 /// for _ in 0..3000 {
@@ -104,16 +107,16 @@ pub const COEFF_FRAC_BITS: u32 = 30;
 /// assert_eq!(y, 0);
 /// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct FixedCascade {
+pub struct FixedCascadeState {
     x: [i32; 2],
     y: [[i32; 2]; SECTIONS],
     residue: [u32; SECTIONS],
 }
 
-impl FixedCascade {
+impl FixedCascadeState {
     /// Zero state.
     pub const fn new() -> Self {
-        FixedCascade {
+        FixedCascadeState {
             x: [0; 2],
             y: [[0; 2]; SECTIONS],
             residue: [0; SECTIONS],
@@ -131,7 +134,7 @@ impl FixedCascade {
     // Out of line: measured fewer instructions per frame than inlined into
     // `Processor::push` (register pressure), and a symbol of its own for the benchmark.
     #[inline(never)]
-    pub fn step(&mut self, sections: &[SectionFixed; SECTIONS], x: i32) -> i32 {
+    pub fn step(&mut self, sections: &[FixedSectionCoefficients; SECTIONS], x: i32) -> i32 {
         let x = x.clamp(-FIXED_INPUT_LIMIT, FIXED_INPUT_LIMIT);
         let (mut x0, mut x1, mut x2) = (x, self.x[0], self.x[1]);
         self.x = [x, self.x[0]];
@@ -159,7 +162,7 @@ impl FixedCascade {
     }
 }
 
-impl FixedCascade {
+impl FixedCascadeState {
     /// Writes the state (input history, section outputs, residues).
     pub(crate) fn save(&self, w: &mut crate::state::Writer<'_>) {
         w.i32s(&self.x);
@@ -170,7 +173,7 @@ impl FixedCascade {
             w.u32(r);
         }
     }
-    /// Reads what [`FixedCascade::save`] wrote.
+    /// Reads what [`FixedCascadeState::save`] wrote.
     pub(crate) fn load(&mut self, r: &mut crate::state::Reader<'_>) {
         r.i32s(&mut self.x);
         for y in &mut self.y {
@@ -182,7 +185,7 @@ impl FixedCascade {
     }
 }
 
-/// Largest |input| of [`FixedCascade::step`] (Q31, 2^30: 2^16 sensor counts = 65 mm at
+/// Largest |input| of [`FixedCascadeState::step`] (Q31, 2^30: 2^16 sensor counts = 65 mm at
 /// 1 um); larger inputs are clamped (the processor flags them `SATURATED`).
 pub const FIXED_INPUT_LIMIT: i32 = 1 << 30;
 
@@ -198,9 +201,9 @@ pub const FLUSH_BELOW: f32 = 7.888609e-31;
 /// ([`FLUSH_BELOW`]):
 ///
 /// ```rust
-/// use firmware_core::butterworth::{coefficients, FloatCascade};
+/// use firmware_core::butterworth::{coefficients, FloatCascadeState};
 ///
-/// let mut f = FloatCascade::new();
+/// let mut f = FloatCascadeState::new();
 /// let x = 531e-6_f32;
 /// let mut y = 0.0;
 /// for _ in 0..3000 {
@@ -213,16 +216,16 @@ pub const FLUSH_BELOW: f32 = 7.888609e-31;
 /// assert_eq!(y, 0.0);
 /// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct FloatCascade {
+pub struct FloatCascadeState {
     x: [f32; 2],
     y: [[f32; 2]; SECTIONS],
     residue: [f32; SECTIONS],
 }
 
-impl FloatCascade {
+impl FloatCascadeState {
     /// Zero state.
     pub const fn new() -> Self {
-        FloatCascade {
+        FloatCascadeState {
             x: [0.0; 2],
             y: [[0.0; 2]; SECTIONS],
             residue: [0.0; SECTIONS],
@@ -233,7 +236,7 @@ impl FloatCascade {
     // Out of line: measured fewer instructions per frame than inlined into
     // `Processor::push` (register pressure), and a symbol of its own for the benchmark.
     #[inline(never)]
-    pub fn step(&mut self, sections: &[SectionFloat; SECTIONS], x: f32) -> f32 {
+    pub fn step(&mut self, sections: &[FloatSectionCoefficients; SECTIONS], x: f32) -> f32 {
         let (mut x0, mut x1, mut x2) = (x, self.x[0], self.x[1]);
         self.x = [x, self.x[0]];
         for ((c, y), e) in sections
@@ -255,14 +258,14 @@ impl FloatCascade {
         if x == 0.0 && x0.abs() < FLUSH_BELOW {
             // Zero input and an output below 1e-30 m: without this the recursion would sit on
             // a limit cycle among denormals instead of reaching exactly 0.
-            *self = FloatCascade::new();
+            *self = FloatCascadeState::new();
             return 0.0;
         }
         x0
     }
 }
 
-impl FloatCascade {
+impl FloatCascadeState {
     /// Writes the state (input history, section outputs, residues; f32 bit patterns).
     pub(crate) fn save(&self, w: &mut crate::state::Writer<'_>) {
         w.f32s(&self.x);
@@ -271,7 +274,7 @@ impl FloatCascade {
         }
         w.f32s(&self.residue);
     }
-    /// Reads what [`FloatCascade::save`] wrote.
+    /// Reads what [`FloatCascadeState::save`] wrote.
     pub(crate) fn load(&mut self, r: &mut crate::state::Reader<'_>) {
         r.f32s(&mut self.x);
         for y in &mut self.y {
@@ -287,7 +290,7 @@ const GROUP_DELAY_SPAN: usize = 8000;
 
 /// Low-frequency (DC) group delay of the compiled-in cascade, in samples: the first moment
 /// `sum(n h[n]) / sum(h[n])` of its impulse response `h`, measured by running an impulse
-/// through the f32 cascade ([`FloatCascade`], the firmware's own arithmetic) over
+/// through the f32 cascade ([`FloatCascadeState`], the firmware's own arithmetic) over
 /// 8000 samples, summed in f64. For the 9th-order 20 Hz filter at 1 kHz this
 /// is 45.77 samples (45.77 ms; 0.92 m at 20 m/s), the analytic `1 / (wc sin(pi / 2n))` of a
 /// Butterworth low-pass with the bilinear transform's prewarped `wc = 2 fs tan(pi fc / fs)`
@@ -298,7 +301,7 @@ const GROUP_DELAY_SPAN: usize = 8000;
 /// assert!((delay - 45.77).abs() < 0.005, "{delay}");
 /// ```
 pub fn group_delay_samples() -> f64 {
-    let mut cascade = FloatCascade::new();
+    let mut cascade = FloatCascadeState::new();
     let (mut moment, mut area) = (0.0f64, 0.0f64);
     let mut input = 1.0f32;
     for n in 0..GROUP_DELAY_SPAN {
