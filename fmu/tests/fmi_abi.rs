@@ -342,7 +342,8 @@ fn null_instance_and_null_pointers_are_errors() {
     let inst = start(&api, 0.0, 1, "smooth", 0.0);
     let nullstr: *const c_char = std::ptr::null();
     let road = vr("road");
-    let cases: Vec<(&str, Box<dyn Fn() -> i32>)> = vec![
+    type Call<'a> = Box<dyn Fn() -> i32 + 'a>;
+    let cases: Vec<(&str, Call)> = vec![
         (
             "vr is NULL",
             Box::new(|| unsafe { (api.get_real)(inst.c, std::ptr::null(), 1, &mut 0.0) }),

@@ -98,7 +98,7 @@ fn sign_conventions() -> Vec<String> {
 pub fn index_html() -> String {
     let p = Params::default();
     let mut out = String::new();
-    let _ = write!(
+    let _ = writeln!(
         out,
         "<p>FMI 2.0 Co-Simulation model of a Traffic Speed Deflectometer (TSD): a 4-DOF half-car \
          with five (or three) displacement sensors crossing a simply supported Euler-Bernoulli FE \
@@ -106,7 +106,7 @@ pub fn index_html() -> String {
          time-shifted curvature</i>. The coupled system (eq. 7) is integrated with Wilson-theta \
          (or Newmark) at its own internal step <code>dt</code> ({} s by default); communication \
          steps of any length are supported and end exactly at the requested time. GUID \
-         <code>{}</code>.</p>\n",
+         <code>{}</code>.</p>",
         p.dt,
         guid()
     );

@@ -118,7 +118,9 @@ pub fn decode(
         // that has nothing to do with the step (found by fuzzing: start time -5.7e250 s).
         let (time, start_time) = (ctx.time, ctx.experiment.start_time);
         let expected = time - start_time;
-        if !((sim.time() - expected).abs() <= 1e-6 + 1e-12 * expected.abs()) {
+        // Written so that a NaN difference is a mismatch too.
+        let matches = (sim.time() - expected).abs() <= 1e-6 + 1e-12 * expected.abs();
+        if !matches {
             return Err(format!(
                 "time {time} s minus start time {start_time} s is {expected} s, but the \
                  simulation state is at {} s",
