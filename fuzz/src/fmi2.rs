@@ -10,7 +10,8 @@
 //! - every fmi2Error/fmi2Warning is answered by a logger call with that status and the error
 //!   (warning) category, naming the function, while that category is switched on; fmi2OK logs
 //!   no error;
-//! - fmi2Discard/fmi2Pending never come back (this FMU type never returns them);
+//! - fmi2Discard comes back only from fmi2Get*Status (a status kind the FMU cannot give),
+//!   with its reason logged; fmi2Pending never (no asynchronous steps);
 //! - after fmi2Reset, a short legal run gives bit for bit the outputs of a fresh instance.
 //!
 //! Work is bounded: pinned parameters (mesh size, lengths, speed, dt) keep a crossing short,
@@ -336,6 +337,16 @@ impl<'a> Driver<'a> {
                     assert!(
                         with(Status::Error, self.spec.error_category),
                         "{function} returned fmi2Error without a logged reason: {logged:?}"
+                    );
+                }
+            }
+            // FMI 2.0 section 2.1.3: a status kind the slave cannot give is answered with
+            // fmi2Discard (and its reason logged).
+            Status::Discard if function.starts_with("fmi2Get") && function.ends_with("Status") => {
+                if self.category_on("logStatusDiscard") {
+                    assert!(
+                        with(Status::Discard, "logStatusDiscard"),
+                        "{function} returned fmi2Discard without a logged reason: {logged:?}"
                     );
                 }
             }
