@@ -604,3 +604,36 @@ fn random_corruptions_of_a_state_never_panic() {
     assert_eq!(*sim.outputs(), before);
     sim.restore_state(&good).unwrap();
 }
+
+#[test]
+fn a_speed_just_above_zero_is_refused_not_an_endless_crossing() {
+    // 5e-324 m/s is inside speed's own range (0, 100], but the crossing would take inf s and
+    // the planned road length would overflow (found by the state_bytes fuzz target).
+    let e = Simulation::new(Params {
+        speed: 5e-324,
+        ..Params::default()
+    })
+    .err()
+    .expect("refused");
+    let text = e.to_string();
+    assert!(
+        text.starts_with("speed = 5e-324: the crossing would last"),
+        "{text}"
+    );
+    assert!(text.ends_with("at most 1000000 s"), "{text}");
+    // The slowest speed the default approach allows: (100 + 5 + 30) m / 1e6 s order.
+    let p = Params::default();
+    let slowest = (p.approach_length + p.axle_spacing + p.span) / fmu::model::MAX_END_TIME;
+    assert!(Params {
+        speed: slowest * 1.01,
+        ..p.clone()
+    }
+    .validate()
+    .is_ok());
+    assert!(Params {
+        speed: slowest * 0.99,
+        ..p
+    }
+    .validate()
+    .is_err());
+}

@@ -491,6 +491,9 @@ pub mod ranges {
     ];
 }
 
+/// Longest crossing [`Params::validate`] accepts, s ([`Params::end_time`]).
+pub const MAX_END_TIME: f64 = 1e6;
+
 /// Allowed speed range (m/s), also for the FMU input `vehicle_speed`.
 pub const SPEED_RANGE: (f64, f64) = (ranges::SPEED.lo, ranges::SPEED.hi);
 
@@ -566,6 +569,20 @@ impl Params {
         DT.check(self.dt)?;
         WILSON_THETA.check(self.wilson_theta)?;
         EXTRA_TIME.check(self.extra_time)?;
+        // Cross-field: a speed just above 0 (e.g. 5e-324 m/s) passes its own range but makes
+        // the crossing last for ever (the planned road length would overflow).
+        let end_time = self.end_time();
+        let bounded = end_time <= MAX_END_TIME; // false for NaN too
+        if !bounded {
+            return Err(ParamError::new(
+                "speed",
+                format!("{:?}", self.speed),
+                format!(
+                    "the crossing would last (approach_length + axle_spacing + span) / speed + \
+                     extra_time = {end_time} s; at most {MAX_END_TIME} s"
+                ),
+            ));
+        }
         Ok(())
     }
 
