@@ -609,12 +609,12 @@ fn random_corruptions_of_a_state_never_panic() {
 fn a_speed_just_above_zero_is_refused_not_an_endless_crossing() {
     // 5e-324 m/s is inside speed's own range (0, 100], but the crossing would take inf s and
     // the planned road length would overflow (found by the state_bytes fuzz target).
-    let e = Simulation::new(Params {
+    let Err(e) = Simulation::new(Params {
         speed: 5e-324,
         ..Params::default()
-    })
-    .err()
-    .expect("refused");
+    }) else {
+        panic!("a speed of 5e-324 m/s was accepted");
+    };
     let text = e.to_string();
     assert!(
         text.starts_with("speed = 5e-324: the crossing would last"),
