@@ -259,6 +259,8 @@ typedef struct TsdStreamHashes {
 
 
 
+
+
 // All fields, in declaration order.
 #define TsdConfigField_ALL { TsdConfigField_SensorCount, TsdConfigField_SensorSpacing, TsdConfigField_SampleRate, TsdConfigField_SensorResolution, TsdConfigField_PitchResolution, TsdConfigField_OdometerResolution, TsdConfigField_ReadingMin, TsdConfigField_ReadingMax, TsdConfigField_PitchMax, TsdConfigField_SpeedMax, TsdConfigField_MaxGapFrames, TsdConfigField_ShiftMode, TsdConfigField_NominalSpeed, }
 

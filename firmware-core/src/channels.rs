@@ -16,6 +16,50 @@ pub enum Variants {
     Both,
 }
 
+/// One Butterworth arithmetic variant: which filtered value a consumer of [`crate::Output`]
+/// reads (the `filter` parameter of the processor FMU, `tsd --filter`).
+///
+/// ```rust
+/// use firmware_core::{FilterVariant, Variants};
+///
+/// for f in FilterVariant::ALL {
+///     assert_eq!(FilterVariant::from_name(f.name()), Some(f));
+/// }
+/// assert_eq!(FilterVariant::from_name("f64"), None);
+/// assert_eq!(FilterVariant::Q31.variants(), Variants::Fixed);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum FilterVariant {
+    /// Q31 fixed point ([`crate::Output::filtered_fixed_m`]).
+    #[default]
+    Q31,
+    /// f32 ([`crate::Output::filtered_float_m`]).
+    F32,
+}
+
+impl FilterVariant {
+    /// Both, in the order of their spellings.
+    pub const ALL: [FilterVariant; 2] = [FilterVariant::Q31, FilterVariant::F32];
+    /// The spelling: `q31` or `f32`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            FilterVariant::Q31 => "q31",
+            FilterVariant::F32 => "f32",
+        }
+    }
+    /// The variant spelled `name`.
+    pub fn from_name(name: &str) -> Option<FilterVariant> {
+        FilterVariant::ALL.into_iter().find(|f| f.name() == name)
+    }
+    /// The [`Variants`] a processor needs to compute it.
+    pub const fn variants(self) -> Variants {
+        match self {
+            FilterVariant::Q31 => Variants::Fixed,
+            FilterVariant::F32 => Variants::Float,
+        }
+    }
+}
+
 /// A set of (indicator, variant) filter channels.
 ///
 /// What a [`crate::Processor`] built with a selection does:

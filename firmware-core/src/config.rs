@@ -137,6 +137,57 @@ impl Config {
         c
     }
 
+    /// The value of `field` as f64 (its integer fields are u32, so exact).
+    ///
+    /// ```rust
+    /// use firmware_core::config::{Config, ConfigField};
+    ///
+    /// let mut c = Config::five_sensor();
+    /// assert_eq!(c.field_value(ConfigField::SensorSpacing), 1.0);
+    /// c.set_field_value(ConfigField::SensorCount, 3.0);
+    /// c.set_field_value(ConfigField::SensorSpacing, 2.0);
+    /// assert_eq!(c, Config::three_sensor());
+    /// ```
+    pub fn field_value(&self, field: ConfigField) -> f64 {
+        use ConfigField as F;
+        match field {
+            F::SensorCount => self.sensor_count as f64,
+            F::SensorSpacing => self.sensor_spacing_m,
+            F::SampleRate => self.sample_rate_hz,
+            F::SensorResolution => self.sensor_resolution_m,
+            F::PitchResolution => self.pitch_resolution_rad,
+            F::OdometerResolution => self.odometer_resolution_m,
+            F::ReadingMin => self.reading_min_m,
+            F::ReadingMax => self.reading_max_m,
+            F::PitchMax => self.pitch_max_rad,
+            F::SpeedMax => self.speed_max_m_s,
+            F::MaxGapFrames => self.max_gap_frames as f64,
+            F::ShiftMode => self.shift_mode as f64,
+            F::NominalSpeed => self.nominal_speed_m_s,
+        }
+    }
+
+    /// Writes `v` into `field`; the u32 fields take `v as u32` (rounded towards zero,
+    /// saturating; NaN gives 0).
+    pub fn set_field_value(&mut self, field: ConfigField, v: f64) {
+        use ConfigField as F;
+        match field {
+            F::SensorCount => self.sensor_count = v as u32,
+            F::SensorSpacing => self.sensor_spacing_m = v,
+            F::SampleRate => self.sample_rate_hz = v,
+            F::SensorResolution => self.sensor_resolution_m = v,
+            F::PitchResolution => self.pitch_resolution_rad = v,
+            F::OdometerResolution => self.odometer_resolution_m = v,
+            F::ReadingMin => self.reading_min_m = v,
+            F::ReadingMax => self.reading_max_m = v,
+            F::PitchMax => self.pitch_max_rad = v,
+            F::SpeedMax => self.speed_max_m_s = v,
+            F::MaxGapFrames => self.max_gap_frames = v as u32,
+            F::ShiftMode => self.shift_mode = v as u32,
+            F::NominalSpeed => self.nominal_speed_m_s = v,
+        }
+    }
+
     /// Checks every field; the error names the first offending field and its allowed range.
     pub fn validate(&self) -> Result<(), ConfigError> {
         self.derive().map(|_| ())

@@ -191,6 +191,13 @@ impl Output {
     pub fn filtered_float_m(&self, i: Indicator) -> f64 {
         self.filtered_float_m[i as usize] as f64
     }
+    /// Filtered indicator in `variant`, m.
+    pub fn filtered_m(&self, i: Indicator, variant: crate::FilterVariant) -> f64 {
+        match variant {
+            crate::FilterVariant::Q31 => self.filtered_fixed_m(i),
+            crate::FilterVariant::F32 => self.filtered_float_m(i),
+        }
+    }
     /// True if `i` was computed at this frame (else it holds its previous value).
     pub fn is_valid(&self, i: Indicator) -> bool {
         let bit = match i {

@@ -3,26 +3,6 @@
 //! passes.
 use firmware_core::config::{Config, ConfigField, ShiftMode};
 
-/// Writes `v` into `field` of `c` (integer fields take the value rounded).
-fn set(c: &mut Config, field: ConfigField, v: f64) {
-    use ConfigField as F;
-    match field {
-        F::SensorCount => c.sensor_count = v as u32,
-        F::SensorSpacing => c.sensor_spacing_m = v,
-        F::SampleRate => c.sample_rate_hz = v,
-        F::SensorResolution => c.sensor_resolution_m = v,
-        F::PitchResolution => c.pitch_resolution_rad = v,
-        F::OdometerResolution => c.odometer_resolution_m = v,
-        F::ReadingMin => c.reading_min_m = v,
-        F::ReadingMax => c.reading_max_m = v,
-        F::PitchMax => c.pitch_max_rad = v,
-        F::SpeedMax => c.speed_max_m_s = v,
-        F::MaxGapFrames => c.max_gap_frames = v as u32,
-        F::ShiftMode => c.shift_mode = v as u32,
-        F::NominalSpeed => c.nominal_speed_m_s = v,
-    }
-}
-
 /// A configuration in which `field` at either of its bounds is valid, if one exists.
 fn base(field: ConfigField) -> Config {
     use ConfigField as F;
@@ -77,7 +57,7 @@ fn values_just_outside_the_bounds_are_rejected_by_name() {
                 continue; // u32 fields cannot hold it
             }
             let mut c = base(field);
-            set(&mut c, field, v);
+            c.set_field_value(field, v);
             let e = c.validate().expect_err(&format!("{field:?} = {v}"));
             assert_eq!(e.field, field, "{field:?} = {v}: {e}");
         }
@@ -110,7 +90,7 @@ fn the_bounds_themselves_pass_where_the_other_fields_allow() {
             if field == F::SpeedMax && v == b.max {
                 c.max_gap_frames = 10;
             }
-            set(&mut c, field, v);
+            c.set_field_value(field, v);
             if let Err(e) = c.validate() {
                 panic!("{field:?} = {v}: {e}");
             }

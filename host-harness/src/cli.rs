@@ -6,8 +6,8 @@
 //! *range* of every model parameter is checked by the model itself (`Params::validate`), so
 //! the ranges are written once, in fmu/src/model.
 
-use crate::processed::Filter;
 use clap::{Args, Parser, Subcommand};
+use firmware_core::FilterVariant;
 use fmu::model::{Integrator, Noise, Params, RoadClass, RoadKind, SensorLayout};
 use std::path::PathBuf;
 
@@ -76,7 +76,7 @@ pub struct SimulateArgs {
     pub processed: bool,
     /// The filter arithmetic of the _filtered columns: q31 (fixed point) or f32.
     #[arg(long, value_name = "q31|f32", default_value = "q31", value_parser = parse_filter)]
-    pub filter: Filter,
+    pub filter: FilterVariant,
 }
 
 #[derive(Args, Debug)]
@@ -91,7 +91,7 @@ pub struct CosimArgs {
     pub model: ModelArgs,
     /// The processor's filter arithmetic: q31 (fixed point) or f32.
     #[arg(long, value_name = "q31|f32", default_value = "q31", value_parser = parse_filter)]
-    pub filter: Filter,
+    pub filter: FilterVariant,
     /// Output CSV file (stdout when absent).
     #[arg(long, value_name = "PATH")]
     pub out: Option<PathBuf>,
@@ -109,7 +109,7 @@ pub struct SspArgs {
     pub model: ModelArgs,
     /// The processor's filter arithmetic: q31 (fixed point) or f32.
     #[arg(long, value_name = "q31|f32", default_value = "q31", value_parser = parse_filter)]
-    pub filter: Filter,
+    pub filter: FilterVariant,
     /// The .ssp file to write.
     #[arg(long, value_name = "PATH")]
     pub out: PathBuf,
@@ -431,8 +431,13 @@ fn parse_sensors(s: &str) -> Result<SensorLayout, String> {
         .ok_or_else(|| format!("expected {}", SensorLayout::COUNTS))
 }
 
-fn parse_filter(s: &str) -> Result<Filter, String> {
-    Filter::from_name(s).ok_or_else(|| format!("expected {}", Filter::NAMES.join(" or ")))
+fn parse_filter(s: &str) -> Result<FilterVariant, String> {
+    FilterVariant::from_name(s.trim()).ok_or_else(|| {
+        format!(
+            "expected {}",
+            FilterVariant::ALL.map(FilterVariant::name).join(" or ")
+        )
+    })
 }
 
 fn parse_integrator(s: &str) -> Result<Integrator, String> {

@@ -13,7 +13,8 @@ use crate::coupling::{self, ParamValue};
 use crate::engine::{self, step_count, FmuRunner, HarnessError, RecordedOutputs};
 use crate::fmi2::model_description::Variability;
 use crate::fmi2::{BaseType, Fmu, Instance};
-use crate::processed::{self, Filter, Kind};
+use crate::processed::{self, Kind};
+use firmware_core::FilterVariant;
 use fmu::model::Params;
 use std::io::Write;
 use std::path::Path;
@@ -55,7 +56,7 @@ impl<'a> Processor<'a> {
         fmu: &'a Fmu,
         bridge: &Fmu,
         params: &Params,
-        filter: Filter,
+        filter: FilterVariant,
     ) -> Result<Self, HarnessError> {
         let md = fmu.model_description();
         let connections = coupling::connections(bridge.model_description(), md)?;
@@ -161,7 +162,7 @@ pub fn write_csv(
     bridge: &Fmu,
     processor: &Fmu,
     params: &Params,
-    filter: Filter,
+    filter: FilterVariant,
     out: &mut dyn Write,
 ) -> Result<(), HarnessError> {
     let io = |e: std::io::Error| HarnessError::Runtime(format!("cannot write the CSV: {e}"));

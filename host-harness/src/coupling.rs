@@ -8,9 +8,9 @@
 use crate::engine::HarnessError;
 use crate::fmi2::model_description::Causality;
 use crate::fmi2::{BaseType, ModelDescription};
-use crate::processed::Filter;
 use crate::processing::firmware_config;
-use firmware_core::{Config, ConfigField, ShiftMode};
+use firmware_core::FilterVariant;
+use firmware_core::{ConfigField, ShiftMode};
 use fmu::fmi::variables::{Access, ParameterValues, VARIABLES};
 use fmu::model::Params;
 
@@ -132,25 +132,6 @@ pub fn bridge_parameters(params: &Params) -> Vec<(&'static str, ParamValue)> {
         .collect()
 }
 
-/// A firmware-core Config field's value (u32 fields as their integer value).
-fn config_value(c: &Config, field: ConfigField) -> f64 {
-    match field {
-        ConfigField::SensorCount => c.sensor_count as f64,
-        ConfigField::SensorSpacing => c.sensor_spacing_m,
-        ConfigField::SampleRate => c.sample_rate_hz,
-        ConfigField::SensorResolution => c.sensor_resolution_m,
-        ConfigField::PitchResolution => c.pitch_resolution_rad,
-        ConfigField::OdometerResolution => c.odometer_resolution_m,
-        ConfigField::ReadingMin => c.reading_min_m,
-        ConfigField::ReadingMax => c.reading_max_m,
-        ConfigField::PitchMax => c.pitch_max_rad,
-        ConfigField::SpeedMax => c.speed_max_m_s,
-        ConfigField::MaxGapFrames => c.max_gap_frames as f64,
-        ConfigField::ShiftMode => c.shift_mode as f64,
-        ConfigField::NominalSpeed => c.nominal_speed_m_s,
-    }
-}
-
 /// The processor's parameters for a crossing of `params`: every Config field the processor
 /// declares, from [`firmware_config`] (the configuration `tsd paper` processes that crossing
 /// with), typed as the processor declares it, and `filter`. `sensor_count` and `filter` must
@@ -158,7 +139,7 @@ fn config_value(c: &Config, field: ConfigField) -> f64 {
 pub fn processor_parameters(
     processor: &ModelDescription,
     params: &Params,
-    filter: Filter,
+    filter: FilterVariant,
 ) -> Result<Vec<(String, ParamValue)>, HarnessError> {
     let config = firmware_config(params);
     let mut out = Vec::new();
@@ -173,7 +154,7 @@ pub fn processor_parameters(
             }
             continue;
         };
-        let x = config_value(&config, field);
+        let x = config.field_value(field);
         let value = match v.base_type {
             BaseType::Real => ParamValue::Real(x),
             BaseType::Integer => ParamValue::Integer(x as i32),

@@ -8,48 +8,8 @@
 use crate::engine::HarnessError;
 use crate::processing::{filter_group_delay_samples, firmware_config, Stage};
 use firmware_core::butterworth::coefficients;
-use firmware_core::{Indicator, Output, Processor};
+use firmware_core::{FilterVariant, Indicator, Processor};
 use fmu::model::Params;
-
-/// Which Butterworth arithmetic the `_filtered` values come from (the processor FMU's String
-/// parameter `filter`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum Filter {
-    /// Fixed point, Q31 coefficients ([`Output::filtered_fixed_m`]).
-    #[default]
-    Q31,
-    /// Single precision ([`Output::filtered_float_m`]).
-    F32,
-}
-
-impl Filter {
-    /// The accepted spellings, in `--filter` / FMU order.
-    pub const NAMES: [&'static str; 2] = ["q31", "f32"];
-
-    /// The spelling of the processor FMU's `filter` parameter.
-    pub fn name(self) -> &'static str {
-        match self {
-            Filter::Q31 => "q31",
-            Filter::F32 => "f32",
-        }
-    }
-
-    pub fn from_name(s: &str) -> Option<Filter> {
-        match s.trim() {
-            "q31" => Some(Filter::Q31),
-            "f32" => Some(Filter::F32),
-            _ => None,
-        }
-    }
-
-    /// The filtered value of `indicator`, m.
-    pub fn filtered_m(self, out: &Output, indicator: Indicator) -> f64 {
-        match self {
-            Filter::Q31 => out.filtered_fixed_m(indicator),
-            Filter::F32 => out.filtered_float_m(indicator),
-        }
-    }
-}
 
 /// The FMI type of an output.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -121,14 +81,14 @@ impl Value {
 /// A firmware [`Processor`] for a crossing and the output values of every frame it is given.
 pub struct ProcessedOutputs {
     processor: Processor,
-    filter: Filter,
+    filter: FilterVariant,
     delay_s: f64,
     frames: u32,
 }
 
 impl ProcessedOutputs {
     /// The processor of `params`' sensors ([`firmware_config`]).
-    pub fn new(params: &Params, filter: Filter) -> Result<Self, HarnessError> {
+    pub fn new(params: &Params, filter: FilterVariant) -> Result<Self, HarnessError> {
         let config = firmware_config(params);
         let processor = Processor::new(&config).map_err(|e| {
             HarnessError::Usage(format!(
@@ -154,7 +114,7 @@ impl ProcessedOutputs {
         let mut v = Vec::with_capacity(10);
         for i in Indicator::ALL {
             v.push(Value::Real(out.raw_m(i)));
-            v.push(Value::Real(self.filter.filtered_m(&out, i)));
+            v.push(Value::Real(out.filtered_m(i, self.filter)));
         }
         v.push(Value::Integer(out.status as i64));
         v.push(Value::Integer(self.frames as i64));
@@ -176,17 +136,13 @@ mod tests {
              curvature_no_pitch_filtered,kurtosis_raw,kurtosis_filtered,status,frame_count,\
              travelled,filter_group_delay"
         );
-        for f in [Filter::Q31, Filter::F32] {
-            assert_eq!(Filter::from_name(f.name()), Some(f));
-        }
-        assert_eq!(Filter::from_name("f64"), None);
     }
 
     #[test]
     fn values_match_the_columns() {
         let params = Params::default();
         let sim = fmu::model::Simulation::new(params.clone()).unwrap();
-        let mut p = ProcessedOutputs::new(&params, Filter::F32).unwrap();
+        let mut p = ProcessedOutputs::new(&params, FilterVariant::F32).unwrap();
         let v = p.push(sim.outputs());
         assert_eq!(v.len(), outputs().len());
         for (value, (_, kind)) in v.iter().zip(outputs()) {

@@ -10,7 +10,8 @@
 
 use crate::cli::SimulateArgs;
 use crate::engine::{self, Engine, EngineChoice, HarnessError, RecordedOutputs};
-use crate::processed::{self, Filter, ProcessedOutputs};
+use crate::processed::{self, ProcessedOutputs};
+use firmware_core::FilterVariant;
 use fmu::model::{Outputs, Params};
 use std::io::Write;
 
@@ -19,7 +20,7 @@ use std::io::Write;
 pub fn write_csv(
     engine: &Engine,
     params: &Params,
-    processed: Option<Filter>,
+    processed: Option<FilterVariant>,
     mut out: &mut dyn Write,
 ) -> Result<(), HarnessError> {
     let n = params.sensors.count();
@@ -158,7 +159,7 @@ mod tests {
             RecordedOutputs::All,
         )
         .unwrap();
-        for filter in [Filter::Q31, Filter::F32] {
+        for filter in [FilterVariant::Q31, FilterVariant::F32] {
             let mut csv = Vec::new();
             write_csv(&engine, &params, Some(filter), &mut csv).unwrap();
             let text = String::from_utf8(csv).unwrap();
@@ -174,7 +175,7 @@ mod tests {
                     let filtered: f64 =
                         row[col(&format!("{}_filtered", i.name()))].parse().unwrap();
                     assert_eq!(raw.to_bits(), out.raw_m(i).to_bits(), "row {k}");
-                    assert_eq!(filtered.to_bits(), filter.filtered_m(out, i).to_bits());
+                    assert_eq!(filtered.to_bits(), out.filtered_m(i, filter).to_bits());
                 }
                 assert_eq!(row[col("status")], out.status.to_string());
                 assert_eq!(row[col("frame_count")], (k + 1).to_string());

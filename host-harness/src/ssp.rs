@@ -14,7 +14,7 @@ use crate::coupling::{self, ParamValue};
 use crate::engine::{step_count, HarnessError};
 use crate::fmi2::model_description::Causality;
 use crate::fmi2::{BaseType, ModelDescription};
-use crate::processed::Filter;
+use firmware_core::FilterVariant;
 use fmu::model::Params;
 use std::fmt::Write as _;
 use std::io::{Read, Write};
@@ -115,7 +115,7 @@ pub fn ssd(
     bridge: &FmuFile,
     processor: &FmuFile,
     params: &Params,
-    filter: Filter,
+    filter: FilterVariant,
 ) -> Result<String, HarnessError> {
     let (bmd, pmd) = (&bridge.model_description, &processor.model_description);
     let connections = coupling::connections(bmd, pmd)?;
@@ -201,7 +201,7 @@ pub fn write(
     bridge: &Path,
     processor: &Path,
     params: &Params,
-    filter: Filter,
+    filter: FilterVariant,
     out: &Path,
 ) -> Result<(), HarnessError> {
     let (b, p) = (FmuFile::read(bridge)?, FmuFile::read(processor)?);

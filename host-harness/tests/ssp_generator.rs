@@ -2,9 +2,9 @@
 //! `modelDescription/`, which tests keep equal to the variable tables): connections by name,
 //! both parameter sets for the crossing, and an error naming a processor input the bridge
 //! lacks.
+use firmware_core::FilterVariant;
 use fmu::model::{Params, SensorLayout};
 use host_harness::fmi2::ModelDescription;
-use host_harness::processed::Filter;
 use host_harness::ssp::{ssd, FmuFile};
 
 fn file(name: &str, xml: &str) -> FmuFile {
@@ -60,7 +60,7 @@ fn three_sensor_f32_crossing() {
         damage: 0.3,
         ..Params::default()
     };
-    let text = ssd(&b, &p, &params, Filter::F32).unwrap();
+    let text = ssd(&b, &p, &params, FilterVariant::F32).unwrap();
     let doc = roxmltree::Document::parse(&text).unwrap();
     let connections: Vec<(&str, &str, &str, &str)> = doc
         .descendants()
@@ -112,7 +112,7 @@ fn three_sensor_f32_crossing() {
             damage: 0.1 + 0.2,
             ..Params::default()
         },
-        Filter::Q31,
+        FilterVariant::Q31,
     )
     .unwrap();
     assert!(
@@ -125,7 +125,7 @@ fn three_sensor_f32_crossing() {
 fn an_input_the_bridge_lacks_is_named() {
     let xml = processor_xml().replace("name=\"h3_counts\"", "name=\"h3_count\"");
     let (b, p) = files(&xml);
-    let e = ssd(&b, &p, &Params::default(), Filter::Q31)
+    let e = ssd(&b, &p, &Params::default(), FilterVariant::Q31)
         .unwrap_err()
         .to_string();
     assert!(

@@ -4,7 +4,7 @@
 
 use crate::parameters::{ParamError, Parameters};
 use crate::run::{frames_in_step, Inputs, Run};
-use crate::variables::{read_output, set_real_field, Access, Variable};
+use crate::variables::{read_output, Access, Variable};
 
 /// One instance's model.
 #[derive(Clone, Debug, Default)]
@@ -56,7 +56,7 @@ impl Model {
             Access::RealField(f) => {
                 self.parameter_settable()?;
                 var.check(v)?;
-                set_real_field(&mut self.params.config, f, v);
+                self.params.config.set_field_value(f, v);
                 Ok(())
             }
             Access::RealOutput(_) | Access::Constant(_) => Err(SetError::Output),
@@ -70,7 +70,7 @@ impl Model {
             Access::IntField(f) => {
                 self.parameter_settable()?;
                 var.check(v as f64)?;
-                set_real_field(&mut self.params.config, f, v as f64);
+                self.params.config.set_field_value(f, v as f64);
                 Ok(())
             }
             Access::Input(slot) => {
@@ -104,7 +104,7 @@ impl Model {
     /// Reads a Real variable (`None`: not a Real).
     pub fn get_real(&self, var: &Variable) -> Option<f64> {
         match var.access {
-            Access::RealField(f) => Some(crate::variables::real_field(&self.params.config, f)),
+            Access::RealField(f) => Some(self.params.config.field_value(f)),
             Access::RealOutput(_) | Access::Constant(_) => {
                 read_output(var, self.run.as_ref(), &self.params)
             }
@@ -115,7 +115,7 @@ impl Model {
     /// Reads an Integer variable (`None`: not an Integer).
     pub fn get_integer(&self, var: &Variable) -> Option<i32> {
         match var.access {
-            Access::IntField(f) => Some(crate::variables::int_field(&self.params.config, f)),
+            Access::IntField(f) => Some(self.params.config.field_value(f) as i32),
             Access::Input(slot) => Some(self.inputs.0[slot]),
             Access::IntOutput(_) => {
                 read_output(var, self.run.as_ref(), &self.params).map(|v| v as i32)

@@ -1,42 +1,10 @@
 //! The FMU's parameters: firmware-core's [`Config`] (every field under its Rust name), which
-//! filtered value the `*_filtered` outputs carry ([`Filter`]) and which indicators are
+//! filtered value the `*_filtered` outputs carry ([`FilterVariant`]; only that variant is run) and which indicators are
 //! computed ([`Parameters::indicators`]). Start values are the paper scenario as the
 //! `tsd` harness runs it ([`Parameters::default`]).
 
-use firmware_core::{Channels, Config, ConfigError, Indicator, ShiftMode, Variants};
+use firmware_core::{Channels, Config, ConfigError, FilterVariant, Indicator, ShiftMode};
 use std::fmt;
-
-/// Which Butterworth arithmetic the `*_filtered` outputs carry. Only that variant is run.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Filter {
-    /// Q31 fixed point (`Output::filtered_fixed_q14`, what the harness plots).
-    Q31,
-    /// f32 (`Output::filtered_float_m`).
-    F32,
-}
-
-impl Filter {
-    /// Both variants.
-    pub const ALL: [Filter; 2] = [Filter::Q31, Filter::F32];
-    /// The spelling of the `filter` parameter: `q31` or `f32`.
-    pub const fn name(self) -> &'static str {
-        match self {
-            Filter::Q31 => "q31",
-            Filter::F32 => "f32",
-        }
-    }
-    /// The variant spelled `name`.
-    pub fn from_name(name: &str) -> Option<Filter> {
-        Filter::ALL.into_iter().find(|f| f.name() == name)
-    }
-    /// The firmware-core variant to run.
-    pub const fn variants(self) -> Variants {
-        match self {
-            Filter::Q31 => Variants::Fixed,
-            Filter::F32 => Variants::Float,
-        }
-    }
-}
 
 /// A parameter value outside its allowed values. Displays as one line naming the variable:
 /// `sensor_spacing_m = 0: must be in [0.1, 10] m`.
@@ -75,7 +43,7 @@ pub struct Parameters {
     /// firmware-core's configuration, field by field one parameter each.
     pub config: Config,
     /// The `filter` parameter.
-    pub filter: Filter,
+    pub filter: FilterVariant,
     /// The `indicators` parameter: bit `i` set = [`Indicator::ALL`]`[i]` is computed.
     pub indicators: u8,
 }
@@ -91,7 +59,7 @@ impl Default for Parameters {
                 speed_max_m_s: 100.0,
                 ..Config::five_sensor()
             },
-            filter: Filter::Q31,
+            filter: FilterVariant::Q31,
             indicators: ALL_INDICATORS,
         }
     }
@@ -138,7 +106,7 @@ impl Parameters {
 
     /// Sets `filter` from its text.
     pub fn set_filter(&mut self, text: &str) -> Result<(), ParamError> {
-        self.filter = Filter::from_name(text).ok_or_else(|| ParamError {
+        self.filter = FilterVariant::from_name(text).ok_or_else(|| ParamError {
             name: "filter",
             value: format!("\"{text}\""),
             allowed: FILTER_ALLOWED.into(),
@@ -187,6 +155,7 @@ pub const INDICATORS_ALLOWED: &str = "must be a comma-separated list of one or m
 #[cfg(test)]
 mod tests {
     use super::*;
+    use firmware_core::Variants;
 
     #[test]
     fn text_parameters_round_trip_and_name_themselves() {
@@ -214,7 +183,7 @@ mod tests {
         );
 
         p.set_filter("f32").unwrap();
-        assert_eq!(p.filter, Filter::F32);
+        assert_eq!(p.filter, FilterVariant::F32);
         assert!(p.channels().float(Indicator::Curvature));
         assert!(!p.channels().fixed(Indicator::Curvature));
         assert_eq!(

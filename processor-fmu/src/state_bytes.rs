@@ -14,11 +14,12 @@
 //! names the offset or the value.
 
 use crate::model::Model;
-use crate::parameters::{Filter, Parameters, ALL_INDICATORS};
+use crate::parameters::{Parameters, ALL_INDICATORS};
 use crate::run::{Inputs, Run, INPUTS};
-use crate::variables::{real_field, set_real_field, variables, Access};
+use crate::variables::{variables, Access};
 use firmware_core::hash::{fnv1a, FNV_OFFSET};
 use firmware_core::state::STATE_BYTES;
+use firmware_core::FilterVariant;
 use firmware_core::{ConfigField, Output};
 
 const MAGIC: &[u8; 8] = b"TSDPROC1";
@@ -28,7 +29,7 @@ pub fn encode(m: &Model) -> Vec<u8> {
     let mut out = Vec::with_capacity(STATE_BYTES + 256);
     out.extend_from_slice(MAGIC);
     for f in ConfigField::ALL {
-        out.extend_from_slice(&real_field(&m.params.config, f).to_le_bytes());
+        out.extend_from_slice(&m.params.config.field_value(f).to_le_bytes());
     }
     out.push(m.params.filter as u8);
     out.push(m.params.indicators);
@@ -95,12 +96,12 @@ pub fn decode(bytes: &[u8]) -> Result<Model, String> {
             _ => Ok(()),
         }
         .map_err(|e| format!("serialized state, offset {at}: {e}"))?;
-        set_real_field(&mut params.config, f, v);
+        params.config.set_field_value(f, v);
     }
     let at = r.pos;
     params.filter = match r.u8()? {
-        0 => Filter::Q31,
-        1 => Filter::F32,
+        0 => FilterVariant::Q31,
+        1 => FilterVariant::F32,
         v => {
             return Err(format!(
                 "serialized state, offset {at}: filter tag {v} (0 or 1)"

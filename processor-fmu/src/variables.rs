@@ -17,7 +17,7 @@
 use crate::parameters::{ParamError, Parameters};
 use crate::run::Run;
 use firmware_core::config::Bounds;
-use firmware_core::{butterworth, status, Config, ConfigField, Indicator, Output};
+use firmware_core::{butterworth, status, ConfigField, Indicator, Output};
 use std::sync::OnceLock;
 
 /// FMI base type.
@@ -178,8 +178,8 @@ impl Variable {
     pub fn start(&self) -> Option<String> {
         let p = Parameters::default();
         match self.access {
-            Access::RealField(f) => Some(format!("{}", real_field(&p.config, f))),
-            Access::IntField(f) => Some(format!("{}", int_field(&p.config, f))),
+            Access::RealField(f) => Some(format!("{}", p.config.field_value(f))),
+            Access::IntField(f) => Some(format!("{}", p.config.field_value(f) as i32)),
             Access::Text { get, .. } => Some(get(&p)),
             Access::Input(_) => Some("0".into()),
             Access::Constant(value) => Some(format!("{}", value())),
@@ -190,51 +190,6 @@ impl Variable {
 
 fn unit_suffix(unit: Option<&str>) -> String {
     unit.map_or(String::new(), |u| format!(" {u}"))
-}
-
-/// A Real [`Config`] field's value.
-pub fn real_field(c: &Config, f: ConfigField) -> f64 {
-    use ConfigField as F;
-    match f {
-        F::SensorSpacing => c.sensor_spacing_m,
-        F::SampleRate => c.sample_rate_hz,
-        F::SensorResolution => c.sensor_resolution_m,
-        F::PitchResolution => c.pitch_resolution_rad,
-        F::OdometerResolution => c.odometer_resolution_m,
-        F::ReadingMin => c.reading_min_m,
-        F::ReadingMax => c.reading_max_m,
-        F::PitchMax => c.pitch_max_rad,
-        F::SpeedMax => c.speed_max_m_s,
-        F::NominalSpeed => c.nominal_speed_m_s,
-        F::SensorCount => c.sensor_count as f64,
-        F::MaxGapFrames => c.max_gap_frames as f64,
-        F::ShiftMode => c.shift_mode as f64,
-    }
-}
-
-/// Writes a Real [`Config`] field (integer fields take `v as u32`).
-pub fn set_real_field(c: &mut Config, f: ConfigField, v: f64) {
-    use ConfigField as F;
-    match f {
-        F::SensorSpacing => c.sensor_spacing_m = v,
-        F::SampleRate => c.sample_rate_hz = v,
-        F::SensorResolution => c.sensor_resolution_m = v,
-        F::PitchResolution => c.pitch_resolution_rad = v,
-        F::OdometerResolution => c.odometer_resolution_m = v,
-        F::ReadingMin => c.reading_min_m = v,
-        F::ReadingMax => c.reading_max_m = v,
-        F::PitchMax => c.pitch_max_rad = v,
-        F::SpeedMax => c.speed_max_m_s = v,
-        F::NominalSpeed => c.nominal_speed_m_s = v,
-        F::SensorCount => c.sensor_count = v as u32,
-        F::MaxGapFrames => c.max_gap_frames = v as u32,
-        F::ShiftMode => c.shift_mode = v as u32,
-    }
-}
-
-/// An Integer [`Config`] field's value.
-pub fn int_field(c: &Config, f: ConfigField) -> i32 {
-    real_field(c, f) as i32
 }
 
 /// Unit and description of a [`Config`] field.
@@ -287,10 +242,7 @@ fn raw(v: &OutputView, i: Indicator) -> f64 {
 }
 
 fn filtered(v: &OutputView, i: Indicator) -> f64 {
-    match v.params.filter {
-        crate::parameters::Filter::Q31 => v.output.filtered_fixed_m(i),
-        crate::parameters::Filter::F32 => v.output.filtered_float_m(i),
-    }
+    v.output.filtered_m(i, v.params.filter)
 }
 
 /// The constant `filter_group_delay`, s: firmware-core's DC group delay of the cascade
@@ -528,8 +480,8 @@ mod tests {
                 Access::RealField(f) => {
                     let b = f.bounds();
                     assert!(var.check(b.min).is_ok() && var.check(b.max).is_ok());
-                    set_real_field(&mut p.config, f, b.max);
-                    assert_eq!(real_field(&p.config, f), b.max, "{}", var.name);
+                    p.config.set_field_value(f, b.max);
+                    assert_eq!(p.config.field_value(f), b.max, "{}", var.name);
                     for bad in [
                         b.min - b.min.abs() * 1e-6 - 1e-300,
                         b.max * (1.0 + 1e-6),

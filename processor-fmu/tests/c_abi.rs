@@ -7,7 +7,7 @@ mod common;
 
 use abi::{load, Instance, ERROR, OK};
 use common::*;
-use processor_fmu::parameters::Filter;
+use firmware_core::FilterVariant;
 use processor_fmu::variables::{value_reference, INPUT_NAMES};
 
 fn vr(name: &str) -> u32 {
@@ -17,7 +17,7 @@ fn vr(name: &str) -> u32 {
 #[test]
 fn c_abi_outputs_are_bit_identical_and_states_resume() {
     let api = load();
-    let params = parameters(5, Filter::Q31);
+    let params = parameters(5, FilterVariant::Q31);
     let stream = stream(5, 2500);
     let steps = steps(stream.len());
     let reference = reference(&params, &stream, &steps);

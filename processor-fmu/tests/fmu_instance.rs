@@ -5,9 +5,10 @@
 mod common;
 
 use common::*;
+use firmware_core::FilterVariant;
 use fmi2::{Instance, Logger};
 use processor_fmu::fmi::TsdProcessor;
-use processor_fmu::parameters::{Filter, Parameters};
+use processor_fmu::parameters::Parameters;
 use processor_fmu::variables::{value_reference, variables, Access};
 
 fn vr(name: &str) -> u32 {
@@ -106,7 +107,7 @@ fn drive(
 fn outputs_are_bit_identical_to_processor_push() {
     for sensors in [3, 5] {
         let stream = stream(sensors as usize, 3000);
-        for filter in Filter::ALL {
+        for filter in FilterVariant::ALL {
             let params = parameters(sensors, filter);
             for steps in [
                 (0..stream.len()).map(|n| (n, 1)).collect::<Vec<_>>(),
@@ -142,7 +143,7 @@ fn before_the_first_step_every_output_is_zero_and_the_delay_is_constant() {
 
 #[test]
 fn a_serialized_state_continues_bit_for_bit() {
-    let params = parameters(5, Filter::F32);
+    let params = parameters(5, FilterVariant::F32);
     let stream = stream(5, 2500);
     let steps = steps(stream.len());
     let reference = reference(&params, &stream, &steps);
@@ -164,7 +165,7 @@ fn a_serialized_state_continues_bit_for_bit() {
         inst.fmu_states_mut().insert(s)
     };
     let bytes = inst.serialize(handle).unwrap();
-    let mut other = instance(&parameters(3, Filter::Q31));
+    let mut other = instance(&parameters(3, FilterVariant::Q31));
     let stored = other.deserialize(&bytes).unwrap();
     other.restore(stored);
     drive(

@@ -17,7 +17,7 @@ pub fn package(bridge: &Path, processor: &Path) -> Result {
         bridge,
         processor,
         &fmu::model::Params::default(),
-        host_harness::processed::Filter::Q31,
+        firmware_core::FilterVariant::Q31,
         &out,
     )
     .map_err(|e| e.to_string())?;

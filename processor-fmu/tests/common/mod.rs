@@ -4,8 +4,9 @@
 
 use firmware_core::frame::SENSOR_INVALID;
 use firmware_core::synthetic::Scenario;
+use firmware_core::FilterVariant;
 use firmware_core::{Config, Frame, Indicator, Output, Processor};
-use processor_fmu::parameters::{Filter, Parameters};
+use processor_fmu::parameters::Parameters;
 
 /// The paper crossing (road, bounce, pitch, cracked bridge, noise) for a layout, as frames
 /// with seq = index, with two runs of 5 rejected frames (an invalid reading, a pitch out of
@@ -28,7 +29,7 @@ pub fn stream(sensor_count: usize, frames: usize) -> Vec<Frame> {
 }
 
 /// Parameters of a layout and filter variant (the harness's config otherwise).
-pub fn parameters(sensor_count: u32, filter: Filter) -> Parameters {
+pub fn parameters(sensor_count: u32, filter: FilterVariant) -> Parameters {
     let mut p = Parameters::default();
     if sensor_count == 3 {
         p.config = Config {
@@ -104,8 +105,8 @@ pub fn expected(params: &Parameters, o: &Output, frames: u32) -> Vec<(&'static s
         v.push((
             i.filtered_name(),
             match params.filter {
-                Filter::Q31 => o.filtered_fixed_m(i),
-                Filter::F32 => o.filtered_float_m(i),
+                FilterVariant::Q31 => o.filtered_fixed_m(i),
+                FilterVariant::F32 => o.filtered_float_m(i),
             },
         ));
     }
