@@ -20,8 +20,8 @@ fuzz_target!(|data: &[u8]| {
             let base = Params::default();
             match cli.command {
                 Command::Simulate(a) => drop(a.model.apply(&base)),
-                Command::Cosim(a) => drop(a.model.apply(&base)),
-                Command::Ssp(a) => drop(a.model.apply(&base)),
+                Command::Cosim(a) => drop(a.chain.model.apply(&base)),
+                Command::Ssp(a) => drop(a.chain.model.apply(&base)),
                 Command::Paper(_)
                 | Command::Campaign(_)
                 | Command::Merge(_)

@@ -79,8 +79,10 @@ pub struct SimulateArgs {
     pub filter: FilterVariant,
 }
 
+/// The chain both `tsd cosim` and `tsd ssp` couple: the two FMUs, the crossing and the
+/// processor's filter arithmetic.
 #[derive(Args, Debug)]
-pub struct CosimArgs {
+pub struct ChainArgs {
     /// The bridge FMU (target/fmu/TsdBridge.fmu after `cargo xtask fmu`).
     #[arg(long, value_name = "PATH")]
     pub bridge: PathBuf,
@@ -92,24 +94,22 @@ pub struct CosimArgs {
     /// The processor's filter arithmetic: q31 (fixed point) or f32.
     #[arg(long, value_name = "q31|f32", default_value = "q31", value_parser = parse_filter)]
     pub filter: FilterVariant,
+}
+
+#[derive(Args, Debug)]
+pub struct CosimArgs {
+    #[command(flatten)]
+    pub chain: ChainArgs,
     /// Output CSV file (stdout when absent).
     #[arg(long, value_name = "PATH")]
     pub out: Option<PathBuf>,
 }
 
+/// `tsd ssp`: the FMUs are copied into the package.
 #[derive(Args, Debug)]
 pub struct SspArgs {
-    /// The bridge FMU, copied into the package.
-    #[arg(long, value_name = "PATH")]
-    pub bridge: PathBuf,
-    /// The processor FMU, copied into the package.
-    #[arg(long, value_name = "PATH")]
-    pub processor: PathBuf,
     #[command(flatten)]
-    pub model: ModelArgs,
-    /// The processor's filter arithmetic: q31 (fixed point) or f32.
-    #[arg(long, value_name = "q31|f32", default_value = "q31", value_parser = parse_filter)]
-    pub filter: FilterVariant,
+    pub chain: ChainArgs,
     /// The .ssp file to write.
     #[arg(long, value_name = "PATH")]
     pub out: PathBuf,

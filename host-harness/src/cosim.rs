@@ -209,32 +209,11 @@ fn load(option: &str, path: &Path) -> Result<Fmu, HarnessError> {
 
 /// `tsd cosim`.
 pub fn run(args: &CosimArgs) -> Result<(), HarnessError> {
-    let params = args.model.apply(&Params::default());
+    let params = args.chain.model.apply(&Params::default());
     engine::validate(&params)?;
-    let bridge = load("--bridge", &args.bridge)?;
-    let processor = load("--processor", &args.processor)?;
-    match &args.out {
-        Some(path) => {
-            let file = std::fs::File::create(path).map_err(|e| {
-                HarnessError::Usage(format!("--out {}: cannot create: {e}", path.display()))
-            })?;
-            write_csv(
-                &bridge,
-                &processor,
-                &params,
-                args.filter,
-                &mut std::io::BufWriter::new(file),
-            )
-        }
-        None => {
-            let stdout = std::io::stdout();
-            write_csv(
-                &bridge,
-                &processor,
-                &params,
-                args.filter,
-                &mut std::io::BufWriter::new(stdout.lock()),
-            )
-        }
-    }
+    let bridge = load("--bridge", &args.chain.bridge)?;
+    let processor = load("--processor", &args.chain.processor)?;
+    crate::csv::to_out_or_stdout(args.out.as_deref(), |out| {
+        write_csv(&bridge, &processor, &params, args.chain.filter, out)
+    })
 }

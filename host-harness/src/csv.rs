@@ -2,6 +2,26 @@
 //! function that formats a row's value, so a header can only come from the definition that
 //! writes its rows. Floats are written with Rust's shortest round-trip formatting.
 
+use crate::engine::HarnessError;
+use std::io::{BufWriter, Write};
+use std::path::Path;
+
+/// Runs `write` on the `--out` file `out` (created, buffered), or on stdout when there is none.
+pub fn to_out_or_stdout(
+    out: Option<&Path>,
+    write: impl FnOnce(&mut dyn Write) -> Result<(), HarnessError>,
+) -> Result<(), HarnessError> {
+    match out {
+        Some(path) => {
+            let file = std::fs::File::create(path).map_err(|e| {
+                HarnessError::Usage(format!("--out {}: cannot create: {e}", path.display()))
+            })?;
+            write(&mut BufWriter::new(file))
+        }
+        None => write(&mut BufWriter::new(std::io::stdout().lock())),
+    }
+}
+
 /// One column: its header name and how a row's value is written.
 pub struct Column<T> {
     pub name: &'static str,

@@ -78,28 +78,9 @@ pub fn run(args: &SimulateArgs) -> Result<(), HarnessError> {
         args.engine.in_process,
     ))?;
     let processed = args.processed.then_some(args.filter);
-    match &args.out {
-        Some(path) => {
-            let file = std::fs::File::create(path).map_err(|e| {
-                HarnessError::Usage(format!("--out {}: cannot create: {e}", path.display()))
-            })?;
-            write_csv(
-                &engine,
-                &params,
-                processed,
-                &mut std::io::BufWriter::new(file),
-            )
-        }
-        None => {
-            let stdout = std::io::stdout();
-            write_csv(
-                &engine,
-                &params,
-                processed,
-                &mut std::io::BufWriter::new(stdout.lock()),
-            )
-        }
-    }
+    crate::csv::to_out_or_stdout(args.out.as_deref(), |out| {
+        write_csv(&engine, &params, processed, out)
+    })
 }
 
 #[cfg(test)]

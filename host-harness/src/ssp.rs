@@ -235,13 +235,13 @@ pub fn write(
 
 /// `tsd ssp`.
 pub fn run(args: &crate::cli::SspArgs) -> Result<(), HarnessError> {
-    let params = args.model.apply(&Params::default());
+    let params = args.chain.model.apply(&Params::default());
     crate::engine::validate(&params)?;
     write(
-        &args.bridge,
-        &args.processor,
+        &args.chain.bridge,
+        &args.chain.processor,
         &params,
-        args.filter,
+        args.chain.filter,
         &args.out,
     )?;
     eprintln!("tsd ssp: wrote {}", args.out.display());

@@ -390,24 +390,88 @@ pub(crate) fn fmpy_headers(python: &Path) -> Result<String> {
     .map(|dir| dir.trim().to_string())
 }
 
-/// The C importer test: compile `tests/c/fmi/crossing.c` against fmpy's standard headers, link
-/// the packaged binary; returns the executable.
-pub(crate) fn build_c_test(python: &Path, fmu: &Path) -> Result<PathBuf> {
-    let headers = fmpy_headers(python)?;
-    let dir = util::root().join("target").join("fmu").join("c-test");
-    fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
-    let so_name = format!("{MODEL_IDENTIFIER}.so");
-    extract(
+/// A C importer test of one packaged FMU: `tests/c/fmi/<program>.c`, its directory
+/// `target/fmu/<dir>/` holding the FMU's linux64 library and the headers generated from the
+/// variable table.
+pub(crate) struct CTest {
+    pub dir: PathBuf,
+    pub program: &'static str,
+    so_name: String,
+    headers: String,
+}
+
+impl CTest {
+    /// Prepares `dir`: extracts `binaries/linux64/<identifier>.so` from `fmu` and writes
+    /// `names_header`, one `"name",` line per variable in value-reference order (vr = index).
+    fn prepare<'a>(
+        python: &Path,
+        fmu: &Path,
+        identifier: &str,
+        dir: &str,
+        program: &'static str,
+        names_header: &str,
+        names: impl Iterator<Item = &'a str>,
+    ) -> Result<CTest> {
+        let headers = fmpy_headers(python)?;
+        let dir = util::root().join("target").join("fmu").join(dir);
+        fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+        let so_name = format!("{identifier}.so");
+        extract(
+            fmu,
+            &format!("binaries/linux64/{so_name}"),
+            &dir.join(&so_name),
+        )?;
+        let names: String = names.map(|n| format!("\"{n}\",\n")).collect();
+        fs::write(dir.join(names_header), names).map_err(|e| e.to_string())?;
+        Ok(CTest {
+            dir,
+            program,
+            so_name,
+            headers,
+        })
+    }
+
+    /// Compiles the program with gcc (C99, warnings are errors, `extra` flags such as
+    /// sanitizers) into `dir/<exe_name>`, linked with the FMU's library; returns the path.
+    pub(crate) fn compile(&self, exe_name: &str, extra: &[&str]) -> Result<PathBuf> {
+        let exe = self.dir.join(exe_name);
+        util::run(
+            Command::new("gcc")
+                .args(["-std=c99", "-O1", "-Wall", "-Wextra", "-Werror"])
+                .args(extra)
+                .arg("-I")
+                .arg(&self.headers)
+                .arg("-I")
+                .arg(&self.dir)
+                .arg(
+                    util::root()
+                        .join("tests/c/fmi")
+                        .join(format!("{}.c", self.program)),
+                )
+                .arg("-o")
+                .arg(&exe)
+                .arg("-L")
+                .arg(&self.dir)
+                .arg(format!("-l:{}", self.so_name))
+                .arg("-Wl,-rpath,$ORIGIN")
+                .arg("-lm"),
+        )?;
+        Ok(exe)
+    }
+}
+
+/// The bridge's C importer test (`tests/c/fmi/crossing.c`), with `output_refs.h` (the
+/// value references of its Real and Integer outputs) besides the names.
+pub(crate) fn bridge_c_test(python: &Path, fmu: &Path) -> Result<CTest> {
+    let test = CTest::prepare(
+        python,
         fmu,
-        &format!("binaries/linux64/{so_name}"),
-        &dir.join(&so_name),
+        MODEL_IDENTIFIER,
+        "c-test",
+        "crossing",
+        "variable_names.h",
+        VARIABLES.iter().map(|v| v.name),
     )?;
-    // Value references for the C program, from the variable table (vr = index).
-    let names: String = VARIABLES
-        .iter()
-        .map(|v| format!("\"{}\",\n", v.name))
-        .collect();
-    fs::write(dir.join("variable_names.h"), names).map_err(|e| e.to_string())?;
     let refs = |ty: BaseType| -> String {
         VARIABLES
             .iter()
@@ -423,64 +487,21 @@ pub(crate) fn build_c_test(python: &Path, fmu: &Path) -> Result<PathBuf> {
         refs(BaseType::Real),
         refs(BaseType::Integer)
     );
-    fs::write(dir.join("output_refs.h"), output_refs).map_err(|e| e.to_string())?;
-    let exe = dir.join("crossing");
-    util::run(
-        Command::new("gcc")
-            .args(["-std=c99", "-O1", "-Wall", "-Wextra", "-Werror", "-I"])
-            .arg(&headers)
-            .arg("-I")
-            .arg(&dir)
-            .arg(util::root().join("tests/c/fmi/crossing.c"))
-            .arg("-o")
-            .arg(&exe)
-            .arg("-L")
-            .arg(&dir)
-            .arg(format!("-l:{so_name}"))
-            .arg("-Wl,-rpath,$ORIGIN")
-            .arg("-lm"),
-    )?;
-    Ok(exe)
+    fs::write(test.dir.join("output_refs.h"), output_refs).map_err(|e| e.to_string())?;
+    Ok(test)
 }
 
-/// The processor's C importer test: compile `tests/c/fmi/processor.c` against fmpy's standard
-/// headers, link the packaged `TsdProcessor.so`; returns the executable.
-pub(crate) fn build_processor_c_test(python: &Path, fmu: &Path) -> Result<PathBuf> {
-    let headers = fmpy_headers(python)?;
-    let dir = util::root()
-        .join("target")
-        .join("fmu")
-        .join("c-test-processor");
-    fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
-    let so_name = format!("{}.so", processor_fmu::fmi::MODEL_IDENTIFIER);
-    extract(
+/// The processor's C importer test (`tests/c/fmi/processor.c`).
+pub(crate) fn processor_c_test(python: &Path, fmu: &Path) -> Result<CTest> {
+    CTest::prepare(
+        python,
         fmu,
-        &format!("binaries/linux64/{so_name}"),
-        &dir.join(&so_name),
-    )?;
-    // Value references for the C program, from the variable table (vr = index).
-    let names: String = processor_fmu::variables::variables()
-        .iter()
-        .map(|v| format!("\"{}\",\n", v.name))
-        .collect();
-    fs::write(dir.join("processor_variable_names.h"), names).map_err(|e| e.to_string())?;
-    let exe = dir.join("processor");
-    util::run(
-        Command::new("gcc")
-            .args(["-std=c99", "-O1", "-Wall", "-Wextra", "-Werror", "-I"])
-            .arg(&headers)
-            .arg("-I")
-            .arg(&dir)
-            .arg(util::root().join("tests/c/fmi/processor.c"))
-            .arg("-o")
-            .arg(&exe)
-            .arg("-L")
-            .arg(&dir)
-            .arg(format!("-l:{so_name}"))
-            .arg("-Wl,-rpath,$ORIGIN")
-            .arg("-lm"),
-    )?;
-    Ok(exe)
+        processor_fmu::fmi::MODEL_IDENTIFIER,
+        "c-test-processor",
+        "processor",
+        "processor_variable_names.h",
+        processor_fmu::variables::variables().iter().map(|v| v.name),
+    )
 }
 
 /// The C importer test against the FMU's `binaries/win64` DLL, compiled with MinGW-w64 and run
@@ -584,7 +605,7 @@ pub fn importer_tests() -> Result {
     )?
     .join("bin")
     .join("python");
-    let crossing = build_c_test(&python, &fmu)?;
+    let crossing = bridge_c_test(&python, &fmu)?.compile("crossing", &[])?;
     util::run(Command::new(&crossing).arg(model_description::guid()))?;
     // The processor's Rust C-ABI test and bench need its exports (a feature `cargo test
     // --workspace` leaves off).
@@ -600,7 +621,7 @@ pub fn importer_tests() -> Result {
         "c_abi",
     ])?;
     let processor_fmu = processor_fmu_path();
-    let processor = build_processor_c_test(&python, &processor_fmu)?;
+    let processor = processor_c_test(&python, &processor_fmu)?.compile("processor", &[])?;
     util::run(Command::new(&processor).arg(&processor_fmu::fmi::description().guid))?;
     windows_c_test(&python, &fmu, &crossing, &FMUS[0])?;
     windows_c_test(&python, &processor_fmu, &processor, &FMUS[1])?;
