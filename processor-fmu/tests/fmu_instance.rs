@@ -9,21 +9,11 @@ use firmware_core::FilterVariant;
 use fmi2::{Instance, Logger};
 use processor_fmu::fmi::TsdProcessor;
 use processor_fmu::parameters::Parameters;
-use processor_fmu::variables::{value_reference, variables, Access};
+use processor_fmu::variables::{value_reference, variables, Access, INPUT_NAMES};
 
 fn vr(name: &str) -> u32 {
     value_reference(name).unwrap_or_else(|| panic!("no variable {name}"))
 }
-
-const INPUTS: [&str; 7] = [
-    "h1_counts",
-    "h2_counts",
-    "h3_counts",
-    "h4_counts",
-    "h5_counts",
-    "pitch_counts",
-    "odometer_counts",
-];
 
 /// An initialized instance with `params` set through fmi2Set*.
 fn instance(params: &Parameters) -> Instance<TsdProcessor> {
@@ -80,7 +70,7 @@ fn drive(
     mut frames: u32,
     mut t: f64,
 ) -> f64 {
-    let in_vrs: Vec<u32> = INPUTS.iter().map(|n| vr(n)).collect();
+    let in_vrs: Vec<u32> = INPUT_NAMES.iter().map(|n| vr(n)).collect();
     let out_vrs = output_vrs(params);
     for (&(n, k), want) in steps.iter().zip(reference) {
         inst.set_integer(&in_vrs, &inputs_of(&stream[n])).unwrap();

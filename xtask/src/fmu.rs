@@ -402,14 +402,14 @@ pub(crate) struct CTest {
 
 impl CTest {
     /// Prepares `dir`: extracts `binaries/linux64/<identifier>.so` from `fmu` and writes
-    /// `names_header`, one `"name",` line per variable in value-reference order (vr = index).
+    /// `variable_names.h`, one `"name",` line per variable in value-reference order (vr =
+    /// index), which `tests/c/fmi/fmi_test.h` looks names up in.
     fn prepare<'a>(
         python: &Path,
         fmu: &Path,
         identifier: &str,
         dir: &str,
         program: &'static str,
-        names_header: &str,
         names: impl Iterator<Item = &'a str>,
     ) -> Result<CTest> {
         let headers = fmpy_headers(python)?;
@@ -422,7 +422,7 @@ impl CTest {
             &dir.join(&so_name),
         )?;
         let names: String = names.map(|n| format!("\"{n}\",\n")).collect();
-        fs::write(dir.join(names_header), names).map_err(|e| e.to_string())?;
+        fs::write(dir.join("variable_names.h"), names).map_err(|e| e.to_string())?;
         Ok(CTest {
             dir,
             program,
@@ -469,7 +469,6 @@ pub(crate) fn bridge_c_test(python: &Path, fmu: &Path) -> Result<CTest> {
         MODEL_IDENTIFIER,
         "c-test",
         "crossing",
-        "variable_names.h",
         VARIABLES.iter().map(|v| v.name),
     )?;
     let refs = |ty: BaseType| -> String {
@@ -499,7 +498,6 @@ pub(crate) fn processor_c_test(python: &Path, fmu: &Path) -> Result<CTest> {
         processor_fmu::fmi::MODEL_IDENTIFIER,
         "c-test-processor",
         "processor",
-        "processor_variable_names.h",
         processor_fmu::variables::variables().iter().map(|v| v.name),
     )
 }

@@ -21,30 +21,9 @@
 #include <time.h>
 
 #include "fmi2Functions.h"
+#include "fmi_test.h"
 
-static int passed, failed;
-static char last_message[1024];
 
-static void check(int ok, const char *what) {
-    if (ok) {
-        passed++;
-    } else {
-        failed++;
-        fprintf(stderr, "FAILED: %s\n", what);
-    }
-}
-
-static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status,
-                   fmi2String category, fmi2String message, ...) {
-    (void)env;
-    va_list args;
-    va_start(args, message);
-    vsnprintf(last_message, sizeof last_message, message, args);
-    va_end(args);
-    fprintf(stderr, "[%s %s %d] %s\n", name, category, (int)status, last_message);
-}
-
-static fmi2ValueReference vr_of(const char *name);
 static int bench(const char *guid);
 
 int main(int argc, char **argv) {
@@ -123,11 +102,7 @@ int main(int argc, char **argv) {
     return failed ? 1 : 0;
 }
 
-/* Value references in the order of modelDescription.xml, looked up by name, and the
- * value references of the outputs (generated from the variable table by cargo xtask). */
-static const char *const names[] = {
-#include "variable_names.h"
-};
+/* The value references of the outputs (generated from the variable table by cargo xtask). */
 #include "output_refs.h"
 
 static void silent(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status,
@@ -177,10 +152,3 @@ static int bench(const char *guid) {
     return 0;
 }
 
-static fmi2ValueReference vr_of(const char *name) {
-    for (unsigned i = 0; i < sizeof names / sizeof names[0]; i++)
-        if (strcmp(names[i], name) == 0) return i;
-    fprintf(stderr, "no variable %s\n", name);
-    failed++;
-    return 0xffffffffu;
-}
