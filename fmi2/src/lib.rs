@@ -19,8 +19,11 @@
 //! - [`description`]: `modelDescription.xml` (GUID = content hash) and
 //!   `documentation/index.html` from the model's info and scalar variables.
 //! - [`uri`]: `fmuResourceLocation` parsing.
+//! - `loader` (feature `loader`): an FMU's shared library loaded with libloading and called
+//!   as an importer does, for the FMUs' own C-ABI tests and benchmarks (ABI).
 //!
-//! Only the ABI modules, [`abi`] and [`ffi`], may use `unsafe` (the crate denies it elsewhere).
+//! Only the ABI modules, [`abi`], [`ffi`] and `loader`, may use `unsafe` (the crate denies it
+//! elsewhere).
 #![deny(unsafe_code, unsafe_op_in_unsafe_fn)]
 
 pub mod abi;
@@ -30,6 +33,8 @@ mod export;
 pub mod ffi;
 pub mod fmu_states;
 pub mod instance;
+#[cfg(feature = "loader")]
+pub mod loader;
 pub mod logger;
 pub mod model;
 pub mod state;

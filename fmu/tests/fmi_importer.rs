@@ -3,8 +3,7 @@
 //! `fmi_dostep` benchmark (`#[path]`-included); on its own it has no tests.
 #![allow(dead_code, clippy::not_unsafe_ptr_arg_deref)]
 
-use fmi2::ffi::{self, CallbackFunctions, CallbackLogger, Component, ValueReference as Vr};
-use libloading::Library;
+use fmi2::ffi::{self, CallbackFunctions, Component, ValueReference as Vr};
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::path::PathBuf;
 use std::sync::Mutex;
@@ -18,128 +17,15 @@ pub const ERROR: Status = ffi::Status::Error as Status;
 pub const FATAL: Status = ffi::Status::Fatal as Status;
 pub const CO_SIMULATION: c_int = ffi::FMI2_CO_SIMULATION;
 
-/// One logged message: status, category, text.
-#[derive(Clone, Debug)]
-pub struct Message {
-    pub status: Status,
-    pub category: String,
-    pub text: String,
-}
+pub use fmi2::loader::{Api, Message};
 
-/// The logger. fmi2CallbackLogger is variadic; stable Rust cannot define a variadic function,
-/// but the FMU always calls it with the format "%s" and exactly one string argument, which on
-/// the x86-64 and AArch64 Linux ABIs arrives exactly like this sixth fixed argument.
-unsafe extern "C" fn logger(
-    env: *mut c_void,
-    _instance: *const c_char,
-    status: c_int,
-    category: *const c_char,
-    format: *const c_char,
-    message: *const c_char,
-) {
-    // SAFETY: env is the &Mutex<Vec<Message>> given at instantiation; strings are from the FMU.
-    unsafe {
-        let log = &*(env as *const Mutex<Vec<Message>>);
-        assert_eq!(CStr::from_ptr(format).to_str().unwrap(), "%s");
-        log.lock().unwrap().push(Message {
-            status,
-            category: CStr::from_ptr(category).to_string_lossy().into_owned(),
-            text: CStr::from_ptr(message).to_string_lossy().into_owned(),
-        });
-    }
-}
-
-/// [`logger`] as the variadic `fmi2CallbackLogger` (see its comment).
-fn callback_logger() -> CallbackLogger {
-    type Fixed = unsafe extern "C" fn(
-        *mut c_void,
-        *const c_char,
-        c_int,
-        *const c_char,
-        *const c_char,
-        *const c_char,
-    );
-    // SAFETY: the FMU calls it with exactly the six arguments `logger` takes.
-    unsafe { std::mem::transmute::<Fixed, CallbackLogger>(logger) }
-}
-
-macro_rules! api {
-    ($($field:ident : $sym:literal : $ty:ident;)*) => {
-        /// The loaded library and its functions (the types of `fmi2::ffi`).
-        pub struct Api {
-            _lib: Library,
-            $(pub $field: ffi::$ty,)*
-        }
-        impl Api {
-            fn load(lib: Library) -> Api {
-                // SAFETY: the symbols have these C signatures (fmi2FunctionTypes.h).
-                unsafe {
-                    Api {
-                        $($field: *lib.get::<ffi::$ty>($sym).unwrap_or_else(|e| panic!("{}: {e}", stringify!($sym))),)*
-                        _lib: lib,
-                    }
-                }
-            }
-        }
-    };
-}
-
-api! {
-    get_types_platform: b"fmi2GetTypesPlatform": GetTypesPlatformFn;
-    get_version: b"fmi2GetVersion": GetVersionFn;
-    set_debug_logging: b"fmi2SetDebugLogging": SetDebugLoggingFn;
-    instantiate: b"fmi2Instantiate": InstantiateFn;
-    free_instance: b"fmi2FreeInstance": FreeInstanceFn;
-    setup_experiment: b"fmi2SetupExperiment": SetupExperimentFn;
-    enter_initialization_mode: b"fmi2EnterInitializationMode": EnterInitializationModeFn;
-    exit_initialization_mode: b"fmi2ExitInitializationMode": ExitInitializationModeFn;
-    terminate: b"fmi2Terminate": TerminateFn;
-    reset: b"fmi2Reset": ResetFn;
-    get_real: b"fmi2GetReal": GetRealFn;
-    get_integer: b"fmi2GetInteger": GetIntegerFn;
-    get_boolean: b"fmi2GetBoolean": GetBooleanFn;
-    get_string: b"fmi2GetString": GetStringFn;
-    set_real: b"fmi2SetReal": SetRealFn;
-    set_integer: b"fmi2SetInteger": SetIntegerFn;
-    set_boolean: b"fmi2SetBoolean": SetBooleanFn;
-    set_string: b"fmi2SetString": SetStringFn;
-    get_fmu_state: b"fmi2GetFMUstate": GetFmuStateFn;
-    set_fmu_state: b"fmi2SetFMUstate": SetFmuStateFn;
-    free_fmu_state: b"fmi2FreeFMUstate": FreeFmuStateFn;
-    serialized_fmu_state_size: b"fmi2SerializedFMUstateSize": SerializedFmuStateSizeFn;
-    serialize_fmu_state: b"fmi2SerializeFMUstate": SerializeFmuStateFn;
-    deserialize_fmu_state: b"fmi2DeSerializeFMUstate": DeSerializeFmuStateFn;
-    get_directional_derivative: b"fmi2GetDirectionalDerivative": GetDirectionalDerivativeFn;
-    set_real_input_derivatives: b"fmi2SetRealInputDerivatives": SetRealInputDerivativesFn;
-    get_real_output_derivatives: b"fmi2GetRealOutputDerivatives": GetRealOutputDerivativesFn;
-    do_step: b"fmi2DoStep": DoStepFn;
-    cancel_step: b"fmi2CancelStep": CancelStepFn;
-    get_status: b"fmi2GetStatus": GetStatusFn;
-    get_real_status: b"fmi2GetRealStatus": GetRealStatusFn;
-    get_integer_status: b"fmi2GetIntegerStatus": GetIntegerStatusFn;
-    get_boolean_status: b"fmi2GetBooleanStatus": GetBooleanStatusFn;
-    get_string_status: b"fmi2GetStringStatus": GetStringStatusFn;
-}
-
-/// Path of the cdylib cargo built for this test or bench binary. `cargo test` refreshes
-/// `deps/libfmu.so` but not always the uplifted copy one level up: take the newer.
+/// Path of the cdylib cargo built for this test or bench binary.
 pub fn library_path() -> PathBuf {
-    let exe = std::env::current_exe().expect("current exe");
-    let deps = exe.parent().expect("deps dir");
-    [
-        deps.join("libfmu.so"),
-        deps.parent().expect("profile dir").join("libfmu.so"),
-    ]
-    .into_iter()
-    .filter_map(|p| Some((std::fs::metadata(&p).ok()?.modified().ok()?, p)))
-    .max()
-    .map(|(_, p)| p)
-    .unwrap_or_else(|| panic!("libfmu.so not found next to {}", exe.display()))
+    fmi2::loader::cdylib_next_to_exe("fmu")
 }
 
 pub fn load() -> Api {
-    // SAFETY: loading our own cdylib; its initialisers are Rust's, which are sound.
-    Api::load(unsafe { Library::new(library_path()) }.expect("load libfmu.so"))
+    Api::load(&library_path())
 }
 
 pub fn vr(name: &str) -> Vr {
@@ -166,13 +52,7 @@ impl<'a> Instance<'a> {
         logging_on: bool,
     ) -> Result<Instance<'a>, Vec<Message>> {
         let log = Box::new(Mutex::new(Vec::new()));
-        let callbacks = Box::new(CallbackFunctions {
-            logger: Some(callback_logger()),
-            allocate_memory: None,
-            free_memory: None,
-            step_finished: None,
-            component_environment: &*log as *const Mutex<Vec<Message>> as *mut c_void,
-        });
+        let callbacks = Box::new(fmi2::loader::callbacks(&log));
         let name = CString::new("test").unwrap();
         let guid = CString::new(guid).unwrap();
         let res = resources.map(|r| CString::new(r).unwrap());
