@@ -1,9 +1,9 @@
 //! The FMU's variable table, the one source of names, types, causalities, units, ranges,
 //! descriptions and start values (from [`Parameters::default`]). Value reference = row index.
 //!
-//! - Parameters (fixed): every firmware-core [`Config`] field under its Rust name
+//! - Parameters (fixed): every firmware-core [`Config`](firmware_core::Config) field under its Rust name
 //!   ([`ConfigField::name`]), ranges from [`ConfigField::bounds`] (declared `min`/`max`,
-//!   checked by fmi2Set*; cross-field validity, [`Config::validate`], at
+//!   checked by fmi2Set*; cross-field validity, [`Config::validate`](firmware_core::Config::validate), at
 //!   fmi2ExitInitializationMode). `sensor_count` and `max_gap_frames` are Integers,
 //!   `shift_mode` a String (`distance` | `fixed_frames`), the others Reals. Then `filter`
 //!   (String `q31` | `f32`) and `indicators` (String, comma-separated indicator names).
@@ -57,9 +57,9 @@ pub struct OutputView<'a> {
 /// How a variable is read and written.
 #[derive(Clone, Copy)]
 pub enum Access {
-    /// A Real [`Config`] field.
+    /// A Real [`Config`](firmware_core::Config) field.
     RealField(ConfigField),
-    /// A u32 [`Config`] field as an Integer.
+    /// A u32 [`Config`](firmware_core::Config) field as an Integer.
     IntField(ConfigField),
     /// A String parameter.
     Text {
@@ -192,7 +192,7 @@ fn unit_suffix(unit: Option<&str>) -> String {
     unit.map_or(String::new(), |u| format!(" {u}"))
 }
 
-/// Unit and description of a [`Config`] field.
+/// Unit and description of a [`Config`](firmware_core::Config) field.
 fn field_text(f: ConfigField) -> (Option<&'static str>, &'static str) {
     use ConfigField as F;
     match f {
