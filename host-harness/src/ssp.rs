@@ -14,6 +14,7 @@ use crate::coupling::{self, ParamValue};
 use crate::engine::{step_count, HarnessError};
 use crate::fmi2::model_description::Causality;
 use crate::fmi2::{BaseType, ModelDescription};
+use ::fmi2::description::escape;
 use firmware_core::FilterVariant;
 use fmu::model::Params;
 use std::fmt::Write as _;
@@ -61,29 +62,12 @@ impl FmuFile {
     }
 }
 
-fn xml_escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
-
-fn type_element(ty: BaseType) -> &'static str {
-    match ty {
-        BaseType::Real => "Real",
-        BaseType::Integer => "Integer",
-        BaseType::Boolean => "Boolean",
-        BaseType::String => "String",
-        BaseType::Enumeration => "Enumeration",
-    }
-}
-
 fn connector(s: &mut String, name: &str, kind: &str, ty: BaseType) {
     let _ = writeln!(
         s,
         "        <ssd:Connector name=\"{}\" kind=\"{kind}\"><ssc:{}/></ssd:Connector>",
-        xml_escape(name),
-        type_element(ty)
+        escape(name),
+        ty.name()
     );
 }
 
@@ -93,16 +77,16 @@ fn parameter_binding(s: &mut String, set_name: &str, values: &[(String, ParamVal
     let _ = writeln!(
         s,
         "            <ssv:ParameterSet version=\"1.0\" name=\"{}\">",
-        xml_escape(set_name)
+        escape(set_name)
     );
     s.push_str("              <ssv:Parameters>\n");
     for (name, value) in values {
         let _ = writeln!(
             s,
             "                <ssv:Parameter name=\"{}\"><ssv:{} value=\"{}\"/></ssv:Parameter>",
-            xml_escape(name),
-            type_element(value.var_type()),
-            xml_escape(&value.text())
+            escape(name),
+            value.var_type().name(),
+            escape(&value.text())
         );
     }
     s.push_str("              </ssv:Parameters>\n            </ssv:ParameterSet>\n");
@@ -152,7 +136,7 @@ pub fn ssd(
             s,
             "      <ssd:Component name=\"{name}\" type=\"application/x-fmu-sharedlibrary\" \
              source=\"resources/{}\">",
-            xml_escape(&fmu.file_name)
+            escape(&fmu.file_name)
         );
         s.push_str("      <ssd:Connectors>\n");
         if connectors {
@@ -178,7 +162,7 @@ pub fn ssd(
     }
     s.push_str("    </ssd:Elements>\n    <ssd:Connections>\n");
     for c in &connections {
-        let n = xml_escape(&c.name);
+        let n = escape(&c.name);
         let _ = writeln!(
             s,
             "      <ssd:Connection startElement=\"{BRIDGE}\" startConnector=\"{n}\" \
