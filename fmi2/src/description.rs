@@ -31,6 +31,23 @@ impl BaseType {
         }
     }
 
+    /// The name with its article, for messages: `"a Real"`, `"an Integer"`.
+    ///
+    /// ```
+    /// use fmi2::description::BaseType;
+    /// assert_eq!(BaseType::Integer.with_article(), "an Integer");
+    /// assert_eq!(BaseType::String.with_article(), "a String");
+    /// ```
+    pub fn with_article(self) -> &'static str {
+        match self {
+            BaseType::Real => "a Real",
+            BaseType::Integer => "an Integer",
+            BaseType::Boolean => "a Boolean",
+            BaseType::String => "a String",
+            BaseType::Enumeration => "an Enumeration",
+        }
+    }
+
     /// The base type of an element name.
     pub fn from_name(name: &str) -> Option<BaseType> {
         [

@@ -17,15 +17,43 @@
 #[macro_export]
 macro_rules! export_fmi2 {
     ($model:ty) => {
+        $crate::__fmi2_functions!(all(); $model);
+    };
+}
+
+/// The 34 functions of [`export_fmi2!`](crate::export_fmi2) with the same names, types and
+/// contracts but not `#[no_mangle]`: a module of them is an FMU's function table for linking
+/// more than one model into one binary (in-process importers, fuzz drivers), where the
+/// unmangled exports of two FMUs would clash.
+///
+/// ```ignore
+/// mod processor_functions {
+///     fmi2::fmi2_functions!(processor_fmu::fmi::TsdProcessor);
+/// }
+/// let do_step: fmi2::ffi::DoStepFn = processor_functions::fmi2DoStep;
+/// ```
+#[macro_export]
+macro_rules! fmi2_functions {
+    ($model:ty) => {
+        $crate::__fmi2_functions!(any(); $model);
+    };
+}
+
+/// The 34 functions for [`export_fmi2!`](crate::export_fmi2) (`$unmangled` = `all()`) and
+/// [`fmi2_functions!`](crate::fmi2_functions) (`any()`): `#[cfg_attr($unmangled, no_mangle)]`.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi2_functions {
+    ($unmangled:meta; $model:ty) => {
         /// `fmi2GetTypesPlatform`: `"default"`.
-        #[no_mangle]
+        #[cfg_attr($unmangled, no_mangle)]
         #[allow(unsafe_code)]
         pub extern "C" fn fmi2GetTypesPlatform() -> *const ::std::ffi::c_char {
             $crate::abi::fmi2GetTypesPlatform()
         }
 
         /// `fmi2GetVersion`: `"2.0"`.
-        #[no_mangle]
+        #[cfg_attr($unmangled, no_mangle)]
         #[allow(unsafe_code)]
         pub extern "C" fn fmi2GetVersion() -> *const ::std::ffi::c_char {
             $crate::abi::fmi2GetVersion()
@@ -35,7 +63,7 @@ macro_rules! export_fmi2 {
         ///
         /// # Safety
         /// The FMI 2.0 contract for every pointer argument.
-        #[no_mangle]
+        #[cfg_attr($unmangled, no_mangle)]
         #[allow(unsafe_code)]
         pub unsafe extern "C" fn fmi2Instantiate(
             instance_name: $crate::ffi::FmiString,
@@ -64,7 +92,7 @@ macro_rules! export_fmi2 {
         ///
         /// # Safety
         /// `c` is NULL or an instance from fmi2Instantiate, not used afterwards.
-        #[no_mangle]
+        #[cfg_attr($unmangled, no_mangle)]
         #[allow(unsafe_code)]
         pub unsafe extern "C" fn fmi2FreeInstance(c: $crate::ffi::Component) {
             // SAFETY: the caller's FMI 2.0 contract is the generic function's.
@@ -79,7 +107,7 @@ macro_rules! export_fmi2 {
             let _: $crate::ffi::FreeInstanceFn = fmi2FreeInstance;
         };
 
-        $crate::__export_fmi2_functions! { $model;
+        $crate::__fmi2_status_functions! { $unmangled; $model;
             fmi2SetDebugLogging(c: $crate::ffi::Component, logging_on: $crate::ffi::Boolean,
                 n_categories: usize, categories: *const $crate::ffi::FmiString) => SetDebugLoggingFn;
             fmi2SetupExperiment(c: $crate::ffi::Component, tolerance_defined: $crate::ffi::Boolean,
@@ -140,17 +168,17 @@ macro_rules! export_fmi2 {
     };
 }
 
-/// The 30 exports that return an `fmi2Status` (used by [`export_fmi2!`](crate::export_fmi2)).
+/// The 30 functions that return an `fmi2Status` (used by `__fmi2_functions!`).
 #[doc(hidden)]
 #[macro_export]
-macro_rules! __export_fmi2_functions {
-    ($model:ty; $($name:ident($($arg:ident: $ty:ty),* $(,)?) => $fn_type:ident;)*) => {
+macro_rules! __fmi2_status_functions {
+    ($unmangled:meta; $model:ty; $($name:ident($($arg:ident: $ty:ty),* $(,)?) => $fn_type:ident;)*) => {
         $(
             #[doc = concat!("`", stringify!($name), "` of FMI 2.0, for this crate's model.")]
             ///
             /// # Safety
             /// The FMI 2.0 contract for every pointer argument.
-            #[no_mangle]
+            #[cfg_attr($unmangled, no_mangle)]
             #[allow(unsafe_code)]
             pub unsafe extern "C" fn $name($($arg: $ty),*) -> $crate::ffi::StatusCode {
                 // SAFETY: the caller's FMI 2.0 contract is the generic function's.

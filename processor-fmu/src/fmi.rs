@@ -8,9 +8,9 @@
 use crate::model::{Model, SetError};
 use crate::run::MAX_FRAMES_PER_STEP;
 use crate::state_bytes;
-use crate::variables::{variable, variables, Causality, VarType, Variable, UNITS};
+use crate::variables::{variable, variables, Variable, VariableKind, UNITS};
 use fmi2::description::{
-    self, BaseType, BaseUnit, Capabilities, DefaultExperiment, Description, Initial, ModelInfo,
+    self, BaseUnit, Capabilities, DefaultExperiment, Description, Initial, ModelInfo,
     ScalarVariable, Unit, Variability,
 };
 use fmi2::{CallError, CallResult, Category, Context, StateReader, StateWriter, Status};
@@ -40,15 +40,6 @@ fn row(vr: u32) -> CallResult<&'static Variable> {
     })
 }
 
-/// The type with its article, for messages.
-fn type_name(t: VarType) -> &'static str {
-    match t {
-        VarType::Real => "a Real",
-        VarType::Integer => "an Integer",
-        VarType::String => "a String",
-    }
-}
-
 /// The message of a refused value.
 fn set_error(e: SetError, vr: u32, var: &Variable, function: &str) -> CallError {
     CallError::error(match e {
@@ -56,7 +47,7 @@ fn set_error(e: SetError, vr: u32, var: &Variable, function: &str) -> CallError 
         SetError::WrongType => format!(
             "value reference {vr} ({}) is {} variable, {function} cannot access it",
             var.name,
-            type_name(var.var_type())
+            var.var_type().with_article()
         ),
         SetError::Output => format!(
             "value reference {vr} ({}) is an output: it cannot be set",
@@ -277,17 +268,17 @@ pub fn scalar_variables() -> Vec<ScalarVariable> {
         .iter()
         .enumerate()
         .map(|(vr, v)| {
-            let (causality, variability, initial) = match v.causality() {
-                Causality::Parameter => {
+            let (causality, variability, initial) = match v.kind() {
+                VariableKind::Parameter => {
                     (description::Causality::Parameter, Variability::Fixed, None)
                 }
-                Causality::Input => (description::Causality::Input, Variability::Discrete, None),
-                Causality::Output => (
+                VariableKind::Input => (description::Causality::Input, Variability::Discrete, None),
+                VariableKind::Output => (
                     description::Causality::Output,
                     Variability::Discrete,
                     Some(Initial::Calculated),
                 ),
-                Causality::ConstantOutput => (
+                VariableKind::ConstantOutput => (
                     description::Causality::Output,
                     Variability::Constant,
                     Some(Initial::Exact),
@@ -301,11 +292,7 @@ pub fn scalar_variables() -> Vec<ScalarVariable> {
                 causality,
                 variability,
                 initial,
-                base_type: match v.var_type() {
-                    VarType::Real => BaseType::Real,
-                    VarType::Integer => BaseType::Integer,
-                    VarType::String => BaseType::String,
-                },
+                base_type: v.var_type(),
                 start: v.start(),
                 unit: v.unit.map(str::to_string),
                 min: bounds.map(|b| b.min),

@@ -18,22 +18,14 @@ use crate::parameters::{ParamError, Parameters};
 use crate::run::Run;
 use firmware_core::config::Bounds;
 use firmware_core::{butterworth, status, ConfigField, Indicator, Output};
+use fmi2::description::BaseType;
 use std::sync::OnceLock;
 
-/// FMI base type.
+/// What a variable is to an importer: its FMI causality and the variability that goes with it
+/// here ([`crate::fmi::scalar_variables`] maps each to the layer's `Causality`, `Variability`
+/// and `Initial`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum VarType {
-    /// fmi2Real.
-    Real,
-    /// fmi2Integer.
-    Integer,
-    /// fmi2String.
-    String,
-}
-
-/// FMI causality (and the variability that goes with it here).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Causality {
+pub enum VariableKind {
     /// `parameter`, `fixed`.
     Parameter,
     /// `input`, `discrete`.
@@ -101,24 +93,24 @@ pub const UNITS: &[(&str, &str)] = &[
 ];
 
 impl Variable {
-    /// Base type.
-    pub fn var_type(&self) -> VarType {
+    /// Base type (Real, Integer or String).
+    pub fn var_type(&self) -> BaseType {
         match self.access {
-            Access::RealField(_) | Access::RealOutput(_) | Access::Constant(_) => VarType::Real,
-            Access::IntField(_) | Access::Input(_) | Access::IntOutput(_) => VarType::Integer,
-            Access::Text { .. } => VarType::String,
+            Access::RealField(_) | Access::RealOutput(_) | Access::Constant(_) => BaseType::Real,
+            Access::IntField(_) | Access::Input(_) | Access::IntOutput(_) => BaseType::Integer,
+            Access::Text { .. } => BaseType::String,
         }
     }
 
-    /// Causality.
-    pub fn causality(&self) -> Causality {
+    /// Parameter, input, output or constant output.
+    pub fn kind(&self) -> VariableKind {
         match self.access {
             Access::RealField(_) | Access::IntField(_) | Access::Text { .. } => {
-                Causality::Parameter
+                VariableKind::Parameter
             }
-            Access::Input(_) => Causality::Input,
-            Access::RealOutput(_) | Access::IntOutput(_) => Causality::Output,
-            Access::Constant(_) => Causality::ConstantOutput,
+            Access::Input(_) => VariableKind::Input,
+            Access::RealOutput(_) | Access::IntOutput(_) => VariableKind::Output,
+            Access::Constant(_) => VariableKind::ConstantOutput,
         }
     }
 
@@ -429,7 +421,7 @@ mod tests {
             }
             if let Some(u) = a.unit {
                 assert!(UNITS.iter().any(|(n, _)| *n == u), "{} unit {u}", a.name);
-                assert_eq!(a.var_type(), VarType::Real, "{}", a.name);
+                assert_eq!(a.var_type(), BaseType::Real, "{}", a.name);
             }
         }
         let names: Vec<&str> = t.iter().map(|v| v.name).collect();
