@@ -1,6 +1,5 @@
-//! A random program of the exported fmi2* functions of TsdBridge (in-process, through the C
-//! ABI) under the oracle of `tsd_fuzz::fmi2`. Another FMU is another copy of this file with its
-//! own `api()` / `spec()`.
+//! A random program of TsdBridge's fmi2* functions (in-process, through the C ABI) under the
+//! oracle of `tsd_fuzz::fmi2`.
 #![no_main]
 use libfuzzer_sys::fuzz_target;
 use std::sync::OnceLock;

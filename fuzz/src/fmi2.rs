@@ -19,6 +19,7 @@
 //! stops after [`MAX_CALLS`] calls.
 
 use crate::Input;
+pub use fmi2::description::{BaseType, Causality};
 use fmi2::ffi::{
     self, Boolean, Byte, CallbackFunctions, Component, FmiString, FmuState, Status, StatusCode,
     ValueReference, FMI2_CO_SIMULATION, FMI2_FALSE, FMI2_TRUE,
@@ -112,29 +113,12 @@ macro_rules! fmi2_api {
     }};
 }
 
-/// FMI base type.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Ty {
-    Real,
-    Integer,
-    Boolean,
-    String,
-}
-
-/// FMI causality.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Causality {
-    Parameter,
-    Input,
-    Output,
-}
-
 /// One variable of the model description.
 #[derive(Clone, Debug)]
 pub struct Var {
     pub vr: ValueReference,
     pub name: &'static str,
-    pub ty: Ty,
+    pub ty: BaseType,
     pub causality: Causality,
     /// The start value (Real and Integer parameters/inputs; 0 otherwise): random values are
     /// drawn around it.
@@ -180,7 +164,7 @@ pub struct Spec {
 }
 
 impl Spec {
-    fn of(&self, ty: Ty) -> Vec<&Var> {
+    fn of(&self, ty: BaseType) -> Vec<&Var> {
         self.variables.iter().filter(|v| v.ty == ty).collect()
     }
     fn pin(&self, vr: ValueReference) -> Option<&Pin> {
@@ -367,7 +351,7 @@ impl<'a> Driver<'a> {
         self.check(function, mark, status)
     }
 
-    fn vrs(&self, input: &mut Input, ty: Ty) -> Vec<ValueReference> {
+    fn vrs(&self, input: &mut Input, ty: BaseType) -> Vec<ValueReference> {
         let n = input.below(5);
         let vars = self.spec.of(ty);
         (0..n)
@@ -448,10 +432,10 @@ impl<'a> Driver<'a> {
         for p in self.spec.pins.clone() {
             let var = self.var(p.vr).expect("pinned variable exists").clone();
             let status = match var.ty {
-                Ty::Real => self.call("fmi2SetReal", |api, c| unsafe {
+                BaseType::Real => self.call("fmi2SetReal", |api, c| unsafe {
                     (api.set_real)(c, &p.vr, 1, &p.value)
                 }),
-                Ty::Integer => {
+                BaseType::Integer => {
                     let v = p.value as i32;
                     self.call("fmi2SetInteger", |api, c| unsafe {
                         (api.set_integer)(c, &p.vr, 1, &v)
@@ -488,26 +472,25 @@ impl<'a> Driver<'a> {
             .map(|s| s.as_ref().map_or(std::ptr::null(), |s| s.as_ptr()))
             .collect();
         let null_array = input.u8() % 16 == 0 && !ptrs.is_empty();
-        // Mirror the FMU before the call (its error message is logged after the change): all
-        // categories when none are named, else each in order up to the first unknown one (a
-        // rejected call keeps what it wrote before); nothing if the array or a name is NULL.
-        if !null_array && names.iter().all(Option::is_some) {
-            if names.is_empty() {
-                self.logging.on.iter_mut().for_each(|b| *b = on);
-            }
-            for name in names.iter().flatten() {
-                match self
-                    .spec
-                    .categories
-                    .iter()
-                    .position(|c| c.as_bytes() == name.as_bytes())
-                {
-                    Some(i) => self.logging.on[i] = on,
-                    None => break,
-                }
+        // What the FMU switches if the call succeeds: every category when none are named,
+        // else the named ones. A rejected call (a NULL array or name, an unknown name, the
+        // fatal state) changes nothing (`fmi2::logger::Logger::set_debug_logging` validates
+        // every name first), so its own error is logged under the categories as they were.
+        let mut after = self.logging.on.clone();
+        if names.is_empty() {
+            after.iter_mut().for_each(|b| *b = on);
+        }
+        for name in names.iter().flatten() {
+            if let Some(i) = self
+                .spec
+                .categories
+                .iter()
+                .position(|c| c.as_bytes() == name.as_bytes())
+            {
+                after[i] = on;
             }
         }
-        self.call("fmi2SetDebugLogging", |api, c| unsafe {
+        let status = self.call("fmi2SetDebugLogging", |api, c| unsafe {
             (api.set_debug_logging)(
                 c,
                 if on { FMI2_TRUE } else { FMI2_FALSE },
@@ -519,6 +502,9 @@ impl<'a> Driver<'a> {
                 },
             )
         });
+        if status == Status::Ok {
+            self.logging.on = after;
+        }
     }
 
     fn do_step(&mut self, input: &mut Input) {
@@ -648,7 +634,7 @@ impl<'a> Driver<'a> {
                 }
             }
             6 | 7 => {
-                let vr = self.vrs(input, Ty::Real);
+                let vr = self.vrs(input, BaseType::Real);
                 let mut v = vec![0.0; vr.len()];
                 let (pv, pr) = (Self::ptr(input, &mut v), vr.as_ptr());
                 let s = self.call("fmi2GetReal", |api, c| unsafe {
@@ -662,7 +648,7 @@ impl<'a> Driver<'a> {
                 }
             }
             8 => {
-                let vr = self.vrs(input, Ty::Integer);
+                let vr = self.vrs(input, BaseType::Integer);
                 let mut v = vec![0; vr.len()];
                 let pv = Self::ptr(input, &mut v);
                 self.call("fmi2GetInteger", |api, c| unsafe {
@@ -670,7 +656,7 @@ impl<'a> Driver<'a> {
                 });
             }
             9 => {
-                let vr = self.vrs(input, Ty::Boolean);
+                let vr = self.vrs(input, BaseType::Boolean);
                 let mut v = vec![0; vr.len()];
                 let pv = Self::ptr(input, &mut v);
                 self.call("fmi2GetBoolean", |api, c| unsafe {
@@ -678,7 +664,7 @@ impl<'a> Driver<'a> {
                 });
             }
             10 => {
-                let vr = self.vrs(input, Ty::String);
+                let vr = self.vrs(input, BaseType::String);
                 let mut v: Vec<FmiString> = vec![std::ptr::null(); vr.len()];
                 let pv = Self::ptr(input, &mut v);
                 let s = self.call("fmi2GetString", |api, c| unsafe {
@@ -693,7 +679,7 @@ impl<'a> Driver<'a> {
                 }
             }
             11..=13 => {
-                let vr = self.vrs(input, Ty::Real);
+                let vr = self.vrs(input, BaseType::Real);
                 let mut v: Vec<f64> = vr.iter().map(|&r| self.real_value(input, r)).collect();
                 let pv = Self::ptr(input, &mut v);
                 self.call("fmi2SetReal", |api, c| unsafe {
@@ -701,7 +687,7 @@ impl<'a> Driver<'a> {
                 });
             }
             14 => {
-                let vr = self.vrs(input, Ty::Integer);
+                let vr = self.vrs(input, BaseType::Integer);
                 let mut v: Vec<i32> = vr.iter().map(|&r| self.integer_value(input, r)).collect();
                 let pv = Self::ptr(input, &mut v);
                 self.call("fmi2SetInteger", |api, c| unsafe {
@@ -709,7 +695,7 @@ impl<'a> Driver<'a> {
                 });
             }
             15 => {
-                let vr = self.vrs(input, Ty::Boolean);
+                let vr = self.vrs(input, BaseType::Boolean);
                 let mut v: Vec<Boolean> = vr.iter().map(|_| input.u8() as Boolean % 3).collect();
                 let pv = Self::ptr(input, &mut v);
                 self.call("fmi2SetBoolean", |api, c| unsafe {
@@ -717,7 +703,7 @@ impl<'a> Driver<'a> {
                 });
             }
             16 => {
-                let vr = self.vrs(input, Ty::String);
+                let vr = self.vrs(input, BaseType::String);
                 let texts: Vec<Option<CString>> =
                     vr.iter().map(|_| self.string_value(input)).collect();
                 let mut v: Vec<FmiString> = texts
@@ -867,7 +853,7 @@ impl<'a> Driver<'a> {
             }
             27 => self.set_debug_logging(input),
             28 => {
-                let vr = self.vrs(input, Ty::Real);
+                let vr = self.vrs(input, BaseType::Real);
                 let mut v = vec![0.0; vr.len()];
                 let order = vec![1; vr.len()];
                 match input.u8() % 4 {
@@ -953,7 +939,7 @@ fn reference_run(api: &Api, spec: &Spec, c: Component) -> Vec<u64> {
         }),
         "exit",
     );
-    let pick = |ty: Ty, causality: Causality| -> Vec<ValueReference> {
+    let pick = |ty: BaseType, causality: Causality| -> Vec<ValueReference> {
         spec.variables
             .iter()
             .filter(|v| v.ty == ty && v.causality == causality)
@@ -961,8 +947,8 @@ fn reference_run(api: &Api, spec: &Spec, c: Component) -> Vec<u64> {
             .collect()
     };
     let (real_out, int_out) = (
-        pick(Ty::Real, Causality::Output),
-        pick(Ty::Integer, Causality::Output),
+        pick(BaseType::Real, Causality::Output),
+        pick(BaseType::Integer, Causality::Output),
     );
     let mut bits = Vec::new();
     let h = spec.reference_step;
@@ -992,8 +978,8 @@ fn reference_run(api: &Api, spec: &Spec, c: Component) -> Vec<u64> {
         bits.extend(i.iter().map(|&x| x as u64));
     }
     let (real_par, int_par) = (
-        pick(Ty::Real, Causality::Parameter),
-        pick(Ty::Integer, Causality::Parameter),
+        pick(BaseType::Real, Causality::Parameter),
+        pick(BaseType::Integer, Causality::Parameter),
     );
     let mut r = vec![0.0; real_par.len()];
     let mut i = vec![0; int_par.len()];

@@ -4,6 +4,8 @@
 
 pub mod fmi2;
 pub mod input;
+pub mod state_bytes;
 pub mod tsd_bridge;
+pub mod tsd_processor;
 
 pub use input::Input;

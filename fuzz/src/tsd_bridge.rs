@@ -1,9 +1,9 @@
 //! TsdBridge.fmu (the `fmu` crate, linked as an rlib) for the FMI fuzz targets: its [`Api`],
 //! its [`Spec`] built from the variable table, and the cost filter of the state-bytes target.
 
-use crate::fmi2::{Api, Causality, Pin, Spec, Ty, Var};
+use crate::fmi2::{Api, Pin, Spec, Var};
 use fmu::fmi::model_description::{guid, LOG_CATEGORIES};
-use fmu::fmi::variables::{self, Access, BaseType, VARIABLES};
+use fmu::fmi::variables::{self, Access, VARIABLES};
 use std::ffi::CString;
 use std::path::PathBuf;
 
@@ -43,19 +43,8 @@ pub fn spec() -> Spec {
         .map(|(i, v)| Var {
             vr: i as u32,
             name: v.name,
-            ty: match v.var_type() {
-                BaseType::Real => Ty::Real,
-                BaseType::Integer => Ty::Integer,
-                BaseType::Boolean => Ty::Boolean,
-                BaseType::String => Ty::String,
-                BaseType::Enumeration => unreachable!("the bridge has no Enumerations"),
-            },
-            causality: match v.causality() {
-                variables::Causality::Parameter => Causality::Parameter,
-                variables::Causality::Input => Causality::Input,
-                variables::Causality::Output => Causality::Output,
-                other => unreachable!("the bridge has no {} variables", other.name()),
-            },
+            ty: v.var_type(),
+            causality: v.causality(),
             start: v.start().and_then(|s| s.parse().ok()).unwrap_or(0.0),
         })
         .collect();

@@ -16,9 +16,11 @@ use std::time::Instant;
 
 /// The targets, in the order they run (`fuzz/fuzz_targets/<name>.rs`), with the executions
 /// each gets in the test command (about 10-40 s each on an idle core).
-pub const TARGETS: [(&str, u64); 6] = [
+pub const TARGETS: [(&str, u64); 8] = [
     ("state_bytes", 10_000),
     ("fmi_calls", 10_000),
+    ("processor_state_bytes", 20_000),
+    ("processor_calls", 10_000),
     ("road_csv", 200_000),
     ("model_description", 20_000),
     ("tsd_cli", 20_000),
