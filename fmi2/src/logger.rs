@@ -203,4 +203,16 @@ mod tests {
         assert!(!l.is_on(Category::Model(0)));
         assert!(!l.is_on(Category::Model(7)));
     }
+
+    #[test]
+    fn a_rejected_switch_changes_no_category() {
+        let mut l = Logger::silent();
+        let before = l.enabled.clone();
+        // The known name before the unknown one is not switched either.
+        assert!(l
+            .set_debug_logging(false, &["logStatusError", "logNothing"])
+            .is_err());
+        assert_eq!(l.enabled, before);
+        assert!(l.enabled[Category::StatusError.index()]);
+    }
 }
