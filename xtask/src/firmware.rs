@@ -9,7 +9,10 @@
 //!   (SysTick -> SPSC queue -> main loop, `-icount shift=0`) on QEMU mps2-an386 (Cortex-M4F)
 //!   and mps2-an500 (Cortex-M7) and compares every output-stream hash with the host's
 //!   (`firmware_core::golden::hash_text` of tests/golden/*.bin); fails on any difference.
-//! - [`bench()`] (`cargo xtask fw-bench`): instructions per frame with ../shared/tools/qemu-insn-count.
+//! - [`bench()`] (`cargo xtask fw-bench`): instructions per frame on mps2-an386 (Cortex-M4F),
+//!   exact counts per function from the repository's QEMU TCG plugin ([`insn_count`],
+//!   `xtask/qemu-plugin/`; needs qemu-system-arm, arm-none-eabi-nm and gcc).
+use crate::insn_count;
 use crate::util::{self, root, run_in, Result};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -48,6 +51,15 @@ const BENCHES: [(&str, &str); 6] = [
     ),
     ("bench_const", "every channel, constant-speed engine5"),
     ("bench_issue_const", "issue frame, constant-speed engine5"),
+];
+/// The functions a bench frame executes, by demangled-name substring: the image's
+/// `bench_push` wrapper and the firmware_core, compiler-builtins and libm code it calls.
+const BENCH_SYMBOLS: [&str; 5] = [
+    "bench_push",
+    "firmware_core",
+    "compiler_builtins",
+    "__aeabi",
+    "libm",
 ];
 
 /// The artefacts of a target build.
@@ -391,44 +403,32 @@ pub fn qemu() -> Result {
     }
 }
 
-/// `cargo xtask fw-bench`: instructions per frame on Cortex-M4F with qemu-insn-count
-/// (`QEMU_INSN_COUNT` or ../shared/tools/qemu-insn-count/count).
+/// `cargo xtask fw-bench`: instructions per frame on Cortex-M4F, counted exactly by
+/// [`insn_count`] in the functions of [`BENCH_SYMBOLS`], for each of the [`BENCHES`] images.
 pub fn bench() -> Result {
     let img = build()?;
-    let tool = std::env::var_os("QEMU_INSN_COUNT")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| root().join("../shared/tools/qemu-insn-count/count"));
-    if !tool.exists() {
-        return Err(format!(
-            "{} not found (set QEMU_INSN_COUNT)",
-            tool.display()
-        ));
-    }
-    let regex = "bench_push|firmware_core|compiler_builtins|__aeabi|libm";
+    let counter = insn_count::Counter::new(&target_dir())?;
     let mut summary = Vec::new();
     for (elf, (_, what)) in img.rust_benches.iter().zip(BENCHES) {
-        let text = util::output(Command::new(&tool).arg(elf).arg(regex))?;
-        let frames: u64 = text
-            .lines()
-            .find_map(|l| {
-                l.strip_prefix("bench frames ")
-                    .and_then(|r| r.split_whitespace().next()?.parse().ok())
-            })
-            .ok_or_else(|| format!("no frame count in:\n{text}"))?;
-        let mut per_frame = 0u64;
-        for l in text.lines() {
-            let f: Vec<&str> = l.split_whitespace().collect();
-            if f.len() == 2 && !l.starts_with("total") {
-                if let Ok(n) = f[1].parse::<u64>() {
-                    // Init-time code (config derivation, f64 helpers) runs once; include it anyway.
-                    per_frame += n;
-                }
-            }
+        let counts = counter.count(elf, &BENCH_SYMBOLS)?;
+        let frames = bench_frames(&counts.output).ok_or_else(|| {
+            format!(
+                "{}: no `bench frames N check C` line in:\n{}",
+                elf.display(),
+                counts.output
+            )
+        })?;
+        print!("{}", counts.output);
+        println!("total instructions: {}", counts.total);
+        // Init-time code (config derivation, f64 helpers) runs once; it is included anyway.
+        let mut counted = 0u64;
+        for (symbol, n) in &counts.ranges {
+            println!("{:<60} {n:>12}", symbol.name);
+            counted += n;
         }
-        let per_frame = per_frame as f64 / frames as f64;
-        println!("{text}");
+        let per_frame = counted as f64 / frames as f64;
         println!(
-            "{what}: instructions per frame (M4F, all symbols above / {frames} frames): {per_frame:.1}\n"
+            "{what}: instructions per frame (M4F, {counted} in the symbols above / {frames} frames): {per_frame:.1}\n"
         );
         summary.push((what, per_frame));
     }
@@ -437,4 +437,23 @@ pub fn bench() -> Result {
         println!("  {per_frame:7.1}  {what}");
     }
     Ok(())
+}
+
+/// The frame count N of a bench image's `bench frames N check C` line.
+fn bench_frames(output: &str) -> Option<u64> {
+    output.lines().find_map(|l| {
+        l.strip_prefix("bench frames ")
+            .and_then(|r| r.split_whitespace().next()?.parse().ok())
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn bench_line_gives_the_frame_count() {
+        let out = "semihosting says hi\nbench frames 2997 check 3679783587\n";
+        assert_eq!(super::bench_frames(out), Some(2997));
+        assert_eq!(super::bench_frames("bench frames x check 1\n"), None);
+        assert_eq!(super::bench_frames(""), None);
+    }
 }

@@ -20,6 +20,7 @@ mod firmware;
 mod fmu;
 mod fuzz;
 mod golden;
+mod insn_count;
 mod miri;
 mod sanitize;
 mod setup;

@@ -84,8 +84,8 @@ pub const fn issue_frame(variants: firmware_core::Variants) -> firmware_core::Ch
 }
 
 /// Defines a bench image (`src/bin/bench*.rs`): its `#[inline(never)]` frame wrapper
-/// `bench_push` (the symbol qemu-insn-count sees) and a `main` running [`run_bench`] on golden
-/// vector `$golden` with the filter channels `$channels`. Every frame goes through
+/// `bench_push` (the symbol fw-bench's instruction counter sees) and a `main` running
+/// [`run_bench`] on golden vector `$golden` with the filter channels `$channels`. Every frame goes through
 /// `bench_push`, so the count of `bench_push` plus the firmware_core / compiler-builtins
 /// functions it calls, divided by the frame count, is the cost of one frame. The items expand
 /// in the binary itself, as hand-written ones would (same code, same counts).
@@ -111,8 +111,9 @@ macro_rules! bench_image {
 
 /// The instruction-count benchmark shared by the `bench*` binaries: every frame of golden
 /// vector `golden` goes through `push` (the binary's `#[inline(never)]` wrapper, so
-/// qemu-insn-count sees its symbol), then prints `bench frames N check C`. Inlined into each
-/// binary's `main` so the golden decoding is not counted (it matches no counted symbol).
+/// fw-bench's instruction counter sees its symbol), then prints `bench frames N check C`.
+/// Inlined into each binary's `main` so the golden decoding is not counted (it matches no
+/// counted symbol).
 #[inline(always)]
 pub fn run_bench(
     golden: usize,
