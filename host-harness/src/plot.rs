@@ -840,9 +840,10 @@ pub fn write_figure(fig: &Figure, dir: &Path) -> Result<PathBuf, String> {
     ensure_font()?;
     let png = dir.join(format!("{}.png", fig.stem));
     let panel_height = 330u32;
-    let height = 50 + panel_height * fig.panels.len() as u32;
+    let (width, height) = (1100u32, 50 + panel_height * fig.panels.len() as u32);
+    let mut rgb = vec![0u8; 3 * width as usize * height as usize];
     {
-        let root = BitMapBackend::new(&png, (1100, height)).into_drawing_area();
+        let root = BitMapBackend::with_buffer(&mut rgb, (width, height)).into_drawing_area();
         let draw = || -> DrawResult<()> {
             root.fill(&WHITE)?;
             let title_size = fitting_font_size(&root, &fig.title, 24);
@@ -859,10 +860,23 @@ pub fn write_figure(fig: &Figure, dir: &Path) -> Result<PathBuf, String> {
         };
         draw().map_err(|e| format!("{}: cannot draw: {e}", png.display()))?;
     }
+    write_png(&png, width, height, &rgb)?;
     let csv = figure_csv(fig);
     let csv_path = dir.join(format!("{}.csv", fig.stem));
     std::fs::write(&csv_path, csv).map_err(|e| format!("{}: {e}", csv_path.display()))?;
     Ok(png)
+}
+
+/// Writes 8-bit RGB pixels, rows top to bottom, as a PNG file.
+fn write_png(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<(), String> {
+    let fail = |e: &dyn std::fmt::Display| format!("{}: cannot write: {e}", path.display());
+    let file = std::fs::File::create(path).map_err(|e| fail(&e))?;
+    let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), width, height);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    let mut writer = encoder.write_header().map_err(|e| fail(&e))?;
+    writer.write_image_data(rgb).map_err(|e| fail(&e))?;
+    writer.finish().map_err(|e| fail(&e))
 }
 
 /// The CSV behind a figure: `panel,series,x,y` (SI), one row per point; with a heat-map panel

@@ -103,9 +103,13 @@ pub fn package() -> Result<PathBuf> {
 
 /// The main job's bridge FMU: `target/fmu/TsdBridge.fmu` with only a linux64 binary for this
 /// machine's glibc, built by the same cargo run as `tsd` (`cargo build --release -p fmu --lib
-/// -p host-harness --bin tsd`), so the model and its dependencies compile once. Same code and
-/// bits as [`package`]'s portable binary; no processor FMU, no SSP, no win64 DLL (the main job
-/// loads none of them).
+/// -p host-harness --bin tsd -p xtask`), so the model and its dependencies compile once. Same
+/// code and bits as [`package`]'s portable binary; no processor FMU, no SSP, no win64 DLL (the
+/// main job loads none of them).
+///
+/// `-p xtask` builds nothing of xtask (no target of it is selected) but resolves features as
+/// the release xtask build that runs this did (firmware-core with `host`), so host-harness and
+/// firmware-core are reused from that build instead of compiled a second time.
 pub fn package_bridge_for_this_machine() -> Result<PathBuf> {
     util::cargo(&[
         "build",
@@ -118,6 +122,8 @@ pub fn package_bridge_for_this_machine() -> Result<PathBuf> {
         "host-harness",
         "--bin",
         "tsd",
+        "-p",
+        "xtask",
     ])?;
     let so = cargo_target_dir().join("release").join("libfmu.so");
     package_one(&FMUS[0], &so, None, false)?;
