@@ -130,6 +130,13 @@ pub fn package_bridge_for_this_machine() -> Result<PathBuf> {
     Ok(fmu_path())
 }
 
+/// The `tsd` binary [`package_bridge_for_this_machine`] builds.
+pub fn tsd_binary() -> PathBuf {
+    cargo_target_dir()
+        .join("release")
+        .join(format!("tsd{}", std::env::consts::EXE_SUFFIX))
+}
+
 /// Zips one FMU from its linux64 library `so` and win64 DLL bytes. A `portable` build must
 /// need at most glibc 2.17 in CI.
 fn package_one(fmu: &Fmu, so: &Path, windows: Option<&[u8]>, portable: bool) -> Result {

@@ -68,22 +68,17 @@ fn main() -> ExitCode {
 /// study (`tsd detectability`) into `OUT/detectability` (its `--quick` with `--quick`).
 fn paper(rest: &[String]) -> util::Result {
     let fmu = fmu::package_bridge_for_this_machine()?;
-    let fmu_arg = fmu.to_string_lossy().into_owned();
+    // The binary that build made (`cargo run -p host-harness` would resolve features without
+    // xtask's and compile host-harness again).
+    let tsd_binary = fmu::tsd_binary();
     let tsd = |sub: &str, extra: &[String]| {
-        let mut args = vec![
-            "run",
-            "--release",
-            "--quiet",
-            "-p",
-            "host-harness",
-            "--bin",
-            "tsd",
-            "--",
-            sub,
-        ];
-        args.extend(["--fmu", fmu_arg.as_str()]);
-        args.extend(extra.iter().map(String::as_str));
-        util::cargo(&args)
+        util::run(
+            std::process::Command::new(&tsd_binary)
+                .arg(sub)
+                .arg("--fmu")
+                .arg(&fmu)
+                .args(extra),
+        )
     };
     tsd("paper", rest)?;
     // The options both studies share; the paper's own (--runs, --snr, ...) stay with it.
