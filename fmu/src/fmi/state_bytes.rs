@@ -133,3 +133,96 @@ pub fn decode(
     };
     Ok(Snapshot { values, simulation })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::instance::TsdBridge;
+    use super::*;
+    use crate::model::RoadKind;
+    use fmi2::logger::Logger;
+    use fmi2::state::{self, Stored};
+    use fmi2::{Experiment, Model, Phase};
+
+    fn stored(
+        values: ParameterValues,
+        simulation: Option<Simulation>,
+        time: f64,
+    ) -> Stored<Snapshot> {
+        Stored {
+            phase: Phase::StepComplete,
+            experiment: Experiment {
+                start_time: 1.5,
+                stop_time: Some(9.0),
+            },
+            time,
+            model: Snapshot { values, simulation },
+        }
+    }
+
+    fn decode_bytes(bytes: &[u8]) -> Result<Stored<Snapshot>, String> {
+        let logger = Logger::silent();
+        let mut ctx = Context::detached(Phase::Instantiated, &logger);
+        let current = TsdBridge::instantiate(&mut ctx).map_err(|e| e.message)?;
+        state::decode::<TsdBridge>(bytes, &current, &mut ctx)
+    }
+
+    /// Parameters only (no simulation): cheap enough for Miri (`cargo xtask miri`).
+    #[test]
+    fn parameters_round_trip_and_every_flipped_or_cut_byte_is_an_error() {
+        let mut values = ParameterValues {
+            vehicle_speed: Some(17.5),
+            snr: 75.0,
+            ..ParameterValues::default()
+        };
+        values.params.damage = 0.3;
+        values.params.elements = 8;
+        let s = stored(values, None, 1.5);
+        let bytes = state::encode::<TsdBridge>(&s);
+        let back = decode_bytes(&bytes).unwrap();
+        assert_eq!(back.model.values, s.model.values);
+        assert_eq!(
+            (back.phase, back.experiment, back.time),
+            (s.phase, s.experiment, s.time)
+        );
+        assert!(back.model.simulation.is_none());
+        for i in (0..bytes.len()).step_by(7) {
+            let mut b = bytes.clone();
+            b[i] ^= 0x20;
+            assert!(decode_bytes(&b).is_err(), "byte {i} flipped was accepted");
+        }
+        for n in [0, 8, 46, bytes.len() / 2, bytes.len() - 1] {
+            assert!(
+                decode_bytes(&bytes[..n]).is_err(),
+                "cut at {n} was accepted"
+            );
+        }
+    }
+
+    /// With a simulation part: a short crossing on a smooth road restores to the same time
+    /// and outputs, and continues identically.
+    #[test]
+    #[cfg_attr(miri, ignore)]
+    fn a_simulation_round_trips_and_continues_identically() {
+        let mut values = ParameterValues::default();
+        values.params.road = RoadKind::Smooth;
+        values.road = "smooth".into();
+        values.params.elements = 4;
+        let mut sim = Simulation::new(values.params.clone()).unwrap();
+        for _ in 0..25 {
+            sim.step();
+        }
+        let time = 1.5 + sim.time();
+        let s = stored(values, Some(sim.clone()), time);
+        let back = decode_bytes(&state::encode::<TsdBridge>(&s)).unwrap();
+        let mut restored = back.model.simulation.expect("a simulation");
+        assert_eq!(restored.time(), sim.time());
+        for _ in 0..10 {
+            sim.step();
+            restored.step();
+            assert_eq!(
+                format!("{:?}", restored.outputs()),
+                format!("{:?}", sim.outputs())
+            );
+        }
+    }
+}
