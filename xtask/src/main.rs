@@ -22,6 +22,7 @@ mod fuzz;
 mod golden;
 mod insn_count;
 mod miri;
+mod msrv;
 mod sanitize;
 mod setup;
 mod slurm;
@@ -48,10 +49,11 @@ fn main() -> ExitCode {
         "fuzz" => fuzz::run(rest),
         "sanitize" => sanitize::run(),
         "miri" => miri::run(),
+        "msrv" => msrv::check(),
         "setup" => setup::all(),
         "test" => test_all(),
         _ => {
-            eprintln!("usage: cargo xtask <fmu|qemu|coeffs [ORDER CUTOFF RATE]|golden|fw-checks|fw-bench|paper [tsd paper options]|slurm|fuzz [SECONDS|--fixed]|sanitize|miri|setup|test>");
+            eprintln!("usage: cargo xtask <fmu|qemu|coeffs [ORDER CUTOFF RATE]|golden|fw-checks|fw-bench|paper [tsd paper options]|slurm|fuzz [SECONDS|--fixed]|sanitize|miri|msrv|setup|test>");
             return ExitCode::from(2);
         }
     };
@@ -130,6 +132,7 @@ fn test_all() -> util::Result {
             "warnings",
         ])
     })?;
+    step("msrv", &mut msrv::check)?;
     step("cargo test", &mut || {
         // Package first so the harness's end-to-end tests use this FMU instead of building
         // their own.

@@ -1,7 +1,7 @@
 //! What the tasks need beyond a stable Rust toolchain, installed when missing: Debian packages
 //! (apt-get, as root; otherwise the command that installs them is printed and the task fails),
-//! rustup targets and components, the nightly toolchain and cargo-fuzz (rustup and cargo, no
-//! root needed). Whatever is present is left alone, so on a machine that has everything this
+//! rustup targets and components, the nightly toolchain, cargo-fuzz and the toolchain of the
+//! workspace's `rust-version` (rustup and cargo, no root needed). Whatever is present is left alone, so on a machine that has everything this
 //! only looks.
 use crate::util::{self, Result};
 use std::path::{Path, PathBuf};
@@ -271,20 +271,25 @@ pub fn nightly(program: &str) -> Command {
 
 /// Installs the nightly toolchain (minimal profile) and `components` if missing.
 pub fn ensure_nightly(components: &[&str]) -> Result {
-    let have = nightly("rustc")
-        .arg("--version")
+    ensure_toolchain("nightly", components)
+}
+
+/// Installs `toolchain` (minimal profile) and `components` of it if missing.
+pub fn ensure_toolchain(toolchain: &str, components: &[&str]) -> Result {
+    let have = Command::new("rustup")
+        .args(["run", toolchain, "rustc", "--version"])
         .output()
         .is_ok_and(|o| o.status.success());
     if !have {
         util::run(Command::new("rustup").args([
             "toolchain",
             "install",
-            "nightly",
+            toolchain,
             "--profile",
             "minimal",
         ]))?;
     }
-    let installed = rustup_lines(&["component", "list", "--installed", "--toolchain", "nightly"]);
+    let installed = rustup_lines(&["component", "list", "--installed", "--toolchain", toolchain]);
     let missing: Vec<&str> = components
         .iter()
         .copied()
@@ -293,7 +298,7 @@ pub fn ensure_nightly(components: &[&str]) -> Result {
     if !missing.is_empty() {
         util::run(
             Command::new("rustup")
-                .args(["component", "add", "--toolchain", "nightly"])
+                .args(["component", "add", "--toolchain", toolchain])
                 .args(&missing),
         )?;
     }
@@ -314,7 +319,7 @@ pub fn ensure_cargo_fuzz() -> Result {
 }
 
 /// Everything `cargo xtask test` needs: the Debian packages, the thumbv7em and win64 targets,
-/// rustfmt and clippy, nightly + cargo-fuzz.
+/// rustfmt and clippy, nightly + cargo-fuzz, the workspace's `rust-version` toolchain.
 pub fn all() -> Result {
     let started = std::time::Instant::now();
     apt(&packages())?;
@@ -323,6 +328,7 @@ pub fn all() -> Result {
         &["rustfmt", "clippy"],
     )?;
     ensure_cargo_fuzz()?;
+    ensure_toolchain(&crate::msrv::rust_version()?, &[])?;
     eprintln!(
         "xtask setup: everything present ({:.1} s)",
         started.elapsed().as_secs_f64()
