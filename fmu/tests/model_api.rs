@@ -637,3 +637,38 @@ fn a_speed_just_above_zero_is_refused_not_an_endless_crossing() {
     .validate()
     .is_err());
 }
+
+#[test]
+fn a_span_just_above_zero_is_refused_not_a_singular_mass_matrix() {
+    // 2.17e-322 m is inside span's own range (0, 1e4] m, but the element matrices underflow
+    // and the mass matrix's Cholesky factorization failed (a panic, found by the state_bytes
+    // fuzz target; the FMU returned fmi2Fatal).
+    let Err(e) = Simulation::new(Params {
+        span: 2.17e-322,
+        elements: 2,
+        crack_position: 0.0,
+        ..Params::default()
+    }) else {
+        panic!("a span of 2.17e-322 m was accepted");
+    };
+    let text = e.to_string();
+    assert!(
+        text.starts_with("span = 2.17e-322: span / elements = "),
+        "{text}"
+    );
+    assert!(
+        text.ends_with("each element must be at least 0.001 m long"),
+        "{text}"
+    );
+    // The boundary: 1 mm elements are accepted and simulate, shorter ones are refused.
+    let at = |span: f64, elements: usize| Params {
+        span,
+        elements,
+        crack_position: span / 2.0,
+        ..Params::default()
+    };
+    let min = fmu::model::MIN_ELEMENT_LENGTH;
+    assert!(at(1000.0 * min, 1000).validate().is_ok());
+    assert!(at(0.999 * min, 1).validate().is_err());
+    assert!(fmu::model::beam::Beam::new(&at(min, 1)).is_ok());
+}

@@ -494,6 +494,11 @@ pub mod ranges {
 /// Longest crossing [`Params::validate`] accepts, s ([`Params::end_time`]).
 pub const MAX_END_TIME: f64 = 1e6;
 
+/// Shortest beam element [`Params::validate`] accepts, m (`span / elements`): below it the
+/// element matrices' powers of the length (up to the fourth) underflow and the mass matrix is
+/// no longer positive definite.
+pub const MIN_ELEMENT_LENGTH: f64 = 1e-3;
+
 /// Allowed speed range (m/s), also for the FMU input `vehicle_speed`.
 pub const SPEED_RANGE: (f64, f64) = (ranges::SPEED.lo, ranges::SPEED.hi);
 
@@ -580,6 +585,19 @@ impl Params {
                 format!(
                     "the crossing would last (approach_length + axle_spacing + span) / speed + \
                      extra_time = {end_time} s; at most {MAX_END_TIME} s"
+                ),
+            ));
+        }
+        // Cross-field: a span just above 0 (e.g. 2.2e-322 m) passes its own range but makes
+        // the element matrices underflow (found by fuzzing the FMU state bytes).
+        let element_length = self.span / self.elements as f64;
+        if !(element_length >= MIN_ELEMENT_LENGTH) {
+            return Err(ParamError::new(
+                "span",
+                format!("{:?}", self.span),
+                format!(
+                    "span / elements = {element_length:?} m per element; each element must be \
+                     at least {MIN_ELEMENT_LENGTH} m long"
                 ),
             ));
         }
