@@ -591,7 +591,8 @@ impl Params {
         // Cross-field: a span just above 0 (e.g. 2.2e-322 m) passes its own range but makes
         // the element matrices underflow (found by fuzzing the FMU state bytes).
         let element_length = self.span / self.elements as f64;
-        if !(element_length >= MIN_ELEMENT_LENGTH) {
+        let long_enough = element_length >= MIN_ELEMENT_LENGTH; // false for NaN too
+        if !long_enough {
             return Err(ParamError::new(
                 "span",
                 format!("{:?}", self.span),
