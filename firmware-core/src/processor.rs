@@ -461,6 +461,9 @@ mod tests {
 
     /// The unsigned range compares equal the plain `|v|` ones on the boundaries and a sweep.
     #[test]
+    // Safe integer comparisons over 200 000 values: under Miri it takes tens of minutes and
+    // finds nothing the normal run does not.
+    #[cfg_attr(miri, ignore)]
     fn range_compares_match_abs() {
         let l = crate::INDICATOR_LIMIT_COUNTS;
         let f = FIXED_INPUT_LIMIT;

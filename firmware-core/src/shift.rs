@@ -381,6 +381,9 @@ mod tests {
     }
 
     #[test]
+    // Safe integer arithmetic over 300 000 cases: under Miri it takes tens of minutes and finds
+    // nothing the normal run does not.
+    #[cfg_attr(miri, ignore)]
     fn within_matches_abs_diff() {
         let mut x = 0x2545_f491_4f6c_dd1du64;
         let mut cases = std::vec![(0u32, 0u32, 0u32), ((1 << 31) - 1, 0, (1 << 30) - 1)];
@@ -407,6 +410,9 @@ mod tests {
     }
 
     #[test]
+    // Safe integer arithmetic over 200 000 cases: under Miri it takes tens of minutes and finds
+    // nothing the normal run does not.
+    #[cfg_attr(miri, ignore)]
     fn rounding_matches_the_i64_form() {
         let reference = |acc: i64| {
             let v = (acc + (1 << 15)) >> 16;
