@@ -1201,3 +1201,38 @@ fn a_state_whose_time_disagrees_with_its_simulation_is_refused() {
     let e = inst.deserialize(&bytes).unwrap_err();
     assert!(e.contains("simulation state is at"), "{e}");
 }
+
+/// A state without a simulation (saved before initialization) whose time is not its start
+/// time is refused at fmi2DeSerializeFMUstate: found by fuzzing, an instantiated instance's
+/// state moved to phase StepComplete at t = 2.9e46 s; restored, the first 1 ms fmi2DoStep
+/// stepped a new simulation from 0 s towards that time, without end.
+#[test]
+fn a_state_without_a_simulation_away_from_its_start_time_is_refused() {
+    use sha2::{Digest, Sha256};
+    let api = load();
+    let inst = Instance::new(&api);
+    let state = inst.get_state();
+    let saved = inst.serialize(state);
+    // magic (8) | GUID (38) | phase (4) | start time (8) | stop flag (1), stop (8) | time (8)
+    // ... | checksum (8)
+    let edit = |phase: u32, time: f64| {
+        let mut bytes = saved.clone();
+        bytes[46..50].copy_from_slice(&phase.to_le_bytes());
+        bytes[67..75].copy_from_slice(&time.to_le_bytes());
+        let body = bytes.len() - 8;
+        let sum = Sha256::digest(&bytes[..body]);
+        bytes[body..].copy_from_slice(&sum[..8]);
+        bytes
+    };
+    const INSTANTIATED: u32 = 1;
+    const STEP_COMPLETE: u32 = 4;
+    assert!(inst.deserialize(&edit(INSTANTIATED, 0.0)).is_ok());
+    for (phase, time) in [(STEP_COMPLETE, 2.9230042870018475e46), (INSTANTIATED, 1.0)] {
+        let e = inst.deserialize(&edit(phase, time)).unwrap_err();
+        assert!(
+            e.contains(&format!("time {time} s minus start time 0 s"))
+                && e.contains("a state without a simulation is at the start time"),
+            "{e}"
+        );
+    }
+}

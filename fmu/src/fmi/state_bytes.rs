@@ -113,25 +113,36 @@ pub fn decode(
             _ => Simulation::new(params).map_err(|e| e.to_string())?,
         };
         sim.restore_state(sim_bytes).map_err(|e| e.to_string())?;
-        // The FMU's time is the experiment's start plus the simulation's own time: a state
-        // where they disagree would make the next fmi2DoStep advance the model to a time
-        // that has nothing to do with the step (found by fuzzing: start time -5.7e250 s).
-        let (time, start_time) = (ctx.time, ctx.experiment.start_time);
-        let expected = time - start_time;
-        // Written so that a NaN difference is a mismatch too.
-        let matches = (sim.time() - expected).abs() <= 1e-6 + 1e-12 * expected.abs();
-        if !matches {
-            return Err(format!(
-                "time {time} s minus start time {start_time} s is {expected} s, but the \
-                 simulation state is at {} s",
-                sim.time()
-            ));
-        }
         Some(sim)
     } else {
         None
     };
+    check_time(ctx, simulation.as_ref())?;
     Ok(Snapshot { values, simulation })
+}
+
+/// The FMU's time is the experiment's start plus the simulation's own time, and a state
+/// without a simulation is at the start (the simulation is built at 0 s by the next call that
+/// needs it). A state where they disagree would make the next fmi2DoStep advance the model to
+/// a time that has nothing to do with the step: found by fuzzing, a start time of -5.7e250 s
+/// with a simulation; a time of 2.9e46 s without one, whose first 1 ms step stepped a new
+/// simulation from 0 s towards that time, without end.
+fn check_time(ctx: &Context, simulation: Option<&Simulation>) -> Result<(), String> {
+    let (time, start_time) = (ctx.time, ctx.experiment.start_time);
+    let expected = time - start_time;
+    let sim_time = simulation.map_or(0.0, Simulation::time);
+    // Written so that a NaN difference is a mismatch too.
+    let matches = (sim_time - expected).abs() <= 1e-6 + 1e-12 * expected.abs();
+    if matches {
+        return Ok(());
+    }
+    let what = match simulation {
+        Some(sim) => format!("the simulation state is at {} s", sim.time()),
+        None => "a state without a simulation is at the start time".to_string(),
+    };
+    Err(format!(
+        "time {time} s minus start time {start_time} s is {expected} s, but {what}"
+    ))
 }
 
 #[cfg(test)]
