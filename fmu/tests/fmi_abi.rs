@@ -1181,12 +1181,20 @@ fn setup_experiment_accepts_and_ignores_any_tolerance() {
     assert!(quiet.messages().is_empty(), "{:?}", quiet.messages());
 }
 
+/// Rewrites the checksum of edited state bytes (the first 8 bytes of SHA-256 of all before
+/// it), so that the edit reaches the checks behind it.
+fn reseal(bytes: &mut [u8]) {
+    use sha2::{Digest, Sha256};
+    let body = bytes.len() - 8;
+    let sum = Sha256::digest(&bytes[..body]);
+    bytes[body..].copy_from_slice(&sum[..8]);
+}
+
 /// A state whose time disagrees with its simulation's time (start time moved to -5.7e250 s,
 /// checksum recomputed) is refused at fmi2DeSerializeFMUstate: restored, the next
 /// fmi2DoStep would have advanced the model by 5.7e250 s (a hang found by fuzzing).
 #[test]
 fn a_state_whose_time_disagrees_with_its_simulation_is_refused() {
-    use sha2::{Digest, Sha256};
     let api = load();
     let out = outputs();
     let inst = start(&api, 0.0, 1, "smooth", 0.0);
@@ -1195,9 +1203,7 @@ fn a_state_whose_time_disagrees_with_its_simulation_is_refused() {
     let mut bytes = inst.serialize(state);
     // magic (8) | GUID (38) | phase (4) | start time (8) ... | checksum (8)
     bytes[50..58].copy_from_slice(&(-5.7e250f64).to_le_bytes());
-    let body = bytes.len() - 8;
-    let sum = Sha256::digest(&bytes[..body]);
-    bytes[body..].copy_from_slice(&sum[..8]);
+    reseal(&mut bytes);
     let e = inst.deserialize(&bytes).unwrap_err();
     assert!(e.contains("simulation state is at"), "{e}");
 }
@@ -1208,7 +1214,6 @@ fn a_state_whose_time_disagrees_with_its_simulation_is_refused() {
 /// stepped a new simulation from 0 s towards that time, without end.
 #[test]
 fn a_state_without_a_simulation_away_from_its_start_time_is_refused() {
-    use sha2::{Digest, Sha256};
     let api = load();
     let inst = Instance::new(&api);
     let state = inst.get_state();
@@ -1219,9 +1224,7 @@ fn a_state_without_a_simulation_away_from_its_start_time_is_refused() {
         let mut bytes = saved.clone();
         bytes[46..50].copy_from_slice(&phase.to_le_bytes());
         bytes[67..75].copy_from_slice(&time.to_le_bytes());
-        let body = bytes.len() - 8;
-        let sum = Sha256::digest(&bytes[..body]);
-        bytes[body..].copy_from_slice(&sum[..8]);
+        reseal(&mut bytes);
         bytes
     };
     const INSTANTIATED: u32 = 1;

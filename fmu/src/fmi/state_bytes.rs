@@ -137,7 +137,7 @@ fn check_time(ctx: &Context, simulation: Option<&Simulation>) -> Result<(), Stri
         return Ok(());
     }
     let what = match simulation {
-        Some(sim) => format!("the simulation state is at {} s", sim.time()),
+        Some(_) => format!("the simulation state is at {sim_time} s"),
         None => "a state without a simulation is at the start time".to_string(),
     };
     Err(format!(
