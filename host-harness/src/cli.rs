@@ -9,6 +9,8 @@
 use clap::{Args, Parser, Subcommand};
 use firmware_core::FilterVariant;
 use fmu::model::{Integrator, Noise, Params, RoadClass, RoadKind, SensorLayout};
+use harness_core::campaign::Shard;
+use harness_core::engine::EngineRequest;
 use std::path::PathBuf;
 
 #[derive(Parser, Debug)]
@@ -328,6 +330,16 @@ pub struct ModelArgs {
     pub track_sigma: Option<f64>,
 }
 
+impl EngineArgs {
+    /// The engine these options ask for.
+    pub fn request(&self) -> EngineRequest {
+        EngineRequest {
+            fmu: self.fmu.clone(),
+            in_process: self.in_process,
+        }
+    }
+}
+
 impl ModelArgs {
     /// `base` with every given option applied (ranges are checked later by the model).
     pub fn apply(&self, base: &Params) -> Params {
@@ -364,11 +376,6 @@ impl ModelArgs {
         }
         p
     }
-}
-
-/// The CLI spelling of a `Params` field: `crack_position` → `--crack-position`.
-pub fn option_name(field: &str) -> String {
-    format!("--{}", field.replace('_', "-"))
 }
 
 // ---- value parsers: form only, with the accepted form in the message ----
@@ -486,13 +493,6 @@ fn parse_sensors_list(s: &str) -> Result<SensorsList, String> {
     parse_list(s, parse_sensors).map(SensorsList)
 }
 
-/// Piece `index` (1-based) of `count`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Shard {
-    pub index: usize,
-    pub count: usize,
-}
-
 fn parse_shard(s: &str) -> Result<Shard, String> {
     let err = || "expected K/N with 1 <= K <= N, e.g. 3/8".to_owned();
     let (k, n) = s.split_once('/').ok_or_else(err)?;
@@ -538,6 +538,7 @@ pub fn one_line(err: &clap::Error) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use harness_core::engine::option_name;
 
     fn parse(args: &[&str]) -> Result<Cli, clap::Error> {
         Cli::try_parse_from(std::iter::once("tsd").chain(args.iter().copied()))

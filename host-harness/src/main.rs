@@ -1,8 +1,12 @@
-//! `tsd`: see `tsd --help` and the crate docs of host_harness.
+//! `tsd`: the command line of the TSD drive-by bridge damage detection harness. Parsing and
+//! the commands live here; crossings, campaigns and co-simulation in `harness_core`, the
+//! studies and their reports in `studies`. See `tsd --help`.
 #![forbid(unsafe_code)]
+
 use clap::error::ErrorKind;
 use clap::Parser;
 use host_harness::cli::{one_line, Cli, Command};
+use host_harness::commands;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
@@ -26,13 +30,13 @@ fn main() -> ExitCode {
         }
     };
     let result = match &cli.command {
-        Command::Simulate(a) => host_harness::simulate::run(a),
-        Command::Paper(a) => host_harness::paper::run(a),
-        Command::Campaign(a) => host_harness::campaign::run(a),
-        Command::Merge(a) => host_harness::campaign::merge(a),
-        Command::Detectability(a) => host_harness::detectability::run(a),
-        Command::Cosim(a) => host_harness::cosim::run(a),
-        Command::Ssp(a) => host_harness::ssp::run(a),
+        Command::Simulate(a) => commands::simulate(a),
+        Command::Paper(a) => commands::paper(a),
+        Command::Campaign(a) => commands::campaign(a),
+        Command::Merge(a) => commands::merge(a),
+        Command::Detectability(a) => commands::detectability(a),
+        Command::Cosim(a) => commands::cosim(a),
+        Command::Ssp(a) => commands::ssp(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -3,11 +3,11 @@
 //! engine (the model's oracle; bit-identical to the FMU path, tested in fmu_end_to_end).
 
 use fmu::model::{Noise, Params, SensorLayout};
-use host_harness::campaign::{self, Condition, Grid, Keep};
-use host_harness::detectability::{self, Settings};
-use host_harness::engine::{Engine, EngineChoice};
+use harness_core::campaign::{self, Condition, Grid, Keep};
+use harness_core::engine::{Engine, EngineChoice};
 use std::path::Path;
 use std::process::Command;
+use studies::detectability::{self, Settings};
 
 fn in_process() -> Engine {
     Engine::load(&EngineChoice::InProcess).unwrap()

@@ -10,8 +10,8 @@
 //! All FMU tests live in this one test binary so the FMU is built once (`OnceLock`).
 use firmware_core::{Frame, Output, Processor};
 use fmu::model::{Noise, Params, RoadKind, SensorLayout, Simulation};
-use host_harness::engine::{Engine, EngineChoice, RecordedOutputs};
-use host_harness::processing::{firmware_config, process_crossing};
+use harness_core::engine::{Engine, EngineChoice, RecordedOutputs};
+use harness_core::processing::{firmware_config, process_crossing};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;

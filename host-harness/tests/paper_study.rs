@@ -7,16 +7,16 @@
 use clap::Parser;
 use firmware_core::Indicator;
 use fmu::model::{Noise, Params, SensorLayout};
+use harness_core::engine::{Engine, RecordedOutputs};
+use harness_core::processing;
 use host_harness::cli::{Cli, Command};
-use host_harness::engine::{Engine, RecordedOutputs};
-use host_harness::paper::{study::KURTOSIS, Study};
-use host_harness::processing;
+use studies::paper::{study::KURTOSIS, Study};
 
 fn study(args: &[&str]) -> Study {
     let mut argv = vec!["tsd", "paper", "--out", "unused"];
     argv.extend_from_slice(args);
     match Cli::try_parse_from(argv).unwrap().command {
-        Command::Paper(a) => Study::from_args(&a),
+        Command::Paper(a) => host_harness::commands::study(&a),
         _ => unreachable!(),
     }
 }
@@ -72,7 +72,7 @@ fn noise_std_reaches_every_sensor_and_the_pitch_with_the_requested_sigma() {
 fn quasi_static_kurtosis_difference_is_local_to_the_crack_zone() {
     let s = study(&["--quick"]);
     let mut runner = Engine::InProcess.runner("test").unwrap();
-    let trace = |d: f64, r: &mut host_harness::engine::Runner<'_>| {
+    let trace = |d: f64, r: &mut harness_core::engine::Runner<'_>| {
         processing::process_crossing(r, &s.quasi_static_params(d), RecordedOutputs::Firmware)
             .unwrap()
     };

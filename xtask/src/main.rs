@@ -151,7 +151,7 @@ fn test_all() -> util::Result {
             "--release",
             "--quiet",
             "-p",
-            "host-harness",
+            "harness-core",
             "--example",
             "one_crossing",
         ])

@@ -1,0 +1,597 @@
+//! Where crossings come from: the TsdBridge FMU driven through the FMI 2.0 C ABI (the product
+//! path), or the model called in-process (the named test oracle, `--in-process`).
+//!
+//! Both produce the model's [`Outputs`] once per time step, from t = 0 (after initialization)
+//! to the crossing's end time, so everything downstream (CSV, firmware, study) is the same
+//! code whichever engine ran.
+
+use crate::default_fmu::ensure_default_fmu;
+pub use crate::error::HarnessError;
+use crate::importer::{BaseType, Fmu, Instance};
+use fmu::fmi::variables::{Access, ParameterValues, VARIABLES};
+use fmu::model::{ModelError, Outputs, Params, Simulation};
+use std::path::PathBuf;
+
+/// Which engine to use.
+#[derive(Clone, Debug)]
+pub enum EngineChoice {
+    Fmu(PathBuf),
+    InProcess,
+}
+
+/// Where the user asked crossings to run: `--fmu PATH`, `--in-process`, or neither (the
+/// default FMU, located or built only when [`EngineRequest::resolve`] is called).
+#[derive(Clone, Debug, Default)]
+pub struct EngineRequest {
+    pub fmu: Option<PathBuf>,
+    pub in_process: bool,
+}
+
+impl EngineRequest {
+    /// The engine to load (see [`EngineChoice::from_cli`]).
+    pub fn resolve(&self) -> EngineChoice {
+        EngineChoice::from_cli(self.fmu.clone(), self.in_process)
+    }
+}
+
+impl EngineChoice {
+    /// `--in-process`, `--fmu PATH`, or the default FMU (built on first use, see
+    /// [`ensure_default_fmu`]).
+    pub fn from_cli(fmu: Option<PathBuf>, in_process: bool) -> EngineChoice {
+        if in_process {
+            EngineChoice::InProcess
+        } else {
+            EngineChoice::Fmu(fmu.unwrap_or_else(ensure_default_fmu))
+        }
+    }
+}
+
+/// A loaded engine, shared by the workers (each creates its own [`Runner`]).
+pub enum Engine {
+    Fmu(Box<Fmu>),
+    InProcess,
+}
+
+impl Engine {
+    pub fn load(choice: &EngineChoice) -> Result<Engine, HarnessError> {
+        match choice {
+            EngineChoice::InProcess => Ok(Engine::InProcess),
+            EngineChoice::Fmu(path) => {
+                if !path.is_file() {
+                    return Err(HarnessError::Usage(format!(
+                        "--fmu {}: no such file (build it with `cargo xtask fmu`, run the \
+                         study with `cargo xtask paper --out DIR`, or use --in-process)",
+                        path.display()
+                    )));
+                }
+                let path = &std::fs::canonicalize(path).unwrap_or_else(|_| path.clone());
+                let fmu = Fmu::load(path)?;
+                let expected = fmu::fmi::model_description::guid();
+                if fmu.model_description().guid != expected {
+                    eprintln!(
+                        "warning: {} has GUID {}, this tsd was built with the model description \
+                         {expected}: variables are matched by name, but rebuild the FMU \
+                         (`cargo xtask fmu`) if results look wrong",
+                        path.display(),
+                        fmu.model_description().guid
+                    );
+                }
+                Ok(Engine::Fmu(Box::new(fmu)))
+            }
+        }
+    }
+
+    /// A runner for one worker thread (one FMU instance).
+    pub fn runner(&self, name: &str) -> Result<Runner<'_>, HarnessError> {
+        match self {
+            Engine::InProcess => Ok(Runner::InProcess),
+            Engine::Fmu(fmu) => Ok(Runner::Fmu(Box::new(FmuRunner::new(fmu, name)?))),
+        }
+    }
+
+    pub fn describe(&self) -> String {
+        match self {
+            Engine::InProcess => "the in-process model (oracle)".into(),
+            Engine::Fmu(f) => format!(
+                "{} (FMI {}, GUID {})",
+                f.path().display(),
+                f.fmi_version(),
+                f.model_description().guid
+            ),
+        }
+    }
+}
+
+/// Which model outputs a crossing records per step (not to be confused with firmware-core's
+/// `Channels`, the filter channels a `Processor` runs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RecordedOutputs {
+    /// Every output (for `tsd simulate` and the component figures).
+    All,
+    /// What the firmware consumes plus the position: sensor counts, pitch counts, odometer,
+    /// x_front. Other fields of [`Outputs`] are left at 0.
+    Firmware,
+}
+
+/// A crossing whose speed changes along the road, driven through the FMU's `vehicle_speed`
+/// input (in-process: [`Simulation::set_speed`]): `start_speed` until the front axle reaches
+/// `start_x`, constant acceleration (or deceleration) `(end_speed^2 - start_speed^2) /
+/// (2 (end_x - start_x))` up to `end_x`, then `end_speed`. Positions in m from the bridge's
+/// left support, speeds in m/s. Before each step the input is set to the speed at the front
+/// axle's position at the step's start ([`SpeedProfile::speed_at`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpeedProfile {
+    pub start_speed: f64,
+    pub end_speed: f64,
+    pub start_x: f64,
+    pub end_x: f64,
+}
+
+impl SpeedProfile {
+    /// Allowed speeds of a profile, m/s (the model allows (0, 100]; below 1 m/s a crossing
+    /// would take minutes of simulated time).
+    pub const SPEED_RANGE: (f64, f64) = (1.0, 100.0);
+
+    /// Speed changing from `start_speed` to `end_speed` while the TSD is over the bridge:
+    /// from the front axle (sensor A) entering, x_front = 0, to the rear axle leaving,
+    /// x_front = span + axle_spacing.
+    pub fn over_the_bridge(params: &Params, start_speed: f64, end_speed: f64) -> SpeedProfile {
+        SpeedProfile {
+            start_speed,
+            end_speed,
+            start_x: 0.0,
+            end_x: params.span + params.axle_spacing,
+        }
+    }
+
+    /// Constant acceleration between `start_x` and `end_x`, m/s^2 (negative: braking).
+    pub fn acceleration(&self) -> f64 {
+        (self.end_speed.powi(2) - self.start_speed.powi(2)) / (2.0 * (self.end_x - self.start_x))
+    }
+
+    /// Speed with the front axle at `x_front`, m/s: `v^2 = v0^2 + 2 a (x - start_x)`.
+    pub fn speed_at(&self, x_front: f64) -> f64 {
+        if x_front <= self.start_x {
+            self.start_speed
+        } else if x_front >= self.end_x {
+            self.end_speed
+        } else {
+            (self.start_speed.powi(2) + 2.0 * self.acceleration() * (x_front - self.start_x)).sqrt()
+        }
+    }
+
+    /// Checks the speeds ([`SpeedProfile::SPEED_RANGE`]) and `start_x < end_x`; the error
+    /// names the field.
+    pub fn validate(&self) -> Result<(), HarnessError> {
+        let (lo, hi) = Self::SPEED_RANGE;
+        for (name, v) in [
+            ("start_speed", self.start_speed),
+            ("end_speed", self.end_speed),
+        ] {
+            if !(lo..=hi).contains(&v) {
+                return Err(HarnessError::Usage(format!(
+                    "speed profile {name} = {v}: must be in [{lo}, {hi}] m/s"
+                )));
+            }
+        }
+        if !(self.start_x.is_finite() && self.end_x.is_finite() && self.start_x < self.end_x) {
+            return Err(HarnessError::Usage(format!(
+                "speed profile end_x = {}: must be finite and after start_x = {} m",
+                self.end_x, self.start_x
+            )));
+        }
+        Ok(())
+    }
+
+    /// The crossing's parameters: `params` with `speed` (the FMU's start value of
+    /// `vehicle_speed`, and the speed of the noiseless pre-run that sizes SNR noise) set to
+    /// `start_speed`.
+    pub fn params(&self, params: &Params) -> Params {
+        Params {
+            speed: self.start_speed,
+            ..params.clone()
+        }
+    }
+}
+
+/// When a speed-profile crossing ends: at the first sample with the rear axle off the bridge
+/// (x_front >= span + axle_spacing, as [`Params::end_time`] at constant speed), then
+/// `extra_time` more, whole steps.
+struct ProfileEnd {
+    end_x: f64,
+    extra_steps: usize,
+    /// Upper bound on the steps (the slowest speed all the way): an error beyond it.
+    max_steps: usize,
+}
+
+impl ProfileEnd {
+    fn new(params: &Params, profile: &SpeedProfile) -> ProfileEnd {
+        let distance = params.approach_length + params.axle_spacing + params.span;
+        let slowest = profile.start_speed.min(profile.end_speed);
+        let extra_steps = (params.extra_time / params.dt - 1e-9).ceil().max(0.0) as usize;
+        ProfileEnd {
+            end_x: params.span + params.axle_spacing,
+            extra_steps,
+            max_steps: (distance / slowest / params.dt).ceil() as usize + extra_steps + 2,
+        }
+    }
+
+    /// Whether the crossing goes on after sample `k` at `x_front`; `over` counts the
+    /// samples since the end position was reached.
+    fn more(&self, k: usize, x_front: f64, over: &mut Option<usize>) -> Result<bool, HarnessError> {
+        if k >= self.max_steps {
+            return Err(HarnessError::Runtime(format!(
+                "speed-profile crossing did not end within {} steps",
+                self.max_steps
+            )));
+        }
+        if over.is_none() && x_front >= self.end_x {
+            *over = Some(0);
+        }
+        Ok(match over {
+            None => true,
+            Some(n) if *n < self.extra_steps => {
+                *n += 1;
+                true
+            }
+            Some(_) => false,
+        })
+    }
+}
+
+/// Runs crossings one after the other on one thread.
+pub enum Runner<'a> {
+    Fmu(Box<FmuRunner<'a>>),
+    InProcess,
+}
+
+impl Runner<'_> {
+    /// Simulates one crossing, calling `on_sample` at t = 0 and after every step.
+    pub fn run(
+        &mut self,
+        params: &Params,
+        channels: RecordedOutputs,
+        on_sample: &mut dyn FnMut(&Outputs),
+    ) -> Result<(), HarnessError> {
+        match self {
+            Runner::Fmu(r) => r.run(params, channels, on_sample),
+            Runner::InProcess => run_in_process(params, on_sample),
+        }
+    }
+
+    /// [`Runner::run`] with the speed following `profile` (through the FMU's
+    /// `vehicle_speed` input; in-process [`Simulation::set_speed`], bit-identical). The
+    /// crossing runs with [`SpeedProfile::params`] and ends as `ProfileEnd` says.
+    pub fn run_profile(
+        &mut self,
+        params: &Params,
+        profile: &SpeedProfile,
+        channels: RecordedOutputs,
+        on_sample: &mut dyn FnMut(&Outputs),
+    ) -> Result<(), HarnessError> {
+        profile.validate()?;
+        let params = &profile.params(params);
+        validate(params)?;
+        match self {
+            Runner::Fmu(r) => r.run_profile(params, profile, channels, on_sample),
+            Runner::InProcess => run_profile_in_process(params, profile, on_sample),
+        }
+    }
+}
+
+/// The command-line spelling of a `Params` field: `crack_position` → `--crack-position`.
+pub fn option_name(field: &str) -> String {
+    format!("--{}", field.replace('_', "-"))
+}
+
+/// Checks the parameters with the model's own validation (the one place ranges are written)
+/// and turns the first violation into a usage error naming the CLI option.
+pub fn validate(params: &Params) -> Result<(), HarnessError> {
+    params.validate().map_err(|e| {
+        HarnessError::Usage(format!(
+            "{} {}: {}",
+            option_name(e.name),
+            e.value,
+            e.allowed
+        ))
+    })
+}
+
+/// Number of communication steps of a crossing (the model's own count: the first grid point
+/// at or after its end time).
+pub fn step_count(params: &Params) -> usize {
+    params.steps()
+}
+
+fn model_error(e: ModelError) -> HarnessError {
+    match e {
+        ModelError::Param(p) => HarnessError::Usage(format!(
+            "{} {}: {}",
+            option_name(p.name),
+            p.value,
+            p.allowed
+        )),
+        other => HarnessError::Usage(other.to_string()),
+    }
+}
+
+fn run_in_process(
+    params: &Params,
+    on_sample: &mut dyn FnMut(&Outputs),
+) -> Result<(), HarnessError> {
+    let record = Simulation::run(params.clone()).map_err(model_error)?;
+    for o in &record {
+        on_sample(o);
+    }
+    Ok(())
+}
+
+/// The oracle of [`FmuRunner::run_profile`]: what the FMU does, in-process (a simulation
+/// built as at initialization, the speed set before every step).
+fn run_profile_in_process(
+    params: &Params,
+    profile: &SpeedProfile,
+    on_sample: &mut dyn FnMut(&Outputs),
+) -> Result<(), HarnessError> {
+    let mut sim = Simulation::new(params.clone()).map_err(model_error)?;
+    let end = ProfileEnd::new(params, profile);
+    let mut over = None;
+    on_sample(sim.outputs());
+    let mut k = 0;
+    while end.more(k, sim.outputs().x_front, &mut over)? {
+        let v = profile.speed_at(sim.outputs().x_front);
+        sim.set_speed(v)
+            .map_err(|e| model_error(ModelError::Param(e)))?;
+        sim.step();
+        k += 1;
+        on_sample(sim.outputs());
+    }
+    Ok(())
+}
+
+/// The value references and values of one type's parameters: `value` reads a parameter's
+/// value from its variable-table access (`None` for another type).
+fn parameter_values<T>(
+    params: &[(u32, usize)],
+    value: impl Fn(&Access) -> Option<T>,
+) -> (Vec<u32>, Vec<T>) {
+    params
+        .iter()
+        .filter_map(|&(vr, i)| value(&VARIABLES[i].access).map(|v| (vr, v)))
+        .unzip()
+}
+
+/// Value references of the outputs, looked up by name in the FMU's modelDescription.xml.
+struct OutputRefs {
+    /// x_front, bounce, pitch, axle1, axle2, force1, force2, w_mid, pitch_measured, then
+    /// h1..h5, road1..road5, bridge1..bridge5.
+    all_real: Vec<u32>,
+    /// h1_counts..h5_counts, pitch_counts, odometer_counts.
+    ints: Vec<u32>,
+    x_front: u32,
+    /// The `vehicle_speed` input (None if the FMU has none: no speed profiles).
+    vehicle_speed: Option<u32>,
+}
+
+const SCALAR_REAL_OUTPUTS: [&str; 9] = [
+    "x_front",
+    "bounce",
+    "pitch",
+    "axle1",
+    "axle2",
+    "force1",
+    "force2",
+    "w_mid",
+    "pitch_measured",
+];
+
+/// Drives one FMU instance through crossing after crossing (fmi2Reset between them).
+pub struct FmuRunner<'a> {
+    instance: Instance<'a>,
+    outputs: OutputRefs,
+    /// (value reference, table index) of every Real / Integer / String parameter.
+    real_params: Vec<(u32, usize)>,
+    int_params: Vec<(u32, usize)>,
+    string_params: Vec<(u32, usize)>,
+    used: bool,
+}
+
+impl<'a> FmuRunner<'a> {
+    pub fn new(fmu: &'a Fmu, name: &str) -> Result<Self, HarnessError> {
+        let md = fmu.model_description();
+        let vr = |name: &str, ty: BaseType| -> Result<u32, HarnessError> {
+            md.require(name, ty)
+                .map(|v| v.value_reference)
+                .map_err(|e| HarnessError::Runtime(e.to_string()))
+        };
+        let mut all_real = Vec::new();
+        for n in SCALAR_REAL_OUTPUTS {
+            all_real.push(vr(n, BaseType::Real)?);
+        }
+        for prefix in ["h", "road", "bridge"] {
+            for i in 1..=5 {
+                all_real.push(vr(&format!("{prefix}{i}"), BaseType::Real)?);
+            }
+        }
+        let mut ints = Vec::new();
+        for i in 1..=5 {
+            ints.push(vr(&format!("h{i}_counts"), BaseType::Integer)?);
+        }
+        ints.push(vr("pitch_counts", BaseType::Integer)?);
+        ints.push(vr("odometer_counts", BaseType::Integer)?);
+        let (mut real_params, mut int_params, mut string_params) = (vec![], vec![], vec![]);
+        for (i, var) in VARIABLES.iter().enumerate() {
+            match var.access {
+                Access::RealParam { .. } => real_params.push((vr(var.name, BaseType::Real)?, i)),
+                Access::IntParam { .. } => int_params.push((vr(var.name, BaseType::Integer)?, i)),
+                Access::StringParam { .. } => {
+                    string_params.push((vr(var.name, BaseType::String)?, i))
+                }
+                _ => {}
+            }
+        }
+        let instance = fmu.instantiate(name, false, false)?;
+        Ok(FmuRunner {
+            instance,
+            outputs: OutputRefs {
+                x_front: all_real[0],
+                all_real,
+                ints,
+                vehicle_speed: md
+                    .require("vehicle_speed", BaseType::Real)
+                    .ok()
+                    .map(|v| v.value_reference),
+            },
+            real_params,
+            int_params,
+            string_params,
+            used: false,
+        })
+    }
+
+    fn set_parameters(&mut self, params: &Params) -> Result<(), HarnessError> {
+        let config = ParameterValues::from_params(params);
+        let (vrs, reals) = parameter_values(&self.real_params, |access| match access {
+            Access::RealParam { get, .. } => Some(get(&config)),
+            _ => None,
+        });
+        self.instance.set_real(&vrs, &reals)?;
+        let (vrs, ints) = parameter_values(&self.int_params, |access| match access {
+            Access::IntParam { get, .. } => Some(get(&config)),
+            _ => None,
+        });
+        self.instance.set_integer(&vrs, &ints)?;
+        let (vrs, strings) = parameter_values(&self.string_params, |access| match access {
+            Access::StringParam { get, .. } => Some(get(&config)),
+            _ => None,
+        });
+        let refs: Vec<&str> = strings.iter().map(String::as_str).collect();
+        self.instance.set_string(&vrs, &refs)?;
+        Ok(())
+    }
+
+    fn read(
+        &mut self,
+        channels: RecordedOutputs,
+        t: f64,
+        n_sensors: usize,
+    ) -> Result<Outputs, HarnessError> {
+        let mut ints = [0i32; 7];
+        self.instance.get_integer(&self.outputs.ints, &mut ints)?;
+        let mut o = Outputs {
+            t,
+            h_counts: [ints[0], ints[1], ints[2], ints[3], ints[4]],
+            pitch_counts: ints[5],
+            odometer_counts: ints[6],
+            n_sensors,
+            ..Outputs::default()
+        };
+        match channels {
+            RecordedOutputs::Firmware => {
+                let mut x = [0.0];
+                self.instance.get_real(&[self.outputs.x_front], &mut x)?;
+                o.x_front = x[0];
+            }
+            RecordedOutputs::All => {
+                let mut r = [0.0f64; 24];
+                self.instance.get_real(&self.outputs.all_real, &mut r)?;
+                o.x_front = r[0];
+                o.bounce = r[1];
+                o.pitch = r[2];
+                o.axle = [r[3], r[4]];
+                o.force = [r[5], r[6]];
+                o.w_mid = r[7];
+                o.pitch_measured = r[8];
+                o.h.copy_from_slice(&r[9..14]);
+                o.road.copy_from_slice(&r[14..19]);
+                o.bridge.copy_from_slice(&r[19..24]);
+            }
+        }
+        Ok(o)
+    }
+
+    /// The FMU's warnings of the crossing just run, on stderr (fmi2Warning is success, but the
+    /// user should see what the FMU said).
+    fn report_warnings(&mut self) {
+        for w in self.instance.take_warnings() {
+            eprintln!("warning: {w}");
+        }
+    }
+
+    /// One crossing: (reset), parameters, initialization, then `step_count` steps of `dt`.
+    pub fn run(
+        &mut self,
+        params: &Params,
+        channels: RecordedOutputs,
+        on_sample: &mut dyn FnMut(&Outputs),
+    ) -> Result<(), HarnessError> {
+        if self.used {
+            self.instance.reset()?;
+        }
+        self.used = true;
+        self.set_parameters(params)?;
+        let steps = step_count(params);
+        let dt = params.dt;
+        let stop = steps as f64 * dt;
+        self.instance.setup_experiment(0.0, Some(stop))?;
+        self.instance.enter_initialization_mode()?;
+        self.instance.exit_initialization_mode()?;
+        let n = params.sensors.count();
+        on_sample(&self.read(channels, 0.0, n)?);
+        // The communication point is the FMU's own clock (sum of the steps); the sample time
+        // reported is k * dt, as the model reports it.
+        let mut time = 0.0;
+        for k in 1..=steps {
+            self.instance.do_step(time, dt)?;
+            time += dt;
+            on_sample(&self.read(channels, k as f64 * dt, n)?);
+        }
+        self.instance.terminate()?;
+        self.report_warnings();
+        Ok(())
+    }
+
+    /// One crossing with the `vehicle_speed` input following `profile` (set before every
+    /// step from the front-axle position just read); no stop time (the end is found from
+    /// the position, see `ProfileEnd`).
+    pub fn run_profile(
+        &mut self,
+        params: &Params,
+        profile: &SpeedProfile,
+        channels: RecordedOutputs,
+        on_sample: &mut dyn FnMut(&Outputs),
+    ) -> Result<(), HarnessError> {
+        let Some(speed_vr) = self.outputs.vehicle_speed else {
+            return Err(HarnessError::Runtime(
+                "this FMU has no Real input vehicle_speed: no speed profiles".into(),
+            ));
+        };
+        if self.used {
+            self.instance.reset()?;
+        }
+        self.used = true;
+        self.set_parameters(params)?;
+        let dt = params.dt;
+        self.instance.setup_experiment(0.0, None)?;
+        self.instance.enter_initialization_mode()?;
+        self.instance.exit_initialization_mode()?;
+        let n = params.sensors.count();
+        let end = ProfileEnd::new(params, profile);
+        let mut over = None;
+        let mut o = self.read(channels, 0.0, n)?;
+        on_sample(&o);
+        let (mut time, mut k) = (0.0, 0);
+        while end.more(k, o.x_front, &mut over)? {
+            self.instance
+                .set_real(&[speed_vr], &[profile.speed_at(o.x_front)])?;
+            self.instance.do_step(time, dt)?;
+            time += dt;
+            k += 1;
+            o = self.read(channels, k as f64 * dt, n)?;
+            on_sample(&o);
+        }
+        self.instance.terminate()?;
+        self.report_warnings();
+        Ok(())
+    }
+}

@@ -1,0 +1,34 @@
+//! The harness's core: crossings of the TsdBridge FMU (driven through the FMI 2.0 C ABI) or of
+//! the in-process model (the test oracle), processed by firmware-core; the bridge↔processor
+//! contract, co-simulation of both FMUs, their SSP package, and Monte Carlo campaigns. No
+//! command line and no figures: the `tsd` binary parses options, `studies` writes reports.
+//!
+//! - [`importer`]: a small FMI 2.0 co-simulation importer (the only module with `unsafe`).
+//! - [`engine`]: crossings from the FMU (the product path) or the in-process model (oracle);
+//!   [`default_fmu`]: where the default FMU is and how it is built on first use.
+//! - [`processing`]: samples → firmware-core frames → `Processor`; position axis, group
+//!   delay, comparison of a damaged crossing with its healthy reference.
+//! - [`processed`]: the processor's outputs by TsdProcessor.fmu's names.
+//! - [`crossing_csv`]: one crossing as CSV (`tsd simulate`).
+//! - [`coupling`], [`cosim`], [`ssp`]: TsdBridge.fmu coupled with TsdProcessor.fmu: by
+//!   this importer as the master (`tsd cosim`) and as an SSP package (`tsd ssp`).
+//! - [`campaign`]: Monte Carlo grids on worker threads (one FMU instance each), shards,
+//!   merge; [`journal`]: campaign output that survives kills, atomic files.
+//! - [`output`]: `--out` file or stdout; [`error`]: the error type and its exit codes.
+#![deny(unsafe_code, unsafe_op_in_unsafe_fn)]
+
+pub mod campaign;
+pub mod cosim;
+pub mod coupling;
+pub mod crossing_csv;
+pub mod default_fmu;
+pub mod engine;
+pub mod error;
+pub mod importer;
+pub mod journal;
+pub mod output;
+pub mod processed;
+pub mod processing;
+pub mod ssp;
+
+pub use error::HarnessError;

@@ -1,0 +1,378 @@
+//! The coupling: every sample of a crossing becomes a firmware-core [`Frame`] (sensor counts,
+//! measured-pitch counts, odometer counts, exactly what the FMU's Integer outputs carry) and
+//! goes through [`Processor::push`], the code that runs on the vehicle. The harness adds no
+//! indicator, shift or filter arithmetic of its own: it records the processor's outputs next
+//! to the vehicle position and compares crossings.
+
+use crate::engine::{HarnessError, RecordedOutputs, Runner};
+use firmware_core::{Config as FirmwareConfig, Frame, Indicator, Output, Processor};
+use fmu::model::{Outputs, Params, SensorLayout};
+use report::stats;
+
+/// The firmware configuration matching a crossing's sensors (layout, spacing, resolutions,
+/// frame rate = 1 / dt). Everything else keeps firmware-core's defaults.
+pub fn firmware_config(params: &Params) -> FirmwareConfig {
+    let mut c = match params.sensors {
+        SensorLayout::Three => FirmwareConfig::three_sensor(),
+        SensorLayout::Five => FirmwareConfig::five_sensor(),
+    };
+    c.sensor_spacing_m = params.sensors.spacing();
+    // The firmware flags a larger odometer step than speed_max_m_s allows as a glitch; the
+    // model accepts speeds up to its own limit, so the firmware must too.
+    c.speed_max_m_s = fmu::model::SPEED_RANGE.1;
+    // 1 / 0.001 is 1000 within one ulp; round to a micro-hertz so the firmware's exact
+    // comparison with its filter table's rate sees the intended value.
+    c.sample_rate_hz = (1.0 / params.dt * 1e6).round() / 1e6;
+    c.sensor_resolution_m = params.sensor_resolution;
+    // The firmware holds a half's pitch term within INDICATOR_LIMIT_COUNTS sensor counts:
+    // with sensors finer than the paper's 1 um the measurable pitch range shrinks to what
+    // fits (90 % of it); at 1 um the default range is kept.
+    let fits = 0.9 * firmware_core::INDICATOR_LIMIT_COUNTS as f64 * c.sensor_resolution_m
+        / c.sensor_spacing_m;
+    c.pitch_max_rad = c.pitch_max_rad.min(fits);
+    c.pitch_resolution_rad = params.pitch_resolution;
+    c.odometer_resolution_m = params.odometer_resolution;
+    c
+}
+
+/// The firmware frame of one model sample (sequence number = sample index).
+///
+/// ```rust
+/// use fmu::model::{Params, RoadKind, Simulation};
+/// use harness_core::processing::frame_of;
+///
+/// let sim = Simulation::new(Params { road: RoadKind::Smooth, ..Params::default() }).unwrap();
+/// let frame = frame_of(0, sim.outputs());
+/// assert_eq!(frame.h_counts, [500_000; 5]); // 0.5 m standoff at rest, 1 um counts
+/// assert_eq!((frame.pitch_counts, frame.odometer_counts), (0, 0));
+/// ```
+pub fn frame_of(seq: u32, o: &Outputs) -> Frame {
+    Frame {
+        seq,
+        h_counts: o.h_counts,
+        pitch_counts: o.pitch_counts,
+        odometer_counts: o.odometer_counts,
+    }
+}
+
+/// One processed crossing.
+#[derive(Clone, Debug)]
+pub struct Trace {
+    pub params: Params,
+    /// Front-axle position per sample, m from the left support.
+    pub x_front: Vec<f64>,
+    /// Firmware output per sample.
+    pub firmware: Vec<Output>,
+    /// Every model output per sample (only when run with [`RecordedOutputs::All`]).
+    pub outputs: Vec<Outputs>,
+}
+
+/// A trace being recorded: the crossing's firmware [`Processor`] and what it has output.
+struct Recorder {
+    processor: Processor,
+    trace: Trace,
+    seq: u32,
+}
+
+impl Recorder {
+    fn new(params: &Params) -> Result<Recorder, HarnessError> {
+        let processor = Processor::new(&firmware_config(params)).map_err(|e| {
+            HarnessError::Usage(format!(
+                "the firmware cannot process this crossing: {e} (from --dt / --sensors / \
+                 resolutions)"
+            ))
+        })?;
+        let n = crate::engine::step_count(params) + 1;
+        Ok(Recorder {
+            processor,
+            trace: Trace {
+                params: params.clone(),
+                x_front: Vec::with_capacity(n),
+                firmware: Vec::with_capacity(n),
+                outputs: Vec::new(),
+            },
+            seq: 0,
+        })
+    }
+
+    fn push(&mut self, o: &Outputs, channels: RecordedOutputs) {
+        let t = &mut self.trace;
+        t.firmware.push(self.processor.push(&frame_of(self.seq, o)));
+        t.x_front.push(o.x_front);
+        if channels == RecordedOutputs::All {
+            t.outputs.push(*o);
+        }
+        self.seq = self.seq.wrapping_add(1);
+    }
+}
+
+/// Simulates one crossing with `runner` and feeds it, sample by sample, to a fresh firmware
+/// [`Processor`].
+pub fn process_crossing(
+    runner: &mut Runner<'_>,
+    params: &Params,
+    channels: RecordedOutputs,
+) -> Result<Trace, HarnessError> {
+    let mut recorder = Recorder::new(params)?;
+    runner.run(params, channels, &mut |o| recorder.push(o, channels))?;
+    Ok(recorder.trace)
+}
+
+/// One 5-sensor crossing (`params.sensors` must be [`SensorLayout::Five`]) processed twice:
+/// as the 5-sensor TSD, and as the 3-sensor TSD its sensors A, C, E form
+/// ([`Outputs::three_sensor_subset`]), each through its own firmware [`Processor`]. The
+/// 3-sensor trace is bit-identical to [`process_crossing`] of the 3-sensor layout with the
+/// same other parameters (the model guarantees the subset; tested end to end), at half the
+/// simulation cost.
+pub fn process_crossing_both_layouts(
+    runner: &mut Runner<'_>,
+    params: &Params,
+    channels: RecordedOutputs,
+) -> Result<(Trace, Trace), HarnessError> {
+    if params.sensors != SensorLayout::Five {
+        return Err(HarnessError::Runtime(
+            "process_crossing_both_layouts needs the 5-sensor layout".into(),
+        ));
+    }
+    let three = Params {
+        sensors: SensorLayout::Three,
+        ..params.clone()
+    };
+    let mut five_recorder = Recorder::new(params)?;
+    let mut three_recorder = Recorder::new(&three)?;
+    runner.run(params, channels, &mut |o| {
+        five_recorder.push(o, channels);
+        if let Some(subset) = o.three_sensor_subset() {
+            three_recorder.push(&subset, channels);
+        }
+    })?;
+    Ok((five_recorder.trace, three_recorder.trace))
+}
+
+/// Low-frequency (DC) group delay of firmware-core's compiled-in Butterworth cascade, in
+/// samples (45.77 for the 9th-order 20 Hz filter at 1 kHz): firmware-core computes it, with
+/// its own f32 cascade.
+pub use firmware_core::butterworth::group_delay_samples as filter_group_delay_samples;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn indicator_geometry_of_the_paper_layouts() {
+        // 3 sensors at +2, 0, -2: curvature compares the points under B and C (0 and -2).
+        assert_eq!(
+            indicator_offset(SensorLayout::Three, Indicator::Curvature),
+            -1.0
+        );
+        assert_eq!(
+            indicator_half_span(SensorLayout::Three, Indicator::Curvature),
+            1.0
+        );
+        // 5 sensors: curvature on A, B, C (B, C at +1, 0), kurtosis on C..E (0..-2).
+        assert_eq!(
+            indicator_offset(SensorLayout::Five, Indicator::CurvatureNoPitch),
+            0.5
+        );
+        assert_eq!(
+            indicator_offset(SensorLayout::Five, Indicator::Kurtosis),
+            -1.0
+        );
+        assert_eq!(
+            indicator_half_span(SensorLayout::Five, Indicator::Kurtosis),
+            1.0
+        );
+    }
+}
+
+/// Which firmware value of an indicator.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    /// The raw time-shifted indicator.
+    Raw,
+    /// Butterworth-filtered, fixed-point (Q31) path, plotted at the group-delay-compensated
+    /// position.
+    Filtered,
+}
+
+/// Offset from the body's CG (m, forward positive) of the point an indicator sample refers
+/// to: the midpoint of the road points it compares. At the current frame those points are
+/// under the sensors of the indicator's second half (firmware-core docs): B and C for the
+/// curvatures (eq. 11), C, D and E for the kurtosis (eq. 14).
+pub fn indicator_offset(layout: SensorLayout, indicator: Indicator) -> f64 {
+    let e = layout.offsets();
+    match indicator {
+        Indicator::Curvature | Indicator::CurvatureNoPitch => 0.5 * (e[1] + e[2]),
+        Indicator::Kurtosis => e[3.min(e.len() - 1)],
+    }
+}
+
+/// Half the length of road an indicator sample spans around its reference point, m: the
+/// compared points are `reference ± this` (B to C for the curvatures, C to E for the
+/// kurtosis). Near a support a sample whose span reaches off the bridge measures the
+/// support, not the beam.
+pub fn indicator_half_span(layout: SensorLayout, indicator: Indicator) -> f64 {
+    let e = layout.offsets();
+    match indicator {
+        Indicator::Curvature | Indicator::CurvatureNoPitch => 0.5 * (e[1] - e[2]),
+        Indicator::Kurtosis => e[2.min(e.len() - 1)] - e[3.min(e.len() - 1)],
+    }
+}
+
+/// An indicator against position on the bridge.
+#[derive(Clone, Debug, Default)]
+pub struct Series {
+    /// Position of the sample on the bridge, m from the left support.
+    pub x: Vec<f64>,
+    /// Indicator value, m.
+    pub value: Vec<f64>,
+    /// Sample index in the crossing (the value of sample i came from frame `index[i]`).
+    pub index: Vec<usize>,
+}
+
+impl Trace {
+    /// Position (m from the left support) of the point an indicator refers to, per sample.
+    fn reference_position(&self, indicator: Indicator, k: usize) -> f64 {
+        self.params.cg_position(self.x_front[k]) + indicator_offset(self.params.sensors, indicator)
+    }
+
+    /// The valid samples of an indicator against position. Filtered values are placed where
+    /// their input was: the sample `round(group delay)` frames earlier.
+    pub fn series(&self, indicator: Indicator, stage: Stage, delay_samples: usize) -> Series {
+        let mut s = Series::default();
+        for (k, out) in self.firmware.iter().enumerate() {
+            if !out.is_valid(indicator) {
+                continue;
+            }
+            let (x, v) = match stage {
+                Stage::Raw => (self.reference_position(indicator, k), out.raw_m(indicator)),
+                Stage::Filtered => {
+                    if k < delay_samples {
+                        continue;
+                    }
+                    (
+                        self.reference_position(indicator, k - delay_samples),
+                        out.filtered_fixed_m(indicator),
+                    )
+                }
+            };
+            s.x.push(x);
+            s.value.push(v);
+            s.index.push(k);
+        }
+        s
+    }
+
+    /// True if the layout has this indicator (kurtosis needs five sensors).
+    pub fn has(&self, indicator: Indicator) -> bool {
+        indicator != Indicator::Kurtosis || self.params.sensors == SensorLayout::Five
+    }
+}
+
+/// A damaged crossing compared with a healthy reference crossing of the same speed and layout.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Comparison {
+    /// RMS over the bridge of (damaged − healthy) filtered indicator, m (Fig. 12 / 15).
+    pub rms: f64,
+    /// Position where |damaged − healthy| peaks, m from the left support (damage location),
+    /// searched where the indicator's whole span is on the bridge
+    /// ([`indicator_half_span`] from either support).
+    pub peak_x: f64,
+    /// Samples compared.
+    pub samples: usize,
+}
+
+/// Compares the filtered indicator of `damaged` with `reference` sample by sample over the
+/// samples whose (group-delay-compensated) position is on the bridge. Both crossings must have
+/// the same time grid and vehicle motion along the road (same speed and dt).
+pub fn compare(
+    damaged: &Trace,
+    reference: &Trace,
+    indicator: Indicator,
+    delay_samples: usize,
+) -> Result<Comparison, HarnessError> {
+    let r = reference.series(indicator, Stage::Filtered, delay_samples);
+    compare_with(damaged, reference, &r, indicator, delay_samples)
+}
+
+/// [`compare`] with the reference's filtered series already computed (a group compares
+/// several crossings with one reference).
+pub fn compare_with(
+    damaged: &Trace,
+    reference: &Trace,
+    r: &Series,
+    indicator: Indicator,
+    delay_samples: usize,
+) -> Result<Comparison, HarnessError> {
+    if damaged.x_front != reference.x_front {
+        return Err(HarnessError::Runtime(
+            "cannot compare crossings with different vehicle motion (speed, dt, approach)".into(),
+        ));
+    }
+    let d = damaged.series(indicator, Stage::Filtered, delay_samples);
+    let span = damaged.params.span;
+    let margin = indicator_half_span(damaged.params.sensors, indicator);
+    let mut diffs = Vec::with_capacity(d.x.len());
+    let (mut peak, mut peak_x) = (-1.0f64, f64::NAN);
+    // Valid flags depend only on the odometer, identical for both: indices line up, but
+    // match them explicitly anyway.
+    let mut j = 0;
+    for i in 0..d.x.len() {
+        while j < r.index.len() && r.index[j] < d.index[i] {
+            j += 1;
+        }
+        if j == r.index.len() || r.index[j] != d.index[i] {
+            continue;
+        }
+        let x = d.x[i];
+        if !(0.0..=span).contains(&x) {
+            continue;
+        }
+        let diff = d.value[i] - r.value[j];
+        if diff.abs() > peak && (margin..=span - margin).contains(&x) {
+            peak = diff.abs();
+            peak_x = x;
+        }
+        diffs.push(diff);
+    }
+    if diffs.is_empty() {
+        return Err(HarnessError::Runtime(format!(
+            "no valid {indicator:?} sample on the bridge to compare (the firmware flagged every \
+             frame; speed {} m/s)",
+            damaged.params.speed
+        )));
+    }
+    Ok(Comparison {
+        rms: stats::rms(diffs.iter().copied()),
+        peak_x,
+        samples: diffs.len(),
+    })
+}
+
+/// The difference curve (damaged − healthy filtered indicator) against position on the
+/// bridge, for averaging over runs.
+pub fn difference_curve(
+    damaged: &Trace,
+    reference: &Trace,
+    indicator: Indicator,
+    delay_samples: usize,
+) -> Series {
+    let d = damaged.series(indicator, Stage::Filtered, delay_samples);
+    let r = reference.series(indicator, Stage::Filtered, delay_samples);
+    let mut out = Series::default();
+    let mut j = 0;
+    for i in 0..d.x.len() {
+        while j < r.index.len() && r.index[j] < d.index[i] {
+            j += 1;
+        }
+        if j < r.index.len()
+            && r.index[j] == d.index[i]
+            && (0.0..=damaged.params.span).contains(&d.x[i])
+        {
+            out.x.push(d.x[i]);
+            out.value.push(d.value[i] - r.value[j]);
+            out.index.push(d.index[i]);
+        }
+    }
+    out
+}

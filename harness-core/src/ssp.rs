@@ -1,0 +1,218 @@
+//! `TsdSystem.ssp`: an SSP 1.0 package (zip) of `SystemStructure.ssd` and both FMUs under
+//! `resources/`. The system has two components, `bridge` (TsdBridge.fmu) and `processor`
+//! (TsdProcessor.fmu); every processor input is connected to the bridge output of the same
+//! name ([`coupling::connections`]); the bridge's `x_front` and every processor output are
+//! connectors too, so importers that record connectors record them. Each component's
+//! ParameterBinding holds an inline parameter set, both named [`PARAMETER_SET`], with the
+//! values of one crossing: every
+//! bridge parameter of the crossing and the processor's configuration for its sensors
+//! ([`coupling::processor_parameters`]). Everything is generated from the two FMUs' model
+//! descriptions and the crossing's [`Params`]; `cargo xtask fmu` packages the paper
+//! scenario, `tsd ssp` any crossing.
+
+use crate::coupling::{self, ParamValue};
+use crate::engine::{step_count, HarnessError};
+use crate::importer::model_description::Causality;
+use crate::importer::{BaseType, ModelDescription};
+use ::fmi2::description::escape;
+use firmware_core::FilterVariant;
+use fmu::model::Params;
+use std::fmt::Write as _;
+use std::io::{Read, Write};
+use std::path::Path;
+
+/// Component names in the SSD.
+pub const BRIDGE: &str = "bridge";
+pub const PROCESSOR: &str = "processor";
+/// The name of the parameter set both components' bindings belong to (ecos applies a set by
+/// name: `init(parameter_set="crossing")`).
+pub const PARAMETER_SET: &str = "crossing";
+/// The bridge output every importer should also record (the position axis of the figures).
+const BRIDGE_POSITION: &str = "x_front";
+
+/// What one FMU contributes: its file name inside `resources/`, model description, bytes.
+pub struct FmuFile {
+    pub file_name: String,
+    pub model_description: ModelDescription,
+    pub bytes: Vec<u8>,
+}
+
+impl FmuFile {
+    /// Reads an .fmu and its modelDescription.xml.
+    pub fn read(path: &Path) -> Result<FmuFile, HarnessError> {
+        let err = |m: String| HarnessError::Usage(format!("{}: {m}", path.display()));
+        let bytes = std::fs::read(path).map_err(|e| err(format!("cannot read: {e}")))?;
+        let mut zip = zip::ZipArchive::new(std::io::Cursor::new(&bytes))
+            .map_err(|e| err(format!("not a zip archive: {e}")))?;
+        let mut xml = String::new();
+        zip.by_name("modelDescription.xml")
+            .map_err(|_| err("no modelDescription.xml in the archive".into()))?
+            .read_to_string(&mut xml)
+            .map_err(|e| err(format!("modelDescription.xml: {e}")))?;
+        let model_description = ModelDescription::parse(&xml).map_err(|e| err(e.to_string()))?;
+        let file_name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .ok_or_else(|| err("no file name".into()))?;
+        Ok(FmuFile {
+            file_name,
+            model_description,
+            bytes,
+        })
+    }
+}
+
+fn connector(s: &mut String, name: &str, kind: &str, ty: BaseType) {
+    let _ = writeln!(
+        s,
+        "        <ssd:Connector name=\"{}\" kind=\"{kind}\"><ssc:{}/></ssd:Connector>",
+        escape(name),
+        ty.name()
+    );
+}
+
+fn parameter_binding(s: &mut String, set_name: &str, values: &[(String, ParamValue)]) {
+    s.push_str("      <ssd:ParameterBindings>\n        <ssd:ParameterBinding>\n");
+    s.push_str("          <ssd:ParameterValues>\n");
+    let _ = writeln!(
+        s,
+        "            <ssv:ParameterSet version=\"1.0\" name=\"{}\">",
+        escape(set_name)
+    );
+    s.push_str("              <ssv:Parameters>\n");
+    for (name, value) in values {
+        let _ = writeln!(
+            s,
+            "                <ssv:Parameter name=\"{}\"><ssv:{} value=\"{}\"/></ssv:Parameter>",
+            escape(name),
+            value.var_type().name(),
+            escape(&value.text())
+        );
+    }
+    s.push_str("              </ssv:Parameters>\n            </ssv:ParameterSet>\n");
+    s.push_str("          </ssd:ParameterValues>\n        </ssd:ParameterBinding>\n");
+    s.push_str("      </ssd:ParameterBindings>\n");
+}
+
+/// The `SystemStructure.ssd` text for a crossing of `params` processed with `filter`.
+pub fn ssd(
+    bridge: &FmuFile,
+    processor: &FmuFile,
+    params: &Params,
+    filter: FilterVariant,
+) -> Result<String, HarnessError> {
+    let (bmd, pmd) = (&bridge.model_description, &processor.model_description);
+    let connections = coupling::connections(bmd, pmd)?;
+    let bridge_values: Vec<(String, ParamValue)> = coupling::bridge_parameters(params)
+        .into_iter()
+        .filter(|(name, _)| bmd.variable(name).is_some())
+        .map(|(n, v)| (n.to_string(), v))
+        .collect();
+    let processor_values = coupling::processor_parameters(pmd, params, filter)?;
+    let position = bmd
+        .require(BRIDGE_POSITION, BaseType::Real)
+        .map_err(|e| HarnessError::Runtime(e.to_string()))?;
+    let stop = step_count(params) as f64 * params.dt;
+
+    let mut s = String::new();
+    s.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    s.push_str(
+        "<ssd:SystemStructureDescription \
+         xmlns:ssc=\"http://ssp-standard.org/SSP1/SystemStructureCommon\" \
+         xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\" \
+         xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\" \
+         version=\"1.0\" name=\"TsdSystem\">\n",
+    );
+    s.push_str(
+        "  <ssd:System name=\"TsdSystem\" description=\"TsdBridge.fmu's sensor frames \
+         processed by TsdProcessor.fmu (firmware-core), one frame per 1 ms step\">\n",
+    );
+    s.push_str("    <ssd:Elements>\n");
+    for (name, fmu, connectors, values) in [
+        (BRIDGE, bridge, true, &bridge_values),
+        (PROCESSOR, processor, false, &processor_values),
+    ] {
+        let _ = writeln!(
+            s,
+            "      <ssd:Component name=\"{name}\" type=\"application/x-fmu-sharedlibrary\" \
+             source=\"resources/{}\">",
+            escape(&fmu.file_name)
+        );
+        s.push_str("      <ssd:Connectors>\n");
+        if connectors {
+            for c in &connections {
+                connector(&mut s, &c.name, "output", c.base_type);
+            }
+            connector(&mut s, &position.name, "output", position.base_type);
+        } else {
+            for c in &connections {
+                connector(&mut s, &c.name, "input", c.base_type);
+            }
+            for v in pmd
+                .variables
+                .iter()
+                .filter(|v| v.causality == Causality::Output)
+            {
+                connector(&mut s, &v.name, "output", v.base_type);
+            }
+        }
+        s.push_str("      </ssd:Connectors>\n");
+        parameter_binding(&mut s, PARAMETER_SET, values);
+        s.push_str("      </ssd:Component>\n");
+    }
+    s.push_str("    </ssd:Elements>\n    <ssd:Connections>\n");
+    for c in &connections {
+        let n = escape(&c.name);
+        let _ = writeln!(
+            s,
+            "      <ssd:Connection startElement=\"{BRIDGE}\" startConnector=\"{n}\" \
+             endElement=\"{PROCESSOR}\" endConnector=\"{n}\"/>"
+        );
+    }
+    s.push_str("    </ssd:Connections>\n  </ssd:System>\n");
+    let _ = writeln!(
+        s,
+        "  <ssd:DefaultExperiment startTime=\"0\" stopTime=\"{}\"/>",
+        coupling::real_text(stop)
+    );
+    s.push_str("</ssd:SystemStructureDescription>\n");
+    Ok(s)
+}
+
+/// Writes the SSP package (`SystemStructure.ssd`, `resources/<bridge>.fmu`,
+/// `resources/<processor>.fmu`) to `out`.
+pub fn write(
+    bridge: &Path,
+    processor: &Path,
+    params: &Params,
+    filter: FilterVariant,
+    out: &Path,
+) -> Result<(), HarnessError> {
+    let (b, p) = (FmuFile::read(bridge)?, FmuFile::read(processor)?);
+    if b.file_name == p.file_name {
+        return Err(HarnessError::Usage(format!(
+            "the bridge and the processor FMU have the same file name {}",
+            b.file_name
+        )));
+    }
+    let text = ssd(&b, &p, params, filter)?;
+    let err = |e: String| HarnessError::Runtime(format!("{}: {e}", out.display()));
+    let file = std::fs::File::create(out).map_err(|e| err(format!("cannot create: {e}")))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let options = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .last_modified_time(zip::DateTime::default());
+    let entries = [
+        ("SystemStructure.ssd".to_string(), text.as_bytes()),
+        (format!("resources/{}", b.file_name), &b.bytes[..]),
+        (format!("resources/{}", p.file_name), &p.bytes[..]),
+    ];
+    for (name, bytes) in entries {
+        zip.start_file(name.as_str(), options)
+            .map_err(|e| err(format!("{name}: {e}")))?;
+        zip.write_all(bytes)
+            .map_err(|e| err(format!("{name}: {e}")))?;
+    }
+    zip.finish().map_err(|e| err(e.to_string()))?;
+    Ok(())
+}

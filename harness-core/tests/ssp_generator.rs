@@ -1,0 +1,136 @@
+//! The SSD generator on the two FMUs' model descriptions (the committed contracts,
+//! `modelDescription/`, which tests keep equal to the variable tables): connections by name,
+//! both parameter sets for the crossing, and an error naming a processor input the bridge
+//! lacks.
+use firmware_core::FilterVariant;
+use fmu::model::{Params, SensorLayout};
+use harness_core::importer::ModelDescription;
+use harness_core::ssp::{ssd, FmuFile};
+
+fn file(name: &str, xml: &str) -> FmuFile {
+    FmuFile {
+        file_name: name.into(),
+        model_description: ModelDescription::parse(xml).unwrap(),
+        bytes: Vec::new(),
+    }
+}
+
+fn contract(name: &str) -> String {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../modelDescription")
+        .join(name);
+    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+fn processor_xml() -> String {
+    contract("TsdProcessor.xml")
+}
+
+fn b_file() -> FmuFile {
+    file("TsdBridge.fmu", &contract("modelDescription.xml"))
+}
+
+fn files(processor_xml: &str) -> (FmuFile, FmuFile) {
+    (b_file(), file("TsdProcessor.fmu", processor_xml))
+}
+
+/// (component, parameter) -> (type, value) of every binding.
+fn bindings(text: &str) -> Vec<(String, String, String, String)> {
+    let doc = roxmltree::Document::parse(text).unwrap();
+    let mut out = Vec::new();
+    for c in doc.descendants().filter(|n| n.has_tag_name("Component")) {
+        for p in c.descendants().filter(|n| n.has_tag_name("Parameter")) {
+            let v = p.first_element_child().unwrap();
+            out.push((
+                c.attribute("name").unwrap().to_string(),
+                p.attribute("name").unwrap().to_string(),
+                v.tag_name().name().to_string(),
+                v.attribute("value").unwrap().to_string(),
+            ));
+        }
+    }
+    out
+}
+
+#[test]
+fn three_sensor_f32_crossing() {
+    let (b, p) = files(&processor_xml());
+    let params = Params {
+        sensors: SensorLayout::Three,
+        damage: 0.3,
+        ..Params::default()
+    };
+    let text = ssd(&b, &p, &params, FilterVariant::F32).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let connections: Vec<(&str, &str, &str, &str)> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("Connection"))
+        .map(|n| {
+            (
+                n.attribute("startElement").unwrap(),
+                n.attribute("startConnector").unwrap(),
+                n.attribute("endElement").unwrap(),
+                n.attribute("endConnector").unwrap(),
+            )
+        })
+        .collect();
+    let names = [
+        "h1_counts",
+        "h2_counts",
+        "h3_counts",
+        "h4_counts",
+        "h5_counts",
+        "pitch_counts",
+        "odometer_counts",
+    ];
+    assert_eq!(
+        connections,
+        names
+            .iter()
+            .map(|n| ("bridge", *n, "processor", *n))
+            .collect::<Vec<_>>()
+    );
+    let b = bindings(&text);
+    let has = |c: &str, n: &str, t: &str, v: &str| {
+        assert!(
+            b.contains(&(c.into(), n.into(), t.into(), v.into())),
+            "{c}.{n} = {t} {v} missing"
+        )
+    };
+    has("bridge", "sensors", "Integer", "3");
+    has("bridge", "damage", "Real", "0.3");
+    has("bridge", "road", "String", "iso");
+    has("processor", "sensor_count", "Integer", "3");
+    has("processor", "sensor_spacing_m", "Real", "2");
+    has("processor", "shift_mode", "String", "distance");
+    has("processor", "filter", "String", "f32");
+    // 0.1 + 0.2 written so it reads back exactly.
+    let text = ssd(
+        &b_file(),
+        &p,
+        &Params {
+            damage: 0.1 + 0.2,
+            ..Params::default()
+        },
+        FilterVariant::Q31,
+    )
+    .unwrap();
+    assert!(
+        text.contains(r#"<ssv:Parameter name="damage"><ssv:Real value="0.30000000000000004"/>"#)
+    );
+    assert!(text.contains(r#"<ssd:DefaultExperiment startTime="0" stopTime="6.2"/>"#));
+}
+
+#[test]
+fn an_input_the_bridge_lacks_is_named() {
+    let xml = processor_xml().replace("name=\"h3_counts\"", "name=\"h3_count\"");
+    let (b, p) = files(&xml);
+    let e = ssd(&b, &p, &Params::default(), FilterVariant::Q31)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("processor input h3_count (Integer) cannot be connected")
+            && e.contains("no output of that name"),
+        "{e}"
+    );
+}

@@ -1,0 +1,177 @@
+//! The commands: each turns its options into the libraries' settings and makes one call.
+
+use crate::cli::{
+    CampaignArgs, CosimArgs, DetectabilityArgs, MergeArgs, PaperArgs, SimulateArgs, SspArgs,
+};
+use fmu::model::{Noise, Params};
+use harness_core::campaign::{self, CampaignJob, Condition, Grid};
+use harness_core::engine::{self, Engine};
+use harness_core::{cosim, crossing_csv, output, ssp, HarnessError};
+use studies::detectability;
+use studies::paper::{NoiseBlock, Study, PAPER_NOISE_STD_M, PAPER_SNR_DB};
+
+/// `tsd simulate`.
+pub fn simulate(args: &SimulateArgs) -> Result<(), HarnessError> {
+    let params = args.model.apply(&Params::default());
+    engine::validate(&params)?;
+    let engine = Engine::load(&args.engine.request().resolve())?;
+    let processed = args.processed.then_some(args.filter);
+    output::to_out_or_stdout(args.out.as_deref(), |out| {
+        crossing_csv::write_csv(&engine, &params, processed, out)
+    })
+}
+
+/// `tsd cosim`.
+pub fn cosim(args: &CosimArgs) -> Result<(), HarnessError> {
+    let params = args.chain.model.apply(&Params::default());
+    engine::validate(&params)?;
+    let bridge = cosim::load_fmu("--bridge", &args.chain.bridge)?;
+    let processor = cosim::load_fmu("--processor", &args.chain.processor)?;
+    output::to_out_or_stdout(args.out.as_deref(), |out| {
+        cosim::write_csv(&bridge, &processor, &params, args.chain.filter, out)
+    })
+}
+
+/// `tsd ssp`.
+pub fn ssp(args: &SspArgs) -> Result<(), HarnessError> {
+    let params = args.chain.model.apply(&Params::default());
+    engine::validate(&params)?;
+    ssp::write(
+        &args.chain.bridge,
+        &args.chain.processor,
+        &params,
+        args.chain.filter,
+        &args.out,
+    )?;
+    eprintln!("tsd ssp: wrote {}", args.out.display());
+    Ok(())
+}
+
+/// `tsd paper`.
+pub fn paper(a: &PaperArgs) -> Result<(), HarnessError> {
+    studies::paper::run(&study(a), &a.engine.request(), &a.out)
+}
+
+/// The paper study of `tsd paper`'s options.
+pub fn study(a: &PaperArgs) -> Study {
+    let runs = a.runs.unwrap_or(if a.quick { 3 } else { 15 });
+    let mc_runs = a.mc_runs.unwrap_or(if a.quick { 8 } else { 1000 });
+    Study {
+        runs,
+        mc_runs,
+        seed: a.seed,
+        blocks: vec![
+            NoiseBlock::snr(a.snr),
+            NoiseBlock::std(a.noise_std.unwrap_or(PAPER_NOISE_STD_M)),
+        ],
+        threads: campaign::thread_count(a.threads),
+        quiet: a.quiet,
+        quick: a.quick,
+    }
+}
+
+/// `tsd campaign`.
+pub fn campaign(a: &CampaignArgs) -> Result<(), HarnessError> {
+    campaign::run_campaign(&CampaignJob {
+        grid: grid(a),
+        engine: a.engine.request(),
+        out: a.out.clone(),
+        shard: a.shard,
+        threads: campaign::thread_count(a.threads),
+        quiet: a.quiet,
+        restart: a.restart,
+    })
+}
+
+/// `tsd merge`.
+pub fn merge(a: &MergeArgs) -> Result<(), HarnessError> {
+    campaign::merge_files(&a.inputs, a.out.as_deref())
+}
+
+/// `tsd detectability`.
+pub fn detectability(a: &DetectabilityArgs) -> Result<(), HarnessError> {
+    detectability::run(&detectability::Job {
+        settings: detectability_settings(a)?,
+        engine: a.engine.request(),
+        out: a.out.clone(),
+        from: a.from.clone(),
+        shard: a.shard,
+        threads: campaign::thread_count(a.threads),
+        quiet: a.quiet,
+    })
+}
+
+/// The settings of `tsd detectability`'s options (lists checked: non-empty, increasing,
+/// in range).
+fn detectability_settings(a: &DetectabilityArgs) -> Result<detectability::Settings, HarnessError> {
+    let mut s = if a.quick {
+        detectability::Settings::quick()
+    } else {
+        detectability::Settings::full()
+    };
+    if let Some(d) = &a.damage {
+        s.damage = d.0.clone();
+    }
+    if let Some(n) = &a.noise_std_um {
+        s.noise_std = n.0.iter().map(|v| v * 1e-6).collect();
+    }
+    if let Some(v) = &a.speeds {
+        s.speeds = v.0.clone();
+    }
+    if let Some(v) = &a.crack_positions {
+        s.crack_positions = v.0.clone();
+    }
+    if let Some(v) = &a.youngs_sigma {
+        s.youngs_sigma = v.0.clone();
+    }
+    if let Some(r) = a.runs {
+        s.runs = r;
+    }
+    s.side_speed = a.side_speed;
+    s.seed = a.seed;
+    s.check()?;
+    Ok(s)
+}
+
+/// The grid of `tsd campaign`'s options.
+fn grid(a: &CampaignArgs) -> Grid {
+    let base = Params {
+        road_seed: a.road_seed.unwrap_or(a.seed) & 0x7FFF_FFFF,
+        track: None,
+        ..Params::default()
+    };
+    let mut conditions = Vec::new();
+    for &sensors in &a.sensors.0 {
+        for &speed in &a.speeds.0 {
+            // The SNRs, then the absolute sigmas; SNR 75 dB when neither is given.
+            let mut noises: Vec<Noise> = a
+                .snr
+                .iter()
+                .flat_map(|l| l.0.iter().map(|snr| snr.map_or(Noise::None, Noise::SnrDb)))
+                .collect();
+            noises.extend(
+                a.noise_std
+                    .iter()
+                    .flat_map(|l| l.0.iter().map(|&s| Noise::Std(s))),
+            );
+            if noises.is_empty() {
+                noises.push(Noise::SnrDb(PAPER_SNR_DB));
+            }
+            for noise in noises {
+                conditions.push(Condition {
+                    sensors,
+                    speed,
+                    noise,
+                    ..Condition::default()
+                });
+            }
+        }
+    }
+    Grid {
+        base,
+        conditions,
+        damage: a.damage.0.clone(),
+        runs: a.runs,
+        seed: a.seed,
+    }
+}

@@ -1,0 +1,216 @@
+//! What to compute: the studied indicators, the grid's cells and their crossings.
+
+use super::*;
+
+/// A cell passes when its probability of a failed diagnosis is at most this.
+pub const THRESHOLD: f64 = 0.05;
+
+/// One of the two studied indicators and the layout it is read on.
+#[derive(Clone, Copy, Debug)]
+pub struct Studied {
+    pub indicator: Indicator,
+    pub sensors: SensorLayout,
+    /// Short name in CSVs and file names.
+    pub key: &'static str,
+    pub title: &'static str,
+    /// Its RMS column in the campaign CSV.
+    pub(super) column: &'static str,
+}
+
+/// Curvature without pitch on 3 sensors (section 4.1), kurtosis on 5 (section 5), in this
+/// order (condition `2 i + k` of cell `i` is indicator `k`).
+pub const STUDIED: [Studied; 2] = [
+    Studied {
+        indicator: Indicator::CurvatureNoPitch,
+        sensors: SensorLayout::Three,
+        key: "curvature_no_pitch",
+        title: "curvature without pitch (3 sensors, 2 m)",
+        column: "rms_curvature_no_pitch",
+    },
+    Studied {
+        indicator: Indicator::Kurtosis,
+        sensors: SensorLayout::Five,
+        key: "kurtosis",
+        title: "kurtosis (5 sensors, 1 m)",
+        column: "rms_kurtosis",
+    },
+];
+
+/// Which part of the grid a cell belongs to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Block {
+    /// Noise x speed at the first crack position, no E spread.
+    Map,
+    /// Another crack position, at the side speed.
+    Crack,
+    /// An E spread, at the side speed and the first crack position.
+    Youngs,
+}
+
+/// One cell of the grid: a sensor-independent condition.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cell {
+    /// m/s.
+    pub speed: f64,
+    /// Noise standard deviation on every sensor reading, m.
+    pub noise_std: f64,
+    /// m from the left support.
+    pub crack_position: f64,
+    /// Relative standard deviation of Young's modulus between crossings.
+    pub youngs_sigma: f64,
+    pub block: Block,
+}
+
+/// What to compute.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Settings {
+    /// Damage levels (crack depth ratio), > 0, increasing.
+    pub damage: Vec<f64>,
+    /// Noise standard deviations, m, increasing.
+    pub noise_std: Vec<f64>,
+    /// m/s, increasing.
+    pub speeds: Vec<f64>,
+    /// m; the first is the map's, the others are run at `side_speed`.
+    pub crack_positions: Vec<f64>,
+    /// Relative E spreads; the non-zero ones are run at `side_speed`, first crack position.
+    pub youngs_sigma: Vec<f64>,
+    /// m/s, one of `speeds`.
+    pub side_speed: f64,
+    /// Runs per cell (= independent pairs per probability).
+    pub runs: usize,
+    pub seed: u64,
+}
+
+impl Settings {
+    /// The default study: 7 damage levels x 5 noises x 5 speeds, crack at 13.5 / 5 / 10 m,
+    /// E spread 0 / 0.5 / 1 / 3 %, 240 runs per cell (50 cells, 108 000 simulated crossings).
+    pub fn full() -> Settings {
+        Settings {
+            damage: vec![0.02, 0.05, 0.1, 0.15, 0.2, 0.3, 0.5],
+            noise_std: vec![0.5e-6, 1e-6, 2e-6, 5e-6, 10e-6],
+            speeds: vec![10.0, 15.0, 20.0, 25.0, 30.0],
+            crack_positions: vec![13.5, 5.0, 10.0],
+            youngs_sigma: vec![0.0, 0.005, 0.01, 0.03],
+            side_speed: 20.0,
+            runs: 240,
+            seed: 2017,
+        }
+    }
+
+    /// `--quick`: the same dimensions, fewer speeds, noises and runs (about a minute).
+    pub fn quick() -> Settings {
+        Settings {
+            noise_std: vec![1e-6, 5e-6],
+            speeds: vec![10.0, 20.0, 30.0],
+            crack_positions: vec![13.5, 5.0],
+            youngs_sigma: vec![0.0, 0.01],
+            runs: 24,
+            ..Settings::full()
+        }
+    }
+
+    /// Checks the lists (the model checks each crossing's ranges in [`Grid::validate`]).
+    pub fn check(&self) -> Result<(), HarnessError> {
+        let usage = |m: String| Err(HarnessError::Usage(m));
+        let increasing = |name: &str, v: &[f64], lo: f64| -> Result<(), HarnessError> {
+            if v.is_empty() || v.iter().any(|x| !x.is_finite() || *x < lo) {
+                return usage(format!(
+                    "{name}: expected a non-empty list of numbers >= {lo}"
+                ));
+            }
+            if v.windows(2).any(|w| w[0] >= w[1]) {
+                return usage(format!("{name}: expected increasing values, got {v:?}"));
+            }
+            Ok(())
+        };
+        increasing("--damage", &self.damage, f64::MIN_POSITIVE)?;
+        increasing("--noise-std-um", &self.noise_std, f64::MIN_POSITIVE)?;
+        increasing("--speeds", &self.speeds, f64::MIN_POSITIVE)?;
+        let mut sigmas = self.youngs_sigma.clone();
+        sigmas.sort_by(f64::total_cmp);
+        increasing("--youngs-sigma", &sigmas, 0.0)?;
+        if let Some(&s) = sigmas.last().filter(|&&s| s > campaign::YOUNGS_SIGMA_MAX) {
+            return usage(format!(
+                "--youngs-sigma: {s} is above {} (relative standard deviation)",
+                campaign::YOUNGS_SIGMA_MAX
+            ));
+        }
+        let mut cracks = self.crack_positions.clone();
+        cracks.sort_by(f64::total_cmp);
+        if cracks.is_empty() || cracks.windows(2).any(|w| w[0] == w[1]) {
+            return usage("--crack-positions: expected distinct positions (m)".into());
+        }
+        if !self.speeds.contains(&self.side_speed) {
+            return usage(format!(
+                "--side-speed {}: must be one of --speeds {:?}",
+                self.side_speed, self.speeds
+            ));
+        }
+        if self.runs < 2 {
+            return usage("--runs: expected at least 2 (pairs run r, run r + 1)".into());
+        }
+        Ok(())
+    }
+
+    /// The cells: the noise x speed map (speed-major), then the other crack positions, then
+    /// the non-zero E spreads (noise-minor in both).
+    pub fn cells(&self) -> Vec<Cell> {
+        let crack = self.crack_positions[0];
+        let mut cells = Vec::new();
+        let mut push = |speed, crack_position, youngs_sigma, block| {
+            for &noise_std in &self.noise_std {
+                cells.push(Cell {
+                    speed,
+                    noise_std,
+                    crack_position,
+                    youngs_sigma,
+                    block,
+                });
+            }
+        };
+        for &speed in &self.speeds {
+            push(speed, crack, 0.0, Block::Map);
+        }
+        for &c in &self.crack_positions[1..] {
+            push(self.side_speed, c, 0.0, Block::Crack);
+        }
+        for &s in self.youngs_sigma.iter().filter(|&&s| s != 0.0) {
+            push(self.side_speed, crack, s, Block::Youngs);
+        }
+        cells
+    }
+
+    /// The campaign grid: per cell a 3-sensor and a 5-sensor condition; levels 0 (the
+    /// reference), 0 (the noise floor), then the damage levels. The paper's road: ISO class-A
+    /// carpet seeded by `seed`, track drawn per crossing.
+    pub fn grid(&self) -> Grid {
+        let base = Params {
+            road: RoadKind::Iso,
+            road_seed: self.seed & 0x7FFF_FFFF,
+            track: None,
+            ..Params::default()
+        };
+        let conditions = self
+            .cells()
+            .iter()
+            .flat_map(|c| {
+                STUDIED.map(|s| Condition {
+                    sensors: s.sensors,
+                    speed: c.speed,
+                    noise: Noise::Std(c.noise_std),
+                    crack_position: c.crack_position,
+                    youngs_sigma: c.youngs_sigma,
+                })
+            })
+            .collect();
+        let mut damage = vec![0.0, 0.0];
+        damage.extend(&self.damage);
+        Grid {
+            base,
+            conditions,
+            damage,
+            runs: self.runs,
+            seed: self.seed,
+        }
+    }
+}

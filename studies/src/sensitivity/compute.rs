@@ -1,0 +1,305 @@
+//! The results (seed spread rows, sensitivity cells) and their computation on one engine.
+
+use super::*;
+
+/// One adjacent-pair row of the seed spread.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpreadRow {
+    pub block: NoiseBlock,
+    /// [`Studied::key`].
+    pub indicator: &'static str,
+    /// Lower damage level index in [`LEVELS`].
+    pub lower: usize,
+    pub label: String,
+    /// The paper's Table 2 value (kurtosis only).
+    pub paper: Option<f64>,
+    /// Normal-assumption P over the runs, per seed in [`Sensitivity::seeds`] order.
+    pub p: Vec<f64>,
+}
+
+impl SpreadRow {
+    /// (min, median, max) over the seeds.
+    pub fn range(&self) -> (f64, f64, f64) {
+        let mut v = self.p.clone();
+        v.sort_by(f64::total_cmp);
+        (v[0], stats::median(&v), v[v.len() - 1])
+    }
+
+    /// True if the paper's value lies within the seeds' [min, max].
+    pub fn paper_inside(&self) -> Option<bool> {
+        let (lo, _, hi) = self.range();
+        self.paper.map(|p| (lo..=hi).contains(&p))
+    }
+}
+
+/// One combination of the sensitivity table, for one indicator.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Cell {
+    pub indicator: &'static str,
+    pub reference: Reference,
+    pub window: Window,
+    pub phase: Phase,
+    /// RMS of (damaged − reference) per level of [`LEVELS`] and run, m. Level 0 is the noise
+    /// floor: healthy run r against run r + 1 for [`Reference::PerRun`] (as the paper study's
+    /// level 0), against the reference otherwise.
+    pub values: Vec<Vec<f64>>,
+    /// Mean and sd over runs of `values`, per level, m.
+    pub rms: Vec<(f64, f64)>,
+    /// Normal-assumption P of each adjacent damaged pair (10-20 % …).
+    pub p: Vec<f64>,
+}
+
+impl Cell {
+    /// Mean noise floor, m.
+    pub fn floor(&self) -> f64 {
+        self.rms[0].0
+    }
+
+    /// Mean 10 % RMS over the mean noise floor.
+    pub fn ratio_10(&self) -> f64 {
+        self.rms[1].0 / self.rms[0].0
+    }
+}
+
+/// Everything [`markdown`] and [`csv_files`] need.
+#[derive(Clone, Debug)]
+pub struct Sensitivity {
+    pub settings: Settings,
+    /// The study seed (of the sensitivity table and the first of the spread).
+    pub seed: u64,
+    pub seeds: Vec<u64>,
+    pub spread: Vec<SpreadRow>,
+    /// Per [`STUDIED`] indicator, every reference x window x phase.
+    pub cells: Vec<Cell>,
+    /// Delay shift of the causal curves, samples.
+    pub delay: usize,
+    /// The crossings' shared parameters (span, axle spacing, approach).
+    pub params: Params,
+}
+
+impl Sensitivity {
+    pub fn cell(&self, indicator: &str, r: Reference, w: Window, ph: Phase) -> Option<&Cell> {
+        self.cells.iter().find(|c| {
+            c.indicator == indicator && c.reference == r && c.window == w && c.phase == ph
+        })
+    }
+}
+
+/// The paper study's grid ([`paper::Study::grid`]) for `seed` with one noise block and `runs`
+/// runs: conditions in [`STUDIED`] order, crossing seeds the study's.
+pub fn study_grid(seed: u64, block: &NoiseBlock, runs: usize) -> Grid {
+    let mut study = paper::Study::paper(seed, 1);
+    study.runs = runs;
+    study.mc_runs = runs;
+    study.blocks = vec![block.clone()];
+    study.grid()
+}
+
+/// RMS per level and run of `STUDIED[si]` from a one-block grid's rows (level 0 stays NaN).
+pub(super) fn rows_matrix(grid: &Grid, results: &[GroupResult], si: usize) -> Vec<Vec<f64>> {
+    let slot = campaign::INDICATORS
+        .iter()
+        .position(|&i| i == STUDIED[si].indicator)
+        .unwrap_or(0);
+    let mut m = vec![vec![f64::NAN; grid.runs]; grid.damage.len()];
+    for g in results {
+        let (c, run) = grid.group_coordinates(g.group);
+        if c != si {
+            continue;
+        }
+        for row in &g.rows {
+            if let Some(cmp) = row.comparison[slot] {
+                m[row.level][run] = cmp.rms;
+            }
+        }
+    }
+    m
+}
+
+/// Normal-assumption P of each adjacent damaged pair (as the paper study's Table 2).
+pub(super) fn pair_probabilities(m: &[Vec<f64>]) -> Vec<f64> {
+    (1..LEVELS.len() - 1)
+        .map(|lower| stats::failed_diagnosis_normal(&m[lower], &m[lower + 1]))
+        .collect()
+}
+
+/// The trace of `layout` from a crossing read by both layouts (5-sensor, 3-sensor).
+pub(super) fn layout_trace(both: &(Trace, Trace), layout: SensorLayout) -> &Trace {
+    if layout == SensorLayout::Five {
+        &both.0
+    } else {
+        &both.1
+    }
+}
+
+/// [`compute_with`] with [`Settings::full`] (or [`Settings::quick`]) and no progress bar.
+pub fn compute(
+    engine: &Engine,
+    seed: u64,
+    threads: usize,
+    quick: bool,
+) -> Result<Sensitivity, HarnessError> {
+    let settings = if quick {
+        Settings::quick()
+    } else {
+        Settings::full()
+    };
+    compute_with(engine, &settings, seed, threads, &ProgressBar::hidden())
+}
+
+/// Runs the seed spread and the sensitivity table (no files written). `progress` counts
+/// [`Settings::crossings`].
+pub fn compute_with(
+    engine: &Engine,
+    settings: &Settings,
+    seed: u64,
+    threads: usize,
+    progress: &ProgressBar,
+) -> Result<Sensitivity, HarnessError> {
+    settings.validate()?;
+    let delay = processing::filter_group_delay_samples().round() as usize;
+    let seeds: Vec<u64> = (0..settings.seeds as u64)
+        .map(|i| seed.wrapping_add(i))
+        .collect();
+    let run = |seed: u64, block: &NoiseBlock, keep: Keep| {
+        let grid = study_grid(seed, block, settings.runs);
+        grid.validate()?;
+        let groups: Vec<usize> = (0..grid.groups()).collect();
+        let results = campaign::run_groups(engine, &grid, &groups, threads, &|_| keep, progress)?;
+        Ok::<_, HarnessError>((grid, results))
+    };
+
+    // The sensitivity table's crossings (traces kept); their rows are also the spread's first
+    // seed at that noise.
+    let (grid, results) = run(seed, &settings.block, Keep::Traces)?;
+    let mut spread = Vec::new();
+    for block in &settings.spread_blocks {
+        // seed -> studied -> pairs
+        let mut per_seed: Vec<Vec<Vec<f64>>> = Vec::new();
+        for &s in &seeds {
+            let ps = if s == seed && *block == settings.block {
+                (0..STUDIED.len())
+                    .map(|si| pair_probabilities(&rows_matrix(&grid, &results, si)))
+                    .collect()
+            } else {
+                let (g, r) = run(s, block, Keep::Nothing)?;
+                (0..STUDIED.len())
+                    .map(|si| pair_probabilities(&rows_matrix(&g, &r, si)))
+                    .collect()
+            };
+            per_seed.push(ps);
+        }
+        for (si, st) in STUDIED.iter().enumerate() {
+            for (i, lower) in (1..LEVELS.len() - 1).enumerate() {
+                let label = pair_label(lower);
+                spread.push(SpreadRow {
+                    block: block.clone(),
+                    indicator: st.key,
+                    lower,
+                    paper: paper_value(st, &label),
+                    label,
+                    p: per_seed.iter().map(|ps| ps[si][i]).collect(),
+                });
+            }
+        }
+    }
+
+    // References (b) and (c), simulated as the 5-sensor TSD and also read as the 3-sensor.
+    let lead = paper::study::KURTOSIS * grid.runs;
+    let mut noiseless = grid.crossing_params(lead, None);
+    noiseless.noise = Noise::None;
+    noiseless.track = Some(noiseless.carpet_tracks / 2);
+    let mut shared = grid.crossing_params(lead, None);
+    shared.seed = campaign::crossing_seed(seed, settings.runs, 0);
+    let mut runner = engine.runner("tsd-sensitivity")?;
+    let mut both = |p: &Params| {
+        let t =
+            processing::process_crossing_both_layouts(&mut runner, p, RecordedOutputs::Firmware)?;
+        progress.inc(1);
+        Ok::<_, HarnessError>(t)
+    };
+    let references = [both(&noiseless)?, both(&shared)?];
+
+    let mut cells = Vec::new();
+    for (si, st) in STUDIED.iter().enumerate() {
+        let extra: Vec<[Curve; 2]> = references
+            .iter()
+            .map(|r| curves(layout_trace(r, st.layout), st, delay))
+            .collect::<Result<_, _>>()?;
+        // run -> level -> [causal, zero-phase]
+        let mut runs: Vec<Vec<[Curve; 2]>> = vec![Vec::new(); grid.runs];
+        for g in &results {
+            let (c, r) = grid.group_coordinates(g.group);
+            if c != si {
+                continue;
+            }
+            let Some((_, levels)) = &g.traces else {
+                return Err(HarnessError::Runtime(
+                    "sensitivity: the traces were not kept".into(),
+                ));
+            };
+            let motion = &references[0].0.x_front;
+            if levels.iter().any(|t| &t.x_front != motion) {
+                return Err(HarnessError::Runtime(
+                    "cannot compare crossings with different vehicle motion (speed, dt, \
+                     approach)"
+                        .into(),
+                ));
+            }
+            runs[r] = levels
+                .iter()
+                .map(|t| curves(t, st, delay))
+                .collect::<Result<_, _>>()?;
+        }
+        let n = grid.runs;
+        for reference in REFERENCES {
+            for window in WINDOWS {
+                for phase in PHASES {
+                    let ph = phase as usize;
+                    let reference_of = |r: usize| -> &Curve {
+                        match reference {
+                            Reference::PerRun => &runs[r][0][ph],
+                            Reference::Noiseless => &extra[0][ph],
+                            Reference::Shared => &extra[1][ph],
+                        }
+                    };
+                    let mut values = vec![vec![f64::NAN; n]; LEVELS.len()];
+                    for r in 0..n {
+                        let floor_reference = match reference {
+                            Reference::PerRun => &runs[(r + 1) % n][0][ph],
+                            _ => reference_of(r),
+                        };
+                        values[0][r] =
+                            window_rms(&runs[r][0][ph], floor_reference, window, &grid.base);
+                        for level in 1..LEVELS.len() {
+                            values[level][r] = window_rms(
+                                &runs[r][level][ph],
+                                reference_of(r),
+                                window,
+                                &grid.base,
+                            );
+                        }
+                    }
+                    cells.push(Cell {
+                        indicator: st.key,
+                        reference,
+                        window,
+                        phase,
+                        rms: values.iter().map(|v| stats::mean_sd(v)).collect(),
+                        p: pair_probabilities(&values),
+                        values,
+                    });
+                }
+            }
+        }
+    }
+    Ok(Sensitivity {
+        settings: settings.clone(),
+        seed,
+        seeds,
+        spread,
+        cells,
+        delay,
+        params: grid.base.clone(),
+    })
+}
