@@ -19,10 +19,11 @@
 //! - [`description`]: `modelDescription.xml` (GUID = content hash) and
 //!   `documentation/index.html` from the model's info and scalar variables.
 //! - [`uri`]: `fmuResourceLocation` parsing.
-//! - `loader` (feature `loader`): an FMU's shared library loaded with libloading and called
-//!   as an importer does, for the FMUs' own C-ABI tests and benchmarks (ABI).
+//! - `import` (feature `import`): the FMI 2.0 importer: the 34 functions as one table (from a
+//!   shared library or linked statically, `import_functions!`), an `.fmu` unpacked and loaded,
+//!   instances freed on drop, a logger sound for any FMU, the model-description reader (ABI).
 //!
-//! Only the ABI modules, [`abi`], [`ffi`] and `loader`, may use `unsafe` (the crate denies it
+//! Only the ABI modules, [`abi`], [`ffi`] and `import`, may use `unsafe` (the crate denies it
 //! elsewhere).
 #![deny(unsafe_code, unsafe_op_in_unsafe_fn)]
 
@@ -32,9 +33,9 @@ pub mod error;
 mod export;
 pub mod ffi;
 pub mod fmu_states;
+#[cfg(feature = "import")]
+pub mod import;
 pub mod instance;
-#[cfg(feature = "loader")]
-pub mod loader;
 pub mod logger;
 pub mod model;
 pub mod state;

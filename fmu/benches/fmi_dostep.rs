@@ -1,5 +1,5 @@
 //! Cost of the FMU through its C ABI, loading the release `libfmu.so` with
-//! libloading as an importer does:
+//! `fmi2::import` as an importer does:
 //! - `fmi2DoStep` of 1 ms alone, on the paper crossing (ISO road, 5 sensors, SNR 75);
 //! - `fmi2DoStep` + every output (`fmi2GetReal` of 23 Reals, `fmi2GetInteger` of 8), fmpy's
 //!   call pattern at a 1 ms output interval;
@@ -18,8 +18,8 @@ use importer::*;
 
 const H: f64 = 1e-3;
 
-fn paper<'a>(api: &'a Api) -> Instance<'a> {
-    let inst = Instance::new(api);
+fn paper<'a>(api: &'a Library) -> Instance<'a> {
+    let inst = new_instance(api);
     assert_eq!(inst.set_real("damage", 0.3), OK);
     assert_eq!(inst.set_real("snr", 75.0), OK);
     assert_eq!(inst.set_integer("seed", 7), OK);
@@ -72,8 +72,18 @@ fn bench(c: &mut Criterion) {
                 assert_eq!(inst.do_step(t, H), OK);
                 // SAFETY: valid instance, arrays of the right length.
                 unsafe {
-                    (api.get_real)(inst.c, out.real.as_ptr(), reals.len(), reals.as_mut_ptr());
-                    (api.get_integer)(inst.c, out.int.as_ptr(), ints.len(), ints.as_mut_ptr());
+                    (api.get_real)(
+                        inst.component(),
+                        out.real.as_ptr(),
+                        reals.len(),
+                        reals.as_mut_ptr(),
+                    );
+                    (api.get_integer)(
+                        inst.component(),
+                        out.int.as_ptr(),
+                        ints.len(),
+                        ints.as_mut_ptr(),
+                    );
                 }
                 std::hint::black_box((&reals, &ints));
             })

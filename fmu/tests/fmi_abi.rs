@@ -28,8 +28,8 @@ fn params(damage: f64, seed: u64, road: RoadKind, snr: f64) -> Params {
     }
 }
 
-fn start<'a>(api: &'a Api, damage: f64, seed: i32, road: &str, snr: f64) -> Instance<'a> {
-    let inst = Instance::new(api);
+fn start<'a>(api: &'a Library, damage: f64, seed: i32, road: &str, snr: f64) -> Instance<'a> {
+    let inst = new_instance(api);
     configure(&inst, damage, seed, road, snr);
     assert_eq!(inst.setup(None), OK);
     assert_eq!(inst.enter_init(), OK);
@@ -133,7 +133,7 @@ fn state_round_trip_in_memory_and_serialized_is_bit_identical() {
     );
 
     // Into a fresh instance of the same FMU (which has never been initialized).
-    let other = Instance::new(&api);
+    let other = new_instance(&api);
     let st = other.deserialize(&bytes).unwrap();
     assert_eq!(other.set_state(st), OK, "{}", other.last_error());
     assert_eq!(other.get_real("damage"), 0.2);
@@ -218,7 +218,7 @@ fn vehicle_speed_input_changes_the_position_integration() {
 #[test]
 fn logging_honours_logging_on_and_set_debug_logging() {
     let api = load();
-    let quiet = Instance::new(&api);
+    let quiet = new_instance(&api);
     assert_eq!(quiet.setup(None), OK);
     assert_eq!(quiet.reset(), OK);
     assert!(quiet.messages().is_empty(), "{:?}", quiet.messages());
@@ -238,7 +238,10 @@ fn logging_honours_logging_on_and_set_debug_logging() {
     let cat = CString::new("logEvents").unwrap();
     let p = cat.as_ptr();
     // SAFETY: valid instance and one category string.
-    assert_eq!(unsafe { (api.set_debug_logging)(quiet.c, 1, 1, &p) }, OK);
+    assert_eq!(
+        unsafe { (api.set_debug_logging)(quiet.component(), 1, 1, &p) },
+        OK
+    );
     assert_eq!(quiet.reset(), OK);
     let last = quiet.messages().pop().unwrap();
     assert_eq!(
@@ -248,7 +251,7 @@ fn logging_honours_logging_on_and_set_debug_logging() {
     // Everything off: not even errors.
     // SAFETY: nCategories 0, categories unused.
     assert_eq!(
-        unsafe { (api.set_debug_logging)(quiet.c, 0, 0, std::ptr::null()) },
+        unsafe { (api.set_debug_logging)(quiet.component(), 0, 0, std::ptr::null()) },
         OK
     );
     let n = quiet.messages().len();
@@ -257,18 +260,21 @@ fn logging_honours_logging_on_and_set_debug_logging() {
     // Unknown or NULL categories.
     let bad = CString::new("logNothing").unwrap();
     let p = bad.as_ptr();
-    assert_eq!(unsafe { (api.set_debug_logging)(quiet.c, 1, 1, &p) }, ERROR);
+    assert_eq!(
+        unsafe { (api.set_debug_logging)(quiet.component(), 1, 1, &p) },
+        ERROR
+    );
     let null: *const c_char = std::ptr::null();
     assert_eq!(
-        unsafe { (api.set_debug_logging)(quiet.c, 1, 1, &null) },
+        unsafe { (api.set_debug_logging)(quiet.component(), 1, 1, &null) },
         ERROR
     );
     assert_eq!(
-        unsafe { (api.set_debug_logging)(quiet.c, 1, 2, std::ptr::null()) },
+        unsafe { (api.set_debug_logging)(quiet.component(), 1, 2, std::ptr::null()) },
         ERROR
     );
 
-    let loud = Instance::try_new(&api, fmu::fmi::model_description::guid(), None, true).unwrap();
+    let loud = try_instance(&api, fmu::fmi::model_description::guid(), None, true).unwrap();
     assert_eq!(loud.setup(None), OK);
     assert!(loud
         .messages()
@@ -279,10 +285,10 @@ fn logging_honours_logging_on_and_set_debug_logging() {
 #[test]
 fn instantiate_rejects_bad_arguments_with_a_message() {
     let api = load();
-    let err = Instance::try_new(&api, "{00000000-0000-0000-0000-000000000000}", None, false)
+    let err = try_instance(&api, "{00000000-0000-0000-0000-000000000000}", None, false)
         .err()
         .expect("wrong GUID must fail");
-    assert!(err[0].text.contains("fmuGUID"), "{:?}", err);
+    assert!(err.to_string().contains("fmuGUID"), "{err}");
     // Model Exchange is not provided.
     let log = std::sync::Mutex::new(Vec::<Message>::new());
     let name = CString::new("x").unwrap();
@@ -312,7 +318,7 @@ fn instantiate_rejects_bad_arguments_with_a_message() {
     }
     drop(log);
     // A malformed resource location is a warning; the instance works without resources.
-    let inst = Instance::try_new(
+    let inst = try_instance(
         &api,
         fmu::fmi::model_description::guid(),
         Some("http://x/y"),
@@ -346,37 +352,39 @@ fn null_instance_and_null_pointers_are_errors() {
     let cases: Vec<(&str, Call)> = vec![
         (
             "vr is NULL",
-            Box::new(|| unsafe { (api.get_real)(inst.c, std::ptr::null(), 1, &mut 0.0) }),
+            Box::new(|| unsafe { (api.get_real)(inst.component(), std::ptr::null(), 1, &mut 0.0) }),
         ),
         (
             "value is NULL",
-            Box::new(|| unsafe { (api.get_real)(inst.c, &r, 1, std::ptr::null_mut()) }),
+            Box::new(|| unsafe { (api.get_real)(inst.component(), &r, 1, std::ptr::null_mut()) }),
         ),
         (
             "value is NULL",
-            Box::new(|| unsafe { (api.set_string)(inst.c, &road, 1, std::ptr::null()) }),
+            Box::new(|| unsafe { (api.set_string)(inst.component(), &road, 1, std::ptr::null()) }),
         ),
         (
             "value[0] is NULL",
-            Box::new(|| unsafe { (api.set_string)(inst.c, &road, 1, &nullstr) }),
+            Box::new(|| unsafe { (api.set_string)(inst.component(), &road, 1, &nullstr) }),
         ),
         (
             "FMUstate is NULL",
-            Box::new(|| unsafe { (api.get_fmu_state)(inst.c, std::ptr::null_mut()) }),
+            Box::new(|| unsafe { (api.get_fmu_state)(inst.component(), std::ptr::null_mut()) }),
         ),
         (
             "FMUstate is NULL",
-            Box::new(|| unsafe { (api.set_fmu_state)(inst.c, std::ptr::null_mut()) }),
+            Box::new(|| unsafe { (api.set_fmu_state)(inst.component(), std::ptr::null_mut()) }),
         ),
         (
             "FMUstate is NULL",
             Box::new(|| unsafe {
-                (api.serialized_fmu_state_size)(inst.c, std::ptr::null_mut(), &mut 0)
+                (api.serialized_fmu_state_size)(inst.component(), std::ptr::null_mut(), &mut 0)
             }),
         ),
         (
             "value is NULL",
-            Box::new(|| unsafe { (api.get_real_status)(inst.c, 2, std::ptr::null_mut()) }),
+            Box::new(|| unsafe {
+                (api.get_real_status)(inst.component(), 2, std::ptr::null_mut())
+            }),
         ),
     ];
     for (needle, call) in cases {
@@ -396,12 +404,12 @@ fn null_instance_and_null_pointers_are_errors() {
     unsafe {
         // Zero-length vectors need no pointers; freeing a NULL state is a no-op.
         assert_eq!(
-            (api.get_real)(inst.c, std::ptr::null(), 0, std::ptr::null_mut()),
+            (api.get_real)(inst.component(), std::ptr::null(), 0, std::ptr::null_mut()),
             OK
         );
         let mut st = std::ptr::null_mut();
         assert_eq!(
-            (api.free_fmu_state)(inst.c, &mut st),
+            (api.free_fmu_state)(inst.component(), &mut st),
             OK,
             "freeing NULL is a no-op"
         );
@@ -430,17 +438,17 @@ fn refused_then_reset(inst: &Instance, status: i32, prefix: &str, needle: &str) 
 #[test]
 fn unknown_value_references_wrong_types_and_bad_values_are_errors() {
     let api = load();
-    let inst = Instance::new(&api);
+    let inst = new_instance(&api);
     let n = fmu::fmi::variables::VARIABLES.len() as u32;
     let v = 1.0;
-    let s = unsafe { (api.set_real)(inst.c, &n, 1, &v) };
+    let s = unsafe { (api.set_real)(inst.component(), &n, 1, &v) };
     let unknown = format!("unknown value reference {n}");
     refused_then_reset(&inst, s, "fmi2SetReal: ", &unknown);
     let seed = vr("seed");
-    let s = unsafe { (api.set_real)(inst.c, &seed, 1, &v) };
+    let s = unsafe { (api.set_real)(inst.component(), &seed, 1, &v) };
     refused_then_reset(&inst, s, "fmi2SetReal: ", "(seed) is a Integer variable");
     let b = 1;
-    let s = unsafe { (api.set_boolean)(inst.c, &seed, 1, &b) };
+    let s = unsafe { (api.set_boolean)(inst.component(), &seed, 1, &b) };
     refused_then_reset(&inst, s, "fmi2SetBoolean: ", "(seed) is a Integer variable");
     let s = inst.set_real("x_front", 1.0);
     refused_then_reset(&inst, s, "fmi2SetReal: ", "is an output");
@@ -527,7 +535,7 @@ fn unsupported_functions_are_errors_and_unanswerable_status_queries_discards() {
     };
     unsafe {
         let s = (api.get_directional_derivative)(
-            inst.c,
+            inst.component(),
             std::ptr::null(),
             0,
             std::ptr::null(),
@@ -538,7 +546,7 @@ fn unsupported_functions_are_errors_and_unanswerable_status_queries_discards() {
         assert_eq!(s, ERROR);
         assert!(inst.last_error().contains("providesDirectionalDerivative"));
         recover(&inst);
-        assert_eq!((api.cancel_step)(inst.c), ERROR);
+        assert_eq!((api.cancel_step)(inst.component()), ERROR);
         assert!(
             inst.last_error()
                 .starts_with("fmi2CancelStep: not allowed in phase StepComplete"),
@@ -547,7 +555,7 @@ fn unsupported_functions_are_errors_and_unanswerable_status_queries_discards() {
         );
         recover(&inst);
         let s = (api.set_real_input_derivatives)(
-            inst.c,
+            inst.component(),
             std::ptr::null(),
             0,
             std::ptr::null(),
@@ -557,7 +565,7 @@ fn unsupported_functions_are_errors_and_unanswerable_status_queries_discards() {
         assert!(inst.last_error().contains("canInterpolateInputs"));
         recover(&inst);
         let s = (api.get_real_output_derivatives)(
-            inst.c,
+            inst.component(),
             std::ptr::null(),
             0,
             std::ptr::null(),
@@ -569,11 +577,20 @@ fn unsupported_functions_are_errors_and_unanswerable_status_queries_discards() {
         let mut s = 0;
         let mut p = std::ptr::null();
         let mut t = 0.0;
-        assert_eq!((api.get_status)(inst.c, 0, &mut s), DISCARD);
-        assert_eq!((api.get_integer_status)(inst.c, 0, &mut s), DISCARD);
-        assert_eq!((api.get_string_status)(inst.c, 1, &mut p), DISCARD);
-        assert_eq!((api.get_real_status)(inst.c, 3, &mut t), DISCARD);
-        assert_eq!((api.get_boolean_status)(inst.c, 2, &mut s), DISCARD);
+        assert_eq!((api.get_status)(inst.component(), 0, &mut s), DISCARD);
+        assert_eq!(
+            (api.get_integer_status)(inst.component(), 0, &mut s),
+            DISCARD
+        );
+        assert_eq!(
+            (api.get_string_status)(inst.component(), 1, &mut p),
+            DISCARD
+        );
+        assert_eq!((api.get_real_status)(inst.component(), 3, &mut t), DISCARD);
+        assert_eq!(
+            (api.get_boolean_status)(inst.component(), 2, &mut s),
+            DISCARD
+        );
         let discards: Vec<_> = inst
             .messages()
             .into_iter()
@@ -585,10 +602,10 @@ fn unsupported_functions_are_errors_and_unanswerable_status_queries_discards() {
                 && discards[0].text.starts_with("fmi2GetStatus: status kind 0"),
             "{discards:?}"
         );
-        assert_eq!((api.get_boolean_status)(inst.c, 3, &mut s), OK);
+        assert_eq!((api.get_boolean_status)(inst.component(), 3, &mut s), OK);
         assert_eq!(s, 0, "the crossing has not ended");
         // A value outside fmi2StatusKind is a bad argument.
-        assert_eq!((api.get_boolean_status)(inst.c, 7, &mut s), ERROR);
+        assert_eq!((api.get_boolean_status)(inst.component(), 7, &mut s), ERROR);
         assert!(inst.last_error().contains("not an fmi2StatusKind"));
         recover(&inst);
     }
@@ -634,10 +651,10 @@ fn after_an_error_only_the_error_state_calls_are_accepted_and_reset_gives_a_fres
         ("fmi2SetupExperiment", inst.setup(None)),
         ("fmi2EnterInitializationMode", inst.enter_init()),
         ("fmi2GetRealStatus", unsafe {
-            (api.get_real_status)(inst.c, 2, &mut t)
+            (api.get_real_status)(inst.component(), 2, &mut t)
         }),
         ("fmi2GetBooleanStatus", unsafe {
-            (api.get_boolean_status)(inst.c, 3, &mut b)
+            (api.get_boolean_status)(inst.component(), 3, &mut b)
         }),
     ];
     let log = inst.messages();
@@ -670,7 +687,7 @@ fn after_an_error_only_the_error_state_calls_are_accepted_and_reset_gives_a_fres
     inst.serialize(in_error);
     inst.free_state(in_error);
     assert_eq!(
-        unsafe { (api.set_debug_logging)(inst.c, 1, 0, std::ptr::null()) },
+        unsafe { (api.set_debug_logging)(inst.component(), 1, 0, std::ptr::null()) },
         OK
     );
     // Back to the state before the error: continues exactly as the uninterrupted run.
@@ -692,7 +709,7 @@ fn after_an_error_only_the_error_state_calls_are_accepted_and_reset_gives_a_fres
 #[test]
 fn a_vector_set_with_one_bad_value_changes_nothing() {
     let api = load();
-    let inst = Instance::new(&api);
+    let inst = new_instance(&api);
     let in_error = |inst: &Instance| {
         assert_eq!(inst.setup(None), ERROR, "the error state");
     };
@@ -719,7 +736,7 @@ fn a_vector_set_with_one_bad_value_changes_nothing() {
     // Unknown value reference and wrong type after good entries.
     let vrs = [vr("damage"), fmu::fmi::variables::VARIABLES.len() as u32];
     assert_eq!(
-        unsafe { (api.set_real)(inst.c, vrs.as_ptr(), 2, [0.2, 1.0].as_ptr()) },
+        unsafe { (api.set_real)(inst.component(), vrs.as_ptr(), 2, [0.2, 1.0].as_ptr()) },
         ERROR
     );
     assert_eq!(inst.get_real("damage"), 0.0);
@@ -788,7 +805,7 @@ fn declared_min_max_are_the_validate_ranges_and_values_just_outside_are_refused_
     use fmu::model::ranges;
     let xml = fmu::fmi::model_description::xml();
     let api = load();
-    let inst = Instance::new(&api);
+    let inst = new_instance(&api);
     let mut covered = std::collections::BTreeSet::new();
     let mut refused = 0;
     for var in VARIABLES {
@@ -880,7 +897,7 @@ fn declared_min_max_are_the_validate_ranges_and_values_just_outside_are_refused_
 #[test]
 fn do_step_rejects_wrong_time_bad_step_and_steps_past_the_stop_time() {
     let api = load();
-    let inst = Instance::new(&api);
+    let inst = new_instance(&api);
     assert_eq!(inst.set_string("road", "smooth"), OK);
     assert_eq!(inst.setup(Some(0.01)), OK);
     assert_eq!(inst.do_step(0.0, 1e-3), ERROR, "before initialization");
@@ -993,8 +1010,8 @@ fn road_files_from_percent_escaped_resource_locations_and_absolute_paths() {
     std::fs::write(dir.join("profiles/broken.csv"), "x,elevation\n0,0\n1,abc\n").unwrap();
     let uri = format!("file://{}", dir.display()).replace(' ', "%20");
     let with_res = |road: &str| {
-        let inst = Instance::try_new(&api, fmu::fmi::model_description::guid(), Some(&uri), false)
-            .unwrap();
+        let inst =
+            try_instance(&api, fmu::fmi::model_description::guid(), Some(&uri), false).unwrap();
         assert_eq!(inst.set_string("road", road), OK);
         assert_eq!(inst.setup(None), OK);
         assert_eq!(inst.enter_init(), OK);
@@ -1025,7 +1042,7 @@ fn road_files_from_percent_escaped_resource_locations_and_absolute_paths() {
         inst.last_error()
     );
     // Without a resource location, a relative path is an error that says so.
-    let inst = Instance::new(&api);
+    let inst = new_instance(&api);
     assert_eq!(inst.set_string("road", "file:profiles/bumpy.csv"), OK);
     assert_eq!(inst.setup(None), OK);
     assert_eq!(inst.enter_init(), OK);
@@ -1054,10 +1071,16 @@ fn freed_and_foreign_fmu_states_are_errors_not_undefined_behaviour() {
     // Double free: the first one nulls the slot, a copy of the old pointer is rejected.
     let mut slot = freed;
     // SAFETY: valid instance and slot; the pointer is only compared by the FMU.
-    assert_eq!(unsafe { (api.free_fmu_state)(a.c, &mut slot) }, OK);
+    assert_eq!(
+        unsafe { (api.free_fmu_state)(a.component(), &mut slot) },
+        OK
+    );
     assert!(slot.is_null());
     let mut again = freed;
-    assert_eq!(unsafe { (api.free_fmu_state)(a.c, &mut again) }, ERROR);
+    assert_eq!(
+        unsafe { (api.free_fmu_state)(a.component(), &mut again) },
+        ERROR
+    );
     assert_eq!(again, freed, "a rejected free leaves the slot alone");
     let e = a.last_error();
     assert!(
@@ -1070,17 +1093,20 @@ fn freed_and_foreign_fmu_states_are_errors_not_undefined_behaviour() {
     assert!(a.last_error().starts_with("fmi2SetFMUstate: FMUstate = 0x"));
     let mut n = 0usize;
     assert_eq!(
-        unsafe { (api.serialized_fmu_state_size)(a.c, freed, &mut n) },
+        unsafe { (api.serialized_fmu_state_size)(a.component(), freed, &mut n) },
         ERROR
     );
     let mut buf = [0 as c_char; 16];
     assert_eq!(
-        unsafe { (api.serialize_fmu_state)(a.c, freed, buf.as_mut_ptr(), buf.len()) },
+        unsafe { (api.serialize_fmu_state)(a.component(), freed, buf.as_mut_ptr(), buf.len()) },
         ERROR
     );
     // fmi2GetFMUstate into a slot holding a freed pointer does not write through it.
     let mut stale = freed;
-    assert_eq!(unsafe { (api.get_fmu_state)(a.c, &mut stale) }, ERROR);
+    assert_eq!(
+        unsafe { (api.get_fmu_state)(a.component(), &mut stale) },
+        ERROR
+    );
     assert!(a.last_error().contains("not an FMU state of this instance"));
 
     // A state of instance A is not one of instance B (serialize it to move it across).
@@ -1093,12 +1119,18 @@ fn freed_and_foreign_fmu_states_are_errors_not_undefined_behaviour() {
         "a rejected fmi2SetFMUstate changes nothing"
     );
     assert_eq!(
-        unsafe { (api.serialized_fmu_state_size)(b.c, kept, &mut n) },
+        unsafe { (api.serialized_fmu_state_size)(b.component(), kept, &mut n) },
         ERROR
     );
     let mut foreign = kept;
-    assert_eq!(unsafe { (api.get_fmu_state)(b.c, &mut foreign) }, ERROR);
-    assert_eq!(unsafe { (api.free_fmu_state)(b.c, &mut foreign) }, ERROR);
+    assert_eq!(
+        unsafe { (api.get_fmu_state)(b.component(), &mut foreign) },
+        ERROR
+    );
+    assert_eq!(
+        unsafe { (api.free_fmu_state)(b.component(), &mut foreign) },
+        ERROR
+    );
     assert_eq!(foreign, kept);
 
     // A's state is untouched by all of the above: it still restores A at t = 0.1 s (and
@@ -1150,11 +1182,10 @@ fn setup_experiment_accepts_and_ignores_any_tolerance() {
     let out = outputs();
     let reference = start(&api, 0.3, 2, "iso", 0.0).run(200, 1e-3, &out);
     for tolerance in [1e-6, 0.0, -1.0, f64::NAN, f64::INFINITY] {
-        let inst =
-            Instance::try_new(&api, fmu::fmi::model_description::guid(), None, true).unwrap();
+        let inst = try_instance(&api, fmu::fmi::model_description::guid(), None, true).unwrap();
         configure(&inst, 0.3, 2, "iso", 0.0);
         // SAFETY: valid instance.
-        let s = unsafe { (api.setup_experiment)(inst.c, 1, tolerance, 0.0, 1, 1.0) };
+        let s = unsafe { (api.setup_experiment)(inst.component(), 1, tolerance, 0.0, 1, 1.0) };
         assert_eq!(s, OK, "tolerance {tolerance}: {}", inst.last_error());
         let logged = format!("tolerance = {tolerance} ignored");
         assert!(
@@ -1173,9 +1204,9 @@ fn setup_experiment_accepts_and_ignores_any_tolerance() {
         );
     }
     // Without logging nothing is said about it.
-    let quiet = Instance::new(&api);
+    let quiet = new_instance(&api);
     assert_eq!(
-        unsafe { (api.setup_experiment)(quiet.c, 1, -1.0, 0.0, 0, 0.0) },
+        unsafe { (api.setup_experiment)(quiet.component(), 1, -1.0, 0.0, 0, 0.0) },
         OK
     );
     assert!(quiet.messages().is_empty(), "{:?}", quiet.messages());
@@ -1215,7 +1246,7 @@ fn a_state_whose_time_disagrees_with_its_simulation_is_refused() {
 #[test]
 fn a_state_without_a_simulation_away_from_its_start_time_is_refused() {
     let api = load();
-    let inst = Instance::new(&api);
+    let inst = new_instance(&api);
     let state = inst.get_state();
     let saved = inst.serialize(state);
     // magic (8) | GUID (38) | phase (4) | start time (8) | stop flag (1), stop (8) | time (8)

@@ -1,12 +1,12 @@
-//! A minimal FMI 2.0 importer over the built `libfmu.so`, loaded with libloading exactly as an
-//! importer loads `binaries/linux64/TsdBridge.so`. Shared by the `fmi_*` tests and the
-//! `fmi_dostep` benchmark (`#[path]`-included); on its own it has no tests.
-#![allow(dead_code, clippy::not_unsafe_ptr_arg_deref)]
+//! The built `libfmu.so` loaded with `fmi2::import`, exactly as an importer loads
+//! `binaries/linux64/TsdBridge.so`, and the raw calls the ABI tests compare statuses of.
+//! Shared by the `fmi_*` tests and the `fmi_dostep` benchmark (`#[path]`-included); on its own
+//! it has no tests.
+#![allow(dead_code, unused_imports, clippy::not_unsafe_ptr_arg_deref)]
 
-use fmi2::ffi::{self, CallbackFunctions, Component, ValueReference as Vr};
+use fmi2::ffi::{self, ValueReference as Vr};
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::path::PathBuf;
-use std::sync::Mutex;
 
 /// An `fmi2Status` as the functions return it.
 pub type Status = ffi::StatusCode;
@@ -17,77 +17,77 @@ pub const ERROR: Status = ffi::Status::Error as Status;
 pub const FATAL: Status = ffi::Status::Fatal as Status;
 pub const CO_SIMULATION: c_int = ffi::FMI2_CO_SIMULATION;
 
-pub use fmi2::loader::{Api, Message};
+pub use fmi2::import::{ImportError, Instance, Instantiation, Library, Message};
 
 /// Path of the cdylib cargo built for this test or bench binary.
 pub fn library_path() -> PathBuf {
-    fmi2::loader::cdylib_next_to_exe("fmu")
+    fmi2::import::cdylib_next_to_exe("fmu")
 }
 
-pub fn load() -> Api {
-    Api::load(&library_path())
+pub fn load() -> Library {
+    Library::open(&library_path()).expect("load libfmu.so")
 }
 
 pub fn vr(name: &str) -> Vr {
     fmu::fmi::variables::value_reference(name).unwrap_or_else(|| panic!("no variable {name}"))
 }
 
-/// One instance with its own message log.
-pub struct Instance<'a> {
-    pub api: &'a Api,
-    pub c: Component,
-    pub log: Box<Mutex<Vec<Message>>>,
-    _callbacks: Box<CallbackFunctions>,
+/// fmi2Instantiate with `guid`; `resources` is passed as given.
+pub fn try_instance<'a>(
+    library: &'a Library,
+    guid: &str,
+    resources: Option<&str>,
+    logging_on: bool,
+) -> Result<Instance<'a>, ImportError> {
+    library.instantiate(&Instantiation {
+        resource_location: resources,
+        logging_on,
+        ..Instantiation::new("test", guid)
+    })
 }
 
-// The instance is used by one thread at a time, as FMI requires.
-unsafe impl Send for Instance<'_> {}
+/// fmi2Instantiate with the FMU's GUID, no resources, logging off.
+pub fn new_instance(library: &Library) -> Instance<'_> {
+    try_instance(library, fmu::fmi::model_description::guid(), None, false).expect("instantiate")
+}
 
-impl<'a> Instance<'a> {
-    /// fmi2Instantiate with the FMU's GUID; `resources` is passed as given.
-    pub fn try_new(
-        api: &'a Api,
-        guid: &str,
-        resources: Option<&str>,
-        logging_on: bool,
-    ) -> Result<Instance<'a>, Vec<Message>> {
-        let log = Box::new(Mutex::new(Vec::new()));
-        let callbacks = Box::new(fmi2::loader::callbacks(&log));
-        let name = CString::new("test").unwrap();
-        let guid = CString::new(guid).unwrap();
-        let res = resources.map(|r| CString::new(r).unwrap());
-        // SAFETY: FMI contract; all pointers live through the call (callbacks and log for the
-        // instance's lifetime).
-        let c = unsafe {
-            (api.instantiate)(
-                name.as_ptr(),
-                CO_SIMULATION,
-                guid.as_ptr(),
-                res.as_ref().map_or(std::ptr::null(), |r| r.as_ptr()),
-                &*callbacks,
-                0,
-                logging_on as c_int,
-            )
-        };
-        if c.is_null() {
-            return Err(log.into_inner().unwrap());
-        }
-        Ok(Instance {
-            api,
-            c,
-            log,
-            _callbacks: callbacks,
-        })
-    }
+/// The calls the ABI tests make on an [`Instance`], through its raw function table: each
+/// returns the FMU's status code as it is (variables by name).
+pub trait Raw {
+    fn last_error(&self) -> String;
+    fn setup(&self, stop: Option<f64>) -> Status;
+    fn enter_init(&self) -> Status;
+    fn exit_init(&self) -> Status;
+    fn do_step(&self, t: f64, h: f64) -> Status;
+    fn reset(&self) -> Status;
+    fn terminate(&self) -> Status;
+    fn set_real(&self, name: &str, v: f64) -> Status;
+    fn set_integer(&self, name: &str, v: i32) -> Status;
+    /// One vector fmi2SetReal.
+    fn set_reals(&self, names: &[&str], values: &[f64]) -> Status;
+    /// One vector fmi2SetInteger.
+    fn set_integers(&self, names: &[&str], values: &[i32]) -> Status;
+    /// One vector fmi2SetString.
+    fn set_strings(&self, names: &[&str], values: &[&str]) -> Status;
+    fn set_string(&self, name: &str, v: &str) -> Status;
+    fn get_real(&self, name: &str) -> f64;
+    fn get_integer(&self, name: &str) -> i32;
+    fn get_string(&self, name: &str) -> String;
+    /// Current time from fmi2GetRealStatus(fmi2LastSuccessfulTime).
+    fn time(&self) -> f64;
+    /// Every output, Reals as bits and Integers, in table order (for bit-exact comparisons).
+    fn sample(&self, outputs: &Outputs) -> Vec<u64>;
+    /// Steps `n` times by `h` from the current time, sampling after each step.
+    fn run(&self, n: usize, h: f64, outputs: &Outputs) -> Vec<Vec<u64>>;
+    fn get_state(&self) -> *mut c_void;
+    fn set_state(&self, st: *mut c_void) -> Status;
+    fn free_state(&self, st: *mut c_void);
+    fn serialize(&self, st: *mut c_void) -> Vec<u8>;
+    fn deserialize(&self, bytes: &[u8]) -> Result<*mut c_void, String>;
+}
 
-    pub fn new(api: &'a Api) -> Instance<'a> {
-        Self::try_new(api, fmu::fmi::model_description::guid(), None, false).expect("instantiate")
-    }
-
-    pub fn messages(&self) -> Vec<Message> {
-        self.log.lock().unwrap().clone()
-    }
-    pub fn last_error(&self) -> String {
+impl Raw for Instance<'_> {
+    fn last_error(&self) -> String {
         self.messages()
             .iter()
             .rev()
@@ -96,11 +96,11 @@ impl<'a> Instance<'a> {
             .unwrap_or_default()
     }
 
-    pub fn setup(&self, stop: Option<f64>) -> Status {
+    fn setup(&self, stop: Option<f64>) -> Status {
         // SAFETY: valid instance.
         unsafe {
-            (self.api.setup_experiment)(
-                self.c,
+            (self.functions().setup_experiment)(
+                self.component(),
                 0,
                 0.0,
                 0.0,
@@ -109,88 +109,94 @@ impl<'a> Instance<'a> {
             )
         }
     }
-    pub fn enter_init(&self) -> Status {
-        unsafe { (self.api.enter_initialization_mode)(self.c) }
+    fn enter_init(&self) -> Status {
+        unsafe { (self.functions().enter_initialization_mode)(self.component()) }
     }
-    pub fn exit_init(&self) -> Status {
-        unsafe { (self.api.exit_initialization_mode)(self.c) }
+    fn exit_init(&self) -> Status {
+        unsafe { (self.functions().exit_initialization_mode)(self.component()) }
     }
-    pub fn do_step(&self, t: f64, h: f64) -> Status {
-        unsafe { (self.api.do_step)(self.c, t, h, 1) }
+    fn do_step(&self, t: f64, h: f64) -> Status {
+        unsafe { (self.functions().do_step)(self.component(), t, h, 1) }
     }
-    pub fn reset(&self) -> Status {
-        unsafe { (self.api.reset)(self.c) }
+    fn reset(&self) -> Status {
+        unsafe { (self.functions().reset)(self.component()) }
     }
-    pub fn terminate(&self) -> Status {
-        unsafe { (self.api.terminate)(self.c) }
+    fn terminate(&self) -> Status {
+        unsafe { (self.functions().terminate)(self.component()) }
     }
-    pub fn set_real(&self, name: &str, v: f64) -> Status {
+    fn set_real(&self, name: &str, v: f64) -> Status {
         let r = vr(name);
-        unsafe { (self.api.set_real)(self.c, &r, 1, &v) }
+        unsafe { (self.functions().set_real)(self.component(), &r, 1, &v) }
     }
-    pub fn set_integer(&self, name: &str, v: i32) -> Status {
+    fn set_integer(&self, name: &str, v: i32) -> Status {
         let r = vr(name);
-        unsafe { (self.api.set_integer)(self.c, &r, 1, &v) }
+        unsafe { (self.functions().set_integer)(self.component(), &r, 1, &v) }
     }
-    /// One vector fmi2SetReal.
-    pub fn set_reals(&self, names: &[&str], values: &[f64]) -> Status {
+    fn set_reals(&self, names: &[&str], values: &[f64]) -> Status {
         let vrs: Vec<Vr> = names.iter().map(|n| vr(n)).collect();
-        unsafe { (self.api.set_real)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+        unsafe {
+            (self.functions().set_real)(self.component(), vrs.as_ptr(), vrs.len(), values.as_ptr())
+        }
     }
-    /// One vector fmi2SetInteger.
-    pub fn set_integers(&self, names: &[&str], values: &[i32]) -> Status {
+    fn set_integers(&self, names: &[&str], values: &[i32]) -> Status {
         let vrs: Vec<Vr> = names.iter().map(|n| vr(n)).collect();
-        unsafe { (self.api.set_integer)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+        unsafe {
+            (self.functions().set_integer)(
+                self.component(),
+                vrs.as_ptr(),
+                vrs.len(),
+                values.as_ptr(),
+            )
+        }
     }
-    /// One vector fmi2SetString.
-    pub fn set_strings(&self, names: &[&str], values: &[&str]) -> Status {
+    fn set_strings(&self, names: &[&str], values: &[&str]) -> Status {
         let vrs: Vec<Vr> = names.iter().map(|n| vr(n)).collect();
         let texts: Vec<CString> = values.iter().map(|v| CString::new(*v).unwrap()).collect();
         let ptrs: Vec<*const c_char> = texts.iter().map(|t| t.as_ptr()).collect();
-        unsafe { (self.api.set_string)(self.c, vrs.as_ptr(), vrs.len(), ptrs.as_ptr()) }
+        unsafe {
+            (self.functions().set_string)(self.component(), vrs.as_ptr(), vrs.len(), ptrs.as_ptr())
+        }
     }
-    pub fn set_string(&self, name: &str, v: &str) -> Status {
+    fn set_string(&self, name: &str, v: &str) -> Status {
         let r = vr(name);
         let s = CString::new(v).unwrap();
         let p = s.as_ptr();
-        unsafe { (self.api.set_string)(self.c, &r, 1, &p) }
+        unsafe { (self.functions().set_string)(self.component(), &r, 1, &p) }
     }
-    pub fn get_real(&self, name: &str) -> f64 {
+    fn get_real(&self, name: &str) -> f64 {
         let r = vr(name);
         let mut v = f64::NAN;
-        let s = unsafe { (self.api.get_real)(self.c, &r, 1, &mut v) };
+        let s = unsafe { (self.functions().get_real)(self.component(), &r, 1, &mut v) };
         assert_eq!(s, OK, "fmi2GetReal({name}): {}", self.last_error());
         v
     }
-    pub fn get_integer(&self, name: &str) -> i32 {
+    fn get_integer(&self, name: &str) -> i32 {
         let r = vr(name);
         let mut v = 0;
-        let s = unsafe { (self.api.get_integer)(self.c, &r, 1, &mut v) };
+        let s = unsafe { (self.functions().get_integer)(self.component(), &r, 1, &mut v) };
         assert_eq!(s, OK, "fmi2GetInteger({name}): {}", self.last_error());
         v
     }
-    pub fn get_string(&self, name: &str) -> String {
+    fn get_string(&self, name: &str) -> String {
         let r = vr(name);
         let mut p = std::ptr::null();
-        let s = unsafe { (self.api.get_string)(self.c, &r, 1, &mut p) };
+        let s = unsafe { (self.functions().get_string)(self.component(), &r, 1, &mut p) };
         assert_eq!(s, OK, "fmi2GetString({name}): {}", self.last_error());
         unsafe { CStr::from_ptr(p) }.to_str().unwrap().to_string()
     }
-    /// Current time from fmi2GetRealStatus(fmi2LastSuccessfulTime).
-    pub fn time(&self) -> f64 {
+    fn time(&self) -> f64 {
         let mut t = f64::NAN;
-        let s = unsafe { (self.api.get_real_status)(self.c, 2, &mut t) };
+        let s = unsafe { (self.functions().get_real_status)(self.component(), 2, &mut t) };
         assert_eq!(s, OK, "{}", self.last_error());
         t
     }
-    /// Every output, Reals as bits and Integers, in table order (for bit-exact comparisons).
-    pub fn sample(&self, outputs: &Outputs) -> Vec<u64> {
+    fn sample(&self, outputs: &Outputs) -> Vec<u64> {
         let mut reals = vec![0.0; outputs.real.len()];
         let mut ints = vec![0; outputs.int.len()];
         unsafe {
             assert_eq!(
-                (self.api.get_real)(
-                    self.c,
+                (self.functions().get_real)(
+                    self.component(),
                     outputs.real.as_ptr(),
                     reals.len(),
                     reals.as_mut_ptr()
@@ -198,7 +204,12 @@ impl<'a> Instance<'a> {
                 OK
             );
             assert_eq!(
-                (self.api.get_integer)(self.c, outputs.int.as_ptr(), ints.len(), ints.as_mut_ptr()),
+                (self.functions().get_integer)(
+                    self.component(),
+                    outputs.int.as_ptr(),
+                    ints.len(),
+                    ints.as_mut_ptr()
+                ),
                 OK
             );
         }
@@ -208,8 +219,7 @@ impl<'a> Instance<'a> {
             .chain(ints.iter().map(|i| *i as u32 as u64))
             .collect()
     }
-    /// Steps `n` times by `h` from the current time, sampling after each step.
-    pub fn run(&self, n: usize, h: f64, outputs: &Outputs) -> Vec<Vec<u64>> {
+    fn run(&self, n: usize, h: f64, outputs: &Outputs) -> Vec<Vec<u64>> {
         let t0 = self.time();
         (1..=n)
             .map(|k| {
@@ -220,40 +230,51 @@ impl<'a> Instance<'a> {
             })
             .collect()
     }
-    pub fn get_state(&self) -> *mut c_void {
+    fn get_state(&self) -> *mut c_void {
         let mut st = std::ptr::null_mut();
         assert_eq!(
-            unsafe { (self.api.get_fmu_state)(self.c, &mut st) },
+            unsafe { (self.functions().get_fmu_state)(self.component(), &mut st) },
             OK,
             "{}",
             self.last_error()
         );
         st
     }
-    pub fn set_state(&self, st: *mut c_void) -> Status {
-        unsafe { (self.api.set_fmu_state)(self.c, st) }
+    fn set_state(&self, st: *mut c_void) -> Status {
+        unsafe { (self.functions().set_fmu_state)(self.component(), st) }
     }
-    pub fn free_state(&self, mut st: *mut c_void) {
-        assert_eq!(unsafe { (self.api.free_fmu_state)(self.c, &mut st) }, OK);
+    fn free_state(&self, mut st: *mut c_void) {
+        assert_eq!(
+            unsafe { (self.functions().free_fmu_state)(self.component(), &mut st) },
+            OK
+        );
         assert!(st.is_null());
     }
-    pub fn serialize(&self, st: *mut c_void) -> Vec<u8> {
+    fn serialize(&self, st: *mut c_void) -> Vec<u8> {
         let mut n = 0usize;
         unsafe {
-            assert_eq!((self.api.serialized_fmu_state_size)(self.c, st, &mut n), OK);
+            assert_eq!(
+                (self.functions().serialized_fmu_state_size)(self.component(), st, &mut n),
+                OK
+            );
             let mut buf = vec![0u8; n];
             assert_eq!(
-                (self.api.serialize_fmu_state)(self.c, st, buf.as_mut_ptr() as *mut c_char, n),
+                (self.functions().serialize_fmu_state)(
+                    self.component(),
+                    st,
+                    buf.as_mut_ptr() as *mut c_char,
+                    n
+                ),
                 OK
             );
             buf
         }
     }
-    pub fn deserialize(&self, bytes: &[u8]) -> Result<*mut c_void, String> {
+    fn deserialize(&self, bytes: &[u8]) -> Result<*mut c_void, String> {
         let mut st = std::ptr::null_mut();
         let s = unsafe {
-            (self.api.deserialize_fmu_state)(
-                self.c,
+            (self.functions().deserialize_fmu_state)(
+                self.component(),
                 bytes.as_ptr() as *const c_char,
                 bytes.len(),
                 &mut st,
@@ -264,13 +285,6 @@ impl<'a> Instance<'a> {
         } else {
             Err(self.last_error())
         }
-    }
-}
-
-impl Drop for Instance<'_> {
-    fn drop(&mut self) {
-        // SAFETY: c came from fmi2Instantiate and is freed once.
-        unsafe { (self.api.free_instance)(self.c) }
     }
 }
 

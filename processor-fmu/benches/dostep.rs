@@ -1,5 +1,5 @@
 //! Cost per frame of TsdProcessor through its C ABI (the release `libprocessor_fmu.so`
-//! loaded with libloading, as an importer loads `binaries/linux64/TsdProcessor.so`), against
+//! loaded with `fmi2::import`, as an importer loads `binaries/linux64/TsdProcessor.so`), against
 //! `firmware_core::Processor::push` called directly in the same run, on the paper crossing
 //! (5 sensors, every indicator, the Q31 filter; 3000 frames, repeated):
 //! - `push`: the baseline, `Processor::push` of each frame (channels as the FMU runs them);
@@ -24,7 +24,7 @@ use std::time::{Duration, Instant};
 mod abi;
 #[path = "../tests/common/mod.rs"]
 mod common;
-use abi::{load, Api, Instance, OK};
+use abi::{load, new_instance, Library, Raw, OK};
 
 const FRAMES: usize = 3000;
 
@@ -88,8 +88,8 @@ fn push_held(s: &Setup, iters: u64) -> Duration {
 }
 
 /// `iters` 1-frame steps through the C ABI (with the outputs read if `outputs`).
-fn do_step(api: &Api, s: &Setup, iters: u64, outputs: bool) -> Duration {
-    let inst = Instance::new(api);
+fn do_step(api: &Library, s: &Setup, iters: u64, outputs: bool) -> Duration {
+    let inst = new_instance(api);
     assert_eq!(inst.initialize(), OK);
     let mut reals = vec![0.0; s.real_vrs.len()];
     let mut ints = vec![0; s.int_vrs.len()];
@@ -108,8 +108,8 @@ fn do_step(api: &Api, s: &Setup, iters: u64, outputs: bool) -> Duration {
 }
 
 /// `iters` frames as 100-frame steps (held inputs).
-fn do_step_100(api: &Api, s: &Setup, iters: u64) -> Duration {
-    let inst = Instance::new(api);
+fn do_step_100(api: &Library, s: &Setup, iters: u64) -> Duration {
+    let inst = new_instance(api);
     assert_eq!(inst.initialize(), OK);
     let steps = iters.div_ceil(100);
     let t0 = Instant::now();

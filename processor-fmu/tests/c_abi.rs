@@ -5,7 +5,7 @@
 mod abi;
 mod common;
 
-use abi::{load, Instance, ERROR, OK};
+use abi::{load, new_instance, Raw, ERROR, OK};
 use common::*;
 use firmware_core::FilterVariant;
 use processor_fmu::variables::{value_reference, INPUT_NAMES};
@@ -21,7 +21,7 @@ fn c_abi_outputs_are_bit_identical_and_states_resume() {
     let stream = stream(5, 2500);
     let steps = steps(stream.len());
     let reference = reference(&params, &stream, &steps);
-    let inst = Instance::new(&api);
+    let inst = new_instance(&api);
     assert_eq!(inst.initialize(), OK);
     let in_vrs: Vec<u32> = INPUT_NAMES.iter().map(|n| vr(n)).collect();
     let names: Vec<&str> = expected(&params, &Default::default(), 0)
@@ -72,14 +72,14 @@ fn c_abi_outputs_are_bit_identical_and_states_resume() {
 #[test]
 fn c_abi_errors_are_logged_and_enter_the_error_state() {
     let api = load();
-    let inst = Instance::new(&api);
+    let inst = new_instance(&api);
     assert_eq!(inst.set_real(&[vr("sensor_spacing_m")], &[20.0]), ERROR);
     let m = inst.last_message();
     assert!(
         m.contains("fmi2SetReal") && m.contains("sensor_spacing_m = 20: must be in [0.1, 10] m"),
         "{m}"
     );
-    let inst = Instance::new(&api);
+    let inst = new_instance(&api);
     assert_eq!(inst.set_string(vr("filter"), "float"), ERROR);
     assert!(
         inst.last_message().contains("filter = \"float\""),
@@ -87,7 +87,7 @@ fn c_abi_errors_are_logged_and_enter_the_error_state() {
         inst.last_message()
     );
 
-    let inst = Instance::new(&api);
+    let inst = new_instance(&api);
     assert_eq!(inst.initialize(), OK);
     assert_eq!(inst.do_step(0.0, 2.5e-3), ERROR);
     let m = inst.last_message();
@@ -98,7 +98,7 @@ fn c_abi_errors_are_logged_and_enter_the_error_state() {
     // The error state: only reset (or a state) leaves it.
     assert_eq!(inst.do_step(0.0, 1e-3), ERROR);
     // SAFETY: valid instance.
-    assert_eq!(unsafe { (api.reset)(inst.c) }, OK);
+    assert_eq!(unsafe { (api.reset)(inst.component()) }, OK);
     assert_eq!(inst.initialize(), OK);
     assert_eq!(inst.do_step(0.0, 1e-3), OK);
 }
