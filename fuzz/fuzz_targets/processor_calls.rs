@@ -6,7 +6,7 @@ use std::sync::OnceLock;
 use tsd_fuzz::{fmi2, tsd_processor};
 
 fuzz_target!(|data: &[u8]| {
-    static FMU: OnceLock<(fmi2::Api, fmi2::Spec)> = OnceLock::new();
+    static FMU: OnceLock<(fmi2::Functions, fmi2::Spec)> = OnceLock::new();
     let (api, spec) = FMU.get_or_init(|| (tsd_processor::api(), tsd_processor::spec()));
     fmi2::run_program(api, spec, data);
 });

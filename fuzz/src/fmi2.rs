@@ -1,6 +1,6 @@
 //! A generic FMI 2.0 Co-Simulation importer for fuzzing an FMU linked in-process.
 //!
-//! An FMU target provides an [`Api`] (its 34 `#[no_mangle]` functions, filled by [`fmi2_api!`])
+//! An FMU target provides its [`Functions`] (its 34 functions, `fmi2::import_functions!`)
 //! and a [`Spec`] (GUID, variables, log categories, and the parameters the driver pins to cheap
 //! values so that every input runs in milliseconds). [`run_program`] then interprets the
 //! fuzzer's bytes as a random call sequence and checks the oracle:
@@ -30,88 +30,9 @@ use std::ffi::{c_int, c_void, CStr, CString};
 /// Calls per program.
 pub const MAX_CALLS: usize = 48;
 
-/// The exported functions of one FMU, with the types of the FMI layer (`fmi2::ffi`), which
-/// the exports of `fmi2::export_fmi2!` have.
-pub struct Api {
-    pub get_types_platform: ffi::GetTypesPlatformFn,
-    pub get_version: ffi::GetVersionFn,
-    pub set_debug_logging: ffi::SetDebugLoggingFn,
-    pub instantiate: ffi::InstantiateFn,
-    pub free_instance: ffi::FreeInstanceFn,
-    pub setup_experiment: ffi::SetupExperimentFn,
-    pub enter_initialization_mode: ffi::EnterInitializationModeFn,
-    pub exit_initialization_mode: ffi::ExitInitializationModeFn,
-    pub terminate: ffi::TerminateFn,
-    pub reset: ffi::ResetFn,
-    pub get_real: ffi::GetRealFn,
-    pub get_integer: ffi::GetIntegerFn,
-    pub get_boolean: ffi::GetBooleanFn,
-    pub get_string: ffi::GetStringFn,
-    pub set_real: ffi::SetRealFn,
-    pub set_integer: ffi::SetIntegerFn,
-    pub set_boolean: ffi::SetBooleanFn,
-    pub set_string: ffi::SetStringFn,
-    pub get_fmu_state: ffi::GetFmuStateFn,
-    pub set_fmu_state: ffi::SetFmuStateFn,
-    pub free_fmu_state: ffi::FreeFmuStateFn,
-    pub serialized_fmu_state_size: ffi::SerializedFmuStateSizeFn,
-    pub serialize_fmu_state: ffi::SerializeFmuStateFn,
-    pub deserialize_fmu_state: ffi::DeSerializeFmuStateFn,
-    pub get_directional_derivative: ffi::GetDirectionalDerivativeFn,
-    pub set_real_input_derivatives: ffi::SetRealInputDerivativesFn,
-    pub get_real_output_derivatives: ffi::GetRealOutputDerivativesFn,
-    pub do_step: ffi::DoStepFn,
-    pub cancel_step: ffi::CancelStepFn,
-    pub get_status: ffi::GetStatusFn,
-    pub get_real_status: ffi::GetRealStatusFn,
-    pub get_integer_status: ffi::GetIntegerStatusFn,
-    pub get_boolean_status: ffi::GetBooleanStatusFn,
-    pub get_string_status: ffi::GetStringStatusFn,
-}
-
-/// `fmi2_api!(path::to::module)`: the [`Api`] of the `fmi2*` functions in that module.
-#[macro_export]
-macro_rules! fmi2_api {
-    ($m:path) => {{
-        use $m as m;
-        $crate::fmi2::Api {
-            get_types_platform: m::fmi2GetTypesPlatform,
-            get_version: m::fmi2GetVersion,
-            set_debug_logging: m::fmi2SetDebugLogging,
-            instantiate: m::fmi2Instantiate,
-            free_instance: m::fmi2FreeInstance,
-            setup_experiment: m::fmi2SetupExperiment,
-            enter_initialization_mode: m::fmi2EnterInitializationMode,
-            exit_initialization_mode: m::fmi2ExitInitializationMode,
-            terminate: m::fmi2Terminate,
-            reset: m::fmi2Reset,
-            get_real: m::fmi2GetReal,
-            get_integer: m::fmi2GetInteger,
-            get_boolean: m::fmi2GetBoolean,
-            get_string: m::fmi2GetString,
-            set_real: m::fmi2SetReal,
-            set_integer: m::fmi2SetInteger,
-            set_boolean: m::fmi2SetBoolean,
-            set_string: m::fmi2SetString,
-            get_fmu_state: m::fmi2GetFMUstate,
-            set_fmu_state: m::fmi2SetFMUstate,
-            free_fmu_state: m::fmi2FreeFMUstate,
-            serialized_fmu_state_size: m::fmi2SerializedFMUstateSize,
-            serialize_fmu_state: m::fmi2SerializeFMUstate,
-            deserialize_fmu_state: m::fmi2DeSerializeFMUstate,
-            get_directional_derivative: m::fmi2GetDirectionalDerivative,
-            set_real_input_derivatives: m::fmi2SetRealInputDerivatives,
-            get_real_output_derivatives: m::fmi2GetRealOutputDerivatives,
-            do_step: m::fmi2DoStep,
-            cancel_step: m::fmi2CancelStep,
-            get_status: m::fmi2GetStatus,
-            get_real_status: m::fmi2GetRealStatus,
-            get_integer_status: m::fmi2GetIntegerStatus,
-            get_boolean_status: m::fmi2GetBooleanStatus,
-            get_string_status: m::fmi2GetStringStatus,
-        }
-    }};
-}
+/// The 34 functions of one FMU (the layer's table, `fmi2::import::Functions`), filled by
+/// `fmi2::import_functions!` from the FMU's functions linked into this binary.
+pub use ::fmi2::import::Functions;
 
 /// One variable of the model description.
 #[derive(Clone, Debug)]
@@ -254,7 +175,7 @@ struct Logging {
 }
 
 struct Driver<'a> {
-    api: &'a Api,
+    api: &'a Functions,
     spec: &'a Spec,
     c: Component,
     logging: Logging,
@@ -343,7 +264,11 @@ impl<'a> Driver<'a> {
     }
 
     /// Runs one call under the oracle; the code it returns must be an fmi2Status.
-    fn call(&mut self, function: &str, f: impl FnOnce(&Api, Component) -> StatusCode) -> Status {
+    fn call(
+        &mut self,
+        function: &str,
+        f: impl FnOnce(&Functions, Component) -> StatusCode,
+    ) -> Status {
         let mark = log_len();
         let code = f(self.api, self.c);
         let status = Status::from_c(code)
@@ -904,7 +829,7 @@ impl<'a> Driver<'a> {
 
 /// The values a short legal run produces: every Real/Integer output after each step, and
 /// every parameter read back at the end (bits, so NaN compares).
-fn reference_run(api: &Api, spec: &Spec, c: Component) -> Vec<u64> {
+fn reference_run(api: &Functions, spec: &Spec, c: Component) -> Vec<u64> {
     let mut d = Driver {
         api,
         spec,
@@ -1013,7 +938,12 @@ fn callbacks() -> CallbackFunctions {
     }
 }
 
-fn instantiate(api: &Api, spec: &Spec, resources: Option<&CString>, logging_on: bool) -> Component {
+fn instantiate(
+    api: &Functions,
+    spec: &Spec,
+    resources: Option<&CString>,
+    logging_on: bool,
+) -> Component {
     let functions = callbacks();
     let name = c"fuzz";
     // SAFETY: valid strings and callbacks that outlive the instance (they are static).
@@ -1031,7 +961,7 @@ fn instantiate(api: &Api, spec: &Spec, resources: Option<&CString>, logging_on: 
 }
 
 /// Instantiate calls that must fail (NULL, with an error logged when a logger was given).
-fn bad_instantiate(api: &Api, spec: &Spec, input: &mut Input) {
+fn bad_instantiate(api: &Functions, spec: &Spec, input: &mut Input) {
     let functions = callbacks();
     let silent = CallbackFunctions {
         logger: None,
@@ -1077,7 +1007,7 @@ fn bad_instantiate(api: &Api, spec: &Spec, input: &mut Input) {
 }
 
 /// The fresh instance's [`reference_run`] (computed once per process).
-fn fresh_reference(api: &Api, spec: &Spec) -> Vec<u64> {
+fn fresh_reference(api: &Functions, spec: &Spec) -> Vec<u64> {
     thread_local! {
         static FRESH: RefCell<Option<Vec<u64>>> = const { RefCell::new(None) };
     }
@@ -1096,7 +1026,7 @@ fn fresh_reference(api: &Api, spec: &Spec) -> Vec<u64> {
 }
 
 /// Interprets `data` as a random program on one instance and checks the oracle (module doc).
-pub fn run_program(api: &Api, spec: &Spec, data: &[u8]) {
+pub fn run_program(api: &Functions, spec: &Spec, data: &[u8]) {
     clear_log();
     let reference = fresh_reference(api, spec);
     let mut input = Input::new(data);
@@ -1175,7 +1105,7 @@ pub struct Session<'a> {
 }
 
 impl<'a> Session<'a> {
-    pub fn open(api: &'a Api, spec: &'a Spec) -> Session<'a> {
+    pub fn open(api: &'a Functions, spec: &'a Spec) -> Session<'a> {
         clear_log();
         let c = instantiate(api, spec, None, false);
         assert!(!c.is_null(), "fmi2Instantiate failed: {:?}", log_since(0));
@@ -1205,7 +1135,7 @@ impl<'a> Session<'a> {
     pub fn call(
         &mut self,
         function: &str,
-        f: impl FnOnce(&Api, Component) -> StatusCode,
+        f: impl FnOnce(&Functions, Component) -> StatusCode,
     ) -> Status {
         self.d.call(function, f)
     }

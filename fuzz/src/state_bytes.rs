@@ -8,7 +8,7 @@
 //! that mutations reach the parser behind the checksum. Both FMUs frame their states the same
 //! way (`fmi2::state`: magic 8 bytes, GUID 38, ..., checksum 8).
 
-use crate::fmi2::{self, Api, Session, Spec};
+use crate::fmi2::{self, Functions, Session, Spec};
 use ::fmi2::ffi::{Byte, FmuState, Status, FMI2_TRUE};
 use sha2::{Digest, Sha256};
 use std::cell::RefCell;
@@ -16,7 +16,7 @@ use std::cell::RefCell;
 /// Runs one input on `api`'s FMU. `cheap(state)` says whether the state's parameters are cheap
 /// enough to restore (the FMU rebuilds its model from them). One instance serves every input
 /// of a target binary (instantiation would dominate), so a binary drives one FMU.
-pub fn run(api: &'static Api, spec: &'static Spec, data: &[u8], cheap: fn(&[u8]) -> bool) {
+pub fn run(api: &'static Functions, spec: &'static Spec, data: &[u8], cheap: fn(&[u8]) -> bool) {
     let Some((&mode, bytes)) = data.split_first() else {
         return;
     };

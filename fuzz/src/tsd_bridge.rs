@@ -1,15 +1,16 @@
-//! TsdBridge.fmu (the `fmu` crate, linked as an rlib) for the FMI fuzz targets: its [`Api`],
-//! its [`Spec`] built from the variable table, and the cost filter of the state-bytes target.
+//! TsdBridge.fmu (the `fmu` crate, linked as an rlib) for the FMI fuzz targets: its
+//! [`Functions`], its [`Spec`] built from the variable table, and the cost filter of the
+//! state-bytes target.
 
-use crate::fmi2::{Api, Pin, Spec, Var};
+use crate::fmi2::{Functions, Pin, Spec, Var};
 use fmu::fmi::model_description::{guid, LOG_CATEGORIES};
 use fmu::fmi::variables::{self, Access, VARIABLES};
 use std::ffi::CString;
 use std::path::PathBuf;
 
 /// The exported functions of the `fmu` crate.
-pub fn api() -> Api {
-    crate::fmi2_api!(fmu::fmi::abi)
+pub fn api() -> Functions {
+    ::fmi2::import_functions!(fmu::fmi::abi)
 }
 
 fn vr(name: &str) -> u32 {

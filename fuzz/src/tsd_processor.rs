@@ -1,8 +1,8 @@
 //! TsdProcessor.fmu (the `processor-fmu` crate, linked as an rlib next to `fmu`) for the FMI
-//! fuzz targets: its [`Api`] (the layer's functions for its model, mangled so that they do not
-//! clash with TsdBridge's exports) and its [`Spec`] from the model description's variables.
+//! fuzz targets: its [`Functions`] (the layer's functions for its model, mangled so that they do
+//! not clash with TsdBridge's exports) and its [`Spec`] from the model description's variables.
 
-use crate::fmi2::{Api, Spec, Var};
+use crate::fmi2::{Functions, Spec, Var};
 use std::ffi::CString;
 
 /// The 34 functions of the processor's model (`fmi2::fmi2_functions!`).
@@ -11,8 +11,8 @@ mod functions {
 }
 
 /// The processor's functions.
-pub fn api() -> Api {
-    crate::fmi2_api!(functions)
+pub fn api() -> Functions {
+    ::fmi2::import_functions!(functions)
 }
 
 /// The spec: every variable of the model description (value reference = row). Nothing needs
