@@ -53,6 +53,10 @@ pub fn new_instance(library: &Library) -> Instance<'_> {
 
 /// The calls the ABI tests make on an [`Instance`], through its raw function table: each
 /// returns the FMU's status code as it is (variables by name).
+///
+/// Several share a name with a typed `Instance` method (`do_step`, `set_real`, ...): these take
+/// `&self`, the typed ones `&mut self`, so on an instance held immutably (as the tests hold
+/// them) method lookup finds these first.
 pub trait Raw {
     fn last_error(&self) -> String;
     fn setup(&self, stop: Option<f64>) -> Status;

@@ -28,6 +28,10 @@ pub fn new_instance(library: &Library) -> Instance<'_> {
 }
 
 /// The raw calls on an [`Instance`] (its function table), statuses as the FMU returns them.
+///
+/// Several share a name with a typed `Instance` method (`do_step`, `set_real`, ...): these take
+/// `&self`, the typed ones `&mut self`, so on an instance held immutably (as the tests hold
+/// them) method lookup finds these first.
 pub trait Raw {
     fn set_integer(&self, vrs: &[u32], values: &[i32]) -> Status;
     fn set_real(&self, vrs: &[u32], values: &[f64]) -> Status;
