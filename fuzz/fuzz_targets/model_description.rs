@@ -1,6 +1,6 @@
-//! The harness's modelDescription.xml reader: never panics; what it accepts can be queried.
+//! The importer's modelDescription.xml reader: never panics; what it accepts can be queried.
 #![no_main]
-use host_harness::fmi2::{BaseType, ModelDescription};
+use fmi2::import::{BaseType, ModelDescription};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

@@ -1,5 +1,5 @@
 //! `tsd cosim`: the harness as the master of TsdBridge.fmu and TsdProcessor.fmu, both loaded
-//! in-process by its own importer ([`crate::importer`]). The bridge runs its crossing exactly as
+//! in-process by its own importer ([`fmi2::import`]). The bridge runs its crossing exactly as
 //! in `tsd simulate` ([`FmuRunner`]); at every sample k (t = k dt, k = 0 ..= steps) the
 //! processor's inputs are set to the bridge outputs of the same names
 //! ([`coupling::connections`]), the processor steps from k dt to (k + 1) dt (pushing frame k)
@@ -10,10 +10,10 @@
 
 use crate::coupling::{self, ParamValue};
 use crate::engine::{step_count, FmuRunner, HarnessError, RecordedOutputs};
-use crate::importer::model_description::Variability;
-use crate::importer::{BaseType, Fmu, Instance};
 use crate::processed::{self, Kind};
 use firmware_core::FilterVariant;
+use fmi2::import::model_description::Variability;
+use fmi2::import::{BaseType, Fmu, Instance};
 use fmu::model::Params;
 use std::io::Write;
 use std::path::Path;

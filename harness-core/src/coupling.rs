@@ -6,11 +6,11 @@
 //! by `tsd cosim` and by the SSP generator, so both couple the same way.
 
 use crate::engine::HarnessError;
-use crate::importer::model_description::Causality;
-use crate::importer::{BaseType, ModelDescription};
 use crate::processing::firmware_config;
 use firmware_core::FilterVariant;
 use firmware_core::{ConfigField, ShiftMode};
+use fmi2::import::model_description::Causality;
+use fmi2::import::{BaseType, ModelDescription};
 use fmu::fmi::variables::{Access, ParameterValues, VARIABLES};
 use fmu::model::Params;
 

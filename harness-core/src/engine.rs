@@ -7,7 +7,7 @@
 
 use crate::default_fmu::ensure_default_fmu;
 pub use crate::error::HarnessError;
-use crate::importer::{BaseType, Fmu, Instance};
+use fmi2::import::{BaseType, Fmu, Instance};
 use fmu::fmi::variables::{Access, ParameterValues, VARIABLES};
 use fmu::model::{ModelError, Outputs, Params, Simulation};
 use std::path::PathBuf;

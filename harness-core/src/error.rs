@@ -1,6 +1,6 @@
 //! The harness's error: bad input (exit code 2) or a failure at run time (exit code 1).
 
-use crate::importer::ImportError;
+use fmi2::import::ImportError;
 
 /// An error of the harness, with the exit code the CLI uses.
 #[derive(Debug, thiserror::Error)]

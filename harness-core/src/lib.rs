@@ -3,7 +3,7 @@
 //! contract, co-simulation of both FMUs, their SSP package, and Monte Carlo campaigns. No
 //! command line and no figures: the `tsd` binary parses options, `studies` writes reports.
 //!
-//! - [`importer`]: a small FMI 2.0 co-simulation importer (the only module with `unsafe`).
+//! - the FMU is driven through the layer's importer, `fmi2::import`.
 //! - [`engine`]: crossings from the FMU (the product path) or the in-process model (oracle);
 //!   [`default_fmu`]: where the default FMU is and how it is built on first use.
 //! - [`processing`]: samples → firmware-core frames → `Processor`; position axis, group
@@ -24,7 +24,6 @@ pub mod crossing_csv;
 pub mod default_fmu;
 pub mod engine;
 pub mod error;
-pub mod importer;
 pub mod journal;
 pub mod output;
 pub mod processed;

@@ -221,7 +221,7 @@ pub fn indicator_half_span(layout: SensorLayout, indicator: Indicator) -> f64 {
 
 /// An indicator against position on the bridge.
 #[derive(Clone, Debug, Default)]
-pub struct Series {
+pub struct PositionSeries {
     /// Position of the sample on the bridge, m from the left support.
     pub x: Vec<f64>,
     /// Indicator value, m.
@@ -238,8 +238,13 @@ impl Trace {
 
     /// The valid samples of an indicator against position. Filtered values are placed where
     /// their input was: the sample `round(group delay)` frames earlier.
-    pub fn series(&self, indicator: Indicator, stage: Stage, delay_samples: usize) -> Series {
-        let mut s = Series::default();
+    pub fn series(
+        &self,
+        indicator: Indicator,
+        stage: Stage,
+        delay_samples: usize,
+    ) -> PositionSeries {
+        let mut s = PositionSeries::default();
         for (k, out) in self.firmware.iter().enumerate() {
             if !out.is_valid(indicator) {
                 continue;
@@ -300,7 +305,7 @@ pub fn compare(
 pub fn compare_with(
     damaged: &Trace,
     reference: &Trace,
-    r: &Series,
+    r: &PositionSeries,
     indicator: Indicator,
     delay_samples: usize,
 ) -> Result<Comparison, HarnessError> {
@@ -356,10 +361,10 @@ pub fn difference_curve(
     reference: &Trace,
     indicator: Indicator,
     delay_samples: usize,
-) -> Series {
+) -> PositionSeries {
     let d = damaged.series(indicator, Stage::Filtered, delay_samples);
     let r = reference.series(indicator, Stage::Filtered, delay_samples);
-    let mut out = Series::default();
+    let mut out = PositionSeries::default();
     let mut j = 0;
     for i in 0..d.x.len() {
         while j < r.index.len() && r.index[j] < d.index[i] {

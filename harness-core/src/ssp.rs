@@ -12,10 +12,10 @@
 
 use crate::coupling::{self, ParamValue};
 use crate::engine::{step_count, HarnessError};
-use crate::importer::model_description::Causality;
-use crate::importer::{BaseType, ModelDescription};
 use ::fmi2::description::escape;
 use firmware_core::FilterVariant;
+use fmi2::import::model_description::Causality;
+use fmi2::import::{BaseType, ModelDescription};
 use fmu::model::Params;
 use std::fmt::Write as _;
 use std::io::{Read, Write};

@@ -3,8 +3,8 @@
 //! both parameter sets for the crossing, and an error naming a processor input the bridge
 //! lacks.
 use firmware_core::FilterVariant;
+use fmi2::import::ModelDescription;
 use fmu::model::{Params, SensorLayout};
-use harness_core::importer::ModelDescription;
 use harness_core::ssp::{ssd, FmuFile};
 
 fn file(name: &str, xml: &str) -> FmuFile {

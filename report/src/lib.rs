@@ -2,7 +2,7 @@
 //! statistics and number formatting. Knows nothing of the TSD and depends on no workspace
 //! crate, so it can be read and tested alone.
 //!
-//! - [`plot`]: a [`plot::Figure`] of stacked panels (line and point series, heat maps), drawn
+//! - `plot` (feature `figures`, default): a `plot::Figure` of stacked panels (line and point series, heat maps), drawn
 //!   with plotters and written as `<stem>.png` + `<stem>.csv`.
 //! - [`csv`]: tables as lists of named columns; round-trip float formatting.
 //! - [`stats`]: mean and standard deviation, RMS, median and quartiles, the normal CDF,
@@ -10,5 +10,6 @@
 #![forbid(unsafe_code)]
 
 pub mod csv;
+#[cfg(feature = "figures")]
 pub mod plot;
 pub mod stats;

@@ -89,7 +89,7 @@ impl Case {
 /// One (profile, indicator) row: per mode ([`MODES`] order) the road leakage and the
 /// detection figures; all RMS in m.
 #[derive(Clone, Debug)]
-pub struct Row {
+pub struct SpeedRow {
     pub case: Case,
     pub indicator: Indicator,
     pub layout: SensorLayout,
@@ -107,7 +107,7 @@ pub struct Row {
     pub p_fail: [f64; 2],
 }
 
-impl Row {
+impl SpeedRow {
     /// Every damaged run above every floor run.
     pub fn detected(&self, mode: usize) -> bool {
         self.damaged_min[mode] > self.floor_max[mode]
@@ -116,7 +116,7 @@ impl Row {
 
 /// What [`compute`] returns for the report.
 pub struct SpeedAdjustment {
-    pub rows: Vec<Row>,
+    pub rows: Vec<SpeedRow>,
     /// Leakage curves per accelerating profile and the detection curves (x = position on the
     /// bridge).
     pub figures: Vec<Figure>,
@@ -303,7 +303,7 @@ pub fn compute_runs(
         let mut leak_panels = Vec::new();
         for &(indicator, layout) in &INDICATORS {
             let l = layout_index(layout);
-            let mut row = Row {
+            let mut row = SpeedRow {
                 case: *case,
                 indicator,
                 layout,
@@ -450,7 +450,7 @@ fn p_text(p: f64) -> String {
 }
 
 /// The markdown table of the rows (um; "distance / fixed" per cell).
-pub fn table(rows: &[Row]) -> String {
+pub fn table(rows: &[SpeedRow]) -> String {
     let mut s = String::from(
         "| profile | indicator | road leakage (um) distance / fixed | 10 % RMS mean (um) \
          distance / fixed | noise floor mean / max (um) distance | noise floor mean / max \
@@ -482,8 +482,8 @@ pub fn table(rows: &[Row]) -> String {
     s
 }
 
-fn paragraph(rows: &[Row], runs: usize) -> String {
-    let changing: Vec<&Row> = rows
+fn paragraph(rows: &[SpeedRow], runs: usize) -> String {
+    let changing: Vec<&SpeedRow> = rows
         .iter()
         .filter(|r| r.case.start_speed != r.case.end_speed)
         .collect();

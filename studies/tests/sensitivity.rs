@@ -7,7 +7,7 @@ use harness_core::processing;
 use indicatif::ProgressBar;
 use studies::paper::{self, NoiseBlock, Study, PAPER_NOISE_STD_M, STUDIED};
 use studies::sensitivity::{
-    self, compute_with, Phase, Reference, Settings, Window, PHASES, WINDOWS,
+    self, compute_with, FilterPhase, Reference, Scope, Window, FILTER_PHASES, WINDOWS,
 };
 
 const SEED: u64 = 2017;
@@ -21,7 +21,7 @@ fn todays_cell_is_the_paper_studys_table2() {
     study.mc_runs = 15;
     study.blocks = vec![block.clone()];
     let outcome = paper::compute(&Engine::InProcess, &study).unwrap();
-    let settings = Settings {
+    let settings = Scope {
         runs: 15,
         seeds: 1,
         spread_blocks: vec![block.clone()],
@@ -39,7 +39,12 @@ fn todays_cell_is_the_paper_studys_table2() {
     let mut compared = 0;
     for (si, st) in STUDIED.iter().enumerate() {
         let cell = s
-            .cell(st.key, Reference::PerRun, Window::Bridge, Phase::Causal)
+            .cell(
+                st.key,
+                Reference::PerRun,
+                Window::Bridge,
+                FilterPhase::Causal,
+            )
             .unwrap();
         for row in table.iter().filter(|r| r.indicator == st.key) {
             assert_eq!(row.runs, 15);
@@ -92,7 +97,7 @@ fn the_standalone_cascade_is_the_firmwares() {
 /// every combination is there and the files have one line per value.
 #[test]
 fn quick_run_invariants_and_files() {
-    let settings = Settings::quick();
+    let settings = Scope::quick();
     let s = compute_with(
         &Engine::InProcess,
         &settings,
@@ -103,11 +108,11 @@ fn quick_run_invariants_and_files() {
     .unwrap();
     assert_eq!(
         s.cells.len(),
-        STUDIED.len() * 3 * WINDOWS.len() * PHASES.len()
+        STUDIED.len() * 3 * WINDOWS.len() * FILTER_PHASES.len()
     );
     for st in &STUDIED {
         for w in WINDOWS {
-            for ph in PHASES {
+            for ph in FILTER_PHASES {
                 let floor = |r| s.cell(st.key, r, w, ph).unwrap().floor();
                 let (noisy, clean) = (floor(Reference::PerRun), floor(Reference::Noiseless));
                 assert!(clean <= noisy, "{} {w:?} {ph:?}: {clean} > {noisy}", st.key);
@@ -124,7 +129,12 @@ fn quick_run_invariants_and_files() {
         }
         // The spread's first seed at the table's noise is the table's (a, i, 1) cell.
         let cell = s
-            .cell(st.key, Reference::PerRun, Window::Bridge, Phase::Causal)
+            .cell(
+                st.key,
+                Reference::PerRun,
+                Window::Bridge,
+                FilterPhase::Causal,
+            )
             .unwrap();
         for r in s
             .spread
@@ -150,7 +160,7 @@ fn quick_run_invariants_and_files() {
     assert!(md.contains("(paper 0.06680)"));
 }
 
-/// The full default run (`Settings::full`) printed with its wall time; engine: the FMU at
+/// The full default run (`Scope::full`) printed with its wall time; engine: the FMU at
 /// `$TSD_TEST_FMU` if set, else in-process. `cargo test --release -p host-harness --test
 /// sensitivity -- --ignored --nocapture`.
 #[test]
@@ -169,7 +179,7 @@ fn full_run_report() {
     }
     println!(
         "wall {wall:.2} s for {} crossings ({})",
-        Settings::full().crossings(),
+        Scope::full().crossings(),
         engine.describe()
     );
 }

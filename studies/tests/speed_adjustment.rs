@@ -9,7 +9,7 @@ use harness_core::engine::{Engine, EngineChoice, RecordedOutputs, SpeedProfile};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
-use studies::speed_adjustment::{self, base_params, process, Row, CASES};
+use studies::speed_adjustment::{self, base_params, process, SpeedRow, CASES};
 
 /// The FMU under test: `$TSD_TEST_FMU`, else `cargo xtask fmu` in its own target directory
 /// (as tests/fmu_end_to_end.rs).
@@ -130,7 +130,7 @@ fn braking_profile_moves_the_vehicle_as_specified() {
     );
 }
 
-fn row(rows: &[Row], case: usize, ind: firmware_core::Indicator) -> &Row {
+fn row(rows: &[SpeedRow], case: usize, ind: firmware_core::Indicator) -> &SpeedRow {
     rows.iter()
         .find(|r| r.case.name == CASES[case].name && r.indicator == ind)
         .unwrap()

@@ -62,7 +62,7 @@ fn compute_unit(
         let (c, run) = grid.group_coordinates(group);
         let keep = keep(group);
         let reference_seed = grid.crossing_params(group, None).seed;
-        let reference_series: Vec<processing::Series> = INDICATORS
+        let reference_series: Vec<processing::PositionSeries> = INDICATORS
             .iter()
             .map(|&ind| reference.series(ind, processing::Stage::Filtered, delay))
             .collect();

@@ -7,7 +7,7 @@ pub const THRESHOLD: f64 = 0.05;
 
 /// One of the two studied indicators and the layout it is read on.
 #[derive(Clone, Copy, Debug)]
-pub struct Studied {
+pub struct IndicatorOnLayout {
     pub indicator: Indicator,
     pub sensors: SensorLayout,
     /// Short name in CSVs and file names.
@@ -19,15 +19,15 @@ pub struct Studied {
 
 /// Curvature without pitch on 3 sensors (section 4.1), kurtosis on 5 (section 5), in this
 /// order (condition `2 i + k` of cell `i` is indicator `k`).
-pub const STUDIED: [Studied; 2] = [
-    Studied {
+pub const STUDIED: [IndicatorOnLayout; 2] = [
+    IndicatorOnLayout {
         indicator: Indicator::CurvatureNoPitch,
         sensors: SensorLayout::Three,
         key: "curvature_no_pitch",
         title: "curvature without pitch (3 sensors, 2 m)",
         column: "rms_curvature_no_pitch",
     },
-    Studied {
+    IndicatorOnLayout {
         indicator: Indicator::Kurtosis,
         sensors: SensorLayout::Five,
         key: "kurtosis",

@@ -38,7 +38,7 @@ pub struct Cell {
     pub indicator: &'static str,
     pub reference: Reference,
     pub window: Window,
-    pub phase: Phase,
+    pub phase: FilterPhase,
     /// RMS of (damaged − reference) per level of [`LEVELS`] and run, m. Level 0 is the noise
     /// floor: healthy run r against run r + 1 for [`Reference::PerRun`] (as the paper study's
     /// level 0), against the reference otherwise.
@@ -64,7 +64,7 @@ impl Cell {
 /// Everything [`markdown`] and [`csv_files`] need.
 #[derive(Clone, Debug)]
 pub struct Sensitivity {
-    pub settings: Settings,
+    pub settings: Scope,
     /// The study seed (of the sensitivity table and the first of the spread).
     pub seed: u64,
     pub seeds: Vec<u64>,
@@ -78,7 +78,7 @@ pub struct Sensitivity {
 }
 
 impl Sensitivity {
-    pub fn cell(&self, indicator: &str, r: Reference, w: Window, ph: Phase) -> Option<&Cell> {
+    pub fn cell(&self, indicator: &str, r: Reference, w: Window, ph: FilterPhase) -> Option<&Cell> {
         self.cells.iter().find(|c| {
             c.indicator == indicator && c.reference == r && c.window == w && c.phase == ph
         })
@@ -132,26 +132,22 @@ pub(super) fn layout_trace(both: &(Trace, Trace), layout: SensorLayout) -> &Trac
     }
 }
 
-/// [`compute_with`] with [`Settings::full`] (or [`Settings::quick`]) and no progress bar.
+/// [`compute_with`] with [`Scope::full`] (or [`Scope::quick`]) and no progress bar.
 pub fn compute(
     engine: &Engine,
     seed: u64,
     threads: usize,
     quick: bool,
 ) -> Result<Sensitivity, HarnessError> {
-    let settings = if quick {
-        Settings::quick()
-    } else {
-        Settings::full()
-    };
+    let settings = if quick { Scope::quick() } else { Scope::full() };
     compute_with(engine, &settings, seed, threads, &ProgressBar::hidden())
 }
 
 /// Runs the seed spread and the sensitivity table (no files written). `progress` counts
-/// [`Settings::crossings`].
+/// [`Scope::crossings`].
 pub fn compute_with(
     engine: &Engine,
-    settings: &Settings,
+    settings: &Scope,
     seed: u64,
     threads: usize,
     progress: &ProgressBar,
@@ -254,7 +250,7 @@ pub fn compute_with(
         let n = grid.runs;
         for reference in REFERENCES {
             for window in WINDOWS {
-                for phase in PHASES {
+                for phase in FILTER_PHASES {
                     let ph = phase as usize;
                     let reference_of = |r: usize| -> &Curve {
                         match reference {

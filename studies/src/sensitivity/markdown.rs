@@ -93,7 +93,7 @@ pub fn markdown(s: &Sensitivity) -> String {
          independent draws).\n",
         s.seed,
         s.settings.block.label,
-        REFERENCES.len() * WINDOWS.len() * PHASES.len(),
+        REFERENCES.len() * WINDOWS.len() * FILTER_PHASES.len(),
         s.params.span,
         s.params.span + s.params.axle_spacing,
         s.params.approach_length,
@@ -211,7 +211,7 @@ pub(super) fn reading(s: &Sensitivity) -> String {
         KURTOSIS_KEY,
         Reference::PerRun,
         Window::Bridge,
-        Phase::Causal,
+        FilterPhase::Causal,
     );
     if let (Some(lo), Some(hi), Some(today)) = (extreme(false), extreme(true), today) {
         let _ = write!(
@@ -231,7 +231,7 @@ pub(super) fn reading(s: &Sensitivity) -> String {
     let today_floor = of(
         Reference::PerRun,
         Window::Bridge,
-        Phase::Causal,
+        FilterPhase::Causal,
         Cell::floor,
     );
     let _ = write!(
@@ -243,37 +243,37 @@ pub(super) fn reading(s: &Sensitivity) -> String {
         of(
             Reference::Noiseless,
             Window::Bridge,
-            Phase::Causal,
+            FilterPhase::Causal,
             Cell::floor
         ) / today_floor,
         of(
             Reference::Shared,
             Window::Bridge,
-            Phase::Causal,
+            FilterPhase::Causal,
             Cell::floor
         ) / today_floor,
         of(
             Reference::PerRun,
             Window::Bridge,
-            Phase::Causal,
+            FilterPhase::Causal,
             Cell::ratio_10
         ),
         of(
             Reference::PerRun,
             Window::VehicleOn,
-            Phase::Causal,
+            FilterPhase::Causal,
             Cell::ratio_10
         ),
         of(
             Reference::PerRun,
             Window::Record,
-            Phase::Causal,
+            FilterPhase::Causal,
             Cell::ratio_10
         ),
         of(
             Reference::PerRun,
             Window::Bridge,
-            Phase::ZeroPhase,
+            FilterPhase::ZeroPhase,
             Cell::ratio_10
         ),
     );

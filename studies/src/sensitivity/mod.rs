@@ -4,17 +4,17 @@
 //! - **Seed spread**: the same estimate for each adjacent pair of damage levels over several
 //!   study seeds (each seed: its own carpet, tracks and noise; grids from
 //!   [`paper::Study::grid`], so the first seed's numbers are the paper study's), for both
-//!   studied indicators ([`paper::STUDIED`]) and each noise of [`Settings::spread_blocks`].
+//!   studied indicators ([`paper::STUDIED`]) and each noise of [`Scope::spread_blocks`].
 //!   It shows how far one 15-run estimate (such as the paper's 0.0668) moves by chance.
 //! - **Sensitivity** to three choices the paper leaves open, on one set of crossings (seed
-//!   `seed`, [`Settings::block`]'s noise): the crossings are the same in every combination,
+//!   `seed`, [`Scope::block`]'s noise): the crossings are the same in every combination,
 //!   only the comparison changes:
 //!   - the healthy reference ([`Reference`]): a noisy healthy crossing per run (the study's
 //!     method), one noiseless healthy crossing, or one noisy healthy crossing shared by all
 //!     runs;
 //!   - the samples the RMS is taken over ([`Window`]): indicator position on the bridge (the
 //!     study's), while an axle is on the bridge, or the whole record;
-//!   - the filter phase ([`Phase`]): firmware-core's causal Butterworth with the group-delay
+//!   - the filter phase ([`FilterPhase`]): firmware-core's causal Butterworth with the group-delay
 //!     shift (the study's), or the same cascade run forward and then backward
 //!     ([`zero_phase_fixed`]).
 //!
@@ -48,7 +48,7 @@ use std::fmt::Write as _;
 
 /// What to compute.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Settings {
+pub struct Scope {
     /// Runs per damage level (the paper: 15).
     pub runs: usize,
     /// Study seeds of the seed spread: `seed, seed + 1, …` (the first is the study's).
@@ -59,10 +59,10 @@ pub struct Settings {
     pub block: NoiseBlock,
 }
 
-impl Settings {
+impl Scope {
     /// The report's: 15 runs, 20 seeds at 5 um and at SNR 75 dB, sensitivity at 5 um.
-    pub fn full() -> Settings {
-        Settings {
+    pub fn full() -> Scope {
+        Scope {
             runs: 15,
             seeds: 20,
             spread_blocks: vec![
@@ -74,11 +74,11 @@ impl Settings {
     }
 
     /// A reduced run (5 runs, 3 seeds) for `--quick` and tests.
-    pub fn quick() -> Settings {
-        Settings {
+    pub fn quick() -> Scope {
+        Scope {
             runs: 5,
             seeds: 3,
-            ..Settings::full()
+            ..Scope::full()
         }
     }
 
@@ -130,7 +130,7 @@ pub enum Window {
 
 /// The Butterworth's phase.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Phase {
+pub enum FilterPhase {
     /// (1) The firmware's causal output (`filtered_fixed_q14`), placed `round(group delay)`
     /// frames earlier (the paper study's method).
     Causal,
@@ -141,7 +141,7 @@ pub enum Phase {
 
 pub const REFERENCES: [Reference; 3] = [Reference::PerRun, Reference::Noiseless, Reference::Shared];
 pub const WINDOWS: [Window; 3] = [Window::Bridge, Window::VehicleOn, Window::Record];
-pub const PHASES: [Phase; 2] = [Phase::Causal, Phase::ZeroPhase];
+pub const FILTER_PHASES: [FilterPhase; 2] = [FilterPhase::Causal, FilterPhase::ZeroPhase];
 
 impl Reference {
     pub fn key(self) -> &'static str {
@@ -187,17 +187,17 @@ impl Window {
     }
 }
 
-impl Phase {
+impl FilterPhase {
     pub fn key(self) -> &'static str {
         match self {
-            Phase::Causal => "causal",
-            Phase::ZeroPhase => "zero_phase",
+            FilterPhase::Causal => "causal",
+            FilterPhase::ZeroPhase => "zero_phase",
         }
     }
     pub fn label(self) -> &'static str {
         match self {
-            Phase::Causal => "(1) causal + delay shift",
-            Phase::ZeroPhase => "(2) zero-phase",
+            FilterPhase::Causal => "(1) causal + delay shift",
+            FilterPhase::ZeroPhase => "(2) zero-phase",
         }
     }
 }
