@@ -243,7 +243,7 @@ impl Grid {
 
     /// For a 3-sensor group, the 5-sensor group of the same run and otherwise the same
     /// condition (speed, noise, crack position, E spread), if the grid has one: the 3-sensor TSD is that crossing's sensors A, C, E, so both groups
-    /// are computed from one set of crossings ([`processing::process_crossing_both_layouts`]).
+    /// are computed from one set of crossings ([`crate::processing::process_crossing_both_layouts`]).
     pub fn five_sensor_partner(&self, group: usize) -> Option<usize> {
         let (c, run) = self.group_coordinates(group);
         let cond = self.conditions[c];

@@ -61,7 +61,7 @@ impl Cell {
     }
 }
 
-/// Everything [`markdown`] and [`csv_files`] need.
+/// Everything [`markdown()`] and [`csv_files`] need.
 #[derive(Clone, Debug)]
 pub struct Sensitivity {
     pub settings: Scope,
