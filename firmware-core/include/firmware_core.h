@@ -10,14 +10,16 @@
 #define TSD_INDICATOR_FRAC_BITS 14
 
 // Largest magnitude an indicator or a stored half may have, in whole sensor counts
-// (`2^17`): larger values are clamped and flagged [`status::SATURATED`].
+// (`2^17`): larger values are clamped and flagged `TSD_SATURATED`.
 #define TSD_INDICATOR_LIMIT_COUNTS (1 << (31 - TSD_INDICATOR_FRAC_BITS))
 
-// Largest |input| of [`FixedCascadeState::step`] (Q31, 2^30: 2^16 sensor counts = 65 mm at
+// Largest |input| of the fixed-point filter (Q31, 2^30: 2^16 sensor counts = 65 mm at
 // 1 um); larger inputs are clamped (the processor flags them `SATURATED`).
 #define TSD_FIXED_INPUT_LIMIT (1 << 30)
 
-// 8-byte words of storage in a [`TsdProcessor`] (3712 bytes; the Processor needs 3664 on a 64-bit host, less on Cortex-M).
+// 8-byte words of storage in a `TsdProcessor`: 3712 bytes, which the Rust `Processor` fills on a
+// 64-bit host (3712 B) and on Cortex-M (see firmware-core/README.md); `sizeof(TsdProcessor)` is
+// 3720 (a 4-byte magic word, padded to 8).
 #define TSD_PROCESSOR_WORDS 464
 
 // Success.
@@ -35,7 +37,7 @@
 // Sensor slots in a frame (the 5-sensor layout; the 3-sensor layout leaves slots 3, 4 at 0).
 #define TSD_MAX_SENSORS 5
 
-// Number of indicators (array length in [`Output`]).
+// Number of indicators (array length in `TsdOutput`).
 #define TSD_INDICATORS 3
 
 // Reading code a sensor reports when it has no valid measurement (also accepted for pitch).
@@ -65,37 +67,37 @@
 // Number of hashed streams.
 #define TSD_STREAMS (1 + (3 * TSD_INDICATORS))
 
-// The [`Config`] field an error is about. `#[repr(C)]`: the C API returns `-(field + 1)`.
+// The `TsdConfig` field an error is about. The C API returns `-(field + 1)`.
 typedef enum TsdConfigField {
-  // [`Config::sensor_count`]
+  // `TsdConfig.sensor_count`
   TSD_CONFIG_FIELD_SENSOR_COUNT = 0,
-  // [`Config::sensor_spacing_m`]
+  // `TsdConfig.sensor_spacing_m`
   TSD_CONFIG_FIELD_SENSOR_SPACING = 1,
-  // [`Config::sample_rate_hz`]
+  // `TsdConfig.sample_rate_hz`
   TSD_CONFIG_FIELD_SAMPLE_RATE = 2,
-  // [`Config::sensor_resolution_m`]
+  // `TsdConfig.sensor_resolution_m`
   TSD_CONFIG_FIELD_SENSOR_RESOLUTION = 3,
-  // [`Config::pitch_resolution_rad`]
+  // `TsdConfig.pitch_resolution_rad`
   TSD_CONFIG_FIELD_PITCH_RESOLUTION = 4,
-  // [`Config::odometer_resolution_m`]
+  // `TsdConfig.odometer_resolution_m`
   TSD_CONFIG_FIELD_ODOMETER_RESOLUTION = 5,
-  // [`Config::reading_min_m`]
+  // `TsdConfig.reading_min_m`
   TSD_CONFIG_FIELD_READING_MIN = 6,
-  // [`Config::reading_max_m`]
+  // `TsdConfig.reading_max_m`
   TSD_CONFIG_FIELD_READING_MAX = 7,
-  // [`Config::pitch_max_rad`]
+  // `TsdConfig.pitch_max_rad`
   TSD_CONFIG_FIELD_PITCH_MAX = 8,
-  // [`Config::speed_max_m_s`]
+  // `TsdConfig.speed_max_m_s`
   TSD_CONFIG_FIELD_SPEED_MAX = 9,
-  // [`Config::max_gap_frames`]
+  // `TsdConfig.max_gap_frames`
   TSD_CONFIG_FIELD_MAX_GAP_FRAMES = 10,
-  // [`Config::shift_mode`]
+  // `TsdConfig.shift_mode`
   TSD_CONFIG_FIELD_SHIFT_MODE = 11,
-  // [`Config::nominal_speed_m_s`]
+  // `TsdConfig.nominal_speed_m_s`
   TSD_CONFIG_FIELD_NOMINAL_SPEED = 12,
 } TsdConfigField;
 
-// The indicators, in [`Output`] array order.
+// The indicators, in `TsdOutput` array order.
 typedef enum TsdIndicator {
   // Time-shifted curvature, eq. 11 (sensors A, B, C; shift one spacing).
   TSD_INDICATOR_CURVATURE = 0,
@@ -105,48 +107,34 @@ typedef enum TsdIndicator {
   TSD_INDICATOR_KURTOSIS = 2,
 } TsdIndicator;
 
-// How the first half of an indicator is matched with the second (`Config::shift_mode`).
-// `#[repr(C)]`: the C API's `TsdShiftMode` values of `TsdConfig::shift_mode`.
+// How the first half of an indicator is matched with the second (`TsdConfig.shift_mode`).
+// The C API's `TsdShiftMode` values of `TsdConfig.shift_mode`.
 typedef enum TsdShiftMode {
   // Distance-indexed: the first half is read back at exactly `distance - shift` from the
-  // odometer ([`crate::shift`]), so the road cancels at any speed, accelerating or braking.
+  // odometer (time-shift buffers), so the road cancels at any speed, accelerating or braking.
   TSD_SHIFT_MODE_DISTANCE = 0,
   // Naive fixed-sample shift: the first half from a constant number of frames earlier,
   // `round(spacing * sample_rate_hz / nominal_speed_m_s)` (twice the spacing for the
-  // kurtosis). Equals [`ShiftMode::Distance`] at constant `nominal_speed_m_s` when that is
+  // kurtosis). Equals `TSD_SHIFT_MODE_DISTANCE` at constant `nominal_speed_m_s` when that is
   // a whole number of frames; at any other speed the two halves see different road points
   // and the road leaks into the indicator.
   TSD_SHIFT_MODE_FIXED_FRAMES = 1,
 } TsdShiftMode;
 
 // Everything the processing needs to know about the sensors and the vehicle. SI units unless
-// the name says otherwise. `#[repr(C)]`: the C API uses this very struct (`TsdConfig`).
+// the name says otherwise. The C API uses this very struct (`TsdConfig`).
 //
-// Build one with [`Config::five_sensor`] / [`Config::three_sensor`] (the paper's layouts),
-// change fields, and let [`Config::validate`] (called by `Processor::new`) check them.
-//
-// ```rust
-// use firmware_core::{Config, ConfigField};
-//
-// let mut c = Config::three_sensor(); // A, B, C at +2, 0, -2 m
-// assert_eq!((c.sensor_count, c.sensor_spacing_m), (3, 2.0));
-// // The curvature shift is one spacing: 2 m = 2e6 odometer counts of 1 um.
-// assert_eq!(c.derive().unwrap().curvature_shift_counts, 2_000_000);
-//
-// c.sensor_spacing_m = 0.0;
-// let e = c.validate().unwrap_err();
-// assert_eq!(e.field, ConfigField::SensorSpacing);
-// assert_eq!(e.to_string(), "sensor_spacing_m = 0: must be in [0.1, 10] m");
-// ```
+// Build one with `tsd_config_default(5, ...)` / `tsd_config_default(3, ...)` (the paper's layouts),
+// change fields, and let `tsd_processor_init` check them.
 typedef struct TsdConfig {
   // Number of sensors: 3 (A, B, C: curvature, section 3) or 5 (A..E: curvature on A, B, C
-  // and kurtosis on A..E, section 5). Front sensor first in [`crate::Frame::h_counts`].
+  // and kurtosis on A..E, section 5). Front sensor first in `TsdFrame.h_counts`.
   uint32_t sensor_count;
   // Distance between neighbouring sensors, m, in [0.1, 10] (paper: 2 m for 3 sensors, 1 m
   // for 5). The curvature shift is one spacing, the kurtosis shift two.
   double sensor_spacing_m;
   // Frame rate, Hz. Must equal the rate the compiled-in Butterworth table was designed for
-  // ([`coefficients::SAMPLE_RATE_HZ`], 1000 Hz; regenerate with `cargo xtask coeffs`).
+  // (the filter table's rate, 1000 Hz; regenerate with `cargo xtask coeffs`).
   double sample_rate_hz;
   // Sensor reading resolution, m per count, in [1e-9, 1e-3] (default 1e-6).
   double sensor_resolution_m;
@@ -168,70 +156,47 @@ typedef struct TsdConfig {
   // Longest run of missing frames (sequence gap or invalid frames) bridged by interpolation,
   // in [0, 1000]; a longer gap restarts the buffers and filters.
   uint32_t max_gap_frames;
-  // How the time shift is found: a [`ShiftMode`] value, 0 = [`ShiftMode::Distance`]
+  // How the time shift is found: a `TsdShiftMode` value, 0 = `TSD_SHIFT_MODE_DISTANCE`
   // (default, the paper's "adjustment" for acceleration and braking) or 1 =
-  // [`ShiftMode::FixedFrames`] (a constant number of frames, correct only at
+  // `TSD_SHIFT_MODE_FIXED_FRAMES` (a constant number of frames, correct only at
   // `nominal_speed_m_s`).
   uint32_t shift_mode;
   // Speed the fixed-frame shift is sized for, m/s, in [1, 100] (default 20, the paper's
-  // speed). Used only with [`ShiftMode::FixedFrames`].
+  // speed). Used only with `TSD_SHIFT_MODE_FIXED_FRAMES`.
   double nominal_speed_m_s;
 } TsdConfig;
 
-// Caller-allocated processor state (8-byte aligned through its `u64` words); treat as opaque,
+// Caller-allocated processor state (8-byte aligned through its `uint64_t` words); treat as opaque,
 // initialise with `tsd_processor_init`.
 typedef struct TsdProcessor {
   uint32_t magic;
   uint64_t storage[TSD_PROCESSOR_WORDS];
 } TsdProcessor;
 
-// One acquisition frame (every 1 ms by default). `#[repr(C)]`: the C API's `TsdFrame`.
+// One acquisition frame (every 1 ms by default). The C API's `TsdFrame`.
 //
 // A 3-sensor frame uses slots 0..3 (slots 3, 4 stay 0). A reading outside the configured
-// range, or [`SENSOR_INVALID`], makes the processor reject the whole frame: the outputs hold
+// range, or `TSD_SENSOR_INVALID`, makes the processor reject the whole frame: the outputs hold
 // and the frame counts as missing.
-//
-// ```rust
-// use firmware_core::frame::SENSOR_INVALID;
-// use firmware_core::{status, Config, Frame, Processor};
-//
-// let mut p = Processor::new(&Config::three_sensor()).unwrap();
-// // Sensors A, B, C 0.5 m above the road (1 um counts), level body, at the start.
-// let first = Frame { seq: 0, h_counts: [500_000, 500_000, 500_000, 0, 0], ..Frame::default() };
-// let out = p.push(&first);
-// assert!(out.status & status::RESTARTED != 0); // the first frame starts the buffers
-// assert!(out.status & status::WARMING_UP != 0);
-//
-// let mut bad = Frame { seq: 1, odometer_counts: 20_000, ..first };
-// bad.h_counts[1] = SENSOR_INVALID;
-// let out = p.push(&bad);
-// assert!(out.status & status::INVALID_INPUT != 0);
-// assert_eq!(out.travelled_counts, 0); // not used: the output holds
-//
-// let next = Frame { seq: 2, odometer_counts: 40_000, ..first };
-// let out = p.push(&next);
-// assert!(out.status & status::DROPPED != 0); // frame 1 counts as missing
-// assert_eq!(out.travelled_m(), 0.04);
-// ```
 typedef struct TsdFrame {
   // Sample index; consecutive frames differ by 1 (wrapping). A larger step is a dropout.
   uint32_t seq;
   // Sensor readings = distance sensor -> surface, sensor counts, front sensor (A) first;
-  // [`SENSOR_INVALID`] marks an invalid reading.
+  // `TSD_SENSOR_INVALID` marks an invalid reading.
   int32_t h_counts[TSD_MAX_SENSORS];
   // Measured pitch, pitch counts, positive nose-up.
   int32_t pitch_counts;
   // Cumulative travelled distance, odometer counts, wraps mod 2^32 (only increments are
-  // used, computed with `wrapping_sub`).
+  // used, unsigned differences).
   int32_t odometer_counts;
 } TsdFrame;
 
-// What [`crate::Processor::push`] returns for every frame. `#[repr(C)]`: the C API's
-// `TsdOutput`. Arrays are indexed by [`Indicator`].
+// What `tsd_processor_push` returns for every frame. The C API's
+// `TsdOutput`. Arrays are indexed by `TsdIndicator`.
 typedef struct TsdOutput {
   // The frame's sequence number.
   uint32_t seq;
-  // [`status`] bit flags.
+  // `TSD_*` status bit flags.
   uint32_t status;
   // Odometer counts travelled since the last restart (wrapping).
   uint32_t travelled_counts;
@@ -248,10 +213,10 @@ typedef struct TsdOutput {
 } TsdOutput;
 
 // One hash per output stream: status (with seq and travelled counts), raw Q14 indicators,
-// fixed-point filtered (Q14) and f32 filtered (IEEE bits). `#[repr(C)]`: the C API's
+// fixed-point filtered (Q14) and f32 filtered (IEEE bits). The C API's
 // `TsdStreamHashes`.
 typedef struct TsdStreamHashes {
-  // Hashes in [`STREAM_NAMES`] order.
+  // Hashes in `tsd_hashes_render` line order.
   uint64_t values[TSD_STREAMS];
 } TsdStreamHashes;
 
@@ -274,7 +239,7 @@ extern "C" {
 // Writes the paper's default configuration for 3 or 5 sensors to `out`.
 // Returns `TSD_OK`, `TSD_ERR_NULL` or `TSD_ERR_SENSOR_COUNT`.
 //
-// # Safety
+// Pointers:
 // `out` is NULL or points to writable `TsdConfig` storage (the same holds for every pointer
 // argument of this API: NULL, or valid and properly aligned for its type).
 int32_t tsd_config_default(uint32_t sensor_count, struct TsdConfig *out);
@@ -282,14 +247,14 @@ int32_t tsd_config_default(uint32_t sensor_count, struct TsdConfig *out);
 // Validates `config` and initialises `processor`. Returns `TSD_OK`, `TSD_ERR_NULL`, or
 // `-(field + 1)` for an invalid field (`TsdConfigField`; `tsd_error_field_name` names it).
 //
-// # Safety
+// Pointers:
 // Pointer arguments are NULL or valid (see `tsd_config_default`).
 int32_t tsd_processor_init(struct TsdProcessor *processor, const struct TsdConfig *config);
 
 // Processes one frame into `out`. Returns `TSD_OK`, `TSD_ERR_NULL` or
 // `TSD_ERR_NOT_INITIALISED`.
 //
-// # Safety
+// Pointers:
 // Pointer arguments are NULL or valid (see `tsd_config_default`).
 int32_t tsd_processor_push(struct TsdProcessor *processor,
                            const struct TsdFrame *frame,
@@ -297,22 +262,24 @@ int32_t tsd_processor_push(struct TsdProcessor *processor,
 
 // Empties `hashes` (FNV-1a offset basis in every stream).
 //
-// # Safety
+// Pointers:
 // Pointer arguments are NULL or valid (see `tsd_config_default`).
 int32_t tsd_hashes_init(struct TsdStreamHashes *hashes);
 
 // Appends one output to the stream hashes (what the Rust tests and the QEMU firmware hash).
 //
-// # Safety
+// Pointers:
 // Pointer arguments are NULL or valid (see `tsd_config_default`).
 int32_t tsd_hashes_update(struct TsdStreamHashes *hashes, const struct TsdOutput *out);
 
-// Writes the `stream=hash` lines (as `StreamHashes::render`) into `buf` (`len` bytes, not
+// Writes the `stream=hash` lines (one per stream, as the Rust firmware prints them) into `buf` (`len` bytes, not
 // NUL-terminated); returns the number of bytes written (0 for NULL).
 //
-// # Safety
+// Pointers:
 // Pointer arguments are NULL or valid (see `tsd_config_default`).
-size_t tsd_hashes_render(const struct TsdStreamHashes *hashes, uint8_t *buf, size_t len);
+size_t tsd_hashes_render(const struct TsdStreamHashes *hashes,
+                         uint8_t *buf,
+                         size_t len);
 
 // NUL-terminated name of the config field behind an error code of `tsd_processor_init`
 // (`"sensor_spacing_m"`), or `""` for other codes.

@@ -14,7 +14,9 @@ use crate::processor::Processor;
 use core::ffi::c_char;
 use core::mem::{align_of, size_of};
 
-/// 8-byte words of storage in a [`TsdProcessor`] (3712 bytes; the Processor needs 3664 on a 64-bit host, less on Cortex-M).
+/// 8-byte words of storage in a [`TsdProcessor`]: 3712 bytes, which the Rust `Processor` fills on a
+/// 64-bit host (3712 B) and on Cortex-M (see firmware-core/README.md); `sizeof(TsdProcessor)` is
+/// 3720 (a 4-byte magic word, padded to 8).
 pub const TSD_PROCESSOR_WORDS: usize = 464;
 
 /// Success.
@@ -142,7 +144,7 @@ pub unsafe extern "C" fn tsd_hashes_update(hashes: *mut StreamHashes, out: *cons
     TSD_OK
 }
 
-/// Writes the `stream=hash` lines (as `StreamHashes::render`) into `buf` (`len` bytes, not
+/// Writes the `stream=hash` lines (one per stream, as the Rust firmware prints them) into `buf` (`len` bytes, not
 /// NUL-terminated); returns the number of bytes written (0 for NULL).
 ///
 /// # Safety
