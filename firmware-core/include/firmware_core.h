@@ -17,9 +17,9 @@
 // 1 um); larger inputs are clamped (the processor flags them `SATURATED`).
 #define TSD_FIXED_INPUT_LIMIT (1 << 30)
 
-// 8-byte words of storage in a `TsdProcessor`: 3712 bytes, which the Rust `Processor` fills on a
-// 64-bit host (3712 B) and on Cortex-M (see firmware-core/README.md); `sizeof(TsdProcessor)` is
-// 3720 (a 4-byte magic word, padded to 8).
+// 8-byte words of storage in a `TsdProcessor` (3712 bytes): the Rust `Processor` takes 3712 B
+// on a 64-bit host and 3696 B on Cortex-M; `sizeof(TsdProcessor)` is 3720 (a 4-byte magic word,
+// padded to 8).
 #define TSD_PROCESSOR_WORDS 464
 
 // Success.
@@ -67,6 +67,16 @@
 // Number of hashed streams.
 #define TSD_STREAMS (1 + (3 * TSD_INDICATORS))
 
+// The indicators, in `TsdOutput` array order.
+typedef enum TsdIndicator {
+  // Time-shifted curvature, eq. 11 (sensors A, B, C; shift one spacing).
+  TSD_INDICATOR_CURVATURE = 0,
+  // Time-shifted curvature with the measured pitch removed (section 4).
+  TSD_INDICATOR_CURVATURE_NO_PITCH = 1,
+  // Time-shifted kurtosis, eq. 14 (sensors A..E; shift two spacings). 5 sensors only.
+  TSD_INDICATOR_KURTOSIS = 2,
+} TsdIndicator;
+
 // The `TsdConfig` field an error is about. The C API returns `-(field + 1)`.
 typedef enum TsdConfigField {
   // `TsdConfig.sensor_count`
@@ -96,16 +106,6 @@ typedef enum TsdConfigField {
   // `TsdConfig.nominal_speed_m_s`
   TSD_CONFIG_FIELD_NOMINAL_SPEED = 12,
 } TsdConfigField;
-
-// The indicators, in `TsdOutput` array order.
-typedef enum TsdIndicator {
-  // Time-shifted curvature, eq. 11 (sensors A, B, C; shift one spacing).
-  TSD_INDICATOR_CURVATURE = 0,
-  // Time-shifted curvature with the measured pitch removed (section 4).
-  TSD_INDICATOR_CURVATURE_NO_PITCH = 1,
-  // Time-shifted kurtosis, eq. 14 (sensors A..E; shift two spacings). 5 sensors only.
-  TSD_INDICATOR_KURTOSIS = 2,
-} TsdIndicator;
 
 // How the first half of an indicator is matched with the second (`TsdConfig.shift_mode`).
 // The C API's `TsdShiftMode` values of `TsdConfig.shift_mode`.
@@ -225,12 +225,6 @@ typedef struct TsdStreamHashes {
 
 
 
-
-// All fields, in declaration order.
-#define TsdConfigField_ALL { TsdConfigField_SensorCount, TsdConfigField_SensorSpacing, TsdConfigField_SampleRate, TsdConfigField_SensorResolution, TsdConfigField_PitchResolution, TsdConfigField_OdometerResolution, TsdConfigField_ReadingMin, TsdConfigField_ReadingMax, TsdConfigField_PitchMax, TsdConfigField_SpeedMax, TsdConfigField_MaxGapFrames, TsdConfigField_ShiftMode, TsdConfigField_NominalSpeed, }
-
-// All indicators in array order.
-#define TsdIndicator_ALL { TsdIndicator_Curvature, TsdIndicator_CurvatureNoPitch, TsdIndicator_Kurtosis, }
 
 #ifdef __cplusplus
 extern "C" {

@@ -14,9 +14,9 @@ use crate::processor::Processor;
 use core::ffi::c_char;
 use core::mem::{align_of, size_of};
 
-/// 8-byte words of storage in a [`TsdProcessor`]: 3712 bytes, which the Rust `Processor` fills on a
-/// 64-bit host (3712 B) and on Cortex-M (see firmware-core/README.md); `sizeof(TsdProcessor)` is
-/// 3720 (a 4-byte magic word, padded to 8).
+/// 8-byte words of storage in a [`TsdProcessor`] (3712 bytes): the Rust `Processor` takes 3712 B
+/// on a 64-bit host and 3696 B on Cortex-M; `sizeof(TsdProcessor)` is 3720 (a 4-byte magic word,
+/// padded to 8).
 pub const TSD_PROCESSOR_WORDS: usize = 464;
 
 /// Success.
@@ -203,6 +203,23 @@ const _: () = assert!(core::mem::offset_of!(Output, indicator_lsb_m) == 48);
 const _: () = assert!(size_of::<Config>() == 96);
 const _: () = assert!(core::mem::offset_of!(Config, shift_mode) == 84);
 const _: () = assert!(size_of::<TsdProcessor>() == 8 + 8 * TSD_PROCESSOR_WORDS);
+// The Rust state inside it, as firmware-core/README.md gives it (the Cortex-M figure is
+// checked by the thumbv7em build of `cargo xtask fw-checks`).
+#[cfg(target_pointer_width = "64")]
+const _: () = assert!(size_of::<Processor>() == 3712);
+#[cfg(target_arch = "arm")]
+const _: () = assert!(size_of::<Processor>() == 3696);
+// The C enums' sizes (tests/c/firmware/header_check.c): 1 byte on thumbv7em (AAPCS short enums,
+// as arm-none-eabi-gcc), 4 on the host. No field or parameter of the C API has an enum type.
+#[cfg(target_arch = "arm")]
+const ENUM_BYTES: usize = 1;
+#[cfg(not(target_arch = "arm"))]
+const ENUM_BYTES: usize = 4;
+const _: () = assert!(
+    size_of::<ConfigField>() == ENUM_BYTES
+        && size_of::<crate::Indicator>() == ENUM_BYTES
+        && size_of::<crate::ShiftMode>() == ENUM_BYTES
+);
 
 #[cfg(test)]
 mod tests {

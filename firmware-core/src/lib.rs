@@ -42,7 +42,7 @@
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
 
-#[cfg(feature = "host")]
+#[cfg(any(feature = "host", feature = "std"))]
 extern crate std;
 
 pub mod butterworth;

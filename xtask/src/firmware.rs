@@ -1,14 +1,19 @@
 //! firmware-core target tasks: the thumbv7em build checks and the QEMU runs.
 //!
-//! - [`target_checks`]: builds the C staticlib (`cargo rustc --crate-type staticlib`), the Rust
-//!   QEMU test firmware (firmware-core/qemu-test) and the C example (arm-none-eabi-gcc
-//!   `-ffp-contract=off`) for thumbv7em-none-eabihf, fails if any linked image contains a panic
-//!   path (`core::panicking` / `panic_bounds_check` symbols, arm-none-eabi-nm), prints
+//! - [`target_checks`]: builds the C staticlib the documented way ([`STATICLIB_COMMAND`], the
+//!   workspace's `[profile.firmware]`), the Rust QEMU test firmware (firmware-core/qemu-test)
+//!   and the C examples (arm-none-eabi-gcc `-ffp-contract=off`) for thumbv7em-none-eabihf,
+//!   fails if the staticlib or any linked image contains a panic path (`core::panicking` /
+//!   `panic_bounds_check` symbols, arm-none-eabi-nm), compiles tests/c/firmware/header_check.c
+//!   (every name of the header) for the host and the Cortex-M4F as C99, C11 and C++11, prints
 //!   arm-none-eabi-size.
-//! - [`qemu`]: runs the Rust firmware, the C example and the interrupt-driven firmware
-//!   (SysTick -> SPSC queue -> main loop, `-icount shift=0`) on QEMU mps2-an386 (Cortex-M4F)
-//!   and mps2-an500 (Cortex-M7) and compares every output-stream hash with the host's
-//!   (`firmware_core::golden::hash_text` of tests/golden/*.bin); fails on any difference.
+//! - [`qemu`]: runs the Rust firmware, the C example, the interrupt-driven Rust firmware and
+//!   its C counterpart (SysTick -> SPSC queue -> main loop, `-icount shift=0`) on QEMU
+//!   mps2-an386 (Cortex-M4F) and mps2-an500 (Cortex-M7), and the C example on this PC against
+//!   the host build of the C library; compares every output-stream hash with the host's
+//!   (`firmware_core::golden::hash_text` of tests/golden/*.bin) and the C type sizes of the
+//!   Cortex-M with the PC's; checks the stack a `tsd_processor_push` needs (measured by the C
+//!   example in QEMU) against [`PUSH_STACK_BUDGET`]; fails on any difference.
 //! - [`bench()`] (`cargo xtask fw-bench`): instructions per frame on mps2-an386 (Cortex-M4F),
 //!   exact counts per function from the repository's QEMU TCG plugin ([`insn_count`],
 //!   `xtask/qemu-plugin/`; needs qemu-system-arm, arm-none-eabi-nm and gcc).
@@ -29,10 +34,28 @@ const M4F_GCC_FLAGS: [&str; 4] = [
     "-mfloat-abi=hard",
     "-mfpu=fpv4-sp-d16",
 ];
+/// The one command that builds the C library for the Cortex-M (firmware-core/README.md); the
+/// `firmware` profile (workspace Cargo.toml) is one codegen unit with LTO, which drops core's
+/// panicking code, and .cargo/config.toml sets `-C target-cpu=cortex-m4` for the target.
+pub(crate) const STATICLIB_COMMAND: [&str; 10] = [
+    "rustc",
+    "-p",
+    "firmware-core",
+    "--profile",
+    "firmware",
+    "--target",
+    TARGET,
+    "--crate-type",
+    "staticlib",
+    "--quiet",
+];
+/// Stack bytes one `tsd_processor_push` may use on the Cortex-M4F (the C example measures it by
+/// stack painting in QEMU; firmware-core/README.md gives the measured figure).
+const PUSH_STACK_BUDGET: u32 = 320;
 const PANIC_SYMBOLS: [&str; 2] = ["core::panicking", "panic_bounds_check"];
 const GOLDEN: [&str; 3] = ["engine5", "crossing5", "crossing3"];
 /// The bench images (firmware-core/qemu-test/src/bin/bench*.rs) and what each measures.
-const BENCHES: [(&str, &str); 6] = [
+const BENCHES: [(&str, &str); 8] = [
     (
         "bench",
         "every channel (3 indicators x fixed + f32), accelerating crossing5",
@@ -51,6 +74,14 @@ const BENCHES: [(&str, &str); 6] = [
     ),
     ("bench_const", "every channel, constant-speed engine5"),
     ("bench_issue_const", "issue frame, constant-speed engine5"),
+    (
+        "bench_gap",
+        "every channel, every frame after a 10-frame gap (interpolated), crossing5",
+    ),
+    (
+        "bench_restart",
+        "every channel, every frame a restart (gap > max_gap_frames), crossing5",
+    ),
 ];
 /// The functions a bench frame executes, by demangled-name substring: the image's
 /// `bench_push` wrapper and the firmware_core, compiler-builtins and libm code it calls.
@@ -71,6 +102,8 @@ struct Images {
     /// SysTick interrupt -> SPSC queue -> main loop, on the engine crossing.
     rust_isr: PathBuf,
     c_example: PathBuf,
+    /// The C counterpart of `rust_isr` (firmware-core/examples/c/isr.c).
+    c_isr: PathBuf,
 }
 
 fn target_dir() -> PathBuf {
@@ -116,93 +149,225 @@ fn require_tools() -> Result {
     Ok(())
 }
 
+/// A cargo command for firmware-core's target builds: RUSTFLAGS from the environment would
+/// replace the repository's `target-cpu` setting, so it is cleared.
+fn cargo_cmd() -> Command {
+    let mut c = Command::new(cargo_bin());
+    c.env_remove("RUSTFLAGS")
+        .env_remove("CARGO_ENCODED_RUSTFLAGS");
+    c
+}
+
+/// The C examples' gcc command line: `-ffp-contract=off` (no FMA contraction: the Rust code
+/// never contracts), warnings as errors, the header and the golden vectors' directory.
+fn c_example_cmd(cc: &str, flags: &[&str]) -> Command {
+    let root = root();
+    let mut c = Command::new(cc);
+    c.args(flags)
+        .args(["-std=c11", "-O2", "-ffp-contract=off"])
+        .args(["-Wall", "-Wextra", "-Werror"])
+        .arg(format!(
+            "-I{}",
+            root.join("firmware-core/include").display()
+        ))
+        .arg(format!(
+            "-DGOLDEN_DIR={}",
+            root.join("tests/golden").display()
+        ));
+    c
+}
+
 fn build() -> Result<Images> {
     require_tools()?;
     let root = root();
     let target = target_dir();
-    // 1. The C staticlib (firmware-core is rlib-only in its Cargo.toml), link-time optimised
-    //    as one codegen unit: LTO is what drops core's unused panicking code from the archive
-    //    (the workspace's release profile has no LTO, for build speed on the host).
-    run_in(
-        &root,
-        Command::new(cargo_bin())
-            .args([
-                "rustc",
-                "-p",
-                "firmware-core",
-                "--release",
-                "--target",
-                TARGET,
-                "--crate-type",
-                "staticlib",
-                // Tuned for the benchmark CPU like the C example's -mcpu=cortex-m4 (runs on the
-                // M7 too; bit-exactness does not depend on it: checked by `cargo xtask qemu`).
-                "--",
-                "-C",
-                "target-cpu=cortex-m4",
-            ])
-            .env("CARGO_PROFILE_RELEASE_LTO", "thin")
-            .env("CARGO_PROFILE_RELEASE_CODEGEN_UNITS", "1"),
-    )?;
-    let staticlib = target.join(TARGET).join("release/libfirmware_core.a");
+    // 1. The C staticlib, the documented way (STATICLIB_COMMAND).
+    run_in(&root, cargo_cmd().args(STATICLIB_COMMAND))?;
+    let staticlib = target.join(TARGET).join("firmware/libfirmware_core.a");
     // 2. The Rust test firmware (its own workspace, own target dir).
     let qemu_dir = root.join("firmware-core/qemu-test");
     let qemu_target = target.join("qemu-test");
     run_in(
         &qemu_dir,
-        Command::new(cargo_bin())
+        cargo_cmd()
             .args(["build", "--release", "--bins"])
             .env("CARGO_TARGET_DIR", &qemu_target),
     )?;
     let bins = qemu_target.join(TARGET).join("release");
-    // 3. The C example against the staticlib.
+    // 3. The C examples against the staticlib.
     let c_dir = root.join("firmware-core/examples/c");
-    let c_example = target.join(TARGET).join("release/c_example.elf");
-    run_in(
-        &root,
-        Command::new("arm-none-eabi-gcc")
-            .args(M4F_GCC_FLAGS)
-            .arg("-O2")
-            .args([
-                "-ffp-contract=off",
-                "-ffreestanding",
-                "-nostdlib",
-                "-Wall",
-                "-Wextra",
-                "-Werror",
-            ])
-            .arg(format!(
-                "-I{}",
-                root.join("firmware-core/include").display()
-            ))
-            .arg(format!(
-                "-DGOLDEN_DIR={}",
-                root.join("tests/golden").display()
-            ))
-            .args(["-Wl,--gc-sections", "-Wl,-z,noexecstack", "-T"])
-            .arg(c_dir.join("link.ld"))
-            .arg("-o")
-            .arg(&c_example)
-            .args(["startup.c", "main.c", "golden.S"].map(|f| c_dir.join(f)))
-            .arg(&staticlib)
-            .arg("-lgcc"),
-    )?;
+    let link = |main: &str, elf: &Path| {
+        run_in(
+            &root,
+            c_example_cmd("arm-none-eabi-gcc", &M4F_GCC_FLAGS)
+                .args(["-ffreestanding", "-nostdlib"])
+                .args(["-Wl,--gc-sections", "-Wl,-z,noexecstack", "-T"])
+                .arg(c_dir.join("link.ld"))
+                .arg("-o")
+                .arg(elf)
+                .args(["startup.c", main, "golden.S"].map(|f| c_dir.join(f)))
+                .arg(&staticlib)
+                .arg("-lgcc"),
+        )
+    };
+    let c_example = target.join(TARGET).join("firmware/c_example.elf");
+    link("main.c", &c_example)?;
+    let c_isr = target.join(TARGET).join("firmware/c_isr.elf");
+    link("isr.c", &c_isr)?;
     Ok(Images {
         staticlib,
         rust_firmware: bins.join("firmware-core-qemu-test"),
         rust_benches: BENCHES.iter().map(|(bin, _)| bins.join(bin)).collect(),
         rust_isr: bins.join("isr"),
         c_example,
+        c_isr,
     })
+}
+
+/// The C library for this PC (`--features std`: std's panic handler) and the C example
+/// (main.c) linked against it; returns the executable.
+fn build_host_c_example() -> Result<PathBuf> {
+    let root = root();
+    run_in(
+        &root,
+        cargo_cmd().args([
+            "rustc",
+            "-p",
+            "firmware-core",
+            "--profile",
+            "firmware",
+            "--features",
+            "std",
+            "--crate-type",
+            "staticlib",
+            "--quiet",
+        ]),
+    )?;
+    let dir = target_dir().join("firmware");
+    let exe = dir.join("c_example_host");
+    let c_dir = root.join("firmware-core/examples/c");
+    run_in(
+        &root,
+        c_example_cmd("gcc", &[])
+            .arg("-o")
+            .arg(&exe)
+            .args(["main.c", "golden.S"].map(|f| c_dir.join(f)))
+            .arg(dir.join("libfirmware_core.a"))
+            // What std needs (`--print native-static-libs`).
+            .args([
+                "-lgcc_s",
+                "-lutil",
+                "-lrt",
+                "-lpthread",
+                "-lm",
+                "-ldl",
+                "-lc",
+            ]),
+    )?;
+    Ok(exe)
+}
+
+/// Every name the header declares: macros, enum constants, typedef'd types, functions.
+fn header_names(header: &str) -> Vec<String> {
+    let ident = |s: &str| -> String {
+        s.chars()
+            .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+            .collect()
+    };
+    let mut names = Vec::new();
+    for line in header.lines() {
+        let t = line.trim_start();
+        if t.starts_with("//") {
+            continue;
+        }
+        let name = if let Some(rest) = t.strip_prefix("#define ") {
+            ident(rest)
+        } else if let Some(rest) = t.strip_prefix("} ") {
+            ident(rest)
+        } else if t.starts_with("TSD_") && t.contains(" = ") {
+            ident(t)
+        } else if let Some(i) = t.find("tsd_") {
+            if t.contains('(') {
+                ident(&t[i..])
+            } else {
+                String::new()
+            }
+        } else {
+            String::new()
+        };
+        if !name.is_empty() && name != "FIRMWARE_CORE_H" && !names.contains(&name) {
+            names.push(name);
+        }
+    }
+    names
+}
+
+/// The header compiles, for the host (gcc) and the Cortex-M4F (arm-none-eabi-gcc), as C99
+/// (`-pedantic`), C11 and C++11 with warnings as errors, in a file that uses every name it
+/// declares and pins the layouts (tests/c/firmware/header_check.c).
+fn check_header() -> Result {
+    let root = root();
+    let header = std::fs::read_to_string(root.join("firmware-core/include/firmware_core.h"))
+        .map_err(|e| format!("firmware_core.h: {e}"))?;
+    let check = root.join("tests/c/firmware/header_check.c");
+    let text = std::fs::read_to_string(&check).map_err(|e| format!("{}: {e}", check.display()))?;
+    let words: std::collections::HashSet<&str> = text
+        .split(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+        .collect();
+    let names = header_names(&header);
+    let unused: Vec<&String> = names
+        .iter()
+        .filter(|n| !words.contains(n.as_str()))
+        .collect();
+    if names.len() < 40 || !unused.is_empty() {
+        return Err(format!(
+            "{} does not use every name of the header ({} found), missing: {unused:?}",
+            check.display(),
+            names.len()
+        ));
+    }
+    let obj = target_dir().join("header_check.o");
+    let langs: [&[&str]; 3] = [
+        &["-x", "c", "-std=c99", "-pedantic"],
+        &["-x", "c", "-std=c11", "-pedantic"],
+        &["-x", "c++", "-std=c++11"],
+    ];
+    for (cc, flags) in [("gcc", &[][..]), ("arm-none-eabi-gcc", &M4F_GCC_FLAGS[..])] {
+        for lang in langs {
+            run_in(
+                &root,
+                Command::new(cc)
+                    .args(flags)
+                    .args(["-Wall", "-Wextra", "-Werror", "-c", "-o"])
+                    .arg(&obj)
+                    .args(lang)
+                    .arg(format!(
+                        "-I{}",
+                        root.join("firmware-core/include").display()
+                    ))
+                    .arg(&check),
+            )?;
+        }
+    }
+    eprintln!(
+        "header: {} names, all used by header_check.c, compile for x86-64 and Cortex-M4F as C99, C11, C++11",
+        names.len()
+    );
+    Ok(())
 }
 
 /// Thumb release builds; fails if a linked image has a panic path; prints sizes.
 pub fn target_checks() -> Result {
     let img = build()?;
     let mut bad = Vec::new();
-    for elf in [&img.rust_firmware, &img.rust_isr, &img.c_example]
-        .into_iter()
-        .chain(&img.rust_benches)
+    for elf in [
+        &img.rust_firmware,
+        &img.rust_isr,
+        &img.c_example,
+        &img.c_isr,
+    ]
+    .into_iter()
+    .chain(&img.rust_benches)
     {
         let syms = util::output(Command::new("arm-none-eabi-nm").arg("-C").arg(elf))?;
         for line in syms
@@ -212,22 +377,7 @@ pub fn target_checks() -> Result {
             bad.push(format!("{}: {line}", elf.display()));
         }
     }
-    // The header compiles as C99 and C++ and its layouts match Rust's (static asserts).
-    let header_check = root().join("tests/c/firmware/header_check.c");
-    for lang in [["-x", "c", "-std=c99"], ["-x", "c++", "-std=c++11"]] {
-        run_in(
-            &root(),
-            Command::new("arm-none-eabi-gcc")
-                .args(M4F_GCC_FLAGS)
-                .args(["-Wall", "-Wextra", "-Werror", "-fsyntax-only"])
-                .args(lang)
-                .arg(format!(
-                    "-I{}",
-                    root().join("firmware-core/include").display()
-                ))
-                .arg(&header_check),
-        )?;
-    }
+    check_header()?;
     // The staticlib's own object must define the C API and reference no panic function.
     // (Members that are LLVM bitcode are unreadable to nm; the linked C example above covers
     // them.)
@@ -263,7 +413,8 @@ pub fn target_checks() -> Result {
             &img.rust_firmware,
             &img.rust_benches[0],
             &img.rust_isr,
-            &img.c_example
+            &img.c_example,
+            &img.c_isr
         ]))?
     );
     // Flash of the processing alone: firmware_core's functions and the builtins they call, as
@@ -352,9 +503,32 @@ fn split_by_golden(text: &str) -> Vec<(String, String)> {
     v
 }
 
-/// Golden vectors on emulated M4F and M7 (Rust firmware and C example) vs the host hashes.
+/// The `sizeof NAME N` lines the C example prints first.
+fn c_sizes(text: &str) -> Vec<(String, u32)> {
+    text.lines()
+        .filter_map(|l| {
+            let (name, n) = l.strip_prefix("sizeof ")?.split_once(' ')?;
+            Some((name.to_string(), n.trim().parse().ok()?))
+        })
+        .collect()
+}
+
+/// The bytes of the C example's `stack tsd_processor_push N B` line.
+fn push_stack(text: &str) -> Option<u32> {
+    text.lines().find_map(|l| {
+        l.strip_prefix("stack tsd_processor_push ")?
+            .split_whitespace()
+            .next()?
+            .parse()
+            .ok()
+    })
+}
+
+/// Golden vectors on emulated M4F and M7 (Rust firmware, C example, both interrupt-driven
+/// variants) and on this PC (the C example against the host C library) vs the host hashes.
 pub fn qemu() -> Result {
     let img = build()?;
+    let host_c = build_host_c_example()?;
     let mut expected = Vec::new();
     for name in GOLDEN {
         let path = root().join(format!("tests/golden/{name}.bin"));
@@ -362,12 +536,14 @@ pub fn qemu() -> Result {
         expected.push((name.to_string(), firmware_core::golden::hash_text(&bytes)?));
     }
     let mut failures = Vec::new();
+    let mut arm_sizes = Vec::new();
     for (machine, cpu, label) in MACHINES {
         for (what, elf) in [
             ("Rust firmware", &img.rust_firmware),
             ("C example", &img.c_example),
         ] {
-            let got = split_by_golden(&run_qemu(elf, machine, cpu)?);
+            let text = run_qemu(elf, machine, cpu)?;
+            let got = split_by_golden(&text);
             if got == expected {
                 eprintln!(
                     "qemu {machine} ({label}), {what}: all {} streams x {} vectors match the host",
@@ -379,19 +555,74 @@ pub fn qemu() -> Result {
                     "{what} on {machine}: got {got:?}\nexpected {expected:?}"
                 ));
             }
+            if what == "C example" {
+                arm_sizes = c_sizes(&text);
+                match push_stack(&text) {
+                    Some(b) if b <= PUSH_STACK_BUDGET => eprintln!(
+                        "qemu {machine} ({label}): tsd_processor_push used at most {b} B of stack (budget {PUSH_STACK_BUDGET} B)"
+                    ),
+                    other => failures.push(format!(
+                        "C example on {machine}: tsd_processor_push stack {other:?} B, budget {PUSH_STACK_BUDGET} B"
+                    )),
+                }
+            }
         }
-        // The interrupt-driven acquisition path on the engine crossing.
-        let got = split_by_golden(&run_qemu(&img.rust_isr, machine, cpu)?);
-        if got.len() == 1 && got[0] == expected[0] {
-            eprintln!(
-                "qemu {machine} ({label}), SysTick -> SPSC queue -> main loop: engine5 matches the host"
-            );
-        } else {
-            failures.push(format!(
-                "interrupt-driven firmware on {machine}: got {got:?}\nexpected {:?}",
-                expected[0]
-            ));
+        // The interrupt-driven acquisition path on the engine crossing, in Rust and in C.
+        for (what, elf) in [("Rust", &img.rust_isr), ("C", &img.c_isr)] {
+            let got = split_by_golden(&run_qemu(elf, machine, cpu)?);
+            if got.len() == 1 && got[0] == expected[0] {
+                eprintln!(
+                    "qemu {machine} ({label}), {what} SysTick -> SPSC queue -> main loop: engine5 matches the host"
+                );
+            } else {
+                failures.push(format!(
+                    "interrupt-driven {what} firmware on {machine}: got {got:?}\nexpected {:?}",
+                    expected[0]
+                ));
+            }
         }
+    }
+    // The C API on this PC: the same example, the host build of the library.
+    let out = Command::new(&host_c)
+        .output()
+        .map_err(|e| format!("cannot run {}: {e}", host_c.display()))?;
+    let text = String::from_utf8_lossy(&out.stdout);
+    let got = split_by_golden(&text);
+    if out.status.success() && got == expected {
+        eprintln!(
+            "host C example ({}): all {} streams x {} vectors match",
+            std::env::consts::ARCH,
+            firmware_core::hash::STREAMS,
+            GOLDEN.len()
+        );
+    } else {
+        failures.push(format!(
+            "host C example ({}): got {got:?}\nexpected {expected:?}",
+            out.status
+        ));
+    }
+    // Equal on both, except the enum types: 1 byte on arm-none-eabi (short enums), 4 on the PC.
+    let host_sizes = c_sizes(&text);
+    let agree = arm_sizes.len() == host_sizes.len()
+        && arm_sizes.iter().zip(&host_sizes).all(|((a, m), (h, n))| {
+            a == h
+                && if ["TsdConfigField", "TsdIndicator", "TsdShiftMode"].contains(&a.as_str()) {
+                    (*m, *n) == (1, 4)
+                } else {
+                    m == n
+                }
+        });
+    if host_sizes.len() >= 8 && agree {
+        let list: Vec<String> = arm_sizes
+            .iter()
+            .zip(&host_sizes)
+            .map(|((name, m), (_, n))| format!("{name} {m}/{n}"))
+            .collect();
+        eprintln!("C sizeof (Cortex-M/PC): {}", list.join(", "));
+    } else {
+        failures.push(format!(
+            "C type sizes differ: Cortex-M {arm_sizes:?}, host {host_sizes:?}"
+        ));
     }
     if failures.is_empty() {
         Ok(())

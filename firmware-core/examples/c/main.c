@@ -1,47 +1,42 @@
-/* C example of the firmware-core API on bare-metal Cortex-M (run under QEMU by
- * `cargo xtask qemu`): feeds every golden vector through the processor and prints, per
+/* C example of the firmware-core API (run on bare-metal Cortex-M4F / M7 under QEMU and on the
+ * PC by `cargo xtask qemu`): feeds every golden vector through the processor and prints, per
  * vector, "golden NAME frames N" and the output-stream hashes, which must equal the Rust
- * host's and the Rust firmware's. Built with arm-none-eabi-gcc -ffp-contract=off. */
+ * host's and the Rust firmware's. It first prints the sizeof of every C type of the API; on
+ * the Cortex-M it measures the stack every tsd_processor_push call needs (stack painting) and
+ * prints the largest. Built with -ffp-contract=off. */
 #include <stdint.h>
 #include <stddef.h>
 #include "firmware_core.h"
-#include "semihosting.h"
-
-/* The golden files, embedded by golden.S (.incbin). */
-extern const uint8_t engine5_start[], engine5_end[];
-extern const uint8_t golden5_start[], golden5_end[];
-extern const uint8_t golden3_start[], golden3_end[];
+#include "golden.h"
 
 static TsdProcessor processor; /* caller-provided storage: no heap */
 
-static uint32_t le32(const uint8_t *p) {
-    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
-}
+#if defined(__arm__)
+/* Stack painting: before each push, the 4 KiB below the stack pointer are filled with a
+ * pattern; after it, the deepest overwritten word gives the bytes the call used (its own
+ * frame, its callees', the return address: everything below the caller's stack pointer). */
+#define PAINT_WORDS 1024u
+#define PAINT 0x5441434bu
+static uint32_t push_stack_max;
 
-static void print_u32(uint32_t v) {
-    char buf[11];
-    int i = 10;
-    buf[i] = 0;
-    do {
-        buf[--i] = (char)('0' + v % 10);
-        v /= 10;
-    } while (v && i > 0);
-    sh_write0(&buf[i]);
+__attribute__((noinline)) static int32_t push(TsdProcessor *p, const TsdFrame *f, TsdOutput *o) {
+    volatile uint32_t *sp;
+    __asm__ volatile("mov %0, sp" : "=r"(sp));
+    for (uint32_t i = 1; i <= PAINT_WORDS; i++) sp[-(int32_t)i] = PAINT;
+    int32_t rc = tsd_processor_push(p, f, o);
+    uint32_t deepest = PAINT_WORDS;
+    while (deepest > 0 && sp[-(int32_t)deepest] == PAINT) deepest--;
+    if (4 * deepest > push_stack_max) push_stack_max = 4 * deepest;
+    return rc;
 }
+#else
+#define push tsd_processor_push
+#endif
 
 /* Runs one golden file; returns 0 on success. */
 static int run(const char *name, const uint8_t *data, const uint8_t *end) {
-    const size_t header = 16, record = 32;
-    if (end - data < (ptrdiff_t)header || data[0] != 'T' || data[1] != 'S' || data[2] != 'D' ||
-        data[3] != 'G' || le32(data + 4) != 1) {
-        sh_write0("bad golden file\n");
-        return 1;
-    }
-    uint32_t sensors = le32(data + 8), count = le32(data + 12);
-    if ((size_t)(end - data) < header + (size_t)count * record) {
-        sh_write0("truncated golden file\n");
-        return 1;
-    }
+    uint32_t sensors, count;
+    if (golden_parse(data, end, &sensors, &count) != 0) return 1;
     TsdConfig config;
     if (tsd_config_default(sensors, &config) != TSD_OK) {
         sh_write0("bad sensor count\n");
@@ -58,26 +53,14 @@ static int run(const char *name, const uint8_t *data, const uint8_t *end) {
     tsd_hashes_init(&hashes);
     uint32_t n = 0;
     for (uint32_t k = 0; k < count; k++) {
-        const uint8_t *r = data + header + (size_t)k * record;
         TsdFrame frame;
-        frame.seq = le32(r);
-        for (int i = 0; i < TSD_MAX_SENSORS; i++) frame.h_counts[i] = (int32_t)le32(r + 4 + 4 * i);
-        frame.pitch_counts = (int32_t)le32(r + 24);
-        frame.odometer_counts = (int32_t)le32(r + 28);
+        golden_frame(data, k, &frame);
         TsdOutput out;
-        if (tsd_processor_push(&processor, &frame, &out) != TSD_OK) return 1;
+        if (push(&processor, &frame, &out) != TSD_OK) return 1;
         tsd_hashes_update(&hashes, &out);
         n++;
     }
-    static char text[TSD_STREAMS * 48 + 1];
-    size_t used = tsd_hashes_render(&hashes, (uint8_t *)text, sizeof text - 1);
-    text[used] = 0;
-    sh_write0("golden ");
-    sh_write0(name);
-    sh_write0(" frames ");
-    print_u32(n);
-    sh_write0("\n");
-    sh_write0(text);
+    print_golden(name, n, &hashes);
     return 0;
 }
 
@@ -100,10 +83,32 @@ static int check_config_errors(void) {
     return ok ? 0 : 1;
 }
 
+static void print_size(const char *type, size_t size) {
+    sh_write0("sizeof ");
+    sh_write0(type);
+    sh_write0(" ");
+    print_u32((uint32_t)size);
+    sh_write0("\n");
+}
+
 int main(void) {
+    print_size("TsdProcessor", sizeof(TsdProcessor));
+    print_size("TsdConfig", sizeof(TsdConfig));
+    print_size("TsdFrame", sizeof(TsdFrame));
+    print_size("TsdOutput", sizeof(TsdOutput));
+    print_size("TsdStreamHashes", sizeof(TsdStreamHashes));
+    print_size("TsdConfigField", sizeof(TsdConfigField));
+    print_size("TsdIndicator", sizeof(TsdIndicator));
+    print_size("TsdShiftMode", sizeof(TsdShiftMode));
     int fails = check_config_errors();
     fails += run("engine5", engine5_start, engine5_end);
     fails += run("crossing5", golden5_start, golden5_end);
     fails += run("crossing3", golden3_start, golden3_end);
+#if defined(__arm__)
+    sh_write0("stack tsd_processor_push ");
+    print_u32(push_stack_max);
+    sh_write0(push_stack_max >= 4 * PAINT_WORDS ? " B or more (painted region overrun)\n" : " B\n");
+    fails += push_stack_max >= 4 * PAINT_WORDS;
+#endif
     return fails;
 }

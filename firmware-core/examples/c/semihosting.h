@@ -1,7 +1,10 @@
-/* Minimal ARM semihosting (QEMU -semihosting-config enable=on): no libc needed. */
+/* Text output and exit for the C examples: ARM semihosting on the Cortex-M (QEMU
+ * -semihosting-config enable=on, no libc needed), stdio on a PC (the host build of the C
+ * library runs main.c too). */
 #ifndef SEMIHOSTING_H
 #define SEMIHOSTING_H
 
+#if defined(__arm__)
 static inline int sh_call(int op, const void *arg) {
     register int r0 __asm__("r0") = op;
     register const void *r1 __asm__("r1") = arg;
@@ -19,5 +22,9 @@ static inline void sh_exit(int ok) {
     for (;;) {
     }
 }
+#else
+#include <stdio.h>
+static inline void sh_write0(const char *s) { fputs(s, stdout); }
+#endif
 
 #endif

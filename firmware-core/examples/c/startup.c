@@ -1,5 +1,6 @@
 /* Reset handler and vector table for QEMU mps2-an386 / mps2-an500: copies .data, clears .bss,
- * enables the FPU, runs main and exits through semihosting with its result. */
+ * enables the FPU (CPACR; FPCCR keeps its reset value: automatic, lazy FP context stacking),
+ * runs main and exits through semihosting with its result. */
 #include <stdint.h>
 #include "semihosting.h"
 
@@ -15,6 +16,9 @@ void reset_handler(void) {
     sh_exit(main() == 0);
 }
 
+/* The SysTick exception; isr.c defines the handler of its acquisition interrupt. */
+__attribute__((weak)) void systick_handler(void) {}
+
 static void fault_handler(void) {
     sh_write0("fault\n");
     sh_exit(0);
@@ -23,4 +27,5 @@ static void fault_handler(void) {
 __attribute__((section(".isr_vector"), used)) static const void *const vectors[16] = {
     _estack, (void *)reset_handler, (void *)fault_handler, (void *)fault_handler,
     (void *)fault_handler, (void *)fault_handler, (void *)fault_handler,
+    [15] = (void *)systick_handler,
 };

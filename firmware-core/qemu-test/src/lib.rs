@@ -109,6 +109,67 @@ macro_rules! bench_image {
     };
 }
 
+/// A bench image like [`bench_image!`] on golden vector `$golden` as edited by `$edit`
+/// (`fn(usize, Frame) -> Option<Frame>`: frame k replaced, or left out): the worst-case frames
+/// (restarts, gaps bridged by interpolation) made every frame.
+#[macro_export]
+macro_rules! bench_edited_image {
+    ($golden:expr, $channels:expr, $edit:expr) => {
+        #[inline(never)]
+        #[no_mangle]
+        pub extern "C" fn bench_push(
+            p: &mut firmware_core::Processor,
+            f: &firmware_core::Frame,
+            out: &mut firmware_core::Output,
+        ) {
+            *out = *p.push_ref(f);
+        }
+
+        #[cortex_m_rt::entry]
+        fn main() -> ! {
+            $crate::run_bench_edited($golden, $channels, bench_push, $edit)
+        }
+    };
+}
+
+/// [`run_bench`] on the frames `edit` makes of golden vector `golden`.
+#[inline(always)]
+pub fn run_bench_edited(
+    golden: usize,
+    channels: firmware_core::Channels,
+    push: extern "C" fn(
+        &mut firmware_core::Processor,
+        &firmware_core::Frame,
+        &mut firmware_core::Output,
+    ),
+    edit: fn(usize, firmware_core::Frame) -> Option<firmware_core::Frame>,
+) -> ! {
+    use firmware_core::golden::Golden;
+    use firmware_core::{Output, Processor};
+    let Ok(g) = Golden::parse(GOLDEN[golden].1) else {
+        exit(false)
+    };
+    let Ok(mut p) = Processor::with_channels(&g.config(), channels) else {
+        exit(false)
+    };
+    let mut out = Output::default();
+    let mut n = 0u32;
+    let mut check = 0u32;
+    for frame in g.frames().enumerate().filter_map(|(k, f)| edit(k, f)) {
+        push(&mut p, &frame, &mut out);
+        check = check
+            .wrapping_add(out.status)
+            .wrapping_add(out.raw_q14[1] as u32);
+        n += 1;
+    }
+    print(b"bench frames ");
+    print_u32(n);
+    print(b" check ");
+    print_u32(check);
+    print(b"\n");
+    exit(true);
+}
+
 /// The instruction-count benchmark shared by the `bench*` binaries: every frame of golden
 /// vector `golden` goes through `push` (the binary's `#[inline(never)]` wrapper, so
 /// fw-bench's instruction counter sees its symbol), then prints `bench frames N check C`.

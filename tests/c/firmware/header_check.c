@@ -23,7 +23,14 @@
 #endif
 
 /* Layouts (bytes), the same on x86-64 and thumbv7em (8-byte double and uint64_t alignment on
- * both ABIs). */
+ * both ABIs), except the enum types: arm-none-eabi-gcc gives them the smallest integer type
+ * (AAPCS short enums, __ARM_SIZEOF_MINIMAL_ENUM 1), as Rust's #[repr(C)] does on thumbv7em; no
+ * struct field or function parameter of the API has an enum type. */
+#if defined(__ARM_SIZEOF_MINIMAL_ENUM)
+#define ENUM_BYTES __ARM_SIZEOF_MINIMAL_ENUM
+#else
+#define ENUM_BYTES 4
+#endif
 STATIC_ASSERT(sizeof(TsdFrame) == 32, "TsdFrame: seq, 5 readings, pitch, odometer");
 STATIC_ASSERT(offsetof(TsdFrame, h_counts) == 4 && offsetof(TsdFrame, pitch_counts) == 24, "TsdFrame");
 STATIC_ASSERT(offsetof(TsdFrame, odometer_counts) == 28, "TsdFrame layout");
@@ -37,7 +44,11 @@ STATIC_ASSERT(offsetof(TsdConfig, sensor_spacing_m) == 8 && offsetof(TsdConfig, 
 STATIC_ASSERT(offsetof(TsdConfig, shift_mode) == 84 && offsetof(TsdConfig, nominal_speed_m_s) == 88, "TsdConfig layout");
 STATIC_ASSERT(sizeof(TsdStreamHashes) == 80 && sizeof(TsdStreamHashes) == 8 * TSD_STREAMS, "TsdStreamHashes");
 STATIC_ASSERT(sizeof(TsdProcessor) == 3720 && sizeof(TsdProcessor) == 8 + 8 * TSD_PROCESSOR_WORDS, "TsdProcessor");
-STATIC_ASSERT(sizeof(TsdConfigField) == 4 && sizeof(TsdIndicator) == 4 && sizeof(TsdShiftMode) == 4, "enums");
+STATIC_ASSERT(sizeof(TsdConfigField) == ENUM_BYTES && sizeof(TsdIndicator) == ENUM_BYTES, "enums");
+STATIC_ASSERT(sizeof(TsdShiftMode) == ENUM_BYTES, "enums");
+#if defined(__arm__)
+STATIC_ASSERT(ENUM_BYTES == 1, "short enums on arm-none-eabi");
+#endif
 
 /* Every macro. */
 STATIC_ASSERT(TSD_INDICATOR_FRAC_BITS == 14, "Q14");
