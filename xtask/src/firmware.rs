@@ -356,7 +356,8 @@ fn check_header() -> Result {
     Ok(())
 }
 
-/// Thumb release builds; fails if a linked image has a panic path; prints sizes.
+/// Thumb builds (the C library by [`STATICLIB_COMMAND`]); fails if the library or a linked image
+/// has a panic path or the header check fails; prints sizes.
 pub fn target_checks() -> Result {
     let img = build()?;
     let mut bad = Vec::new();

@@ -1,11 +1,11 @@
 //! `cargo xtask <task>`: build, package and test tasks that cargo alone cannot express.
 //!
 //! - `cargo xtask fmu`      build `target/fmu/TsdBridge.fmu` (release cdylib + modelDescription)
-//! - `cargo xtask qemu`     run firmware-core's golden vectors on emulated Cortex-M4F and M7
+//! - `cargo xtask qemu`     run firmware-core's golden vectors on emulated Cortex-M4F and M7, and the C example on the PC
 //! - `cargo xtask paper …`  package the FMU, run `tsd paper …` and `tsd detectability` on it (the main job)
 //! - `cargo xtask coeffs`   regenerate firmware-core's Butterworth table
 //! - `cargo xtask golden`   regenerate firmware-core's golden vectors under tests/golden
-//! - `cargo xtask fw-checks` firmware-core thumb builds: no panic path, sizes
+//! - `cargo xtask fw-checks` firmware-core thumb builds: no panic path, C header compile test, sizes
 //! - `cargo xtask fw-bench`  firmware-core instructions per frame on Cortex-M4F
 //! - `cargo xtask slurm`    the README's Slurm array job on a one-node cluster started here
 //! - `cargo xtask fuzz [S]` every cargo-fuzz target of fuzz/ for S seconds (default 20); `--fixed`: the test's run
