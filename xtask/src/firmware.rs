@@ -49,6 +49,19 @@ pub(crate) const STATICLIB_COMMAND: [&str; 10] = [
     "staticlib",
     "--quiet",
 ];
+/// The host build of the C library (std's panic handler), for the C example on the PC.
+const HOST_STATICLIB_COMMAND: [&str; 10] = [
+    "rustc",
+    "-p",
+    "firmware-core",
+    "--profile",
+    "firmware",
+    "--features",
+    "std",
+    "--crate-type",
+    "staticlib",
+    "--quiet",
+];
 /// Stack bytes one `tsd_processor_push` may use on the Cortex-M4F (the C example measures it by
 /// stack painting in QEMU; firmware-core/README.md gives the measured figure).
 const PUSH_STACK_BUDGET: u32 = 320;
@@ -228,21 +241,7 @@ fn build() -> Result<Images> {
 /// (main.c) linked against it; returns the executable.
 fn build_host_c_example() -> Result<PathBuf> {
     let root = root();
-    run_in(
-        &root,
-        cargo_cmd().args([
-            "rustc",
-            "-p",
-            "firmware-core",
-            "--profile",
-            "firmware",
-            "--features",
-            "std",
-            "--crate-type",
-            "staticlib",
-            "--quiet",
-        ]),
-    )?;
+    run_in(&root, cargo_cmd().args(HOST_STATICLIB_COMMAND))?;
     let dir = target_dir().join("firmware");
     let exe = dir.join("c_example_host");
     let c_dir = root.join("firmware-core/examples/c");
@@ -265,6 +264,22 @@ fn build_host_c_example() -> Result<PathBuf> {
             ]),
     )?;
     Ok(exe)
+}
+
+/// firmware-core/README.md gives the two library builds as xtask runs them (without `--quiet`).
+fn documented_build() -> Result {
+    let path = root().join("firmware-core/README.md");
+    let readme = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    for cmd in [&STATICLIB_COMMAND, &HOST_STATICLIB_COMMAND] {
+        let line = format!("cargo {}", cmd[..cmd.len() - 1].join(" "));
+        if !readme.lines().any(|l| l.trim() == line) {
+            return Err(format!(
+                "{} does not document the library build xtask checks: `{line}`",
+                path.display()
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Every name the header declares: macros, enum constants, typedef'd types, functions.
@@ -359,6 +374,7 @@ fn check_header() -> Result {
 /// Thumb builds (the C library by [`STATICLIB_COMMAND`]); fails if the library or a linked image
 /// has a panic path or the header check fails; prints sizes.
 pub fn target_checks() -> Result {
+    documented_build()?;
     let img = build()?;
     let mut bad = Vec::new();
     for elf in [
