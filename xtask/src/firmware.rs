@@ -704,4 +704,28 @@ mod tests {
         assert_eq!(super::bench_frames("bench frames x check 1\n"), None);
         assert_eq!(super::bench_frames(""), None);
     }
+
+    #[test]
+    fn header_names_are_macros_constants_types_and_functions() {
+        let h = "#ifndef FIRMWARE_CORE_H\n#define FIRMWARE_CORE_H\n// tsd_not_this(\n#define TSD_OK 0\ntypedef enum TsdShiftMode {\n  TSD_SHIFT_MODE_DISTANCE = 0,\n} TsdShiftMode;\nint32_t tsd_processor_push(struct TsdProcessor *processor,\n";
+        assert_eq!(
+            super::header_names(h),
+            [
+                "TSD_OK",
+                "TSD_SHIFT_MODE_DISTANCE",
+                "TsdShiftMode",
+                "tsd_processor_push"
+            ]
+        );
+    }
+
+    #[test]
+    fn c_example_lines() {
+        let out = "sizeof TsdFrame 32\nsizeof TsdOutput 64\ngolden x frames 1\nstack tsd_processor_push 256 B\n";
+        assert_eq!(
+            super::c_sizes(out),
+            [("TsdFrame".to_string(), 32), ("TsdOutput".to_string(), 64)]
+        );
+        assert_eq!(super::push_stack(out), Some(256));
+    }
 }
