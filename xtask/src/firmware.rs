@@ -74,19 +74,19 @@ const BENCHES: [(&str, &str); 8] = [
         "every channel (3 indicators x fixed + f32), accelerating crossing5",
     ),
     (
-        "bench_issue",
-        "issue frame (curvature w/o pitch + kurtosis x fixed + f32), accelerating crossing5",
+        "bench_study",
+        "study channels (curvature w/o pitch + kurtosis x fixed + f32), accelerating crossing5",
     ),
     (
-        "bench_issue_fixed",
-        "issue frame, Q31 fixed-point filters only, accelerating crossing5",
+        "bench_study_fixed",
+        "study channels, Q31 fixed-point filters only, accelerating crossing5",
     ),
     (
-        "bench_issue_float",
-        "issue frame, f32 filters only, accelerating crossing5",
+        "bench_study_float",
+        "study channels, f32 filters only, accelerating crossing5",
     ),
     ("bench_const", "every channel, constant-speed engine5"),
-    ("bench_issue_const", "issue frame, constant-speed engine5"),
+    ("bench_study_const", "study channels, constant-speed engine5"),
     (
         "bench_gap",
         "every channel, every frame after a 10-frame gap (interpolated), crossing5",

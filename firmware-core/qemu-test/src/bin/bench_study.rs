@@ -1,9 +1,9 @@
 //! Instruction-count benchmark (`cargo xtask fw-bench`, see `bench_image!`):
-//! the issue's frame (acquisition, curvature without pitch + kurtosis,
+//! the studies' channels (acquisition, curvature without pitch + kurtosis,
 //! Q31 + f32: four channels) on the accelerating crossing5.
 #![no_std]
 #![no_main]
 
 use firmware_core_qemu_test::*;
 
-bench_image!(CROSSING5, issue_frame(firmware_core::Variants::Both));
+bench_image!(CROSSING5, study_channels(firmware_core::Variants::Both));

@@ -1,9 +1,9 @@
 //! Instruction-count benchmark (`cargo xtask fw-bench`, see `bench_image!`):
-//! the issue's frame with Q31 filters only (two channels: what a vehicle
+//! the studies' channels with Q31 filters only (two channels: what a vehicle
 //! build running one variant costs) on the accelerating crossing5.
 #![no_std]
 #![no_main]
 
 use firmware_core_qemu_test::*;
 
-bench_image!(CROSSING5, issue_frame(firmware_core::Variants::Fixed));
+bench_image!(CROSSING5, study_channels(firmware_core::Variants::Fixed));
