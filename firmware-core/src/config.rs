@@ -137,6 +137,54 @@ impl Config {
         c
     }
 
+    /// The paper's configuration for a TSD with `sensor_count` sensors (3: A, B, C; 5:
+    /// A..E) `sensor_spacing_m` apart, sampled every `frame_period_s`, with the given sensor,
+    /// pitch and odometer resolutions and speeds up to `speed_max_m_s`; everything else as
+    /// [`Config::five_sensor`]. The frame rate is `1 / frame_period_s` rounded to a
+    /// micro-hertz (so that 1 / 0.001 is the filter table's exact 1000 Hz); the measurable
+    /// pitch is the default 0.05 rad, or less if a half's pitch term would not fit 90 % of the
+    /// indicator full scale (sensors finer than 1 um). The harness and the processor FMU's
+    /// defaults are this configuration.
+    ///
+    /// ```rust
+    /// use firmware_core::Config;
+    ///
+    /// let c = Config::for_sensors(5, 1.0, 1e-3, 1e-6, 1e-8, 1e-6, 100.0);
+    /// assert_eq!(c, Config { speed_max_m_s: 100.0, ..Config::five_sensor() });
+    /// let three = Config::for_sensors(3, 2.0, 1e-3, 1e-6, 1e-8, 1e-6, 40.0);
+    /// assert_eq!(three, Config::three_sensor());
+    /// assert!(Config::for_sensors(5, 1.0, 1e-3, 1e-8, 1e-8, 1e-6, 100.0).pitch_max_rad < 0.05);
+    /// ```
+    pub fn for_sensors(
+        sensor_count: u32,
+        sensor_spacing_m: f64,
+        frame_period_s: f64,
+        sensor_resolution_m: f64,
+        pitch_resolution_rad: f64,
+        odometer_resolution_m: f64,
+        speed_max_m_s: f64,
+    ) -> Config {
+        let fits =
+            0.9 * crate::INDICATOR_LIMIT_COUNTS as f64 * sensor_resolution_m / sensor_spacing_m;
+        let default = Config::five_sensor();
+        Config {
+            sensor_count,
+            sensor_spacing_m,
+            sample_rate_hz: libm::round(1.0 / frame_period_s * 1e6) / 1e6,
+            sensor_resolution_m,
+            pitch_resolution_rad,
+            odometer_resolution_m,
+            // Written so that a NaN bound keeps the default.
+            pitch_max_rad: if fits < default.pitch_max_rad {
+                fits
+            } else {
+                default.pitch_max_rad
+            },
+            speed_max_m_s,
+            ..default
+        }
+    }
+
     /// The value of `field` as f64 (its integer fields are u32, so exact).
     ///
     /// ```rust
@@ -249,7 +297,11 @@ impl Config {
                 "must be in [0, reading_max_m) m",
             ));
         }
-        check_range(F::PitchMax, self.pitch_max_rad, "must be in (0, 0.5] rad")?;
+        check_range(
+            F::PitchMax,
+            self.pitch_max_rad,
+            "must be in [1e-9, 0.5] rad",
+        )?;
         let pitch_term_max = self.sensor_spacing_m * self.pitch_max_rad / self.sensor_resolution_m;
         if !(pitch_term_max < crate::INDICATOR_LIMIT_COUNTS as f64) {
             return Err(ConfigError::new(
@@ -265,7 +317,11 @@ impl Config {
                 "must be at most 2^30 pitch counts (pitch_max_rad / pitch_resolution_rad)",
             ));
         }
-        check_range(F::SpeedMax, self.speed_max_m_s, "must be in (0, 100] m/s")?;
+        check_range(
+            F::SpeedMax,
+            self.speed_max_m_s,
+            "must be in [1e-3, 100] m/s",
+        )?;
         if !(self.max_gap_frames as f64 <= F::MaxGapFrames.bounds().max) {
             return Err(ConfigError::new(
                 F::MaxGapFrames,

@@ -18,6 +18,8 @@
 //! - [`error`]: a call's non-OK status and reason.
 //! - [`description`]: `modelDescription.xml` (GUID = content hash) and
 //!   `documentation/index.html` from the model's info and scalar variables.
+//! - [`variables`]: a model's variable table: typed rows, value-reference lookup, the atomic
+//!   vector fmi2Set*, `<ScalarVariable>`s, the parameters' part of a serialized state.
 //! - [`uri`]: `fmuResourceLocation` parsing.
 //! - `loader` (feature `loader`): an FMU's shared library loaded with libloading and called
 //!   as an importer does, for the FMUs' own C-ABI tests and benchmarks (ABI).
@@ -40,6 +42,7 @@ pub mod model;
 pub mod state;
 pub mod state_machine;
 pub mod uri;
+pub mod variables;
 
 pub use error::{CallError, CallResult};
 pub use ffi::Status;

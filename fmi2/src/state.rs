@@ -67,6 +67,21 @@ impl StateWriter {
     pub fn raw(&mut self, b: &[u8]) {
         self.bytes.extend_from_slice(b);
     }
+    pub fn u128(&mut self, v: u128) {
+        self.bytes.extend_from_slice(&v.to_le_bytes());
+    }
+    /// A flag byte (0 / 1).
+    pub fn flag(&mut self, v: bool) {
+        self.u8(v as u8);
+    }
+    /// Each value as f64, no length.
+    pub fn f64s(&mut self, values: &[f64]) {
+        values.iter().for_each(|&v| self.f64(v));
+    }
+    /// The bytes written so far.
+    pub fn into_bytes(self) -> Vec<u8> {
+        self.bytes
+    }
 }
 
 /// Reads little-endian values; every error names the offset (from the start of the whole
@@ -77,6 +92,11 @@ pub struct StateReader<'a> {
 }
 
 impl<'a> StateReader<'a> {
+    /// A reader of `bytes` from offset 0 (the layer reads a whole state with one; tests and
+    /// tools read a model's part alone).
+    pub fn new(bytes: &'a [u8]) -> Self {
+        StateReader { bytes, at: 0 }
+    }
     /// Offset of the next byte.
     pub fn offset(&self) -> usize {
         self.at
@@ -117,6 +137,24 @@ impl<'a> StateReader<'a> {
     }
     pub fn f64(&mut self, what: &str) -> Result<f64, String> {
         Ok(f64::from_le_bytes(self.array(what)?))
+    }
+    pub fn u128(&mut self, what: &str) -> Result<u128, String> {
+        Ok(u128::from_le_bytes(self.array(what)?))
+    }
+    /// An f64 that must be finite.
+    pub fn finite_f64(&mut self, what: &str) -> Result<f64, String> {
+        let at = self.at;
+        let v = self.f64(what)?;
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(format!("byte {at}: {what} is {v}, not finite"))
+        }
+    }
+    /// `out.len()` values written by [`StateWriter::f64s`], each finite.
+    pub fn finite_f64s(&mut self, out: &mut [f64], what: &str) -> Result<(), String> {
+        out.iter_mut()
+            .try_for_each(|v| self.finite_f64(what).map(|x| *v = x))
     }
     /// A flag byte that must be 0 or 1.
     pub fn flag(&mut self, what: &str) -> Result<bool, String> {

@@ -438,10 +438,15 @@ fn unknown_value_references_wrong_types_and_bad_values_are_errors() {
     refused_then_reset(&inst, s, "fmi2SetReal: ", &unknown);
     let seed = vr("seed");
     let s = unsafe { (api.set_real)(inst.c, &seed, 1, &v) };
-    refused_then_reset(&inst, s, "fmi2SetReal: ", "(seed) is a Integer variable");
+    refused_then_reset(&inst, s, "fmi2SetReal: ", "(seed) is an Integer variable");
     let b = 1;
     let s = unsafe { (api.set_boolean)(inst.c, &seed, 1, &b) };
-    refused_then_reset(&inst, s, "fmi2SetBoolean: ", "(seed) is a Integer variable");
+    refused_then_reset(
+        &inst,
+        s,
+        "fmi2SetBoolean: ",
+        "(seed) is an Integer variable",
+    );
     let s = inst.set_real("x_front", 1.0);
     refused_then_reset(&inst, s, "fmi2SetReal: ", "is an output");
     for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
@@ -784,16 +789,16 @@ fn declared(xml: &str, name: &str) -> (String, Option<f64>, Option<f64>) {
 /// and the range, while the bound itself (or just inside an exclusive one) is accepted.
 #[test]
 fn declared_min_max_are_the_validate_ranges_and_values_just_outside_are_refused_at_set() {
-    use fmu::fmi::variables::{Access, BaseType, VARIABLES};
+    use fmu::fmi::variables::{allowed, Access, BaseType, VARIABLES};
     use fmu::model::ranges;
     let xml = fmu::fmi::model_description::xml();
     let api = load();
     let inst = Instance::new(&api);
     let mut covered = std::collections::BTreeSet::new();
     let mut refused = 0;
-    for var in VARIABLES {
+    for (vr, var) in VARIABLES.iter().enumerate() {
         let (description, min, max) = declared(xml, var.name);
-        let Some(allowed) = var.allowed else {
+        let Some(allowed) = allowed(vr as u32) else {
             assert_eq!((min, max), (None, None), "{}", var.name);
             continue;
         };
@@ -847,7 +852,7 @@ fn declared_min_max_are_the_validate_ranges_and_values_just_outside_are_refused_
         }
         for (value, ok) in probes {
             let status = match var.access {
-                Access::IntParam { .. } => inst.set_integer(var.name, value as i32),
+                Access::Integer { .. } => inst.set_integer(var.name, value as i32),
                 _ => inst.set_real(var.name, value),
             };
             if ok {

@@ -283,7 +283,7 @@ fn save_then_restore_continues_bit_identically() {
     });
     let mut sim = Simulation::new(p.clone()).unwrap();
     sim.advance_to(1.2).unwrap(); // front axle on the bridge: beam state is non-trivial
-    let saved = sim.save_state();
+    let saved = sim.dynamic_state();
     let mut original = Vec::new();
     for _ in 0..300 {
         sim.step();
@@ -291,7 +291,7 @@ fn save_then_restore_continues_bit_identically() {
     }
     // Restore into the advanced simulation and into a fresh one.
     for mut target in [sim.clone(), Simulation::new(p.clone()).unwrap()] {
-        target.restore_state(&saved).unwrap();
+        target.set_dynamic_state(saved.clone()).unwrap();
         assert_eq!(target.time(), 1.2);
         let mut again = Vec::new();
         for _ in 0..300 {
@@ -303,30 +303,39 @@ fn save_then_restore_continues_bit_identically() {
 }
 
 #[test]
-fn bad_state_bytes_are_rejected_without_changing_the_simulation() {
+fn a_bad_dynamic_state_is_rejected_without_changing_the_simulation() {
     let p = short(Params::default());
     let mut sim = Simulation::new(p.clone()).unwrap();
     sim.advance_to(0.5).unwrap();
-    let good = sim.save_state();
+    let good = sim.dynamic_state();
     let before = *sim.outputs();
-    let mut cases: Vec<Vec<u8>> = vec![vec![], b"hello".to_vec(), good[..good.len() / 2].to_vec()];
-    for cut in [good.len() - 1, 20, 9] {
-        cases.push(good[..cut].to_vec());
-    }
-    let mut flipped = good.clone();
-    flipped[100] ^= 0x40;
-    cases.push(flipped);
-    let mut longer = good.clone();
-    longer.push(0);
-    cases.push(longer);
-    for bytes in &cases {
-        let err = sim.restore_state(bytes).unwrap_err();
+    let mut cases = vec![];
+    let mut shorter = good.clone();
+    shorter.beam[1].pop();
+    cases.push((shorter, "beam DOFs"));
+    let mut streams = good.clone();
+    streams.noise.push((0, 0));
+    cases.push((streams, "noise streams"));
+    let mut nan = good.clone();
+    nan.beam[2][3] = f64::NAN;
+    cases.push((nan, "non-finite"));
+    let mut inf = good.clone();
+    inf.outputs.h[0] = f64::INFINITY;
+    cases.push((inf, "non-finite"));
+    let mut slow = good.clone();
+    slow.speed = 0.0;
+    cases.push((slow, "vehicle_speed"));
+    for (state, what) in cases {
+        let err = sim.set_dynamic_state(state).unwrap_err();
         assert!(matches!(err, ModelError::State(_)), "{err}");
+        assert!(err.to_string().contains(what), "{err}");
         assert_eq!(sim.outputs(), &before);
+        assert_eq!(sim.dynamic_state(), good);
     }
-    let other = Simulation::new(Params { damage: 0.2, ..p }).unwrap();
-    let err = sim.restore_state(&other.save_state()).unwrap_err();
-    assert!(err.to_string().contains("different parameters"), "{err}");
+    // Another mesh: another beam size.
+    let other = Simulation::new(Params { elements: 6, ..p }).unwrap();
+    let err = sim.set_dynamic_state(other.dynamic_state()).unwrap_err();
+    assert!(err.to_string().contains("beam DOFs"), "{err}");
 }
 
 #[test]
@@ -573,36 +582,6 @@ fn end_time_is_when_the_rear_axle_leaves_the_bridge() {
         ..p
     };
     assert!((longer.end_time() - 6.7).abs() < 1e-12);
-}
-
-#[test]
-fn random_corruptions_of_a_state_never_panic() {
-    use rand::{Rng, SeedableRng};
-    let mut sim = Simulation::new(short(Params::default())).unwrap();
-    sim.advance_to(1.1).unwrap();
-    let good = sim.save_state();
-    let before = *sim.outputs();
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
-    for _ in 0..2000 {
-        let mut bytes = good.clone();
-        match rng.random_range(0..3) {
-            0 => {
-                let i = rng.random_range(0..bytes.len());
-                bytes[i] = rng.random();
-            }
-            1 => bytes.truncate(rng.random_range(0..bytes.len())),
-            _ => {
-                bytes = (0..rng.random_range(0..2 * good.len()))
-                    .map(|_| rng.random())
-                    .collect()
-            }
-        }
-        if bytes != good {
-            assert!(sim.restore_state(&bytes).is_err());
-        }
-    }
-    assert_eq!(*sim.outputs(), before);
-    sim.restore_state(&good).unwrap();
 }
 
 #[test]

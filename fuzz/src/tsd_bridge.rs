@@ -45,7 +45,7 @@ pub fn spec() -> Spec {
             name: v.name,
             ty: v.var_type(),
             causality: v.causality(),
-            start: v.start().and_then(|s| s.parse().ok()).unwrap_or(0.0),
+            start: v.start.as_ref().and_then(|s| s.parse().ok()).unwrap_or(0.0),
         })
         .collect();
     let pos = f64::MIN_POSITIVE;
@@ -142,17 +142,19 @@ pub fn cheap_enough(state: &[u8]) -> bool {
             return true; // truncated: rejected by the FMU before any model is built
         };
         match (var.access, tag) {
-            (Access::RealParam { set, .. }, 0) => match take(&mut at, 8) {
-                Some(b) => set(&mut config, f64::from_le_bytes(b.try_into().unwrap())),
+            (Access::Real { set, .. }, 0) => match take(&mut at, 8) {
+                Some(b) => {
+                    let _ = set(&mut config, f64::from_le_bytes(b.try_into().unwrap()));
+                }
                 None => return true,
             },
-            (Access::IntParam { set, .. }, 1) => match take(&mut at, 4) {
+            (Access::Integer { set, .. }, 1) => match take(&mut at, 4) {
                 Some(b) => {
                     let _ = set(&mut config, i32::from_le_bytes(b.try_into().unwrap()));
                 }
                 None => return true,
             },
-            (Access::StringParam { set, .. }, 2) => {
+            (Access::String { set, .. }, 2) => {
                 let Some(len) = take(&mut at, 4) else {
                     return true;
                 };

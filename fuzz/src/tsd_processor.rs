@@ -7,7 +7,7 @@ use std::ffi::CString;
 
 /// The 34 functions of the processor's model (`fmi2::fmi2_functions!`).
 mod functions {
-    fmi2::fmi2_functions!(processor_fmu::fmi::TsdProcessor);
+    fmi2::fmi2_functions!(processor_fmu::fmi::TsdProcessorFmu);
 }
 
 /// The processor's functions.

@@ -1,109 +1,78 @@
-//! The FMI side: [`TsdProcessor`] implements the shared layer's [`fmi2::Model`] on the
-//! FMI-free [`Model`], and the model description (`modelDescription.xml`, GUID,
-//! `documentation/index.html`) is written from the variable table by the layer's writer.
+//! The FMI side: [`TsdProcessorFmu`] implements the shared layer's [`fmi2::Model`] on the
+//! FMI-free [`ProcessorModel`], its get/set through the layer's table machinery
+//! ([`fmi2::variables`]) on the processor's table, and the model description
+//! (`modelDescription.xml`, GUID, `documentation/index.html`) is written from that table by
+//! the layer's writer.
 //!
-//! Value references are the table's row indices. A vector fmi2Set* is atomic: the parameters
-//! and inputs are restored if any value is refused.
+//! Value references are the table's row indices. A vector fmi2Set* is atomic: the settings
+//! are staged on a copy that replaces them only if every value passes.
 
-use crate::model::{Model, SetError};
+use crate::model::{ProcessorModel, Settings};
 use crate::run::MAX_FRAMES_PER_STEP;
 use crate::state_bytes;
-use crate::variables::{variable, variables, Variable, VariableKind, UNITS};
+use crate::variables::{Table, UNITS, VARIABLES};
 use fmi2::description::{
-    self, BaseUnit, Capabilities, DefaultExperiment, Description, Initial, ModelInfo,
-    ScalarVariable, Unit, Variability,
+    self, Capabilities, DefaultExperiment, Description, ModelInfo, ScalarVariable,
 };
+use fmi2::variables::{self, Changed, Variables};
 use fmi2::{CallError, CallResult, Category, Context, StateReader, StateWriter, Status};
 use std::sync::OnceLock;
 
 /// `modelIdentifier`.
 pub const MODEL_IDENTIFIER: &str = "TsdProcessor";
 
-/// One FMU instance's model.
-pub struct TsdProcessor {
-    model: Model,
+/// One TsdProcessor FMU instance's model (the FMU's [`fmi2::Model`]; not firmware-core's
+/// C-API handle `firmware_core::ffi::TsdProcessor`).
+pub struct TsdProcessorFmu {
+    model: ProcessorModel,
 }
 
-impl TsdProcessor {
+impl TsdProcessorFmu {
     /// The FMI-free model (tests, tools).
-    pub fn model(&self) -> &Model {
+    pub fn model(&self) -> &ProcessorModel {
         &self.model
     }
 }
 
-fn row(vr: u32) -> CallResult<&'static Variable> {
-    variable(vr).ok_or_else(|| {
-        CallError::error(format!(
-            "unknown value reference {vr} (valid: 0..={})",
-            variables().len() - 1
-        ))
-    })
-}
+impl Variables for TsdProcessorFmu {
+    type Values = Settings;
+    type Outputs = ProcessorModel;
 
-/// The message of a refused value.
-fn set_error(e: SetError, vr: u32, var: &Variable, function: &str) -> CallError {
-    CallError::error(match e {
-        SetError::Param(e) => e.to_string(),
-        SetError::WrongType => format!(
-            "value reference {vr} ({}) is {} variable, {function} cannot access it",
-            var.name,
-            var.var_type().with_article()
-        ),
-        SetError::Output => format!(
-            "value reference {vr} ({}) is an output: it cannot be set",
-            var.name
-        ),
-        SetError::Fixed => format!(
-            "{} is a fixed parameter: it can only be set before fmi2ExitInitializationMode",
-            var.name
-        ),
-    })
-}
+    fn table() -> &'static Table {
+        &VARIABLES
+    }
 
-fn wrong_type(vr: u32, var: &Variable, function: &str) -> CallError {
-    set_error(SetError::WrongType, vr, var, function)
-}
+    fn values(&self) -> &Settings {
+        &self.model.settings
+    }
 
-impl TsdProcessor {
-    /// The vector fmi2Set* the three share: every value through `set`; if one is refused the
-    /// parameters and inputs are as before the call.
-    fn set_all<T: Copy + std::fmt::Debug>(
-        &mut self,
-        ctx: &mut Context,
-        vrs: &[u32],
-        values: &[T],
-        function: &str,
-        set: impl Fn(&mut Model, &Variable, T) -> Result<(), SetError>,
-    ) -> CallResult {
-        let (params, inputs) = (self.model.params, self.model.inputs);
-        for (&vr, &v) in vrs.iter().zip(values) {
-            let result = row(vr).and_then(|var| {
-                set(&mut self.model, var, v).map_err(|e| set_error(e, vr, var, function))?;
-                ctx.trace(|| format!("set {} = {v:?}", var.name));
-                Ok(())
-            });
-            if let Err(e) = result {
-                self.model.params = params;
-                self.model.inputs = inputs;
-                return Err(e);
-            }
-        }
+    fn outputs(&mut self, _: &Context) -> CallResult<&ProcessorModel> {
+        Ok(&self.model)
+    }
+
+    /// Parameters are fixed once the run exists.
+    fn parameters_settable(&self, _: &Context) -> bool {
+        !self.model.initialized()
+    }
+
+    fn commit(&mut self, _: &mut Context, values: Settings, _: Changed) -> CallResult {
+        self.model.settings = values;
         Ok(())
     }
 }
 
-impl fmi2::Model for TsdProcessor {
+impl fmi2::Model for TsdProcessorFmu {
     const MODEL_IDENTIFIER: &'static str = MODEL_IDENTIFIER;
     const STATE_MAGIC: [u8; 8] = *b"TSDPRCS1";
-    type Snapshot = Model;
+    type Snapshot = ProcessorModel;
 
     fn guid() -> &'static str {
         &self::description().guid
     }
 
     fn instantiate(_: &mut Context) -> CallResult<Self> {
-        Ok(TsdProcessor {
-            model: Model::default(),
+        Ok(TsdProcessorFmu {
+            model: ProcessorModel::default(),
         })
     }
 
@@ -111,7 +80,8 @@ impl fmi2::Model for TsdProcessor {
         self.model
             .initialize()
             .map_err(|e| CallError::error(e.to_string()))?;
-        let c = &self.model.params.config;
+        let p = &self.model.settings.params;
+        let c = &p.config;
         ctx.logger.log(
             Status::Ok,
             Category::Events,
@@ -120,67 +90,40 @@ impl fmi2::Model for TsdProcessor {
                 c.sensor_count,
                 c.sensor_spacing_m,
                 c.sample_rate_hz,
-                self.model.params.filter.name(),
-                self.model.params.indicators_text()
+                p.filter.name(),
+                p.indicators_text()
             ),
         );
         Ok(())
     }
 
     fn reset(&mut self, _: &mut Context) -> CallResult {
-        self.model = Model::default();
+        self.model = ProcessorModel::default();
         Ok(())
     }
 
-    fn get_real(&mut self, _: &mut Context, vrs: &[u32], values: &mut [f64]) -> CallResult {
-        for (&vr, v) in vrs.iter().zip(values) {
-            let var = row(vr)?;
-            *v = self
-                .model
-                .get_real(var)
-                .ok_or_else(|| wrong_type(vr, var, "fmi2GetReal"))?;
-        }
-        Ok(())
+    fn get_real(&mut self, ctx: &mut Context, vrs: &[u32], values: &mut [f64]) -> CallResult {
+        variables::get_real(self, ctx, vrs, values)
     }
 
-    fn get_integer(&mut self, _: &mut Context, vrs: &[u32], values: &mut [i32]) -> CallResult {
-        for (&vr, v) in vrs.iter().zip(values) {
-            let var = row(vr)?;
-            *v = self
-                .model
-                .get_integer(var)
-                .ok_or_else(|| wrong_type(vr, var, "fmi2GetInteger"))?;
-        }
-        Ok(())
+    fn get_integer(&mut self, ctx: &mut Context, vrs: &[u32], values: &mut [i32]) -> CallResult {
+        variables::get_integer(self, ctx, vrs, values)
     }
 
     fn get_string(&mut self, _: &mut Context, vrs: &[u32]) -> CallResult<Vec<String>> {
-        vrs.iter()
-            .map(|&vr| {
-                let var = row(vr)?;
-                self.model
-                    .get_string(var)
-                    .ok_or_else(|| wrong_type(vr, var, "fmi2GetString"))
-            })
-            .collect()
+        variables::get_string(self, vrs)
     }
 
     fn set_real(&mut self, ctx: &mut Context, vrs: &[u32], values: &[f64]) -> CallResult {
-        self.set_all(ctx, vrs, values, "fmi2SetReal", |m, var, v| {
-            m.set_real(var, v)
-        })
+        variables::set_real(self, ctx, vrs, values)
     }
 
     fn set_integer(&mut self, ctx: &mut Context, vrs: &[u32], values: &[i32]) -> CallResult {
-        self.set_all(ctx, vrs, values, "fmi2SetInteger", |m, var, v| {
-            m.set_integer(var, v)
-        })
+        variables::set_integer(self, ctx, vrs, values)
     }
 
     fn set_string(&mut self, ctx: &mut Context, vrs: &[u32], values: &[&str]) -> CallResult {
-        self.set_all(ctx, vrs, values, "fmi2SetString", |m, var, v| {
-            m.set_string(var, v)
-        })
+        variables::set_string(self, ctx, vrs, values)
     }
 
     fn do_step(&mut self, ctx: &mut Context, current: f64, h: f64) -> CallResult {
@@ -189,55 +132,29 @@ impl fmi2::Model for TsdProcessor {
         Ok(())
     }
 
-    fn snapshot(&self) -> Model {
+    fn snapshot(&self) -> ProcessorModel {
         self.model.clone()
     }
 
-    fn restore(&mut self, snapshot: Model) {
+    fn restore(&mut self, snapshot: ProcessorModel) {
         self.model = snapshot;
     }
 
-    fn encode_state(snapshot: &Model, out: &mut StateWriter) {
-        out.blob(&state_bytes::encode(snapshot));
+    fn encode_state(snapshot: &ProcessorModel, out: &mut StateWriter) {
+        state_bytes::encode(snapshot, out);
     }
 
-    fn decode_state(&self, _: &mut Context, input: &mut StateReader) -> Result<Model, String> {
-        state_bytes::decode(input.blob("TsdProcessor model state")?)
+    fn decode_state(
+        &self,
+        _: &mut Context,
+        input: &mut StateReader,
+    ) -> Result<ProcessorModel, String> {
+        state_bytes::decode(input)
     }
 }
 
 /// Everything of the model description but the variables.
 pub fn model_info() -> ModelInfo {
-    let units = UNITS
-        .iter()
-        .map(|&(name, _)| Unit {
-            name,
-            base: match name {
-                "m" => BaseUnit {
-                    m: 1,
-                    ..BaseUnit::default()
-                },
-                "s" => BaseUnit {
-                    s: 1,
-                    ..BaseUnit::default()
-                },
-                "rad" => BaseUnit {
-                    rad: 1,
-                    ..BaseUnit::default()
-                },
-                "Hz" => BaseUnit {
-                    s: -1,
-                    ..BaseUnit::default()
-                },
-                "m/s" => BaseUnit {
-                    m: 1,
-                    s: -1,
-                    ..BaseUnit::default()
-                },
-                other => unreachable!("unit {other} without base units"),
-            },
-        })
-        .collect();
     ModelInfo {
         model_identifier: MODEL_IDENTIFIER,
         description: "firmware-core's on-vehicle TSD Processor (acquisition checks, \
@@ -248,7 +165,7 @@ pub fn model_info() -> ModelInfo {
         version: env!("CARGO_PKG_VERSION"),
         generation_tool: concat!("processor-fmu ", env!("CARGO_PKG_VERSION")),
         capabilities: Capabilities::default(),
-        units,
+        units: UNITS.to_vec(),
         log_categories: fmi2::logger::all_categories(&[]),
         default_experiment: Some(DefaultExperiment {
             start_time: 0.0,
@@ -264,42 +181,7 @@ pub fn model_info() -> ModelInfo {
 
 /// The variable table as the layer's scalar variables (vr = index).
 pub fn scalar_variables() -> Vec<ScalarVariable> {
-    variables()
-        .iter()
-        .enumerate()
-        .map(|(vr, v)| {
-            let (causality, variability, initial) = match v.kind() {
-                VariableKind::Parameter => {
-                    (description::Causality::Parameter, Variability::Fixed, None)
-                }
-                VariableKind::Input => (description::Causality::Input, Variability::Discrete, None),
-                VariableKind::Output => (
-                    description::Causality::Output,
-                    Variability::Discrete,
-                    Some(Initial::Calculated),
-                ),
-                VariableKind::ConstantOutput => (
-                    description::Causality::Output,
-                    Variability::Constant,
-                    Some(Initial::Exact),
-                ),
-            };
-            let bounds = v.bounds();
-            ScalarVariable {
-                name: v.name.into(),
-                value_reference: vr as u32,
-                description: v.full_description(),
-                causality,
-                variability,
-                initial,
-                base_type: v.var_type(),
-                start: v.start(),
-                unit: v.unit.map(str::to_string),
-                min: bounds.map(|b| b.min),
-                max: bounds.map(|b| b.max),
-            }
-        })
-        .collect()
+    VARIABLES.scalar_variables()
 }
 
 /// The generated model description (GUID and XML).
@@ -342,7 +224,7 @@ mod tests {
         assert!(xml.contains("canHandleVariableCommunicationStepSize=\"true\""));
         assert!(xml.contains("canSerializeFMUstate=\"true\""));
         assert!(xml.contains("providesDirectionalDerivative=\"false\""));
-        for v in variables() {
+        for v in VARIABLES.iter() {
             assert!(xml.contains(&format!("name=\"{}\"", v.name)), "{}", v.name);
         }
         assert!(xml.contains("<Real start=\"1\" unit=\"m\" min=\"0.1\" max=\"10\"/>"));

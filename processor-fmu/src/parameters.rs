@@ -9,7 +9,7 @@ use std::fmt;
 /// A parameter value outside its allowed values. Displays as one line naming the variable:
 /// `sensor_spacing_m = 0: must be in [0.1, 10] m`.
 #[derive(Clone, Debug, PartialEq)]
-pub struct ParamError {
+pub struct ParameterError {
     /// The variable.
     pub name: &'static str,
     /// The value as given (strings quoted).
@@ -18,18 +18,18 @@ pub struct ParamError {
     pub allowed: String,
 }
 
-impl fmt::Display for ParamError {
+impl fmt::Display for ParameterError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{} = {}: {}", self.name, self.value, self.allowed)
     }
 }
 
-impl std::error::Error for ParamError {}
+impl std::error::Error for ParameterError {}
 
-impl From<ConfigError> for ParamError {
+impl From<ConfigError> for ParameterError {
     /// firmware-core's message: it names the field (= the variable) and its range.
     fn from(e: ConfigError) -> Self {
-        ParamError {
+        ParameterError {
             name: e.field.name(),
             value: format!("{}", e.value),
             allowed: e.allowed.to_string(),
@@ -49,16 +49,13 @@ pub struct Parameters {
 }
 
 impl Default for Parameters {
-    /// The paper scenario as the harness runs it: 5 sensors 1 m apart, 1 kHz, 1 um / 1e-8
-    /// rad / 1 um resolutions, speeds up to the bridge model's 100 m/s limit, every indicator,
-    /// the Q31 filter. (host-harness tests that `config` equals its `firmware_config` of the
-    /// default crossing, field by field.)
+    /// The paper scenario as the harness runs it: [`Config::for_sensors`] of 5 sensors 1 m
+    /// apart, 1 kHz, 1 um / 1e-8 rad / 1 um resolutions, speeds up to the bridge model's
+    /// 100 m/s limit; every indicator, the Q31 filter. (host-harness tests that `config`
+    /// equals its configuration of the default crossing, field by field.)
     fn default() -> Self {
         Parameters {
-            config: Config {
-                speed_max_m_s: 100.0,
-                ..Config::five_sensor()
-            },
+            config: Config::for_sensors(5, 1.0, 1e-3, 1e-6, 1e-8, 1e-6, 100.0),
             filter: FilterVariant::Q31,
             indicators: ALL_INDICATORS,
         }
@@ -80,7 +77,7 @@ impl Parameters {
 
     /// Cross-field validity: firmware-core's [`Config::validate`] (its message names the
     /// field and range).
-    pub fn validate(&self) -> Result<(), ParamError> {
+    pub fn validate(&self) -> Result<(), ParameterError> {
         Ok(self.config.validate()?)
     }
 
@@ -94,8 +91,8 @@ impl Parameters {
     }
 
     /// Sets `shift_mode` from its text.
-    pub fn set_shift_mode(&mut self, text: &str) -> Result<(), ParamError> {
-        let mode = ShiftMode::from_name(text).ok_or_else(|| ParamError {
+    pub fn set_shift_mode(&mut self, text: &str) -> Result<(), ParameterError> {
+        let mode = ShiftMode::from_name(text).ok_or_else(|| ParameterError {
             name: "shift_mode",
             value: format!("\"{text}\""),
             allowed: SHIFT_MODE_ALLOWED.into(),
@@ -105,8 +102,8 @@ impl Parameters {
     }
 
     /// Sets `filter` from its text.
-    pub fn set_filter(&mut self, text: &str) -> Result<(), ParamError> {
-        self.filter = FilterVariant::from_name(text).ok_or_else(|| ParamError {
+    pub fn set_filter(&mut self, text: &str) -> Result<(), ParameterError> {
+        self.filter = FilterVariant::from_name(text).ok_or_else(|| ParameterError {
             name: "filter",
             value: format!("\"{text}\""),
             allowed: FILTER_ALLOWED.into(),
@@ -127,8 +124,8 @@ impl Parameters {
 
     /// Sets `indicators` from its text: one or more indicator names, comma-separated (any
     /// order, spaces around names ignored).
-    pub fn set_indicators(&mut self, text: &str) -> Result<(), ParamError> {
-        let error = || ParamError {
+    pub fn set_indicators(&mut self, text: &str) -> Result<(), ParameterError> {
+        let error = || ParameterError {
             name: "indicators",
             value: format!("\"{text}\""),
             allowed: INDICATORS_ALLOWED.into(),

@@ -11,7 +11,7 @@
 //! the `tsd` harness numbers frames. The outputs after a step are the last frame's
 //! [`Output`]; before the first step every output is 0.
 
-use crate::parameters::{ParamError, Parameters};
+use crate::parameters::{ParameterError, Parameters};
 use firmware_core::{Frame, Output, Processor, MAX_SENSORS};
 
 /// The held inputs (the bridge FMU's Integer outputs), in variable order: `h1_counts` ..
@@ -84,7 +84,7 @@ pub struct Run {
 
 impl Run {
     /// A fresh run; the error is firmware-core's (it names the field and range).
-    pub fn new(params: &Parameters) -> Result<Run, ParamError> {
+    pub fn new(params: &Parameters) -> Result<Run, ParameterError> {
         let processor = Processor::with_channels(&params.config, params.channels())?;
         Ok(Run {
             processor,

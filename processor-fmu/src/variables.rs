@@ -1,5 +1,6 @@
 //! The FMU's variable table, the one source of names, types, causalities, units, ranges,
-//! descriptions and start values (from [`Parameters::default`]). Value reference = row index.
+//! descriptions and start values (from [`Settings::default`]), as rows of the layer's
+//! [`fmi2::variables`] machinery. Value reference = row index.
 //!
 //! - Parameters (fixed): every firmware-core [`Config`](firmware_core::Config) field under its Rust name
 //!   ([`ConfigField::name`]), ranges from [`ConfigField::bounds`] (declared `min`/`max`,
@@ -7,181 +8,146 @@
 //!   fmi2ExitInitializationMode). `sensor_count` and `max_gap_frames` are Integers,
 //!   `shift_mode` a String (`distance` | `fixed_frames`), the others Reals. Then `filter`
 //!   (String `q31` | `f32`) and `indicators` (String, comma-separated indicator names).
-//! - Inputs (Integer, discrete): `h1_counts` .. `h5_counts`, `pitch_counts`,
-//!   `odometer_counts`: the bridge FMU's Integer outputs, name for name.
+//!   `nominal_speed_m_s` is used only with `shift_mode = fixed_frames`, but its declared
+//!   `min`/`max` are checked by fmi2Set* whatever the shift mode: FMI 2.0 allows no value
+//!   outside a variable's declared range, and the setter cannot know the shift mode that
+//!   will be set after it (firmware-core's own `Config::validate` checks it only when used).
+//! - Inputs (Integer, discrete): [`INPUT_NAMES`], the frame's channels
+//!   ([`frame_channels::CHANNELS`]): the bridge FMU's Integer outputs, name for name.
 //! - Outputs (discrete): per indicator `<name>_raw` and `<name>_filtered` (Real, m;
 //!   [`Indicator::raw_name`] / [`Indicator::filtered_name`]), `status` (Integer, the
 //!   [`status`] bits), `frame_count` (Integer), `travelled` (Real, m); and the constant
 //!   `filter_group_delay` (Real, s).
 
-use crate::parameters::{ParamError, Parameters};
-use crate::run::Run;
-use firmware_core::config::Bounds;
-use firmware_core::{butterworth, status, ConfigField, Indicator, Output};
-use fmi2::description::BaseType;
-use std::sync::OnceLock;
+use crate::model::{ProcessorModel, Settings};
+use crate::parameters::ParameterError;
+use firmware_core::{butterworth, status, ConfigField, Indicator};
+use fmi2::description::{BaseUnit, Causality, Initial, Unit, Variability};
+use std::sync::{LazyLock, OnceLock};
 
-/// What a variable is to an importer: its FMI causality and the variability that goes with it
-/// here ([`crate::fmi::scalar_variables`] maps each to the layer's `Causality`, `Variability`
-/// and `Initial`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum VariableKind {
-    /// `parameter`, `fixed`.
-    Parameter,
-    /// `input`, `discrete`.
-    Input,
-    /// `output`, `discrete` (changes only at communication points).
-    Output,
-    /// `output`, `constant` (`initial="exact"`, the value is the start value).
-    ConstantOutput,
+/// A row of the processor's table.
+pub type Variable = fmi2::variables::Variable<Settings, ProcessorModel>;
+/// How a row reads and writes.
+pub type Access = fmi2::variables::Access<Settings, ProcessorModel>;
+/// The processor's table.
+pub type Table = fmi2::variables::Table<Settings, ProcessorModel>;
+
+const fn unit(name: &'static str, m: i8, s: i8, rad: i8) -> Unit {
+    Unit {
+        name,
+        base: BaseUnit {
+            kg: 0,
+            m,
+            s,
+            a: 0,
+            k: 0,
+            mol: 0,
+            cd: 0,
+            rad,
+        },
+    }
 }
 
-/// What an output reads: the run's last output and frame count, and the parameters.
-pub struct OutputView<'a> {
-    /// The last frame's output (all 0 before the first step).
-    pub output: &'a Output,
-    /// Frames pushed so far.
-    pub frames: u32,
-    /// The parameters.
-    pub params: &'a Parameters,
-}
-
-/// How a variable is read and written.
-#[derive(Clone, Copy)]
-pub enum Access {
-    /// A Real [`Config`](firmware_core::Config) field.
-    RealField(ConfigField),
-    /// A u32 [`Config`](firmware_core::Config) field as an Integer.
-    IntField(ConfigField),
-    /// A String parameter.
-    Text {
-        /// Current text.
-        get: fn(&Parameters) -> String,
-        /// Parses and stores.
-        set: fn(&mut Parameters, &str) -> Result<(), ParamError>,
-    },
-    /// Input slot (index into [`crate::run::Inputs`]).
-    Input(usize),
-    /// A Real output.
-    RealOutput(fn(&OutputView) -> f64),
-    /// An Integer output.
-    IntOutput(fn(&OutputView) -> i32),
-    /// A constant Real output.
-    Constant(fn() -> f64),
-}
-
-/// One row.
-#[derive(Clone, Copy)]
-pub struct Variable {
-    /// Name.
-    pub name: &'static str,
-    /// Unit, one of [`UNITS`] (Reals only).
-    pub unit: Option<&'static str>,
-    /// Description (the allowed values are appended by [`Variable::full_description`]).
-    pub description: &'static str,
-    /// Read / write.
-    pub access: Access,
-}
-
-/// Units the table uses: (name, SI exponents as written in the XML).
-pub const UNITS: &[(&str, &str)] = &[
-    ("m", r#"m="1""#),
-    ("s", r#"s="1""#),
-    ("rad", r#"rad="1""#),
-    ("Hz", r#"s="-1""#),
-    ("m/s", r#"m="1" s="-1""#),
+/// Units the table uses, with their SI base-unit exponents (the model description's unit
+/// definitions).
+pub const UNITS: &[Unit] = &[
+    unit("m", 1, 0, 0),
+    unit("s", 0, 1, 0),
+    unit("rad", 0, 0, 1),
+    unit("Hz", 0, -1, 0),
+    unit("m/s", 1, -1, 0),
 ];
-
-impl Variable {
-    /// Base type (Real, Integer or String).
-    pub fn var_type(&self) -> BaseType {
-        match self.access {
-            Access::RealField(_) | Access::RealOutput(_) | Access::Constant(_) => BaseType::Real,
-            Access::IntField(_) | Access::Input(_) | Access::IntOutput(_) => BaseType::Integer,
-            Access::Text { .. } => BaseType::String,
-        }
-    }
-
-    /// Parameter, input, output or constant output.
-    pub fn kind(&self) -> VariableKind {
-        match self.access {
-            Access::RealField(_) | Access::IntField(_) | Access::Text { .. } => {
-                VariableKind::Parameter
-            }
-            Access::Input(_) => VariableKind::Input,
-            Access::RealOutput(_) | Access::IntOutput(_) => VariableKind::Output,
-            Access::Constant(_) => VariableKind::ConstantOutput,
-        }
-    }
-
-    /// The single-value range of a numeric parameter (declared `min` / `max`).
-    pub fn bounds(&self) -> Option<Bounds> {
-        match self.access {
-            Access::RealField(f) | Access::IntField(f) => Some(f.bounds()),
-            _ => None,
-        }
-    }
-
-    /// The description with the allowed values appended.
-    pub fn full_description(&self) -> String {
-        match self.bounds() {
-            Some(_) => format!("{}. Allowed: {}.", self.description, self.allowed()),
-            None => self.description.to_string(),
-        }
-    }
-
-    /// The allowed values of a numeric parameter, as error messages give them.
-    pub fn allowed(&self) -> String {
-        match (self.access, self.bounds()) {
-            (Access::IntField(ConfigField::SensorCount), _) => "must be 3 or 5".into(),
-            (_, Some(b)) if b.min == b.max => {
-                format!("must be {}{}", b.min, unit_suffix(self.unit))
-            }
-            (_, Some(b)) => format!(
-                "must be in [{}, {}]{}",
-                b.min,
-                b.max,
-                unit_suffix(self.unit)
-            ),
-            _ => String::new(),
-        }
-    }
-
-    /// Checks a value of a numeric parameter on its own (finite, inside [`Variable::bounds`],
-    /// `sensor_count` 3 or 5); the error names the variable and range.
-    pub fn check(&self, v: f64) -> Result<(), ParamError> {
-        let ok = match (self.access, self.bounds()) {
-            (Access::IntField(ConfigField::SensorCount), _) => v == 3.0 || v == 5.0,
-            (_, Some(b)) => v >= b.min && v <= b.max, // NaN fails
-            _ => v.is_finite(),
-        };
-        if ok {
-            Ok(())
-        } else {
-            Err(ParamError {
-                name: self.name,
-                value: format!("{v}"),
-                allowed: self.allowed(),
-            })
-        }
-    }
-
-    /// The start value as written in the XML (`None` for discrete outputs).
-    pub fn start(&self) -> Option<String> {
-        let p = Parameters::default();
-        match self.access {
-            Access::RealField(f) => Some(format!("{}", p.config.field_value(f))),
-            Access::IntField(f) => Some(format!("{}", p.config.field_value(f) as i32)),
-            Access::Text { get, .. } => Some(get(&p)),
-            Access::Input(_) => Some("0".into()),
-            Access::Constant(value) => Some(format!("{}", value())),
-            Access::RealOutput(_) | Access::IntOutput(_) => None,
-        }
-    }
-}
 
 fn unit_suffix(unit: Option<&str>) -> String {
     unit.map_or(String::new(), |u| format!(" {u}"))
+}
+
+/// The allowed values of a numeric [`Config`](firmware_core::Config) field, as error
+/// messages give them.
+pub fn allowed(f: ConfigField) -> String {
+    let b = f.bounds();
+    let unit = unit_suffix(field_text(f).0);
+    match f {
+        ConfigField::SensorCount => "must be 3 or 5".into(),
+        _ if b.min == b.max => format!("must be {}{unit}", b.min),
+        _ => format!("must be in [{}, {}]{unit}", b.min, b.max),
+    }
+}
+
+/// Checks a value of a numeric field on its own (inside [`ConfigField::bounds`],
+/// `sensor_count` 3 or 5); the error names the variable and range.
+pub fn check_field(f: ConfigField, v: f64) -> Result<(), ParameterError> {
+    let b = f.bounds();
+    let ok = match f {
+        ConfigField::SensorCount => v == 3.0 || v == 5.0,
+        _ => v >= b.min && v <= b.max, // NaN fails
+    };
+    if ok {
+        Ok(())
+    } else {
+        Err(ParameterError {
+            name: f.name(),
+            value: format!("{v}"),
+            allowed: allowed(f),
+        })
+    }
+}
+
+fn set_field(s: &mut Settings, f: ConfigField, v: f64) -> Result<(), String> {
+    check_field(f, v).map_err(|e| e.to_string())?;
+    s.params.config.set_field_value(f, v);
+    Ok(())
+}
+
+/// The numeric field a row stands for (`None`: not a numeric Config field).
+pub fn config_field(var: &Variable) -> Option<ConfigField> {
+    ConfigField::ALL
+        .into_iter()
+        .find(|f| f.name() == var.name && f.name() != ConfigField::ShiftMode.name())
+}
+
+macro_rules! field_access {
+    (real $f:ident) => {
+        Access::Real {
+            get: |s| s.params.config.field_value(ConfigField::$f),
+            set: |s, v| set_field(s, ConfigField::$f, v),
+        }
+    };
+    (int $f:ident) => {
+        Access::Integer {
+            get: |s| s.params.config.field_value(ConfigField::$f) as i32,
+            set: |s, v| set_field(s, ConfigField::$f, v.into()),
+        }
+    };
+}
+
+/// How a [`Config`](firmware_core::Config) field is read and written.
+fn field_access(f: ConfigField) -> Access {
+    use ConfigField as F;
+    match f {
+        F::SensorCount => field_access!(int SensorCount),
+        F::MaxGapFrames => field_access!(int MaxGapFrames),
+        F::ShiftMode => Access::String {
+            get: |s| s.params.shift_mode_name(),
+            set: |s, t| Ok(s.params.set_shift_mode(t)?),
+        },
+        F::SensorSpacing => field_access!(real SensorSpacing),
+        F::SampleRate => field_access!(real SampleRate),
+        F::SensorResolution => field_access!(real SensorResolution),
+        F::PitchResolution => field_access!(real PitchResolution),
+        F::OdometerResolution => field_access!(real OdometerResolution),
+        F::ReadingMin => field_access!(real ReadingMin),
+        F::ReadingMax => field_access!(real ReadingMax),
+        F::PitchMax => field_access!(real PitchMax),
+        F::SpeedMax => field_access!(real SpeedMax),
+        F::NominalSpeed => field_access!(real NominalSpeed),
+    }
+}
+
+impl From<ParameterError> for String {
+    fn from(e: ParameterError) -> String {
+        e.to_string()
+    }
 }
 
 /// Unit and description of a [`Config`](firmware_core::Config) field.
@@ -229,14 +195,6 @@ fn status_description() -> &'static str {
     })
 }
 
-fn raw(v: &OutputView, i: Indicator) -> f64 {
-    v.output.raw_m(i)
-}
-
-fn filtered(v: &OutputView, i: Indicator) -> f64 {
-    v.output.filtered_m(i, v.params.filter)
-}
-
 /// The constant `filter_group_delay`, s: firmware-core's DC group delay of the cascade
 /// divided by the table's sample rate (computed once: it runs the cascade 8000 steps).
 pub fn filter_group_delay_s() -> f64 {
@@ -245,17 +203,6 @@ pub fn filter_group_delay_s() -> f64 {
         butterworth::group_delay_samples() / butterworth::coefficients::SAMPLE_RATE_HZ
     })
 }
-
-/// Names of the inputs, in [`crate::run::Inputs`] order: the bridge FMU's Integer outputs.
-pub const INPUT_NAMES: [&str; crate::run::INPUTS] = [
-    "h1_counts",
-    "h2_counts",
-    "h3_counts",
-    "h4_counts",
-    "h5_counts",
-    "pitch_counts",
-    "odometer_counts",
-];
 
 const INPUT_DESCRIPTIONS: [&str; crate::run::INPUTS] = [
     "Reading of sensor 1 (front, A), sensor counts (connect the bridge FMU's h1_counts)",
@@ -267,22 +214,67 @@ const INPUT_DESCRIPTIONS: [&str; crate::run::INPUTS] = [
     "Cumulative odometer, counts: the wrapping u32 as two's complement (the bridge FMU's odometer_counts, bits unchanged)",
 ];
 
+fn parameter(name: &'static str, description: &str, access: Access) -> Variable {
+    Variable::new(name, Causality::Parameter, Variability::Fixed, None, access)
+        .described(description)
+}
+
+fn output(
+    name: &'static str,
+    unit: Option<&'static str>,
+    description: &str,
+    access: Access,
+) -> Variable {
+    Variable::new(
+        name,
+        Causality::Output,
+        Variability::Discrete,
+        Some(Initial::Calculated),
+        access,
+    )
+    .described(description)
+    .with_unit(unit)
+}
+
 macro_rules! indicator_outputs {
     ($i:expr, $raw_desc:literal, $filt_desc:literal) => {
         [
-            Variable {
-                name: $i.raw_name(),
-                unit: Some("m"),
-                description: $raw_desc,
-                access: Access::RealOutput(|v| raw(v, $i)),
-            },
-            Variable {
-                name: $i.filtered_name(),
-                unit: Some("m"),
-                description: $filt_desc,
-                access: Access::RealOutput(|v| filtered(v, $i)),
-            },
+            output(
+                $i.raw_name(),
+                Some("m"),
+                $raw_desc,
+                Access::RealOutput(|m| m.last_output().raw_m($i)),
+            ),
+            output(
+                $i.filtered_name(),
+                Some("m"),
+                $filt_desc,
+                Access::RealOutput(|m| m.last_output().filtered_m($i, m.settings.params.filter)),
+            ),
         ]
+    };
+}
+
+/// Names of the inputs, in [`crate::run::Inputs`] order: the frame's channels, the bridge
+/// FMU's Integer outputs.
+pub const INPUT_NAMES: [&str; crate::run::INPUTS] = frame_channels::CHANNELS;
+
+macro_rules! input {
+    ($slot:literal) => {
+        Variable::new(
+            INPUT_NAMES[$slot],
+            Causality::Input,
+            Variability::Discrete,
+            None,
+            Access::Integer {
+                get: |s| s.inputs.0[$slot],
+                set: |s, v| {
+                    s.inputs.0[$slot] = v;
+                    Ok(())
+                },
+            },
+        )
+        .described(INPUT_DESCRIPTIONS[$slot])
     };
 }
 
@@ -290,47 +282,43 @@ fn build() -> Vec<Variable> {
     let mut v = Vec::new();
     for f in ConfigField::ALL {
         let (unit, description) = field_text(f);
-        let access = match f {
-            ConfigField::SensorCount | ConfigField::MaxGapFrames => Access::IntField(f),
-            ConfigField::ShiftMode => Access::Text {
-                get: |p| p.shift_mode_name(),
-                set: |p, t| p.set_shift_mode(t),
-            },
-            _ => Access::RealField(f),
-        };
-        v.push(Variable {
-            name: f.name(),
-            unit,
-            description,
-            access,
+        let row = parameter(f.name(), description, field_access(f)).with_unit(unit);
+        v.push(match f {
+            ConfigField::ShiftMode => row,
+            _ => {
+                let b = f.bounds();
+                Variable {
+                    description: format!("{description}. Allowed: {}.", allowed(f)),
+                    ..row.with_range(Some(b.min), Some(b.max))
+                }
+            }
         });
     }
-    v.push(Variable {
-        name: "filter",
-        unit: None,
-        description: "Which Butterworth arithmetic the *_filtered outputs carry (only that one runs): q31 (fixed point, Q31 coefficients) | f32",
-        access: Access::Text {
-            get: |p| p.filter.name().into(),
-            set: |p, t| p.set_filter(t),
+    v.push(parameter(
+        "filter",
+        "Which Butterworth arithmetic the *_filtered outputs carry (only that one runs): q31 (fixed point, Q31 coefficients) | f32",
+        Access::String {
+            get: |s| s.params.filter.name().into(),
+            set: |s, t| Ok(s.params.set_filter(t)?),
         },
-    });
-    v.push(Variable {
-        name: "indicators",
-        unit: None,
-        description: "Indicators computed, comma-separated: curvature, curvature_no_pitch, kurtosis (kurtosis needs 5 sensors); an indicator left out outputs 0 (and its valid bit stays clear when neither curvature is listed, or kurtosis is not)",
-        access: Access::Text {
-            get: |p| p.indicators_text(),
-            set: |p, t| p.set_indicators(t),
+    ));
+    v.push(parameter(
+        "indicators",
+        "Indicators computed, comma-separated: curvature, curvature_no_pitch, kurtosis (kurtosis needs 5 sensors); an indicator left out outputs 0 (and its valid bit stays clear when neither curvature is listed, or kurtosis is not)",
+        Access::String {
+            get: |s| s.params.indicators_text(),
+            set: |s, t| Ok(s.params.set_indicators(t)?),
         },
-    });
-    for (slot, (name, description)) in INPUT_NAMES.iter().zip(INPUT_DESCRIPTIONS).enumerate() {
-        v.push(Variable {
-            name,
-            unit: None,
-            description,
-            access: Access::Input(slot),
-        });
-    }
+    ));
+    v.extend([
+        input!(0),
+        input!(1),
+        input!(2),
+        input!(3),
+        input!(4),
+        input!(5),
+        input!(6),
+    ]);
     v.extend(indicator_outputs!(
         Indicator::Curvature,
         "Raw time-shifted curvature, eq. 11 (sensors A, B, C)",
@@ -346,66 +334,55 @@ fn build() -> Vec<Variable> {
         "Raw time-shifted kurtosis, eq. 14 (sensors A..E; 0 with 3 sensors)",
         "Kurtosis, Butterworth-filtered (the variant given by filter)"
     ));
-    v.push(Variable {
-        name: "status",
-        unit: None,
-        description: status_description(),
-        access: Access::IntOutput(|v| v.output.status as i32),
-    });
-    v.push(Variable {
-        name: "frame_count",
-        unit: None,
-        description: "Frames processed so far (wrapping modulo 2^32, as two's complement)",
-        access: Access::IntOutput(|v| v.frames as i32),
-    });
-    v.push(Variable {
-        name: "travelled",
-        unit: Some("m"),
-        description: "Distance travelled since the last restart of the buffers",
-        access: Access::RealOutput(|v| v.output.travelled_m()),
-    });
-    v.push(Variable {
-        name: "filter_group_delay",
-        unit: Some("s"),
-        description: "DC group delay of the Butterworth cascade (45.77 frames at 1 kHz): a filtered output refers to the input this much earlier",
-        access: Access::Constant(filter_group_delay_s),
-    });
+    v.push(output(
+        "status",
+        None,
+        status_description(),
+        Access::IntegerOutput(|m| m.last_output().status as i32),
+    ));
+    v.push(output(
+        "frame_count",
+        None,
+        "Frames processed so far (wrapping modulo 2^32, as two's complement)",
+        Access::IntegerOutput(|m| m.frames() as i32),
+    ));
+    v.push(output(
+        "travelled",
+        Some("m"),
+        "Distance travelled since the last restart of the buffers",
+        Access::RealOutput(|m| m.last_output().travelled_m()),
+    ));
+    let mut delay = Variable::new(
+        "filter_group_delay",
+        Causality::Output,
+        Variability::Constant,
+        Some(Initial::Exact),
+        Access::RealOutput(|_| filter_group_delay_s()),
+    )
+    .described("DC group delay of the Butterworth cascade (45.77 frames at 1 kHz): a filtered output refers to the input this much earlier")
+    .with_unit(Some("s"));
+    delay.start = Some(format!("{}", filter_group_delay_s()));
+    v.push(delay);
     v
 }
 
 /// Every variable, value reference = index.
-pub fn variables() -> &'static [Variable] {
-    static TABLE: OnceLock<Vec<Variable>> = OnceLock::new();
-    TABLE.get_or_init(build)
+pub static VARIABLES: LazyLock<Table> =
+    LazyLock::new(|| Table::new(build(), &Settings::default(), UNITS));
+
+/// Every variable, value reference = index.
+pub fn variables() -> &'static Table {
+    &VARIABLES
 }
 
 /// The row of a value reference.
 pub fn variable(vr: u32) -> Option<&'static Variable> {
-    variables().get(vr as usize)
+    VARIABLES.get(vr as usize)
 }
 
 /// The value reference of a name.
 pub fn value_reference(name: &str) -> Option<u32> {
-    variables()
-        .iter()
-        .position(|v| v.name == name)
-        .map(|i| i as u32)
-}
-
-/// Reads output `var` of a run (`None` before the run exists reads as all 0).
-pub fn read_output(var: &Variable, run: Option<&Run>, params: &Parameters) -> Option<f64> {
-    let zero = Output::default();
-    let view = OutputView {
-        output: run.map_or(&zero, |r| r.output()),
-        frames: run.map_or(0, |r| r.frames()),
-        params,
-    };
-    match var.access {
-        Access::RealOutput(get) => Some(get(&view)),
-        Access::IntOutput(get) => Some(get(&view) as f64),
-        Access::Constant(value) => Some(value()),
-        _ => None,
-    }
+    VARIABLES.value_reference(name)
 }
 
 #[cfg(test)]
@@ -414,17 +391,8 @@ mod tests {
 
     #[test]
     fn names_are_unique_units_declared_and_the_contract_names_present() {
-        let t = variables();
-        for (i, a) in t.iter().enumerate() {
-            for b in &t[i + 1..] {
-                assert_ne!(a.name, b.name);
-            }
-            if let Some(u) = a.unit {
-                assert!(UNITS.iter().any(|(n, _)| *n == u), "{} unit {u}", a.name);
-                assert_eq!(a.var_type(), BaseType::Real, "{}", a.name);
-            }
-        }
-        let names: Vec<&str> = t.iter().map(|v| v.name).collect();
+        // Table::new checks unique names and declared units on Reals.
+        let names: Vec<&str> = VARIABLES.iter().map(|v| v.name).collect();
         for n in [
             "sensor_count",
             "sensor_spacing_m",
@@ -466,65 +434,95 @@ mod tests {
 
     #[test]
     fn setters_round_trip_and_ranges_name_the_variable() {
-        let mut p = Parameters::default();
-        for var in variables() {
+        let mut s = Settings::default();
+        for var in VARIABLES.iter() {
+            let Some(f) = config_field(var) else { continue };
+            let b = f.bounds();
+            assert!(check_field(f, b.min).is_ok() || f == ConfigField::SensorCount);
+            assert!(check_field(f, b.max).is_ok());
             match var.access {
-                Access::RealField(f) => {
-                    let b = f.bounds();
-                    assert!(var.check(b.min).is_ok() && var.check(b.max).is_ok());
-                    p.config.set_field_value(f, b.max);
-                    assert_eq!(p.config.field_value(f), b.max, "{}", var.name);
+                Access::Real { get, set } => {
+                    set(&mut s, b.max).unwrap();
+                    assert_eq!(get(&s), b.max, "{}", var.name);
                     for bad in [
                         b.min - b.min.abs() * 1e-6 - 1e-300,
                         b.max * (1.0 + 1e-6),
                         f64::NAN,
                     ] {
-                        let e = var.check(bad).unwrap_err();
+                        let e = check_field(f, bad).unwrap_err();
                         assert_eq!(e.name, var.name);
                         assert!(e.to_string().starts_with(var.name), "{e}");
                         assert!(e.allowed.contains(&format!("{}", b.max)), "{e}");
+                        assert_eq!(set(&mut s, bad).unwrap_err(), e.to_string());
                     }
                 }
-                Access::IntField(f) => {
-                    assert!(var.check(-1.0).is_err());
-                    assert!(var.check(f.bounds().max + 1.0).is_err());
-                    assert!(var.check(f.bounds().max).is_ok());
+                Access::Integer { set, .. } => {
+                    assert!(set(&mut s, -1).is_err());
+                    assert!(set(&mut s, b.max as i32 + 1).is_err());
+                    set(&mut s, b.max as i32).unwrap();
                 }
-                _ => {}
+                _ => unreachable!("{}", var.name),
             }
         }
-        let count = &variables()[value_reference("sensor_count").unwrap() as usize];
         assert_eq!(
-            count.check(4.0).unwrap_err().to_string(),
+            check_field(ConfigField::SensorCount, 4.0)
+                .unwrap_err()
+                .to_string(),
             "sensor_count = 4: must be 3 or 5"
         );
-        let spacing = &variables()[value_reference("sensor_spacing_m").unwrap() as usize];
         assert_eq!(
-            spacing.check(0.0).unwrap_err().to_string(),
+            check_field(ConfigField::SensorSpacing, 0.0)
+                .unwrap_err()
+                .to_string(),
             "sensor_spacing_m = 0: must be in [0.1, 10] m"
         );
-        let rate = &variables()[value_reference("sample_rate_hz").unwrap() as usize];
         assert_eq!(
-            rate.check(999.0).unwrap_err().to_string(),
+            check_field(ConfigField::SampleRate, 999.0)
+                .unwrap_err()
+                .to_string(),
             "sample_rate_hz = 999: must be 1000 Hz"
+        );
+    }
+
+    /// `nominal_speed_m_s` is refused outside its declared range even when the shift mode
+    /// (distance) does not use it; firmware-core's validation, which knows the mode, accepts
+    /// such a configuration.
+    #[test]
+    fn nominal_speed_is_checked_at_set_whatever_the_shift_mode() {
+        let mut s = Settings::default();
+        assert_eq!(s.params.shift_mode_name(), "distance");
+        let row = VARIABLES.by_name("nominal_speed_m_s").unwrap();
+        let Access::Real { set, .. } = row.access else {
+            unreachable!()
+        };
+        assert_eq!(
+            set(&mut s, 0.5).unwrap_err(),
+            "nominal_speed_m_s = 0.5: must be in [1, 100] m/s"
+        );
+        s.params.config.nominal_speed_m_s = 0.5;
+        assert!(s.params.validate().is_ok(), "unused in distance mode");
+        s.params.set_shift_mode("fixed_frames").unwrap();
+        assert_eq!(
+            s.params.validate().unwrap_err().to_string(),
+            "nominal_speed_m_s = 0.5: must be in [1, 100] m/s"
         );
     }
 
     #[test]
     fn start_values_are_the_default_parameters() {
-        let var = |n: &str| &variables()[value_reference(n).unwrap() as usize];
-        assert_eq!(var("sensor_count").start().unwrap(), "5");
-        assert_eq!(var("speed_max_m_s").start().unwrap(), "100");
-        assert_eq!(var("sensor_resolution_m").start().unwrap(), "0.000001");
-        assert_eq!(var("shift_mode").start().unwrap(), "distance");
-        assert_eq!(var("filter").start().unwrap(), "q31");
+        let start = |n: &str| VARIABLES.by_name(n).unwrap().start.clone();
+        assert_eq!(start("sensor_count").unwrap(), "5");
+        assert_eq!(start("speed_max_m_s").unwrap(), "100");
+        assert_eq!(start("sensor_resolution_m").unwrap(), "0.000001");
+        assert_eq!(start("shift_mode").unwrap(), "distance");
+        assert_eq!(start("filter").unwrap(), "q31");
         assert_eq!(
-            var("indicators").start().unwrap(),
+            start("indicators").unwrap(),
             "curvature,curvature_no_pitch,kurtosis"
         );
-        assert_eq!(var("odometer_counts").start().unwrap(), "0");
-        assert_eq!(var("status").start(), None);
-        let delay: f64 = var("filter_group_delay").start().unwrap().parse().unwrap();
+        assert_eq!(start("odometer_counts").unwrap(), "0");
+        assert_eq!(start("status"), None);
+        let delay: f64 = start("filter_group_delay").unwrap().parse().unwrap();
         assert!((delay - 0.04577).abs() < 5e-6, "{delay}");
     }
 

@@ -7,17 +7,17 @@ mod common;
 use common::*;
 use firmware_core::FilterVariant;
 use fmi2::{Instance, Logger};
-use processor_fmu::fmi::TsdProcessor;
+use processor_fmu::fmi::TsdProcessorFmu;
 use processor_fmu::parameters::Parameters;
-use processor_fmu::variables::{value_reference, variables, Access, INPUT_NAMES};
+use processor_fmu::variables::{config_field, value_reference, variables, Access, INPUT_NAMES};
 
 fn vr(name: &str) -> u32 {
     value_reference(name).unwrap_or_else(|| panic!("no variable {name}"))
 }
 
 /// An initialized instance with `params` set through fmi2Set*.
-fn instance(params: &Parameters) -> Instance<TsdProcessor> {
-    let mut inst = Instance::<TsdProcessor>::new(Logger::silent(), None).unwrap();
+fn instance(params: &Parameters) -> Instance<TsdProcessorFmu> {
+    let mut inst = Instance::<TsdProcessorFmu>::new(Logger::silent(), None).unwrap();
     let c = &params.config;
     inst.set_integer(
         &[vr("sensor_count"), vr("max_gap_frames")],
@@ -43,7 +43,7 @@ fn output_vrs(params: &Parameters) -> Vec<(u32, &'static str)> {
 }
 
 /// Reads every output (Integers as f64).
-fn outputs(inst: &mut Instance<TsdProcessor>, vrs: &[(u32, &str)]) -> Vec<f64> {
+fn outputs(inst: &mut Instance<TsdProcessorFmu>, vrs: &[(u32, &str)]) -> Vec<f64> {
     vrs.iter()
         .map(|&(vr, name)| {
             if name == "status" || name == "frame_count" {
@@ -62,7 +62,7 @@ fn outputs(inst: &mut Instance<TsdProcessor>, vrs: &[(u32, &str)]) -> Vec<f64> {
 /// Drives `inst` over `steps` of `stream` from time `t`, checking every output after every
 /// step against `reference` (bit for bit); returns the time reached.
 fn drive(
-    inst: &mut Instance<TsdProcessor>,
+    inst: &mut Instance<TsdProcessorFmu>,
     params: &Parameters,
     stream: &[firmware_core::Frame],
     steps: &[(usize, u64)],
@@ -175,11 +175,11 @@ fn a_serialized_state_continues_bit_for_bit() {
 
 #[test]
 fn every_bad_parameter_is_an_error_naming_it_and_its_range() {
-    let mut inst = Instance::<TsdProcessor>::new(Logger::silent(), None).unwrap();
+    let mut inst = Instance::<TsdProcessorFmu>::new(Logger::silent(), None).unwrap();
     for (vr, var) in variables().iter().enumerate() {
         let vr = vr as u32;
-        match var.access {
-            Access::RealField(f) => {
+        match (var.access, config_field(var)) {
+            (Access::Real { .. }, Some(f)) => {
                 let b = f.bounds();
                 for bad in [b.min - b.min.abs() * 1e-3 - 1e-300, b.max * 1.001, f64::NAN] {
                     let e = inst.set_real(&[vr], &[bad]).unwrap_err();
@@ -191,7 +191,7 @@ fn every_bad_parameter_is_an_error_naming_it_and_its_range() {
                     assert!(e.message.contains(&format!("{}", b.max)), "{}", e.message);
                 }
             }
-            Access::IntField(f) => {
+            (Access::Integer { .. }, Some(f)) => {
                 let b = f.bounds();
                 for bad in [-1, b.max as i32 + 1] {
                     let e = inst.set_integer(&[vr], &[bad]).unwrap_err();
@@ -202,7 +202,7 @@ fn every_bad_parameter_is_an_error_naming_it_and_its_range() {
                     );
                 }
             }
-            Access::Text { .. } => {
+            (Access::String { .. }, _) => {
                 let e = inst.set_string(&[vr], &["nonsense"]).unwrap_err();
                 assert!(
                     e.message

@@ -1,23 +1,30 @@
-//! The bridge model's bytes in a serialized FMU state (`fmi2SerializeFMUstate`). The `fmi2`
-//! layer frames them ([`fmi2::state`]), so the whole state is, little-endian:
+//! The bridge model's part of a serialized FMU state (`fmi2SerializeFMUstate`), written with
+//! the layer's [`StateWriter`] inside the layer's frame ([`fmi2::state`]: magic, GUID, phase,
+//! experiment, time, ..., SHA-256 checksum), little-endian:
 //!
 //! ```text
-//! magic "TSDFMUS1" | GUID (38 bytes) | phase u32 | start_time f64 | stop flag u8, stop f64
-//! | time f64 | vehicle_speed flag u8, f64 | n u32, then per parameter (table order):
-//!   type tag u8 (0 Real f64, 1 Integer i32, 2 String u32 length + UTF-8)
-//! | simulation flag u8, length u64, Simulation::save_state bytes
-//! | checksum: the first 8 bytes of SHA-256 of everything before it
+//! vehicle_speed flag u8, f64
+//! | parameters (the layer's table codec, fmi2::variables::Table::encode_parameters):
+//!   n u32, then per parameter (table order) type tag u8 (0 Real f64, 1 Integer i32,
+//!   2 String u32 length + UTF-8) and value
+//! | simulation flag u8, then the Simulation's DynamicState: beam DOFs n u32, t_origin f64,
+//!   steps u64, x_front f64, speed f64, beam_active u8, vehicle u, v, a (4 f64 each),
+//!   beam u, v, a (n f64 each), per noise stream: stream u64, word position u128,
+//!   the current sample (t, x_front, bounce, pitch, w_mid, pitch_measured, axle x 2,
+//!   force x 2, h x 5, road x 5, bridge x 5 as f64; h_counts x 5, pitch_counts,
+//!   odometer_counts as i32)
 //! ```
 //!
-//! Parameters are written through the variable table, so the format follows the table and a
-//! state can only be read by the FMU with the same GUID. Every malformed input is an error
-//! naming the offset and what is wrong; nothing is trusted (lengths are checked before use),
-//! and every value read is checked as fmi2Set* checks it.
+//! The GUID in the frame ties a state to this FMU and version (the table, hence the
+//! parameters' order and types, is part of it); the simulation is rebuilt from the state's own
+//! parameters, so its part needs no tag of its own. Every malformed input is an error naming
+//! the offset and what is wrong; nothing is trusted (lengths are checked before use), every
+//! parameter goes through its fmi2Set* check, every Real of the simulation must be finite and
+//! the beam size must be the one the parameters build.
 
 use super::instance::Snapshot;
-use super::variables::{check_real, Access, ParameterValues, VARIABLES};
-use crate::model::Simulation;
-use fmi2::description::Causality;
+use super::variables::{ParameterValues, VARIABLES};
+use crate::model::{DynamicState, Outputs, Simulation};
 use fmi2::{Context, StateReader, StateWriter};
 
 /// The first bytes of a TsdBridge FMU state.
@@ -26,41 +33,111 @@ pub const MAGIC: [u8; 8] = *b"TSDFMUS1";
 /// Writes the model's part of a snapshot.
 pub fn encode(s: &Snapshot, out: &mut StateWriter) {
     out.opt_f64(s.values.vehicle_speed);
-    let params: Vec<_> = VARIABLES
-        .iter()
-        .filter(|v| v.causality() == Causality::Parameter)
-        .collect();
-    out.u32(params.len() as u32);
-    for var in params {
-        match var.access {
-            Access::RealParam { get, .. } => {
-                out.u8(0);
-                out.f64(get(&s.values));
-            }
-            Access::IntParam { get, .. } => {
-                out.u8(1);
-                out.i32(get(&s.values));
-            }
-            Access::StringParam { get, .. } => {
-                out.u8(2);
-                out.str(&get(&s.values));
-            }
-            _ => unreachable!("filtered to parameters"),
-        }
-    }
+    VARIABLES.encode_parameters(&s.values, out);
     match &s.simulation {
-        None => out.u8(0),
+        None => out.flag(false),
         Some(sim) => {
-            out.u8(1);
-            out.blob(&sim.save_state());
+            out.flag(true);
+            encode_dynamic(&sim.dynamic_state(), out);
         }
     }
 }
 
+fn encode_dynamic(d: &DynamicState, out: &mut StateWriter) {
+    out.u32(d.beam[0].len() as u32);
+    out.f64(d.t_origin);
+    out.u64(d.steps_since_origin);
+    out.f64(d.x_front);
+    out.f64(d.speed);
+    out.flag(d.beam_active);
+    d.vehicle.iter().for_each(|v| out.f64s(v));
+    d.beam.iter().for_each(|v| out.f64s(v));
+    for &(stream, word_pos) in &d.noise {
+        out.u64(stream);
+        out.u128(word_pos);
+    }
+    let o = &d.outputs;
+    out.f64s(&[o.t, o.x_front, o.bounce, o.pitch, o.w_mid, o.pitch_measured]);
+    for a in [&o.axle[..], &o.force, &o.h, &o.road, &o.bridge] {
+        out.f64s(a);
+    }
+    for &c in o
+        .h_counts
+        .iter()
+        .chain([&o.pitch_counts, &o.odometer_counts])
+    {
+        out.i32(c);
+    }
+}
+
+/// Reads a [`DynamicState`] for `sim` (its beam size and noise streams).
+fn decode_dynamic(r: &mut StateReader, sim: &Simulation) -> Result<DynamicState, String> {
+    let at = r.offset();
+    let n = r.u32("beam DOFs")? as usize;
+    if n != sim.beam_dofs() {
+        return Err(format!(
+            "byte {at}: the state has {n} beam DOFs, its parameters build {}",
+            sim.beam_dofs()
+        ));
+    }
+    let t_origin = r.finite_f64("t_origin")?;
+    let steps_since_origin = r.u64("steps")?;
+    let x_front = r.finite_f64("x_front")?;
+    let speed = r.finite_f64("speed")?;
+    let beam_active = r.flag("beam_active")?;
+    let mut vehicle = [[0.0; 4]; 3];
+    for v in &mut vehicle {
+        r.finite_f64s(v, "vehicle state")?;
+    }
+    let mut beam = [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
+    for v in &mut beam {
+        r.finite_f64s(v, "beam state")?;
+    }
+    let noise = (0..sim.noise_channels())
+        .map(|_| Ok((r.u64("noise stream")?, r.u128("noise position")?)))
+        .collect::<Result<Vec<_>, String>>()?;
+    let mut o = Outputs::default();
+    for v in [
+        &mut o.t,
+        &mut o.x_front,
+        &mut o.bounce,
+        &mut o.pitch,
+        &mut o.w_mid,
+        &mut o.pitch_measured,
+    ] {
+        *v = r.finite_f64("output")?;
+    }
+    for a in [
+        &mut o.axle[..],
+        &mut o.force,
+        &mut o.h,
+        &mut o.road,
+        &mut o.bridge,
+    ] {
+        r.finite_f64s(a, "output")?;
+    }
+    for c in o.h_counts.iter_mut() {
+        *c = r.i32("h_counts")?;
+    }
+    o.pitch_counts = r.i32("pitch_counts")?;
+    o.odometer_counts = r.i32("odometer_counts")?;
+    Ok(DynamicState {
+        t_origin,
+        steps_since_origin,
+        x_front,
+        speed,
+        beam_active,
+        vehicle,
+        beam,
+        noise,
+        outputs: o,
+    })
+}
+
 /// Reads the model's part of a serialized state. `ctx` holds the experiment and time read
 /// from the state and the instance's resources; `current` is the instance's own simulation:
-/// reused (cloned, then restored) when its parameters match, which avoids rebuilding the beam
-/// and the road.
+/// reused (cloned, then given the state) when its parameters match, which avoids rebuilding
+/// the beam and the road.
 pub fn decode(
     r: &mut StateReader,
     ctx: &Context,
@@ -70,49 +147,17 @@ pub fn decode(
     if vehicle_speed.is_some_and(|v| !v.is_finite()) {
         return Err("vehicle_speed is not finite".into());
     }
-    let mut values = ParameterValues {
-        vehicle_speed,
-        ..ParameterValues::default()
-    };
-    let params: Vec<_> = VARIABLES
-        .iter()
-        .filter(|v| v.causality() == Causality::Parameter)
-        .collect();
-    let n = r.u32("parameter count")? as usize;
-    if n != params.len() {
-        return Err(format!("{n} parameters, this FMU has {}", params.len()));
-    }
-    for var in params {
-        let tag = r.u8(var.name)?;
-        let bad = |e: crate::model::ParamError| format!("parameter {e}");
-        match (var.access, tag) {
-            (Access::RealParam { set, .. }, 0) => {
-                let v = check_real(var, r.f64(var.name)?).map_err(bad)?;
-                set(&mut values, v);
-            }
-            (Access::IntParam { set, .. }, 1) => {
-                let v = r.i32(var.name)?;
-                set(&mut values, v).map_err(bad)?;
-            }
-            (Access::StringParam { set, .. }, 2) => {
-                let len = r.u32(var.name)? as usize;
-                let text = std::str::from_utf8(r.take(len, var.name)?)
-                    .map_err(|_| format!("parameter {} is not UTF-8", var.name))?;
-                set(&mut values, text).map_err(bad)?;
-            }
-            _ => return Err(format!("parameter {}: wrong type tag {tag}", var.name)),
-        }
-    }
+    let mut values = ParameterValues::default();
+    VARIABLES.decode_parameters(r, &mut values)?;
+    values.vehicle_speed = vehicle_speed;
     let simulation = if r.flag("simulation")? {
-        let len = r.u64("simulation length")?;
-        let len = usize::try_from(len).map_err(|_| "simulation length too large".to_string())?;
-        let sim_bytes = r.take(len, "simulation state")?;
         let params = values.to_params(ctx.resources).map_err(|e| e.to_string())?;
         let mut sim = match current {
             Some(s) if *s.params() == params => s.clone(),
             _ => Simulation::new(params).map_err(|e| e.to_string())?,
         };
-        sim.restore_state(sim_bytes).map_err(|e| e.to_string())?;
+        let dynamic = decode_dynamic(r, &sim)?;
+        sim.set_dynamic_state(dynamic).map_err(|e| e.to_string())?;
         Some(sim)
     } else {
         None
@@ -235,5 +280,102 @@ mod tests {
                 format!("{:?}", sim.outputs())
             );
         }
+    }
+
+    /// The model's part alone (behind the layer's checksum): random byte changes, cuts and
+    /// foreign bytes are errors or accepted states, never a panic; a changed beam size or a
+    /// non-finite value is refused.
+    #[test]
+    #[cfg_attr(miri, ignore)]
+    fn random_corruptions_of_the_model_part_never_panic() {
+        use rand::{Rng, SeedableRng};
+        let mut values = ParameterValues::default();
+        values.params.road = RoadKind::Smooth;
+        values.road = "smooth".into();
+        values.params.elements = 4;
+        values.params.noise = crate::model::Noise::Std(2e-6);
+        values.noise_std = 2e-6;
+        let mut sim = Simulation::new(values.to_params(None).unwrap()).unwrap();
+        sim.advance_to(0.05).unwrap();
+        let logger = Logger::silent();
+        let mut ctx = Context::detached(Phase::StepComplete, &logger);
+        ctx.time = sim.time();
+        let mut w = StateWriter::default();
+        encode(
+            &Snapshot {
+                values,
+                simulation: Some(sim.clone()),
+            },
+            &mut w,
+        );
+        let good = w.into_bytes();
+        let back = decode(&mut StateReader::new(&good), &ctx, Some(&sim)).unwrap();
+        assert_eq!(
+            back.simulation.unwrap().dynamic_state(),
+            sim.dynamic_state()
+        );
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        for _ in 0..300 {
+            let mut bytes = good.clone();
+            match rng.random_range(0..3) {
+                0 => {
+                    let i = rng.random_range(0..bytes.len());
+                    bytes[i] = rng.random();
+                }
+                1 => bytes.truncate(rng.random_range(0..bytes.len())),
+                _ => {
+                    bytes = (0..rng.random_range(0..2 * good.len()))
+                        .map(|_| rng.random())
+                        .collect()
+                }
+            }
+            let _ = decode(&mut StateReader::new(&bytes), &ctx, Some(&sim));
+        }
+        // The beam size follows the parameters; the first beam DOF count is after the
+        // simulation flag.
+        let dofs_at = good.len() - simulation_part_len(&sim);
+        let mut other = good.clone();
+        other[dofs_at] ^= 1;
+        let e = decode(&mut StateReader::new(&other), &ctx, Some(&sim))
+            .err()
+            .unwrap();
+        assert!(e.contains("beam DOFs"), "{e}");
+        let mut nan = good.clone();
+        nan[dofs_at + 4..dofs_at + 12].copy_from_slice(&f64::NAN.to_le_bytes());
+        let e = decode(&mut StateReader::new(&nan), &ctx, Some(&sim))
+            .err()
+            .unwrap();
+        assert!(e.contains("not finite"), "{e}");
+    }
+
+    /// The committed fuzz seeds are states of this format (`fuzz/examples/state_seeds.rs`,
+    /// first byte the fuzz mode): the real runs restore, the two found inputs of an
+    /// instantiated instance moved to StepComplete at 2.9e46 s / 5.2e96 s are refused for
+    /// their time.
+    #[test]
+    #[cfg_attr(miri, ignore)]
+    fn the_fuzz_seeds_are_states_of_this_format() {
+        let seeds = concat!(env!("CARGO_MANIFEST_DIR"), "/../fuzz/seeds/state_bytes/");
+        let read = |name: &str| std::fs::read(format!("{seeds}{name}.bin")).unwrap();
+        for name in ["instantiated", "smooth_20_steps"] {
+            let back = decode_bytes(&read(name)[1..]).unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert_eq!(back.model.simulation.is_some(), name != "instantiated");
+        }
+        for name in [
+            "no_simulation_at_2.9e46_s_endless_first_step",
+            "no_simulation_at_5.2e96_s_endless_first_step",
+        ] {
+            let e = decode_bytes(&read(name)[1..]).err().unwrap();
+            assert!(
+                e.contains("without a simulation is at the start time"),
+                "{name}: {e}"
+            );
+        }
+    }
+
+    fn simulation_part_len(sim: &Simulation) -> usize {
+        let mut w = StateWriter::default();
+        encode_dynamic(&sim.dynamic_state(), &mut w);
+        w.into_bytes().len()
     }
 }

@@ -29,8 +29,11 @@ use crate::model::{
     ranges, Integrator, Noise, Outputs, ParamError, Params, Range, RoadClass, RoadKind,
     SensorLayout,
 };
-use fmi2::description::{format_real, BaseUnit, Initial, ScalarVariable, Unit, Variability};
+use fmi2::description::{BaseUnit, Initial, Unit, Variability};
+use fmi2::variables::Value;
+use frame_channels::CHANNELS;
 use std::path::Path;
+use std::sync::LazyLock;
 
 pub use fmi2::description::{BaseType, Causality};
 
@@ -202,118 +205,123 @@ impl Allowed {
     }
 }
 
-/// Reads and writes one variable.
-#[derive(Clone, Copy)]
-pub enum Access {
-    RealParam {
-        get: fn(&ParameterValues) -> f64,
-        set: fn(&mut ParameterValues, f64),
-    },
-    IntParam {
-        get: fn(&ParameterValues) -> i32,
-        set: fn(&mut ParameterValues, i32) -> Result<(), ParamError>,
-    },
-    StringParam {
-        get: fn(&ParameterValues) -> String,
-        set: fn(&mut ParameterValues, &str) -> Result<(), ParamError>,
-    },
-    /// The one input, `vehicle_speed`.
-    SpeedInput,
-    RealOutput(fn(&Outputs) -> f64),
-    IntOutput(fn(&Outputs) -> i32),
-}
+/// A row of the bridge's table.
+pub type Variable = fmi2::variables::Variable<ParameterValues, Outputs>;
+/// How a row of the bridge's table reads and writes.
+pub type Access = fmi2::variables::Access<ParameterValues, Outputs>;
+/// The bridge's table.
+pub type Table = fmi2::variables::Table<ParameterValues, Outputs>;
 
-/// One row of the table.
-#[derive(Clone, Copy)]
-pub struct Variable {
-    pub name: &'static str,
-    /// Unit (Real only), a name from [`UNITS`].
-    pub unit: Option<&'static str>,
-    pub description: &'static str,
-    pub access: Access,
-    /// The allowed values of a parameter or input (`None`: any finite value / no range).
-    pub allowed: Option<Allowed>,
-}
-
-impl Variable {
-    pub fn var_type(&self) -> BaseType {
-        match self.access {
-            Access::RealParam { .. } | Access::SpeedInput | Access::RealOutput(_) => BaseType::Real,
-            Access::IntParam { .. } | Access::IntOutput(_) => BaseType::Integer,
-            Access::StringParam { .. } => BaseType::String,
-        }
-    }
-    /// `parameter` (fixed, set before `fmi2ExitInitializationMode`), `input` (continuous,
-    /// settable at every communication point) or `output` (`initial="calculated"`).
-    pub fn causality(&self) -> Causality {
-        match self.access {
-            Access::RealParam { .. } | Access::IntParam { .. } | Access::StringParam { .. } => {
-                Causality::Parameter
-            }
-            Access::SpeedInput => Causality::Input,
-            Access::RealOutput(_) | Access::IntOutput(_) => Causality::Output,
-        }
-    }
-    /// The description with the allowed values appended (XML, documentation).
-    pub fn full_description(&self) -> String {
-        match &self.allowed {
-            Some(a) => format!("{}. {}", self.description, a.sentence(self.name)),
-            None => self.description.to_string(),
-        }
-    }
-    /// Checks a value before it is stored: finite (Reals) and inside [`Variable::allowed`].
-    pub fn check(&self, v: f64) -> Result<f64, ParamError> {
-        let v = finite(self.name, v)?;
-        if let Some(a) = &self.allowed {
-            a.check(self.name, v)?;
-        }
-        Ok(v)
-    }
-    /// The start value as it appears in the XML (`None` for outputs), from `ParameterValues::default()`.
-    pub fn start(&self) -> Option<String> {
-        let c = ParameterValues::default();
-        match self.access {
-            Access::RealParam { get, .. } => Some(format_real(get(&c))),
-            Access::SpeedInput => Some(format_real(c.vehicle_speed())),
-            Access::IntParam { get, .. } => Some(get(&c).to_string()),
-            Access::StringParam { get, .. } => Some(get(&c)),
-            Access::RealOutput(_) | Access::IntOutput(_) => None,
-        }
-    }
-
-    /// The `<ScalarVariable>` written for this row with value reference `vr`.
-    pub fn scalar_variable(&self, vr: u32) -> ScalarVariable {
-        let (variability, initial) = match (self.causality(), self.var_type()) {
-            (Causality::Parameter, _) => (Variability::Fixed, Some(Initial::Exact)),
-            (Causality::Output, BaseType::Real) => {
-                (Variability::Continuous, Some(Initial::Calculated))
-            }
-            (Causality::Output, _) => (Variability::Discrete, Some(Initial::Calculated)),
-            _ => (Variability::Continuous, None),
-        };
-        ScalarVariable {
-            name: self.name.to_string(),
-            value_reference: vr,
-            description: self.full_description(),
-            causality: self.causality(),
-            variability,
-            initial,
-            base_type: self.var_type(),
-            start: self.start(),
-            unit: self.unit.map(str::to_string),
-            min: self.allowed.and_then(|a| a.min()),
-            max: self.allowed.and_then(|a| a.max()),
-        }
+impl From<ParamError> for String {
+    fn from(e: ParamError) -> String {
+        e.to_string()
     }
 }
 
-/// The table as the layer's scalar-variable descriptors, in value-reference order.
-pub fn scalar_variables() -> Vec<ScalarVariable> {
-    VARIABLES
-        .iter()
-        .enumerate()
-        .map(|(vr, v)| v.scalar_variable(vr as u32))
-        .collect()
+/// Checks a value before it is stored: finite and inside `allowed`.
+fn checked(name: &'static str, allowed: Option<Allowed>, v: f64) -> Result<f64, ParamError> {
+    let v = finite(name, v)?;
+    if let Some(a) = &allowed {
+        a.check(name, v)?;
+    }
+    Ok(v)
+}
+
+/// The description with the allowed values appended (XML, documentation).
+fn full_description(name: &str, description: &str, allowed: Option<Allowed>) -> String {
+    match &allowed {
+        Some(a) => format!("{description}. {}", a.sentence(name)),
+        None => description.to_string(),
+    }
+}
+
+/// A row and the values it allows (checked by its setter, declared as min/max).
+type Row = (Variable, Option<Allowed>);
+
+/// A fixed parameter (`initial="exact"`).
+fn parameter(
+    name: &'static str,
+    unit: Option<&'static str>,
+    description: &str,
+    allowed: Option<Allowed>,
+    access: Access,
+) -> Row {
+    let row = Variable::new(
+        name,
+        Causality::Parameter,
+        Variability::Fixed,
+        Some(Initial::Exact),
+        access,
+    )
+    .described(full_description(name, description, allowed))
+    .with_unit(unit)
+    .with_range(allowed.and_then(|a| a.min()), allowed.and_then(|a| a.max()));
+    (row, allowed)
+}
+
+fn real_parameter(
+    name: &'static str,
+    unit: Option<&'static str>,
+    description: &str,
+    allowed: Allowed,
+    get: fn(&ParameterValues) -> f64,
+    set: fn(&mut ParameterValues, f64) -> Result<(), String>,
+) -> Row {
+    parameter(
+        name,
+        unit,
+        description,
+        Some(allowed),
+        Access::Real { get, set },
+    )
+}
+
+fn int_param(
+    name: &'static str,
+    description: &str,
+    allowed: Option<Allowed>,
+    get: fn(&ParameterValues) -> i32,
+    set: fn(&mut ParameterValues, i32) -> Result<(), String>,
+) -> Row {
+    parameter(
+        name,
+        None,
+        description,
+        allowed,
+        Access::Integer { get, set },
+    )
+}
+
+fn string_param(
+    name: &'static str,
+    description: &str,
+    get: fn(&ParameterValues) -> String,
+    set: fn(&mut ParameterValues, &str) -> Result<(), String>,
+) -> Row {
+    parameter(name, None, description, None, Access::String { get, set })
+}
+
+/// An output (`initial="calculated"`; Reals continuous, Integers discrete).
+fn output(
+    name: &'static str,
+    unit: Option<&'static str>,
+    description: &str,
+    access: Access,
+) -> Row {
+    let variability = match access {
+        Access::RealOutput(_) => Variability::Continuous,
+        _ => Variability::Discrete,
+    };
+    let row = Variable::new(
+        name,
+        Causality::Output,
+        variability,
+        Some(Initial::Calculated),
+        access,
+    )
+    .described(description)
+    .with_unit(unit);
+    (row, None)
 }
 
 const fn unit(name: &'static str, kg: i8, m: i8, s: i8, rad: i8) -> Unit {
@@ -352,123 +360,110 @@ pub const UNITS: &[Unit] = &[
 ];
 
 macro_rules! real_param {
-    ($name:literal, $unit:expr, $desc:literal, $field:ident, $range:ident) => {
-        Variable {
-            name: $name,
-            unit: $unit,
-            description: $desc,
-            access: Access::RealParam {
-                get: |c| c.params.$field,
-                set: |c, v| c.params.$field = v,
+    ($name:literal, $unit:expr, $desc:literal, $field:ident $([$i:literal])?, $range:ident) => {
+        real_parameter(
+            $name,
+            $unit,
+            $desc,
+            Allowed::within(ranges::$range),
+            |c| c.params.$field $([$i])?,
+            |c, v| {
+                c.params.$field $([$i])? =
+                    checked($name, Some(Allowed::within(ranges::$range)), v)?;
+                Ok(())
             },
-            allowed: Some(Allowed::within(ranges::$range)),
-        }
-    };
-    ($name:literal, $unit:expr, $desc:literal, $field:ident[$i:literal], $range:ident) => {
-        Variable {
-            name: $name,
-            unit: $unit,
-            description: $desc,
-            access: Access::RealParam {
-                get: |c| c.params.$field[$i],
-                set: |c, v| c.params.$field[$i] = v,
-            },
-            allowed: Some(Allowed::within(ranges::$range)),
-        }
+        )
     };
 }
 
 macro_rules! real_out {
     ($name:literal, $unit:literal, $desc:literal, $($field:tt)+) => {
-        Variable {
-            name: $name,
-            unit: Some($unit),
-            description: $desc,
-            access: Access::RealOutput(|o| o.$($field)+),
-            allowed: None,
-        }
+        output($name, Some($unit), $desc, Access::RealOutput(|o| o.$($field)+))
     };
 }
 
 macro_rules! int_out {
-    ($name:literal, $desc:literal, $($field:tt)+) => {
-        Variable {
-            name: $name,
-            unit: None,
-            description: $desc,
-            access: Access::IntOutput(|o| o.$($field)+),
-            allowed: None,
-        }
+    ($name:expr, $desc:literal, $($field:tt)+) => {
+        output($name, None, $desc, Access::IntegerOutput(|o| o.$($field)+))
     };
 }
 
 const M: Option<&str> = Some("m");
 const KG: Option<&str> = Some("kg");
 
-/// Every variable, in value-reference order (vr = index).
-pub static VARIABLES: &[Variable] = &[
-    // --- bridge (paper section 2.1) ---
-    real_param!("span", M, "Span of the simply supported beam", span, SPAN),
-    Variable {
-        name: "elements",
-        unit: None,
-        description: "Number of Hermite beam elements",
-        access: Access::IntParam {
-            get: |c| c.params.elements as i32,
-            set: |c, v| {
+/// Every variable, in value-reference order (vr = index); start values from
+/// `ParameterValues::default()`.
+pub static VARIABLES: LazyLock<Table> = LazyLock::new(|| {
+    let rows = rows().into_iter().map(|(v, _)| v).collect();
+    Table::new(rows, &ParameterValues::default(), UNITS)
+});
+
+/// The allowed values of the variable `vr` of a parameter or input (`None`: any finite
+/// value, or the row's own check), as its setter checks them and the XML declares them.
+pub fn allowed(vr: u32) -> Option<Allowed> {
+    static ALLOWED: LazyLock<Vec<Option<Allowed>>> =
+        LazyLock::new(|| rows().into_iter().map(|(_, a)| a).collect());
+    ALLOWED.get(vr as usize).copied().flatten()
+}
+
+#[rustfmt::skip]
+fn rows() -> Vec<Row> {
+    vec![
+
+        // --- bridge (paper section 2.1) ---
+        real_param!("span", M, "Span of the simply supported beam", span, SPAN),
+        int_param(
+            "elements",
+            "Number of Hermite beam elements",
+            Some(Allowed::within(ranges::ELEMENTS)),
+            |c| c.params.elements as i32,
+            |c, v| {
+                checked("elements", Some(Allowed::within(ranges::ELEMENTS)), v.into())?;
                 c.params.elements = count(ranges::ELEMENTS, v)? as usize;
                 Ok(())
             },
-        },
-        allowed: Some(Allowed::within(ranges::ELEMENTS)),
-    },
-    real_param!("youngs_modulus", Some("Pa"), "Young's modulus E of the beam", youngs_modulus, YOUNGS_MODULUS),
-    real_param!("density", Some("kg/m3"), "Density rho of the beam", density, DENSITY),
-    real_param!("area", Some("m2"), "Cross-section area A of the beam", area, AREA),
-    real_param!("inertia", Some("m4"), "Second moment of area I0 of the healthy section", inertia, INERTIA),
-    real_param!("depth", M, "Section depth d (Sinha crack zone lc = 1.5 d)", depth, DEPTH),
-    real_param!("damping_ratio", None, "Rayleigh damping ratio on the first two beam modes (eq. 4)", damping_ratio, DAMPING_RATIO),
-    // --- damage ---
-    real_param!("damage", None, "Sinha crack: crack depth / beam depth, 0 = healthy", damage, DAMAGE),
-    real_param!("crack_position", M, "Crack position from the left support, at most span (checked at initialization)", crack_position, CRACK_POSITION),
-    // --- vehicle (section 2.2, Table 1) ---
-    real_param!("body_mass", KG, "Sprung (body) mass m_s", body_mass, BODY_MASS),
-    real_param!("pitch_inertia", Some("kg.m2"), "Pitch moment of inertia of the body about its CG (not given by the paper)", pitch_inertia, PITCH_INERTIA),
-    real_param!("axle_mass1", KG, "Front unsprung mass m_u1", axle_mass[0], AXLE_MASS),
-    real_param!("axle_mass2", KG, "Rear unsprung mass m_u2", axle_mass[1], AXLE_MASS),
-    real_param!("suspension_stiffness1", Some("N/m"), "Front suspension stiffness k_s1", suspension_stiffness[0], SUSPENSION_STIFFNESS),
-    real_param!("suspension_stiffness2", Some("N/m"), "Rear suspension stiffness k_s2", suspension_stiffness[1], SUSPENSION_STIFFNESS),
-    real_param!("suspension_damping1", Some("N.s/m"), "Front suspension damping c_s1", suspension_damping[0], SUSPENSION_DAMPING),
-    real_param!("suspension_damping2", Some("N.s/m"), "Rear suspension damping c_s2", suspension_damping[1], SUSPENSION_DAMPING),
-    real_param!("tyre_stiffness1", Some("N/m"), "Front tyre stiffness k_t1", tyre_stiffness[0], TYRE_STIFFNESS),
-    real_param!("tyre_stiffness2", Some("N/m"), "Rear tyre stiffness k_t2", tyre_stiffness[1], TYRE_STIFFNESS),
-    real_param!("axle_spacing", M, "Axle spacing; the CG is in the middle", axle_spacing, AXLE_SPACING),
-    real_param!("speed", Some("m/s"), "Vehicle speed; the start value of the vehicle_speed input", speed, SPEED),
-    real_param!("approach_length", M, "Distance of the front axle before the left support at t = 0", approach_length, APPROACH_LENGTH),
-    real_param!("gravity", Some("m/s2"), "Gravitational acceleration", gravity, GRAVITY),
-    // --- road (sections 2.3, 4.1) ---
-    Variable {
-        name: "road",
-        unit: None,
-        description: "Road profile: smooth | iso | file:PATH (CSV x,elevation[,elevation2...]; a relative PATH is inside the FMU's resources/, else absolute)",
-        access: Access::StringParam {
-            get: |c| c.road.clone(),
-            set: |c, v| {
+        ),
+        real_param!("youngs_modulus", Some("Pa"), "Young's modulus E of the beam", youngs_modulus, YOUNGS_MODULUS),
+        real_param!("density", Some("kg/m3"), "Density rho of the beam", density, DENSITY),
+        real_param!("area", Some("m2"), "Cross-section area A of the beam", area, AREA),
+        real_param!("inertia", Some("m4"), "Second moment of area I0 of the healthy section", inertia, INERTIA),
+        real_param!("depth", M, "Section depth d (Sinha crack zone lc = 1.5 d)", depth, DEPTH),
+        real_param!("damping_ratio", None, "Rayleigh damping ratio on the first two beam modes (eq. 4)", damping_ratio, DAMPING_RATIO),
+        // --- damage ---
+        real_param!("damage", None, "Sinha crack: crack depth / beam depth, 0 = healthy", damage, DAMAGE),
+        real_param!("crack_position", M, "Crack position from the left support, at most span (checked at initialization)", crack_position, CRACK_POSITION),
+        // --- vehicle (section 2.2, Table 1) ---
+        real_param!("body_mass", KG, "Sprung (body) mass m_s", body_mass, BODY_MASS),
+        real_param!("pitch_inertia", Some("kg.m2"), "Pitch moment of inertia of the body about its CG (not given by the paper)", pitch_inertia, PITCH_INERTIA),
+        real_param!("axle_mass1", KG, "Front unsprung mass m_u1", axle_mass[0], AXLE_MASS),
+        real_param!("axle_mass2", KG, "Rear unsprung mass m_u2", axle_mass[1], AXLE_MASS),
+        real_param!("suspension_stiffness1", Some("N/m"), "Front suspension stiffness k_s1", suspension_stiffness[0], SUSPENSION_STIFFNESS),
+        real_param!("suspension_stiffness2", Some("N/m"), "Rear suspension stiffness k_s2", suspension_stiffness[1], SUSPENSION_STIFFNESS),
+        real_param!("suspension_damping1", Some("N.s/m"), "Front suspension damping c_s1", suspension_damping[0], SUSPENSION_DAMPING),
+        real_param!("suspension_damping2", Some("N.s/m"), "Rear suspension damping c_s2", suspension_damping[1], SUSPENSION_DAMPING),
+        real_param!("tyre_stiffness1", Some("N/m"), "Front tyre stiffness k_t1", tyre_stiffness[0], TYRE_STIFFNESS),
+        real_param!("tyre_stiffness2", Some("N/m"), "Rear tyre stiffness k_t2", tyre_stiffness[1], TYRE_STIFFNESS),
+        real_param!("axle_spacing", M, "Axle spacing; the CG is in the middle", axle_spacing, AXLE_SPACING),
+        real_param!("speed", Some("m/s"), "Vehicle speed; the start value of the vehicle_speed input", speed, SPEED),
+        real_param!("approach_length", M, "Distance of the front axle before the left support at t = 0", approach_length, APPROACH_LENGTH),
+        real_param!("gravity", Some("m/s2"), "Gravitational acceleration", gravity, GRAVITY),
+        // --- road (sections 2.3, 4.1) ---
+        string_param(
+            "road",
+            "Road profile: smooth | iso | file:PATH (CSV x,elevation[,elevation2...]; a relative PATH is inside the FMU's resources/, else absolute)",
+            |c| c.road.clone(),
+            |c, v| {
                 // Checked now for the form; the path is resolved and read at initialization.
                 parse_road(v, Some(Path::new("/")))?;
                 c.road = v.to_string();
                 Ok(())
             },
-        },
-        allowed: None,
-    },
-    Variable {
-        name: "road_class",
-        unit: None,
-        description: "ISO 8608 roughness: paper (Gd(n0) = 8e-6 m3, the paper's class A) | A | B | C | D | E (class geometric means)",
-        access: Access::StringParam {
-            get: |c| c.params.road_class.name().to_string(),
-            set: |c, v| {
+        ),
+        string_param(
+            "road_class",
+            "ISO 8608 roughness: paper (Gd(n0) = 8e-6 m3, the paper's class A) | A | B | C | D | E (class geometric means)",
+            |c| c.params.road_class.name().to_string(),
+            |c, v| {
                 c.params.road_class = RoadClass::from_name(v).ok_or_else(|| ParamError {
                     name: "road_class",
                     value: format!("\"{v}\""),
@@ -476,60 +471,51 @@ pub static VARIABLES: &[Variable] = &[
                 })?;
                 Ok(())
             },
-        },
-        allowed: None,
-    },
-    real_param!("tyre_patch", M, "Tyre-patch moving-average length (0 disables)", tyre_patch, TYRE_PATCH),
-    Variable {
-        name: "road_seed",
-        unit: None,
-        description: "Seed of the random road carpet",
-        access: Access::IntParam {
-            get: |c| c.params.road_seed as i32,
-            set: |c, v| {
+        ),
+        real_param!("tyre_patch", M, "Tyre-patch moving-average length (0 disables)", tyre_patch, TYRE_PATCH),
+        int_param(
+            "road_seed",
+            "Seed of the random road carpet",
+            Some(Allowed::within(ranges::ROAD_SEED)),
+            |c| c.params.road_seed as i32,
+            |c, v| {
+                checked("road_seed", Some(Allowed::within(ranges::ROAD_SEED)), v.into())?;
                 c.params.road_seed = count(ranges::ROAD_SEED, v)?;
                 Ok(())
             },
-        },
-        allowed: Some(Allowed::within(ranges::ROAD_SEED)),
-    },
-    Variable {
-        name: "carpet_tracks",
-        unit: None,
-        description: "Number of transversely correlated carpet tracks",
-        access: Access::IntParam {
-            get: |c| c.params.carpet_tracks as i32,
-            set: |c, v| {
+        ),
+        int_param(
+            "carpet_tracks",
+            "Number of transversely correlated carpet tracks",
+            Some(Allowed::within(ranges::CARPET_TRACKS)),
+            |c| c.params.carpet_tracks as i32,
+            |c, v| {
+                checked("carpet_tracks", Some(Allowed::within(ranges::CARPET_TRACKS)), v.into())?;
                 c.params.carpet_tracks = count(ranges::CARPET_TRACKS, v)? as usize;
                 Ok(())
             },
-        },
-        allowed: Some(Allowed::within(ranges::CARPET_TRACKS)),
-    },
-    real_param!("carpet_spacing", M, "Transverse distance between neighbouring carpet tracks", carpet_spacing, CARPET_SPACING),
-    real_param!("track_sigma", M, "Standard deviation of the transverse position (track drawn per crossing)", track_sigma, TRACK_SIGMA),
-    Variable {
-        name: "track",
-        unit: None,
-        description: "Carpet track: -1 draws it from the normal distribution (seed), 0..carpet_tracks-1 fixes it (centre = carpet_tracks / 2)",
-        access: Access::IntParam {
-            get: |c| c.params.track.map_or(-1, |t| t as i32),
-            set: |c, v| {
+        ),
+        real_param!("carpet_spacing", M, "Transverse distance between neighbouring carpet tracks", carpet_spacing, CARPET_SPACING),
+        real_param!("track_sigma", M, "Standard deviation of the transverse position (track drawn per crossing)", track_sigma, TRACK_SIGMA),
+        int_param(
+            "track",
+            "Carpet track: -1 draws it from the normal distribution (seed), 0..carpet_tracks-1 fixes it (centre = carpet_tracks / 2)",
+            Some(Allowed::within(TRACK)),
+            |c| c.params.track.map_or(-1, |t| t as i32),
+            |c, v| {
+                checked("track", Some(Allowed::within(TRACK)), v.into())?;
                 TRACK.check(v as f64)?;
                 c.params.track = usize::try_from(v).ok();
                 Ok(())
             },
-        },
-        allowed: Some(Allowed::within(TRACK)),
-    },
-    // --- sensors (section 3) ---
-    Variable {
-        name: "sensors",
-        unit: None,
-        description: "TSD sensor layout: 3 (at +2, 0, -2 m from the CG) or 5 (at +2, +1, 0, -1, -2 m)",
-        access: Access::IntParam {
-            get: |c| c.params.sensors.count() as i32,
-            set: |c, v| {
+        ),
+        // --- sensors (section 3) ---
+        int_param(
+            "sensors",
+            "TSD sensor layout: 3 (at +2, 0, -2 m from the CG) or 5 (at +2, +1, 0, -1, -2 m)",
+            None,
+            |c| c.params.sensors.count() as i32,
+            |c, v| {
                 c.params.sensors = match SensorLayout::from_count(v.into()) {
                     Some(layout) => layout,
                     None => {
@@ -537,60 +523,59 @@ pub static VARIABLES: &[Variable] = &[
                             name: "sensors",
                             value: v.to_string(),
                             allowed: "must be 3 or 5".into(),
-                        })
+                        }
+                        .into())
                     }
                 };
                 Ok(())
             },
-        },
-        allowed: None,
-    },
-    real_param!("standoff", M, "Sensor height above the road at rest (h in eq. 8-10)", standoff, STANDOFF),
-    real_param!("sensor_resolution", M, "Sensor resolution: one count of h*_counts = round(h* / sensor_resolution)", sensor_resolution, SENSOR_RESOLUTION),
-    real_param!("pitch_resolution", Some("rad"), "Measured-pitch resolution: one count of pitch_counts = round(pitch_measured / pitch_resolution)", pitch_resolution, PITCH_RESOLUTION),
-    real_param!("odometer_resolution", M, "Odometer resolution: one count of odometer_counts", odometer_resolution, ODOMETER_RESOLUTION),
-    // --- noise (eq. 12-13) ---
-    Variable {
-        name: "snr",
-        unit: Some("dB"),
-        description: "Signal-to-noise ratio of the added white noise (eq. 13, paper: 75); 0 = off; exclusive with noise_std",
-        access: Access::RealParam {
-            get: |c| c.snr,
-            set: |c, v| c.snr = v,
-        },
-        allowed: Some(Allowed::off_or(ranges::SNR)),
-    },
-    Variable {
-        name: "noise_std",
-        unit: M,
-        description: "Absolute standard deviation of the added white noise on the sensor readings (pitch: noise_std / axle_spacing rad); 0 = off; exclusive with snr",
-        access: Access::RealParam {
-            get: |c| c.noise_std,
-            set: |c, v| c.noise_std = v,
-        },
-        allowed: Some(Allowed::off_or(ranges::NOISE_STD)),
-    },
-    Variable {
-        name: "seed",
-        unit: None,
-        description: "Seed of the crossing (track draw and noise streams)",
-        access: Access::IntParam {
-            get: |c| c.params.seed as i32,
-            set: |c, v| {
+        ),
+        real_param!("standoff", M, "Sensor height above the road at rest (h in eq. 8-10)", standoff, STANDOFF),
+        real_param!("sensor_resolution", M, "Sensor resolution: one count of h*_counts = round(h* / sensor_resolution)", sensor_resolution, SENSOR_RESOLUTION),
+        real_param!("pitch_resolution", Some("rad"), "Measured-pitch resolution: one count of pitch_counts = round(pitch_measured / pitch_resolution)", pitch_resolution, PITCH_RESOLUTION),
+        real_param!("odometer_resolution", M, "Odometer resolution: one count of odometer_counts", odometer_resolution, ODOMETER_RESOLUTION),
+        // --- noise (eq. 12-13) ---
+        real_parameter(
+            "snr",
+            Some("dB"),
+            "Signal-to-noise ratio of the added white noise (eq. 13, paper: 75); 0 = off; exclusive with noise_std",
+            Allowed::off_or(ranges::SNR),
+            |c| c.snr,
+            |c, v| {
+                checked("snr", Some(Allowed::off_or(ranges::SNR)), v)?;
+                c.snr = v;
+                Ok(())
+            },
+        ),
+        real_parameter(
+            "noise_std",
+            M,
+            "Absolute standard deviation of the added white noise on the sensor readings (pitch: noise_std / axle_spacing rad); 0 = off; exclusive with snr",
+            Allowed::off_or(ranges::NOISE_STD),
+            |c| c.noise_std,
+            |c, v| {
+                checked("noise_std", Some(Allowed::off_or(ranges::NOISE_STD)), v)?;
+                c.noise_std = v;
+                Ok(())
+            },
+        ),
+        int_param(
+            "seed",
+            "Seed of the crossing (track draw and noise streams)",
+            Some(Allowed::within(ranges::SEED)),
+            |c| c.params.seed as i32,
+            |c, v| {
+                checked("seed", Some(Allowed::within(ranges::SEED)), v.into())?;
                 c.params.seed = count(ranges::SEED, v)?;
                 Ok(())
             },
-        },
-        allowed: Some(Allowed::within(ranges::SEED)),
-    },
-    // --- integration (section 2.4) ---
-    Variable {
-        name: "integrator",
-        unit: None,
-        description: "Time integration of the coupled system (eq. 7): wilson (Wilson-theta) | newmark (average acceleration)",
-        access: Access::StringParam {
-            get: |c| c.params.integrator.name().into(),
-            set: |c, v| {
+        ),
+        // --- integration (section 2.4) ---
+        string_param(
+            "integrator",
+            "Time integration of the coupled system (eq. 7): wilson (Wilson-theta) | newmark (average acceleration)",
+            |c| c.params.integrator.name().into(),
+            |c, v| {
                 c.params.integrator = match Integrator::from_name(v) {
                     Some(i) => i,
                     None => {
@@ -598,58 +583,77 @@ pub static VARIABLES: &[Variable] = &[
                             name: "integrator",
                             value: format!("\"{v}\""),
                             allowed: "must be \"wilson\" or \"newmark\"".into(),
-                        })
+                        }
+                        .into())
                     }
                 };
                 Ok(())
             },
-        },
-        allowed: None,
-    },
-    real_param!("dt", Some("s"), "Internal time step of the integrator (paper: 1 ms); communication steps need not be multiples of it", dt, DT),
-    real_param!("wilson_theta", None, "Wilson theta (paper: 1.420815)", wilson_theta, WILSON_THETA),
-    real_param!("extra_time", Some("s"), "Time simulated after the rear axle leaves the bridge (sets the default stop time)", extra_time, EXTRA_TIME),
-    // --- input ---
-    Variable {
-        name: "vehicle_speed",
-        unit: Some("m/s"),
-        description: "Vehicle speed, may change at every communication point; the position integrates it. Follows the speed parameter unless set",
-        access: Access::SpeedInput,
-        allowed: Some(Allowed::within(ranges::SPEED)),
-    },
-    // --- outputs: the tsd simulate CSV columns ---
-    real_out!("x_front", "m", "Front-axle position from the bridge's left support (negative on the approach)", x_front),
-    real_out!("bounce", "m", "Body bounce at the CG, up-positive", bounce),
-    real_out!("pitch", "rad", "Body pitch, positive nose-up", pitch),
-    real_out!("axle1", "m", "Front axle hop, up-positive", axle[0]),
-    real_out!("axle2", "m", "Rear axle hop, up-positive", axle[1]),
-    real_out!("force1", "N", "Front tyre contact force, total, compression positive", force[0]),
-    real_out!("force2", "N", "Rear tyre contact force, total, compression positive", force[1]),
-    real_out!("w_mid", "m", "Midspan bridge displacement, up-positive", w_mid),
-    real_out!("h1", "m", "Reading of sensor 1 (front): distance from the sensor to the surface under it (eq. 8-10), with noise", h[0]),
-    real_out!("h2", "m", "Reading of sensor 2", h[1]),
-    real_out!("h3", "m", "Reading of sensor 3", h[2]),
-    real_out!("h4", "m", "Reading of sensor 4 (not used when sensors = 3)", h[3]),
-    real_out!("h5", "m", "Reading of sensor 5 (not used when sensors = 3)", h[4]),
-    real_out!("road1", "m", "Road height under sensor 1, up-positive", road[0]),
-    real_out!("road2", "m", "Road height under sensor 2", road[1]),
-    real_out!("road3", "m", "Road height under sensor 3", road[2]),
-    real_out!("road4", "m", "Road height under sensor 4 (not used when sensors = 3)", road[3]),
-    real_out!("road5", "m", "Road height under sensor 5 (not used when sensors = 3)", road[4]),
-    real_out!("bridge1", "m", "Bridge displacement under sensor 1, up-positive (0 off the bridge)", bridge[0]),
-    real_out!("bridge2", "m", "Bridge displacement under sensor 2", bridge[1]),
-    real_out!("bridge3", "m", "Bridge displacement under sensor 3", bridge[2]),
-    real_out!("bridge4", "m", "Bridge displacement under sensor 4 (not used when sensors = 3)", bridge[3]),
-    real_out!("bridge5", "m", "Bridge displacement under sensor 5 (not used when sensors = 3)", bridge[4]),
-    int_out!("h1_counts", "round(h1 / sensor_resolution), saturating: what the firmware consumes", h_counts[0]),
-    int_out!("h2_counts", "round(h2 / sensor_resolution)", h_counts[1]),
-    int_out!("h3_counts", "round(h3 / sensor_resolution)", h_counts[2]),
-    int_out!("h4_counts", "round(h4 / sensor_resolution) (not used when sensors = 3)", h_counts[3]),
-    int_out!("h5_counts", "round(h5 / sensor_resolution) (not used when sensors = 3)", h_counts[4]),
-    real_out!("pitch_measured", "rad", "Measured pitch: pitch plus its measurement noise", pitch_measured),
-    int_out!("pitch_counts", "round(pitch_measured / pitch_resolution), saturating", pitch_counts),
-    int_out!("odometer_counts", "round((x_front - x_front(0)) / odometer_resolution), wrapping modulo 2^32", odometer_counts),
-];
+        ),
+        real_param!("dt", Some("s"), "Internal time step of the integrator (paper: 1 ms); communication steps need not be multiples of it", dt, DT),
+        real_param!("wilson_theta", None, "Wilson theta (paper: 1.420815)", wilson_theta, WILSON_THETA),
+        real_param!("extra_time", Some("s"), "Time simulated after the rear axle leaves the bridge (sets the default stop time)", extra_time, EXTRA_TIME),
+        // --- input ---
+        (Variable::new(
+            "vehicle_speed",
+            Causality::Input,
+            Variability::Continuous,
+            None,
+            Access::Real {
+                get: |c: &ParameterValues| c.vehicle_speed(),
+                set: |c: &mut ParameterValues, v| {
+                    c.vehicle_speed = Some(checked("vehicle_speed", Some(Allowed::within(ranges::SPEED)), v)?);
+                    Ok(())
+                },
+            },
+        )
+        .described(full_description(
+            "vehicle_speed",
+            "Vehicle speed, may change at every communication point; the position integrates it. Follows the speed parameter unless set",
+            Some(Allowed::within(ranges::SPEED)),
+        ))
+        .with_unit(Some("m/s"))
+        .with_range(Allowed::within(ranges::SPEED).min(), Allowed::within(ranges::SPEED).max()),
+        Some(Allowed::within(ranges::SPEED))),
+        // --- outputs: the tsd simulate CSV columns ---
+        real_out!("x_front", "m", "Front-axle position from the bridge's left support (negative on the approach)", x_front),
+        real_out!("bounce", "m", "Body bounce at the CG, up-positive", bounce),
+        real_out!("pitch", "rad", "Body pitch, positive nose-up", pitch),
+        real_out!("axle1", "m", "Front axle hop, up-positive", axle[0]),
+        real_out!("axle2", "m", "Rear axle hop, up-positive", axle[1]),
+        real_out!("force1", "N", "Front tyre contact force, total, compression positive", force[0]),
+        real_out!("force2", "N", "Rear tyre contact force, total, compression positive", force[1]),
+        real_out!("w_mid", "m", "Midspan bridge displacement, up-positive", w_mid),
+        real_out!("h1", "m", "Reading of sensor 1 (front): distance from the sensor to the surface under it (eq. 8-10), with noise", h[0]),
+        real_out!("h2", "m", "Reading of sensor 2", h[1]),
+        real_out!("h3", "m", "Reading of sensor 3", h[2]),
+        real_out!("h4", "m", "Reading of sensor 4 (not used when sensors = 3)", h[3]),
+        real_out!("h5", "m", "Reading of sensor 5 (not used when sensors = 3)", h[4]),
+        real_out!("road1", "m", "Road height under sensor 1, up-positive", road[0]),
+        real_out!("road2", "m", "Road height under sensor 2", road[1]),
+        real_out!("road3", "m", "Road height under sensor 3", road[2]),
+        real_out!("road4", "m", "Road height under sensor 4 (not used when sensors = 3)", road[3]),
+        real_out!("road5", "m", "Road height under sensor 5 (not used when sensors = 3)", road[4]),
+        real_out!("bridge1", "m", "Bridge displacement under sensor 1, up-positive (0 off the bridge)", bridge[0]),
+        real_out!("bridge2", "m", "Bridge displacement under sensor 2", bridge[1]),
+        real_out!("bridge3", "m", "Bridge displacement under sensor 3", bridge[2]),
+        real_out!("bridge4", "m", "Bridge displacement under sensor 4 (not used when sensors = 3)", bridge[3]),
+        real_out!("bridge5", "m", "Bridge displacement under sensor 5 (not used when sensors = 3)", bridge[4]),
+        int_out!(CHANNELS[0], "round(h1 / sensor_resolution), saturating: what the firmware consumes", h_counts[0]),
+        int_out!(CHANNELS[1], "round(h2 / sensor_resolution)", h_counts[1]),
+        int_out!(CHANNELS[2], "round(h3 / sensor_resolution)", h_counts[2]),
+        int_out!(CHANNELS[3], "round(h4 / sensor_resolution) (not used when sensors = 3)", h_counts[3]),
+        int_out!(CHANNELS[4], "round(h5 / sensor_resolution) (not used when sensors = 3)", h_counts[4]),
+        real_out!("pitch_measured", "rad", "Measured pitch: pitch plus its measurement noise", pitch_measured),
+        int_out!(CHANNELS[5], "round(pitch_measured / pitch_resolution), saturating", pitch_counts),
+        int_out!(CHANNELS[6], "round((x_front - x_front(0)) / odometer_resolution), wrapping modulo 2^32", odometer_counts),
+    ]
+}
+
+/// The table as the layer's scalar-variable descriptors, in value-reference order.
+pub fn scalar_variables() -> Vec<fmi2::description::ScalarVariable> {
+    VARIABLES.scalar_variables()
+}
 
 /// The row for a value reference.
 pub fn variable(vr: u32) -> Option<&'static Variable> {
@@ -658,49 +662,77 @@ pub fn variable(vr: u32) -> Option<&'static Variable> {
 
 /// The value reference of a name (tests and tools).
 pub fn value_reference(name: &str) -> Option<u32> {
-    VARIABLES
-        .iter()
-        .position(|v| v.name == name)
-        .map(|i| i as u32)
+    VARIABLES.value_reference(name)
 }
 
-/// Checks a Real parameter or input value before it is stored ([`Variable::check`]).
-pub fn check_real(var: &Variable, v: f64) -> Result<f64, ParamError> {
-    var.check(v)
+/// Every parameter's FMI name and value for `params`, in table order: what an importer sets
+/// to run the crossing `params` describes.
+///
+/// ```
+/// use fmi2::variables::Value;
+/// use fmu::model::Params;
+/// let values = fmu::fmi::parameter_values(&Params { damage: 0.3, ..Params::default() });
+/// assert_eq!(values[0], ("span", Value::Real(Params::default().span)));
+/// assert!(values.contains(&("damage", Value::Real(0.3))));
+/// assert!(values.contains(&("sensors", Value::Integer(5))));
+/// assert!(values.iter().any(|(name, v)| *name == "road" && matches!(v, Value::String(_))));
+/// ```
+pub fn parameter_values(params: &Params) -> Vec<(&'static str, Value)> {
+    VARIABLES.parameter_values(&ParameterValues::from_params(params))
+}
+
+/// The Integer output `name` (`h1_counts`, `odometer_counts`, ...) of `outputs`, as the FMU
+/// reports it (`None`: no Integer output of that name).
+///
+/// ```
+/// use fmu::model::Outputs;
+/// let o = Outputs { h_counts: [7, 0, 0, 0, 0], odometer_counts: -3, ..Outputs::default() };
+/// assert_eq!(fmu::fmi::integer_output("h1_counts", &o), Some(7));
+/// assert_eq!(fmu::fmi::integer_output("odometer_counts", &o), Some(-3));
+/// assert_eq!(fmu::fmi::integer_output("h1", &o), None, "a Real output");
+/// ```
+pub fn integer_output(name: &str, outputs: &Outputs) -> Option<i32> {
+    VARIABLES.integer_output(name, outputs)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    fn row(name: &str) -> &'static Variable {
+        VARIABLES.by_name(name).unwrap()
+    }
+
     #[test]
-    fn names_are_unique_and_units_declared() {
-        for (i, a) in VARIABLES.iter().enumerate() {
-            for b in &VARIABLES[i + 1..] {
-                assert_ne!(a.name, b.name);
-            }
-            if let Some(u) = a.unit {
-                assert!(UNITS.iter().any(|x| x.name == u), "{} unit {u}", a.name);
-                assert_eq!(a.var_type(), BaseType::Real, "{}", a.name);
-            }
+    fn units_are_declared_once_and_the_frame_channels_are_integer_outputs() {
+        // Table::new checks names and units; building it is the test.
+        assert_eq!(VARIABLES.len(), 76);
+        for name in frame_channels::CHANNELS {
+            assert!(
+                matches!(row(name).access, Access::IntegerOutput(_)),
+                "{name}"
+            );
         }
     }
 
     #[test]
     fn setters_round_trip_through_getters() {
         let mut c = ParameterValues::default();
-        for var in VARIABLES {
+        for var in VARIABLES.iter() {
             match var.access {
-                Access::RealParam { get, set } => {
-                    set(&mut c, 0.125);
-                    assert_eq!(get(&c), 0.125, "{}", var.name);
+                Access::Real { get, set } => {
+                    set(&mut c, 0.125)
+                        .unwrap_or_else(|_| set(&mut c, get(&ParameterValues::default())).unwrap());
+                    let v = get(&c);
+                    set(&mut c, v).unwrap();
+                    assert_eq!(get(&c), v, "{}", var.name);
                 }
-                Access::IntParam { get, set } => {
+                Access::Integer { get, set } => {
                     let v = if var.name == "sensors" { 3 } else { 7 };
                     set(&mut c, v).unwrap();
                     assert_eq!(get(&c), v, "{}", var.name);
                 }
-                Access::StringParam { get, set } => {
+                Access::String { get, set } => {
                     let v = match var.name {
                         "road" => "file:profiles/a.csv",
                         "road_class" => "C",
@@ -766,24 +798,27 @@ mod tests {
     #[test]
     fn bad_values_name_the_variable() {
         let mut c = ParameterValues::default();
-        let set_int = |c: &mut ParameterValues, name: &str, v: i32| {
-            let var = &VARIABLES[value_reference(name).unwrap() as usize];
-            match var.access {
-                Access::IntParam { set, .. } => set(c, v),
-                _ => unreachable!(),
-            }
+        let set_int = |c: &mut ParameterValues, name: &str, v: i32| match row(name).access {
+            Access::Integer { set, .. } => set(c, v),
+            _ => unreachable!(),
         };
-        assert_eq!(set_int(&mut c, "sensors", 4).unwrap_err().name, "sensors");
-        assert_eq!(set_int(&mut c, "seed", -1).unwrap_err().name, "seed");
-        assert_eq!(set_int(&mut c, "track", -2).unwrap_err().name, "track");
-        assert_eq!(
-            set_int(&mut c, "elements", -2).unwrap_err().name,
-            "elements"
-        );
-        let var = &VARIABLES[value_reference("damage").unwrap() as usize];
-        assert!(check_real(var, f64::NAN)
+        assert!(set_int(&mut c, "sensors", 4)
             .unwrap_err()
-            .to_string()
-            .contains("damage"));
+            .starts_with("sensors = 4"));
+        assert!(set_int(&mut c, "seed", -1)
+            .unwrap_err()
+            .starts_with("seed = -1"));
+        assert!(set_int(&mut c, "track", -2)
+            .unwrap_err()
+            .starts_with("track = -2"));
+        assert!(set_int(&mut c, "elements", -2)
+            .unwrap_err()
+            .starts_with("elements = -2"));
+        match row("damage").access {
+            Access::Real { set, .. } => {
+                assert!(set(&mut c, f64::NAN).unwrap_err().contains("damage"))
+            }
+            _ => unreachable!(),
+        }
     }
 }

@@ -3,11 +3,10 @@
 //! Field names are the product's one vocabulary: the CLI option is the field name with
 //! underscores turned into dashes (`--crack-position`), the FMI parameter is the field name.
 
-use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
 /// Road surface under the wheels and sensors.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum RoadKind {
     /// Perfectly smooth road (height 0 everywhere).
     Smooth,
@@ -19,7 +18,7 @@ pub enum RoadKind {
 }
 
 /// ISO 8608 roughness level Gd(n0) at n0 = 0.1 cycle/m, waviness w = 2.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RoadClass {
     /// The paper's class 'A' profile, Gd(n0) = 8e-6 m^3.
     Paper,
@@ -81,7 +80,7 @@ impl RoadClass {
 }
 
 /// TSD sensor layout. Offsets from the CG in m, positive forward, front sensor first.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SensorLayout {
     /// Sensors A, B, C at +2, 0, -2 m (section 3).
     Three,
@@ -123,7 +122,7 @@ impl SensorLayout {
 }
 
 /// Measurement noise added per eq. 12–13 to every sensor reading and to the measured pitch.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Noise {
     None,
     /// Signal-to-noise ratio in dB, eq. 13, var(D) being the variance of that channel's
@@ -135,7 +134,7 @@ pub enum Noise {
 }
 
 /// Time integration scheme of the coupled system (eq. 7).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Integrator {
     /// Wilson-θ, θ = [`Params::wilson_theta`] (paper: 1.420815).
     Wilson,
@@ -144,7 +143,7 @@ pub enum Integrator {
 }
 
 /// All model parameters (SI). `Params::default()` is the paper scenario.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Params {
     // --- bridge (section 2.1) ---
     /// Span of the simply supported beam, m.

@@ -80,7 +80,6 @@ pub struct Simulation {
     steps_since_origin: u64,
     noise: NoiseChannels,
     outputs: Outputs,
-    fingerprint: u64,
 }
 
 impl Simulation {
@@ -131,7 +130,6 @@ impl Simulation {
         let xw = engine.wheel_positions(x_front0);
         let r = [road.height(xw[0]), road.height(xw[1])];
         let state = engine.rest_state(engine.car.static_equilibrium(r));
-        let fingerprint = fingerprint(&params);
         let mut sim = Simulation {
             speed: params.speed,
             noise: NoiseChannels::new(params.seed, params.sensors, [0.0; CHANNELS], false),
@@ -145,7 +143,6 @@ impl Simulation {
             t_origin: 0.0,
             steps_since_origin: 0,
             outputs: Outputs::default(),
-            fingerprint,
         };
         sim.outputs = finish(&sim.params, sim.clean_outputs(), &mut sim.noise);
         Ok(sim)
@@ -378,220 +375,121 @@ fn snr_sigma(record: &[Outputs], db: f64) -> [f64; CHANNELS] {
     s
 }
 
-/// FNV-1a hash of the parameters' debug representation (identifies them in saved states).
-fn fingerprint(p: &Params) -> u64 {
-    fnv1a(format!("{p:?}").as_bytes())
+/// What changes as a [`Simulation`] steps: time origin and steps since it, position, speed,
+/// the vehicle's and the beam's displacements, velocities and accelerations, the noise
+/// streams' positions and the current sample. Everything else is derived from the
+/// [`Params`] and rebuilt by [`Simulation::new`], so a simulation built from the same
+/// parameters continues bit-identically from a state it is given
+/// ([`Simulation::set_dynamic_state`]). Plain data: the FMU writes it into its FMU states.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DynamicState {
+    pub t_origin: f64,
+    pub steps_since_origin: u64,
+    pub x_front: f64,
+    pub speed: f64,
+    /// False while the beam is exactly at rest and unloaded.
+    pub beam_active: bool,
+    /// Vehicle displacements, velocities, accelerations (4 DOFs each).
+    pub vehicle: [[f64; 4]; 3],
+    /// Beam displacements, velocities, accelerations ([`Simulation::beam_dofs`] each).
+    pub beam: [Vec<f64>; 3],
+    /// Per noise channel ([`Simulation::noise_channels`]): ChaCha stream and word position.
+    pub noise: Vec<(u64, u128)>,
+    /// The current sample (`n_sensors` is the simulation's own).
+    pub outputs: Outputs,
 }
-
-fn fnv1a(bytes: &[u8]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for &b in bytes {
-        h ^= b as u64;
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    h
-}
-
-const STATE_MAGIC: &[u8; 8] = b"TSDSTATE";
-const STATE_VERSION: u32 = 1;
 
 impl Simulation {
-    /// Serialises the dynamic state (time, position, speed, u/v/a, RNG positions, current
-    /// sample). Little-endian, with a parameter fingerprint and a trailing checksum.
-    pub fn save_state(&self) -> Vec<u8> {
-        let mut w = Vec::with_capacity(64 + 24 * self.state.beam_u.len() + 400);
-        w.extend_from_slice(STATE_MAGIC);
-        w.extend_from_slice(&STATE_VERSION.to_le_bytes());
-        w.extend_from_slice(&self.fingerprint.to_le_bytes());
-        w.extend_from_slice(&(self.state.beam_u.len() as u32).to_le_bytes());
-        let f = |w: &mut Vec<u8>, v: f64| w.extend_from_slice(&v.to_le_bytes());
-        f(&mut w, self.t_origin);
-        w.extend_from_slice(&self.steps_since_origin.to_le_bytes());
-        f(&mut w, self.x_front);
-        f(&mut w, self.speed);
-        w.push(self.state.beam_active as u8);
-        for arr in [
-            &self.state.vehicle_u,
-            &self.state.vehicle_v,
-            &self.state.vehicle_a,
-        ] {
-            arr.iter().for_each(|&v| f(&mut w, v));
-        }
-        for vec in [&self.state.beam_u, &self.state.beam_v, &self.state.beam_a] {
-            vec.iter().for_each(|&v| f(&mut w, v));
-        }
-        for rng in &self.noise.rngs {
-            w.extend_from_slice(&rng.get_stream().to_le_bytes());
-            w.extend_from_slice(&rng.get_word_pos().to_le_bytes());
-        }
-        let o = &self.outputs;
-        for v in [o.t, o.x_front, o.bounce, o.pitch, o.w_mid, o.pitch_measured] {
-            f(&mut w, v);
-        }
-        for arr in [
-            &o.axle[..],
-            &o.force[..],
-            &o.h[..],
-            &o.road[..],
-            &o.bridge[..],
-        ] {
-            arr.iter().for_each(|&v| f(&mut w, v));
-        }
-        for c in o
-            .h_counts
-            .iter()
-            .chain([&o.pitch_counts, &o.odometer_counts])
-        {
-            w.extend_from_slice(&c.to_le_bytes());
-        }
-        let sum = fnv1a(&w);
-        w.extend_from_slice(&sum.to_le_bytes());
-        w
+    /// Number of beam degrees of freedom (the length of each [`DynamicState::beam`] vector).
+    pub fn beam_dofs(&self) -> usize {
+        self.state.beam_u.len()
     }
 
-    /// Restores a state saved by a simulation with the same parameters. Malformed, truncated
-    /// or foreign bytes give `ModelError::State` and leave `self` unchanged.
-    pub fn restore_state(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
-        let bad = |m: String| ModelError::State(m);
-        if bytes.len() < STATE_MAGIC.len() + 8 || &bytes[..8] != STATE_MAGIC {
-            return Err(bad("not a tsd-bridge model state".into()));
+    /// Number of noise streams (the length of [`DynamicState::noise`]).
+    pub fn noise_channels(&self) -> usize {
+        self.noise.rngs.len()
+    }
+
+    /// The dynamic state, to give back to a simulation of the same parameters.
+    pub fn dynamic_state(&self) -> DynamicState {
+        let st = &self.state;
+        DynamicState {
+            t_origin: self.t_origin,
+            steps_since_origin: self.steps_since_origin,
+            x_front: self.x_front,
+            speed: self.speed,
+            beam_active: st.beam_active,
+            vehicle: [st.vehicle_u, st.vehicle_v, st.vehicle_a],
+            beam: [st.beam_u.clone(), st.beam_v.clone(), st.beam_a.clone()],
+            noise: self
+                .noise
+                .rngs
+                .iter()
+                .map(|r| (r.get_stream(), r.get_word_pos()))
+                .collect(),
+            outputs: self.outputs,
         }
-        let (body, tail) = bytes.split_at(bytes.len() - 8);
-        let sum = u64::from_le_bytes(tail.try_into().expect("8 bytes"));
-        let mut r = Reader {
-            bytes: body,
-            pos: 8,
-        };
-        let version = u32::from_le_bytes(r.take()?);
-        if version != STATE_VERSION {
-            return Err(bad(format!(
-                "state version {version}, expected {STATE_VERSION}"
-            )));
+    }
+
+    /// Continues from `s` (taken from a simulation with the same parameters). Checked: the
+    /// beam vectors' and noise streams' lengths, every value finite, the speed in range;
+    /// an error (`ModelError::State`) leaves `self` unchanged.
+    pub fn set_dynamic_state(&mut self, s: DynamicState) -> Result<(), ModelError> {
+        let bad = |m: String| Err(ModelError::State(m));
+        let n = self.beam_dofs();
+        if let Some(v) = s.beam.iter().find(|v| v.len() != n) {
+            return bad(format!("state has {} beam DOFs, expected {n}", v.len()));
         }
-        if fnv1a(body) != sum {
-            return Err(bad(
-                "checksum mismatch (corrupted or truncated state)".into()
+        if s.noise.len() != self.noise_channels() {
+            return bad(format!(
+                "state has {} noise streams, expected {}",
+                s.noise.len(),
+                self.noise_channels()
             ));
         }
-        if u64::from_le_bytes(r.take()?) != self.fingerprint {
-            return Err(bad(
-                "state was saved by a simulation with different parameters".into(),
-            ));
+        let o = &s.outputs;
+        let finite = [s.t_origin, s.x_front, s.speed]
+            .iter()
+            .chain(s.vehicle.iter().flatten())
+            .chain(s.beam.iter().flatten())
+            .chain([o.t, o.x_front, o.bounce, o.pitch, o.w_mid, o.pitch_measured].iter())
+            .chain(
+                o.axle
+                    .iter()
+                    .chain(&o.force)
+                    .chain(&o.h)
+                    .chain(&o.road)
+                    .chain(&o.bridge),
+            )
+            .all(|v| v.is_finite());
+        if !finite {
+            return bad("non-finite value in the state".into());
         }
-        let n = u32::from_le_bytes(r.take()?) as usize;
-        if n != self.state.beam_u.len() {
-            return Err(bad(format!(
-                "state has {n} beam DOFs, expected {}",
-                self.state.beam_u.len()
-            )));
-        }
-        let t_origin = r.f64()?;
-        let steps = u64::from_le_bytes(r.take()?);
-        let x_front = r.f64()?;
-        let speed = r.f64()?;
-        check_speed("vehicle_speed", speed).map_err(|e| bad(e.to_string()))?;
-        let beam_active = match r.take::<1>()?[0] {
-            0 => false,
-            1 => true,
-            b => return Err(bad(format!("bad flag byte {b}"))),
+        check_speed("vehicle_speed", s.speed).map_err(|e| ModelError::State(e.to_string()))?;
+        let [vehicle_u, vehicle_v, vehicle_a] = s.vehicle;
+        let [beam_u, beam_v, beam_a] = s.beam;
+        self.state = DynState {
+            vehicle_u,
+            vehicle_v,
+            vehicle_a,
+            beam_u,
+            beam_v,
+            beam_a,
+            beam_active: s.beam_active,
         };
-        let mut state = self.engine.rest_state([0.0; 4]);
-        state.beam_active = beam_active;
-        for arr in [
-            &mut state.vehicle_u,
-            &mut state.vehicle_v,
-            &mut state.vehicle_a,
-        ] {
-            for v in arr.iter_mut() {
-                *v = r.f64()?;
-            }
-        }
-        for vec in [&mut state.beam_u, &mut state.beam_v, &mut state.beam_a] {
-            for v in vec.iter_mut() {
-                *v = r.f64()?;
-            }
-        }
-        let mut noise = self.noise.clone();
-        for rng in noise.rngs.iter_mut() {
-            let stream = u64::from_le_bytes(r.take()?);
-            let word_pos = u128::from_le_bytes(r.take()?);
+        for (rng, (stream, word_pos)) in self.noise.rngs.iter_mut().zip(s.noise) {
             rng.set_stream(stream);
             rng.set_word_pos(word_pos);
         }
-        let mut o = Outputs {
+        self.t_origin = s.t_origin;
+        self.steps_since_origin = s.steps_since_origin;
+        self.x_front = s.x_front;
+        self.speed = s.speed;
+        self.outputs = Outputs {
             n_sensors: self.params.sensors.count(),
-            ..Outputs::default()
+            ..s.outputs
         };
-        for v in [
-            &mut o.t,
-            &mut o.x_front,
-            &mut o.bounce,
-            &mut o.pitch,
-            &mut o.w_mid,
-            &mut o.pitch_measured,
-        ] {
-            *v = r.f64()?;
-        }
-        for v in o
-            .axle
-            .iter_mut()
-            .chain(o.force.iter_mut())
-            .chain(o.h.iter_mut())
-            .chain(o.road.iter_mut())
-            .chain(o.bridge.iter_mut())
-        {
-            *v = r.f64()?;
-        }
-        for c in o.h_counts.iter_mut() {
-            *c = i32::from_le_bytes(r.take()?);
-        }
-        o.pitch_counts = i32::from_le_bytes(r.take()?);
-        o.odometer_counts = i32::from_le_bytes(r.take()?);
-        if r.pos != body.len() {
-            return Err(bad(format!(
-                "{} unexpected trailing bytes",
-                body.len() - r.pos
-            )));
-        }
-        self.t_origin = t_origin;
-        self.steps_since_origin = steps;
-        self.x_front = x_front;
-        self.speed = speed;
-        self.state = state;
-        self.noise = noise;
-        self.outputs = o;
         Ok(())
-    }
-}
-
-struct Reader<'a> {
-    bytes: &'a [u8],
-    pos: usize,
-}
-
-impl Reader<'_> {
-    fn take<const N: usize>(&mut self) -> Result<[u8; N], ModelError> {
-        let end = self.pos + N;
-        if end > self.bytes.len() {
-            return Err(ModelError::State(format!(
-                "truncated state: needs more than {} bytes",
-                self.bytes.len() + 8
-            )));
-        }
-        let out = self.bytes[self.pos..end].try_into().expect("N bytes");
-        self.pos = end;
-        Ok(out)
-    }
-    fn f64(&mut self) -> Result<f64, ModelError> {
-        let v = f64::from_le_bytes(self.take()?);
-        if v.is_finite() {
-            Ok(v)
-        } else {
-            Err(ModelError::State(format!(
-                "non-finite value at byte {}",
-                self.pos - 8
-            )))
-        }
     }
 }
 
