@@ -90,7 +90,8 @@ impl<'a> Context<'a> {
 /// The model does its variables and its step. Value references, types and ranges are the
 /// model's business: an unknown value reference, a variable of another type or a value out of
 /// range is a [`CallError::error`] naming the variable. A vector fmi2Set* should be atomic
-/// (check every value before storing any). Every method gets a [`Context`]; a method that
+/// (check every value before storing any). A model that writes its rows into a
+/// [`crate::variables::Table`] gets all of this from [`crate::variables`]. Every method gets a [`Context`]; a method that
 /// returns `Err` leaves the phase to the layer (fmi2Error moves the instance into the error
 /// state).
 ///

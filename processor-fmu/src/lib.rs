@@ -5,14 +5,18 @@
 //! The model room knows nothing of FMI:
 //! - [`parameters`]: the parameters (firmware-core's `Config` fields, `filter`,
 //!   `indicators`) and their defaults, the paper scenario as the harness runs it.
-//! - [`variables`]: the variable table (names, types, units, ranges, start values).
+//! - [`variables`]: the variable table (names, types, units, ranges, start values) as rows
+//!   of the layer's `fmi2::variables` machinery.
 //! - [`run`]: the processing run and the timing rule (a step of k frame periods pushes k
 //!   frames with the held inputs).
-//! - [`model`]: one instance's parameters, inputs and run, as get/set/step.
-//! - [`state_bytes`]: the serialized model state (exact: firmware-core's state codec).
+//! - [`model`]: [`model::ProcessorModel`], one instance's settings (parameters, inputs) and
+//!   run, and its step.
+//! - [`state_bytes`]: the model's part of a serialized FMU state, on the layer's writer
+//!   (the run exact: firmware-core's state codec).
 //!
 //! The FMI side:
-//! - [`fmi`]: [`fmi::TsdProcessor`], the shared `fmi2` layer's `Model` on [`model::Model`];
+//! - [`fmi`]: [`fmi::TsdProcessorFmu`], the shared `fmi2` layer's `Model` on
+//!   [`model::ProcessorModel`];
 //!   the model description and documentation from the variable table.
 //! - `abi`: the 34 `fmi2*` exports, one `fmi2::export_fmi2!` line (the only unsafe code is
 //!   the layer's), compiled with the `export` feature only: the FMU's cdylib
