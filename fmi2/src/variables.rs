@@ -373,6 +373,14 @@ impl<V, O> std::ops::Deref for Table<V, O> {
     }
 }
 
+impl<'a, V, O> IntoIterator for &'a Table<V, O> {
+    type Item = &'a Variable<V, O>;
+    type IntoIter = std::slice::Iter<'a, Variable<V, O>>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.rows.iter()
+    }
+}
+
 /// What changed in an accepted vector fmi2Set*.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Changed {

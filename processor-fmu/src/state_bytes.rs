@@ -194,6 +194,7 @@ mod tests {
     /// The committed fuzz seeds (`fuzz/examples/state_seeds.rs`, first byte the fuzz mode)
     /// are whole FMU states of this format.
     #[test]
+    #[cfg_attr(miri, ignore)]
     fn the_fuzz_seeds_are_states_of_this_format() {
         use crate::fmi::TsdProcessorFmu;
         use fmi2::{Context, Logger, Model, Phase};
