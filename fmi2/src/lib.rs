@@ -18,6 +18,8 @@
 //! - [`error`]: a call's non-OK status and reason.
 //! - [`description`]: `modelDescription.xml` (GUID = content hash) and
 //!   `documentation/index.html` from the model's info and scalar variables.
+//! - [`variables`]: a model's variable table: typed rows, value-reference lookup, the atomic
+//!   vector fmi2Set*, `<ScalarVariable>`s, the parameters' part of a serialized state.
 //! - [`uri`]: `fmuResourceLocation` parsing.
 //! - `import` (feature `import`): the FMI 2.0 importer: the 34 functions as one table (from a
 //!   shared library or linked statically, `import_functions!`), an `.fmu` unpacked and loaded,
@@ -41,6 +43,7 @@ pub mod model;
 pub mod state;
 pub mod state_machine;
 pub mod uri;
+pub mod variables;
 
 pub use error::{CallError, CallResult};
 pub use ffi::Status;

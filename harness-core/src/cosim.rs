@@ -38,7 +38,7 @@ fn set_parameters(
     let md = fmu.model_description();
     for (name, value) in values {
         let vr = md
-            .require(name, value.var_type())
+            .require(name, coupling::value_type(value))
             .map_err(|e| HarnessError::Runtime(e.to_string()))?
             .value_reference;
         match value {

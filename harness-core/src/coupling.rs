@@ -1,7 +1,7 @@
 //! How TsdBridge.fmu and TsdProcessor.fmu are coupled, from their variable lists: every input
 //! of the processor is the bridge output of the same name and type (the seven frame values
 //! `h1_counts`…`h5_counts`, `pitch_counts`, `odometer_counts`), and the parameter values of
-//! both for a crossing: the bridge's from its own variable table ([`VARIABLES`]), the
+//! both for a crossing: the bridge's from its own variable table ([`fmu::fmi::parameter_values`]), the
 //! processor's from [`firmware_config`] (the Config field names) and the filter variant. Used
 //! by `tsd cosim` and by the SSP generator, so both couple the same way.
 
@@ -11,33 +11,26 @@ use firmware_core::FilterVariant;
 use firmware_core::{ConfigField, ShiftMode};
 use fmi2::import::model_description::Causality;
 use fmi2::import::{BaseType, ModelDescription};
-use fmu::fmi::variables::{Access, ParameterValues, VARIABLES};
 use fmu::model::Params;
 
-/// A parameter value as an importer sets it.
-#[derive(Clone, Debug, PartialEq)]
-pub enum ParamValue {
-    Real(f64),
-    Integer(i32),
-    String(String),
+/// A parameter value as an importer sets it (the layer's typed value).
+pub use fmi2::variables::Value as ParamValue;
+
+/// The FMI type of a parameter value.
+pub fn value_type(value: &ParamValue) -> BaseType {
+    match value {
+        ParamValue::Real(_) => BaseType::Real,
+        ParamValue::Integer(_) => BaseType::Integer,
+        ParamValue::String(_) => BaseType::String,
+    }
 }
 
-impl ParamValue {
-    pub fn var_type(&self) -> BaseType {
-        match self {
-            ParamValue::Real(_) => BaseType::Real,
-            ParamValue::Integer(_) => BaseType::Integer,
-            ParamValue::String(_) => BaseType::String,
-        }
-    }
-
-    /// The value as text that reads back exactly (shortest round-trip float).
-    pub fn text(&self) -> String {
-        match self {
-            ParamValue::Real(v) => real_text(*v),
-            ParamValue::Integer(v) => v.to_string(),
-            ParamValue::String(s) => s.clone(),
-        }
+/// A parameter value as text that reads back exactly (shortest round-trip float).
+pub fn value_text(value: &ParamValue) -> String {
+    match value {
+        ParamValue::Real(v) => real_text(*v),
+        ParamValue::Integer(v) => v.to_string(),
+        ParamValue::String(s) => s.clone(),
     }
 }
 
@@ -105,32 +98,10 @@ pub fn connections(
 }
 
 /// The bridge's value of `name` at a sample (its Integer outputs, from its variable table).
-pub fn bridge_integer_output(name: &str, o: &fmu::model::Outputs) -> Option<i32> {
-    VARIABLES
-        .iter()
-        .find(|v| v.name == name)
-        .and_then(|v| match v.access {
-            Access::IntOutput(get) => Some(get(o)),
-            _ => None,
-        })
-}
+pub use fmu::fmi::integer_output as bridge_integer_output;
 
 /// Every bridge parameter for `params`, from the FMU's variable table, in table order.
-pub fn bridge_parameters(params: &Params) -> Vec<(&'static str, ParamValue)> {
-    let config = ParameterValues::from_params(params);
-    VARIABLES
-        .iter()
-        .filter_map(|v| {
-            let value = match v.access {
-                Access::RealParam { get, .. } => ParamValue::Real(get(&config)),
-                Access::IntParam { get, .. } => ParamValue::Integer(get(&config)),
-                Access::StringParam { get, .. } => ParamValue::String(get(&config)),
-                _ => return None,
-            };
-            Some((v.name, value))
-        })
-        .collect()
-}
+pub use fmu::fmi::parameter_values as bridge_parameters;
 
 /// The processor's parameters for a crossing of `params`: every Config field the processor
 /// declares, from [`firmware_config`] (the configuration `tsd paper` processes that crossing
@@ -199,7 +170,10 @@ mod tests {
         assert!(p.contains(&("damage", ParamValue::Real(0.3))));
         assert!(p.contains(&("sensors", ParamValue::Integer(3))));
         assert!(p.contains(&("road", ParamValue::String("iso".into()))));
-        assert_eq!(ParamValue::Real(0.1 + 0.2).text(), "0.30000000000000004");
+        assert_eq!(
+            value_text(&ParamValue::Real(0.1 + 0.2)),
+            "0.30000000000000004"
+        );
     }
 
     #[test]

@@ -8,7 +8,7 @@
 use crate::default_fmu::ensure_default_fmu;
 pub use crate::error::HarnessError;
 use fmi2::import::{BaseType, Fmu, Instance};
-use fmu::fmi::variables::{Access, ParameterValues, VARIABLES};
+use fmi2::variables::Value as ParamValue;
 use fmu::model::{ModelError, Outputs, Params, Simulation};
 use std::path::PathBuf;
 
@@ -349,50 +349,61 @@ fn run_profile_in_process(
     Ok(())
 }
 
-/// The value references and values of one type's parameters: `value` reads a parameter's
-/// value from its variable-table access (`None` for another type).
-fn parameter_values<T>(
-    params: &[(u32, usize)],
-    value: impl Fn(&Access) -> Option<T>,
-) -> (Vec<u32>, Vec<T>) {
-    params
-        .iter()
-        .filter_map(|&(vr, i)| value(&VARIABLES[i].access).map(|v| (vr, v)))
-        .unzip()
-}
+/// Where a Real output's value goes in [`Outputs`].
+type Place = fn(&mut Outputs, f64);
+
+/// The Real outputs a full record reads each step, by name, and where each goes.
+const REAL_OUTPUTS: [(&str, Place); 24] = [
+    ("x_front", |o, v| o.x_front = v),
+    ("bounce", |o, v| o.bounce = v),
+    ("pitch", |o, v| o.pitch = v),
+    ("axle1", |o, v| o.axle[0] = v),
+    ("axle2", |o, v| o.axle[1] = v),
+    ("force1", |o, v| o.force[0] = v),
+    ("force2", |o, v| o.force[1] = v),
+    ("w_mid", |o, v| o.w_mid = v),
+    ("pitch_measured", |o, v| o.pitch_measured = v),
+    ("h1", |o, v| o.h[0] = v),
+    ("h2", |o, v| o.h[1] = v),
+    ("h3", |o, v| o.h[2] = v),
+    ("h4", |o, v| o.h[3] = v),
+    ("h5", |o, v| o.h[4] = v),
+    ("road1", |o, v| o.road[0] = v),
+    ("road2", |o, v| o.road[1] = v),
+    ("road3", |o, v| o.road[2] = v),
+    ("road4", |o, v| o.road[3] = v),
+    ("road5", |o, v| o.road[4] = v),
+    ("bridge1", |o, v| o.bridge[0] = v),
+    ("bridge2", |o, v| o.bridge[1] = v),
+    ("bridge3", |o, v| o.bridge[2] = v),
+    ("bridge4", |o, v| o.bridge[3] = v),
+    ("bridge5", |o, v| o.bridge[4] = v),
+];
 
 /// Value references of the outputs, looked up by name in the FMU's modelDescription.xml.
 struct OutputRefs {
-    /// x_front, bounce, pitch, axle1, axle2, force1, force2, w_mid, pitch_measured, then
-    /// h1..h5, road1..road5, bridge1..bridge5.
+    /// [`REAL_OUTPUTS`]' references, in that order.
     all_real: Vec<u32>,
-    /// h1_counts..h5_counts, pitch_counts, odometer_counts.
+    /// The frame's channels ([`fmu::fmi::FRAME_CHANNELS`]), in frame order.
     ints: Vec<u32>,
     x_front: u32,
     /// The `vehicle_speed` input (None if the FMU has none: no speed profiles).
     vehicle_speed: Option<u32>,
 }
 
-const SCALAR_REAL_OUTPUTS: [&str; 9] = [
-    "x_front",
-    "bounce",
-    "pitch",
-    "axle1",
-    "axle2",
-    "force1",
-    "force2",
-    "w_mid",
-    "pitch_measured",
-];
+/// The value references of the bridge's parameters, by type, in its table's order.
+#[derive(Default)]
+struct ParameterRefs {
+    real: Vec<u32>,
+    integer: Vec<u32>,
+    string: Vec<u32>,
+}
 
 /// Drives one FMU instance through crossing after crossing (fmi2Reset between them).
 pub struct FmuRunner<'a> {
     instance: Instance<'a>,
     outputs: OutputRefs,
-    /// (value reference, table index) of every Real / Integer / String parameter.
-    real_params: Vec<(u32, usize)>,
-    int_params: Vec<(u32, usize)>,
-    string_params: Vec<(u32, usize)>,
+    parameters: ParameterRefs,
     used: bool,
 }
 
@@ -404,30 +415,20 @@ impl<'a> FmuRunner<'a> {
                 .map(|v| v.value_reference)
                 .map_err(|e| HarnessError::Runtime(e.to_string()))
         };
-        let mut all_real = Vec::new();
-        for n in SCALAR_REAL_OUTPUTS {
-            all_real.push(vr(n, BaseType::Real)?);
-        }
-        for prefix in ["h", "road", "bridge"] {
-            for i in 1..=5 {
-                all_real.push(vr(&format!("{prefix}{i}"), BaseType::Real)?);
-            }
-        }
-        let mut ints = Vec::new();
-        for i in 1..=5 {
-            ints.push(vr(&format!("h{i}_counts"), BaseType::Integer)?);
-        }
-        ints.push(vr("pitch_counts", BaseType::Integer)?);
-        ints.push(vr("odometer_counts", BaseType::Integer)?);
-        let (mut real_params, mut int_params, mut string_params) = (vec![], vec![], vec![]);
-        for (i, var) in VARIABLES.iter().enumerate() {
-            match var.access {
-                Access::RealParam { .. } => real_params.push((vr(var.name, BaseType::Real)?, i)),
-                Access::IntParam { .. } => int_params.push((vr(var.name, BaseType::Integer)?, i)),
-                Access::StringParam { .. } => {
-                    string_params.push((vr(var.name, BaseType::String)?, i))
-                }
-                _ => {}
+        let all_real = REAL_OUTPUTS
+            .iter()
+            .map(|&(n, _)| vr(n, BaseType::Real))
+            .collect::<Result<Vec<u32>, _>>()?;
+        let ints = fmu::fmi::FRAME_CHANNELS
+            .iter()
+            .map(|&n| vr(n, BaseType::Integer))
+            .collect::<Result<Vec<u32>, _>>()?;
+        let mut parameters = ParameterRefs::default();
+        for (name, value) in fmu::fmi::parameter_values(&Params::default()) {
+            match value {
+                ParamValue::Real(_) => parameters.real.push(vr(name, BaseType::Real)?),
+                ParamValue::Integer(_) => parameters.integer.push(vr(name, BaseType::Integer)?),
+                ParamValue::String(_) => parameters.string.push(vr(name, BaseType::String)?),
             }
         }
         let instance = fmu.instantiate(name, false, false)?;
@@ -442,31 +443,26 @@ impl<'a> FmuRunner<'a> {
                     .ok()
                     .map(|v| v.value_reference),
             },
-            real_params,
-            int_params,
-            string_params,
+            parameters,
             used: false,
         })
     }
 
+    /// Sets every parameter: the Reals, then the Integers, then the Strings, each in the
+    /// table's order.
     fn set_parameters(&mut self, params: &Params) -> Result<(), HarnessError> {
-        let config = ParameterValues::from_params(params);
-        let (vrs, reals) = parameter_values(&self.real_params, |access| match access {
-            Access::RealParam { get, .. } => Some(get(&config)),
-            _ => None,
-        });
-        self.instance.set_real(&vrs, &reals)?;
-        let (vrs, ints) = parameter_values(&self.int_params, |access| match access {
-            Access::IntParam { get, .. } => Some(get(&config)),
-            _ => None,
-        });
-        self.instance.set_integer(&vrs, &ints)?;
-        let (vrs, strings) = parameter_values(&self.string_params, |access| match access {
-            Access::StringParam { get, .. } => Some(get(&config)),
-            _ => None,
-        });
+        let (mut reals, mut ints, mut strings) = (vec![], vec![], vec![]);
+        for (_, value) in fmu::fmi::parameter_values(params) {
+            match value {
+                ParamValue::Real(v) => reals.push(v),
+                ParamValue::Integer(v) => ints.push(v),
+                ParamValue::String(v) => strings.push(v),
+            }
+        }
+        self.instance.set_real(&self.parameters.real, &reals)?;
+        self.instance.set_integer(&self.parameters.integer, &ints)?;
         let refs: Vec<&str> = strings.iter().map(String::as_str).collect();
-        self.instance.set_string(&vrs, &refs)?;
+        self.instance.set_string(&self.parameters.string, &refs)?;
         Ok(())
     }
 
@@ -476,13 +472,15 @@ impl<'a> FmuRunner<'a> {
         t: f64,
         n_sensors: usize,
     ) -> Result<Outputs, HarnessError> {
-        let mut ints = [0i32; 7];
+        // The frame's channels in frame order: h1..h5, pitch, odometer.
+        let mut ints = [0i32; fmu::fmi::FRAME_CHANNELS.len()];
         self.instance.get_integer(&self.outputs.ints, &mut ints)?;
+        let [h1, h2, h3, h4, h5, pitch_counts, odometer_counts] = ints;
         let mut o = Outputs {
             t,
-            h_counts: [ints[0], ints[1], ints[2], ints[3], ints[4]],
-            pitch_counts: ints[5],
-            odometer_counts: ints[6],
+            h_counts: [h1, h2, h3, h4, h5],
+            pitch_counts,
+            odometer_counts,
             n_sensors,
             ..Outputs::default()
         };
@@ -493,18 +491,11 @@ impl<'a> FmuRunner<'a> {
                 o.x_front = x[0];
             }
             RecordedOutputs::All => {
-                let mut r = [0.0f64; 24];
+                let mut r = [0.0f64; REAL_OUTPUTS.len()];
                 self.instance.get_real(&self.outputs.all_real, &mut r)?;
-                o.x_front = r[0];
-                o.bounce = r[1];
-                o.pitch = r[2];
-                o.axle = [r[3], r[4]];
-                o.force = [r[5], r[6]];
-                o.w_mid = r[7];
-                o.pitch_measured = r[8];
-                o.h.copy_from_slice(&r[9..14]);
-                o.road.copy_from_slice(&r[14..19]);
-                o.bridge.copy_from_slice(&r[19..24]);
+                for (&(_, place), v) in REAL_OUTPUTS.iter().zip(r) {
+                    place(&mut o, v);
+                }
             }
         }
         Ok(o)

@@ -30,11 +30,9 @@ const JOURNAL_MAGIC: &str = "# tsd campaign journal v1";
 /// Starts the comment line of a shard CSV.
 pub const SHARD_LINE_PREFIX: &str = "# tsd campaign ";
 
-/// 64-bit FNV-1a.
-pub fn fnv1a64(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
-        (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3)
-    })
+/// 64-bit FNV-1a (firmware-core's, the one in the tree).
+fn fnv1a64(bytes: &[u8]) -> u64 {
+    firmware_core::hash::fnv1a(firmware_core::hash::FNV_OFFSET, bytes)
 }
 
 /// Flattens a pretty `Debug` representation (`{:#?}`) into `path = value` entries: struct

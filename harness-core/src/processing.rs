@@ -10,29 +10,19 @@ use fmu::model::{Outputs, Params, SensorLayout};
 use report::stats;
 
 /// The firmware configuration matching a crossing's sensors (layout, spacing, resolutions,
-/// frame rate = 1 / dt). Everything else keeps firmware-core's defaults.
+/// frame rate = 1 / dt), firmware-core's [`FirmwareConfig::for_sensors`]. The firmware flags a
+/// larger odometer step than `speed_max_m_s` allows as a glitch; the model accepts speeds up
+/// to its own limit, so the firmware must too.
 pub fn firmware_config(params: &Params) -> FirmwareConfig {
-    let mut c = match params.sensors {
-        SensorLayout::Three => FirmwareConfig::three_sensor(),
-        SensorLayout::Five => FirmwareConfig::five_sensor(),
-    };
-    c.sensor_spacing_m = params.sensors.spacing();
-    // The firmware flags a larger odometer step than speed_max_m_s allows as a glitch; the
-    // model accepts speeds up to its own limit, so the firmware must too.
-    c.speed_max_m_s = fmu::model::SPEED_RANGE.1;
-    // 1 / 0.001 is 1000 within one ulp; round to a micro-hertz so the firmware's exact
-    // comparison with its filter table's rate sees the intended value.
-    c.sample_rate_hz = (1.0 / params.dt * 1e6).round() / 1e6;
-    c.sensor_resolution_m = params.sensor_resolution;
-    // The firmware holds a half's pitch term within INDICATOR_LIMIT_COUNTS sensor counts:
-    // with sensors finer than the paper's 1 um the measurable pitch range shrinks to what
-    // fits (90 % of it); at 1 um the default range is kept.
-    let fits = 0.9 * firmware_core::INDICATOR_LIMIT_COUNTS as f64 * c.sensor_resolution_m
-        / c.sensor_spacing_m;
-    c.pitch_max_rad = c.pitch_max_rad.min(fits);
-    c.pitch_resolution_rad = params.pitch_resolution;
-    c.odometer_resolution_m = params.odometer_resolution;
-    c
+    FirmwareConfig::for_sensors(
+        params.sensors.count() as u32,
+        params.sensors.spacing(),
+        params.dt,
+        params.sensor_resolution,
+        params.pitch_resolution,
+        params.odometer_resolution,
+        fmu::model::SPEED_RANGE.1,
+    )
 }
 
 /// The firmware frame of one model sample (sequence number = sample index).

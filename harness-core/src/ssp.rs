@@ -85,8 +85,8 @@ fn parameter_binding(s: &mut String, set_name: &str, values: &[(String, ParamVal
             s,
             "                <ssv:Parameter name=\"{}\"><ssv:{} value=\"{}\"/></ssv:Parameter>",
             escape(name),
-            value.var_type().name(),
-            escape(&value.text())
+            coupling::value_type(value).name(),
+            escape(&coupling::value_text(value))
         );
     }
     s.push_str("              </ssv:Parameters>\n            </ssv:ParameterSet>\n");

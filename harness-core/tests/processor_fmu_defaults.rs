@@ -20,7 +20,7 @@ fn fmu_start_values_equal_the_harness_firmware_config() {
         );
         // The start value written into modelDescription.xml reads back to it.
         let var = &variables()[value_reference(f.name()).unwrap() as usize];
-        let start = var.start().unwrap();
+        let start = var.start.clone().unwrap();
         if f != ConfigField::ShiftMode {
             assert_eq!(
                 start.parse::<f64>().unwrap(),
@@ -51,16 +51,16 @@ fn fmu_start_values_equal_the_harness_firmware_config() {
 fn one_ms_steps_reproduce_the_harness_firmware_trace() {
     use harness_core::engine::{RecordedOutputs, Runner};
     use harness_core::processing::process_crossing;
-    use processor_fmu::model::Model;
+    use processor_fmu::model::ProcessorModel;
     use processor_fmu::run::Inputs;
 
     let params = Params::default();
     let trace = process_crossing(&mut Runner::InProcess, &params, RecordedOutputs::All).unwrap();
-    let mut model = Model::default();
+    let mut model = ProcessorModel::default();
     model.initialize().unwrap();
     for (n, o) in trace.outputs.iter().enumerate() {
         let h = o.h_counts;
-        model.inputs = Inputs([
+        model.settings.inputs = Inputs([
             h[0],
             h[1],
             h[2],

@@ -86,7 +86,10 @@ const BENCHES: [(&str, &str); 8] = [
         "study channels, f32 filters only, accelerating crossing5",
     ),
     ("bench_const", "every channel, constant-speed engine5"),
-    ("bench_study_const", "study channels, constant-speed engine5"),
+    (
+        "bench_study_const",
+        "study channels, constant-speed engine5",
+    ),
     (
         "bench_gap",
         "every channel, every frame after a 10-frame gap (interpolated), crossing5",
