@@ -1,206 +1,44 @@
-//! A generic FMI 2.0 Co-Simulation importer for fuzzing an FMU linked in-process.
-//!
-//! An FMU target provides its [`Functions`] (its 34 functions, `fmi2::import_functions!`)
-//! and a [`Spec`] (GUID, variables, log categories, and the parameters the driver pins to cheap
-//! values so that every input runs in milliseconds). [`run_program`] then interprets the
-//! fuzzer's bytes as a random call sequence and checks the oracle:
-//!
-//! - no crash, no panic inside the FMU (it would return fmi2Fatal: that is a failure here; the
-//!   libFuzzer panic hook also aborts on a caught panic);
-//! - every fmi2Error/fmi2Warning is answered by a logger call with that status and the error
-//!   (warning) category, naming the function, while that category is switched on; fmi2OK logs
-//!   no error;
-//! - fmi2Discard comes back only from fmi2Get*Status (a status kind the FMU cannot give),
-//!   with its reason logged; fmi2Pending never (no asynchronous steps);
-//! - after fmi2Reset, a short legal run gives bit for bit the outputs of a fresh instance.
-//!
-//! Work is bounded: pinned parameters (mesh size, lengths, speed, dt) keep a crossing short,
-//! steps that would simulate are capped to a per-input budget of model time, and a program
-//! stops after [`MAX_CALLS`] calls.
+//! The driver: one instance, the fuzzer's bytes turned into calls, each checked against the oracle.
 
-use crate::Input;
-pub use fmi2::description::{BaseType, Causality};
+use super::*;
 use fmi2::ffi::{
-    self, Boolean, Byte, CallbackFunctions, Component, FmiString, FmuState, Status, StatusCode,
-    ValueReference, FMI2_CO_SIMULATION, FMI2_FALSE, FMI2_TRUE,
+    self, Boolean, Byte, Component, FmiString, FmuState, Status, StatusCode, ValueReference,
+    FMI2_FALSE, FMI2_TRUE,
 };
-use std::cell::RefCell;
-use std::ffi::{c_int, c_void, CStr, CString};
-
-/// Calls per program.
-pub const MAX_CALLS: usize = 48;
-
-/// The 34 functions of one FMU (the layer's table, `fmi2::import::Functions`), filled by
-/// `fmi2::import_functions!` from the FMU's functions linked into this binary.
-pub use ::fmi2::import::Functions;
-
-/// One variable of the model description.
-#[derive(Clone, Debug)]
-pub struct Var {
-    pub vr: ValueReference,
-    pub name: &'static str,
-    pub ty: BaseType,
-    pub causality: Causality,
-    /// The start value (Real and Integer parameters/inputs; 0 otherwise): random values are
-    /// drawn around it.
-    pub start: f64,
-}
-
-/// A parameter the driver pins: set to `value` after every fmi2Instantiate / fmi2Reset, and a
-/// fuzzed value inside `valid` is moved into `cheap` (outside `valid` it passes unchanged, so
-/// the FMU's range errors are still exercised).
-#[derive(Clone, Copy, Debug)]
-pub struct Pin {
-    pub vr: ValueReference,
-    pub value: f64,
-    pub cheap: (f64, f64),
-    pub valid: (f64, f64),
-}
-
-/// What the driver knows about one FMU.
-pub struct Spec {
-    pub guid: CString,
-    pub variables: Vec<Var>,
-    pub pins: Vec<Pin>,
-    /// String parameters set after every fmi2Instantiate / fmi2Reset (fuzzed values still
-    /// reach them).
-    pub string_pins: Vec<(ValueReference, CString)>,
-    /// Log category names (modelDescription `<LogCategories>`).
-    pub categories: Vec<&'static str>,
-    /// The categories of fmi2Error and fmi2Warning messages, and the one that switches on all.
-    pub error_category: &'static str,
-    pub warning_category: &'static str,
-    pub all_category: Option<&'static str>,
-    /// Interesting String values (per FMU: its keywords, a valid file, bad ones).
-    pub strings: Vec<CString>,
-    /// `fmuResourceLocation` values to try (`None` = NULL).
-    pub resource_locations: Vec<Option<CString>>,
-    /// Model time one input may simulate in total, s.
-    pub time_budget: f64,
-    /// The reference run after fmi2Reset: step size and number of steps.
-    pub reference_step: f64,
-    pub reference_steps: usize,
-    /// Whether a String value may be sent (e.g. no arbitrary file paths: "file:/dev/zero").
-    pub string_allowed: fn(&str) -> bool,
-}
-
-impl Spec {
-    fn of(&self, ty: BaseType) -> Vec<&Var> {
-        self.variables.iter().filter(|v| v.ty == ty).collect()
-    }
-    fn pin(&self, vr: ValueReference) -> Option<&Pin> {
-        self.pins.iter().find(|p| p.vr == vr)
-    }
-}
-
-// ------------------------------------------------------------------------------ logger
-
-/// One logger call.
-#[derive(Clone, Debug)]
-pub struct Entry {
-    pub status: c_int,
-    pub category: String,
-    pub message: String,
-}
-
-thread_local! {
-    static LOG: RefCell<Vec<Entry>> = const { RefCell::new(Vec::new()) };
-}
-
-/// The `componentEnvironment` the driver passes; the logger checks it comes back.
-static ENVIRONMENT: u8 = 0;
-
-fn environment() -> *mut c_void {
-    &ENVIRONMENT as *const u8 as *mut c_void
-}
-
-/// # Safety
-/// Called by the FMU with NUL-terminated strings; a `"%s"` format has one string argument.
-unsafe extern "C" fn logger(
-    env: *mut c_void,
-    instance_name: FmiString,
-    status: c_int,
-    category: FmiString,
-    message: FmiString,
-    mut args: ...
-) {
-    assert_eq!(
-        env,
-        environment(),
-        "logger: componentEnvironment not passed back"
-    );
-    let text = |p: FmiString| -> String {
-        assert!(!p.is_null(), "logger got a NULL string");
-        // SAFETY: the FMU passes NUL-terminated strings.
-        unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
-    };
-    let _ = text(instance_name);
-    let format = text(message);
-    let message = if format == "%s" {
-        // SAFETY: format "%s" takes one string argument.
-        text(unsafe { args.next_arg::<FmiString>() })
-    } else {
-        assert!(
-            !format.contains('%'),
-            "logger: message with a format directive other than \"%s\": {format}"
-        );
-        format
-    };
-    let entry = Entry {
-        status,
-        category: text(category),
-        message,
-    };
-    LOG.with(|l| l.borrow_mut().push(entry));
-}
-
-fn log_len() -> usize {
-    LOG.with(|l| l.borrow().len())
-}
-
-fn log_since(mark: usize) -> Vec<Entry> {
-    LOG.with(|l| l.borrow()[mark..].to_vec())
-}
-
-/// Forgets the logged messages (a target reusing one [`Session`] calls it per input).
-pub fn clear_log() {
-    LOG.with(|l| l.borrow_mut().clear());
-}
-
-// ------------------------------------------------------------------------------ driver
+use std::ffi::{c_int, CStr, CString};
 
 /// Which log categories are on, mirroring fmi2SetDebugLogging (status categories start on).
-struct Logging {
-    on: Vec<bool>,
+pub(super) struct Logging {
+    pub(super) on: Vec<bool>,
 }
 
-struct Driver<'a> {
-    api: &'a Functions,
-    spec: &'a Spec,
-    c: Component,
-    logging: Logging,
+pub(super) struct Driver<'a> {
+    pub(super) api: &'a Functions,
+    pub(super) spec: &'a Spec,
+    pub(super) c: Component,
+    pub(super) logging: Logging,
     /// The FMU's time as the driver last knew it.
-    t: f64,
+    pub(super) t: f64,
     /// Model time left to simulate in this input.
-    budget: f64,
-    states: Vec<FmuState>,
-    freed: Vec<FmuState>,
-    serialized: Vec<Vec<u8>>,
-    calls: usize,
+    pub(super) budget: f64,
+    pub(super) states: Vec<FmuState>,
+    pub(super) freed: Vec<FmuState>,
+    pub(super) serialized: Vec<Vec<u8>>,
+    pub(super) calls: usize,
 }
 
 /// `TSD_FUZZ_TRACE=1`: print every call, its status and what it logged (for reproducers).
-fn trace() -> bool {
+pub(super) fn trace() -> bool {
     static ON: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
     *ON.get_or_init(|| std::env::var_os("TSD_FUZZ_TRACE").is_some())
 }
 
-fn status_name(s: Status) -> &'static str {
+pub(super) fn status_name(s: Status) -> &'static str {
     s.name()
 }
 
 impl<'a> Driver<'a> {
-    fn category_on(&self, name: &str) -> bool {
+    pub(super) fn category_on(&self, name: &str) -> bool {
         let on = |n: &str| {
             self.spec
                 .categories
@@ -212,7 +50,7 @@ impl<'a> Driver<'a> {
     }
 
     /// The oracle for one call's status and the messages logged during it.
-    fn check(&mut self, function: &str, mark: usize, status: Status) -> Status {
+    pub(super) fn check(&mut self, function: &str, mark: usize, status: Status) -> Status {
         self.calls += 1;
         let logged = log_since(mark);
         if trace() {
@@ -264,7 +102,7 @@ impl<'a> Driver<'a> {
     }
 
     /// Runs one call under the oracle; the code it returns must be an fmi2Status.
-    fn call(
+    pub(super) fn call(
         &mut self,
         function: &str,
         f: impl FnOnce(&Functions, Component) -> StatusCode,
@@ -276,7 +114,7 @@ impl<'a> Driver<'a> {
         self.check(function, mark, status)
     }
 
-    fn vrs(&self, input: &mut Input, ty: BaseType) -> Vec<ValueReference> {
+    pub(super) fn vrs(&self, input: &mut Input, ty: BaseType) -> Vec<ValueReference> {
         let n = input.below(5);
         let vars = self.spec.of(ty);
         (0..n)
@@ -290,11 +128,11 @@ impl<'a> Driver<'a> {
             .collect()
     }
 
-    fn var(&self, vr: ValueReference) -> Option<&Var> {
+    pub(super) fn var(&self, vr: ValueReference) -> Option<&Var> {
         self.spec.variables.iter().find(|v| v.vr == vr)
     }
 
-    fn real_value(&self, input: &mut Input, vr: ValueReference) -> f64 {
+    pub(super) fn real_value(&self, input: &mut Input, vr: ValueReference) -> f64 {
         let start = self.var(vr).map_or(1.0, |v| v.start);
         let v = input.real(start);
         match self.spec.pin(vr) {
@@ -303,7 +141,7 @@ impl<'a> Driver<'a> {
         }
     }
 
-    fn integer_value(&self, input: &mut Input, vr: ValueReference) -> i32 {
+    pub(super) fn integer_value(&self, input: &mut Input, vr: ValueReference) -> i32 {
         let start = self.var(vr).map_or(1.0, |v| v.start) as i32;
         let v = input.integer(start);
         match self.spec.pin(vr) {
@@ -314,7 +152,7 @@ impl<'a> Driver<'a> {
         }
     }
 
-    fn string_value(&self, input: &mut Input) -> Option<CString> {
+    pub(super) fn string_value(&self, input: &mut Input) -> Option<CString> {
         match input.u8() % 8 {
             0 => None,
             1 => {
@@ -332,7 +170,7 @@ impl<'a> Driver<'a> {
     }
 
     /// A pointer for `n` values: usually `buf`, sometimes NULL (an error when `n` > 0).
-    fn ptr<T>(input: &mut Input, buf: &mut [T]) -> *mut T {
+    pub(super) fn ptr<T>(input: &mut Input, buf: &mut [T]) -> *mut T {
         if input.u8() % 16 == 0 {
             std::ptr::null_mut()
         } else {
@@ -342,7 +180,7 @@ impl<'a> Driver<'a> {
 
     /// A state handle: an issued one, a freed one, NULL or a forged address (handles are only
     /// compared by the FMU, never dereferenced).
-    fn state(&self, input: &mut Input) -> FmuState {
+    pub(super) fn state(&self, input: &mut Input) -> FmuState {
         match input.u8() % 8 {
             0 => std::ptr::null_mut(),
             1 => self.freed.last().copied().unwrap_or(std::ptr::null_mut()),
@@ -353,7 +191,7 @@ impl<'a> Driver<'a> {
         }
     }
 
-    fn apply_pins(&mut self) {
+    pub(super) fn apply_pins(&mut self) {
         for p in self.spec.pins.clone() {
             let var = self.var(p.vr).expect("pinned variable exists").clone();
             let status = match var.ty {
@@ -379,7 +217,7 @@ impl<'a> Driver<'a> {
         }
     }
 
-    fn set_debug_logging(&mut self, input: &mut Input) {
+    pub(super) fn set_debug_logging(&mut self, input: &mut Input) {
         let on = input.bool();
         let n = input.below(4);
         let mut names: Vec<Option<CString>> = (0..n)
@@ -432,7 +270,7 @@ impl<'a> Driver<'a> {
         }
     }
 
-    fn do_step(&mut self, input: &mut Input) {
+    pub(super) fn do_step(&mut self, input: &mut Input) {
         let current = match input.u8() % 10 {
             0 => input.real(self.t),
             1 => self.t + 1e-10,
@@ -466,7 +304,7 @@ impl<'a> Driver<'a> {
         }
     }
 
-    fn refresh_time(&mut self) {
+    pub(super) fn refresh_time(&mut self) {
         let mut t = f64::NAN;
         // SAFETY: a live instance and a valid out-pointer.
         let s = self.call("fmi2GetRealStatus", |api, c| unsafe {
@@ -477,7 +315,7 @@ impl<'a> Driver<'a> {
         }
     }
 
-    fn deserialize(&mut self, input: &mut Input) {
+    pub(super) fn deserialize(&mut self, input: &mut Input) {
         let mut bytes = match input.u8() % 4 {
             0 => input.bytes(64).to_vec(),
             _ if !self.serialized.is_empty() => input.pick(&self.serialized).clone(),
@@ -524,7 +362,7 @@ impl<'a> Driver<'a> {
     }
 
     /// One random call.
-    fn step(&mut self, input: &mut Input) {
+    pub(super) fn step(&mut self, input: &mut Input) {
         match input.u8() % 30 {
             0 => {
                 let tol_def = input.bool() as Boolean;
@@ -824,333 +662,5 @@ impl<'a> Driver<'a> {
                 });
             }
         }
-    }
-}
-
-/// The values a short legal run produces: every Real/Integer output after each step, and
-/// every parameter read back at the end (bits, so NaN compares).
-fn reference_run(api: &Functions, spec: &Spec, c: Component) -> Vec<u64> {
-    let mut d = Driver {
-        api,
-        spec,
-        c,
-        logging: Logging {
-            on: vec![true; spec.categories.len()],
-        },
-        t: 0.0,
-        budget: f64::INFINITY,
-        states: Vec::new(),
-        freed: Vec::new(),
-        serialized: Vec::new(),
-        calls: 0,
-    };
-    d.apply_pins();
-    let ok = |s: Status, what: &str| assert_eq!(s, Status::Ok, "reference run: {what}");
-    ok(
-        d.call("fmi2SetupExperiment", |a, c| unsafe {
-            (a.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0)
-        }),
-        "setup",
-    );
-    ok(
-        d.call("fmi2EnterInitializationMode", |a, c| unsafe {
-            (a.enter_initialization_mode)(c)
-        }),
-        "enter",
-    );
-    ok(
-        d.call("fmi2ExitInitializationMode", |a, c| unsafe {
-            (a.exit_initialization_mode)(c)
-        }),
-        "exit",
-    );
-    let pick = |ty: BaseType, causality: Causality| -> Vec<ValueReference> {
-        spec.variables
-            .iter()
-            .filter(|v| v.ty == ty && v.causality == causality)
-            .map(|v| v.vr)
-            .collect()
-    };
-    let (real_out, int_out) = (
-        pick(BaseType::Real, Causality::Output),
-        pick(BaseType::Integer, Causality::Output),
-    );
-    let mut bits = Vec::new();
-    let h = spec.reference_step;
-    for k in 0..spec.reference_steps {
-        let t = k as f64 * h;
-        ok(
-            d.call("fmi2DoStep", |a, c| unsafe {
-                (a.do_step)(c, t, h, FMI2_TRUE)
-            }),
-            "step",
-        );
-        let mut r = vec![0.0; real_out.len()];
-        let mut i = vec![0; int_out.len()];
-        ok(
-            d.call("fmi2GetReal", |a, c| unsafe {
-                (a.get_real)(c, real_out.as_ptr(), r.len(), r.as_mut_ptr())
-            }),
-            "outputs",
-        );
-        ok(
-            d.call("fmi2GetInteger", |a, c| unsafe {
-                (a.get_integer)(c, int_out.as_ptr(), i.len(), i.as_mut_ptr())
-            }),
-            "outputs",
-        );
-        bits.extend(r.iter().map(|x| x.to_bits()));
-        bits.extend(i.iter().map(|&x| x as u64));
-    }
-    let (real_par, int_par) = (
-        pick(BaseType::Real, Causality::Parameter),
-        pick(BaseType::Integer, Causality::Parameter),
-    );
-    let mut r = vec![0.0; real_par.len()];
-    let mut i = vec![0; int_par.len()];
-    ok(
-        d.call("fmi2GetReal", |a, c| unsafe {
-            (a.get_real)(c, real_par.as_ptr(), r.len(), r.as_mut_ptr())
-        }),
-        "parameters",
-    );
-    ok(
-        d.call("fmi2GetInteger", |a, c| unsafe {
-            (a.get_integer)(c, int_par.as_ptr(), i.len(), i.as_mut_ptr())
-        }),
-        "parameters",
-    );
-    bits.extend(r.iter().map(|x| x.to_bits()));
-    bits.extend(i.iter().map(|&x| x as u64));
-    bits
-}
-
-fn callbacks() -> CallbackFunctions {
-    // SAFETY: the logger has the standard's signature; the variadic part is read as one
-    // string for "%s", as the type documents.
-    let logger: ffi::CallbackLogger = logger;
-    CallbackFunctions {
-        logger: Some(logger),
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: environment(),
-    }
-}
-
-fn instantiate(
-    api: &Functions,
-    spec: &Spec,
-    resources: Option<&CString>,
-    logging_on: bool,
-) -> Component {
-    let functions = callbacks();
-    let name = c"fuzz";
-    // SAFETY: valid strings and callbacks that outlive the instance (they are static).
-    unsafe {
-        (api.instantiate)(
-            name.as_ptr(),
-            FMI2_CO_SIMULATION,
-            spec.guid.as_ptr(),
-            resources.map_or(std::ptr::null(), |r| r.as_ptr()),
-            &functions,
-            FMI2_FALSE,
-            logging_on as Boolean,
-        )
-    }
-}
-
-/// Instantiate calls that must fail (NULL, with an error logged when a logger was given).
-fn bad_instantiate(api: &Functions, spec: &Spec, input: &mut Input) {
-    let functions = callbacks();
-    let silent = CallbackFunctions {
-        logger: None,
-        ..functions
-    };
-    let guid = spec.guid.as_ptr();
-    let x = c"x".as_ptr();
-    let bad_type = *input.pick(&[0, 2, -1, c_int::MIN, c_int::MAX]);
-    let mark = log_len();
-    let (name, ty, g, f, logs): (FmiString, c_int, FmiString, *const CallbackFunctions, bool) =
-        match input.u8() % 7 {
-            0 => (std::ptr::null(), FMI2_CO_SIMULATION, guid, &functions, true),
-            1 => (c"".as_ptr(), FMI2_CO_SIMULATION, guid, &functions, true),
-            2 => (x, bad_type, guid, &functions, true),
-            3 => (
-                x,
-                FMI2_CO_SIMULATION,
-                c"{not-the-guid}".as_ptr(),
-                &functions,
-                true,
-            ),
-            4 => (x, FMI2_CO_SIMULATION, std::ptr::null(), &functions, true),
-            5 => (x, FMI2_CO_SIMULATION, guid, std::ptr::null(), false),
-            _ => (x, FMI2_CO_SIMULATION, c"{x}".as_ptr(), &silent, false),
-        };
-    // SAFETY: every pointer is NULL or valid.
-    let c = unsafe { (api.instantiate)(name, ty, g, std::ptr::null(), f, FMI2_FALSE, FMI2_FALSE) };
-    if !c.is_null() {
-        // SAFETY: just instantiated.
-        unsafe { (api.free_instance)(c) };
-        panic!("fmi2Instantiate accepted bad arguments (type {ty})");
-    }
-    if logs {
-        let logged = log_since(mark);
-        assert!(
-            logged
-                .iter()
-                .any(|e| e.status == Status::Error as c_int
-                    && e.message.starts_with("fmi2Instantiate")),
-            "fmi2Instantiate failed without a logged reason: {logged:?}"
-        );
-    }
-}
-
-/// The fresh instance's [`reference_run`] (computed once per process).
-fn fresh_reference(api: &Functions, spec: &Spec) -> Vec<u64> {
-    thread_local! {
-        static FRESH: RefCell<Option<Vec<u64>>> = const { RefCell::new(None) };
-    }
-    FRESH.with(|f| {
-        f.borrow_mut()
-            .get_or_insert_with(|| {
-                let c = instantiate(api, spec, None, false);
-                assert!(!c.is_null(), "fresh instance");
-                let bits = reference_run(api, spec, c);
-                // SAFETY: instantiated above.
-                unsafe { (api.free_instance)(c) };
-                bits
-            })
-            .clone()
-    })
-}
-
-/// Interprets `data` as a random program on one instance and checks the oracle (module doc).
-pub fn run_program(api: &Functions, spec: &Spec, data: &[u8]) {
-    clear_log();
-    let reference = fresh_reference(api, spec);
-    let mut input = Input::new(data);
-    // SAFETY: the standard strings are static NUL-terminated strings.
-    unsafe {
-        assert_eq!(CStr::from_ptr((api.get_version)()).to_bytes(), b"2.0");
-        let _ = CStr::from_ptr((api.get_types_platform)()).to_bytes();
-    }
-    if input.u8() % 8 == 0 {
-        bad_instantiate(api, spec, &mut input);
-    }
-    let resources = input.pick(&spec.resource_locations).clone();
-    let logging_on = input.u8() % 4 == 0;
-    let mark = log_len();
-    let c = instantiate(api, spec, resources.as_ref(), logging_on);
-    assert!(
-        !c.is_null(),
-        "fmi2Instantiate failed: {:?}",
-        log_since(mark)
-    );
-    let mut d = Driver {
-        api,
-        spec,
-        c,
-        logging: Logging {
-            on: spec
-                .categories
-                .iter()
-                .map(|n| {
-                    logging_on
-                        || *n == spec.error_category
-                        || *n == spec.warning_category
-                        || n.contains("Fatal")
-                })
-                .collect(),
-        },
-        t: 0.0,
-        budget: spec.time_budget,
-        states: Vec::new(),
-        freed: Vec::new(),
-        serialized: Vec::new(),
-        calls: 0,
-    };
-    d.apply_pins();
-    while !input.is_empty() && d.calls < MAX_CALLS {
-        d.step(&mut input);
-    }
-    // Reset, then a legal run must equal a fresh instance's.
-    if d.call("fmi2Reset", |api, c| unsafe { (api.reset)(c) }) == Status::Ok {
-        let bits = reference_run(api, spec, c);
-        assert!(
-            bits == reference,
-            "after fmi2Reset the run differs from a fresh instance's"
-        );
-    }
-    // The instance frees the states not freed by the importer.
-    // SAFETY: instantiated above, not used afterwards.
-    unsafe { (api.free_instance)(c) };
-    if input.u8() % 2 == 0 {
-        // A NULL instance is an error for every function taking one, with nowhere to log.
-        // SAFETY: NULL is allowed.
-        unsafe {
-            assert_eq!(
-                (api.reset)(std::ptr::null_mut()),
-                Status::Error as StatusCode
-            );
-            (api.free_instance)(std::ptr::null_mut());
-        }
-    }
-}
-
-/// One instance under the oracle, for targets that drive their own call sequence (pins are
-/// applied; freed on drop).
-pub struct Session<'a> {
-    d: Driver<'a>,
-}
-
-impl<'a> Session<'a> {
-    pub fn open(api: &'a Functions, spec: &'a Spec) -> Session<'a> {
-        clear_log();
-        let c = instantiate(api, spec, None, false);
-        assert!(!c.is_null(), "fmi2Instantiate failed: {:?}", log_since(0));
-        let mut d = Driver {
-            api,
-            spec,
-            c,
-            logging: Logging {
-                on: spec
-                    .categories
-                    .iter()
-                    .map(|n| *n == spec.error_category || *n == spec.warning_category)
-                    .collect(),
-            },
-            t: 0.0,
-            budget: spec.time_budget,
-            states: Vec::new(),
-            freed: Vec::new(),
-            serialized: Vec::new(),
-            calls: 0,
-        };
-        d.apply_pins();
-        Session { d }
-    }
-
-    /// One call, checked by the oracle (module doc).
-    pub fn call(
-        &mut self,
-        function: &str,
-        f: impl FnOnce(&Functions, Component) -> StatusCode,
-    ) -> Status {
-        self.d.call(function, f)
-    }
-
-    /// The FMU's time by fmi2GetRealStatus(fmi2LastSuccessfulTime), if it answers.
-    pub fn time(&mut self) -> Option<f64> {
-        self.d.t = f64::NAN;
-        self.d.refresh_time();
-        Some(self.d.t).filter(|t| !t.is_nan())
-    }
-}
-
-impl Drop for Session<'_> {
-    fn drop(&mut self) {
-        // SAFETY: instantiated by `open`, not used afterwards.
-        unsafe { (self.d.api.free_instance)(self.d.c) };
     }
 }
