@@ -147,10 +147,10 @@ typedef struct TsdConfig {
   // Largest valid sensor reading, m (readings outside are "out of range"), at most
   // `2^28` counts (so every sum of readings fits 32 bits).
   double reading_max_m;
-  // Largest valid |measured pitch|, rad, in (0, 0.5], and `spacing * pitch_max` must stay
+  // Largest valid |measured pitch|, rad, in [1e-9, 0.5], and `spacing * pitch_max` must stay
   // below the indicator full scale (2^17 counts).
   double pitch_max_rad;
-  // Highest speed, m/s, in (0, 100]: an odometer step larger than
+  // Highest speed, m/s, in [1e-3, 100]: an odometer step larger than
   // `speed_max_m_s / sample_rate_hz` per elapsed frame is a glitch (buffers restart).
   double speed_max_m_s;
   // Longest run of missing frames (sequence gap or invalid frames) bridged by interpolation,

@@ -5,28 +5,19 @@
 
 use crate::frame::{Indicator, INDICATORS};
 
-/// The Butterworth arithmetic variant(s) to run.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Variants {
-    /// Q31 fixed point only ([`crate::butterworth::FixedCascadeState`]).
-    Fixed,
-    /// f32 only ([`crate::butterworth::FloatCascadeState`]).
-    Float,
-    /// Both (the default).
-    Both,
-}
-
-/// One Butterworth arithmetic variant: which filtered value a consumer of [`crate::Output`]
-/// reads (the `filter` parameter of the processor FMU, `tsd --filter`).
+/// One Butterworth arithmetic variant: Q31 fixed point
+/// ([`crate::butterworth::FixedCascadeState`]) or f32
+/// ([`crate::butterworth::FloatCascadeState`]); which filtered value a consumer of
+/// [`crate::Output`] reads (the `filter` parameter of the processor FMU, `tsd --filter`) and
+/// which cascades a [`Channels`] selection runs.
 ///
 /// ```rust
-/// use firmware_core::{FilterVariant, Variants};
+/// use firmware_core::FilterVariant;
 ///
 /// for f in FilterVariant::ALL {
 ///     assert_eq!(FilterVariant::from_name(f.name()), Some(f));
 /// }
 /// assert_eq!(FilterVariant::from_name("f64"), None);
-/// assert_eq!(FilterVariant::Q31.variants(), Variants::Fixed);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum FilterVariant {
@@ -51,13 +42,6 @@ impl FilterVariant {
     pub fn from_name(name: &str) -> Option<FilterVariant> {
         FilterVariant::ALL.into_iter().find(|f| f.name() == name)
     }
-    /// The [`Variants`] a processor needs to compute it.
-    pub const fn variants(self) -> Variants {
-        match self {
-            FilterVariant::Q31 => Variants::Fixed,
-            FilterVariant::F32 => Variants::Float,
-        }
-    }
 }
 
 /// A set of (indicator, variant) filter channels.
@@ -80,28 +64,35 @@ pub struct Channels {
 
 impl Channels {
     /// Every indicator in both variants ([`crate::Processor::new`]'s choice).
-    pub const ALL: Channels = Channels::new(Variants::Both, &Indicator::ALL);
+    pub const ALL: Channels = Channels::new(&FilterVariant::ALL, &Indicator::ALL);
 
-    /// `indicators` in `variants`.
-    pub const fn new(variants: Variants, indicators: &[Indicator]) -> Channels {
+    /// `indicators`, each filtered in every variant of `filters`.
+    ///
+    /// ```rust
+    /// use firmware_core::{Channels, FilterVariant, Indicator};
+    ///
+    /// let q31_kurtosis = Channels::new(&[FilterVariant::Q31], &[Indicator::Kurtosis]);
+    /// assert!(q31_kurtosis.fixed(Indicator::Kurtosis));
+    /// assert!(!q31_kurtosis.float(Indicator::Kurtosis));
+    /// assert!(!q31_kurtosis.selected(Indicator::Curvature));
+    /// ```
+    pub const fn new(filters: &[FilterVariant], indicators: &[Indicator]) -> Channels {
         let mut mask = 0u8;
         let mut k = 0;
         while k < indicators.len() {
             mask |= 1 << indicators[k] as u8;
             k += 1;
         }
-        Channels {
-            fixed: if matches!(variants, Variants::Float) {
-                0
-            } else {
-                mask
-            },
-            float: if matches!(variants, Variants::Fixed) {
-                0
-            } else {
-                mask
-            },
+        let (mut fixed, mut float) = (0u8, 0u8);
+        let mut k = 0;
+        while k < filters.len() {
+            match filters[k] {
+                FilterVariant::Q31 => fixed = mask,
+                FilterVariant::F32 => float = mask,
+            }
+            k += 1;
         }
+        Channels { fixed, float }
     }
 
     /// Does the fixed-point filter of `i` run?

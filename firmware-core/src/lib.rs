@@ -58,7 +58,7 @@ pub mod state;
 #[cfg(feature = "host")]
 pub mod synthetic;
 
-pub use channels::{Channels, FilterVariant, Variants};
+pub use channels::{Channels, FilterVariant};
 pub use config::{Config, ConfigError, ConfigField, ShiftMode};
 pub use frame::{status, Frame, FrameQueue, Indicator, Output, MAX_SENSORS};
 pub use processor::Processor;

@@ -1,7 +1,7 @@
 //! A processor that runs only some filter channels gives, for those, exactly what the full
 //! processor gives, and 0 / clear flags for the rest (see `Channels`).
 use firmware_core::golden::Golden;
-use firmware_core::{status, Channels, Indicator, Output, Processor, Variants};
+use firmware_core::{status, Channels, FilterVariant, Indicator, Output, Processor};
 
 fn run(name: &str, channels: Channels) -> Vec<Output> {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -19,7 +19,7 @@ fn default_runs_every_channel() {
     for i in Indicator::ALL {
         assert!(Channels::ALL.fixed(i) && Channels::ALL.float(i));
     }
-    let c = Channels::new(Variants::Fixed, &[Indicator::Kurtosis]);
+    let c = Channels::new(&[FilterVariant::Q31], &[Indicator::Kurtosis]);
     assert!(c.fixed(Indicator::Kurtosis) && !c.float(Indicator::Kurtosis));
     assert!(!c.selected(Indicator::Curvature) && !c.selected(Indicator::CurvatureNoPitch));
 }
@@ -28,11 +28,11 @@ fn default_runs_every_channel() {
 fn selected_channels_match_the_full_processor() {
     use Indicator::*;
     let selections = [
-        Channels::new(Variants::Both, &[CurvatureNoPitch, Kurtosis]),
-        Channels::new(Variants::Fixed, &[CurvatureNoPitch, Kurtosis]),
-        Channels::new(Variants::Float, &[Curvature]),
-        Channels::new(Variants::Both, &[Kurtosis]),
-        Channels::new(Variants::Both, &[]),
+        Channels::new(&FilterVariant::ALL, &[CurvatureNoPitch, Kurtosis]),
+        Channels::new(&[FilterVariant::Q31], &[CurvatureNoPitch, Kurtosis]),
+        Channels::new(&[FilterVariant::F32], &[Curvature]),
+        Channels::new(&FilterVariant::ALL, &[Kurtosis]),
+        Channels::new(&FilterVariant::ALL, &[]),
     ];
     for name in ["crossing5", "engine5", "crossing3"] {
         let full = run(name, Channels::ALL);

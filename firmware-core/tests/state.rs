@@ -5,7 +5,7 @@
 use firmware_core::frame::SENSOR_INVALID;
 use firmware_core::state::{StateError, STATE_BYTES};
 use firmware_core::synthetic::Scenario;
-use firmware_core::{Channels, Config, Frame, Indicator, Processor, ShiftMode, Variants};
+use firmware_core::{Channels, Config, FilterVariant, Frame, Indicator, Processor, ShiftMode};
 
 /// A crossing with some frames dropped and one invalid, so the state holds every kind of
 /// history.
@@ -33,7 +33,7 @@ fn configs() -> Vec<(Config, Channels)> {
         (fixed(Config::five_sensor()), Channels::ALL),
         (
             Config::five_sensor(),
-            Channels::new(Variants::Float, &[Indicator::CurvatureNoPitch]),
+            Channels::new(&[FilterVariant::F32], &[Indicator::CurvatureNoPitch]),
         ),
     ]
 }

@@ -18,7 +18,7 @@ use importer::*;
 
 const H: f64 = 1e-3;
 
-fn paper<'a>(api: &'a Library) -> Instance<'a> {
+fn paper<'a>(api: &'a Library) -> ImportedInstance<'a> {
     let inst = new_instance(api);
     assert_eq!(inst.set_real("damage", 0.3), OK);
     assert_eq!(inst.set_real("snr", 75.0), OK);
@@ -30,7 +30,7 @@ fn paper<'a>(api: &'a Library) -> Instance<'a> {
 }
 
 /// Times `iters` steps of `body`, rewinding to t = 0.5 s (untimed) whenever t reaches 6 s.
-fn stepped(inst: &Instance, iters: u64, mut body: impl FnMut(f64)) -> Duration {
+fn stepped(inst: &ImportedInstance, iters: u64, mut body: impl FnMut(f64)) -> Duration {
     for k in 0..500 {
         assert_eq!(inst.do_step(k as f64 * H, H), OK);
     }

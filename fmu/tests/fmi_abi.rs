@@ -7,7 +7,7 @@ use importer::*;
 use std::ffi::{c_char, CString};
 
 /// Sets the FMI parameters that stand for `p` (only those the tests vary).
-fn configure(inst: &Instance, damage: f64, seed: i32, road: &str, snr: f64) {
+fn configure(inst: &ImportedInstance, damage: f64, seed: i32, road: &str, snr: f64) {
     assert_eq!(inst.set_real("damage", damage), OK);
     assert_eq!(inst.set_integer("seed", seed), OK);
     assert_eq!(inst.set_string("road", road), OK);
@@ -28,7 +28,13 @@ fn params(damage: f64, seed: u64, road: RoadKind, snr: f64) -> Params {
     }
 }
 
-fn start<'a>(api: &'a Library, damage: f64, seed: i32, road: &str, snr: f64) -> Instance<'a> {
+fn start<'a>(
+    api: &'a Library,
+    damage: f64,
+    seed: i32,
+    road: &str,
+    snr: f64,
+) -> ImportedInstance<'a> {
     let inst = new_instance(api);
     configure(&inst, damage, seed, road, snr);
     assert_eq!(inst.setup(None), OK);
@@ -421,7 +427,7 @@ fn null_instance_and_null_pointers_are_errors() {
 /// containing `needle`, that the instance is then in the error state (a further call is
 /// refused, naming the function, the state and that cause) and returns it to `Instantiated`
 /// with fmi2Reset.
-fn refused_then_reset(inst: &Instance, status: i32, prefix: &str, needle: &str) {
+fn refused_then_reset(inst: &ImportedInstance, status: i32, prefix: &str, needle: &str) {
     assert_eq!(status, ERROR, "{prefix} {needle}");
     let e = inst.last_error();
     assert!(e.starts_with(prefix) && e.contains(needle), "{e}");
@@ -531,7 +537,7 @@ fn unknown_value_references_wrong_types_and_bad_values_are_errors() {
 fn unsupported_functions_are_errors_and_unanswerable_status_queries_discards() {
     let api = load();
     let inst = start(&api, 0.0, 1, "smooth", 0.0);
-    let recover = |inst: &Instance| {
+    let recover = |inst: &ImportedInstance| {
         assert_eq!(inst.do_step(0.0, 1e-3), ERROR, "error state");
         assert_eq!(inst.reset(), OK);
         assert_eq!(inst.setup(None), OK);
@@ -715,7 +721,7 @@ fn after_an_error_only_the_error_state_calls_are_accepted_and_reset_gives_a_fres
 fn a_vector_set_with_one_bad_value_changes_nothing() {
     let api = load();
     let inst = new_instance(&api);
-    let in_error = |inst: &Instance| {
+    let in_error = |inst: &ImportedInstance| {
         assert_eq!(inst.setup(None), ERROR, "the error state");
     };
     // Instantiated: parameters; the bad entry last, and first.

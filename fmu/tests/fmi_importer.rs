@@ -17,7 +17,7 @@ pub const ERROR: Status = ffi::Status::Error as Status;
 pub const FATAL: Status = ffi::Status::Fatal as Status;
 pub const CO_SIMULATION: c_int = ffi::FMI2_CO_SIMULATION;
 
-pub use fmi2::import::{ImportError, Instance, Instantiation, Library, Message};
+pub use fmi2::import::{ImportError, ImportedInstance, Instantiation, Library, Message};
 
 /// Path of the cdylib cargo built for this test or bench binary.
 pub fn library_path() -> PathBuf {
@@ -38,7 +38,7 @@ pub fn try_instance<'a>(
     guid: &str,
     resources: Option<&str>,
     logging_on: bool,
-) -> Result<Instance<'a>, ImportError> {
+) -> Result<ImportedInstance<'a>, ImportError> {
     library.instantiate(&Instantiation {
         resource_location: resources,
         logging_on,
@@ -47,14 +47,14 @@ pub fn try_instance<'a>(
 }
 
 /// fmi2Instantiate with the FMU's GUID, no resources, logging off.
-pub fn new_instance(library: &Library) -> Instance<'_> {
+pub fn new_instance(library: &Library) -> ImportedInstance<'_> {
     try_instance(library, fmu::fmi::model_description::guid(), None, false).expect("instantiate")
 }
 
-/// The calls the ABI tests make on an [`Instance`], through its raw function table: each
+/// The calls the ABI tests make on an [`ImportedInstance`], through its raw function table: each
 /// returns the FMU's status code as it is (variables by name).
 ///
-/// Several share a name with a typed `Instance` method (`do_step`, `set_real`, ...): these take
+/// Several share a name with a typed `ImportedInstance` method (`do_step`, `set_real`, ...): these take
 /// `&self`, the typed ones `&mut self`, so on an instance held immutably (as the tests hold
 /// them) method lookup finds these first.
 pub trait Raw {
@@ -90,7 +90,7 @@ pub trait Raw {
     fn deserialize(&self, bytes: &[u8]) -> Result<*mut c_void, String>;
 }
 
-impl Raw for Instance<'_> {
+impl Raw for ImportedInstance<'_> {
     fn last_error(&self) -> String {
         self.messages()
             .iter()

@@ -13,14 +13,14 @@ use crate::engine::{step_count, FmuRunner, HarnessError, RecordedOutputs};
 use crate::processed::{self, Kind};
 use firmware_core::FilterVariant;
 use fmi2::import::model_description::Variability;
-use fmi2::import::{BaseType, Fmu, Instance};
+use fmi2::import::{BaseType, Fmu, ImportedInstance};
 use fmu::model::Params;
 use std::io::Write;
 use std::path::Path;
 
 /// The processor instance and the value references of its inputs and outputs.
 struct Processor<'a> {
-    instance: Instance<'a>,
+    instance: ImportedInstance<'a>,
     /// (processor input value reference, bridge output name).
     inputs: Vec<(u32, String)>,
     reals: Vec<u32>,
@@ -31,7 +31,7 @@ struct Processor<'a> {
 }
 
 fn set_parameters(
-    instance: &mut Instance<'_>,
+    instance: &mut ImportedInstance<'_>,
     fmu: &Fmu,
     values: &[(String, ParamValue)],
 ) -> Result<(), HarnessError> {

@@ -7,7 +7,7 @@
 
 use crate::default_fmu::ensure_default_fmu;
 pub use crate::error::HarnessError;
-use fmi2::import::{BaseType, Fmu, Instance};
+use fmi2::import::{BaseType, Fmu, ImportedInstance};
 use fmi2::variables::Value as ParamValue;
 use fmu::model::{ModelError, Outputs, Params, Simulation};
 use std::path::PathBuf;
@@ -401,7 +401,7 @@ struct ParameterRefs {
 
 /// Drives one FMU instance through crossing after crossing (fmi2Reset between them).
 pub struct FmuRunner<'a> {
-    instance: Instance<'a>,
+    instance: ImportedInstance<'a>,
     outputs: OutputRefs,
     parameters: ParameterRefs,
     used: bool,

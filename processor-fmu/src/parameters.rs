@@ -72,7 +72,7 @@ impl Parameters {
             .into_iter()
             .filter(|&i| self.indicators & (1 << i as u8) != 0)
             .collect();
-        Channels::new(self.filter.variants(), &selected)
+        Channels::new(&[self.filter], &selected)
     }
 
     /// Cross-field validity: firmware-core's [`Config::validate`] (its message names the
@@ -152,7 +152,7 @@ pub const INDICATORS_ALLOWED: &str = "must be a comma-separated list of one or m
 #[cfg(test)]
 mod tests {
     use super::*;
-    use firmware_core::Variants;
+    use firmware_core::FilterVariant;
 
     #[test]
     fn text_parameters_round_trip_and_name_themselves() {
@@ -160,14 +160,14 @@ mod tests {
         assert_eq!(p.indicators_text(), "curvature,curvature_no_pitch,kurtosis");
         assert_eq!(
             p.channels(),
-            Channels::new(Variants::Fixed, &Indicator::ALL)
+            Channels::new(&[FilterVariant::Q31], &Indicator::ALL)
         );
         p.set_indicators(" kurtosis ,curvature").unwrap();
         assert_eq!(p.indicators_text(), "curvature,kurtosis");
         assert_eq!(
             p.channels(),
             Channels::new(
-                Variants::Fixed,
+                &[FilterVariant::Q31],
                 &[Indicator::Curvature, Indicator::Kurtosis]
             )
         );

@@ -74,11 +74,11 @@ pub const ENGINE5: usize = 0;
 /// lookups interpolate cubically every frame, the worst case).
 pub const CROSSING5: usize = 1;
 
-/// The channels the studies read: curvature without pitch and kurtosis, filtered in `variants`.
-pub const fn study_channels(variants: firmware_core::Variants) -> firmware_core::Channels {
+/// The channels the studies read: curvature without pitch and kurtosis, filtered in `filters`.
+pub const fn study_channels(filters: &[firmware_core::FilterVariant]) -> firmware_core::Channels {
     use firmware_core::Indicator;
     firmware_core::Channels::new(
-        variants,
+        filters,
         &[Indicator::CurvatureNoPitch, Indicator::Kurtosis],
     )
 }

@@ -1,4 +1,4 @@
-//! [`Instance`]: one FMU instance driven through its [`Functions`], freed (with the FMU
+//! [`ImportedInstance`]: one FMU instance driven through its [`Functions`], freed (with the FMU
 //! states it still holds) on drop.
 #![allow(unsafe_code)]
 
@@ -36,7 +36,7 @@ impl<'s> Instantiation<'s> {
     }
 }
 
-/// An FMU state of an [`Instance`] (`fmi2FMUstate`); the instance frees it on drop unless
+/// An FMU state of an [`ImportedInstance`] (`fmi2FMUstate`); the instance frees it on drop unless
 /// [`Instance::free_fmu_state`] did.
 #[derive(Debug, PartialEq, Eq)]
 pub struct State(ffi::FmuState);
@@ -61,7 +61,10 @@ impl Functions {
     /// let instance = library.instantiate(&how)?;
     /// # Ok::<(), fmi2::import::ImportError>(())
     /// ```
-    pub fn instantiate(&self, how: &Instantiation<'_>) -> Result<Instance<'_>, ImportError> {
+    pub fn instantiate(
+        &self,
+        how: &Instantiation<'_>,
+    ) -> Result<ImportedInstance<'_>, ImportError> {
         let log_state = Box::new(LogState::new(how.echo_log));
         let log_env = Box::new(LogEnv::new(&log_state));
         let callbacks = Box::new(CallbackFunctions {
@@ -80,7 +83,7 @@ impl Functions {
         let flag = |b: bool| if b { FMI2_TRUE } else { FMI2_FALSE };
         // SAFETY: every pointer is valid and NUL-terminated (or NULL for no resources);
         // `callbacks` and the log state it points to are boxed and owned by the returned
-        // Instance, so they outlive the component.
+        // ImportedInstance, so they outlive the component.
         let component = unsafe {
             (self.instantiate)(
                 name.as_ptr(),
@@ -99,7 +102,7 @@ impl Functions {
                 log: log_state.lines(),
             });
         }
-        Ok(Instance {
+        Ok(ImportedInstance {
             functions: self,
             fmu: None,
             component,
@@ -114,7 +117,7 @@ impl Functions {
 
 /// One FMU instance. On drop: fmi2FreeFMUstate of every [`State`] it still holds, then
 /// fmi2FreeInstance.
-pub struct Instance<'a> {
+pub struct ImportedInstance<'a> {
     functions: &'a Functions,
     pub(super) fmu: Option<&'a Fmu>,
     component: Component,
@@ -131,9 +134,9 @@ pub struct Instance<'a> {
 // SAFETY: an instance is used by one thread at a time (&mut self for every call); FMI 2.0 lets
 // an importer move it to another thread as long as calls are not concurrent. The FMUs of this
 // workspace declare canBeInstantiatedOnlyOncePerProcess="false" and keep no global state.
-unsafe impl Send for Instance<'_> {}
+unsafe impl Send for ImportedInstance<'_> {}
 
-impl Drop for Instance<'_> {
+impl Drop for ImportedInstance<'_> {
     fn drop(&mut self) {
         for mut state in std::mem::take(&mut self.states) {
             // SAFETY: a state this component issued and that was not freed.
@@ -144,7 +147,7 @@ impl Drop for Instance<'_> {
     }
 }
 
-impl<'a> Instance<'a> {
+impl<'a> ImportedInstance<'a> {
     /// The FMU this instance was instantiated from by [`Fmu::instantiate`].
     pub fn fmu(&self) -> Option<&'a Fmu> {
         self.fmu

@@ -2,7 +2,7 @@
 //! directory, its model description parsed and `binaries/linux64/<modelIdentifier>.so` loaded
 //! ([`Fmu`]); or any shared library ([`Library`]); or functions linked into the binary
 //! ([`import_functions!`](crate::import_functions)). Each gives the 34 functions as one
-//! [`Functions`] table of [`crate::ffi`]'s types, and [`Instance`] drives one instance safely.
+//! [`Functions`] table of [`crate::ffi`]'s types, and [`ImportedInstance`] drives one instance safely.
 //!
 //! Logging: the FMU's variadic logger goes through a C shim (`csrc/fmi2_logger.c`) that formats
 //! with `vsnprintf`, so any FMU's messages arrive whole ([`Message`], [`Instance::log`]).
@@ -35,7 +35,7 @@ mod log;
 pub mod model_description;
 
 pub use functions::{cdylib_next_to_exe, Functions, Library};
-pub use instance::{Instance, Instantiation, State};
+pub use instance::{ImportedInstance, Instantiation, State};
 pub use log::Message;
 pub use model_description::{BaseType, ModelDescription, ModelDescriptionError, ScalarVariable};
 
@@ -206,7 +206,7 @@ impl Fmu {
         instance_name: &str,
         logging_on: bool,
         echo_log: bool,
-    ) -> Result<Instance<'_>, ImportError> {
+    ) -> Result<ImportedInstance<'_>, ImportError> {
         let how = Instantiation {
             resource_location: Some(&self.resource_uri),
             logging_on,

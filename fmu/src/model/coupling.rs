@@ -55,7 +55,7 @@ struct StepFactor {
 
 /// Coupled vehicle–bridge integrator.
 #[derive(Clone, Debug)]
-pub struct Engine {
+pub struct CoupledIntegrator {
     pub beam: Arc<Beam>,
     beam_damping: Arc<SymBanded>,
     pub car: HalfCar,
@@ -71,17 +71,17 @@ pub struct Engine {
     work: Vec<[f64; 3]>,
 }
 
-impl Engine {
+impl CoupledIntegrator {
     pub fn new(
         beam: Arc<Beam>,
         car: HalfCar,
         integrator: Integrator,
         theta: f64,
         dt: f64,
-    ) -> Engine {
+    ) -> CoupledIntegrator {
         let beam_damping = Arc::new(beam.damping());
         let n = beam.dofs();
-        let mut e = Engine {
+        let mut e = CoupledIntegrator {
             nominal: Arc::new(StepFactor {
                 scheme: Scheme::new(integrator, dt, theta),
                 beam: BandedCholesky::placeholder(),
@@ -307,7 +307,7 @@ pub fn moving_forces_midspan(
         ..p.clone()
     })
     .stiffness;
-    let mut engine = Engine::new(beam.clone(), car, p.integrator, p.wilson_theta, p.dt);
+    let mut engine = CoupledIntegrator::new(beam.clone(), car, p.integrator, p.wilson_theta, p.dt);
     let mut s = engine.rest_state([0.0; 4]);
     let mut x = -p.approach_length;
     let mut out = vec![(0.0, 0.0)];
@@ -340,7 +340,7 @@ mod tests {
             let beam = Arc::new(Beam::new(&p).unwrap());
             let car = HalfCar::new(&p);
             let mut engine =
-                Engine::new(beam.clone(), car.clone(), integrator, p.wilson_theta, p.dt);
+                CoupledIntegrator::new(beam.clone(), car.clone(), integrator, p.wilson_theta, p.dt);
             let nb = beam.dofs();
             let mut s = engine.rest_state([1e-3, -2e-4, 3e-4, -1e-4]);
             s.vehicle_v = [0.01, 0.002, -0.03, 0.02];

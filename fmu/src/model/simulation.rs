@@ -1,7 +1,7 @@
 //! [`Simulation`]: one TSD crossing, stepped in time (the API of the FMI layer and `tsd`).
 
 use super::beam::Beam;
-use super::coupling::{DynState, Engine};
+use super::coupling::{CoupledIntegrator, DynState};
 use super::half_car::HalfCar;
 use super::noise::{self, NoiseChannels, CHANNELS, PITCH_CHANNEL, TRACK_STREAM};
 use super::params::{check_speed, Noise, ParamError, Params};
@@ -69,7 +69,7 @@ fn at_line(line: usize) -> String {
 #[derive(Clone, Debug)]
 pub struct Simulation {
     params: Params,
-    engine: Engine,
+    engine: CoupledIntegrator,
     road: Arc<Profile>,
     track: Option<usize>,
     state: DynState,
@@ -125,7 +125,8 @@ impl Simulation {
         let car = HalfCar::new(&params);
         let mut track_rng = noise::crossing_rng(params.seed, TRACK_STREAM);
         let (road, track) = road::build_cached(&params, &mut track_rng, profiles)?;
-        let engine = Engine::new(beam, car, params.integrator, params.wilson_theta, params.dt);
+        let engine =
+            CoupledIntegrator::new(beam, car, params.integrator, params.wilson_theta, params.dt);
         let x_front0 = -params.approach_length;
         let xw = engine.wheel_positions(x_front0);
         let r = [road.height(xw[0]), road.height(xw[1])];

@@ -12,7 +12,7 @@ pub type Status = ffi::StatusCode;
 pub const OK: Status = ffi::Status::Ok as Status;
 pub const ERROR: Status = ffi::Status::Error as Status;
 
-pub use fmi2::import::{Instance, Instantiation, Library};
+pub use fmi2::import::{ImportedInstance, Instantiation, Library};
 
 /// Loads the cdylib cargo built next to this test or bench binary.
 pub fn load() -> Library {
@@ -20,16 +20,16 @@ pub fn load() -> Library {
 }
 
 /// fmi2Instantiate (Co-Simulation, logging off, no resources) with the FMU's GUID.
-pub fn new_instance(library: &Library) -> Instance<'_> {
+pub fn new_instance(library: &Library) -> ImportedInstance<'_> {
     let guid = processor_fmu::fmi::description().guid.as_str();
     library
         .instantiate(&Instantiation::new("test", guid))
         .unwrap_or_else(|e| panic!("{e}"))
 }
 
-/// The raw calls on an [`Instance`] (its function table), statuses as the FMU returns them.
+/// The raw calls on an [`ImportedInstance`] (its function table), statuses as the FMU returns them.
 ///
-/// Several share a name with a typed `Instance` method (`do_step`, `set_real`, ...): these take
+/// Several share a name with a typed `ImportedInstance` method (`do_step`, `set_real`, ...): these take
 /// `&self`, the typed ones `&mut self`, so on an instance held immutably (as the tests hold
 /// them) method lookup finds these first.
 pub trait Raw {
@@ -49,7 +49,7 @@ pub trait Raw {
     fn last_message(&self) -> String;
 }
 
-impl Raw for Instance<'_> {
+impl Raw for ImportedInstance<'_> {
     fn set_integer(&self, vrs: &[u32], values: &[i32]) -> Status {
         // SAFETY: valid instance, equal lengths.
         unsafe {

@@ -5,4 +5,4 @@
 
 use firmware_core_qemu_test::*;
 
-bench_image!(ENGINE5, study_channels(firmware_core::Variants::Both));
+bench_image!(ENGINE5, study_channels(&firmware_core::FilterVariant::ALL));

@@ -6,4 +6,4 @@
 
 use firmware_core_qemu_test::*;
 
-bench_image!(CROSSING5, study_channels(firmware_core::Variants::Fixed));
+bench_image!(CROSSING5, study_channels(&[firmware_core::FilterVariant::Q31]));
