@@ -15,7 +15,20 @@ use std::path::PathBuf;
 
 /// Communication points closer than this to the FMU's time are taken as equal to it, s
 /// (importers compute points as `n * h` or by summing steps; both differ by round-off only).
+/// Far from t = 0 the tolerance grows with the time ([`time_tolerance`]).
 pub const TIME_TOLERANCE: f64 = 1e-9;
+
+/// The tolerance of a comparison of times near `t`, s: [`TIME_TOLERANCE`], or 64 ulps of `t`
+/// where that is more (beyond 7e4 s: a point computed as `n * h` and one summed over a few
+/// steps then still compare equal).
+///
+/// ```
+/// assert_eq!(fmi2::instance::time_tolerance(1.0), fmi2::TIME_TOLERANCE);
+/// assert!(fmi2::instance::time_tolerance(1e6) > 1e-9);
+/// ```
+pub fn time_tolerance(t: f64) -> f64 {
+    TIME_TOLERANCE.max(64.0 * f64::EPSILON * t.abs())
+}
 
 /// The longest communication step fmi2DoStep accepts, s: a longer one is taken as an importer
 /// error rather than a request to compute for hours (1e5 s is 1e8 steps at 1 ms).
@@ -270,7 +283,7 @@ impl<M: Model> Instance<M> {
                 "communicationStepSize = {h}: must be in (0, {MAX_COMMUNICATION_STEP}] s"
             )));
         }
-        if !current.is_finite() || (current - self.time).abs() > TIME_TOLERANCE {
+        if !current.is_finite() || (current - self.time).abs() > time_tolerance(self.time) {
             return Err(CallError::error(format!(
                 "currentCommunicationPoint = {current} s, but the FMU is at t = {} s",
                 self.time
@@ -278,7 +291,7 @@ impl<M: Model> Instance<M> {
         }
         let target = current + h;
         if let Some(stop) = self.experiment.stop_time {
-            if target > stop + TIME_TOLERANCE {
+            if target > stop + time_tolerance(stop) {
                 return Err(CallError::error(format!(
                     "the step ends at {target} s, past the stop time {stop} s given to \
                      fmi2SetupExperiment"

@@ -74,8 +74,10 @@ impl<'a> Processor<'a> {
         let mut instance = fmu.instantiate("processor", false, false)?;
         let values = coupling::processor_parameters(md, params, filter)?;
         set_parameters(&mut instance, fmu, &values)?;
-        // One step per bridge sample: steps + 1 frames.
-        let stop = (step_count(params) + 1) as f64 * params.dt;
+        // One step per bridge sample: steps + 1 frames; the stop time is where the master's
+        // clock (the sum of its steps) ends.
+        let dt = params.dt;
+        let stop = (0..=step_count(params)).fold(0.0, |t: f64, _| t + dt);
         instance.setup_experiment(0.0, Some(stop))?;
         instance.enter_initialization_mode()?;
         instance.exit_initialization_mode()?;

@@ -523,7 +523,11 @@ impl<'a> FmuRunner<'a> {
         self.set_parameters(params)?;
         let steps = step_count(params);
         let dt = params.dt;
-        let stop = steps as f64 * dt;
+        // The communication points are the master's clock, the sum of its steps (the FMU's
+        // clock is the same sum); the stop time is where that clock ends after `steps` steps,
+        // so the last step ends exactly on it however long the crossing (`steps * dt` drifts
+        // from the sum by about steps * ulp, 5e-8 s after 2.5 million steps of 1 ms).
+        let stop = (0..steps).fold(0.0, |t: f64, _| t + dt);
         self.instance.setup_experiment(0.0, Some(stop))?;
         self.instance.enter_initialization_mode()?;
         self.instance.exit_initialization_mode()?;

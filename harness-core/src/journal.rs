@@ -151,7 +151,7 @@ impl Identity {
 }
 
 /// `path` with `suffix` appended to its file name (`shard-3.csv` → `shard-3.csv.journal`).
-fn with_suffix(path: &Path, suffix: &str) -> PathBuf {
+pub(crate) fn with_suffix(path: &Path, suffix: &str) -> PathBuf {
     let mut name = path.file_name().unwrap_or_default().to_os_string();
     name.push(suffix);
     path.with_file_name(name)
@@ -167,7 +167,7 @@ fn io_error(path: &Path, what: &str, e: std::io::Error) -> HarnessError {
 }
 
 /// fsyncs the directory holding `path`, so a created or renamed entry survives a crash.
-fn sync_dir(path: &Path) -> std::io::Result<()> {
+pub(crate) fn sync_dir(path: &Path) -> std::io::Result<()> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),

@@ -76,8 +76,9 @@ pub struct SimulateArgs {
     /// kurtosis_filtered, status, frame_count, travelled, filter_group_delay.
     #[arg(long)]
     pub processed: bool,
-    /// The filter arithmetic of the _filtered columns: q31 (fixed point) or f32.
-    #[arg(long, value_name = "q31|f32", default_value = "q31", value_parser = parse_filter)]
+    /// The filter arithmetic of the _filtered columns: q31 (fixed point) or f32 (needs
+    /// --processed).
+    #[arg(long, value_name = "q31|f32", default_value = "q31", value_parser = parse_filter, requires = "processed")]
     pub filter: FilterVariant,
 }
 
@@ -225,9 +226,10 @@ pub struct DetectabilityArgs {
     /// healthy crossing for the noise floor are added). Default 0.02,0.05,0.1,0.15,0.2,0.3,0.5.
     #[arg(long, value_name = "LIST", value_parser = parse_f64_list)]
     pub damage: Option<F64List>,
-    /// Noise standard deviations on every sensor reading, um. Default 0.5,1,2,5,10.
+    /// Noise standard deviations on every sensor reading, m (as every other --noise-std).
+    /// Default 0.5e-6,1e-6,2e-6,5e-6,10e-6.
     #[arg(long, value_name = "LIST", value_parser = parse_f64_list)]
-    pub noise_std_um: Option<F64List>,
+    pub noise_std: Option<F64List>,
     /// Vehicle speeds, m/s. Default 10,15,20,25,30.
     #[arg(long, value_name = "LIST", value_parser = parse_f64_list)]
     pub speeds: Option<F64List>,
@@ -595,6 +597,7 @@ mod tests {
             (vec!["campaign", "--shard", "0/4"], "K/N"),
             (vec!["simulate", "--dampage", "0.1"], "--dampage"),
             (vec!["paper"], "--out <DIR>"),
+            (vec!["simulate", "--filter", "f32"], "--processed"),
         ] {
             let e = parse(&args).unwrap_err();
             let line = one_line(&e);

@@ -18,7 +18,16 @@ pub fn simulate(args: &SimulateArgs) -> Result<(), HarnessError> {
     let processed = args.processed.then_some(args.filter);
     output::to_out_or_stdout(args.out.as_deref(), |out| {
         crossing_csv::write_csv(&engine, &params, processed, out)
-    })
+    })?;
+    wrote("simulate", args.out.as_deref());
+    Ok(())
+}
+
+/// The one line a command that wrote `--out` ends with (nothing for stdout).
+fn wrote(command: &str, out: Option<&std::path::Path>) {
+    if let Some(path) = out {
+        eprintln!("tsd {command}: wrote {}", path.display());
+    }
 }
 
 /// `tsd cosim`.
@@ -29,7 +38,9 @@ pub fn cosim(args: &CosimArgs) -> Result<(), HarnessError> {
     let processor = cosim::load_fmu("--processor", &args.chain.processor)?;
     output::to_out_or_stdout(args.out.as_deref(), |out| {
         cosim::write_csv(&bridge, &processor, &params, args.chain.filter, out)
-    })
+    })?;
+    wrote("cosim", args.out.as_deref());
+    Ok(())
 }
 
 /// `tsd ssp`.
@@ -80,12 +91,18 @@ pub fn campaign(a: &CampaignArgs) -> Result<(), HarnessError> {
         threads: campaign::thread_count(a.threads),
         quiet: a.quiet,
         restart: a.restart,
-    })
+    })?;
+    if !a.quiet {
+        wrote("campaign", a.out.as_deref());
+    }
+    Ok(())
 }
 
 /// `tsd merge`.
 pub fn merge(a: &MergeArgs) -> Result<(), HarnessError> {
-    campaign::merge_files(&a.inputs, a.out.as_deref())
+    campaign::merge_files(&a.inputs, a.out.as_deref())?;
+    wrote("merge", a.out.as_deref());
+    Ok(())
 }
 
 /// `tsd detectability`.
@@ -112,8 +129,8 @@ fn detectability_settings(a: &DetectabilityArgs) -> Result<detectability::Settin
     if let Some(d) = &a.damage {
         s.damage = d.0.clone();
     }
-    if let Some(n) = &a.noise_std_um {
-        s.noise_std = n.0.iter().map(|v| v * 1e-6).collect();
+    if let Some(n) = &a.noise_std {
+        s.noise_std = n.0.clone();
     }
     if let Some(v) = &a.speeds {
         s.speeds = v.0.clone();

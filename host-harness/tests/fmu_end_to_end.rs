@@ -527,3 +527,47 @@ fn a_relative_road_file_means_the_same_file_through_the_fmu() {
         "road1 {road1} vs {expected}"
     );
 }
+
+/// Crossings of several lengths through the FMU, up to 2 480 s (2.48 million steps of 1 ms),
+/// end on the stop time the master gave: every step is accepted, the last sample is at the
+/// crossing's end, and the record equals the in-process one.
+#[test]
+fn long_crossings_end_on_their_stop_time_through_the_fmu() {
+    let engine = Engine::load(&EngineChoice::Fmu(fmu().to_path_buf())).unwrap();
+    let mut runner = engine.runner("long").unwrap();
+    for (speed, extra_time) in [(20.0, 0.5), (0.5, 0.0), (0.05, 0.0)] {
+        let params = Params {
+            speed,
+            extra_time,
+            road: RoadKind::Smooth,
+            elements: 10,
+            noise: Noise::None,
+            ..Params::default()
+        };
+        let steps = harness_core::engine::step_count(&params);
+        let (mut n, mut last, mut x_last) = (0usize, 0.0, 0.0);
+        runner
+            .run(&params, RecordedOutputs::Firmware, &mut |o| {
+                n += 1;
+                last = o.t;
+                x_last = o.x_front;
+            })
+            .unwrap_or_else(|e| panic!("speed {speed} m/s: {e}"));
+        assert_eq!(n, steps + 1, "speed {speed} m/s");
+        assert_eq!(last, steps as f64 * params.dt, "speed {speed} m/s");
+        let mut x_oracle = f64::NAN;
+        Engine::InProcess
+            .runner("oracle")
+            .unwrap()
+            .run(&params, RecordedOutputs::Firmware, &mut |o| {
+                x_oracle = o.x_front
+            })
+            .unwrap();
+        assert_eq!(x_last.to_bits(), x_oracle.to_bits(), "speed {speed} m/s");
+    }
+    // The slowest crossing is long enough that n * dt and the sum of n steps differ by more
+    // than the layer's absolute tolerance: the case the stop time must be the master's sum for.
+    let steps = 2_480_000usize;
+    let summed = (0..steps).fold(0.0f64, |t, _| t + 1e-3);
+    assert!((summed - steps as f64 * 1e-3).abs() > fmi2::TIME_TOLERANCE);
+}

@@ -76,9 +76,21 @@ impl Parameters {
     }
 
     /// Cross-field validity: firmware-core's [`Config::validate`] (its message names the
-    /// field and range).
+    /// field and range), and at least one selected indicator the layout can compute (the
+    /// kurtosis, eq. 14, reads five sensors: with `sensor_count = 3` it stays 0).
     pub fn validate(&self) -> Result<(), ParameterError> {
-        Ok(self.config.validate()?)
+        self.config.validate()?;
+        let kurtosis = 1u8 << Indicator::Kurtosis as u8;
+        if self.config.sensor_count == 3 && self.indicators == kurtosis {
+            return Err(ParameterError {
+                name: "indicators",
+                value: format!("\"{}\"", self.indicators_text()),
+                allowed: "the kurtosis needs sensor_count = 5, but sensor_count = 3: with three \
+                          sensors select curvature and/or curvature_no_pitch"
+                    .into(),
+            });
+        }
+        Ok(())
     }
 
     /// The `shift_mode` text (`distance` / `fixed_frames`; a value no setter can produce
@@ -193,6 +205,26 @@ mod tests {
         assert_eq!(p.config.shift_mode, ShiftMode::FixedFrames as u32);
         assert_eq!(p.shift_mode_name(), "fixed_frames");
         assert_eq!(p.set_shift_mode("1").unwrap_err().name, "shift_mode");
+    }
+
+    #[test]
+    fn kurtosis_alone_on_three_sensors_is_refused_naming_both_parameters() {
+        let mut p = Parameters::default();
+        p.config.sensor_count = 3;
+        p.config.sensor_spacing_m = 2.0;
+        assert!(
+            p.validate().is_ok(),
+            "all indicators: the curvatures are computed"
+        );
+        p.set_indicators("kurtosis").unwrap();
+        let e = p.validate().unwrap_err().to_string();
+        assert!(
+            e.starts_with("indicators = \"kurtosis\": ") && e.contains("sensor_count = 3"),
+            "{e}"
+        );
+        p.config.sensor_count = 5;
+        p.config.sensor_spacing_m = 1.0;
+        assert!(p.validate().is_ok());
     }
 
     #[test]

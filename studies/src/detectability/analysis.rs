@@ -208,7 +208,7 @@ pub fn analyse(settings: &Settings, csv_text: &str) -> Result<Outcome, HarnessEr
         let bad = |what: &str| {
             usage(format!(
                 "campaign CSV line {line_no}: {what} (was it written with other detectability \
-                 options? rerun with the same --damage/--noise-std-um/--speeds/\
+                 options? rerun with the same --damage/--noise-std/--speeds/\
                  --crack-positions/--youngs-sigma/--side-speed/--runs/--seed)"
             ))
         };

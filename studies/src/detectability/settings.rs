@@ -124,7 +124,7 @@ impl Settings {
             Ok(())
         };
         increasing("--damage", &self.damage, f64::MIN_POSITIVE)?;
-        increasing("--noise-std-um", &self.noise_std, f64::MIN_POSITIVE)?;
+        increasing("--noise-std", &self.noise_std, f64::MIN_POSITIVE)?;
         increasing("--speeds", &self.speeds, f64::MIN_POSITIVE)?;
         let mut sigmas = self.youngs_sigma.clone();
         sigmas.sort_by(f64::total_cmp);
