@@ -11,7 +11,7 @@ use super::model_description::{guid, MODEL_IDENTIFIER};
 use super::state_bytes;
 use super::variables::{ParameterValues, Table, VARIABLES};
 use crate::model::road::ProfileCache;
-use crate::model::{ModelError, Outputs, Simulation};
+use crate::model::{ModelError, Outputs, PreRunCache, Simulation};
 use fmi2::variables::{self, Changed, Variables};
 use fmi2::{CallError, CallResult, Context, Model, StateReader, StateWriter};
 use std::path::Path;
@@ -45,6 +45,10 @@ pub struct TsdBridge {
     /// Road profiles built by this instance's crossings, kept across fmi2Reset (an importer
     /// running many crossings on one carpet generates each track once; same results).
     pub profiles: ProfileCache,
+    /// var(D) of the SNR's noiseless pre-runs by their noiseless physics, kept across
+    /// fmi2Reset (an importer running many crossings of one physics with different noise
+    /// seeds pre-runs it once; same results).
+    pub pre_runs: PreRunCache,
 }
 
 impl TsdBridge {
@@ -53,7 +57,7 @@ impl TsdBridge {
     fn simulation(&mut self, resources: Option<&Path>) -> CallResult<&mut Simulation> {
         if self.simulation.is_none() {
             let params = self.values.to_params(resources)?;
-            let mut sim = Simulation::new_cached(params, &mut self.profiles)?;
+            let mut sim = Simulation::new_with(params, &mut self.profiles, &mut self.pre_runs)?;
             if let Some(v) = self.values.vehicle_speed {
                 sim.set_speed(v)?;
             }
@@ -115,6 +119,7 @@ impl Model for TsdBridge {
             values: ParameterValues::default(),
             simulation: None,
             profiles: ProfileCache::default(),
+            pre_runs: PreRunCache::default(),
         })
     }
 
@@ -133,7 +138,7 @@ impl Model for TsdBridge {
         self.simulation(ctx.resources).map(drop)
     }
 
-    /// Back to the start values (the profile cache is kept).
+    /// Back to the start values (the profile and pre-run caches are kept).
     fn reset(&mut self, _: &mut Context) -> CallResult {
         self.values = ParameterValues::default();
         self.simulation = None;

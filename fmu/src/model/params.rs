@@ -440,6 +440,12 @@ pub mod ranges {
     pub const ODOMETER_RESOLUTION: Range = Range::above("odometer_resolution", 0.0, 1e3);
     /// `Noise::SnrDb`; 0 dB is refused: the FMU's `snr = 0` means "no noise".
     pub const SNR: Range = Range::above("snr", 0.0, 300.0);
+    /// The SNRs a crossing accepts, checked by `Params::validate` (at the FMU's
+    /// initialisation): 1 ..= 300 dB. [`SNR`] is what the FMU declares and checks at
+    /// `fmi2SetReal` (its `min`/`max` in modelDescription.xml, kept so the XML and its GUID do
+    /// not change); below 1 dB (the fuzzer's snr = 4e-323) the noise is as large as the signal
+    /// and the value is a typo, not a measurement.
+    pub const SNR_USABLE: Range = Range::closed("snr", 1.0, 300.0);
     /// `Noise::Std`, m.
     pub const NOISE_STD: Range = Range::closed("noise_std", 0.0, 1.0);
     /// Seeds travel as FMI Integers (i32): kept in its non-negative range so the FMU and the
@@ -489,6 +495,12 @@ pub mod ranges {
         EXTRA_TIME,
     ];
 }
+
+/// Most steps of the noiseless pre-run that sizes an SNR noise ([`Noise::SnrDb`]): a crossing
+/// with an SNR may have at most this many steps ([`Params::steps`]; 161 times the paper's
+/// 6 200-step crossing, 1000 s at 1 ms). The pre-run keeps the sensor and pitch channels of
+/// every sample, 48 bytes a step, so at most 48 MB; a longer crossing can use `noise_std`.
+pub const MAX_PRE_RUN_STEPS: usize = 1_000_000;
 
 /// Longest crossing [`Params::validate`] accepts, s ([`Params::end_time`]).
 pub const MAX_END_TIME: f64 = 1e6;
@@ -565,7 +577,10 @@ impl Params {
         ODOMETER_RESOLUTION.check(self.odometer_resolution)?;
         match self.noise {
             Noise::None => {}
-            Noise::SnrDb(s) => SNR.check(s)?,
+            Noise::SnrDb(s) => {
+                SNR.check(s)?;
+                SNR_USABLE.check(s)?;
+            }
             Noise::Std(s) => NOISE_STD.check(s)?,
         }
         SEED.check_count(self.seed)?;
@@ -601,7 +616,59 @@ impl Params {
                 ),
             ));
         }
+        // Cross-field: the SNR's noiseless pre-run has a cost limit (the fuzzer found that any
+        // snr > 0 started one with no bound).
+        if let Noise::SnrDb(snr) = self.noise {
+            let steps = self.steps();
+            if steps > MAX_PRE_RUN_STEPS {
+                return Err(ParamError::new(
+                    "snr",
+                    format!("{snr:?}"),
+                    format!(
+                        "an SNR noise is sized by a noiseless pre-run of the whole crossing: \
+                         ((approach_length + axle_spacing + span) / speed + extra_time) / dt = \
+                         {steps} steps here; at most {MAX_PRE_RUN_STEPS} (use noise_std, a \
+                         larger dt or a shorter crossing)"
+                    ),
+                ));
+            }
+        }
         Ok(())
+    }
+
+    /// The parameters of the noiseless physics of this crossing, with `track` the track it
+    /// runs on ([`crate::model::Simulation::track`]): no noise, the seed 0 and the track
+    /// fixed. The seed enters a crossing only through the noise streams and the track draw
+    /// (`track: None`), so two crossings whose keys are equal have the same noiseless record
+    /// (for a road file: as long as the file is the same). The key of the SNR pre-run cache and
+    /// of the harness's clean-crossing cache.
+    pub fn noiseless_physics(&self, track: Option<usize>) -> Params {
+        Params {
+            noise: Noise::None,
+            seed: 0,
+            track: match self.road {
+                RoadKind::Smooth => None,
+                _ => track,
+            },
+            ..self.clone()
+        }
+    }
+
+    /// The track [`crate::model::Simulation::track`] will be, without building the
+    /// simulation, for an ISO road (`track` fixed, or drawn from `seed`'s track stream); None
+    /// for a smooth road or a road file (its number of tracks is in the file).
+    pub fn iso_track(&self) -> Option<usize> {
+        use crate::model::{noise, road};
+        match (&self.road, self.track) {
+            (RoadKind::Iso, Some(t)) => Some(t),
+            (RoadKind::Iso, None) => Some(road::draw_track(
+                &mut noise::crossing_rng(self.seed, noise::TRACK_STREAM),
+                self.carpet_tracks,
+                self.carpet_spacing,
+                self.track_sigma,
+            )),
+            _ => None,
+        }
     }
 
     /// Position of the body's CG (m from the left support) for the front axle at `x_front`:

@@ -49,6 +49,16 @@ pub struct Outputs {
 }
 
 impl Outputs {
+    /// The noise channels' values of this sample ([`crate::model::noise::CHANNELS`]): the
+    /// readings `h` (0 for sensors the layout lacks), then the pitch (the clean signal D the
+    /// noise of eq. 12 is added to; the SNR's var(D) is taken over them).
+    pub fn noise_channels(&self) -> [f64; MAX_SENSORS + 1] {
+        let mut c = [0.0; MAX_SENSORS + 1];
+        c[..MAX_SENSORS].copy_from_slice(&self.h);
+        c[MAX_SENSORS] = self.pitch;
+        c
+    }
+
     /// What the 3-sensor TSD (A, B, C at +2, 0, -2 m) records on a crossing, from this sample
     /// of the 5-sensor TSD (its A, C, E) on the same crossing. Bit-identical to running the
     /// 3-sensor layout with the same other parameters: the sensors do not touch the dynamics,

@@ -7,6 +7,7 @@ use super::noise::{self, NoiseChannels, CHANNELS, PITCH_CHANNEL, TRACK_STREAM};
 use super::params::{check_speed, Noise, ParamError, Params};
 use super::road::{self, Profile, ProfileCache};
 use super::sensors::{counts, wrapping_counts, Outputs, MAX_SENSORS};
+use std::collections::VecDeque;
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -96,18 +97,40 @@ impl Simulation {
         params: Params,
         profiles: &mut ProfileCache,
     ) -> Result<Simulation, ModelError> {
+        Self::new_with(params, profiles, &mut PreRunCache::default())
+    }
+
+    /// [`Simulation::new_cached`] also taking var(D) of an SNR's noiseless pre-run from
+    /// `pre_runs` if a crossing of the same noiseless physics ran it before
+    /// ([`Params::noiseless_physics`]: everything but the noise and the seed, the track the
+    /// seed drew included); the same results, see [`PreRunCache`].
+    pub fn new_with(
+        params: Params,
+        profiles: &mut ProfileCache,
+        pre_runs: &mut PreRunCache,
+    ) -> Result<Simulation, ModelError> {
         let mut sim = Self::noiseless(params, profiles)?;
         let sigma = match sim.params.noise {
             Noise::None => None,
             Noise::Std(s) => Some(std_sigma(&sim.params, s)),
             Noise::SnrDb(db) => {
-                let mut pre = sim.clone();
-                let mut record = vec![sim.outputs];
-                for _ in 0..sim.params.steps() {
-                    pre.step();
-                    record.push(pre.outputs);
-                }
-                Some(snr_sigma(&record, db))
+                let key = format!("{:?}", sim.params.noiseless_physics(sim.track));
+                let variances = match pre_runs.get(&key, &sim.road) {
+                    Some(v) => v,
+                    None => {
+                        let mut pre = sim.clone();
+                        let mut record = Vec::with_capacity(sim.params.steps() + 1);
+                        record.push(sim.outputs.noise_channels());
+                        for _ in 0..sim.params.steps() {
+                            pre.step();
+                            record.push(pre.outputs.noise_channels());
+                        }
+                        let v = clean_variances(&record, sim.params.sensors.count());
+                        pre_runs.insert(key, Arc::clone(&sim.road), v);
+                        v
+                    }
+                };
+                Some(snr_sigma(&variances, sim.params.sensors.count(), db)?)
             }
         };
         if let Some(sigma) = sigma {
@@ -184,14 +207,13 @@ impl Simulation {
             sim.step();
             record.push(sim.outputs);
         }
-        let sigma = match sim.params.noise {
-            Noise::None => return Ok(record),
-            Noise::Std(s) => std_sigma(&sim.params, s),
-            Noise::SnrDb(db) => snr_sigma(&record, db),
-        };
-        let mut channels = NoiseChannels::new(sim.params.seed, sim.params.sensors, sigma, true);
+        if sim.params.noise == Noise::None {
+            return Ok(record);
+        }
+        let clean: Vec<[f64; CHANNELS]> = record.iter().map(Outputs::noise_channels).collect();
+        let mut noise = NoiseAdder::new(&sim.params, &clean)?;
         for o in record.iter_mut() {
-            *o = finish(&sim.params, *o, &mut channels);
+            *o = noise.apply(*o);
         }
         Ok(record)
     }
@@ -365,15 +387,141 @@ fn std_sigma(p: &Params, std: f64) -> [f64; CHANNELS] {
     s
 }
 
-/// Sigmas for an SNR (dB) from the clean record (eq. 13).
-fn snr_sigma(record: &[Outputs], db: f64) -> [f64; CHANNELS] {
-    let mut s = [0.0; CHANNELS];
-    let n = record.first().map_or(0, |o| o.n_sensors);
-    for (k, sk) in s.iter_mut().enumerate().take(n) {
-        *sk = noise::sigma_for_snr(noise::variance(record.iter().map(|o| o.h[k])), db);
+/// var(D) per noise channel of a clean record (the first `n_sensors` sensors and the pitch; 0
+/// for the sensors the layout lacks), each as [`noise::variance`] over the record in order.
+pub fn clean_variances(record: &[[f64; CHANNELS]], n_sensors: usize) -> [f64; CHANNELS] {
+    let mut v = [0.0; CHANNELS];
+    for (k, vk) in v.iter_mut().enumerate() {
+        if k < n_sensors || k == PITCH_CHANNEL {
+            *vk = noise::variance(record.iter().map(|c| c[k]));
+        }
     }
-    s[PITCH_CHANNEL] = noise::sigma_for_snr(noise::variance(record.iter().map(|o| o.pitch)), db);
-    s
+    v
+}
+
+/// Sigmas for an SNR (dB) from the clean record's variances (eq. 13). A sigma that is not 0
+/// and not a normal number (a denormal from a vanishing signal) is refused, naming `snr`.
+fn snr_sigma(
+    variances: &[f64; CHANNELS],
+    n_sensors: usize,
+    db: f64,
+) -> Result<[f64; CHANNELS], ModelError> {
+    let mut s = [0.0; CHANNELS];
+    for (k, sk) in s.iter_mut().enumerate() {
+        if k < n_sensors || k == PITCH_CHANNEL {
+            *sk = noise::sigma_for_snr(variances[k], db);
+            if *sk != 0.0 && !sk.is_normal() {
+                let channel = if k == PITCH_CHANNEL {
+                    "the pitch".to_owned()
+                } else {
+                    format!("sensor {}", k + 1)
+                };
+                return Err(ModelError::Param(super::params::ParamError {
+                    name: "snr",
+                    value: format!("{db:?}"),
+                    allowed: format!(
+                        "gives {channel} (noiseless variance {:e}) the noise sigma {sk:e}, not \
+                         a normal number; the SNR needs a signal (use noise_std)",
+                        variances[k]
+                    ),
+                }));
+            }
+        }
+    }
+    Ok(s)
+}
+
+/// The noise of one crossing, added to its clean samples by the model's own code: the same
+/// streams, seeds, sigmas and quantization as [`Simulation::new`] and [`Simulation::run`]
+/// (which use it), so a clean record simulated once gives any number of noisy crossings of
+/// the same noiseless physics, bit for bit.
+#[derive(Clone, Debug)]
+pub struct NoiseAdder {
+    params: Params,
+    channels: NoiseChannels,
+}
+
+impl NoiseAdder {
+    /// The noise of a crossing with `params` whose noiseless record has the noise channels
+    /// `clean` per sample ([`Outputs::noise_channels`]; read only for an SNR).
+    pub fn new(params: &Params, clean: &[[f64; CHANNELS]]) -> Result<NoiseAdder, ModelError> {
+        let n = params.sensors.count();
+        let (sigma, enabled) = match params.noise {
+            Noise::None => ([0.0; CHANNELS], false),
+            Noise::Std(s) => (std_sigma(params, s), true),
+            Noise::SnrDb(db) => (snr_sigma(&clean_variances(clean, n), n, db)?, true),
+        };
+        Ok(NoiseAdder {
+            params: params.clone(),
+            channels: NoiseChannels::new(params.seed, params.sensors, sigma, enabled),
+        })
+    }
+
+    /// The noise sigma per channel ([`Simulation::noise_sigma`]).
+    pub fn sigma(&self) -> [f64; CHANNELS] {
+        self.channels.sigma
+    }
+
+    /// The next sample: `clean` (its `h`, `pitch` and `n_sensors` are read) with the noise
+    /// added to the readings and the measured pitch, and the counts quantised.
+    pub fn apply(&mut self, clean: Outputs) -> Outputs {
+        finish(&self.params, clean, &mut self.channels)
+    }
+}
+
+/// var(D) of SNR pre-runs already run, by the noiseless physics they depend on (the
+/// [`Params::noiseless_physics`] of the crossing, by its `Debug` text, so every field and
+/// every bit of each f64 is in the key; and the road profile itself, so a changed road file
+/// misses). Owned by whoever builds many crossings of one physics with different noise seeds
+/// (each FMU instance has one, kept across fmi2Reset; no global state). The pre-run is
+/// deterministic, so a cached entry is exactly what the pre-run would give: results never
+/// depend on the cache.
+#[derive(Clone, Debug, Default)]
+pub struct PreRunCache {
+    entries: VecDeque<(String, Arc<Profile>, [f64; CHANNELS])>,
+    runs: u64,
+}
+
+impl PreRunCache {
+    /// Most entries kept (the least recently used goes first): more than the default
+    /// carpet's 11 tracks, so every track of one physics stays. An entry is its key (about
+    /// 1.5 kB), 6 variances and a reference to its road profile (about 0.13 MB for the paper's
+    /// crossing, shared with the [`ProfileCache`]): at most about 2 MB.
+    pub const CAPACITY: usize = 16;
+
+    /// Number of pre-runs executed through this cache (the misses).
+    pub fn runs(&self) -> u64 {
+        self.runs
+    }
+
+    /// Number of entries held.
+    pub fn len(&self) -> usize {
+        self.entries.len()
+    }
+
+    /// Whether it holds none.
+    pub fn is_empty(&self) -> bool {
+        self.entries.is_empty()
+    }
+
+    fn get(&mut self, key: &str, road: &Arc<Profile>) -> Option<[f64; CHANNELS]> {
+        let i = self
+            .entries
+            .iter()
+            .position(|(k, r, _)| k == key && (Arc::ptr_eq(r, road) || **r == **road))?;
+        let entry = self.entries.remove(i)?;
+        let v = entry.2;
+        self.entries.push_back(entry);
+        Some(v)
+    }
+
+    fn insert(&mut self, key: String, road: Arc<Profile>, variances: [f64; CHANNELS]) {
+        self.runs += 1;
+        if self.entries.len() == Self::CAPACITY {
+            self.entries.pop_front();
+        }
+        self.entries.push_back((key, road, variances));
+    }
 }
 
 /// What changes as a [`Simulation`] steps: time origin and steps since it, position, speed,
