@@ -111,6 +111,9 @@ pub enum RecordedOutputs {
     /// What the firmware consumes plus the position: sensor counts, pitch counts, odometer,
     /// x_front. Other fields of [`Outputs`] are left at 0.
     Firmware,
+    /// [`RecordedOutputs::Firmware`] plus the float readings `h1..h5` and the `pitch`: what a
+    /// noiseless crossing needs for its noise to be added afterwards ([`crate::clean`]).
+    Noiseless,
 }
 
 /// A crossing whose speed changes along the road, driven through the FMU's `vehicle_speed`
@@ -387,6 +390,8 @@ struct OutputRefs {
     /// The frame's channels ([`fmu::fmi::FRAME_CHANNELS`]), in frame order.
     ints: Vec<u32>,
     x_front: u32,
+    /// x_front, h1..h5, pitch ([`RecordedOutputs::Noiseless`]).
+    noiseless: Vec<u32>,
     /// The `vehicle_speed` input (None if the FMU has none: no speed profiles).
     vehicle_speed: Option<u32>,
 }
@@ -436,6 +441,10 @@ impl<'a> FmuRunner<'a> {
             instance,
             outputs: OutputRefs {
                 x_front: all_real[0],
+                noiseless: ["x_front", "h1", "h2", "h3", "h4", "h5", "pitch"]
+                    .iter()
+                    .map(|&n| vr(n, BaseType::Real))
+                    .collect::<Result<Vec<u32>, _>>()?,
                 all_real,
                 ints,
                 vehicle_speed: md
@@ -489,6 +498,13 @@ impl<'a> FmuRunner<'a> {
                 let mut x = [0.0];
                 self.instance.get_real(&[self.outputs.x_front], &mut x)?;
                 o.x_front = x[0];
+            }
+            RecordedOutputs::Noiseless => {
+                let mut r = [0.0; 7];
+                self.instance.get_real(&self.outputs.noiseless, &mut r)?;
+                o.x_front = r[0];
+                o.h.copy_from_slice(&r[1..6]);
+                o.pitch = r[6];
             }
             RecordedOutputs::All => {
                 let mut r = [0.0f64; REAL_OUTPUTS.len()];

@@ -8,6 +8,8 @@
 //!   [`default_fmu`]: where the default FMU is and how it is built on first use.
 //! - [`processing`]: samples → firmware-core frames → `Processor`; position axis, group
 //!   delay, comparison of a damaged crossing with its healthy reference.
+//! - [`clean`]: each distinct noiseless crossing simulated once, its noise added per
+//!   crossing by the model's code (what campaigns run).
 //! - [`processed`]: the processor's outputs by TsdProcessor.fmu's names.
 //! - [`crossing_csv`]: one crossing as CSV (`tsd simulate`).
 //! - [`coupling`], [`cosim`], [`ssp`]: TsdBridge.fmu coupled with TsdProcessor.fmu: by
@@ -18,6 +20,7 @@
 #![deny(unsafe_code, unsafe_op_in_unsafe_fn)]
 
 pub mod campaign;
+pub mod clean;
 pub mod cosim;
 pub mod coupling;
 pub mod crossing_csv;

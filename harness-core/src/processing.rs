@@ -4,6 +4,7 @@
 //! indicator, shift or filter arithmetic of its own: it records the processor's outputs next
 //! to the vehicle position and compares crossings.
 
+use crate::clean::CleanCrossings;
 use crate::engine::{HarnessError, RecordedOutputs, Runner};
 use firmware_core::{Config as FirmwareConfig, Frame, Indicator, Output, Processor};
 use fmu::model::{Outputs, Params, SensorLayout};
@@ -108,6 +109,20 @@ pub fn process_crossing(
     Ok(recorder.trace)
 }
 
+/// [`process_crossing`] with [`RecordedOutputs::Firmware`], the crossing's noiseless physics
+/// simulated only if `clean` does not hold it yet and its noise added by the model's code
+/// ([`CleanCrossings::run`]): the same trace, bit for bit.
+pub fn process_crossing_clean(
+    runner: &mut Runner<'_>,
+    clean: &CleanCrossings,
+    params: &Params,
+) -> Result<Trace, HarnessError> {
+    let channels = RecordedOutputs::Firmware;
+    let mut recorder = Recorder::new(params)?;
+    clean.run(runner, params, &mut |o| recorder.push(o, channels))?;
+    Ok(recorder.trace)
+}
+
 /// One 5-sensor crossing (`params.sensors` must be [`SensorLayout::Five`]) processed twice:
 /// as the 5-sensor TSD, and as the 3-sensor TSD its sensors A, C, E form
 /// ([`Outputs::three_sensor_subset`]), each through its own firmware [`Processor`]. The
@@ -124,13 +139,41 @@ pub fn process_crossing_both_layouts(
             "process_crossing_both_layouts needs the 5-sensor layout".into(),
         ));
     }
+    both_layouts(params, channels, &mut |on_sample| {
+        runner.run(params, channels, on_sample)
+    })
+}
+
+/// [`process_crossing_both_layouts`] with [`RecordedOutputs::Firmware`] from `clean`
+/// ([`process_crossing_clean`]): the same traces, bit for bit.
+pub fn process_crossing_both_layouts_clean(
+    runner: &mut Runner<'_>,
+    clean: &CleanCrossings,
+    params: &Params,
+) -> Result<(Trace, Trace), HarnessError> {
+    both_layouts(params, RecordedOutputs::Firmware, &mut |on_sample| {
+        clean.run(runner, params, on_sample)
+    })
+}
+
+/// The samples `run` gives, processed as the 5-sensor and the 3-sensor TSD.
+fn both_layouts(
+    params: &Params,
+    channels: RecordedOutputs,
+    run: &mut dyn FnMut(&mut dyn FnMut(&Outputs)) -> Result<(), HarnessError>,
+) -> Result<(Trace, Trace), HarnessError> {
+    if params.sensors != SensorLayout::Five {
+        return Err(HarnessError::Runtime(
+            "process_crossing_both_layouts needs the 5-sensor layout".into(),
+        ));
+    }
     let three = Params {
         sensors: SensorLayout::Three,
         ..params.clone()
     };
     let mut five_recorder = Recorder::new(params)?;
     let mut three_recorder = Recorder::new(&three)?;
-    runner.run(params, channels, &mut |o| {
+    run(&mut |o| {
         five_recorder.push(o, channels);
         if let Some(subset) = o.three_sensor_subset() {
             three_recorder.push(&subset, channels);

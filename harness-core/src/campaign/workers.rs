@@ -2,7 +2,8 @@
 //! 3-sensor partners) taken from a shared counter, results put back in index order.
 
 use super::{Grid, GroupResult, Keep, Row, INDICATORS};
-use crate::engine::{self, Engine, RecordedOutputs};
+use crate::clean::CleanCrossings;
+use crate::engine::{self, Engine};
 use crate::error::HarnessError;
 use crate::processing::{self, compare_with, Trace};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -14,6 +15,7 @@ use std::sync::Mutex;
 /// the 5-sensor TSD and also processed as the 3-sensor TSD.
 fn compute_unit(
     runner: &mut engine::Runner<'_>,
+    clean: &CleanCrossings,
     grid: &Grid,
     groups: &[usize],
     delay: usize,
@@ -25,17 +27,10 @@ fn compute_unit(
     let mut crossing = |level: Option<usize>| -> Result<Vec<Trace>, HarnessError> {
         let params = grid.crossing_params(lead, level);
         let traces = if groups.len() == 1 {
-            vec![processing::process_crossing(
-                runner,
-                &params,
-                RecordedOutputs::Firmware,
-            )?]
+            vec![processing::process_crossing_clean(runner, clean, &params)?]
         } else {
-            let (five, three) = processing::process_crossing_both_layouts(
-                runner,
-                &params,
-                RecordedOutputs::Firmware,
-            )?;
+            let (five, three) =
+                processing::process_crossing_both_layouts_clean(runner, clean, &params)?;
             let mut traces = vec![five];
             for &g in &groups[1..] {
                 let mut t = three.clone();
@@ -169,6 +164,9 @@ pub fn run_groups_with(
     for unit in &mut units {
         unit.sort_by_key(|&(_, g)| grid.five_sensor_partner(g).is_some());
     }
+    // Each distinct noiseless crossing simulated once for the whole call (bounded memory).
+    let clean = CleanCrossings::default();
+    let clean = &clean;
     let next = AtomicUsize::new(0);
     let abort = AtomicBool::new(false);
     let first_error: Mutex<Option<HarnessError>> = Mutex::new(None);
@@ -196,7 +194,7 @@ pub fn run_groups_with(
                     let u = next.fetch_add(1, Ordering::SeqCst);
                     let Some(unit) = units.get(u) else { break };
                     let members: Vec<usize> = unit.iter().map(|&(_, g)| g).collect();
-                    match compute_unit(&mut runner, grid, &members, delay, keep, progress)
+                    match compute_unit(&mut runner, clean, grid, &members, delay, keep, progress)
                         .and_then(|rs| finished(&rs).map(|()| rs))
                     {
                         Ok(rs) => results

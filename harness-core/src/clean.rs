@@ -1,0 +1,199 @@
+//! A study costs its distinct physics: each distinct noiseless crossing is simulated once by
+//! the engine (the FMU stays the source of the physics, run with its noise off), kept in a
+//! bounded cache, and every crossing of that physics gets its noise from the model's own noise
+//! code ([`fmu::model::NoiseAdder`]: the same streams, seeds, sigmas and quantization as the
+//! FMU), so its frames are bit for bit those of the crossing simulated with its noise.
+//!
+//! The noiseless physics of a crossing is [`Params::noiseless_physics`] of the track its seed
+//! draws ([`Params::iso_track`]): everything but the noise and the seed (docs/facts.md, "What a
+//! crossing's noiseless record depends on"). A Monte Carlo draws its tracks from 11, so the
+//! paper's 12 000 noisy crossings per carpet are 66 distinct noiseless ones; a detection-limit
+//! map's noise axis (common random numbers) has the same physics in every noise cell.
+//!
+//! Memory: a kept crossing is x_front, the odometer counts and the 6 noise channels per
+//! sample, 60 bytes a sample (372 kB for the paper's 6 201-sample crossing); the cache holds at
+//! most [`CleanCrossings::DEFAULT_CAPACITY_BYTES`] (the least recently used goes first), shared
+//! by the workers of one [`crate::campaign::run_groups`] call and dropped at its end. Road
+//! files are not cached (their contents could change): those crossings run as before.
+
+use crate::engine::{RecordedOutputs, Runner};
+use crate::error::HarnessError;
+use fmu::model::noise::CHANNELS;
+use fmu::model::{NoiseAdder, Outputs, Params, RoadKind};
+use std::collections::VecDeque;
+use std::sync::{Arc, Mutex};
+
+/// One noiseless crossing, per sample.
+#[derive(Debug, Default)]
+pub struct CleanRecord {
+    pub x_front: Vec<f64>,
+    pub odometer_counts: Vec<i32>,
+    /// [`Outputs::noise_channels`]: h1..h5 (float, before quantization), then the pitch.
+    pub channels: Vec<[f64; CHANNELS]>,
+}
+
+impl CleanRecord {
+    /// Bytes held by the samples.
+    pub fn bytes(&self) -> usize {
+        self.x_front.len() * std::mem::size_of::<f64>()
+            + self.odometer_counts.len() * std::mem::size_of::<i32>()
+            + self.channels.len() * std::mem::size_of::<[f64; CHANNELS]>()
+    }
+
+    /// Simulates the noiseless crossing of `params` with `runner` (its noise off; the seed kept,
+    /// so the same track is drawn).
+    pub fn simulate(runner: &mut Runner<'_>, params: &Params) -> Result<CleanRecord, HarnessError> {
+        let noiseless = Params {
+            noise: fmu::model::Noise::None,
+            ..params.clone()
+        };
+        let n = crate::engine::step_count(params) + 1;
+        let mut r = CleanRecord {
+            x_front: Vec::with_capacity(n),
+            odometer_counts: Vec::with_capacity(n),
+            channels: Vec::with_capacity(n),
+        };
+        runner.run(&noiseless, RecordedOutputs::Noiseless, &mut |o| {
+            r.x_front.push(o.x_front);
+            r.odometer_counts.push(o.odometer_counts);
+            r.channels.push(o.noise_channels());
+        })?;
+        Ok(r)
+    }
+
+    /// The samples of the crossing `params` (of this record's noiseless physics) with its
+    /// noise, as the engine would have given them with [`RecordedOutputs::Firmware`]
+    /// (the counts and x_front; `t` = k dt).
+    pub fn noisy_samples(
+        &self,
+        params: &Params,
+        on_sample: &mut dyn FnMut(&Outputs),
+    ) -> Result<(), HarnessError> {
+        let mut noise = NoiseAdder::new(params, &self.channels)
+            .map_err(|e| HarnessError::Usage(e.to_string()))?;
+        let n = params.sensors.count();
+        for (k, ((&x_front, &odometer_counts), c)) in self
+            .x_front
+            .iter()
+            .zip(&self.odometer_counts)
+            .zip(&self.channels)
+            .enumerate()
+        {
+            let mut clean = Outputs {
+                t: k as f64 * params.dt,
+                x_front,
+                pitch: c[CHANNELS - 1],
+                pitch_measured: c[CHANNELS - 1],
+                odometer_counts,
+                n_sensors: n,
+                ..Outputs::default()
+            };
+            clean.h[..n].copy_from_slice(&c[..n]);
+            on_sample(&noise.apply(clean));
+        }
+        Ok(())
+    }
+}
+
+struct State {
+    entries: VecDeque<(String, Arc<CleanRecord>)>,
+    bytes: usize,
+    simulated: u64,
+    served: u64,
+}
+
+/// Noiseless crossings by their physics, bounded by bytes (LRU), shared by worker threads.
+pub struct CleanCrossings {
+    state: Mutex<State>,
+    capacity_bytes: usize,
+}
+
+impl Default for CleanCrossings {
+    fn default() -> Self {
+        Self::new(Self::DEFAULT_CAPACITY_BYTES)
+    }
+}
+
+impl CleanCrossings {
+    /// 256 MiB: about 700 paper crossings (the detection-limit map's noise x speed cells have
+    /// 440 distinct ones).
+    pub const DEFAULT_CAPACITY_BYTES: usize = 256 << 20;
+
+    pub fn new(capacity_bytes: usize) -> Self {
+        CleanCrossings {
+            state: Mutex::new(State {
+                entries: VecDeque::new(),
+                bytes: 0,
+                simulated: 0,
+                served: 0,
+            }),
+            capacity_bytes,
+        }
+    }
+
+    /// The key of `params`' noiseless physics; None for a road file (not cached).
+    pub fn key(params: &Params) -> Option<String> {
+        match params.road {
+            RoadKind::File(_) => None,
+            _ => Some(format!(
+                "{:?}",
+                params.noiseless_physics(params.iso_track())
+            )),
+        }
+    }
+
+    /// (noiseless crossings simulated, crossings served) so far.
+    pub fn counts(&self) -> (u64, u64) {
+        let s = self.state.lock().unwrap_or_else(|p| p.into_inner());
+        (s.simulated, s.served)
+    }
+
+    /// Bytes held now.
+    pub fn bytes(&self) -> usize {
+        self.state.lock().unwrap_or_else(|p| p.into_inner()).bytes
+    }
+
+    /// The samples of crossing `params` with its noise: from the cached noiseless crossing of
+    /// its physics, simulated with `runner` first if it is not there. A road file's crossing
+    /// is simulated as it is.
+    pub fn run(
+        &self,
+        runner: &mut Runner<'_>,
+        params: &Params,
+        on_sample: &mut dyn FnMut(&Outputs),
+    ) -> Result<(), HarnessError> {
+        let Some(key) = Self::key(params) else {
+            return runner.run(params, RecordedOutputs::Firmware, on_sample);
+        };
+        let found = {
+            let mut s = self.state.lock().unwrap_or_else(|p| p.into_inner());
+            s.served += 1;
+            let i = s.entries.iter().position(|(k, _)| *k == key);
+            i.and_then(|i| s.entries.remove(i)).map(|e| {
+                let record = Arc::clone(&e.1);
+                s.entries.push_back(e);
+                record
+            })
+        };
+        let record = match found {
+            Some(r) => r,
+            None => {
+                let r = Arc::new(CleanRecord::simulate(runner, params)?);
+                let mut s = self.state.lock().unwrap_or_else(|p| p.into_inner());
+                s.simulated += 1;
+                if !s.entries.iter().any(|(k, _)| *k == key) {
+                    s.bytes += r.bytes();
+                    s.entries.push_back((key, Arc::clone(&r)));
+                    while s.bytes > self.capacity_bytes {
+                        let Some((_, old)) = s.entries.pop_front() else {
+                            break;
+                        };
+                        s.bytes -= old.bytes();
+                    }
+                }
+                r
+            }
+        };
+        record.noisy_samples(params, on_sample)
+    }
+}
