@@ -156,11 +156,14 @@ pub fn process_crossing_both_layouts_clean(
     })
 }
 
+/// A crossing's samples, given one by one to the callback.
+type SampleSource<'a> = dyn FnMut(&mut dyn FnMut(&Outputs)) -> Result<(), HarnessError> + 'a;
+
 /// The samples `run` gives, processed as the 5-sensor and the 3-sensor TSD.
 fn both_layouts(
     params: &Params,
     channels: RecordedOutputs,
-    run: &mut dyn FnMut(&mut dyn FnMut(&Outputs)) -> Result<(), HarnessError>,
+    run: &mut SampleSource<'_>,
 ) -> Result<(Trace, Trace), HarnessError> {
     if params.sensors != SensorLayout::Five {
         return Err(HarnessError::Runtime(
