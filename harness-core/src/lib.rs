@@ -28,6 +28,7 @@ pub mod journal;
 pub mod output;
 pub mod processed;
 pub mod processing;
+pub mod recording;
 pub mod ssp;
 
 pub use error::HarnessError;

@@ -190,10 +190,16 @@ pub enum Stage {
 /// under the sensors of the indicator's second half (firmware-core docs): B and C for the
 /// curvatures (eq. 11), C, D and E for the kurtosis (eq. 14).
 pub fn indicator_offset(layout: SensorLayout, indicator: Indicator) -> f64 {
-    let e = layout.offsets();
+    layout.offsets()[0] + offset_from_first_sensor(layout.spacing(), indicator)
+}
+
+/// Offset from sensor 1 (the foremost, m, forward positive) of the point an indicator sample
+/// refers to, for sensors `spacing` m apart: 1.5 spacings behind it for the curvatures
+/// (between B and C), 3 spacings for the kurtosis (under D).
+pub fn offset_from_first_sensor(spacing: f64, indicator: Indicator) -> f64 {
     match indicator {
-        Indicator::Curvature | Indicator::CurvatureNoPitch => 0.5 * (e[1] + e[2]),
-        Indicator::Kurtosis => e[3.min(e.len() - 1)],
+        Indicator::Curvature | Indicator::CurvatureNoPitch => -1.5 * spacing,
+        Indicator::Kurtosis => -3.0 * spacing,
     }
 }
 
@@ -202,10 +208,15 @@ pub fn indicator_offset(layout: SensorLayout, indicator: Indicator) -> f64 {
 /// kurtosis). Near a support a sample whose span reaches off the bridge measures the
 /// support, not the beam.
 pub fn indicator_half_span(layout: SensorLayout, indicator: Indicator) -> f64 {
-    let e = layout.offsets();
+    half_span(layout.spacing(), indicator)
+}
+
+/// [`indicator_half_span`] for sensors `spacing` m apart: half a spacing for the curvatures,
+/// one for the kurtosis.
+pub fn half_span(spacing: f64, indicator: Indicator) -> f64 {
     match indicator {
-        Indicator::Curvature | Indicator::CurvatureNoPitch => 0.5 * (e[1] - e[2]),
-        Indicator::Kurtosis => e[2.min(e.len() - 1)] - e[3.min(e.len() - 1)],
+        Indicator::Curvature | Indicator::CurvatureNoPitch => 0.5 * spacing,
+        Indicator::Kurtosis => spacing,
     }
 }
 
@@ -234,34 +245,51 @@ impl Trace {
         stage: Stage,
         delay_samples: usize,
     ) -> PositionSeries {
-        let mut s = PositionSeries::default();
-        for (k, out) in self.firmware.iter().enumerate() {
-            if !out.is_valid(indicator) {
-                continue;
-            }
-            let (x, v) = match stage {
-                Stage::Raw => (self.reference_position(indicator, k), out.raw_m(indicator)),
-                Stage::Filtered => {
-                    if k < delay_samples {
-                        continue;
-                    }
-                    (
-                        self.reference_position(indicator, k - delay_samples),
-                        out.filtered_fixed_m(indicator),
-                    )
-                }
-            };
-            s.x.push(x);
-            s.value.push(v);
-            s.index.push(k);
-        }
-        s
+        series_of(
+            &self.firmware,
+            |k| self.reference_position(indicator, k),
+            indicator,
+            stage,
+            delay_samples,
+        )
     }
 
     /// True if the layout has this indicator (kurtosis needs five sensors).
     pub fn has(&self, indicator: Indicator) -> bool {
         indicator != Indicator::Kurtosis || self.params.sensors == SensorLayout::Five
     }
+}
+
+/// The valid samples of `indicator` in `firmware` (one output per frame) against position,
+/// `position(k)` being where the indicator of frame k refers to. Raw values are placed at
+/// their own frame's position, filtered values where their input was: `delay_samples` frames
+/// earlier (frames before that are left out).
+pub fn series_of(
+    firmware: &[Output],
+    position: impl Fn(usize) -> f64,
+    indicator: Indicator,
+    stage: Stage,
+    delay_samples: usize,
+) -> PositionSeries {
+    let mut s = PositionSeries::default();
+    for (k, out) in firmware.iter().enumerate() {
+        if !out.is_valid(indicator) {
+            continue;
+        }
+        let (x, v) = match stage {
+            Stage::Raw => (position(k), out.raw_m(indicator)),
+            Stage::Filtered => {
+                if k < delay_samples {
+                    continue;
+                }
+                (position(k - delay_samples), out.filtered_fixed_m(indicator))
+            }
+        };
+        s.x.push(x);
+        s.value.push(v);
+        s.index.push(k);
+    }
+    s
 }
 
 /// A damaged crossing compared with a healthy reference crossing of the same speed and layout.

@@ -1,0 +1,438 @@
+//! A new crossing judged against healthy baseline crossings of the same bridge.
+//!
+//! Each recording is processed by firmware-core ([`super::process`]); a 5-sensor recording
+//! gives the kurtosis (all five sensors) and the curvatures of the 3-sensor TSD its sensors 1,
+//! 3 and 5 form (spacing doubled), a 3-sensor recording the curvatures. The Q31-filtered
+//! indicator is placed on the bridge where its input was measured ([`series_of`]: sensor 1's
+//! `distance_m` minus the bridge start, plus the indicator's offset from sensor 1, filtered
+//! values moved back by firmware-core's group delay) and resampled by linear interpolation
+//! onto one grid of [`GRID_STEP_M`] from the first support to the second, so crossings at
+//! different speeds, or braking, compare by position.
+//!
+//! For a crossing `c` and baselines `b_1..b_n`: `rms_m` = RMS over the grid of `c − mean(b)`;
+//! each of the n + 1 curves also gets the score "RMS of it minus the mean of the other n"
+//! (for `c` that is `rms_m`), and `threshold_m` is the largest baseline score. `damage_detected`
+//! = `rms_m > threshold_m`. The n + 1 scores are one symmetric function of each curve and the
+//! others, so for a healthy crossing exchangeable with the baselines each is the largest with
+//! the same probability: the false-alarm rate is exactly 1 / (n + 1) (ties have probability 0).
+//! `baseline_rms_m` are the baselines' own spread: each against the mean of the other n − 1.
+
+use super::format::Recording;
+use super::process::{frames, run, FirmwareOptions};
+use crate::error::HarnessError;
+use crate::processing::{
+    filter_group_delay_samples, half_span, offset_from_first_sensor, series_of, PositionSeries,
+    Stage,
+};
+use firmware_core::{Indicator, Output};
+use report::stats;
+
+/// Step of the common position grid, m.
+pub const GRID_STEP_M: f64 = 0.01;
+
+/// Where the bridge is and how the sensors are spaced.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Geometry {
+    /// `distance_m` at which sensor 1 is over the first support, m.
+    pub bridge_start_m: f64,
+    /// Span between the supports, m.
+    pub bridge_length_m: f64,
+}
+
+/// The filtered indicators of one recording on the grid.
+#[derive(Clone, Debug)]
+pub struct Curves {
+    pub source: String,
+    /// The indicators, in [`Indicator::ALL`] order, each with its value per grid point, m.
+    pub curves: Vec<(Indicator, Vec<f64>)>,
+}
+
+/// The grid positions, m from the first support.
+pub fn grid(length_m: f64) -> Vec<f64> {
+    let n = (length_m / GRID_STEP_M).round() as usize;
+    (0..=n)
+        .map(|j| (j as f64 * GRID_STEP_M).min(length_m))
+        .collect()
+}
+
+/// The indicators a comparison of recordings with `sensors` sensors covers (in
+/// [`Indicator::ALL`] order); `pitch`: whether they have the pitch column.
+pub fn compared_indicators(sensors: usize, pitch: bool) -> Vec<Indicator> {
+    Indicator::ALL
+        .into_iter()
+        .filter(|&i| match i {
+            Indicator::Curvature => true,
+            Indicator::CurvatureNoPitch => pitch,
+            Indicator::Kurtosis => sensors == 5,
+        })
+        .collect()
+}
+
+/// Processes `rec` and puts its filtered indicators on the grid of `geometry`.
+pub fn curves(
+    rec: &Recording,
+    options: &FirmwareOptions,
+    geometry: &Geometry,
+) -> Result<Curves, HarnessError> {
+    let indicators = compared_indicators(rec.sensors, rec.pitch_rad.is_some());
+    let (first, last) = (rec.distance_m[0], rec.distance_m[rec.len() - 1]);
+    let (start, end) = (
+        geometry.bridge_start_m,
+        geometry.bridge_start_m + geometry.bridge_length_m,
+    );
+    if start < first || end > last {
+        return Err(HarnessError::Usage(format!(
+            "{}: the bridge (--bridge-start {start} m + --bridge-length {} m) is outside the \
+             recording: its distance_m runs from {first} to {last} m",
+            rec.source, geometry.bridge_length_m
+        )));
+    }
+    // (processor spacing factor, sensor slots) of the two processors.
+    let five: (f64, Vec<usize>) = (1.0, (0..5).collect());
+    let three: (f64, Vec<usize>) = if rec.sensors == 5 {
+        (2.0, vec![0, 2, 4])
+    } else {
+        (1.0, vec![0, 1, 2])
+    };
+    let mut outputs: Vec<(f64, Vec<Output>)> = Vec::new();
+    for (factor, slots) in [&three, &five] {
+        if slots.len() > rec.sensors {
+            continue;
+        }
+        let config = options.config(rec, slots.len(), *factor)?;
+        outputs.push((config.sensor_spacing_m, run(&config, &frames(rec, &config, slots))?));
+    }
+    let delay = filter_group_delay_samples().round() as usize;
+    let g = grid(geometry.bridge_length_m);
+    let mut out = Curves {
+        source: rec.source.clone(),
+        curves: Vec::new(),
+    };
+    for i in indicators {
+        let (spacing, firmware) = if i == Indicator::Kurtosis {
+            &outputs[1]
+        } else {
+            &outputs[0]
+        };
+        let offset = offset_from_first_sensor(*spacing, i);
+        let s = series_of(
+            firmware,
+            |k| rec.distance_m[k] - start + offset,
+            i,
+            Stage::Filtered,
+            delay,
+        );
+        out.curves
+            .push((i, resample(rec, &s, i, &g, geometry.bridge_length_m)?));
+    }
+    Ok(out)
+}
+
+/// `s` linearly interpolated onto `grid`; an error unless valid samples cover the whole bridge
+/// without a break.
+fn resample(
+    rec: &Recording,
+    s: &PositionSeries,
+    indicator: Indicator,
+    grid: &[f64],
+    length: f64,
+) -> Result<Vec<f64>, HarnessError> {
+    let short = || {
+        HarnessError::Usage(format!(
+            "{}: the filtered {} is not valid over the whole bridge (the recording is too short \
+             for the time shift and filter before the bridge, or ends on it): valid from {} to \
+             {} m on the bridge, needed 0 to {length} m",
+            rec.source,
+            indicator.name(),
+            s.x.first().copied().unwrap_or(f64::NAN),
+            s.x.last().copied().unwrap_or(f64::NAN),
+        ))
+    };
+    let before = s.x.iter().rposition(|&x| x <= 0.0).ok_or_else(short)?;
+    let after = s.x.iter().position(|&x| x >= length).ok_or_else(short)?;
+    if let Some(w) = (before..after).find(|&j| s.index[j + 1] != s.index[j] + 1) {
+        return Err(HarnessError::Usage(format!(
+            "{}: row {}: the {} is invalid on the bridge from this frame on (firmware status \
+             flags: dropped, invalid or restarted frames); a comparison needs every frame on \
+             the bridge",
+            rec.source,
+            s.index[w] + 3,
+            indicator.name()
+        )));
+    }
+    let mut out = Vec::with_capacity(grid.len());
+    let mut j = before;
+    for &x in grid {
+        while j + 1 < after && s.x[j + 1] <= x {
+            j += 1;
+        }
+        let (x0, x1) = (s.x[j], s.x[j + 1]);
+        let (v0, v1) = (s.value[j], s.value[j + 1]);
+        out.push(if x1 > x0 {
+            v0 + (v1 - v0) * (x - x0) / (x1 - x0)
+        } else {
+            v1
+        });
+    }
+    Ok(out)
+}
+
+/// One indicator of one crossing against the baselines.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IndicatorVerdict {
+    pub indicator: Indicator,
+    /// RMS over the bridge of (crossing − baseline mean), m.
+    pub rms_m: f64,
+    /// The largest baseline score (module docs), m.
+    pub threshold_m: f64,
+    /// `rms_m > threshold_m`.
+    pub damage_detected: bool,
+    /// Where |crossing − baseline mean| peaks, m from the first support, searched where the
+    /// indicator's span is on the bridge.
+    pub peak_position_m: f64,
+    /// Each baseline against the mean of the other baselines: RMS, m.
+    pub baseline_rms_m: Vec<f64>,
+    /// crossing − baseline mean per grid point, m.
+    pub difference_m: Vec<f64>,
+    /// Per grid point the largest |baseline − mean of the other baselines|, m (the band of
+    /// the figures).
+    pub band_m: Vec<f64>,
+}
+
+/// One crossing's verdicts.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CrossingVerdict {
+    pub source: String,
+    pub indicators: Vec<IndicatorVerdict>,
+}
+
+/// (sum − skip) / n_others per point: the mean of the curves in `sum` other than `skip`.
+fn mean_excluding(sum: &[f64], skip: &[f64], n_others: f64) -> Vec<f64> {
+    sum.iter()
+        .zip(skip)
+        .map(|(s, v)| (s - v) / n_others)
+        .collect()
+}
+
+fn rms_diff(a: &[f64], b: &[f64]) -> f64 {
+    stats::rms(a.iter().zip(b).map(|(x, y)| x - y))
+}
+
+/// The verdict on one indicator: `crossing` against `baselines` (each a curve on the grid of
+/// a bridge `length_m` long; `margin_m`: the indicator's half span, kept off the supports for
+/// the peak).
+pub fn judge(
+    indicator: Indicator,
+    crossing: &[f64],
+    baselines: &[&[f64]],
+    length_m: f64,
+    margin_m: f64,
+) -> IndicatorVerdict {
+    let n = baselines.len();
+    let g = crossing.len();
+    let mut sum = vec![0.0; g];
+    for b in baselines {
+        for (s, v) in sum.iter_mut().zip(b.iter()) {
+            *s += v;
+        }
+    }
+    let mean: Vec<f64> = sum.iter().map(|s| s / n as f64).collect();
+    let difference_m: Vec<f64> = crossing.iter().zip(&mean).map(|(c, m)| c - m).collect();
+    let rms_m = stats::rms(difference_m.iter().copied());
+    // All n + 1 curves: each baseline against the mean of the others and the crossing.
+    let all: Vec<f64> = sum.iter().zip(crossing).map(|(s, c)| s + c).collect();
+    let threshold_m = baselines
+        .iter()
+        .map(|b| rms_diff(b, &mean_excluding(&all, b, n as f64)))
+        .fold(0.0, f64::max);
+    let mut band_m = vec![0.0f64; g];
+    let baseline_rms_m = baselines
+        .iter()
+        .map(|b| {
+            let others = mean_excluding(&sum, b, (n - 1) as f64);
+            for ((w, v), o) in band_m.iter_mut().zip(b.iter()).zip(&others) {
+                *w = w.max((v - o).abs());
+            }
+            rms_diff(b, &others)
+        })
+        .collect();
+    let grid = grid(length_m);
+    let (mut peak, mut peak_position_m) = (-1.0f64, f64::NAN);
+    for (x, d) in grid.iter().zip(&difference_m) {
+        if d.abs() > peak && (margin_m..=length_m - margin_m).contains(x) {
+            peak = d.abs();
+            peak_position_m = *x;
+        }
+    }
+    IndicatorVerdict {
+        indicator,
+        rms_m,
+        threshold_m,
+        damage_detected: rms_m > threshold_m,
+        peak_position_m,
+        baseline_rms_m,
+        difference_m,
+        band_m,
+    }
+}
+
+/// Every crossing against the baselines, each indicator both have.
+pub fn compare(
+    baselines: &[Curves],
+    crossings: &[Curves],
+    spacing_m: f64,
+    geometry: &Geometry,
+) -> Result<Vec<CrossingVerdict>, HarnessError> {
+    if baselines.len() < 2 {
+        return Err(HarnessError::Usage(format!(
+            "--baseline: {} crossing(s) given, at least 2 needed (with n baselines the \
+             false-alarm rate is 1/(n+1))",
+            baselines.len()
+        )));
+    }
+    let indicators: Vec<Indicator> = baselines[0].curves.iter().map(|c| c.0).collect();
+    for c in baselines.iter().chain(crossings) {
+        let these: Vec<Indicator> = c.curves.iter().map(|c| c.0).collect();
+        if these != indicators {
+            return Err(HarnessError::Usage(format!(
+                "{}: has the indicators {:?}, {} has {:?}: every recording needs the same \
+                 sensor count and the same (pitch) columns",
+                c.source,
+                these.iter().map(|i| i.name()).collect::<Vec<_>>(),
+                baselines[0].source,
+                indicators.iter().map(|i| i.name()).collect::<Vec<_>>()
+            )));
+        }
+    }
+    let sensors = if indicators.contains(&Indicator::Kurtosis) {
+        5
+    } else {
+        3
+    };
+    Ok(crossings
+        .iter()
+        .map(|c| CrossingVerdict {
+            source: c.source.clone(),
+            indicators: indicators
+                .iter()
+                .enumerate()
+                .map(|(k, &i)| {
+                    let b: Vec<&[f64]> = baselines.iter().map(|b| &b.curves[k].1[..]).collect();
+                    // The curvatures of a 5-sensor TSD come from sensors 1, 3, 5.
+                    let spacing = if sensors == 5 && i != Indicator::Kurtosis {
+                        2.0 * spacing_m
+                    } else {
+                        spacing_m
+                    };
+                    judge(
+                        i,
+                        &c.curves[k].1,
+                        &b,
+                        geometry.bridge_length_m,
+                        half_span(spacing, i),
+                    )
+                })
+                .collect(),
+        })
+        .collect())
+}
+
+fn json_string(s: &str) -> String {
+    let mut o = String::from("\"");
+    for ch in s.chars() {
+        match ch {
+            '"' => o.push_str("\\\""),
+            '\\' => o.push_str("\\\\"),
+            c if (c as u32) < 0x20 => o.push_str(&format!("\\u{:04x}", c as u32)),
+            c => o.push(c),
+        }
+    }
+    o.push('"');
+    o
+}
+
+/// `compare.json`: `{"crossings": [{"file", "indicators": [{"name", "rms_m", "threshold_m",
+/// "damage_detected", "peak_position_m", "baseline_rms_m"}]}], "baselines", "false_alarm_rate"}`.
+pub fn json(verdicts: &[CrossingVerdict], baselines: &[Curves]) -> String {
+    let n = baselines.len();
+    let mut s = String::from("{\n  \"crossings\": [");
+    for (ci, c) in verdicts.iter().enumerate() {
+        s.push_str(if ci == 0 { "\n" } else { ",\n" });
+        s.push_str(&format!(
+            "    {{\"file\": {}, \"indicators\": [",
+            json_string(&c.source)
+        ));
+        for (ii, v) in c.indicators.iter().enumerate() {
+            s.push_str(if ii == 0 { "\n" } else { ",\n" });
+            let spread: Vec<String> = v.baseline_rms_m.iter().map(|r| format!("{r:?}")).collect();
+            s.push_str(&format!(
+                "      {{\"name\": \"{}\", \"rms_m\": {:?}, \"threshold_m\": {:?}, \
+                 \"damage_detected\": {}, \"peak_position_m\": {:?}, \"baseline_rms_m\": [{}]}}",
+                v.indicator.name(),
+                v.rms_m,
+                v.threshold_m,
+                v.damage_detected,
+                v.peak_position_m,
+                spread.join(", ")
+            ));
+        }
+        s.push_str("\n    ]}");
+    }
+    let files: Vec<String> = baselines.iter().map(|b| json_string(&b.source)).collect();
+    s.push_str(&format!(
+        "\n  ],\n  \"baselines\": [{}],\n  \"false_alarm_rate\": {:?}\n}}\n",
+        files.join(", "),
+        1.0 / (n + 1) as f64
+    ));
+    s
+}
+
+/// `compare.md`: the verdicts as a table and the method.
+pub fn markdown(verdicts: &[CrossingVerdict], baselines: &[Curves], geometry: &Geometry) -> String {
+    let n = baselines.len();
+    let mut s = format!(
+        "# Crossings against {n} baseline crossings\n\n\
+         Bridge: sensor 1 over the first support at distance_m = {} m, length {} m. \
+         Baselines: {}.\n\n\
+         | crossing | indicator | RMS, um | threshold, um | damage detected | peak at, m | \
+         baseline spread (max), um |\n|---|---|---|---|---|---|---|\n",
+        geometry.bridge_start_m,
+        geometry.bridge_length_m,
+        baselines
+            .iter()
+            .map(|b| b.source.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    for c in verdicts {
+        for v in &c.indicators {
+            s.push_str(&format!(
+                "| {} | {} | {:.4} | {:.4} | {} | {:.2} | {:.4} |\n",
+                c.source,
+                v.indicator.name(),
+                v.rms_m * 1e6,
+                v.threshold_m * 1e6,
+                if v.damage_detected { "yes" } else { "no" },
+                v.peak_position_m,
+                v.baseline_rms_m.iter().copied().fold(0.0, f64::max) * 1e6
+            ));
+        }
+    }
+    s.push_str(&format!(
+        "\nMethod: each recording goes through firmware-core's Processor (a 5-sensor TSD gives \
+         the kurtosis, and the curvatures from its sensors 1, 3 and 5); the Q31-filtered \
+         indicator is placed on the bridge where its input was measured (group delay \
+         removed) and linearly interpolated onto a {GRID_STEP_M} m grid from support to \
+         support. RMS is the RMS of (crossing − mean of the {n} baselines). Every one of the \
+         {} curves (the baselines and the crossing) is scored as the RMS of itself minus the \
+         mean of the other {n}; the threshold is the largest baseline score, and damage is \
+         detected when the crossing's RMS exceeds it. For a healthy crossing exchangeable \
+         with the baselines the false-alarm rate is exactly 1/(n+1) = {:.4}. The peak is \
+         where |crossing − baseline mean| is largest, m from the first support. The baseline \
+         spread is each baseline against the mean of the other {}.\n",
+        n + 1,
+        1.0 / (n + 1) as f64,
+        n - 1
+    ));
+    s
+}
