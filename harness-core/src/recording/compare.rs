@@ -30,6 +30,11 @@ use report::stats;
 /// Step of the common position grid, m.
 pub const GRID_STEP_M: f64 = 0.01;
 
+/// Frames of valid filtered output a recording needs before the bridge (0.2 s at 1 kHz, more
+/// than four group delays of the 9th-order 20 Hz Butterworth): the filter starts from rest
+/// when the time shift is first filled and its start-up transient must be over.
+pub const FILTER_SETTLE_FRAMES: usize = 200;
+
 /// Where the bridge is and how the sensors are spaced.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Geometry {
@@ -137,27 +142,33 @@ fn resample(
     grid: &[f64],
     length: f64,
 ) -> Result<Vec<f64>, HarnessError> {
-    let short = || {
-        HarnessError::Usage(format!(
-            "{}: the filtered {} is not valid over the whole bridge (the recording is too short \
-             for the time shift and filter before the bridge, or ends on it): valid from {} to \
-             {} m on the bridge, needed 0 to {length} m",
+    let span = |s: &PositionSeries| {
+        format!(
+            "valid from {} to {} m on the bridge",
+            s.x.first().copied().unwrap_or(f64::NAN),
+            s.x.last().copied().unwrap_or(f64::NAN)
+        )
+    };
+    let before = s.x.iter().rposition(|&x| x <= 0.0);
+    let after = s.x.iter().position(|&x| x >= length);
+    let (Some(before), Some(after)) = (before, after) else {
+        return Err(HarnessError::Usage(format!(
+            "{}: the filtered {} does not cover the bridge ({}, needed 0 to {length} m): the \
+             recording starts too late for the time shift or ends before the indicator has \
+             passed the second support",
             rec.source,
             indicator.name(),
-            s.x.first().copied().unwrap_or(f64::NAN),
-            s.x.last().copied().unwrap_or(f64::NAN),
-        ))
+            span(s)
+        )));
     };
-    let before = s.x.iter().rposition(|&x| x <= 0.0).ok_or_else(short)?;
-    let after = s.x.iter().position(|&x| x >= length).ok_or_else(short)?;
-    if let Some(w) = (before..after).find(|&j| s.index[j + 1] != s.index[j] + 1) {
+    if s.index[before] - s.index[0] < FILTER_SETTLE_FRAMES {
         return Err(HarnessError::Usage(format!(
-            "{}: row {}: the {} is invalid on the bridge from this frame on (firmware status \
-             flags: dropped, invalid or restarted frames); a comparison needs every frame on \
-             the bridge",
+            "{}: the recording is too short before the bridge for the time shift and filter: \
+             the filtered {} has {} valid frames before the first support, at least \
+             {FILTER_SETTLE_FRAMES} needed (start the recording earlier)",
             rec.source,
-            s.index[w] + 3,
-            indicator.name()
+            indicator.name(),
+            s.index[before] - s.index[0]
         )));
     }
     let mut out = Vec::with_capacity(grid.len());
@@ -218,16 +229,17 @@ fn rms_diff(a: &[f64], b: &[f64]) -> f64 {
     stats::rms(a.iter().zip(b).map(|(x, y)| x - y))
 }
 
-/// The verdict on one indicator: `crossing` against `baselines` (each a curve on the grid of
-/// a bridge `length_m` long; `margin_m`: the indicator's half span, kept off the supports for
-/// the peak).
+/// The verdict on one indicator: `crossing` against `baselines`, each a curve on the grid
+/// positions `x` (m from the first support; the last is the second support); `margin_m`:
+/// the indicator's half span, kept off the supports for the peak.
 pub fn judge(
     indicator: Indicator,
     crossing: &[f64],
     baselines: &[&[f64]],
-    length_m: f64,
+    x: &[f64],
     margin_m: f64,
 ) -> IndicatorVerdict {
+    let length_m = x.last().copied().unwrap_or(0.0);
     let n = baselines.len();
     let g = crossing.len();
     let mut sum = vec![0.0; g];
@@ -256,9 +268,8 @@ pub fn judge(
             rms_diff(b, &others)
         })
         .collect();
-    let grid = grid(length_m);
     let (mut peak, mut peak_position_m) = (-1.0f64, f64::NAN);
-    for (x, d) in grid.iter().zip(&difference_m) {
+    for (x, d) in x.iter().zip(&difference_m) {
         if d.abs() > peak && (margin_m..=length_m - margin_m).contains(x) {
             peak = d.abs();
             peak_position_m = *x;
@@ -309,6 +320,7 @@ pub fn compare(
     } else {
         3
     };
+    let x = grid(geometry.bridge_length_m);
     Ok(crossings
         .iter()
         .map(|c| CrossingVerdict {
@@ -328,7 +340,7 @@ pub fn compare(
                         i,
                         &c.curves[k].1,
                         &b,
-                        geometry.bridge_length_m,
+                        &x,
                         half_span(spacing, i),
                     )
                 })
@@ -435,4 +447,79 @@ pub fn markdown(verdicts: &[CrossingVerdict], baselines: &[Curves], geometry: &G
         n - 1
     ));
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A small deterministic generator (SplitMix64) and standard normals (Box-Muller).
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> f64 {
+            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        }
+        fn normal(&mut self) -> f64 {
+            let (u, v) = (self.next().max(1e-300), self.next());
+            (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+        }
+    }
+
+    /// A healthy curve: a shared shape, a smooth random component and white noise.
+    fn curve(rng: &mut Rng, g: usize) -> Vec<f64> {
+        let (a, b) = (rng.normal(), rng.normal());
+        (0..g)
+            .map(|j| {
+                let x = j as f64 / g as f64;
+                (std::f64::consts::PI * x).sin() + 0.3 * (a * (5.0 * x).sin() + b * x) + rng.normal()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn false_alarm_rate_is_one_over_n_plus_one() {
+        // 4000 trials per n: flagged ~ Binomial(4000, 1/(n+1)); accept within 4 sd.
+        for n in [2usize, 4, 9] {
+            let mut rng = Rng(n as u64);
+            let trials = 4000;
+            let mut flagged = 0;
+            for _ in 0..trials {
+                let base: Vec<Vec<f64>> = (0..n).map(|_| curve(&mut rng, 201)).collect();
+                let refs: Vec<&[f64]> = base.iter().map(|b| &b[..]).collect();
+                let new = curve(&mut rng, 201);
+                let x = grid(2.0);
+                flagged += judge(Indicator::Kurtosis, &new, &refs, &x, 0.1).damage_detected as usize;
+            }
+            let p = 1.0 / (n + 1) as f64;
+            let (mean, sd) = (trials as f64 * p, (trials as f64 * p * (1.0 - p)).sqrt());
+            assert!(
+                (flagged as f64 - mean).abs() < 4.0 * sd,
+                "n = {n}: {flagged} of {trials}, expected {mean:.0} ± {:.0}",
+                4.0 * sd
+            );
+        }
+    }
+
+    #[test]
+    fn verdict_numbers_by_hand() {
+        // Baselines 0 and 2 (constant curves), crossing 4 on a 3-point grid 0, 1, 2 m.
+        let (b0, b1, c) = (vec![0.0; 3], vec![2.0; 3], vec![4.0, 4.0, 7.0]);
+        let v = judge(Indicator::Kurtosis, &c, &[&b0, &b1], &[0.0, 1.0, 2.0], 0.5);
+        // c − mean(b) = 3, 3, 6: RMS sqrt(18); the peak is searched in [0.5, 1.5] → 1 m.
+        assert!((v.rms_m - 18f64.sqrt()).abs() < 1e-12);
+        assert_eq!(v.peak_position_m, 1.0);
+        // Baseline scores against the mean of the other two curves (the other baseline and
+        // the crossing): b0 − (3, 3, 4.5) and b1 − (2, 2, 3.5).
+        let s0 = ((9.0 + 9.0 + 20.25) / 3.0f64).sqrt();
+        let s1 = ((0.0 + 0.0 + 2.25) / 3.0f64).sqrt();
+        assert!((v.threshold_m - s0.max(s1)).abs() < 1e-12);
+        assert!(v.damage_detected);
+        // Each baseline against the other: RMS 2.
+        assert_eq!(v.baseline_rms_m, [2.0, 2.0]);
+        assert_eq!(v.band_m, [2.0; 3]);
+    }
 }
