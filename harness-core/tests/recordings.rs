@@ -192,38 +192,31 @@ fn healthy_crossings_are_flagged_at_the_stated_rate_over_many_seeds() {
 }
 
 #[test]
-fn a_braking_crossing_compares_by_position_with_braking_baselines() {
-    // 20 -> 14 m/s over the bridge, healthy, against braking baselines: the kurtosis and the
-    // curvature without pitch are not flagged, and no indicator is beyond chance (each
-    // RMS below 1.25 times its threshold; a flag of 1/7 probability is chance).
+fn braking_crossings_compare_by_position_with_braking_baselines() {
+    // 10 trials, each 4 braking baselines (20 -> 14 m/s over the bridge) and 1 braking
+    // healthy crossing: flagged ~ Binomial(10, 1/5) per indicator; accept at most 6
+    // (P(X >= 7) < 0.1 %).
     let p = params(0.0, 1, SensorLayout::Five);
-    let base: Vec<Curves> = (21..=26).map(|s| healthy(s, true)).collect();
-    let new = [healthy(27, true)];
-    let v = compare::compare(&base, &new, 1.0, &geometry(&p)).unwrap();
-    for i in &v[0].indicators {
-        eprintln!(
-            "braking vs braking {}: rms {:.4} threshold {:.4} um",
-            i.indicator.name(),
-            i.rms_m * 1e6,
-            i.threshold_m * 1e6
-        );
-        assert!(i.rms_m < 1.25 * i.threshold_m, "{:?}", i.indicator);
+    let constant: Vec<Curves> = (21..=24).map(|s| healthy(s, false)).collect();
+    let mut flagged = [0usize; 3];
+    let mut against_constant = 0;
+    let trials = 10u64;
+    for t in 0..trials {
+        let set: Vec<Curves> = (0..5).map(|j| healthy(2000 + 5 * t + j, true)).collect();
+        let v = compare::compare(&set[..4], &set[4..], 1.0, &geometry(&p)).unwrap();
+        for (f, i) in flagged.iter_mut().zip(&v[0].indicators) {
+            *f += i.damage_detected as usize;
+        }
+        // Against 20 m/s baselines the braking crossing's kurtosis differs by more than the
+        // baselines' spread: the bridge's dynamic response depends on the speed
+        // (docs/recordings.md), so baselines must be driven like the crossing.
+        let v = compare::compare(&constant, &set[4..], 1.0, &geometry(&p)).unwrap();
+        let k = at(&v[0], Indicator::Kurtosis);
+        against_constant += (k.rms_m > 2.0 * k.threshold_m) as usize;
     }
-    for i in [Indicator::Kurtosis, Indicator::CurvatureNoPitch] {
-        assert!(!at(&v[0], i).damage_detected, "{i:?}");
-    }
-    // Against 20 m/s baselines the same crossing differs by more than the baselines'
-    // spread: the bridge's dynamic response depends on the speed (docs/recordings.md), so
-    // the baselines must be driven like the crossing.
-    let constant: Vec<Curves> = (21..=26).map(|s| healthy(s, false)).collect();
-    let v = compare::compare(&constant, &new, 1.0, &geometry(&p)).unwrap();
-    let k = at(&v[0], Indicator::Kurtosis);
-    eprintln!(
-        "braking vs 20 m/s kurtosis: rms {:.4} threshold {:.4} um",
-        k.rms_m * 1e6,
-        k.threshold_m * 1e6
-    );
-    assert!(k.damage_detected && k.rms_m > 2.0 * k.threshold_m);
+    eprintln!("braking vs braking flagged of {trials}: {flagged:?}; vs 20 m/s: {against_constant}");
+    assert!(flagged.iter().all(|&f| f <= 6), "{flagged:?}");
+    assert_eq!(against_constant, trials as usize);
 }
 
 #[test]
