@@ -47,6 +47,12 @@ pub enum Command {
     /// Write an SSP 1.0 package (TsdSystem.ssp) of both FMUs connected, with the crossing's
     /// parameters bound for both.
     Ssp(SspArgs),
+    /// Run firmware-core's Processor over a recording (CSV time_s,distance_m,h1_m..hN_m
+    /// [,pitch_rad]): DIR/indicators.csv, one PNG per indicator, DIR/summary.md.
+    Process(ProcessArgs),
+    /// Judge crossings against healthy baseline crossings of one bridge (recordings):
+    /// DIR/compare.json, DIR/compare.md, one figure per crossing.
+    Compare(CompareArgs),
 }
 
 /// Where crossings are simulated.
@@ -79,6 +85,69 @@ pub struct SimulateArgs {
     /// The filter arithmetic of the _filtered columns: q31 (fixed point) or f32.
     #[arg(long, value_name = "q31|f32", default_value = "q31", value_parser = parse_filter)]
     pub filter: FilterVariant,
+    /// Write the crossing as a recording (time_s,distance_m,h1_m..hN_m,pitch_rad: the input
+    /// of `tsd process` and `tsd compare`) to this file instead of the crossing CSV.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["out", "processed"])]
+    pub recording: Option<PathBuf>,
+}
+
+/// The firmware options of a recording (absent: the paper's, `Config::for_sensors`).
+#[derive(Args, Debug, Clone)]
+pub struct FirmwareArgs {
+    /// Distance between neighbouring sensors, m (sensor 1 foremost).
+    #[arg(long, value_name = "M", value_parser = parse_f64, allow_negative_numbers = true)]
+    pub sensor_spacing: f64,
+    /// Sensor resolution, m per count (readings become round(h / resolution)).
+    #[arg(long, value_name = "M", value_parser = parse_f64, allow_negative_numbers = true)]
+    pub sensor_resolution: Option<f64>,
+    /// Measured-pitch resolution, rad per count.
+    #[arg(long, value_name = "RAD", value_parser = parse_f64, allow_negative_numbers = true)]
+    pub pitch_resolution: Option<f64>,
+    /// Odometer resolution, m per count.
+    #[arg(long, value_name = "M", value_parser = parse_f64, allow_negative_numbers = true)]
+    pub odometer_resolution: Option<f64>,
+    /// Highest speed, m/s: a larger odometer step restarts the firmware's buffers.
+    #[arg(long, value_name = "M/S", value_parser = parse_f64, allow_negative_numbers = true)]
+    pub speed_max: Option<f64>,
+    /// Longest run of missing frames the firmware bridges by interpolation.
+    #[arg(long, value_name = "N", value_parser = parse_u32)]
+    pub max_gap_frames: Option<u32>,
+}
+
+#[derive(Args, Debug)]
+pub struct ProcessArgs {
+    /// The recording (CSV).
+    #[arg(value_name = "REC.csv")]
+    pub recording: PathBuf,
+    #[command(flatten)]
+    pub firmware: FirmwareArgs,
+    /// The filter arithmetic of the _filtered columns: q31 (fixed point) or f32.
+    #[arg(long, value_name = "q31|f32", default_value = "q31", value_parser = parse_filter)]
+    pub filter: FilterVariant,
+    /// Output directory.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+}
+
+#[derive(Args, Debug)]
+pub struct CompareArgs {
+    /// Healthy baseline crossings (recordings), at least 2.
+    #[arg(long, value_name = "FILE", num_args = 1.., required = true)]
+    pub baseline: Vec<PathBuf>,
+    /// Crossings to judge (recordings); repeat or list several.
+    #[arg(long, value_name = "FILE", num_args = 1.., required = true)]
+    pub crossing: Vec<PathBuf>,
+    #[command(flatten)]
+    pub firmware: FirmwareArgs,
+    /// distance_m at which sensor 1 is over the bridge's first support, m.
+    #[arg(long, value_name = "M", value_parser = parse_f64, allow_negative_numbers = true)]
+    pub bridge_start: f64,
+    /// Span between the supports, m.
+    #[arg(long, value_name = "M", value_parser = parse_f64, allow_negative_numbers = true)]
+    pub bridge_length: f64,
+    /// Output directory.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
 }
 
 /// The chain both `tsd cosim` and `tsd ssp` couple: the two FMUs, the crossing and the
@@ -390,6 +459,11 @@ fn parse_u64(s: &str) -> Result<u64, String> {
     s.trim()
         .parse::<u64>()
         .map_err(|_| format!("expected an integer in [0, {}]", u64::MAX))
+}
+
+fn parse_u32(s: &str) -> Result<u32, String> {
+    s.parse()
+        .map_err(|_| "expected a whole number in [0, 4294967295]".to_string())
 }
 
 fn parse_count(s: &str) -> Result<usize, String> {

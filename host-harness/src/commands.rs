@@ -1,8 +1,11 @@
 //! The commands: each turns its options into the libraries' settings and makes one call.
 
 use crate::cli::{
-    CampaignArgs, CosimArgs, DetectabilityArgs, MergeArgs, PaperArgs, SimulateArgs, SspArgs,
+    CampaignArgs, CompareArgs, CosimArgs, DetectabilityArgs, FirmwareArgs, MergeArgs, PaperArgs,
+    ProcessArgs, SimulateArgs, SspArgs,
 };
+use harness_core::recording::{self, compare::Geometry, process::FirmwareOptions};
+use studies::recordings;
 use fmu::model::{Noise, Params};
 use harness_core::campaign::{self, CampaignJob, Condition, Grid};
 use harness_core::engine::{self, Engine};
@@ -15,10 +18,57 @@ pub fn simulate(args: &SimulateArgs) -> Result<(), HarnessError> {
     let params = args.model.apply(&Params::default());
     engine::validate(&params)?;
     let engine = Engine::load(&args.engine.request().resolve())?;
+    if let Some(path) = &args.recording {
+        eprintln!("{}", recording::write_simulated(&engine, &params, path)?);
+        return Ok(());
+    }
     let processed = args.processed.then_some(args.filter);
     output::to_out_or_stdout(args.out.as_deref(), |out| {
         crossing_csv::write_csv(&engine, &params, processed, out)
     })
+}
+
+/// The firmware options of `tsd process` / `tsd compare`.
+fn firmware_options(a: &FirmwareArgs) -> FirmwareOptions {
+    let d = FirmwareOptions::with_spacing(a.sensor_spacing);
+    FirmwareOptions {
+        sensor_resolution_m: a.sensor_resolution.unwrap_or(d.sensor_resolution_m),
+        pitch_resolution_rad: a.pitch_resolution.unwrap_or(d.pitch_resolution_rad),
+        odometer_resolution_m: a.odometer_resolution.unwrap_or(d.odometer_resolution_m),
+        speed_max_m_s: a.speed_max.unwrap_or(d.speed_max_m_s),
+        max_gap_frames: a.max_gap_frames.unwrap_or(d.max_gap_frames),
+        ..d
+    }
+}
+
+/// `tsd process`.
+pub fn process(a: &ProcessArgs) -> Result<(), HarnessError> {
+    let job = recordings::ProcessJob {
+        recording: a.recording.clone(),
+        options: firmware_options(&a.firmware),
+        filter: a.filter,
+        out: a.out.clone(),
+    };
+    recordings::process(&job)?;
+    eprintln!("tsd process: wrote {}", a.out.display());
+    Ok(())
+}
+
+/// `tsd compare`.
+pub fn compare(a: &CompareArgs) -> Result<(), HarnessError> {
+    let job = recordings::CompareJob {
+        baselines: a.baseline.clone(),
+        crossings: a.crossing.clone(),
+        options: firmware_options(&a.firmware),
+        geometry: Geometry {
+            bridge_start_m: a.bridge_start,
+            bridge_length_m: a.bridge_length,
+        },
+        out: a.out.clone(),
+    };
+    recordings::compare(&job)?;
+    eprintln!("tsd compare: wrote {}", a.out.display());
+    Ok(())
 }
 
 /// `tsd cosim`.

@@ -37,6 +37,8 @@ fn main() -> ExitCode {
         Command::Detectability(a) => commands::detectability(a),
         Command::Cosim(a) => commands::cosim(a),
         Command::Ssp(a) => commands::ssp(a),
+        Command::Process(a) => commands::process(a),
+        Command::Compare(a) => commands::compare(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -9,12 +9,14 @@
 //!   the healthy reference, the RMS window and the filter phase.
 //! - [`speed_adjustment`]: braking and accelerating crossings, time shift by distance or by a
 //!   fixed number of frames.
+//! - [`recordings`]: `tsd process` and `tsd compare` on recorded crossings, with figures.
 //! - [`detectability`]: failed-diagnosis probabilities and the minimum detectable damage
 //!   over damage, noise, speed, crack position and temperature (spread of Young's modulus).
 #![forbid(unsafe_code)]
 
 pub mod detectability;
 pub mod paper;
+pub mod recordings;
 pub mod road_figures;
 pub mod sensitivity;
 pub mod speed_adjustment;

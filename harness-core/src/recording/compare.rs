@@ -44,6 +44,25 @@ pub struct Geometry {
     pub bridge_length_m: f64,
 }
 
+impl Geometry {
+    /// Checks the values (finite, a positive length); the error names the option.
+    pub fn validate(&self) -> Result<(), HarnessError> {
+        if !self.bridge_start_m.is_finite() {
+            return Err(HarnessError::Usage(format!(
+                "--bridge-start {}: must be a finite distance_m, m",
+                self.bridge_start_m
+            )));
+        }
+        if !(self.bridge_length_m.is_finite() && self.bridge_length_m > 0.0) {
+            return Err(HarnessError::Usage(format!(
+                "--bridge-length {}: must be a finite length > 0, m",
+                self.bridge_length_m
+            )));
+        }
+        Ok(())
+    }
+}
+
 /// The filtered indicators of one recording on the grid.
 #[derive(Clone, Debug)]
 pub struct Curves {
@@ -54,9 +73,10 @@ pub struct Curves {
 
 /// The grid positions, m from the first support.
 pub fn grid(length_m: f64) -> Vec<f64> {
-    let n = (length_m / GRID_STEP_M).round() as usize;
+    let per_m = (1.0 / GRID_STEP_M).round();
+    let n = (length_m * per_m).round() as usize;
     (0..=n)
-        .map(|j| (j as f64 * GRID_STEP_M).min(length_m))
+        .map(|j| (j as f64 / per_m).min(length_m))
         .collect()
 }
 
