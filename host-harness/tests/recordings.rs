@@ -1,0 +1,168 @@
+//! `tsd simulate --recording`, `tsd process` and `tsd compare` end to end (in-process
+//! crossings), and their bad input: one line naming the file, row, column and rule, exit code
+//! 2, no output file.
+use std::path::Path;
+use std::process::Command;
+
+fn tsd(args: &[&str], dir: &Path) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_tsd"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("tsd runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn simulate(dir: &Path, file: &str, seed: &str, damage: &str) {
+    let (code, stdout, stderr) = tsd(
+        &[
+            "simulate", "--in-process", "--snr", "75", "--approach-length", "10",
+            "--extra-time", "0.2", "--seed", seed, "--damage", damage, "--recording", file,
+        ],
+        dir,
+    );
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.is_empty());
+    assert!(
+        stderr.contains("--sensor-spacing 1 --bridge-start 10 --bridge-length 20"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn from_simulated_recordings_to_a_verdict() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    for s in 1..=3 {
+        simulate(d, &format!("h{s}.csv"), &s.to_string(), "0");
+    }
+    simulate(d, "d30.csv", "13", "0.3");
+    let (code, _, stderr) = tsd(&["process", "d30.csv", "--sensor-spacing", "1", "--out", "p"], d);
+    assert_eq!(code, 0, "{stderr}");
+    for f in ["indicators.csv", "summary.md", "kurtosis.png", "curvature.png"] {
+        assert!(d.join("p").join(f).is_file(), "{f}");
+    }
+    assert!(!d.join("p/.partial").exists());
+    let csv = std::fs::read_to_string(d.join("p/indicators.csv")).unwrap();
+    assert_eq!(
+        csv.lines().next().unwrap(),
+        "time_s,distance_m,curvature_raw,curvature_filtered,curvature_no_pitch_raw,\
+         curvature_no_pitch_filtered,kurtosis_raw,kurtosis_filtered,status"
+    );
+    let args = [
+        "compare", "--baseline", "h1.csv", "h2.csv", "h3.csv", "--crossing", "d30.csv",
+        "--sensor-spacing", "1", "--bridge-start", "10", "--bridge-length", "20", "--out", "c",
+    ];
+    let (code, _, stderr) = tsd(&args, d);
+    assert_eq!(code, 0, "{stderr}");
+    let json = std::fs::read_to_string(d.join("c/compare.json")).unwrap();
+    assert!(json.contains("\"file\": \"d30.csv\""), "{json}");
+    assert!(json.contains("\"name\": \"kurtosis\""));
+    assert!(json.contains("\"false_alarm_rate\": 0.25"));
+    // The kurtosis verdict on the 30 % crack: detected.
+    let k = &json[json.find("\"name\": \"kurtosis\"").unwrap()..];
+    assert!(k.contains("\"damage_detected\": true"), "{k}");
+    assert!(d.join("c/compare.md").is_file() && d.join("c/compare-1.png").is_file());
+}
+
+#[test]
+fn bad_recordings_are_one_line_and_exit_code_2_with_no_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    simulate(d, "h1.csv", "1", "0");
+    simulate(d, "h2.csv", "2", "0");
+    let good = std::fs::read_to_string(d.join("h1.csv")).unwrap();
+    let mut lines: Vec<String> = good.lines().map(String::from).collect();
+    let write = |name: &str, text: &str| std::fs::write(d.join(name), text).unwrap();
+    write("empty.csv", "");
+    let mut nan = lines.clone();
+    nan[5] = {
+        let mut c: Vec<&str> = lines[5].split(',').collect();
+        c[3] = "NaN";
+        c.join(",")
+    };
+    write("nan.csv", &(nan.join("\n") + "\n"));
+    let mut gap = lines.clone();
+    gap.remove(100);
+    write("gap.csv", &(gap.join("\n") + "\n"));
+    let mut back = lines.clone();
+    back[50] = {
+        let mut c: Vec<&str> = lines[50].split(',').collect();
+        c[1] = "0";
+        c.join(",")
+    };
+    write("back.csv", &(back.join("\n") + "\n"));
+    lines[0] = lines[0].replace("h5_m", "h4_m");
+    write("dup.csv", &(lines.join("\n") + "\n"));
+    let short: Vec<&str> = good.lines().take(400).collect();
+    write("short.csv", &(short.join("\n") + "\n"));
+
+    let process = |f: &'static str| vec!["process", f, "--sensor-spacing", "1", "--out", "o"];
+    let compare = |b: &[&'static str], c: &'static str, start: &'static str| {
+        let mut v = vec!["compare", "--baseline"];
+        v.extend_from_slice(b);
+        v.extend_from_slice(&[
+            "--crossing", c, "--sensor-spacing", "1", "--bridge-start", start,
+            "--bridge-length", "20", "--out", "o",
+        ]);
+        v
+    };
+    let cases: Vec<(Vec<&str>, &[&str])> = vec![
+        (process("empty.csv"), &["empty.csv: empty file", "time_s,distance_m"]),
+        (process("missing.csv"), &["missing.csv: cannot read"]),
+        (process("nan.csv"), &["nan.csv: row 6, column 4 (h2_m): NaN", "finite"]),
+        (process("gap.csv"), &["gap.csv: row 101, column 1 (time_s)", "a gap"]),
+        (
+            process("back.csv"),
+            &["back.csv: row 51, column 2 (distance_m): 0 is less than", "must not decrease"],
+        ),
+        (process("dup.csv"), &["dup.csv: row 1: column 7 (h4_m) duplicates column 6"]),
+        (
+            vec!["process", "h1.csv", "--sensor-spacing", "0", "--out", "o"],
+            &["h1.csv", "sensor_spacing_m = 0", "[0.1, 10]"],
+        ),
+        (compare(&["h1.csv"], "h2.csv", "10"), &["--baseline: 1 file(s) given, at least 2"]),
+        (
+            compare(&["h1.csv", "h2.csv"], "h2.csv", "500"),
+            &["h1.csv: the bridge", "outside the recording"],
+        ),
+        (
+            compare(&["h1.csv", "h2.csv"], "short.csv", "10"),
+            &["short.csv: the bridge", "outside the recording", "runs from 0 to 7.9"],
+        ),
+        (
+            compare(&["h1.csv", "h2.csv"], "h2.csv", "1"),
+            &["h1.csv: the recording is too short before the bridge", "200 needed"],
+        ),
+        (
+            vec![
+                "compare", "--baseline", "h1.csv", "h2.csv", "--crossing", "h1.csv",
+                "--sensor-spacing", "1", "--bridge-start", "10", "--bridge-length", "27",
+                "--out", "o",
+            ],
+            &["h1.csv: the filtered curvature does not cover the bridge", "needed 0 to 27 m"],
+        ),
+        (
+            vec![
+                "compare", "--baseline", "h1.csv", "h2.csv", "--crossing", "h1.csv",
+                "--sensor-spacing", "1", "--bridge-start", "10", "--bridge-length", "-3",
+                "--out", "o",
+            ],
+            &["--bridge-length -3", "> 0"],
+        ),
+    ];
+    for (args, needles) in &cases {
+        let (code, stdout, stderr) = tsd(args, d);
+        assert_eq!(code, 2, "{args:?}: {stderr}");
+        assert!(stdout.is_empty(), "{args:?}");
+        assert_eq!(stderr.trim_end().lines().count(), 1, "{args:?}: {stderr}");
+        for n in *needles {
+            assert!(stderr.contains(n), "{args:?}: {stderr:?} lacks {n:?}");
+        }
+        assert!(!d.join("o").exists(), "{args:?} left output");
+    }
+}
