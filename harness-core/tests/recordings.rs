@@ -251,3 +251,38 @@ fn a_3_sensor_recording_gives_the_curvatures() {
     let e = compare::curves(&rec, &options, &late).unwrap_err().to_string();
     assert!(e.contains("does not cover the bridge"), "{e}");
 }
+
+#[test]
+fn the_paper_crossing_s_recording_is_the_qemu_golden_vector_engine5() {
+    // `tsd simulate --damage 0.3 --snr 75 --recording FILE` (the paper scenario, seed 1): its
+    // frames are tests/golden/engine5.bin frame for frame, and `tsd process` gives the
+    // output-stream hashes of engine5.hashes, which the Cortex-M4F/M7 firmware must print under
+    // QEMU (`cargo xtask qemu`): host and target agree on this recording to the bit.
+    let p = Params {
+        damage: 0.3,
+        noise: Noise::SnrDb(75.0),
+        sensors: SensorLayout::Five,
+        ..Params::default()
+    };
+    let rec = recording("engine5.csv", &p, None);
+    assert_eq!(rec.len(), 6201);
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/golden");
+    let bin = std::fs::read(dir.join("engine5.bin")).unwrap();
+    let golden = firmware_core::golden::Golden::parse(&bin).unwrap();
+    let options = FirmwareOptions::with_spacing(1.0);
+    let processed = process::process(&rec, &options, FilterVariant::Q31).unwrap();
+    let frames = process::frames(&rec, &processed.config, &[0, 1, 2, 3, 4]);
+    assert_eq!(frames.len(), golden.len());
+    for (k, (a, b)) in frames.iter().zip(golden.frames()).enumerate() {
+        assert_eq!(*a, b, "frame {k}");
+    }
+    let mut hashes = firmware_core::hash::StreamHashes::new();
+    for o in &processed.outputs {
+        hashes.update(o);
+    }
+    let mut text = format!("frames {}\n", processed.outputs.len());
+    for (name, h) in firmware_core::hash::STREAM_NAMES.iter().zip(hashes.values) {
+        text.push_str(&format!("{name}={h:016x}\n"));
+    }
+    assert_eq!(text, std::fs::read_to_string(dir.join("engine5.hashes")).unwrap());
+}
