@@ -9,6 +9,7 @@ use harness_core::recording::process::{self, FirmwareOptions};
 use harness_core::recording::{OutDir, Recording};
 use harness_core::HarnessError;
 use report::plot::{self, Figure, Mark, Panel, Series};
+use rayon::prelude::*;
 use std::path::PathBuf;
 
 /// `tsd process`.
@@ -109,9 +110,10 @@ pub fn compare(job: &CompareJob) -> Result<Vec<CrossingVerdict>, HarnessError> {
             "--crossing: no file given, at least 1 needed".into(),
         ));
     }
+    // Each recording is read and processed on its own (in parallel, results in file order).
     let curves = |paths: &[PathBuf]| -> Result<Vec<compare::Curves>, HarnessError> {
         paths
-            .iter()
+            .par_iter()
             .map(|path| {
                 let rec = Recording::read(path)?;
                 note_ignored(&rec);

@@ -1,0 +1,79 @@
+//! `tsd process` and `tsd compare` on a 6,201-row recording (the paper crossing, 5 sensors,
+//! 30 % crack, SNR 75 dB, as `tsd simulate --recording` writes it): the CSV parse, firmware-core's
+//! `Processor::push` over its frames, the whole process path (parse, counts, push,
+//! `indicators.csv` text, summary; no figures) and a comparison of one crossing against 100
+//! baseline crossings (every recording parsed and processed).
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use firmware_core::{FilterVariant, Processor};
+use fmu::model::{Noise, Params, SensorLayout};
+use harness_core::engine::Engine;
+use harness_core::recording::compare::{self, Geometry};
+use harness_core::recording::process::{self, FirmwareOptions};
+use harness_core::recording::{self as rec, Recording};
+use std::time::Duration;
+
+fn bench(c: &mut Criterion) {
+    let params = Params {
+        damage: 0.3,
+        noise: Noise::SnrDb(75.0),
+        sensors: SensorLayout::Five,
+        ..Params::default()
+    };
+    let text = rec::simulate(&Engine::InProcess, &params, "r.csv")
+        .unwrap()
+        .to_csv();
+    let options = FirmwareOptions::with_spacing(1.0);
+    let parsed = Recording::parse("r.csv", &text).unwrap();
+    assert_eq!(parsed.len(), 6201);
+    let config = options.config(&parsed, 5, 1.0).unwrap();
+    let frames = process::frames(&parsed, &config, &[0, 1, 2, 3, 4]);
+
+    let mut g = c.benchmark_group("recording_6201_rows");
+    g.sample_size(10).measurement_time(Duration::from_secs(3));
+    g.bench_function("parse", |b| {
+        b.iter(|| Recording::parse("r.csv", black_box(&text)).unwrap())
+    });
+    g.bench_function("push", |b| {
+        b.iter(|| {
+            let mut p = Processor::new(&config).unwrap();
+            for f in black_box(&frames) {
+                black_box(p.push(f));
+            }
+        })
+    });
+    g.bench_function("process_path", |b| {
+        b.iter(|| {
+            let r = Recording::parse("r.csv", black_box(&text)).unwrap();
+            let p = process::process(&r, &options, FilterVariant::Q31).unwrap();
+            black_box(process::indicators_csv(&r, &p));
+            black_box(process::summary(&r, &p));
+        })
+    });
+    g.finish();
+
+    let geometry = Geometry {
+        bridge_start_m: rec::bridge_start_m(&params),
+        bridge_length_m: params.span,
+    };
+    let mut g = c.benchmark_group("compare");
+    g.sample_size(10).measurement_time(Duration::from_secs(5));
+    g.bench_function("100_baselines_1_crossing", |b| {
+        b.iter(|| {
+            let curves = |n: usize| -> Vec<compare::Curves> {
+                (0..n)
+                    .map(|_| {
+                        let r = Recording::parse("r.csv", &text).unwrap();
+                        compare::curves(&r, &options, &geometry).unwrap()
+                    })
+                    .collect()
+            };
+            let (base, new) = (curves(100), curves(1));
+            black_box(compare::compare(&base, &new, 1.0, &geometry).unwrap());
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
