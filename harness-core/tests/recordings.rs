@@ -55,18 +55,24 @@ fn geometry(p: &Params) -> Geometry {
 fn a_replayed_recording_gives_the_simulation_s_firmware_bits() {
     let p = params(0.3, 7, SensorLayout::Five);
     let engine = Engine::InProcess;
-    let trace = process_crossing(&mut engine.runner("t").unwrap(), &p, RecordedOutputs::All)
-        .unwrap();
+    let trace =
+        process_crossing(&mut engine.runner("t").unwrap(), &p, RecordedOutputs::All).unwrap();
     let rec = recording("r.csv", &p, None);
     let options = FirmwareOptions::with_spacing(1.0);
     for filter in [FilterVariant::Q31, FilterVariant::F32] {
         let processed = process::process(&rec, &options, filter).unwrap();
-        assert_eq!(processed.config, harness_core::processing::firmware_config(&p));
+        assert_eq!(
+            processed.config,
+            harness_core::processing::firmware_config(&p)
+        );
         // Every field of every output, to the bit (Output is compared field by field).
         assert_eq!(processed.outputs.len(), trace.firmware.len());
         for (k, (a, b)) in processed.outputs.iter().zip(&trace.firmware).enumerate() {
             assert_eq!(a, b, "frame {k}");
-            assert_eq!(a.filtered_float_m.map(f32::to_bits), b.filtered_float_m.map(f32::to_bits));
+            assert_eq!(
+                a.filtered_float_m.map(f32::to_bits),
+                b.filtered_float_m.map(f32::to_bits)
+            );
         }
         // indicators.csv holds the same bits.
         let csv = process::indicators_csv(&rec, &processed);
@@ -149,7 +155,10 @@ fn the_30_percent_crack_is_detected_and_located_a_healthy_crossing_is_not() {
     }
     // The baselines' own spread is below the damaged crossings' difference.
     assert_eq!(k(2).baseline_rms_m.len(), 4);
-    assert!(k(2).baseline_rms_m.iter().all(|&r| r > 0.0 && r < k(1).rms_m));
+    assert!(k(2)
+        .baseline_rms_m
+        .iter()
+        .all(|&r| r > 0.0 && r < k(1).rms_m));
 
     // Exchangeability made exact: of the five healthy crossings, each judged against the
     // other four, exactly one is flagged per indicator (the largest score), whatever the data.
@@ -188,7 +197,10 @@ fn healthy_crossings_are_flagged_at_the_stated_rate_over_many_seeds() {
     for f in flagged {
         assert!(f <= 17, "{flagged:?}");
     }
-    assert!(flagged.iter().sum::<usize>() >= 6, "{flagged:?}: fewer than chance allows");
+    assert!(
+        flagged.iter().sum::<usize>() >= 6,
+        "{flagged:?}: fewer than chance allows"
+    );
 }
 
 #[test]
@@ -233,22 +245,31 @@ fn a_3_sensor_recording_gives_the_curvatures() {
         bridge_start_m: 40.0,
         bridge_length_m: 20.0,
     };
-    let e = compare::curves(&rec, &options, &far).unwrap_err().to_string();
-    assert!(e.starts_with("three.csv: the bridge") && e.contains("outside the recording"), "{e}");
+    let e = compare::curves(&rec, &options, &far)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("three.csv: the bridge") && e.contains("outside the recording"),
+        "{e}"
+    );
     // Too short before the bridge for the time shift and the filter's start: the bridge
     // starts at 2 m of travel.
     let early = Geometry {
         bridge_start_m: 2.0,
         bridge_length_m: 20.0,
     };
-    let e = compare::curves(&rec, &options, &early).unwrap_err().to_string();
+    let e = compare::curves(&rec, &options, &early)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("too short before the bridge"), "{e}");
     // Ends before the indicator has passed the second support.
     let late = Geometry {
         bridge_start_m: 10.0,
         bridge_length_m: rec.distance_m[rec.len() - 1] - 10.5,
     };
-    let e = compare::curves(&rec, &options, &late).unwrap_err().to_string();
+    let e = compare::curves(&rec, &options, &late)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("does not cover the bridge"), "{e}");
 }
 
@@ -284,5 +305,8 @@ fn the_paper_crossing_s_recording_is_the_qemu_golden_vector_engine5() {
     for (name, h) in firmware_core::hash::STREAM_NAMES.iter().zip(hashes.values) {
         text.push_str(&format!("{name}={h:016x}\n"));
     }
-    assert_eq!(text, std::fs::read_to_string(dir.join("engine5.hashes")).unwrap());
+    assert_eq!(
+        text,
+        std::fs::read_to_string(dir.join("engine5.hashes")).unwrap()
+    );
 }

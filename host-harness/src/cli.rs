@@ -47,8 +47,8 @@ pub enum Command {
     /// Write an SSP 1.0 package (TsdSystem.ssp) of both FMUs connected, with the crossing's
     /// parameters bound for both.
     Ssp(SspArgs),
-    /// Run firmware-core's Processor over a recording (CSV time_s,distance_m,h1_m..hN_m
-    /// [,pitch_rad]): DIR/indicators.csv, one PNG per indicator, DIR/summary.md.
+    /// Run firmware-core's Processor over a recording (CSV time_s, distance_m, h1_m..hN_m,
+    /// optionally pitch_rad): DIR/indicators.csv, one PNG per indicator, DIR/summary.md.
     Process(ProcessArgs),
     /// Judge crossings against healthy baseline crossings of one bridge (recordings):
     /// DIR/compare.json, DIR/compare.md, one figure per crossing.

@@ -4,14 +4,14 @@ use crate::cli::{
     CampaignArgs, CompareArgs, CosimArgs, DetectabilityArgs, FirmwareArgs, MergeArgs, PaperArgs,
     ProcessArgs, SimulateArgs, SspArgs,
 };
-use harness_core::recording::{self, compare::Geometry, process::FirmwareOptions};
-use studies::recordings;
 use fmu::model::{Noise, Params};
 use harness_core::campaign::{self, CampaignJob, Condition, Grid};
 use harness_core::engine::{self, Engine};
+use harness_core::recording::{self, compare::Geometry, process::FirmwareOptions};
 use harness_core::{cosim, crossing_csv, output, ssp, HarnessError};
 use studies::detectability;
 use studies::paper::{NoiseBlock, Study, PAPER_NOISE_STD_M, PAPER_SNR_DB};
+use studies::recordings;
 
 /// `tsd simulate`.
 pub fn simulate(args: &SimulateArgs) -> Result<(), HarnessError> {

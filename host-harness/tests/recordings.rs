@@ -20,8 +20,20 @@ fn tsd(args: &[&str], dir: &Path) -> (i32, String, String) {
 fn simulate(dir: &Path, file: &str, seed: &str, damage: &str) {
     let (code, stdout, stderr) = tsd(
         &[
-            "simulate", "--in-process", "--snr", "75", "--approach-length", "10",
-            "--extra-time", "0.2", "--seed", seed, "--damage", damage, "--recording", file,
+            "simulate",
+            "--in-process",
+            "--snr",
+            "75",
+            "--approach-length",
+            "10",
+            "--extra-time",
+            "0.2",
+            "--seed",
+            seed,
+            "--damage",
+            damage,
+            "--recording",
+            file,
         ],
         dir,
     );
@@ -41,9 +53,17 @@ fn from_simulated_recordings_to_a_verdict() {
         simulate(d, &format!("h{s}.csv"), &s.to_string(), "0");
     }
     simulate(d, "d30.csv", "13", "0.3");
-    let (code, _, stderr) = tsd(&["process", "d30.csv", "--sensor-spacing", "1", "--out", "p"], d);
+    let (code, _, stderr) = tsd(
+        &["process", "d30.csv", "--sensor-spacing", "1", "--out", "p"],
+        d,
+    );
     assert_eq!(code, 0, "{stderr}");
-    for f in ["indicators.csv", "summary.md", "kurtosis.png", "curvature.png"] {
+    for f in [
+        "indicators.csv",
+        "summary.md",
+        "kurtosis.png",
+        "curvature.png",
+    ] {
         assert!(d.join("p").join(f).is_file(), "{f}");
     }
     assert!(!d.join("p/.partial").exists());
@@ -54,8 +74,21 @@ fn from_simulated_recordings_to_a_verdict() {
          curvature_no_pitch_filtered,kurtosis_raw,kurtosis_filtered,status"
     );
     let args = [
-        "compare", "--baseline", "h1.csv", "h2.csv", "h3.csv", "--crossing", "d30.csv",
-        "--sensor-spacing", "1", "--bridge-start", "10", "--bridge-length", "20", "--out", "c",
+        "compare",
+        "--baseline",
+        "h1.csv",
+        "h2.csv",
+        "h3.csv",
+        "--crossing",
+        "d30.csv",
+        "--sensor-spacing",
+        "1",
+        "--bridge-start",
+        "10",
+        "--bridge-length",
+        "20",
+        "--out",
+        "c",
     ];
     let (code, _, stderr) = tsd(&args, d);
     assert_eq!(code, 0, "{stderr}");
@@ -106,51 +139,109 @@ fn bad_recordings_are_one_line_and_exit_code_2_with_no_output() {
         let mut v = vec!["compare", "--baseline"];
         v.extend_from_slice(b);
         v.extend_from_slice(&[
-            "--crossing", c, "--sensor-spacing", "1", "--bridge-start", start,
-            "--bridge-length", "20", "--out", "o",
+            "--crossing",
+            c,
+            "--sensor-spacing",
+            "1",
+            "--bridge-start",
+            start,
+            "--bridge-length",
+            "20",
+            "--out",
+            "o",
         ]);
         v
     };
     let cases: Vec<(Vec<&str>, &[&str])> = vec![
-        (process("empty.csv"), &["empty.csv: empty file", "time_s,distance_m"]),
+        (
+            process("empty.csv"),
+            &["empty.csv: empty file", "time_s,distance_m"],
+        ),
         (process("missing.csv"), &["missing.csv: cannot read"]),
-        (process("nan.csv"), &["nan.csv: row 6, column 4 (h2_m): NaN", "finite"]),
-        (process("gap.csv"), &["gap.csv: row 101, column 1 (time_s)", "a gap"]),
+        (
+            process("nan.csv"),
+            &["nan.csv: row 6, column 4 (h2_m): NaN", "finite"],
+        ),
+        (
+            process("gap.csv"),
+            &["gap.csv: row 101, column 1 (time_s)", "a gap"],
+        ),
         (
             process("back.csv"),
-            &["back.csv: row 51, column 2 (distance_m): 0 is less than", "must not decrease"],
+            &[
+                "back.csv: row 51, column 2 (distance_m): 0 is less than",
+                "must not decrease",
+            ],
         ),
-        (process("dup.csv"), &["dup.csv: row 1: column 7 (h4_m) duplicates column 6"]),
+        (
+            process("dup.csv"),
+            &["dup.csv: row 1: column 7 (h4_m) duplicates column 6"],
+        ),
         (
             vec!["process", "h1.csv", "--sensor-spacing", "0", "--out", "o"],
             &["h1.csv", "sensor_spacing_m = 0", "[0.1, 10]"],
         ),
-        (compare(&["h1.csv"], "h2.csv", "10"), &["--baseline: 1 file(s) given, at least 2"]),
+        (
+            compare(&["h1.csv"], "h2.csv", "10"),
+            &["--baseline: 1 file(s) given, at least 2"],
+        ),
         (
             compare(&["h1.csv", "h2.csv"], "h2.csv", "500"),
             &["h1.csv: the bridge", "outside the recording"],
         ),
         (
             compare(&["h1.csv", "h2.csv"], "short.csv", "10"),
-            &["short.csv: the bridge", "outside the recording", "runs from 0 to 7.9"],
+            &[
+                "short.csv: the bridge",
+                "outside the recording",
+                "runs from 0 to 7.9",
+            ],
         ),
         (
             compare(&["h1.csv", "h2.csv"], "h2.csv", "1"),
-            &["h1.csv: the recording is too short before the bridge", "200 needed"],
-        ),
-        (
-            vec![
-                "compare", "--baseline", "h1.csv", "h2.csv", "--crossing", "h1.csv",
-                "--sensor-spacing", "1", "--bridge-start", "10", "--bridge-length", "27",
-                "--out", "o",
+            &[
+                "h1.csv: the recording is too short before the bridge",
+                "200 needed",
             ],
-            &["h1.csv: the filtered curvature does not cover the bridge", "needed 0 to 27 m"],
         ),
         (
             vec![
-                "compare", "--baseline", "h1.csv", "h2.csv", "--crossing", "h1.csv",
-                "--sensor-spacing", "1", "--bridge-start", "10", "--bridge-length", "-3",
-                "--out", "o",
+                "compare",
+                "--baseline",
+                "h1.csv",
+                "h2.csv",
+                "--crossing",
+                "h1.csv",
+                "--sensor-spacing",
+                "1",
+                "--bridge-start",
+                "10",
+                "--bridge-length",
+                "27",
+                "--out",
+                "o",
+            ],
+            &[
+                "h1.csv: the filtered curvature does not cover the bridge",
+                "needed 0 to 27 m",
+            ],
+        ),
+        (
+            vec![
+                "compare",
+                "--baseline",
+                "h1.csv",
+                "h2.csv",
+                "--crossing",
+                "h1.csv",
+                "--sensor-spacing",
+                "1",
+                "--bridge-start",
+                "10",
+                "--bridge-length",
+                "-3",
+                "--out",
+                "o",
             ],
             &["--bridge-length -3", "> 0"],
         ),

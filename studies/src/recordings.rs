@@ -8,8 +8,8 @@ use harness_core::recording::compare::{self, CrossingVerdict, Geometry};
 use harness_core::recording::process::{self, FirmwareOptions};
 use harness_core::recording::{OutDir, Recording};
 use harness_core::HarnessError;
-use report::plot::{self, Figure, Mark, Panel, Series};
 use rayon::prelude::*;
+use report::plot::{self, Figure, Mark, Panel, Series};
 use std::path::PathBuf;
 
 /// `tsd process`.
@@ -142,13 +142,19 @@ pub fn compare(job: &CompareJob) -> Result<Vec<CrossingVerdict>, HarnessError> {
                         v.indicator.name(),
                         v.rms_m * 1e6,
                         v.threshold_m * 1e6,
-                        if v.damage_detected { "detected" } else { "not detected" }
+                        if v.damage_detected {
+                            "detected"
+                        } else {
+                            "not detected"
+                        }
                     ),
                     "position on the bridge (m)",
                     "crossing - baseline mean (um)",
                     1e6,
                 );
-                let pts = |f: &dyn Fn(usize) -> f64| x.iter().enumerate().map(|(j, &p)| (p, f(j))).collect();
+                let pts = |f: &dyn Fn(usize) -> f64| {
+                    x.iter().enumerate().map(|(j, &p)| (p, f(j))).collect()
+                };
                 panel.series = vec![
                     Series {
                         name: "crossing - baseline mean".into(),

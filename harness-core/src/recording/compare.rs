@@ -75,9 +75,7 @@ pub struct Curves {
 pub fn grid(length_m: f64) -> Vec<f64> {
     let per_m = (1.0 / GRID_STEP_M).round();
     let n = (length_m * per_m).round() as usize;
-    (0..=n)
-        .map(|j| (j as f64 / per_m).min(length_m))
-        .collect()
+    (0..=n).map(|j| (j as f64 / per_m).min(length_m)).collect()
 }
 
 /// The indicators a comparison of recordings with `sensors` sensors covers (in
@@ -125,7 +123,10 @@ pub fn curves(
             continue;
         }
         let config = options.config(rec, slots.len(), *factor)?;
-        outputs.push((config.sensor_spacing_m, run(&config, &frames(rec, &config, slots))?));
+        outputs.push((
+            config.sensor_spacing_m,
+            run(&config, &frames(rec, &config, slots))?,
+        ));
     }
     let delay = filter_group_delay_samples().round() as usize;
     let g = grid(geometry.bridge_length_m);
@@ -356,13 +357,7 @@ pub fn compare(
                     } else {
                         spacing_m
                     };
-                    judge(
-                        i,
-                        &c.curves[k].1,
-                        &b,
-                        &x,
-                        half_span(spacing, i),
-                    )
+                    judge(i, &c.curves[k].1, &b, &x, half_span(spacing, i))
                 })
                 .collect(),
         })
@@ -495,7 +490,9 @@ mod tests {
         (0..g)
             .map(|j| {
                 let x = j as f64 / g as f64;
-                (std::f64::consts::PI * x).sin() + 0.3 * (a * (5.0 * x).sin() + b * x) + rng.normal()
+                (std::f64::consts::PI * x).sin()
+                    + 0.3 * (a * (5.0 * x).sin() + b * x)
+                    + rng.normal()
             })
             .collect()
     }
@@ -512,7 +509,8 @@ mod tests {
                 let refs: Vec<&[f64]> = base.iter().map(|b| &b[..]).collect();
                 let new = curve(&mut rng, 201);
                 let x = grid(2.0);
-                flagged += judge(Indicator::Kurtosis, &new, &refs, &x, 0.1).damage_detected as usize;
+                flagged +=
+                    judge(Indicator::Kurtosis, &new, &refs, &x, 0.1).damage_detected as usize;
             }
             let p = 1.0 / (n + 1) as f64;
             let (mean, sd) = (trials as f64 * p, (trials as f64 * p * (1.0 - p)).sqrt());

@@ -82,9 +82,8 @@ impl Recording {
 
     /// Reads and parses the recording file `path`.
     pub fn read(path: &std::path::Path) -> Result<Recording, HarnessError> {
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            HarnessError::Usage(format!("{}: cannot read: {e}", path.display()))
-        })?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| HarnessError::Usage(format!("{}: cannot read: {e}", path.display())))?;
         Recording::parse(&path.display().to_string(), &text)
     }
 
@@ -251,9 +250,8 @@ impl Columns {
             }
         }
         let at = |name: &str| names.iter().position(|n| *n == name);
-        let need = |name: &str| {
-            at(name).ok_or_else(|| format!("no column {name}: {}", header_pattern()))
-        };
+        let need =
+            |name: &str| at(name).ok_or_else(|| format!("no column {name}: {}", header_pattern()));
         let time = need(TIME)?;
         let distance = need(DISTANCE)?;
         let mut sensors = Vec::new();
@@ -378,7 +376,10 @@ mod tests {
     fn each_bad_input_names_file_row_column_and_rule() {
         let cases: &[(&str, &[&str])] = &[
             ("", &["r.csv: empty file", "time_s,distance_m,h1_m"]),
-            ("time_s,h1_m,h2_m,h3_m\n0,1,1,1\n", &["row 1", "no column distance_m"]),
+            (
+                "time_s,h1_m,h2_m,h3_m\n0,1,1,1\n",
+                &["row 1", "no column distance_m"],
+            ),
             (
                 "time_s,distance_m,h1_m,h2_m,h3_m,h2_m\n",
                 &["row 1", "column 6 (h2_m) duplicates column 4"],
@@ -387,7 +388,10 @@ mod tests {
                 "time_s,distance_m,h1_m,h2_m,h3_m,h4_m\n",
                 &["4 sensor columns", "allowed 3 or 5"],
             ),
-            ("time_s,distance_m,h1_m,h3_m\n", &["column 4 (h3_m)", "without a gap"]),
+            (
+                "time_s,distance_m,h1_m,h3_m\n",
+                &["column 4 (h3_m)", "without a gap"],
+            ),
             ("time_s,distance_m,h1_m,h2_m,h3_m\n", &["0 data rows"]),
             (
                 "time_s,distance_m,h1_m,h2_m,h3_m\n0,0,0.5,x,0.5\n",
@@ -431,8 +435,10 @@ mod tests {
 
     #[test]
     fn jitter_within_the_tolerance_is_accepted() {
-        let r = ok("time_s,distance_m,h1_m,h2_m,h3_m\n0,0,1,1,1\n0.00109,0,1,1,1\n\
-                    0.002,0,1,1,1\n0.003,0,1,1,1\n");
+        let r = ok(
+            "time_s,distance_m,h1_m,h2_m,h3_m\n0,0,1,1,1\n0.00109,0,1,1,1\n\
+                    0.002,0,1,1,1\n0.003,0,1,1,1\n",
+        );
         assert!((r.period_s - 0.001).abs() < 1e-15, "{}", r.period_s);
     }
 }

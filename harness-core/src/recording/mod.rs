@@ -1,4 +1,4 @@
-//! Recorded crossings (from a real TSD or any simulator): the CSV format ([`format`]),
+//! Recorded crossings (from a real TSD or any simulator): the CSV format ([`format`](mod@format)),
 //! processing by firmware-core exactly as on the vehicle ([`process`], `tsd process`), and a
 //! crossing judged against healthy baseline crossings ([`compare`], `tsd compare`). The
 //! format, the rounding to counts and the decision rule: `docs/recordings.md`.
@@ -34,7 +34,11 @@ pub fn bridge_start_m(params: &Params) -> f64 {
 
 /// `tsd simulate --recording FILE`: the crossing written atomically to `path`; returns the
 /// note for stderr (rows, and the `tsd compare` geometry of the bridge).
-pub fn write_simulated(engine: &Engine, params: &Params, path: &Path) -> Result<String, HarnessError> {
+pub fn write_simulated(
+    engine: &Engine,
+    params: &Params,
+    path: &Path,
+) -> Result<String, HarnessError> {
     let rec = simulate(engine, params, &path.display().to_string())?;
     journal::write_atomically(path, &rec.to_csv())?;
     Ok(format!(
@@ -83,7 +87,10 @@ impl OutDir {
     /// Moves the file `name` of the scratch directory into the directory (an atomic rename).
     pub fn publish(&self, name: &str) -> Result<(), HarnessError> {
         std::fs::rename(self.scratch.join(name), self.dir.join(name)).map_err(|e| {
-            HarnessError::Runtime(format!("{}: cannot write: {e}", self.dir.join(name).display()))
+            HarnessError::Runtime(format!(
+                "{}: cannot write: {e}",
+                self.dir.join(name).display()
+            ))
         })
     }
 
