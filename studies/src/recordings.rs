@@ -98,28 +98,19 @@ pub fn process(job: &ProcessJob) -> Result<String, HarnessError> {
 /// indicator), `compare.md`. Returns the verdicts.
 pub fn compare(job: &CompareJob) -> Result<Vec<CrossingVerdict>, HarnessError> {
     job.geometry.validate()?;
-    if job.baselines.len() < 2 {
-        return Err(HarnessError::Usage(format!(
-            "--baseline: {} file(s) given, at least 2 needed (with n baselines the false-alarm \
-             rate is 1/(n+1))",
-            job.baselines.len()
-        )));
-    }
-    if job.crossings.is_empty() {
-        return Err(HarnessError::Usage(
-            "--crossing: no file given, at least 1 needed".into(),
-        ));
-    }
-    // Each recording is read and processed on its own (in parallel, results in file order).
+    compare::check_counts(job.baselines.len(), job.crossings.len())?;
+    // Each recording is read and processed on its own, in parallel; the first error in file
+    // order is reported.
     let curves = |paths: &[PathBuf]| -> Result<Vec<compare::Curves>, HarnessError> {
-        paths
+        let results: Vec<Result<compare::Curves, HarnessError>> = paths
             .par_iter()
             .map(|path| {
                 let rec = Recording::read(path)?;
                 note_ignored(&rec);
                 compare::curves(&rec, &job.options, &job.geometry)
             })
-            .collect()
+            .collect();
+        results.into_iter().collect()
     };
     let baselines = curves(&job.baselines)?;
     let crossings = curves(&job.crossings)?;

@@ -308,6 +308,22 @@ pub fn judge(
     }
 }
 
+/// Checks the number of files of `tsd compare`: at least 2 baselines and 1 crossing.
+pub fn check_counts(baselines: usize, crossings: usize) -> Result<(), HarnessError> {
+    if baselines < 2 {
+        return Err(HarnessError::Usage(format!(
+            "--baseline: {baselines} file(s) given, at least 2 needed (with n baselines the \
+             false-alarm rate is 1/(n+1))"
+        )));
+    }
+    if crossings == 0 {
+        return Err(HarnessError::Usage(
+            "--crossing: no file given, at least 1 needed".into(),
+        ));
+    }
+    Ok(())
+}
+
 /// Every crossing against the baselines, each indicator both have.
 pub fn compare(
     baselines: &[Curves],
@@ -315,13 +331,7 @@ pub fn compare(
     spacing_m: f64,
     geometry: &Geometry,
 ) -> Result<Vec<CrossingVerdict>, HarnessError> {
-    if baselines.len() < 2 {
-        return Err(HarnessError::Usage(format!(
-            "--baseline: {} crossing(s) given, at least 2 needed (with n baselines the \
-             false-alarm rate is 1/(n+1))",
-            baselines.len()
-        )));
-    }
+    check_counts(baselines.len(), crossings.len())?;
     let indicators: Vec<Indicator> = baselines[0].curves.iter().map(|c| c.0).collect();
     for c in baselines.iter().chain(crossings) {
         let these: Vec<Indicator> = c.curves.iter().map(|c| c.0).collect();

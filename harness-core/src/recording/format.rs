@@ -8,7 +8,8 @@
 //! | `pitch_rad` | measured body pitch, rad, nose-up positive (optional; only `curvature_no_pitch` uses it) |
 //!
 //! Column order is free; other columns are ignored (and listed in
-//! [`Recording::ignored_columns`]). Empty lines are skipped. The step between consecutive
+//! [`Recording::ignored_columns`]). The header is row 1 and frame k is row k + 2: only the end
+//! of the file may have empty rows. The step between consecutive
 //! `time_s` values must stay within [`JITTER_TOLERANCE`] of the median step; a larger step is a
 //! gap. Every error is one line naming the file, the row (the header is row 1), the column,
 //! the value and what is allowed.
@@ -93,11 +94,11 @@ impl Recording {
         let mut lines = text
             .lines()
             .enumerate()
-            .map(|(i, l)| (i + 1, l.trim_end_matches('\r')))
-            .filter(|(_, l)| !l.trim().is_empty());
+            .map(|(i, l)| (i + 1, l.trim_end_matches('\r')));
         let expected = format!("expected a header row {}", header_pattern());
-        let Some((header_row, header_line)) = lines.next() else {
-            return Err(bad(format!("empty file: {expected}")));
+        let (header_row, header_line) = match lines.next() {
+            Some((r, l)) if !l.trim().is_empty() => (r, l),
+            _ => return Err(bad(format!("empty file: {expected} in row 1"))),
         };
         let names: Vec<&str> = header_line.split(',').map(str::trim).collect();
         let cols = Columns::find(&names).map_err(|m| bad(format!("row {header_row}: {m}")))?;
@@ -114,7 +115,18 @@ impl Recording {
         };
         let mut cells: Vec<f64> = vec![0.0; names.len()];
         let mut rows = Vec::new();
+        let mut blank = None;
         for (row, line) in lines {
+            if line.trim().is_empty() {
+                blank = blank.or(Some(row));
+                continue;
+            }
+            if let Some(b) = blank {
+                return Err(bad(format!(
+                    "row {b} is empty and row {row} has data: only the end of the file may \
+                     have empty rows (frame k is row k + 2)"
+                )));
+            }
             let mut n = 0;
             for (c, cell) in line.split(',').enumerate() {
                 if c >= names.len() {
@@ -376,6 +388,14 @@ mod tests {
     fn each_bad_input_names_file_row_column_and_rule() {
         let cases: &[(&str, &[&str])] = &[
             ("", &["r.csv: empty file", "time_s,distance_m,h1_m"]),
+            (
+                "\ntime_s,distance_m,h1_m,h2_m,h3_m\n",
+                &["r.csv: empty file", "row 1"],
+            ),
+            (
+                "time_s,distance_m,h1_m,h2_m,h3_m\n0,0,1,1,1\n\n0.001,0,1,1,1\n",
+                &["row 3 is empty and row 4 has data"],
+            ),
             (
                 "time_s,h1_m,h2_m,h3_m\n0,1,1,1\n",
                 &["row 1", "no column distance_m"],
