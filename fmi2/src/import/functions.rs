@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 /// The 34 FMI 2.0 common and Co-Simulation functions of one FMU, with the types of
 /// [`crate::ffi`] (in the order of [`ffi::FUNCTION_NAMES`]). Calling one is `unsafe` (the FMI 2.0
 /// contract); [`super::ImportedInstance`] makes the safe calls, and the raw table stays reachable
-/// ([`super::Instance::functions`]) for tests that call out of order or pass NULL on purpose.
+/// ([`super::ImportedInstance::functions`]) for tests that call out of order or pass NULL on purpose.
 #[derive(Clone, Copy, Debug)]
 pub struct Functions {
     /// `fmi2GetTypesPlatform`.

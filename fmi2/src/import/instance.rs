@@ -37,7 +37,7 @@ impl<'s> Instantiation<'s> {
 }
 
 /// An FMU state of an [`ImportedInstance`] (`fmi2FMUstate`); the instance frees it on drop unless
-/// [`Instance::free_fmu_state`] did.
+/// [`ImportedInstance::free_fmu_state`] did.
 #[derive(Debug, PartialEq, Eq)]
 pub struct State(ffi::FmuState);
 
@@ -154,7 +154,7 @@ impl<'a> ImportedInstance<'a> {
     }
 
     /// The raw function table (for calls the safe methods do not make, e.g. out of order or
-    /// with NULL pointers, with [`Instance::component`]).
+    /// with NULL pointers, with [`ImportedInstance::component`]).
     pub fn functions(&self) -> &'a Functions {
         self.functions
     }
@@ -181,12 +181,12 @@ impl<'a> ImportedInstance<'a> {
         &self.warnings
     }
 
-    /// [`Instance::warnings`], emptied.
+    /// [`ImportedInstance::warnings`], emptied.
     pub fn take_warnings(&mut self) -> Vec<String> {
         std::mem::take(&mut self.warnings)
     }
 
-    /// fmi2OK and fmi2Warning (kept in [`Instance::warnings`]) are success.
+    /// fmi2OK and fmi2Warning (kept in [`ImportedInstance::warnings`]) are success.
     fn check(&mut self, function: &'static str, status: StatusCode) -> Result<(), ImportError> {
         if let Some(warning) = outcome(function, status, || self.log())? {
             if self.warnings.len() == MAX_LOG_LINES {

@@ -71,9 +71,9 @@ pub(super) fn status_name(status: StatusCode) -> &'static str {
     Status::from_c(status).map_or("an unknown fmi2Status", Status::name)
 }
 
-/// [`super::Instance::log`] and [`super::Instance::warnings`] keep at most this many lines.
+/// [`super::ImportedInstance::log`] and [`super::ImportedInstance::warnings`] keep at most this many lines.
 pub(super) const MAX_LOG_LINES: usize = 64;
-/// [`super::Instance::messages`] keeps at most this many messages.
+/// [`super::ImportedInstance::messages`] keeps at most this many messages.
 pub(super) const MAX_MESSAGES: usize = 1024;
 
 /// The messages of one instance.

@@ -5,10 +5,10 @@
 //! [`Functions`] table of [`crate::ffi`]'s types, and [`ImportedInstance`] drives one instance safely.
 //!
 //! Logging: the FMU's variadic logger goes through a C shim (`csrc/fmi2_logger.c`) that formats
-//! with `vsnprintf`, so any FMU's messages arrive whole ([`Message`], [`Instance::log`]).
+//! with `vsnprintf`, so any FMU's messages arrive whole ([`Message`], [`ImportedInstance::log`]).
 //!
 //! Statuses: fmi2OK is success; fmi2Warning is success too, but the call and the FMU's last
-//! message are kept on the instance ([`Instance::warnings`]); any other status is an
+//! message are kept on the instance ([`ImportedInstance::warnings`]); any other status is an
 //! [`ImportError::Call`].
 //!
 //! ```no_run
