@@ -25,7 +25,9 @@ fuzz_target!(|data: &[u8]| {
                 Command::Paper(_)
                 | Command::Campaign(_)
                 | Command::Merge(_)
-                | Command::Detectability(_) => {}
+                | Command::Detectability(_)
+                | Command::Process(_)
+                | Command::Compare(_) => {}
             }
         }
         Err(e) => {
