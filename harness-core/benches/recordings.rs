@@ -64,12 +64,21 @@ fn bench(c: &mut Criterion) {
                 (0..n)
                     .map(|_| {
                         let r = Recording::parse("r.csv", &text).unwrap();
-                        compare::curves(&r, &options, &geometry).unwrap()
+                        compare::curves(&r, &options, &geometry, FilterVariant::Q31).unwrap()
                     })
                     .collect()
             };
             let (base, new) = (curves(100), curves(1));
-            black_box(compare::compare(&base, &new, 1.0, &geometry).unwrap());
+            black_box(
+                compare::compare(
+                    &base,
+                    &new,
+                    1.0,
+                    &geometry,
+                    compare::DEFAULT_SPEED_TOLERANCE_M_S,
+                )
+                .unwrap(),
+            );
         })
     });
     g.finish();

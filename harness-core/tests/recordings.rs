@@ -6,6 +6,7 @@ use firmware_core::{FilterVariant, Indicator};
 use fmu::model::{Noise, Outputs, Params, SensorLayout};
 use harness_core::engine::{Engine, RecordedOutputs, SpeedProfile};
 use harness_core::processing::process_crossing;
+use harness_core::recording::compare::DEFAULT_SPEED_TOLERANCE_M_S as TOL;
 use harness_core::recording::compare::{self, Curves, Geometry};
 use harness_core::recording::process::{self, FirmwareOptions};
 use harness_core::recording::Recording;
@@ -96,7 +97,13 @@ fn a_replayed_recording_gives_the_simulation_s_firmware_bits() {
 }
 
 fn curves(rec: &Recording, p: &Params) -> Curves {
-    compare::curves(rec, &FirmwareOptions::with_spacing(1.0), &geometry(p)).unwrap()
+    compare::curves(
+        rec,
+        &FirmwareOptions::with_spacing(1.0),
+        &geometry(p),
+        FilterVariant::Q31,
+    )
+    .unwrap()
 }
 
 fn healthy(seed: u64, profile: bool) -> Curves {
@@ -121,7 +128,7 @@ fn the_30_percent_crack_is_detected_and_located_a_healthy_crossing_is_not() {
             curves(&recording(&format!("d{d}.csv"), &q, None), &q)
         })
         .collect();
-    let v = compare::compare(&base, &crossings, 1.0, &geometry(&p)).unwrap();
+    let v = compare::compare(&base, &crossings, 1.0, &geometry(&p), TOL).unwrap();
     for c in &v {
         for i in &c.indicators {
             eprintln!(
@@ -129,8 +136,8 @@ fn the_30_percent_crack_is_detected_and_located_a_healthy_crossing_is_not() {
                 c.source,
                 i.indicator.name(),
                 i.rms_m * 1e6,
-                i.threshold_m * 1e6,
-                i.damage_detected,
+                i.threshold_m.unwrap() * 1e6,
+                i.damage_detected.unwrap(),
                 i.peak_position_m
             );
         }
@@ -140,18 +147,23 @@ fn the_30_percent_crack_is_detected_and_located_a_healthy_crossing_is_not() {
     // 30 % and 10 %: both indicators detect it, the kurtosis peak within 13.5 ± 1.5 m.
     for c in [1, 2] {
         for i in [Indicator::Kurtosis, Indicator::CurvatureNoPitch] {
-            assert!(at(&v[c], i).damage_detected, "{} {i:?}", v[c].source);
+            assert_eq!(
+                at(&v[c], i).damage_detected,
+                Some(true),
+                "{} {i:?}",
+                v[c].source
+            );
         }
         let peak = at(&v[c], Indicator::Kurtosis).peak_position_m;
         assert!((peak - 13.5).abs() <= 1.5, "{peak}");
     }
     // The 30 % kurtosis difference is over three times the threshold, and grows with damage.
     let k = |c: usize| at(&v[c], Indicator::Kurtosis);
-    assert!(k(2).rms_m > 3.0 * k(2).threshold_m);
+    assert!(k(2).rms_m > 3.0 * k(2).threshold_m.unwrap());
     assert!(k(0).rms_m < k(1).rms_m && k(1).rms_m < k(2).rms_m);
     // The healthy crossing is not flagged.
     for i in &v[0].indicators {
-        assert!(!i.damage_detected, "{:?}", i.indicator);
+        assert_eq!(i.damage_detected, Some(false), "{:?}", i.indicator);
     }
     // The baselines' own spread is below the damaged crossings' difference.
     assert_eq!(k(2).baseline_rms_m.len(), 4);
@@ -171,8 +183,8 @@ fn the_30_percent_crack_is_detected_and_located_a_healthy_crossing_is_not() {
                 .filter(|&j| j != new)
                 .map(|j| pool[j].clone())
                 .collect();
-            let r = compare::compare(&others, &pool[new..=new], 1.0, &geometry(&p)).unwrap();
-            flagged += r[0].indicators[k].damage_detected as usize;
+            let r = compare::compare(&others, &pool[new..=new], 1.0, &geometry(&p), TOL).unwrap();
+            flagged += r[0].indicators[k].damage_detected.unwrap() as usize;
         }
         assert_eq!(flagged, 1, "indicator {k}");
     }
@@ -188,9 +200,9 @@ fn healthy_crossings_are_flagged_at_the_stated_rate_over_many_seeds() {
     let mut flagged = [0usize; 3];
     for t in 0..trials {
         let set: Vec<Curves> = (0..5).map(|j| healthy(1000 + 5 * t + j, false)).collect();
-        let v = compare::compare(&set[..4], &set[4..], 1.0, &geometry(&p)).unwrap();
+        let v = compare::compare(&set[..4], &set[4..], 1.0, &geometry(&p), TOL).unwrap();
         for (f, i) in flagged.iter_mut().zip(&v[0].indicators) {
-            *f += i.damage_detected as usize;
+            *f += i.damage_detected.unwrap() as usize;
         }
     }
     eprintln!("flagged of {trials}: {flagged:?} (expected 8 each)");
@@ -204,31 +216,95 @@ fn healthy_crossings_are_flagged_at_the_stated_rate_over_many_seeds() {
 }
 
 #[test]
-fn braking_crossings_compare_by_position_with_braking_baselines() {
+fn braking_crossings_are_judged_against_braking_baselines_only() {
     // 10 trials, each 4 braking baselines (20 -> 14 m/s over the bridge) and 1 braking
-    // healthy crossing: flagged ~ Binomial(10, 1/5) per indicator; accept at most 6
-    // (P(X >= 7) < 0.1 %).
+    // healthy crossing, from a pool that also holds 4 constant 20 m/s baselines: the braking
+    // ones are used, flagged ~ Binomial(10, 1/5) per indicator; accept at most 6
+    // (P(X >= 7) < 0.1 %). Against the 20 m/s baselines alone the crossing is not judged:
+    // no false alarm from the speed change (without the speed rule the kurtosis RMS is over
+    // twice the threshold in every trial: the bridge's response depends on the speed).
     let p = params(0.0, 1, SensorLayout::Five);
     let constant: Vec<Curves> = (21..=24).map(|s| healthy(s, false)).collect();
+    for c in &constant {
+        assert!(
+            (c.speed.min_m_s - 20.0).abs() < 0.01 && (c.speed.max_m_s - 20.0).abs() < 0.01,
+            "{}",
+            c.speed
+        );
+    }
     let mut flagged = [0usize; 3];
-    let mut against_constant = 0;
     let trials = 10u64;
     for t in 0..trials {
         let set: Vec<Curves> = (0..5).map(|j| healthy(2000 + 5 * t + j, true)).collect();
-        let v = compare::compare(&set[..4], &set[4..], 1.0, &geometry(&p)).unwrap();
+        let s = set[4].speed;
+        assert!(s.min_m_s < 16.0 && s.max_m_s > 19.0, "{s}");
+        let mut pool = constant.clone();
+        pool.extend_from_slice(&set[..4]);
+        let v = compare::compare(&pool, &set[4..], 1.0, &geometry(&p), TOL).unwrap();
+        assert_eq!(v[0].baselines_used, [4, 5, 6, 7]);
+        assert_eq!(v[0].false_alarm_rate(), Some(0.2));
         for (f, i) in flagged.iter_mut().zip(&v[0].indicators) {
-            *f += i.damage_detected as usize;
+            *f += i.damage_detected.unwrap() as usize;
         }
-        // Against 20 m/s baselines the braking crossing's kurtosis differs by more than the
-        // baselines' spread: the bridge's dynamic response depends on the speed
-        // (docs/recordings.md), so baselines must be driven like the crossing.
-        let v = compare::compare(&constant, &set[4..], 1.0, &geometry(&p)).unwrap();
+        let v = compare::compare(&constant, &set[4..], 1.0, &geometry(&p), TOL).unwrap();
+        let why = v[0].not_judged.as_deref().unwrap();
+        assert!(
+            why.contains("0 of the baselines") && why.contains("20.00-20.00 m/s"),
+            "{why}"
+        );
+        assert!(v[0]
+            .indicators
+            .iter()
+            .all(|i| i.damage_detected.is_none() && i.threshold_m.is_none()));
         let k = at(&v[0], Indicator::Kurtosis);
-        against_constant += (k.rms_m > 2.0 * k.threshold_m) as usize;
+        assert!(
+            k.rms_m > 2.0 * constant_threshold(&constant, &set[4], &p),
+            "{}",
+            k.rms_m
+        );
     }
-    eprintln!("braking vs braking flagged of {trials}: {flagged:?}; vs 20 m/s: {against_constant}");
+    eprintln!("braking vs braking flagged of {trials}: {flagged:?}");
     assert!(flagged.iter().all(|&f| f <= 6), "{flagged:?}");
-    assert_eq!(against_constant, trials as usize);
+    // A 20 m/s crossing from the same pool is judged against the 20 m/s baselines.
+    let c = healthy(31, false);
+    let mut pool = constant.clone();
+    pool.extend((0..2).map(|j| healthy(2100 + j, true)));
+    let v = compare::compare(&pool, &[c], 1.0, &geometry(&p), TOL).unwrap();
+    assert_eq!(v[0].baselines_used, [0, 1, 2, 3]);
+}
+
+/// The kurtosis threshold of a crossing judged against `constant` with the speed rule off.
+fn constant_threshold(constant: &[Curves], c: &Curves, p: &Params) -> f64 {
+    let v = compare::compare(
+        constant,
+        std::slice::from_ref(c),
+        1.0,
+        &geometry(p),
+        f64::MAX,
+    )
+    .unwrap();
+    at(&v[0], Indicator::Kurtosis).threshold_m.unwrap()
+}
+
+#[test]
+fn the_f32_filter_compares_the_float_indicators() {
+    let p = params(0.3, 5, SensorLayout::Five);
+    let rec = recording("f.csv", &p, None);
+    let options = FirmwareOptions::with_spacing(1.0);
+    let q31 = compare::curves(&rec, &options, &geometry(&p), FilterVariant::Q31).unwrap();
+    let f32 = compare::curves(&rec, &options, &geometry(&p), FilterVariant::F32).unwrap();
+    for ((i, a), (_, b)) in q31.curves.iter().zip(&f32.curves) {
+        // Two arithmetics of one filter: different values, within 0.1 % of the signal.
+        let scale = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let diff = a
+            .iter()
+            .zip(b)
+            .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+        assert!(
+            diff > 0.0 && diff < 1e-3 * scale,
+            "{i:?}: {diff} of {scale}"
+        );
+    }
 }
 
 #[test]
@@ -236,7 +312,7 @@ fn a_3_sensor_recording_gives_the_curvatures() {
     let p = params(0.0, 3, SensorLayout::Three);
     let rec = recording("three.csv", &p, None);
     let options = FirmwareOptions::with_spacing(2.0);
-    let c = compare::curves(&rec, &options, &geometry(&p)).unwrap();
+    let c = compare::curves(&rec, &options, &geometry(&p), FilterVariant::Q31).unwrap();
     let names: Vec<&str> = c.curves.iter().map(|c| c.0.name()).collect();
     assert_eq!(names, ["curvature", "curvature_no_pitch"]);
     assert_eq!(c.curves[0].1.len(), 2001);
@@ -245,7 +321,7 @@ fn a_3_sensor_recording_gives_the_curvatures() {
         bridge_start_m: 40.0,
         bridge_length_m: 20.0,
     };
-    let e = compare::curves(&rec, &options, &far)
+    let e = compare::curves(&rec, &options, &far, FilterVariant::Q31)
         .unwrap_err()
         .to_string();
     assert!(
@@ -258,7 +334,7 @@ fn a_3_sensor_recording_gives_the_curvatures() {
         bridge_start_m: 2.0,
         bridge_length_m: 20.0,
     };
-    let e = compare::curves(&rec, &options, &early)
+    let e = compare::curves(&rec, &options, &early, FilterVariant::Q31)
         .unwrap_err()
         .to_string();
     assert!(e.contains("too short before the bridge"), "{e}");
@@ -267,7 +343,7 @@ fn a_3_sensor_recording_gives_the_curvatures() {
         bridge_start_m: 10.0,
         bridge_length_m: rec.distance_m[rec.len() - 1] - 10.5,
     };
-    let e = compare::curves(&rec, &options, &late)
+    let e = compare::curves(&rec, &options, &late, FilterVariant::Q31)
         .unwrap_err()
         .to_string();
     assert!(e.contains("does not cover the bridge"), "{e}");

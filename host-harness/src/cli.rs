@@ -11,6 +11,7 @@ use firmware_core::FilterVariant;
 use fmu::model::{Integrator, Noise, Params, RoadClass, RoadKind, SensorLayout};
 use harness_core::campaign::Shard;
 use harness_core::engine::EngineRequest;
+use harness_core::recording::compare;
 use std::path::PathBuf;
 
 #[derive(Parser, Debug)]
@@ -146,6 +147,14 @@ pub struct CompareArgs {
     /// Span between the supports, m.
     #[arg(long, value_name = "M", value_parser = parse_f64, allow_negative_numbers = true)]
     pub bridge_length: f64,
+    /// The filter arithmetic of the compared indicators: q31 (fixed point) or f32.
+    #[arg(long, value_name = "q31|f32", default_value = "q31", value_parser = parse_filter)]
+    pub filter: FilterVariant,
+    /// A crossing is judged only against baselines whose lowest and highest speed over the
+    /// bridge are each within this of its own, m/s (>= 0; fewer than 2: not judged).
+    #[arg(long, value_name = "M/S", default_value_t = compare::DEFAULT_SPEED_TOLERANCE_M_S,
+          value_parser = parse_f64, allow_negative_numbers = true)]
+    pub speed_tolerance: f64,
     /// Output directory.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,

@@ -69,6 +69,8 @@ pub fn compare(a: &CompareArgs) -> Result<(), HarnessError> {
         baselines: a.baseline.clone(),
         crossings: a.crossing.clone(),
         options: firmware_options(&a.firmware),
+        filter: a.filter,
+        speed_tolerance_m_s: a.speed_tolerance,
         geometry: Geometry {
             bridge_start_m: a.bridge_start,
             bridge_length_m: a.bridge_length,

@@ -95,7 +95,10 @@ fn from_simulated_recordings_to_a_verdict() {
     let json = std::fs::read_to_string(d.join("c/compare.json")).unwrap();
     assert!(json.contains("\"file\": \"d30.csv\""), "{json}");
     assert!(json.contains("\"name\": \"kurtosis\""));
-    assert!(json.contains("\"false_alarm_rate\": 0.25"));
+    // Three baselines of the crossing's speed: all used, false-alarm rate 1/4.
+    assert!(json.contains("\"false_alarm_rate\": 0.25"), "{json}");
+    assert!(json.contains("\"not_judged\": null"), "{json}");
+    assert!(json.contains("\"speed_tolerance_m_s\": 0.05"), "{json}");
     // The kurtosis verdict on the 30 % crack: detected.
     let k = &json[json.find("\"name\": \"kurtosis\"").unwrap()..];
     assert!(k.contains("\"damage_detected\": true"), "{k}");
@@ -244,6 +247,14 @@ fn bad_recordings_are_one_line_and_exit_code_2_with_no_output() {
                 "o",
             ],
             &["--bridge-length -3", "> 0"],
+        ),
+        (
+            {
+                let mut v = compare(&["h1.csv", "h2.csv"], "h2.csv", "10");
+                v.extend_from_slice(&["--speed-tolerance", "-0.1"]);
+                v
+            },
+            &["--speed-tolerance -0.1", "finite speed >= 0, m/s"],
         ),
     ];
     for (args, needles) in &cases {

@@ -27,6 +27,11 @@ pub struct CompareJob {
     pub baselines: Vec<PathBuf>,
     pub crossings: Vec<PathBuf>,
     pub options: FirmwareOptions,
+    /// The filter arithmetic of the compared indicators.
+    pub filter: FilterVariant,
+    /// The largest speed difference to a baseline used, m/s
+    /// ([`compare::DEFAULT_SPEED_TOLERANCE_M_S`] by default).
+    pub speed_tolerance_m_s: f64,
     pub geometry: Geometry,
     pub out: PathBuf,
 }
@@ -95,10 +100,12 @@ pub fn process(job: &ProcessJob) -> Result<String, HarnessError> {
 
 /// Compares crossings with baselines: `compare.json`, one figure per crossing
 /// (`compare-<k>.png`: the difference against position with the baseline band, one panel per
-/// indicator), `compare.md`. Returns the verdicts.
+/// indicator), `compare.md`. Returns the verdicts; a crossing not judged (no baselines
+/// driven like it) gets one line on stderr.
 pub fn compare(job: &CompareJob) -> Result<Vec<CrossingVerdict>, HarnessError> {
     job.geometry.validate()?;
     compare::check_counts(job.baselines.len(), job.crossings.len())?;
+    compare::check_speed_tolerance(job.speed_tolerance_m_s)?;
     // Each recording is read and processed on its own, in parallel; the first error in file
     // order is reported.
     let curves = |paths: &[PathBuf]| -> Result<Vec<compare::Curves>, HarnessError> {
@@ -107,7 +114,7 @@ pub fn compare(job: &CompareJob) -> Result<Vec<CrossingVerdict>, HarnessError> {
             .map(|path| {
                 let rec = Recording::read(path)?;
                 note_ignored(&rec);
-                compare::curves(&rec, &job.options, &job.geometry)
+                compare::curves(&rec, &job.options, &job.geometry, job.filter)
             })
             .collect();
         results.into_iter().collect()
@@ -119,6 +126,7 @@ pub fn compare(job: &CompareJob) -> Result<Vec<CrossingVerdict>, HarnessError> {
         &crossings,
         job.options.sensor_spacing_m,
         &job.geometry,
+        job.speed_tolerance_m_s,
     )?;
     let out = OutDir::create(&job.out, "--out")?;
     let x = compare::grid(job.geometry.bridge_length_m);
@@ -127,17 +135,20 @@ pub fn compare(job: &CompareJob) -> Result<Vec<CrossingVerdict>, HarnessError> {
             .indicators
             .iter()
             .map(|v| {
+                let verdict = match (v.threshold_m, v.damage_detected) {
+                    (Some(t), Some(d)) => format!(
+                        "threshold {:.3} um, damage {}",
+                        t * 1e6,
+                        if d { "detected" } else { "not detected" }
+                    ),
+                    _ => "not judged (no baseline at its speed)".into(),
+                };
                 let mut panel = Panel::new(
                     &format!(
-                        "{}: RMS {:.3} um, threshold {:.3} um, damage {}",
+                        "{} ({} filter): RMS {:.3} um, {verdict}",
                         v.indicator.name(),
+                        job.filter.name(),
                         v.rms_m * 1e6,
-                        v.threshold_m * 1e6,
-                        if v.damage_detected {
-                            "detected"
-                        } else {
-                            "not detected"
-                        }
                     ),
                     "position on the bridge (m)",
                     "crossing - baseline mean (um)",
@@ -170,16 +181,34 @@ pub fn compare(job: &CompareJob) -> Result<Vec<CrossingVerdict>, HarnessError> {
             .collect();
         let fig = Figure {
             stem: format!("compare-{}", k + 1),
-            title: format!("{} against {} baselines", c.source, baselines.len()),
+            title: format!(
+                "{} ({}) against {} baselines",
+                c.source,
+                c.speed,
+                c.baselines_used.len()
+            ),
             panels,
         };
         write_figure(&out, &fig)?;
     }
-    out.write("compare.json", &compare::json(&verdicts, &baselines))?;
+    out.write(
+        "compare.json",
+        &compare::json(&verdicts, &baselines, job.speed_tolerance_m_s),
+    )?;
     out.write(
         "compare.md",
-        &compare::markdown(&verdicts, &baselines, &job.geometry),
+        &compare::markdown(
+            &verdicts,
+            &baselines,
+            &job.geometry,
+            job.speed_tolerance_m_s,
+        ),
     )?;
     out.finish()?;
+    for c in &verdicts {
+        if let Some(why) = &c.not_judged {
+            eprintln!("warning: {why}");
+        }
+    }
     Ok(verdicts)
 }

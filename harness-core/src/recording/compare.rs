@@ -16,6 +16,13 @@
 //! others, so for a healthy crossing exchangeable with the baselines each is the largest with
 //! the same probability: the false-alarm rate is exactly 1 / (n + 1) (ties have probability 0).
 //! `baseline_rms_m` are the baselines' own spread: each against the mean of the other n − 1.
+//!
+//! The bridge's response depends on the vehicle's speed (a 0.05 m/s difference at 20 m/s
+//! changes the kurtosis by about half the threshold of four SNR 75 dB baselines,
+//! `docs/recordings.md`), so a crossing is judged only against the baselines driven like it:
+//! those whose lowest and highest speed over the bridge ([`SpeedRange`]) are each within the
+//! speed tolerance of the crossing's. With fewer than 2 such baselines the crossing is not
+//! judged ([`CrossingVerdict::not_judged`]) rather than flagged for its speed.
 
 use super::format::Recording;
 use super::process::{frames, run, FirmwareOptions};
@@ -24,7 +31,7 @@ use crate::processing::{
     filter_group_delay_samples, half_span, offset_from_first_sensor, series_of, PositionSeries,
     Stage,
 };
-use firmware_core::{Indicator, Output};
+use firmware_core::{FilterVariant, Indicator, Output};
 use report::stats;
 
 /// Step of the common position grid, m.
@@ -63,10 +70,58 @@ impl Geometry {
     }
 }
 
+/// Window over which the speed of a recording is measured, s (0.1 s: at 1 kHz and a 1 mm
+/// odometer the speed at 14 m/s is resolved to 0.01 m/s).
+pub const SPEED_WINDOW_S: f64 = 0.1;
+
+/// Default of the speed tolerance of [`compare`], m/s: the largest difference between a
+/// crossing's speed over the bridge and a baseline's for the baseline to be used.
+pub const DEFAULT_SPEED_TOLERANCE_M_S: f64 = 0.05;
+
+/// The lowest and highest speed of a recording while sensor 1 is over the bridge, m/s, each
+/// measured over [`SPEED_WINDOW_S`] (distance_m over time_s).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpeedRange {
+    pub min_m_s: f64,
+    pub max_m_s: f64,
+}
+
+impl SpeedRange {
+    /// The speed range of `rec` while `distance_m` is in `[start_m, end_m]`.
+    pub fn over(rec: &Recording, start_m: f64, end_m: f64) -> SpeedRange {
+        let w = ((SPEED_WINDOW_S / rec.period_s).round() as usize).clamp(1, rec.len() - 1);
+        let (mut min_m_s, mut max_m_s) = (f64::INFINITY, f64::NEG_INFINITY);
+        for k in 0..rec.len() - w {
+            let mid = 0.5 * (rec.distance_m[k] + rec.distance_m[k + w]);
+            if (start_m..=end_m).contains(&mid) {
+                let v = (rec.distance_m[k + w] - rec.distance_m[k])
+                    / (rec.time_s[k + w] - rec.time_s[k]);
+                min_m_s = min_m_s.min(v);
+                max_m_s = max_m_s.max(v);
+            }
+        }
+        SpeedRange { min_m_s, max_m_s }
+    }
+
+    /// True if both ends are within `tolerance_m_s` of `other`'s.
+    pub fn matches(&self, other: &SpeedRange, tolerance_m_s: f64) -> bool {
+        (self.min_m_s - other.min_m_s).abs() <= tolerance_m_s
+            && (self.max_m_s - other.max_m_s).abs() <= tolerance_m_s
+    }
+}
+
+impl std::fmt::Display for SpeedRange {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{:.2}-{:.2} m/s", self.min_m_s, self.max_m_s)
+    }
+}
+
 /// The filtered indicators of one recording on the grid.
 #[derive(Clone, Debug)]
 pub struct Curves {
     pub source: String,
+    /// Its speed while sensor 1 is over the bridge.
+    pub speed: SpeedRange,
     /// The indicators, in [`Indicator::ALL`] order, each with its value per grid point, m.
     pub curves: Vec<(Indicator, Vec<f64>)>,
 }
@@ -91,11 +146,13 @@ pub fn compared_indicators(sensors: usize, pitch: bool) -> Vec<Indicator> {
         .collect()
 }
 
-/// Processes `rec` and puts its filtered indicators on the grid of `geometry`.
+/// Processes `rec` and puts its indicators, filtered in `filter`'s arithmetic, on the grid of
+/// `geometry`.
 pub fn curves(
     rec: &Recording,
     options: &FirmwareOptions,
     geometry: &Geometry,
+    filter: FilterVariant,
 ) -> Result<Curves, HarnessError> {
     let indicators = compared_indicators(rec.sensors, rec.pitch_rad.is_some());
     let (first, last) = (rec.distance_m[0], rec.distance_m[rec.len() - 1]);
@@ -132,6 +189,7 @@ pub fn curves(
     let g = grid(geometry.bridge_length_m);
     let mut out = Curves {
         source: rec.source.clone(),
+        speed: SpeedRange::over(rec, start, end),
         curves: Vec::new(),
     };
     for i in indicators {
@@ -141,13 +199,17 @@ pub fn curves(
             &outputs[0]
         };
         let offset = offset_from_first_sensor(*spacing, i);
-        let s = series_of(
+        let mut s = series_of(
             firmware,
             |k| rec.distance_m[k] - start + offset,
             i,
             Stage::Filtered,
             delay,
         );
+        // The same frames and positions; the values of the chosen arithmetic.
+        for (v, &k) in s.value.iter_mut().zip(&s.index) {
+            *v = firmware[k].filtered_m(i, filter);
+        }
         out.curves
             .push((i, resample(rec, &s, i, &g, geometry.bridge_length_m)?));
     }
@@ -215,10 +277,10 @@ pub struct IndicatorVerdict {
     pub indicator: Indicator,
     /// RMS over the bridge of (crossing − baseline mean), m.
     pub rms_m: f64,
-    /// The largest baseline score (module docs), m.
-    pub threshold_m: f64,
-    /// `rms_m > threshold_m`.
-    pub damage_detected: bool,
+    /// The largest baseline score (module docs), m; `None` when the crossing is not judged.
+    pub threshold_m: Option<f64>,
+    /// `rms_m > threshold_m`; `None` when the crossing is not judged.
+    pub damage_detected: Option<bool>,
     /// Where |crossing − baseline mean| peaks, m from the first support, searched where the
     /// indicator's span is on the bridge.
     pub peak_position_m: f64,
@@ -235,7 +297,26 @@ pub struct IndicatorVerdict {
 #[derive(Clone, Debug, PartialEq)]
 pub struct CrossingVerdict {
     pub source: String,
+    /// Its speed over the bridge.
+    pub speed: SpeedRange,
+    /// Indices of the baselines it was judged against (those driven like it); all baselines
+    /// when it is not judged.
+    pub baselines_used: Vec<usize>,
+    /// Why the crossing is not judged (fewer than 2 baselines match its speed), if so: then
+    /// every `threshold_m` and `damage_detected` is `None` and `rms_m` is against all
+    /// baselines.
+    pub not_judged: Option<String>,
     pub indicators: Vec<IndicatorVerdict>,
+}
+
+impl CrossingVerdict {
+    /// The false-alarm rate of its decisions, 1 / (n + 1) for the n baselines used; `None`
+    /// when it is not judged.
+    pub fn false_alarm_rate(&self) -> Option<f64> {
+        self.not_judged
+            .is_none()
+            .then(|| 1.0 / (self.baselines_used.len() + 1) as f64)
+    }
 }
 
 /// (sum − skip) / n_others per point: the mean of the curves in `sum` other than `skip`.
@@ -299,8 +380,8 @@ pub fn judge(
     IndicatorVerdict {
         indicator,
         rms_m,
-        threshold_m,
-        damage_detected: rms_m > threshold_m,
+        threshold_m: Some(threshold_m),
+        damage_detected: Some(rms_m > threshold_m),
         peak_position_m,
         baseline_rms_m,
         difference_m,
@@ -324,14 +405,28 @@ pub fn check_counts(baselines: usize, crossings: usize) -> Result<(), HarnessErr
     Ok(())
 }
 
-/// Every crossing against the baselines, each indicator both have.
+/// Checks a speed tolerance: finite and ≥ 0, m/s.
+pub fn check_speed_tolerance(tolerance_m_s: f64) -> Result<(), HarnessError> {
+    if tolerance_m_s.is_finite() && tolerance_m_s >= 0.0 {
+        Ok(())
+    } else {
+        Err(HarnessError::Usage(format!(
+            "--speed-tolerance {tolerance_m_s}: must be a finite speed >= 0, m/s"
+        )))
+    }
+}
+
+/// Every crossing against the baselines driven like it (speed ranges within
+/// `speed_tolerance_m_s`, module docs), each indicator both have.
 pub fn compare(
     baselines: &[Curves],
     crossings: &[Curves],
     spacing_m: f64,
     geometry: &Geometry,
+    speed_tolerance_m_s: f64,
 ) -> Result<Vec<CrossingVerdict>, HarnessError> {
     check_counts(baselines.len(), crossings.len())?;
+    check_speed_tolerance(speed_tolerance_m_s)?;
     let indicators: Vec<Indicator> = baselines[0].curves.iter().map(|c| c.0).collect();
     for c in baselines.iter().chain(crossings) {
         let these: Vec<Indicator> = c.curves.iter().map(|c| c.0).collect();
@@ -354,22 +449,59 @@ pub fn compare(
     let x = grid(geometry.bridge_length_m);
     Ok(crossings
         .iter()
-        .map(|c| CrossingVerdict {
-            source: c.source.clone(),
-            indicators: indicators
-                .iter()
-                .enumerate()
-                .map(|(k, &i)| {
-                    let b: Vec<&[f64]> = baselines.iter().map(|b| &b.curves[k].1[..]).collect();
-                    // The curvatures of a 5-sensor TSD come from sensors 1, 3, 5.
-                    let spacing = if sensors == 5 && i != Indicator::Kurtosis {
-                        2.0 * spacing_m
-                    } else {
-                        spacing_m
-                    };
-                    judge(i, &c.curves[k].1, &b, &x, half_span(spacing, i))
-                })
-                .collect(),
+        .map(|c| {
+            let matched: Vec<usize> = (0..baselines.len())
+                .filter(|&j| baselines[j].speed.matches(&c.speed, speed_tolerance_m_s))
+                .collect();
+            let not_judged = (matched.len() < 2).then(|| {
+                let (lo, hi) = baselines
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), b| {
+                        (lo.min(b.speed.min_m_s), hi.max(b.speed.max_m_s))
+                    });
+                format!(
+                    "{}: not judged: its speed over the bridge is {}; {} of the baselines \
+                     (speeds {lo:.2}-{hi:.2} m/s) match it within --speed-tolerance \
+                     {speed_tolerance_m_s} m/s, at least 2 needed (record baselines driven \
+                     like it: the bridge's response depends on the speed)",
+                    c.source,
+                    c.speed,
+                    matched.len()
+                )
+            });
+            let used: Vec<usize> = if not_judged.is_some() {
+                (0..baselines.len()).collect()
+            } else {
+                matched
+            };
+            CrossingVerdict {
+                source: c.source.clone(),
+                speed: c.speed,
+                indicators: indicators
+                    .iter()
+                    .enumerate()
+                    .map(|(k, &i)| {
+                        let b: Vec<&[f64]> = used
+                            .iter()
+                            .map(|&j| &baselines[j].curves[k].1[..])
+                            .collect();
+                        // The curvatures of a 5-sensor TSD come from sensors 1, 3, 5.
+                        let spacing = if sensors == 5 && i != Indicator::Kurtosis {
+                            2.0 * spacing_m
+                        } else {
+                            spacing_m
+                        };
+                        let mut v = judge(i, &c.curves[k].1, &b, &x, half_span(spacing, i));
+                        if not_judged.is_some() {
+                            v.threshold_m = None;
+                            v.damage_detected = None;
+                        }
+                        v
+                    })
+                    .collect(),
+                baselines_used: used,
+                not_judged,
+            }
         })
         .collect())
 }
@@ -388,27 +520,55 @@ fn json_string(s: &str) -> String {
     o
 }
 
-/// `compare.json`: `{"crossings": [{"file", "indicators": [{"name", "rms_m", "threshold_m",
-/// "damage_detected", "peak_position_m", "baseline_rms_m"}]}], "baselines", "false_alarm_rate"}`.
-pub fn json(verdicts: &[CrossingVerdict], baselines: &[Curves]) -> String {
-    let n = baselines.len();
+fn json_number(v: Option<f64>) -> String {
+    match v {
+        Some(v) if v.is_finite() => format!("{v:?}"),
+        _ => "null".into(),
+    }
+}
+
+/// `compare.json`: `{"crossings": [{"file", "speed_m_s": {"min", "max"}, "baselines_used",
+/// "false_alarm_rate", "not_judged", "indicators": [{"name", "rms_m", "threshold_m",
+/// "damage_detected", "peak_position_m", "baseline_rms_m"}]}], "baselines",
+/// "speed_tolerance_m_s"}`; a crossing not judged has `null` thresholds, decisions and
+/// false-alarm rate and its reason in `not_judged` (else `null`).
+pub fn json(
+    verdicts: &[CrossingVerdict],
+    baselines: &[Curves],
+    speed_tolerance_m_s: f64,
+) -> String {
     let mut s = String::from("{\n  \"crossings\": [");
     for (ci, c) in verdicts.iter().enumerate() {
         s.push_str(if ci == 0 { "\n" } else { ",\n" });
+        let used: Vec<String> = c
+            .baselines_used
+            .iter()
+            .map(|&j| json_string(&baselines[j].source))
+            .collect();
         s.push_str(&format!(
-            "    {{\"file\": {}, \"indicators\": [",
-            json_string(&c.source)
+            "    {{\"file\": {}, \"speed_m_s\": {{\"min\": {}, \"max\": {}}}, \
+             \"baselines_used\": [{}], \"false_alarm_rate\": {}, \"not_judged\": {}, \
+             \"indicators\": [",
+            json_string(&c.source),
+            json_number(Some(c.speed.min_m_s)),
+            json_number(Some(c.speed.max_m_s)),
+            used.join(", "),
+            json_number(c.false_alarm_rate()),
+            c.not_judged
+                .as_deref()
+                .map_or_else(|| "null".into(), json_string)
         ));
         for (ii, v) in c.indicators.iter().enumerate() {
             s.push_str(if ii == 0 { "\n" } else { ",\n" });
             let spread: Vec<String> = v.baseline_rms_m.iter().map(|r| format!("{r:?}")).collect();
             s.push_str(&format!(
-                "      {{\"name\": \"{}\", \"rms_m\": {:?}, \"threshold_m\": {:?}, \
+                "      {{\"name\": \"{}\", \"rms_m\": {:?}, \"threshold_m\": {}, \
                  \"damage_detected\": {}, \"peak_position_m\": {:?}, \"baseline_rms_m\": [{}]}}",
                 v.indicator.name(),
                 v.rms_m,
-                v.threshold_m,
-                v.damage_detected,
+                json_number(v.threshold_m),
+                v.damage_detected
+                    .map_or_else(|| "null".into(), |d| d.to_string()),
                 v.peak_position_m,
                 spread.join(", ")
             ));
@@ -417,59 +577,84 @@ pub fn json(verdicts: &[CrossingVerdict], baselines: &[Curves]) -> String {
     }
     let files: Vec<String> = baselines.iter().map(|b| json_string(&b.source)).collect();
     s.push_str(&format!(
-        "\n  ],\n  \"baselines\": [{}],\n  \"false_alarm_rate\": {:?}\n}}\n",
+        "\n  ],\n  \"baselines\": [{}],\n  \"speed_tolerance_m_s\": {:?}\n}}\n",
         files.join(", "),
-        1.0 / (n + 1) as f64
+        speed_tolerance_m_s
     ));
     s
 }
 
 /// `compare.md`: the verdicts as a table and the method.
-pub fn markdown(verdicts: &[CrossingVerdict], baselines: &[Curves], geometry: &Geometry) -> String {
+pub fn markdown(
+    verdicts: &[CrossingVerdict],
+    baselines: &[Curves],
+    geometry: &Geometry,
+    speed_tolerance_m_s: f64,
+) -> String {
     let n = baselines.len();
     let mut s = format!(
         "# Crossings against {n} baseline crossings\n\n\
          Bridge: sensor 1 over the first support at distance_m = {} m, length {} m. \
-         Baselines: {}.\n\n\
-         | crossing | indicator | RMS, um | threshold, um | damage detected | peak at, m | \
-         baseline spread (max), um |\n|---|---|---|---|---|---|---|\n",
+         Baselines (speed over the bridge): {}.\n\n\
+         | crossing | speed, m/s | baselines used | indicator | RMS, um | threshold, um | \
+         damage detected | peak at, m | baseline spread (max), um |\n\
+         |---|---|---|---|---|---|---|---|---|\n",
         geometry.bridge_start_m,
         geometry.bridge_length_m,
         baselines
             .iter()
-            .map(|b| b.source.as_str())
+            .map(|b| format!("{} ({})", b.source, b.speed))
             .collect::<Vec<_>>()
             .join(", ")
     );
+    let um = |v: Option<f64>| v.map_or_else(|| "–".into(), |v| format!("{:.4}", v * 1e6));
     for c in verdicts {
         for v in &c.indicators {
             s.push_str(&format!(
-                "| {} | {} | {:.4} | {:.4} | {} | {:.2} | {:.4} |\n",
+                "| {} | {:.2}-{:.2} | {} | {} | {:.4} | {} | {} | {:.2} | {:.4} |\n",
                 c.source,
+                c.speed.min_m_s,
+                c.speed.max_m_s,
+                if c.not_judged.is_some() {
+                    "none match".into()
+                } else {
+                    c.baselines_used.len().to_string()
+                },
                 v.indicator.name(),
                 v.rms_m * 1e6,
-                v.threshold_m * 1e6,
-                if v.damage_detected { "yes" } else { "no" },
+                um(v.threshold_m),
+                match v.damage_detected {
+                    Some(true) => "yes",
+                    Some(false) => "no",
+                    None => "not judged (speed)",
+                },
                 v.peak_position_m,
                 v.baseline_rms_m.iter().copied().fold(0.0, f64::max) * 1e6
             ));
         }
     }
+    for c in verdicts {
+        if let Some(why) = &c.not_judged {
+            s.push_str(&format!("\n{why}.\n"));
+        }
+    }
     s.push_str(&format!(
         "\nMethod: each recording goes through firmware-core's Processor (a 5-sensor TSD gives \
-         the kurtosis, and the curvatures from its sensors 1, 3 and 5); the Q31-filtered \
+         the kurtosis, and the curvatures from its sensors 1, 3 and 5); the filtered \
          indicator is placed on the bridge where its input was measured (group delay \
          removed) and linearly interpolated onto a {GRID_STEP_M} m grid from support to \
-         support. RMS is the RMS of (crossing − mean of the {n} baselines). Every one of the \
-         {} curves (the baselines and the crossing) is scored as the RMS of itself minus the \
-         mean of the other {n}; the threshold is the largest baseline score, and damage is \
-         detected when the crossing's RMS exceeds it. For a healthy crossing exchangeable \
-         with the baselines the false-alarm rate is exactly 1/(n+1) = {:.4}. The peak is \
-         where |crossing − baseline mean| is largest, m from the first support. The baseline \
-         spread is each baseline against the mean of the other {}.\n",
-        n + 1,
+         support. A crossing is judged against the n baselines driven like it: those whose \
+         lowest and highest speed while sensor 1 is over the bridge are each within \
+         {speed_tolerance_m_s} m/s of the crossing's (the bridge's response depends on the \
+         speed); with fewer than 2 it is not judged. RMS is the RMS of (crossing − mean of \
+         the n baselines). Every one of the n + 1 curves (the baselines and the crossing) is \
+         scored as the RMS of itself minus the mean of the other n; the threshold is the \
+         largest baseline score, and damage is detected when the crossing's RMS exceeds it. \
+         For a healthy crossing exchangeable with the baselines the false-alarm rate is \
+         exactly 1/(n+1) ({:.4} with all {n} baselines). The peak is where |crossing − \
+         baseline mean| is largest, m from the first support. The baseline spread is each \
+         baseline used against the mean of the other n − 1.\n",
         1.0 / (n + 1) as f64,
-        n - 1
     ));
     s
 }
@@ -519,8 +704,8 @@ mod tests {
                 let refs: Vec<&[f64]> = base.iter().map(|b| &b[..]).collect();
                 let new = curve(&mut rng, 201);
                 let x = grid(2.0);
-                flagged +=
-                    judge(Indicator::Kurtosis, &new, &refs, &x, 0.1).damage_detected as usize;
+                flagged += (judge(Indicator::Kurtosis, &new, &refs, &x, 0.1).damage_detected
+                    == Some(true)) as usize;
             }
             let p = 1.0 / (n + 1) as f64;
             let (mean, sd) = (trials as f64 * p, (trials as f64 * p * (1.0 - p)).sqrt());
@@ -544,8 +729,8 @@ mod tests {
         // the crossing): b0 − (3, 3, 4.5) and b1 − (2, 2, 3.5).
         let s0 = ((9.0 + 9.0 + 20.25) / 3.0f64).sqrt();
         let s1 = ((0.0 + 0.0 + 2.25) / 3.0f64).sqrt();
-        assert!((v.threshold_m - s0.max(s1)).abs() < 1e-12);
-        assert!(v.damage_detected);
+        assert!((v.threshold_m.unwrap() - s0.max(s1)).abs() < 1e-12);
+        assert_eq!(v.damage_detected, Some(true));
         // Each baseline against the other: RMS 2.
         assert_eq!(v.baseline_rms_m, [2.0, 2.0]);
         assert_eq!(v.band_m, [2.0; 3]);

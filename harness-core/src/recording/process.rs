@@ -161,15 +161,23 @@ pub fn indicators_header(indicators: &[Indicator]) -> String {
     s
 }
 
-/// `indicators.csv`: one row per frame (floats round-trip).
+/// `indicators.csv`: one row per frame (floats in their shortest round-trip form, `ryu`).
 pub fn indicators_csv(rec: &Recording, p: &Processed) -> String {
-    let mut s = String::with_capacity(rec.len() * 120);
+    // At most 24 bytes a float (`-1.2345678901234567e-100,`), 12 for the status.
+    let row = (2 + 2 * p.indicators.len()) * 24 + 12;
+    let mut s = String::with_capacity((rec.len() + 1) * row);
     s.push_str(&indicators_header(&p.indicators));
     s.push('\n');
+    let mut buf = ryu::Buffer::new();
     for (k, out) in p.outputs.iter().enumerate() {
-        let _ = write!(s, "{:?},{:?}", rec.time_s[k], rec.distance_m[k]);
+        s.push_str(buf.format(rec.time_s[k]));
+        s.push(',');
+        s.push_str(buf.format(rec.distance_m[k]));
         for &i in &p.indicators {
-            let _ = write!(s, ",{:?},{:?}", out.raw_m(i), out.filtered_m(i, p.filter));
+            s.push(',');
+            s.push_str(buf.format(out.raw_m(i)));
+            s.push(',');
+            s.push_str(buf.format(out.filtered_m(i, p.filter)));
         }
         let _ = writeln!(s, ",{}", out.status);
     }

@@ -218,24 +218,35 @@ where
                 ))
             })
             .collect();
+        // A series without a name draws no legend entry.
+        let named = !s.name.is_empty();
         match s.mark {
-            Mark::Line => chart
-                .draw_series(LineSeries::new(pts, colour.stroke_width(2)))?
-                .label(&s.name)
-                .legend(move |(x, y)| {
-                    PathElement::new([(x, y), (x + 18, y)], colour.stroke_width(2))
-                }),
-            Mark::Dashed => chart
-                .draw_series(DashedLineSeries::new(pts, 7, 5, colour.stroke_width(2)))?
-                .label(&s.name)
-                .legend(move |(x, y)| {
-                    PathElement::new([(x, y), (x + 7, y)], colour.stroke_width(2))
-                }),
-            Mark::Points => chart
-                .draw_series(pts.into_iter().map(|p| Circle::new(p, 4, colour.filled())))?
-                .label(&s.name)
-                .legend(move |(x, y)| Circle::new((x + 9, y), 4, colour.filled())),
-        };
+            Mark::Line => {
+                let a = chart.draw_series(LineSeries::new(pts, colour.stroke_width(2)))?;
+                if named {
+                    a.label(&s.name).legend(move |(x, y)| {
+                        PathElement::new([(x, y), (x + 18, y)], colour.stroke_width(2))
+                    });
+                }
+            }
+            Mark::Dashed => {
+                let a =
+                    chart.draw_series(DashedLineSeries::new(pts, 7, 5, colour.stroke_width(2)))?;
+                if named {
+                    a.label(&s.name).legend(move |(x, y)| {
+                        PathElement::new([(x, y), (x + 7, y)], colour.stroke_width(2))
+                    });
+                }
+            }
+            Mark::Points => {
+                let a = chart
+                    .draw_series(pts.into_iter().map(|p| Circle::new(p, 4, colour.filled())))?;
+                if named {
+                    a.label(&s.name)
+                        .legend(move |(x, y)| Circle::new((x + 9, y), 4, colour.filled()));
+                }
+            }
+        }
     }
     Ok(())
 }
