@@ -191,7 +191,7 @@ pub fn summary(rec: &Recording, p: &Processed) -> String {
     let mut s = format!("# {}\n\n", rec.source);
     let _ = writeln!(
         s,
-        "{n} frames, {} sensors {} m apart, {:.1} Hz, {:.3} s, distance_m {} to {} m; \
+        "{n} frames, {} sensors {} m apart, {:.1} Hz, {:.3} s, distance_m {:.3} to {:.3} m; \
          filter {}{}.\n",
         rec.sensors,
         p.config.sensor_spacing_m,
