@@ -175,13 +175,13 @@ pub(crate) fn sync_dir(path: &Path) -> std::io::Result<()> {
     File::open(dir)?.sync_all()
 }
 
-/// Writes `text` to `path` atomically: `PATH.tmp` in the same directory, fsync, rename,
+/// Writes `bytes` to `path` atomically: `PATH.tmp` in the same directory, fsync, rename,
 /// fsync of the directory. On failure the temporary is removed and `path` is untouched.
-fn replace_file(path: &Path, text: &str) -> std::io::Result<()> {
+fn replace_file(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     let tmp = with_suffix(path, ".tmp");
     let result = File::create(&tmp)
         .and_then(|mut f| {
-            f.write_all(text.as_bytes())?;
+            f.write_all(bytes)?;
             f.sync_all()
         })
         .and_then(|()| std::fs::rename(&tmp, path));
@@ -194,7 +194,12 @@ fn replace_file(path: &Path, text: &str) -> std::io::Result<()> {
 
 /// `replace_file` for `--out PATH`, the error naming it.
 pub fn write_atomically(path: &Path, text: &str) -> Result<(), HarnessError> {
-    replace_file(path, text).map_err(|e| io_error(path, "write", e))
+    write_bytes_atomically(path, text.as_bytes())
+}
+
+/// [`write_atomically`] for binary files.
+pub fn write_bytes_atomically(path: &Path, bytes: &[u8]) -> Result<(), HarnessError> {
+    replace_file(path, bytes).map_err(|e| io_error(path, "write", e))
 }
 
 /// Rows of the groups a journal already holds: group → its CSV lines.
@@ -319,7 +324,7 @@ impl Journal {
         };
         if restart || !path.exists() {
             // The header appears complete or not at all.
-            replace_file(&path, &journal_header(identity, shard)).map_err(cannot)?;
+            replace_file(&path, journal_header(identity, shard).as_bytes()).map_err(cannot)?;
         }
         let mut file = OpenOptions::new()
             .read(true)

@@ -126,6 +126,11 @@ pub struct ProcessArgs {
     /// The filter arithmetic of the _filtered columns: q31 (fixed point) or f32.
     #[arg(long, value_name = "q31|f32", default_value = "q31", value_parser = parse_filter)]
     pub filter: FilterVariant,
+    /// Also write the frames as firmware-core's frame log (the golden-vector format, replayed
+    /// on Cortex-M by `cargo xtask qemu-recording FILE`); needs firmware-core's default
+    /// configuration for the sensor count.
+    #[arg(long, value_name = "FILE.bin")]
+    pub frames: Option<PathBuf>,
     /// Output directory.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,

@@ -56,6 +56,7 @@ pub fn process(a: &ProcessArgs) -> Result<(), HarnessError> {
         recording: a.recording.clone(),
         options: firmware_options(&a.firmware),
         filter: a.filter,
+        frames: a.frames.clone(),
         out: a.out.clone(),
     };
     recordings::process(&job)?;

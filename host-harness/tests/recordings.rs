@@ -54,7 +54,18 @@ fn from_simulated_recordings_to_a_verdict() {
     }
     simulate(d, "d30.csv", "13", "0.3");
     let (code, _, stderr) = tsd(
-        &["process", "d30.csv", "--sensor-spacing", "1", "--out", "p"],
+        &[
+            "process",
+            "d30.csv",
+            "--sensor-spacing",
+            "1",
+            "--speed-max",
+            "40",
+            "--frames",
+            "d30.bin",
+            "--out",
+            "p",
+        ],
         d,
     );
     assert_eq!(code, 0, "{stderr}");
@@ -67,6 +78,19 @@ fn from_simulated_recordings_to_a_verdict() {
         assert!(d.join("p").join(f).is_file(), "{f}");
     }
     assert!(!d.join("p/.partial").exists());
+    // The frame log: firmware-core's golden format, one record per row, its hashes those of
+    // the Processor over the same frames (what the Cortex-M image prints).
+    let log = std::fs::read(d.join("d30.bin")).unwrap();
+    let golden = firmware_core::golden::Golden::parse(&log).unwrap();
+    let rows = std::fs::read_to_string(d.join("d30.csv"))
+        .unwrap()
+        .lines()
+        .count()
+        - 1;
+    assert_eq!((golden.sensor_count, golden.len()), (5, rows));
+    assert!(firmware_core::golden::hash_text(&log)
+        .unwrap()
+        .starts_with(&format!("frames {rows}\n")));
     let csv = std::fs::read_to_string(d.join("p/indicators.csv")).unwrap();
     assert_eq!(
         csv.lines().next().unwrap(),
@@ -250,6 +274,14 @@ fn bad_recordings_are_one_line_and_exit_code_2_with_no_output() {
         ),
         (
             {
+                let mut v = process("h1.csv");
+                v.extend_from_slice(&["--frames", "f.bin"]);
+                v
+            },
+            &["h1.csv: --frames", "--speed-max 100 (the log needs 40)"],
+        ),
+        (
+            {
                 let mut v = compare(&["h1.csv", "h2.csv"], "h2.csv", "10");
                 v.extend_from_slice(&["--speed-tolerance", "-0.1"]);
                 v
@@ -266,5 +298,6 @@ fn bad_recordings_are_one_line_and_exit_code_2_with_no_output() {
             assert!(stderr.contains(n), "{args:?}: {stderr:?} lacks {n:?}");
         }
         assert!(!d.join("o").exists(), "{args:?} left output");
+        assert!(!d.join("f.bin").exists(), "{args:?} left a frame log");
     }
 }

@@ -18,6 +18,8 @@ pub struct ProcessJob {
     pub recording: PathBuf,
     pub options: FirmwareOptions,
     pub filter: FilterVariant,
+    /// Where to write the frame log ([`process::frame_log`]), if asked.
+    pub frames: Option<PathBuf>,
     pub out: PathBuf,
 }
 
@@ -53,12 +55,20 @@ fn note_ignored(rec: &Recording) {
 }
 
 /// Processes one recording: `indicators.csv`, one figure per indicator
-/// (`<indicator>.png` + its CSV), `summary.md`. Returns the summary.
+/// (`<indicator>.png` + its CSV), `summary.md`, and the frame log if asked. Returns the
+/// summary.
 pub fn process(job: &ProcessJob) -> Result<String, HarnessError> {
     let rec = Recording::read(&job.recording)?;
     note_ignored(&rec);
     let p = process::process(&rec, &job.options, job.filter)?;
+    let log = match &job.frames {
+        Some(path) => Some((path, process::frame_log(&rec, &job.options)?)),
+        None => None,
+    };
     let out = OutDir::create(&job.out, "--out")?;
+    if let Some((path, bytes)) = log {
+        harness_core::journal::write_bytes_atomically(path, &bytes)?;
+    }
     out.write("indicators.csv", &process::indicators_csv(&rec, &p))?;
     for &i in &p.indicators {
         let mut panel = Panel::new(

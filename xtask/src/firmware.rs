@@ -14,6 +14,10 @@
 //!   (`firmware_core::golden::hash_text` of tests/golden/*.bin) and the C type sizes of the
 //!   Cortex-M with the PC's; checks the stack a `tsd_processor_push` needs (measured by the C
 //!   example in QEMU) against [`PUSH_STACK_BUDGET`]; fails on any difference.
+//! - [`qemu_recording`] (`cargo xtask qemu-recording FILE.bin`): a recording's frame log
+//!   (`tsd process REC.csv --frames FILE.bin`) replayed by the `recording` image on both
+//!   machines, every stream hash compared with the host's; [`qemu`] does it for one simulated
+//!   recording, the way a user's goes.
 //! - [`bench()`] (`cargo xtask fw-bench`): instructions per frame on mps2-an386 (Cortex-M4F),
 //!   exact counts per function from the repository's QEMU TCG plugin ([`insn_count`],
 //!   `xtask/qemu-plugin/`; needs qemu-system-arm, arm-none-eabi-nm and gcc).
@@ -644,14 +648,98 @@ pub fn qemu() -> Result {
             "C type sizes differ: Cortex-M {arm_sizes:?}, host {host_sizes:?}"
         ));
     }
-    if failures.is_empty() {
-        Ok(())
-    } else {
-        Err(format!(
+    if !failures.is_empty() {
+        return Err(format!(
             "output hashes differ from the host:\n{}",
             failures.join("\n")
-        ))
+        ));
     }
+    // A recording the way a user's goes: simulated, written as CSV, read back, its frame log
+    // (what `tsd process --frames` writes), replayed on both machines.
+    let log = simulated_recording_log()?;
+    let path = target_dir().join("qemu-test/simulated_recording.bin");
+    std::fs::write(&path, &log).map_err(|e| format!("{}: {e}", path.display()))?;
+    qemu_recording(&path)
+}
+
+/// The frame log of a recording unlike the golden vectors: the 3-sensor TSD (2 m) at
+/// 15 m/s over a 20 % crack, SNR 75 dB, seed 3, simulated in-process, through its CSV text.
+fn simulated_recording_log() -> Result<Vec<u8>> {
+    use fmu::model::{Noise, Params, SensorLayout};
+    use harness_core::recording::{self, process::FirmwareOptions, Recording};
+    let params = Params {
+        sensors: SensorLayout::Three,
+        speed: 15.0,
+        damage: 0.2,
+        noise: Noise::SnrDb(75.0),
+        seed: 3,
+        approach_length: 10.0,
+        extra_time: 0.2,
+        ..Params::default()
+    };
+    let engine = harness_core::engine::Engine::InProcess;
+    let rec = recording::simulate(&engine, &params, "simulated.csv").map_err(|e| e.to_string())?;
+    let rec = Recording::parse("simulated.csv", &rec.to_csv()).map_err(|e| e.to_string())?;
+    let fixed = firmware_core::Config::three_sensor();
+    let options = FirmwareOptions {
+        speed_max_m_s: fixed.speed_max_m_s,
+        ..FirmwareOptions::with_spacing(params.sensors.spacing())
+    };
+    recording::process::frame_log(&rec, &options).map_err(|e| e.to_string())
+}
+
+/// Largest frame log the `recording` image holds (its 4 MiB flash less room for the code).
+const RECORDING_LOG_MAX_BYTES: u64 = 3 << 20;
+
+/// `cargo xtask qemu-recording FILE.bin`: builds the `recording` image with the frame log
+/// `path` compiled in, runs it on QEMU mps2-an386 (Cortex-M4F) and mps2-an500 (Cortex-M7) and
+/// compares every output-stream hash with the host's (`firmware_core::golden::hash_text`).
+pub fn qemu_recording(path: &Path) -> Result {
+    require_tools()?;
+    let path = std::fs::canonicalize(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    if bytes.len() as u64 > RECORDING_LOG_MAX_BYTES {
+        return Err(format!(
+            "{}: {} bytes, the recording image holds at most {RECORDING_LOG_MAX_BYTES} \
+             ({} frames)",
+            path.display(),
+            bytes.len(),
+            (RECORDING_LOG_MAX_BYTES as usize - firmware_core::golden::HEADER_BYTES)
+                / firmware_core::golden::RECORD_BYTES
+        ));
+    }
+    let expected = firmware_core::golden::hash_text(&bytes).map_err(|e| {
+        format!(
+            "{}: {e} (write it with tsd process --frames)",
+            path.display()
+        )
+    })?;
+    let qemu_target = target_dir().join("qemu-test");
+    run_in(
+        &root().join("firmware-core/qemu-test"),
+        cargo_cmd()
+            .args(["build", "--release", "--bin", "recording"])
+            .env("CARGO_TARGET_DIR", &qemu_target)
+            .env("TSD_QEMU_RECORDING", &path),
+    )?;
+    let elf = qemu_target.join(TARGET).join("release/recording");
+    let expected = vec![("recording".to_string(), expected)];
+    for (machine, cpu, label) in MACHINES {
+        let got = split_by_golden(&run_qemu(&elf, machine, cpu)?);
+        if got != expected {
+            return Err(format!(
+                "{} on {machine}: got {got:?}\nexpected {expected:?}",
+                path.display()
+            ));
+        }
+        eprintln!(
+            "qemu {machine} ({label}): {}: all {} streams of its {} frames match the host",
+            path.display(),
+            firmware_core::hash::STREAMS,
+            expected[0].1.split_whitespace().nth(1).unwrap_or("?")
+        );
+    }
+    Ok(())
 }
 
 /// `cargo xtask fw-bench`: instructions per frame on Cortex-M4F, counted exactly by

@@ -1,7 +1,8 @@
 //! `cargo xtask <task>`: build, package and test tasks that cargo alone cannot express.
 //!
 //! - `cargo xtask fmu`      build `target/fmu/TsdBridge.fmu` (release cdylib + modelDescription)
-//! - `cargo xtask qemu`     run firmware-core's golden vectors on emulated Cortex-M4F and M7, and the C example on the PC
+//! - `cargo xtask qemu`     run firmware-core's golden vectors and a simulated recording on emulated Cortex-M4F and M7, and the C example on the PC
+//! - `cargo xtask qemu-recording FILE.bin`  replay a recording's frame log (`tsd process --frames`) on emulated Cortex-M4F and M7
 //! - `cargo xtask paper …`  package the FMU, run `tsd paper …` and `tsd detectability` on it (the main job)
 //! - `cargo xtask coeffs`   regenerate firmware-core's Butterworth table
 //! - `cargo xtask golden`   regenerate firmware-core's golden vectors under tests/golden
@@ -40,6 +41,10 @@ fn main() -> ExitCode {
     let result = match task {
         "fmu" => fmu::package().map(|_| ()),
         "qemu" => firmware::qemu(),
+        "qemu-recording" => match rest {
+            [file] => firmware::qemu_recording(std::path::Path::new(file)),
+            _ => Err("usage: cargo xtask qemu-recording FILE.bin (tsd process REC.csv --frames FILE.bin writes one)".into()),
+        },
         "coeffs" => coeffs::run(rest),
         "golden" => golden::run(rest),
         "fw-bench" => firmware::bench(),
@@ -53,7 +58,7 @@ fn main() -> ExitCode {
         "setup" => setup::all(),
         "test" => test_all(),
         _ => {
-            eprintln!("usage: cargo xtask <fmu|qemu|coeffs [ORDER CUTOFF RATE]|golden|fw-checks|fw-bench|paper [tsd paper options]|slurm|fuzz [SECONDS|--fixed]|sanitize|miri|msrv|setup|test>");
+            eprintln!("usage: cargo xtask <fmu|qemu|qemu-recording FILE.bin|coeffs [ORDER CUTOFF RATE]|golden|fw-checks|fw-bench|paper [tsd paper options]|slurm|fuzz [SECONDS|--fixed]|sanitize|miri|msrv|setup|test>");
             return ExitCode::from(2);
         }
     };

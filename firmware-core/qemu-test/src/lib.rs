@@ -55,6 +55,22 @@ pub fn print_golden_hashes(name: &str, frames: u32, hashes: &firmware_core::hash
     print(buf.get(..used).unwrap_or(&[]));
 }
 
+/// Runs one golden-format frame log through firmware-core and prints its result
+/// ([`print_golden_hashes`]); false if the log cannot be read or not every frame ran.
+pub fn replay(name: &str, bytes: &[u8]) -> bool {
+    use firmware_core::golden::{run_hashes, Golden};
+    let Ok(golden) = Golden::parse(bytes) else {
+        print(b"bad golden file\n");
+        return false;
+    };
+    let Ok((hashes, n)) = run_hashes(&golden) else {
+        print(b"bad config\n");
+        return false;
+    };
+    print_golden_hashes(name, n, &hashes);
+    n as usize == golden.len()
+}
+
 /// Ends the QEMU run with the exit code.
 pub fn exit(ok: bool) -> ! {
     debug::exit(if ok {
@@ -77,10 +93,7 @@ pub const CROSSING5: usize = 1;
 /// The channels the studies read: curvature without pitch and kurtosis, filtered in `filters`.
 pub const fn study_channels(filters: &[firmware_core::FilterVariant]) -> firmware_core::Channels {
     use firmware_core::Indicator;
-    firmware_core::Channels::new(
-        filters,
-        &[Indicator::CurvatureNoPitch, Indicator::Kurtosis],
-    )
+    firmware_core::Channels::new(filters, &[Indicator::CurvatureNoPitch, Indicator::Kurtosis])
 }
 
 /// Defines a bench image (`src/bin/bench*.rs`): its `#[inline(never)]` frame wrapper

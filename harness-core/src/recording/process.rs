@@ -120,6 +120,77 @@ pub fn indicators(rec: &Recording) -> Vec<Indicator> {
         .collect()
 }
 
+/// The recording's frames as firmware-core's frame log (the golden-vector format,
+/// [`firmware_core::golden`]), the input the Cortex-M test image replays
+/// (`cargo xtask qemu-recording`). The format holds no configuration: it is read with
+/// `Config::five_sensor()` / `Config::three_sensor()`, so the recording's configuration (its
+/// sample rate, `--sensor-spacing` and the firmware options) must be that one.
+pub fn frame_log(rec: &Recording, options: &FirmwareOptions) -> Result<Vec<u8>, HarnessError> {
+    let config = options.config(rec, rec.sensors, 1.0)?;
+    let fixed = if rec.sensors == 3 {
+        Config::three_sensor()
+    } else {
+        Config::five_sensor()
+    };
+    if config != fixed {
+        // (the option or column that sets the field, ours, the log's)
+        let fields = [
+            (
+                "--sensor-spacing",
+                config.sensor_spacing_m,
+                fixed.sensor_spacing_m,
+            ),
+            (
+                "--sensor-resolution",
+                config.sensor_resolution_m,
+                fixed.sensor_resolution_m,
+            ),
+            (
+                "--pitch-resolution",
+                config.pitch_resolution_rad,
+                fixed.pitch_resolution_rad,
+            ),
+            (
+                "--odometer-resolution",
+                config.odometer_resolution_m,
+                fixed.odometer_resolution_m,
+            ),
+            ("--speed-max", config.speed_max_m_s, fixed.speed_max_m_s),
+            (
+                "--max-gap-frames",
+                config.max_gap_frames as f64,
+                fixed.max_gap_frames as f64,
+            ),
+            (
+                "the sample rate of time_s, Hz",
+                config.sample_rate_hz,
+                fixed.sample_rate_hz,
+            ),
+        ];
+        let differ: Vec<String> = fields
+            .iter()
+            .filter(|(_, a, b)| a != b)
+            .map(|(name, a, b)| format!("{name} {a} (the log needs {b})"))
+            .collect();
+        return Err(HarnessError::Usage(format!(
+            "{}: --frames: the frame log holds no configuration and is replayed with \
+             firmware-core's {}-sensor default; this recording's differs: {}",
+            rec.source,
+            rec.sensors,
+            if differ.is_empty() {
+                "in a derived field".to_string()
+            } else {
+                differ.join(", ")
+            }
+        )));
+    }
+    let slots: Vec<usize> = (0..rec.sensors).collect();
+    Ok(firmware_core::golden::encode(
+        rec.sensors as u32,
+        &frames(rec, &config, &slots),
+    ))
+}
+
 /// A processed recording: the firmware's output for every frame.
 #[derive(Clone, Debug)]
 pub struct Processed {
