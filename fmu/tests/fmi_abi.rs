@@ -886,7 +886,7 @@ fn declared_min_max_are_the_validate_ranges_and_values_just_outside_are_refused_
                 let shown = if integer {
                     format!("{}", value as i32)
                 } else {
-                    format!("{value}")
+                    fmu::model::readable(value)
                 };
                 assert!(
                     e.contains(&format!("{} = {shown}: ", var.name)) && e.contains(&r.interval()),

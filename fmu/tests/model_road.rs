@@ -259,3 +259,58 @@ fn track_draw_follows_the_seed_and_stays_on_the_carpet() {
         counts[..5].iter().sum::<usize>() as f64 / counts[6..].iter().sum::<usize>() as f64;
     assert!((symmetric - 1.0).abs() < 0.3, "{counts:?}");
 }
+
+#[test]
+fn a_first_line_of_numbers_is_a_sample_not_a_header() {
+    use fmu::model::road::csv::parse;
+    let at = std::path::Path::new("r.csv");
+    // No header: every row is a sample.
+    let t = parse(at, "-1,0.5\n0,1\n").unwrap();
+    assert_eq!(t.x, vec![-1.0, 0.0]);
+    assert_eq!(t.tracks, vec![vec![0.5, 1.0]]);
+    // A header of names (after comments and a byte-order mark) is skipped.
+    let t = parse(at, "\u{feff}# measured\nx_m,left_m,right_m\n-1,0.5,0\n0,1,0\n").unwrap();
+    assert_eq!((t.x.len(), t.tracks.len()), (2, 2));
+    // A first line mixing a name and numbers is neither: refused, not dropped.
+    let e = parse(at, "x,0.5\n0,1\n1,1\n").unwrap_err().to_string();
+    assert!(e.contains("line 1") && e.contains("'x' is not a number"), "{e}");
+}
+
+#[test]
+fn a_road_file_shorter_than_the_crossing_is_refused_with_both_ranges() {
+    // Default crossing: rear wheel at -104 m at t = 0, front sensor at +24 m at the end, the
+    // 0.24 m tyre patch reads 0.12 m further on both sides.
+    let p = Params::default();
+    let (lo, hi) = fmu::model::road::needed_range(&p);
+    assert!((lo - -104.12).abs() < 1e-9 && (hi - 24.12).abs() < 1e-9, "{lo} {hi}");
+    let file = |from: f64, to: f64, name: &str| {
+        let mut text = String::from("x,elevation\n");
+        let n = ((to - from) / 0.5).round() as usize;
+        for i in 0..=n {
+            text.push_str(&format!("{},0\n", from + (to - from) * i as f64 / n as f64));
+        }
+        write_temp(name, &text)
+    };
+    for (from, to) in [(-50.0, 80.0), (-120.0, 20.0)] {
+        let path = file(from, to, "short.csv");
+        let e = Simulation::new(Params {
+            road: RoadKind::File(path.clone()),
+            ..p.clone()
+        })
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains(path.to_str().unwrap()), "{e}");
+        assert!(
+            e.contains(&format!("covers x = {from} .. {to} m"))
+                && e.contains("needs x = -104.12 .. 24.12 m"),
+            "{e}"
+        );
+        assert!(!e.contains('\n'), "{e}");
+    }
+    let path = file(-104.5, 25.0, "long_enough.csv");
+    Simulation::new(Params {
+        road: RoadKind::File(path),
+        ..p
+    })
+    .unwrap();
+}

@@ -26,8 +26,8 @@
 
 use crate::model::spellings::RoadSpellingError;
 use crate::model::{
-    ranges, Integrator, Noise, Outputs, ParamError, Params, Range, RoadClass, RoadKind,
-    SensorLayout,
+    ranges, readable, Integrator, Noise, Outputs, ParamError, Params, Range, RoadClass,
+    RoadKind, SensorLayout,
 };
 use fmi2::description::{BaseUnit, Initial, Unit, Variability};
 use fmi2::variables::Value;
@@ -93,7 +93,7 @@ impl ParameterValues {
             (snr, std) if snr != 0.0 && std != 0.0 => {
                 return Err(ParamError {
                     name: "snr",
-                    value: format!("{snr} (with noise_std = {std})"),
+                    value: format!("{} (with noise_std = {})", readable(snr), readable(std)),
                     allowed: "snr and noise_std are alternatives: set at most one of them \
                               non-zero"
                         .into(),

@@ -275,6 +275,37 @@ impl Default for Params {
     }
 }
 
+/// A number as messages show it: the shortest text that reads back as `v`, plain for the
+/// magnitudes people write plainly (`0.3`, `20`, `10000`, the integer `2147483647`), with an
+/// exponent otherwise (`1e-6`, `3.5e10`, `1e300`, `2.2250738585072014e-308`), so no message
+/// carries a 300-digit number.
+///
+/// ```
+/// use fmu::model::readable;
+///
+/// assert_eq!(readable(0.3), "0.3");
+/// assert_eq!(readable(-5.0), "-5");
+/// assert_eq!(readable(2147483647.0), "2147483647");
+/// assert_eq!(readable(1e-6), "1e-6");
+/// assert_eq!(readable(35e9), "3.5e10");
+/// assert_eq!(readable(1e300), "1e300");
+/// assert_eq!(readable(f64::MIN_POSITIVE), "2.2250738585072014e-308");
+/// assert_eq!(readable(f64::NEG_INFINITY), "-inf");
+/// ```
+pub fn readable(v: f64) -> String {
+    let a = v.abs();
+    let plain = format!("{v}");
+    let integer = v.fract() == 0.0 && a < 9.007_199_254_740_992e15;
+    if !v.is_finite() || v == 0.0 || (1e-4..1e6).contains(&a) {
+        return plain;
+    }
+    // An integer is plain unless it is round (six or more trailing zeros: 1e9, 35e9).
+    if integer && !plain.ends_with("000000") {
+        return plain;
+    }
+    format!("{v:e}")
+}
+
 /// A parameter outside its allowed range. Displays as one line naming it and the range.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[error("{name} = {value}: {allowed}")]
@@ -344,18 +375,25 @@ impl Range {
         above && below
     }
 
-    /// The interval as written in errors: `[0, 1)`, `(0, 10000]`, `>= -1`.
+    /// The interval as written in messages: `[0, 1)`, `(0, 10000]`, `[1e-6, 0.1]`, `>= -1`
+    /// (bounds shown by [`readable`]).
     pub fn interval(&self) -> String {
         let lo = if self.lo_open { "(" } else { "[" };
         if self.hi.is_infinite() {
-            format!("{} {}", if self.lo_open { ">" } else { ">=" }, self.lo)
+            format!(
+                "{} {}",
+                if self.lo_open { ">" } else { ">=" },
+                readable(self.lo)
+            )
         } else {
             let hi = if self.hi_open { ")" } else { "]" };
-            format!("{lo}{}, {}{hi}", self.lo, self.hi)
+            format!("{lo}{}, {}{hi}", readable(self.lo), readable(self.hi))
         }
     }
 
     /// The condition in words for `name`: `0 < span <= 10000` (exclusive bounds are `<`).
+    /// The text of the FMU's variable descriptions (`modelDescription.xml`, whose GUID it is
+    /// part of), bounds written out in full.
     pub fn condition(&self, name: &str) -> String {
         let lo = if self.lo_open { "<" } else { "<=" };
         if self.hi.is_infinite() {
@@ -380,7 +418,7 @@ impl Range {
         if self.contains(v) {
             Ok(())
         } else {
-            Err(ParamError::new(name, v, self.allowed()))
+            Err(ParamError::new(name, readable(v), self.allowed()))
         }
     }
 
@@ -545,7 +583,8 @@ impl Params {
         ] {
             for v in values {
                 range.check(v).map_err(|mut e| {
-                    e.value = format!("{values:?}");
+                    let shown: Vec<String> = values.iter().map(|&v| readable(v)).collect();
+                    e.value = format!("[{}]", shown.join(", "));
                     e.allowed = format!("each {}", e.allowed);
                     e
                 })?;
@@ -595,10 +634,12 @@ impl Params {
         if !bounded {
             return Err(ParamError::new(
                 "speed",
-                format!("{:?}", self.speed),
+                readable(self.speed),
                 format!(
                     "the crossing would last (approach_length + axle_spacing + span) / speed + \
-                     extra_time = {end_time} s; at most {MAX_END_TIME} s"
+                     extra_time = {} s; at most {} s",
+                    readable(end_time),
+                    readable(MAX_END_TIME)
                 ),
             ));
         }
@@ -609,10 +650,12 @@ impl Params {
         if !long_enough {
             return Err(ParamError::new(
                 "span",
-                format!("{:?}", self.span),
+                readable(self.span),
                 format!(
-                    "span / elements = {element_length:?} m per element; each element must be \
-                     at least {MIN_ELEMENT_LENGTH} m long"
+                    "span / elements = {} m per element; each element must be at least {} m \
+                     long",
+                    readable(element_length),
+                    readable(MIN_ELEMENT_LENGTH)
                 ),
             ));
         }
@@ -623,7 +666,7 @@ impl Params {
             if steps > MAX_PRE_RUN_STEPS {
                 return Err(ParamError::new(
                     "snr",
-                    format!("{snr:?}"),
+                    readable(snr),
                     format!(
                         "an SNR noise is sized by a noiseless pre-run of the whole crossing: \
                          ((approach_length + axle_spacing + span) / speed + extra_time) / dt = \

@@ -418,7 +418,7 @@ fn snr_sigma(
                 };
                 return Err(ModelError::Param(super::params::ParamError {
                     name: "snr",
-                    value: format!("{db:?}"),
+                    value: super::params::readable(db),
                     allowed: format!(
                         "gives {channel} (noiseless variance {:e}) the noise sigma {sk:e}, not \
                          a normal number; the SNR needs a signal (use noise_std)",

@@ -3,9 +3,14 @@
 //! Format: one sample per line, comma-separated `x,elevation[,elevation2…]`; x in m from the
 //! bridge's left support (negative on the approach), strictly increasing; elevations in m
 //! (up-positive), one column per transverse track. Blank lines and lines starting with `#`
-//! are ignored; the first remaining line may be a header (its first field is not a number).
-//! At least two samples. Errors name the file, the 1-based line (0 when the file cannot be
-//! read or is too short) and the problem.
+//! are ignored (so is a UTF-8 byte-order mark). The first remaining line is a header if none
+//! of its fields is a number (`x,elevation`); otherwise it is the first sample, so a file
+//! without a header keeps every row, and a first line mixing names and numbers is an error
+//! naming the column that is not a number. At least two samples. Errors name the file, the
+//! 1-based line (0 when the file cannot be read or is too short) and the problem.
+//!
+//! The profile must cover the whole crossing ([`super::needed_range`]); this is checked when
+//! the simulation is built, not here.
 
 use crate::model::ModelError;
 use std::path::Path;
@@ -37,6 +42,7 @@ pub fn parse(path: &Path, text: &str) -> Result<RoadTable, ModelError> {
     let mut x = Vec::new();
     let mut tracks: Vec<Vec<f64>> = Vec::new();
     let mut seen_first = false;
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     for (index, raw) in text.lines().enumerate() {
         let line_no = index + 1;
         let line = raw.trim();
@@ -44,7 +50,7 @@ pub fn parse(path: &Path, text: &str) -> Result<RoadTable, ModelError> {
             continue;
         }
         let fields: Vec<&str> = line.split(',').map(str::trim).collect();
-        let first_is_header = !seen_first && fields[0].parse::<f64>().is_err();
+        let first_is_header = !seen_first && fields.iter().all(|f| f.parse::<f64>().is_err());
         seen_first = true;
         if first_is_header {
             if fields.len() < 2 {

@@ -7,7 +7,11 @@
 //!   carpet is periodic (period = FFT length × dx ≥ the run's road length), so a vehicle that
 //!   goes further than planned (e.g. a slower FMU speed input) still sees a continuous road.
 //! - **File** ([`csv`]): measured profile(s), one track per elevation column, linearly
-//!   interpolated, constant beyond the first and last x.
+//!   interpolated. The file must cover the road the crossing reads ([`needed_range`]: from the
+//!   rear wheel at t = 0 to the front sensor at the end, tyre patch included), else the
+//!   simulation is refused naming the file, the range it covers and the range needed; beyond
+//!   its ends (only reached when the `vehicle_speed` input takes the vehicle further than
+//!   planned) the profile is held at its end values.
 //!
 //! **Track for a crossing**: the vehicle's transverse position is drawn from
 //! `N(0, track_sigma²)` with the crossing's `seed` (its own RNG stream) and rounded to the
@@ -103,6 +107,49 @@ pub fn planned_range(p: &Params) -> (f64, f64) {
     let x_cg0 = -p.approach_length - p.axle_spacing / 2.0;
     let x_cg1 = x_cg0 + p.speed * p.end_time();
     (x_cg0 - reach, x_cg1 + reach)
+}
+
+/// The x range (m from the left support) a crossing with `p` reads the road on: from the
+/// rearmost wheel or sensor at t = 0 to the foremost one at the last sample
+/// ([`Params::steps`] `* dt`, at the constant `speed`), widened by half the tyre patch on each
+/// side (the moving average reads that far). A road file must cover it.
+pub fn needed_range(p: &Params) -> (f64, f64) {
+    let offsets = p.sensors.offsets();
+    let half_axles = p.axle_spacing / 2.0;
+    let front = offsets.iter().fold(half_axles, |a, &b| a.max(b));
+    let rear = offsets.iter().fold(half_axles, |a, &b| a.max(-b));
+    let x_cg0 = -p.approach_length - half_axles;
+    let x_cg1 = x_cg0 + p.speed * (p.steps() as f64 * p.dt);
+    let patch = p.tyre_patch / 2.0;
+    (x_cg0 - rear - patch, x_cg1 + front + patch)
+}
+
+/// Checks that the profile file `path` (its samples `x`) covers [`needed_range`].
+fn check_covers(p: &Params, path: &std::path::Path, x: &[f64]) -> Result<(), super::ModelError> {
+    let (lo, hi) = needed_range(p);
+    let (first, last) = (x[0], x[x.len() - 1]);
+    if first <= lo && last >= hi {
+        return Ok(());
+    }
+    // To the millimetre, each range rounded towards the other's side (the file's inwards, the
+    // need outwards), so a shortfall never displays as equal bounds.
+    let (down, up) = (
+        |v: f64| super::params::readable((v * 1000.0).floor() / 1000.0),
+        |v: f64| super::params::readable((v * 1000.0).ceil() / 1000.0),
+    );
+    Err(super::ModelError::RoadFile {
+        path: path.to_path_buf(),
+        line: 0,
+        message: format!(
+            "covers x = {} .. {} m, the crossing needs x = {} .. {} m (from the rear wheel at \
+             t = 0 to the front sensor at the end, tyre patch included; x from the bridge's \
+             left support, negative on the approach)",
+            up(first),
+            down(last),
+            down(lo),
+            up(hi)
+        ),
+    })
 }
 
 /// The ISO carpet a crossing with `p` drives on (before the tyre patch) and the x (m) of its
@@ -222,6 +269,7 @@ pub fn build_cached<R: Rng>(
         }
         RoadKind::File(path) => {
             let table = csv::read(path)?;
+            check_covers(p, path, &table.x)?;
             let track = choose(table.tracks.len(), track_rng)?;
             let mut h = table.tracks[track].clone();
             if p.tyre_patch > 0.0 {
