@@ -599,7 +599,7 @@ fn a_speed_just_above_zero_is_refused_not_an_endless_crossing() {
         text.starts_with("speed = 5e-324: the crossing would last"),
         "{text}"
     );
-    assert!(text.ends_with("at most 1000000 s"), "{text}");
+    assert!(text.ends_with("at most 1e6 s"), "{text}");
     // The slowest speed the default approach allows: (100 + 5 + 30) m / 1e6 s order.
     let p = Params::default();
     let slowest = (p.approach_length + p.axle_spacing + p.span) / fmu::model::MAX_END_TIME;

@@ -5,9 +5,10 @@
 //! to the crossing's end time, so everything downstream (CSV, firmware, study) is the same
 //! code whichever engine ran.
 
-use crate::default_fmu::ensure_default_fmu;
+use crate::default_fmu::find_default_fmu;
 pub use crate::error::HarnessError;
-use fmi2::import::{BaseType, Fmu, ImportedInstance};
+use fmi2::ffi::Status;
+use fmi2::import::{BaseType, Fmu, ImportError, ImportedInstance};
 use fmi2::variables::Value as ParamValue;
 use fmu::model::{ModelError, Outputs, Params, Simulation};
 use std::path::PathBuf;
@@ -29,19 +30,22 @@ pub struct EngineRequest {
 
 impl EngineRequest {
     /// The engine to load (see [`EngineChoice::from_cli`]).
-    pub fn resolve(&self) -> EngineChoice {
+    pub fn resolve(&self) -> Result<EngineChoice, HarnessError> {
         EngineChoice::from_cli(self.fmu.clone(), self.in_process)
     }
 }
 
 impl EngineChoice {
-    /// `--in-process`, `--fmu PATH`, or the default FMU (built on first use, see
-    /// [`ensure_default_fmu`]).
-    pub fn from_cli(fmu: Option<PathBuf>, in_process: bool) -> EngineChoice {
+    /// `--in-process`, `--fmu PATH`, or the default FMU ([`find_default_fmu`]; an error
+    /// naming where it looked if there is none).
+    pub fn from_cli(fmu: Option<PathBuf>, in_process: bool) -> Result<EngineChoice, HarnessError> {
         if in_process {
-            EngineChoice::InProcess
+            Ok(EngineChoice::InProcess)
         } else {
-            EngineChoice::Fmu(fmu.unwrap_or_else(ensure_default_fmu))
+            Ok(EngineChoice::Fmu(match fmu {
+                Some(path) => path,
+                None => find_default_fmu()?,
+            }))
         }
     }
 }
@@ -240,6 +244,45 @@ impl ProfileEnd {
             Some(_) => false,
         })
     }
+}
+
+/// An error of the FMU while a crossing's parameters are set or it is initialized. The FMU
+/// refusing them (fmi2Error from `fmi2Set*` or `fmi2ExitInitializationMode`: a value out of
+/// range, a road file it cannot read or that does not cover the crossing) is bad input: a
+/// usage error (exit code 2) whose one line is the FMU's own explanation, as the in-process
+/// model gives it (`road file PATH, line 3: …`; a parameter named as its option, `--damage
+/// 1.5: must be in [0, 1)`), not the layers of FMI status text around it. Anything else stays
+/// a run-time error. `messages` are the instance's log messages.
+pub fn refusal(e: ImportError, messages: &[fmi2::import::Message]) -> HarnessError {
+    let ImportError::Call {
+        function, status, ..
+    } = &e
+    else {
+        return e.into();
+    };
+    let refusing = matches!(
+        *function,
+        "fmi2SetReal" | "fmi2SetInteger" | "fmi2SetString" | "fmi2ExitInitializationMode"
+    );
+    if !refusing || Status::from_c(*status) != Some(Status::Error) {
+        return e.into();
+    }
+    let Some(message) = messages.iter().rev().find(|m| m.status == *status) else {
+        return e.into();
+    };
+    let text = message.text.trim();
+    let text = text
+        .strip_prefix(*function)
+        .and_then(|t| t.strip_prefix(": "))
+        .unwrap_or(text);
+    // "damage = 1.5: must be in [0, 1)" names an FMU parameter: as its option.
+    let line = match text.split_once(" = ") {
+        Some((name, rest)) if fmu::fmi::variables::value_reference(name).is_some() => {
+            format!("{} {rest}", option_name(name))
+        }
+        _ => text.to_owned(),
+    };
+    HarnessError::Usage(line.lines().next().unwrap_or_default().to_owned())
 }
 
 /// Runs crossings one after the other on one thread.
@@ -459,7 +502,7 @@ impl<'a> FmuRunner<'a> {
 
     /// Sets every parameter: the Reals, then the Integers, then the Strings, each in the
     /// table's order.
-    fn set_parameters(&mut self, params: &Params) -> Result<(), HarnessError> {
+    fn set_parameters(&mut self, params: &Params) -> Result<(), ImportError> {
         let (mut reals, mut ints, mut strings) = (vec![], vec![], vec![]);
         for (_, value) in fmu::fmi::parameter_values(params) {
             match value {
@@ -525,6 +568,21 @@ impl<'a> FmuRunner<'a> {
         }
     }
 
+    /// (Reset,) parameters, experiment set-up and initialization of one crossing. The FMU
+    /// refusing the crossing is reported as [`refusal`] says.
+    fn initialize(&mut self, params: &Params, stop: Option<f64>) -> Result<(), HarnessError> {
+        if self.used {
+            self.instance.reset()?;
+        }
+        self.used = true;
+        let result = self.set_parameters(params).and_then(|()| {
+            self.instance.setup_experiment(0.0, stop)?;
+            self.instance.enter_initialization_mode()?;
+            self.instance.exit_initialization_mode()
+        });
+        result.map_err(|e| refusal(e, &self.instance.messages()))
+    }
+
     /// One crossing: (reset), parameters, initialization, then `step_count` steps of `dt`.
     pub fn run(
         &mut self,
@@ -532,11 +590,6 @@ impl<'a> FmuRunner<'a> {
         channels: RecordedOutputs,
         on_sample: &mut dyn FnMut(&Outputs),
     ) -> Result<(), HarnessError> {
-        if self.used {
-            self.instance.reset()?;
-        }
-        self.used = true;
-        self.set_parameters(params)?;
         let steps = step_count(params);
         let dt = params.dt;
         // The communication points are the master's clock, the sum of its steps (the FMU's
@@ -544,9 +597,7 @@ impl<'a> FmuRunner<'a> {
         // so the last step ends exactly on it however long the crossing (`steps * dt` drifts
         // from the sum by about steps * ulp, 5e-8 s after 2.5 million steps of 1 ms).
         let stop = (0..steps).fold(0.0, |t: f64, _| t + dt);
-        self.instance.setup_experiment(0.0, Some(stop))?;
-        self.instance.enter_initialization_mode()?;
-        self.instance.exit_initialization_mode()?;
+        self.initialize(params, Some(stop))?;
         let n = params.sensors.count();
         on_sample(&self.read(channels, 0.0, n)?);
         // The communication point is the FMU's own clock (sum of the steps); the sample time
@@ -577,15 +628,8 @@ impl<'a> FmuRunner<'a> {
                 "this FMU has no Real input vehicle_speed: no speed profiles".into(),
             ));
         };
-        if self.used {
-            self.instance.reset()?;
-        }
-        self.used = true;
-        self.set_parameters(params)?;
         let dt = params.dt;
-        self.instance.setup_experiment(0.0, None)?;
-        self.instance.enter_initialization_mode()?;
-        self.instance.exit_initialization_mode()?;
+        self.initialize(params, None)?;
         let n = params.sensors.count();
         let end = ProfileEnd::new(params, profile);
         let mut over = None;

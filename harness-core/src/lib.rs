@@ -5,7 +5,7 @@
 //!
 //! - the FMU is driven through the layer's importer, `fmi2::import`.
 //! - [`engine`]: crossings from the FMU (the product path) or the in-process model (oracle);
-//!   [`default_fmu`]: where the default FMU is and how it is built on first use.
+//!   [`default_fmu`]: where `tsd` looks for the default FMU (`$TSD_FMU`, next to itself).
 //! - [`processing`]: samples → firmware-core frames → `Processor`; position axis, group
 //!   delay, comparison of a damaged crossing with its healthy reference.
 //! - [`clean`]: each distinct noiseless crossing simulated once, its noise added per

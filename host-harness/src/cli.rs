@@ -4,11 +4,16 @@
 //!
 //! Parsing checks only the *form* of a value (a number, one of the listed words); the allowed
 //! *range* of every model parameter is checked by the model itself (`Params::validate`), so
-//! the ranges are written once, in fmu/src/model.
+//! the ranges are written once, in fmu/src/model. The model options' `--help` ends each
+//! option with its default and range, read from `Params::default()` and `fmu::model::ranges`
+//! ([`command`]). Numeric options accept values starting with `-` (`--speed -5` is the
+//! same as `--speed=-5`: a negative value reaches the range check and gets its message).
 
-use clap::{Args, Parser, Subcommand};
+use clap::{Args, CommandFactory, FromArgMatches, Parser, Subcommand};
 use firmware_core::FilterVariant;
-use fmu::model::{Integrator, Noise, Params, RoadClass, RoadKind, SensorLayout};
+use fmu::model::{
+    ranges, readable, Integrator, Noise, Params, Range, RoadClass, RoadKind, SensorLayout,
+};
 use harness_core::campaign::Shard;
 use harness_core::engine::EngineRequest;
 use std::path::PathBuf;
@@ -96,22 +101,22 @@ pub struct SimulateArgs {
 #[derive(Args, Debug, Clone)]
 pub struct FirmwareArgs {
     /// Distance between neighbouring sensors, m (sensor 1 foremost).
-    #[arg(long, value_name = "M", value_parser = parse_f64, allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", value_parser = parse_f64, allow_hyphen_values = true)]
     pub sensor_spacing: f64,
     /// Sensor resolution, m per count (readings become round(h / resolution)).
-    #[arg(long, value_name = "M", value_parser = parse_f64, allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", value_parser = parse_f64, allow_hyphen_values = true)]
     pub sensor_resolution: Option<f64>,
     /// Measured-pitch resolution, rad per count.
-    #[arg(long, value_name = "RAD", value_parser = parse_f64, allow_negative_numbers = true)]
+    #[arg(long, value_name = "RAD", value_parser = parse_f64, allow_hyphen_values = true)]
     pub pitch_resolution: Option<f64>,
     /// Odometer resolution, m per count.
-    #[arg(long, value_name = "M", value_parser = parse_f64, allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", value_parser = parse_f64, allow_hyphen_values = true)]
     pub odometer_resolution: Option<f64>,
     /// Highest speed, m/s: a larger odometer step restarts the firmware's buffers.
-    #[arg(long, value_name = "M/S", value_parser = parse_f64, allow_negative_numbers = true)]
+    #[arg(long, value_name = "M/S", value_parser = parse_f64, allow_hyphen_values = true)]
     pub speed_max: Option<f64>,
     /// Longest run of missing frames the firmware bridges by interpolation.
-    #[arg(long, value_name = "N", value_parser = parse_u32)]
+    #[arg(long, value_name = "N", value_parser = parse_u32, allow_hyphen_values = true)]
     pub max_gap_frames: Option<u32>,
 }
 
@@ -141,10 +146,10 @@ pub struct CompareArgs {
     #[command(flatten)]
     pub firmware: FirmwareArgs,
     /// distance_m at which sensor 1 is over the bridge's first support, m.
-    #[arg(long, value_name = "M", value_parser = parse_f64, allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", value_parser = parse_f64, allow_hyphen_values = true)]
     pub bridge_start: f64,
     /// Span between the supports, m.
-    #[arg(long, value_name = "M", value_parser = parse_f64, allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", value_parser = parse_f64, allow_hyphen_values = true)]
     pub bridge_length: f64,
     /// Output directory.
     #[arg(long, value_name = "DIR")]
@@ -202,23 +207,23 @@ pub struct PaperArgs {
     pub quiet: bool,
     /// Runs per damage level of the large Monte Carlo behind the empirical failure
     /// probabilities (values below --runs add nothing). Default 1000 (8 with --quick).
-    #[arg(long, value_name = "N", value_parser = parse_count)]
+    #[arg(long, value_name = "N", value_parser = parse_count, allow_hyphen_values = true)]
     pub mc_runs: Option<usize>,
     /// Runs per damage level for Fig. 12 / 15 and the normal-assumption Table 2 (paper: 15).
-    #[arg(long, value_name = "N", value_parser = parse_positive_count)]
+    #[arg(long, value_name = "N", value_parser = parse_positive_count, allow_hyphen_values = true)]
     pub runs: Option<usize>,
     /// Master seed of the study: every crossing's seed is derived from it.
-    #[arg(long, value_name = "N", default_value_t = 2017, value_parser = parse_u64)]
+    #[arg(long, value_name = "N", default_value_t = 2017, value_parser = parse_u64, allow_hyphen_values = true)]
     pub seed: u64,
     /// Noise of the repeated crossings (sections 4.1, 5), signal-to-noise ratio in dB.
-    #[arg(long, value_name = "DB", default_value_t = 75.0, value_parser = parse_f64, allow_negative_numbers = true)]
+    #[arg(long, value_name = "DB", default_value_t = 75.0, value_parser = parse_f64, allow_hyphen_values = true)]
     pub snr: f64,
     /// Noise of the repeated crossings as an absolute standard deviation, m (replaces --snr:
     /// every sensor reading gets this sigma, the measured pitch sigma / axle spacing).
-    #[arg(long, value_name = "M", value_parser = parse_f64)]
+    #[arg(long, value_name = "M", value_parser = parse_f64, allow_hyphen_values = true)]
     pub noise_std: Option<f64>,
     /// Worker threads (default: all cores). Results do not depend on it.
-    #[arg(long, value_name = "N", value_parser = parse_positive_count)]
+    #[arg(long, value_name = "N", value_parser = parse_positive_count, allow_hyphen_values = true)]
     pub threads: Option<usize>,
 }
 
@@ -230,40 +235,40 @@ pub struct CampaignArgs {
     #[arg(long, value_name = "PATH")]
     pub out: Option<PathBuf>,
     /// Damage levels (comma-separated crack depth ratios; 0 = healthy reference).
-    #[arg(long, value_name = "LIST", default_value = "0,0.1,0.2,0.3,0.4,0.5", value_parser = parse_f64_list)]
+    #[arg(long, value_name = "LIST", default_value = "0,0.1,0.2,0.3,0.4,0.5", value_parser = parse_f64_list, allow_hyphen_values = true)]
     pub damage: F64List,
     /// Runs (independent track draws and noise) per grid point.
-    #[arg(long, value_name = "N", default_value_t = 15, value_parser = parse_positive_count)]
+    #[arg(long, value_name = "N", default_value_t = 15, value_parser = parse_positive_count, allow_hyphen_values = true)]
     pub runs: usize,
     /// Vehicle speeds, m/s (comma-separated).
-    #[arg(long, value_name = "LIST", default_value = "20", value_parser = parse_f64_list)]
+    #[arg(long, value_name = "LIST", default_value = "20", value_parser = parse_f64_list, allow_hyphen_values = true)]
     pub speeds: F64List,
     /// Signal-to-noise ratios, dB (comma-separated; "none" for no noise). Default 75, unless
     /// --noise-std is given.
-    #[arg(long, value_name = "LIST", value_parser = parse_snr_list)]
+    #[arg(long, value_name = "LIST", value_parser = parse_snr_list, allow_hyphen_values = true)]
     pub snr: Option<SnrList>,
     /// Noise as absolute standard deviations, m (comma-separated; after the --snr values):
     /// every sensor reading gets this sigma, the measured pitch sigma / axle spacing.
-    #[arg(long, value_name = "LIST", value_parser = parse_f64_list)]
+    #[arg(long, value_name = "LIST", value_parser = parse_f64_list, allow_hyphen_values = true)]
     pub noise_std: Option<F64List>,
     /// Sensor layouts (comma-separated, 3 and/or 5).
-    #[arg(long, value_name = "LIST", default_value = "5", value_parser = parse_sensors_list)]
+    #[arg(long, value_name = "LIST", default_value = "5", value_parser = parse_sensors_list, allow_hyphen_values = true)]
     pub sensors: SensorsList,
     /// Master seed: every crossing's seed is derived from it and the crossing's grid index.
-    #[arg(long, value_name = "N", default_value_t = 2017, value_parser = parse_u64)]
+    #[arg(long, value_name = "N", default_value_t = 2017, value_parser = parse_u64, allow_hyphen_values = true)]
     pub seed: u64,
     /// Run only piece K of N (1-based), e.g. 3/8 for a Slurm array task.
-    #[arg(long, value_name = "K/N", value_parser = parse_shard)]
+    #[arg(long, value_name = "K/N", value_parser = parse_shard, allow_hyphen_values = true)]
     pub shard: Option<Shard>,
     /// Worker threads (default: all cores). Results do not depend on it.
-    #[arg(long, value_name = "N", value_parser = parse_positive_count)]
+    #[arg(long, value_name = "N", value_parser = parse_positive_count, allow_hyphen_values = true)]
     pub threads: Option<usize>,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
     /// Road carpet seed (the same carpet for every crossing); default: --seed, as in
     /// `tsd paper`, so the default campaign is the paper's Monte Carlo grid.
-    #[arg(long, value_name = "N", value_parser = parse_u64)]
+    #[arg(long, value_name = "N", value_parser = parse_u64, allow_hyphen_values = true)]
     pub road_seed: Option<u64>,
     /// Discard the journal of an interrupted run (OUT.journal next to --out) and start again.
     /// Without it a rerun of the same command continues from the journal, computing only the
@@ -289,43 +294,43 @@ pub struct DetectabilityArgs {
     pub quiet: bool,
     /// Runs per grid cell: each failure probability is counted over this many independent
     /// pairs. Default 240 (24 with --quick).
-    #[arg(long, value_name = "N", value_parser = parse_positive_count)]
+    #[arg(long, value_name = "N", value_parser = parse_positive_count, allow_hyphen_values = true)]
     pub runs: Option<usize>,
     /// Damage levels, crack depth ratios > 0, increasing (the healthy reference and a second
     /// healthy crossing for the noise floor are added). Default 0.02,0.05,0.1,0.15,0.2,0.3,0.5.
-    #[arg(long, value_name = "LIST", value_parser = parse_f64_list)]
+    #[arg(long, value_name = "LIST", value_parser = parse_f64_list, allow_hyphen_values = true)]
     pub damage: Option<F64List>,
     /// Noise standard deviations on every sensor reading, m (as every other --noise-std).
     /// Default 0.5e-6,1e-6,2e-6,5e-6,10e-6.
-    #[arg(long, value_name = "LIST", value_parser = parse_f64_list)]
+    #[arg(long, value_name = "LIST", value_parser = parse_f64_list, allow_hyphen_values = true)]
     pub noise_std: Option<F64List>,
     /// Vehicle speeds, m/s. Default 10,15,20,25,30.
-    #[arg(long, value_name = "LIST", value_parser = parse_f64_list)]
+    #[arg(long, value_name = "LIST", value_parser = parse_f64_list, allow_hyphen_values = true)]
     pub speeds: Option<F64List>,
     /// Crack positions from the left support, m; the first is the one of the noise x speed
     /// map, the others are run at --side-speed. Default 13.5,5,10.
-    #[arg(long, value_name = "LIST", value_parser = parse_f64_list)]
+    #[arg(long, value_name = "LIST", value_parser = parse_f64_list, allow_hyphen_values = true)]
     pub crack_positions: Option<F64List>,
     /// Spreads of Young's modulus between crossings (relative standard deviations, 0.01 =
     /// 1 %), run at --side-speed and the first crack position. Default 0,0.005,0.01,0.03.
-    #[arg(long, value_name = "LIST", value_parser = parse_f64_list)]
+    #[arg(long, value_name = "LIST", value_parser = parse_f64_list, allow_hyphen_values = true)]
     pub youngs_sigma: Option<F64List>,
     /// Speed of the crack-position and Young's-modulus blocks, m/s (one of --speeds).
-    #[arg(long, value_name = "M/S", default_value_t = 20.0, value_parser = parse_f64)]
+    #[arg(long, value_name = "M/S", default_value_t = 20.0, value_parser = parse_f64, allow_hyphen_values = true)]
     pub side_speed: f64,
     /// Master seed: every crossing's seed is derived from it, the run and the level.
-    #[arg(long, value_name = "N", default_value_t = 2017, value_parser = parse_u64)]
+    #[arg(long, value_name = "N", default_value_t = 2017, value_parser = parse_u64, allow_hyphen_values = true)]
     pub seed: u64,
     /// Simulate only piece K of N (1-based) and write its crossings to DIR/campaign.csv;
     /// `tsd merge` the pieces and analyse the result with --from.
-    #[arg(long, value_name = "K/N", value_parser = parse_shard, conflicts_with = "from")]
+    #[arg(long, value_name = "K/N", value_parser = parse_shard, conflicts_with = "from", allow_hyphen_values = true)]
     pub shard: Option<Shard>,
     /// Analyse this merged campaign CSV (written by the same grid options) instead of
     /// simulating.
     #[arg(long, value_name = "CSV")]
     pub from: Option<PathBuf>,
     /// Worker threads (default: all cores). Results do not depend on it.
-    #[arg(long, value_name = "N", value_parser = parse_positive_count)]
+    #[arg(long, value_name = "N", value_parser = parse_positive_count, allow_hyphen_values = true)]
     pub threads: Option<usize>,
 }
 
@@ -343,61 +348,66 @@ pub struct MergeArgs {
 #[derive(Args, Debug, Clone, Default)]
 pub struct ModelArgs {
     /// Damage level: crack depth / beam depth, 0 = healthy.
-    #[arg(long, value_name = "RATIO", value_parser = parse_f64, allow_negative_numbers = true)]
+    #[arg(long, value_name = "RATIO", value_parser = parse_f64, allow_hyphen_values = true)]
     pub damage: Option<f64>,
     /// Crack position from the left support, m.
-    #[arg(long, value_name = "M", value_parser = parse_f64, allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", value_parser = parse_f64, allow_hyphen_values = true)]
     pub crack_position: Option<f64>,
     /// Vehicle speed, m/s.
-    #[arg(long, value_name = "M/S", value_parser = parse_f64, allow_negative_numbers = true)]
+    #[arg(long, value_name = "M/S", value_parser = parse_f64, allow_hyphen_values = true)]
     pub speed: Option<f64>,
-    /// Road: smooth, iso (ISO 8608 random carpet) or file:PATH (CSV x,elevation[,…]).
+    /// Road: smooth, iso (ISO 8608 random carpet) or file:PATH, a CSV of x,elevation[,…]: x
+    /// in m from the bridge's left support (negative on the approach, increasing), elevations
+    /// in m (up-positive), one column per track (--track picks one); an optional header line
+    /// of names, `#` comments. It must cover the crossing: from the rear wheel at t = 0
+    /// (-approach_length - axle_spacing) to the front sensor at the end.
     #[arg(long, value_name = "KIND", value_parser = parse_road)]
     pub road: Option<RoadKind>,
-    /// ISO 8608 roughness: paper (Gd(n0) = 8e-6 m^3), A, B, C, D or E.
+    /// ISO 8608 roughness class, Gd(n0) at n0 = 0.1 cycle/m.
     #[arg(long, value_name = "CLASS", value_parser = parse_road_class)]
     pub road_class: Option<RoadClass>,
     /// Tyre-patch moving-average length, m (0 disables).
-    #[arg(long, value_name = "M", value_parser = parse_f64, allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", value_parser = parse_f64, allow_hyphen_values = true)]
     pub tyre_patch: Option<f64>,
     /// Seed of the crossing (track draw and noise).
-    #[arg(long, value_name = "N", value_parser = parse_u64)]
+    #[arg(long, value_name = "N", value_parser = integer_in::<u64>(ranges::SEED), allow_hyphen_values = true)]
     pub seed: Option<u64>,
     /// Seed of the road carpet.
-    #[arg(long, value_name = "N", value_parser = parse_u64)]
+    #[arg(long, value_name = "N", value_parser = integer_in::<u64>(ranges::ROAD_SEED), allow_hyphen_values = true)]
     pub road_seed: Option<u64>,
     /// Carpet track index (0-based; -1 draws it from the transverse-position distribution).
-    #[arg(long, value_name = "INDEX", value_parser = parse_track, allow_negative_numbers = true)]
+    #[arg(long, value_name = "INDEX", value_parser = parse_track, allow_hyphen_values = true)]
     pub track: Option<TrackChoice>,
-    /// Sensor layout: 3 (+2, 0, -2 m) or 5 (+2, +1, 0, -1, -2 m).
-    #[arg(long, value_name = "3|5", value_parser = parse_sensors)]
+    /// Sensor layout: 3 or 5 sensors, offsets from the body's centre of gravity (forward
+    /// positive).
+    #[arg(long, value_name = "3|5", value_parser = parse_sensors, allow_hyphen_values = true)]
     pub sensors: Option<SensorLayout>,
     /// Measurement noise as a signal-to-noise ratio, dB (eq. 13).
-    #[arg(long, value_name = "DB", value_parser = parse_f64, conflicts_with = "noise_std", allow_negative_numbers = true)]
+    #[arg(long, value_name = "DB", value_parser = parse_f64, conflicts_with = "noise_std", allow_hyphen_values = true)]
     pub snr: Option<f64>,
     /// Measurement noise as an absolute standard deviation, m.
-    #[arg(long, value_name = "M", value_parser = parse_f64, allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", value_parser = parse_f64, allow_hyphen_values = true)]
     pub noise_std: Option<f64>,
     /// Time integration: wilson (Wilson-theta, paper) or newmark (average acceleration).
     #[arg(long, value_name = "NAME", value_parser = parse_integrator)]
     pub integrator: Option<Integrator>,
     /// Number of beam elements.
-    #[arg(long, value_name = "N", value_parser = parse_count)]
+    #[arg(long, value_name = "N", value_parser = integer_in::<usize>(ranges::ELEMENTS), allow_hyphen_values = true)]
     pub elements: Option<usize>,
     /// Time step, s (= sensor sampling interval).
-    #[arg(long, value_name = "S", value_parser = parse_f64, allow_negative_numbers = true)]
+    #[arg(long, value_name = "S", value_parser = parse_f64, allow_hyphen_values = true)]
     pub dt: Option<f64>,
     /// Distance of the front axle before the left support at t = 0, m.
-    #[arg(long, value_name = "M", value_parser = parse_f64, allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", value_parser = parse_f64, allow_hyphen_values = true)]
     pub approach_length: Option<f64>,
     /// Extra time simulated after the rear axle leaves the bridge, s.
-    #[arg(long, value_name = "S", value_parser = parse_f64, allow_negative_numbers = true)]
+    #[arg(long, value_name = "S", value_parser = parse_f64, allow_hyphen_values = true)]
     pub extra_time: Option<f64>,
     /// Sensor resolution, m per count.
-    #[arg(long, value_name = "M", value_parser = parse_f64, allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", value_parser = parse_f64, allow_hyphen_values = true)]
     pub sensor_resolution: Option<f64>,
     /// Standard deviation of the vehicle's transverse position, m.
-    #[arg(long, value_name = "M", value_parser = parse_f64, allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", value_parser = parse_f64, allow_hyphen_values = true)]
     pub track_sigma: Option<f64>,
 }
 
@@ -449,7 +459,100 @@ impl ModelArgs {
     }
 }
 
+/// `tsd`'s command line: [`Cli`] with each model option's help ending in its default and the
+/// values it allows, both read from the model ([`model_note`]).
+pub fn command() -> clap::Command {
+    let ids: Vec<String> = ModelArgs::augment_args(clap::Command::new("model"))
+        .get_arguments()
+        .map(|a| a.get_id().to_string())
+        .collect();
+    let mut cmd = Cli::command();
+    for sub in ["simulate", "cosim", "ssp"] {
+        cmd = cmd.mut_subcommand(sub, |mut c| {
+            for id in &ids {
+                c = c.mut_arg(id, |a| {
+                    let help = a.get_help().map(ToString::to_string).unwrap_or_default();
+                    a.help(format!("{help}. {}", model_note(id)))
+                });
+            }
+            c
+        });
+    }
+    cmd
+}
+
+/// Parses `tsd`'s arguments (the first is the program name) with [`command`].
+pub fn parse_from<I, T>(args: I) -> Result<Cli, clap::Error>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    let matches = command().try_get_matches_from(args)?;
+    Cli::from_arg_matches(&matches)
+}
+
+/// "Default: 13.5. Allowed: [0, span = 20]." for the model option of the `Params` field (=
+/// FMI parameter) `field`: the default is the paper scenario's (`Params::default()`, as the
+/// FMU's start value), the allowed values the range `Params::validate` checks.
+pub fn model_note(field: &str) -> String {
+    let p = Params::default();
+    let default = match field {
+        "snr" | "noise_std" => "none (no noise)".to_owned(),
+        _ => fmu::fmi::parameter_values(&p)
+            .into_iter()
+            .find(|(name, _)| *name == field)
+            .map(|(_, v)| match v {
+                harness_core::coupling::ParamValue::Real(v) => readable(v),
+                harness_core::coupling::ParamValue::Integer(i) => i.to_string(),
+                harness_core::coupling::ParamValue::String(s) => s,
+            })
+            .unwrap_or_default(),
+    };
+    let allowed = match field {
+        "crack_position" => format!(
+            "[{}, span] (span = {} m)",
+            readable(ranges::CRACK_POSITION.lo),
+            readable(p.span)
+        ),
+        "road_class" => RoadClass::NAMES
+            .iter()
+            .filter_map(|n| RoadClass::from_name(n))
+            .map(|c| format!("{} ({} m^3)", c.name(), readable(c.gd_n0())))
+            .collect::<Vec<_>>()
+            .join(", "),
+        "sensors" => [SensorLayout::Three, SensorLayout::Five]
+            .iter()
+            .map(|l| {
+                let at: Vec<String> = l.offsets().iter().map(|&o| readable(o)).collect();
+                format!("{} (at {} m)", l.count(), at.join(", "))
+            })
+            .collect::<Vec<_>>()
+            .join(" or "),
+        "track" => "-1 or a track index >= 0".to_owned(),
+        "road" => RoadKind::SPELLINGS.to_owned(),
+        "integrator" => Integrator::NAMES.join(" or "),
+        _ => ranges::of(field).map_or_else(String::new, |r| r.interval()),
+    };
+    format!("Default: {default}. Allowed: {allowed}.")
+}
+
 // ---- value parsers: form only, with the accepted form in the message ----
+
+/// An integer model parameter: any integer is taken (values outside `range` are refused by
+/// `Params::validate`, naming the option), one that does not fit the type (a negative count
+/// or seed) is refused here with `range`'s allowed values.
+fn integer_in<T: TryFrom<u64>>(range: Range) -> impl Fn(&str) -> Result<T, String> + Clone {
+    move |s| {
+        let v: i128 = s
+            .trim()
+            .parse()
+            .map_err(|_| format!("expected an integer; {}", range.allowed()))?;
+        u64::try_from(v)
+            .ok()
+            .and_then(|v| T::try_from(v).ok())
+            .ok_or_else(|| range.allowed())
+    }
+}
 
 fn parse_f64(s: &str) -> Result<f64, String> {
     s.trim()
@@ -617,7 +720,7 @@ mod tests {
     use harness_core::engine::option_name;
 
     fn parse(args: &[&str]) -> Result<Cli, clap::Error> {
-        Cli::try_parse_from(std::iter::once("tsd").chain(args.iter().copied()))
+        parse_from(std::iter::once("tsd").chain(args.iter().copied()))
     }
 
     #[test]

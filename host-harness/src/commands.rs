@@ -17,7 +17,7 @@ use studies::recordings;
 pub fn simulate(args: &SimulateArgs) -> Result<(), HarnessError> {
     let params = args.model.apply(&Params::default());
     engine::validate(&params)?;
-    let engine = Engine::load(&args.engine.request().resolve())?;
+    let engine = Engine::load(&args.engine.request().resolve()?)?;
     if let Some(path) = &args.recording {
         eprintln!("{}", recording::write_simulated(&engine, &params, path)?);
         return Ok(());

@@ -4,13 +4,12 @@
 #![forbid(unsafe_code)]
 
 use clap::error::ErrorKind;
-use clap::Parser;
-use host_harness::cli::{one_line, Cli, Command};
+use host_harness::cli::{one_line, Command};
 use host_harness::commands;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
+    let cli = match host_harness::cli::parse_from(std::env::args_os()) {
         Ok(cli) => cli,
         Err(e) => {
             return match e.kind() {

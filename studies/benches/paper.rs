@@ -6,12 +6,11 @@
 //! - `crossing/*`: one SNR 75 dB 5-sensor crossing through the FMU and in-process, with the
 //!   firmware; `firmware/recorded_crossing`: firmware-core alone on a recorded crossing.
 //!
-//! The FMU is `$TSD_BENCH_FMU` or `target/fmu/TsdBridge.fmu` (`cargo xtask fmu`); without it
-//! the FMU benchmarks are skipped and the study runs in-process.
+//! The FMU is `$TSD_BENCH_FMU` or `target/fmu/TsdBridge.fmu` of this workspace (`cargo xtask
+//! fmu`); without it the FMU benchmarks are skipped and the study runs in-process.
 use criterion::{criterion_group, criterion_main, Criterion};
 use firmware_core::{Frame, Processor};
 use fmu::model::{Noise, Params, Simulation};
-use harness_core::default_fmu::default_fmu_path;
 use harness_core::engine::{Engine, EngineChoice, RecordedOutputs};
 use harness_core::processing::{firmware_config, process_crossing};
 use std::time::Duration;
@@ -20,7 +19,9 @@ use studies::paper::{self, Study};
 fn engine() -> Engine {
     let path = std::env::var_os("TSD_BENCH_FMU")
         .map(Into::into)
-        .unwrap_or_else(default_fmu_path);
+        .unwrap_or_else(|| {
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/fmu/TsdBridge.fmu")
+        });
     if path.is_file() {
         Engine::load(&EngineChoice::Fmu(path)).expect("FMU loads")
     } else {

@@ -494,6 +494,23 @@ pub mod ranges {
     pub const WILSON_THETA: Range = Range::closed("wilson_theta", 1.37, 3.0);
     pub const EXTRA_TIME: Range = Range::closed("extra_time", 0.0, 1e4);
 
+    /// The range [`super::Params::validate`] checks the field `name` against (for `snr` the
+    /// usable one, [`SNR_USABLE`]; an array field's range holds for each element).
+    ///
+    /// ```
+    /// use fmu::model::ranges;
+    ///
+    /// assert_eq!(ranges::of("damage").unwrap().interval(), "[0, 1)");
+    /// assert_eq!(ranges::of("snr").unwrap().interval(), "[1, 300]");
+    /// assert!(ranges::of("road").is_none());
+    /// ```
+    pub fn of(name: &str) -> Option<Range> {
+        if name == SNR_USABLE.name {
+            return Some(SNR_USABLE);
+        }
+        ALL.iter().copied().find(|r| r.name == name)
+    }
+
     /// Every range above (tests, tools).
     pub const ALL: &[Range] = &[
         SPAN,

@@ -74,7 +74,7 @@ pub fn run_campaign(a: &CampaignJob) -> Result<(), HarnessError> {
         .filter(|g| !done.contains_key(g))
         .collect();
     if !todo.is_empty() {
-        let engine = Engine::load(&a.engine.resolve())?;
+        let engine = Engine::load(&a.engine.resolve()?)?;
         let bar = progress_bar(todo.len() * grid.crossings_per_group(), a.quiet, "campaign");
         let record = |unit: &[GroupResult]| -> Result<(), HarnessError> {
             let Some(j) = &journal else { return Ok(()) };

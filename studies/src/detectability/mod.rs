@@ -124,7 +124,7 @@ pub fn run(job: &Job) -> Result<(), HarnessError> {
         return write_outputs(&a.out, &o);
     }
     plot::ensure_font().map_err(HarnessError::Runtime)?;
-    let engine = Engine::load(&a.engine.resolve())?;
+    let engine = Engine::load(&a.engine.resolve()?)?;
     let threads = a.threads;
     if let Some(shard) = a.shard {
         let grid = settings.grid();

@@ -1,6 +1,7 @@
 //! What to compute: the studied indicators, the grid's cells and their crossings.
 
 use super::*;
+use fmu::model::readable;
 
 /// A cell passes when its probability of a failed diagnosis is at most this.
 pub const THRESHOLD: f64 = 0.05;
@@ -112,27 +113,37 @@ impl Settings {
     /// Checks the lists (the model checks each crossing's ranges in [`Grid::validate`]).
     pub fn check(&self) -> Result<(), HarnessError> {
         let usage = |m: String| Err(HarnessError::Usage(m));
-        let increasing = |name: &str, v: &[f64], lo: f64| -> Result<(), HarnessError> {
-            if v.is_empty() || v.iter().any(|x| !x.is_finite() || *x < lo) {
+        let list = |v: &[f64]| v.iter().map(|&x| readable(x)).collect::<Vec<_>>().join(",");
+        // `positive`: every value > 0, else >= 0.
+        let increasing = |name: &str, v: &[f64], positive: bool| -> Result<(), HarnessError> {
+            let bad = |x: f64| !x.is_finite() || x < 0.0 || (positive && x == 0.0);
+            if let Some(&x) = v.iter().find(|&&x| bad(x)) {
                 return usage(format!(
-                    "{name}: expected a non-empty list of numbers >= {lo}"
+                    "{name} {}: expected numbers {} 0, not {}",
+                    list(v),
+                    if positive { ">" } else { ">=" },
+                    readable(x)
                 ));
             }
+            if v.is_empty() {
+                return usage(format!("{name}: expected a non-empty list"));
+            }
             if v.windows(2).any(|w| w[0] >= w[1]) {
-                return usage(format!("{name}: expected increasing values, got {v:?}"));
+                return usage(format!("{name} {}: expected increasing values", list(v)));
             }
             Ok(())
         };
-        increasing("--damage", &self.damage, f64::MIN_POSITIVE)?;
-        increasing("--noise-std", &self.noise_std, f64::MIN_POSITIVE)?;
-        increasing("--speeds", &self.speeds, f64::MIN_POSITIVE)?;
+        increasing("--damage", &self.damage, true)?;
+        increasing("--noise-std", &self.noise_std, true)?;
+        increasing("--speeds", &self.speeds, true)?;
         let mut sigmas = self.youngs_sigma.clone();
         sigmas.sort_by(f64::total_cmp);
-        increasing("--youngs-sigma", &sigmas, 0.0)?;
+        increasing("--youngs-sigma", &sigmas, false)?;
         if let Some(&s) = sigmas.last().filter(|&&s| s > campaign::YOUNGS_SIGMA_MAX) {
             return usage(format!(
-                "--youngs-sigma: {s} is above {} (relative standard deviation)",
-                campaign::YOUNGS_SIGMA_MAX
+                "--youngs-sigma: {} is above {} (relative standard deviation)",
+                readable(s),
+                readable(campaign::YOUNGS_SIGMA_MAX)
             ));
         }
         let mut cracks = self.crack_positions.clone();
@@ -142,8 +153,9 @@ impl Settings {
         }
         if !self.speeds.contains(&self.side_speed) {
             return usage(format!(
-                "--side-speed {}: must be one of --speeds {:?}",
-                self.side_speed, self.speeds
+                "--side-speed {}: must be one of --speeds {}",
+                readable(self.side_speed),
+                list(&self.speeds)
             ));
         }
         if self.runs < 2 {

@@ -462,7 +462,7 @@ pub fn run(study: &Study, engine: &EngineRequest, out: &Path) -> Result<(), Harn
     std::fs::create_dir_all(out)
         .map_err(|e| HarnessError::Usage(format!("--out {}: cannot create: {e}", out.display())))?;
     plot::ensure_font().map_err(HarnessError::Runtime)?;
-    let engine = Engine::load(&engine.resolve())?;
+    let engine = Engine::load(&engine.resolve()?)?;
     let outcome = compute(&engine, study)?;
     let simulated = started.elapsed();
     write_outputs(out, study, &engine.describe(), &outcome, study.threads)?;
