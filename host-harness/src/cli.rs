@@ -784,6 +784,100 @@ mod tests {
         }
     }
 
+    /// Every option whose value is a number (or a list of numbers, K/N, 3|5) takes a value
+    /// starting with `-` as its value, as `--x=-5` does: the value's own check answers, never
+    /// clap's "unexpected argument".
+    #[test]
+    fn every_numeric_option_takes_a_negative_value() {
+        let not_numbers = ["PATH", "DIR", "FILE", "CSV", "REC.csv", "KIND", "CLASS", "NAME"];
+        let mut checked = 0;
+        for sub in command().get_subcommands() {
+            for arg in sub.get_arguments() {
+                let (Some(long), Some(names)) = (arg.get_long(), arg.get_value_names()) else {
+                    continue;
+                };
+                if !arg.get_action().takes_values()
+                    || not_numbers.contains(&names[0].as_str())
+                    || names[0] == "q31|f32"
+                {
+                    continue;
+                }
+                for value in ["-5", "-1e-5", "-0.5,2"] {
+                    let spaced = parse(&[sub.get_name(), &format!("--{long}"), value]);
+                    if let Err(e) = &spaced {
+                        assert_ne!(
+                            e.kind(),
+                            clap::error::ErrorKind::UnknownArgument,
+                            "{} --{long} {value}: {}",
+                            sub.get_name(),
+                            one_line(e)
+                        );
+                    }
+                    let joined = parse(&[sub.get_name(), &format!("--{long}={value}")]);
+                    assert_eq!(
+                        spaced.map_err(|e| one_line(&e)).err(),
+                        joined.map_err(|e| one_line(&e)).err(),
+                        "{} --{long} {value}",
+                        sub.get_name()
+                    );
+                }
+                checked += 1;
+            }
+        }
+        assert!(checked > 50, "{checked}");
+    }
+
+    /// A negative count or seed of the model gets the model's range, not the type's.
+    #[test]
+    fn negative_model_integers_get_the_models_range() {
+        for (args, needle) in [
+            (["simulate", "--elements", "-3"], "must be in [1, 1000]"),
+            (["simulate", "--seed", "-1"], "must be in [0, 2147483647]"),
+            (["cosim", "--road-seed", "-1"], "must be in [0, 2147483647]"),
+        ] {
+            let line = one_line(&parse(&args).unwrap_err());
+            assert!(line.contains(needle) && line.contains("'-"), "{args:?}: {line}");
+        }
+    }
+
+    /// The model options' help ends with the default and the range of the one range table.
+    #[test]
+    fn model_help_shows_the_models_default_and_range() {
+        let mut cmd = command();
+        let help = cmd
+            .find_subcommand_mut("simulate")
+            .unwrap()
+            .render_help()
+            .to_string();
+        let p = Params::default();
+        for (field, default) in [
+            ("damage", p.damage),
+            ("speed", p.speed),
+            ("dt", p.dt),
+            ("tyre_patch", p.tyre_patch),
+            ("sensor_resolution", p.sensor_resolution),
+            ("approach_length", p.approach_length),
+        ] {
+            let r = ranges::of(field).unwrap();
+            let note = format!("Default: {}. Allowed: {}.", readable(default), r.interval());
+            assert_eq!(model_note(field), note);
+            let flat = help.split_whitespace().collect::<Vec<_>>().join(" ");
+            assert!(flat.contains(&note), "{field}: {note} not in the help");
+        }
+        assert_eq!(model_note("dt"), "Default: 0.001. Allowed: [1e-6, 0.1].");
+        assert_eq!(model_note("snr"), "Default: none (no noise). Allowed: [1, 300].");
+        assert!(model_note("sensors").contains("5 (at 2, 1, 0, -1, -2 m)"));
+        // Every model option carries a note, in every command that has the model options.
+        for sub in ["simulate", "cosim", "ssp"] {
+            let c = cmd.find_subcommand_mut(sub).unwrap();
+            for id in ["damage", "road", "elements", "track", "noise_std"] {
+                let arg = c.get_arguments().find(|a| a.get_id() == id).unwrap();
+                let h = arg.get_help().unwrap().to_string();
+                assert!(h.contains("Default: ") && h.contains("Allowed: "), "{sub} {id}: {h}");
+            }
+        }
+    }
+
     #[test]
     fn shard_and_lists_parse() {
         assert_eq!(parse_shard("3/8"), Ok(Shard { index: 3, count: 8 }));
