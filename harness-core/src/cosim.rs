@@ -198,6 +198,15 @@ pub fn write_csv(
     out.flush().map_err(io)
 }
 
+/// Loads `--bridge` and `--processor`, checking that each is the FMU its option names
+/// ([`coupling::check_roles`]: two given the wrong way round are named as swapped).
+pub fn load_chain(bridge: &Path, processor: &Path) -> Result<(Fmu, Fmu), HarnessError> {
+    let b = load_fmu("--bridge", bridge)?;
+    let p = load_fmu("--processor", processor)?;
+    coupling::check_roles(bridge, b.model_description(), processor, p.model_description())?;
+    Ok((b, p))
+}
+
 /// Loads the FMU given by `option` (`--bridge`, `--processor`), naming the option if the file is missing.
 pub fn load_fmu(option: &str, path: &Path) -> Result<Fmu, HarnessError> {
     if !path.is_file() {

@@ -12,6 +12,7 @@ use firmware_core::{ConfigField, ShiftMode};
 use fmi2::import::model_description::Causality;
 use fmi2::import::{BaseType, ModelDescription};
 use fmu::model::Params;
+use std::path::Path;
 
 /// A parameter value as an importer sets it (the layer's typed value).
 pub use fmi2::variables::Value as ParamValue;
@@ -95,6 +96,64 @@ pub fn connections(
         )));
     }
     Ok(out)
+}
+
+/// Which of the chain's FMUs a model description is, by its frame channels
+/// ([`fmu::fmi::FRAME_CHANNELS`]): the bridge has each as an Integer output, the processor as
+/// an Integer input.
+fn role(md: &ModelDescription) -> Option<&'static str> {
+    let all = |causality: Causality| {
+        fmu::fmi::FRAME_CHANNELS.iter().all(|name| {
+            md.variable(name).is_some_and(|v| {
+                v.causality == causality && v.base_type == BaseType::Integer
+            })
+        })
+    };
+    if all(Causality::Output) {
+        Some("bridge")
+    } else if all(Causality::Input) {
+        Some("processor")
+    } else {
+        None
+    }
+}
+
+/// Checks that `--bridge` (at `bridge_path`) is a bridge FMU and `--processor` a processor
+/// FMU; two given the wrong way round are named as swapped, in one line (a usage error).
+pub fn check_roles(
+    bridge_path: &Path,
+    bridge: &ModelDescription,
+    processor_path: &Path,
+    processor: &ModelDescription,
+) -> Result<(), HarnessError> {
+    let (b, p) = (bridge_path.display(), processor_path.display());
+    match (role(bridge), role(processor)) {
+        (Some("bridge"), Some("processor")) => Ok(()),
+        (Some("processor"), Some("bridge")) => Err(HarnessError::Usage(format!(
+            "--bridge {b} and --processor {p} are swapped: {b} is the processor FMU ({}), {p}              the bridge FMU ({}); give --bridge {p} --processor {b}",
+            bridge.model_name, processor.model_name
+        ))),
+        (Some(x), Some(y)) if x == y => Err(HarnessError::Usage(format!(
+            "--bridge {b} and --processor {p} are both the {x} FMU ({} and {})",
+            bridge.model_name, processor.model_name
+        ))),
+        (rb, _) => {
+            let (option, path, md, wanted) = if rb != Some("bridge") {
+                ("--bridge", b, bridge, "bridge FMU (every frame channel an Integer output)")
+            } else {
+                (
+                    "--processor",
+                    p,
+                    processor,
+                    "processor FMU (every frame channel an Integer input)",
+                )
+            };
+            Err(HarnessError::Usage(format!(
+                "{option} {path} ({}) is not the {wanted}",
+                md.model_name
+            )))
+        }
+    }
 }
 
 /// The bridge's value of `name` at a sample (its Integer outputs, from its variable table).

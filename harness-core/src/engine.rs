@@ -343,6 +343,18 @@ pub fn validate(params: &Params) -> Result<(), HarnessError> {
     })
 }
 
+/// Checks a road file as the model will when the crossing is built: readable, well formed,
+/// covering the crossing, holding the track asked for (nothing to check for the other roads).
+/// For whoever hands the file on without running it (`tsd ssp`).
+pub fn check_road(params: &Params) -> Result<(), HarnessError> {
+    if let fmu::model::RoadKind::File(_) = params.road {
+        use fmu::model::noise::{crossing_rng, TRACK_STREAM};
+        fmu::model::road::build(params, &mut crossing_rng(params.seed, TRACK_STREAM))
+            .map_err(model_error)?;
+    }
+    Ok(())
+}
+
 /// Number of communication steps of a crossing (the model's own count: the first grid point
 /// at or after its end time).
 pub fn step_count(params: &Params) -> usize {

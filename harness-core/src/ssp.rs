@@ -9,6 +9,12 @@
 //! ([`coupling::processor_parameters`]). Everything is generated from the two FMUs' model
 //! descriptions and the crossing's [`Params`]; `cargo xtask fmu` packages the paper
 //! scenario, `tsd ssp` any crossing.
+//!
+//! A road file (`road = file:PATH`) travels inside the package: it is checked as the model
+//! checks it (readable, covering the crossing), copied into the bridge FMU's own `resources/`
+//! as `resources/<file name>`, and the bridge's `road` parameter is bound to `file:<file
+//! name>`, a relative path the FMU resolves in the resources directory the importer gives it
+//! (`fmuResourceLocation`). No path of the machine that wrote the package is in it.
 
 use crate::coupling::{self, ParamValue};
 use crate::engine::{step_count, HarnessError};
@@ -16,7 +22,7 @@ use ::fmi2::description::escape;
 use firmware_core::FilterVariant;
 use fmi2::import::model_description::Causality;
 use fmi2::import::{BaseType, ModelDescription};
-use fmu::model::Params;
+use fmu::model::{Params, RoadKind};
 use std::fmt::Write as _;
 use std::io::{Read, Write};
 use std::path::Path;
@@ -38,6 +44,35 @@ pub struct FmuFile {
 }
 
 impl FmuFile {
+    /// This FMU with `bytes` added as `resources/<name>` (replacing an entry of that name);
+    /// every other entry is copied as it is.
+    pub fn with_resource(&self, name: &str, bytes: &[u8]) -> Result<FmuFile, HarnessError> {
+        let err = |m: String| HarnessError::Runtime(format!("{}: {m}", self.file_name));
+        let entry = format!("resources/{name}");
+        let mut zip = zip::ZipArchive::new(std::io::Cursor::new(&self.bytes))
+            .map_err(|e| err(e.to_string()))?;
+        let mut out = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
+        for i in 0..zip.len() {
+            let file = zip.by_index_raw(i).map_err(|e| err(e.to_string()))?;
+            if file.name() == entry {
+                continue;
+            }
+            out.raw_copy_file(file).map_err(|e| err(e.to_string()))?;
+        }
+        let options = zip::write::SimpleFileOptions::default()
+            .compression_method(zip::CompressionMethod::Deflated)
+            .last_modified_time(zip::DateTime::default());
+        out.start_file(entry.as_str(), options)
+            .map_err(|e| err(e.to_string()))?;
+        out.write_all(bytes).map_err(|e| err(e.to_string()))?;
+        let bytes = out.finish().map_err(|e| err(e.to_string()))?.into_inner();
+        Ok(FmuFile {
+            file_name: self.file_name.clone(),
+            model_description: self.model_description.clone(),
+            bytes,
+        })
+    }
+
     /// Reads an .fmu and its modelDescription.xml.
     pub fn read(path: &Path) -> Result<FmuFile, HarnessError> {
         let err = |m: String| HarnessError::Usage(format!("{}: {m}", path.display()));
@@ -179,8 +214,35 @@ pub fn ssd(
     Ok(s)
 }
 
+/// The bridge FMU and the crossing as packaged: for a road file, the file checked
+/// ([`crate::engine::check_road`]) and carried in the bridge's `resources/`, the `road`
+/// parameter naming it there (`file:<file name>`); otherwise both as given.
+pub fn with_road(bridge: FmuFile, params: &Params) -> Result<(FmuFile, Params), HarnessError> {
+    let RoadKind::File(path) = &params.road else {
+        return Ok((bridge, params.clone()));
+    };
+    crate::engine::check_road(params)?;
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .ok_or_else(|| {
+            HarnessError::Usage(format!("--road file:{}: no file name", path.display()))
+        })?;
+    let bytes = std::fs::read(path).map_err(|e| {
+        HarnessError::Usage(format!("road file {}: cannot read: {e}", path.display()))
+    })?;
+    let bridge = bridge.with_resource(&name, &bytes)?;
+    let params = Params {
+        road: RoadKind::File(name.into()),
+        ..params.clone()
+    };
+    Ok((bridge, params))
+}
+
 /// Writes the SSP package (`SystemStructure.ssd`, `resources/<bridge>.fmu`,
-/// `resources/<processor>.fmu`) to `out`.
+/// `resources/<processor>.fmu`) to `out`. `--bridge` and `--processor` given the wrong way
+/// round are named as swapped ([`coupling::check_roles`]); a road file goes into the bridge
+/// FMU ([`with_road`]).
 pub fn write(
     bridge: &Path,
     processor: &Path,
@@ -189,12 +251,15 @@ pub fn write(
     out: &Path,
 ) -> Result<(), HarnessError> {
     let (b, p) = (FmuFile::read(bridge)?, FmuFile::read(processor)?);
+    coupling::check_roles(bridge, &b.model_description, processor, &p.model_description)?;
     if b.file_name == p.file_name {
         return Err(HarnessError::Usage(format!(
             "the bridge and the processor FMU have the same file name {}",
             b.file_name
         )));
     }
+    let (b, params) = with_road(b, params)?;
+    let params = &params;
     let text = ssd(&b, &p, params, filter)?;
     let err = |e: String| HarnessError::Runtime(format!("{}: {e}", out.display()));
     let file = std::fs::File::create(out).map_err(|e| err(format!("cannot create: {e}")))?;

@@ -134,3 +134,94 @@ fn an_input_the_bridge_lacks_is_named() {
         "{e}"
     );
 }
+
+#[test]
+fn fmus_given_the_wrong_way_round_are_named_as_swapped() {
+    use harness_core::coupling::check_roles;
+    use std::path::Path;
+    let (b, p) = files(&processor_xml());
+    let (bp, pp) = (Path::new("a/TsdBridge.fmu"), Path::new("b/TsdProcessor.fmu"));
+    let (bmd, pmd) = (&b.model_description, &p.model_description);
+    check_roles(bp, bmd, pp, pmd).unwrap();
+    let e = check_roles(pp, pmd, bp, bmd).unwrap_err();
+    let line = e.to_string();
+    assert_eq!(e.exit_code(), 2);
+    assert!(
+        line.contains("--bridge b/TsdProcessor.fmu and --processor a/TsdBridge.fmu are swapped")
+            && line.contains("give --bridge a/TsdBridge.fmu --processor b/TsdProcessor.fmu")
+            && !line.contains('\n'),
+        "{line}"
+    );
+    let both = check_roles(bp, bmd, bp, bmd).unwrap_err().to_string();
+    assert!(both.contains("both the bridge FMU"), "{both}");
+}
+
+/// A bridge "FMU" that is a zip of its model description only.
+fn zipped_bridge() -> FmuFile {
+    use std::io::Write;
+    let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
+    zip.start_file("modelDescription.xml", zip::write::SimpleFileOptions::default())
+        .unwrap();
+    zip.write_all(contract("modelDescription.xml").as_bytes())
+        .unwrap();
+    FmuFile {
+        bytes: zip.finish().unwrap().into_inner(),
+        ..b_file()
+    }
+}
+
+fn profile(dir: &std::path::Path, name: &str, from: f64, to: f64) -> std::path::PathBuf {
+    let mut text = String::from("x,elevation\n");
+    let n = ((to - from) / 0.5).round() as usize;
+    for i in 0..=n {
+        let x = from + (to - from) * i as f64 / n as f64;
+        text.push_str(&format!("{x},{}\n", 1e-3 * (0.3 * x).sin()));
+    }
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn a_road_file_is_packed_into_the_bridge_fmu_and_named_relative_to_its_resources() {
+    use fmu::model::RoadKind;
+    use harness_core::ssp::with_road;
+    use std::io::Read;
+    let dir = tempfile::tempdir().unwrap();
+    let path = profile(dir.path(), "measured.csv", -120.0, 40.0);
+    let params = Params {
+        road: RoadKind::File(path.clone()),
+        ..Params::default()
+    };
+    let (bridge, packaged) = with_road(zipped_bridge(), &params).unwrap();
+    assert_eq!(packaged.road, RoadKind::File("measured.csv".into()));
+    let mut zip = zip::ZipArchive::new(std::io::Cursor::new(&bridge.bytes)).unwrap();
+    let mut inside = Vec::new();
+    zip.by_name("resources/measured.csv")
+        .unwrap()
+        .read_to_end(&mut inside)
+        .unwrap();
+    assert_eq!(inside, std::fs::read(&path).unwrap());
+    assert!(zip.by_name("modelDescription.xml").is_ok());
+    // The SSD binds the relative name: no path of this machine.
+    let (_, p) = files(&processor_xml());
+    let text = ssd(&bridge, &p, &packaged, FilterVariant::Q31).unwrap();
+    assert!(
+        text.contains(r#"<ssv:Parameter name="road"><ssv:String value="file:measured.csv"/>"#),
+        "{text}"
+    );
+    assert!(!text.contains(dir.path().to_str().unwrap()));
+    // A file that does not cover the crossing is refused before anything is written.
+    let short = profile(dir.path(), "short.csv", -50.0, 40.0);
+    let e = with_road(
+        zipped_bridge(),
+        &Params {
+            road: RoadKind::File(short),
+            ..Params::default()
+        },
+    )
+    .err()
+    .unwrap();
+    assert_eq!(e.exit_code(), 2);
+    assert!(e.to_string().contains("covers x = -50 .. 40 m"), "{e}");
+}

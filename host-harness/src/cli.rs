@@ -254,7 +254,12 @@ pub struct CampaignArgs {
     /// Sensor layouts (comma-separated, 3 and/or 5).
     #[arg(long, value_name = "LIST", default_value = "5", value_parser = parse_sensors_list, allow_hyphen_values = true)]
     pub sensors: SensorsList,
-    /// Master seed: every crossing's seed is derived from it and the crossing's grid index.
+    /// Master seed. Each crossing's seed (its track draw, its noise and, with a spread of
+    /// Young's modulus, its E / E0) is a hash (SplitMix64) of the master seed, the run and the
+    /// damage level only, in [0, 2^31 - 1] (the seed and reference_seed columns): every speed,
+    /// noise and sensor layout sees the same draws for one run and level, and the run's
+    /// healthy reference (the first level 0) has its own. Also the road carpet's seed (its low
+    /// 31 bits) unless --road-seed is given.
     #[arg(long, value_name = "N", default_value_t = 2017, value_parser = parse_u64, allow_hyphen_values = true)]
     pub seed: u64,
     /// Run only piece K of N (1-based), e.g. 3/8 for a Slurm array task.
@@ -266,8 +271,8 @@ pub struct CampaignArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
-    /// Road carpet seed (the same carpet for every crossing); default: --seed, as in
-    /// `tsd paper`, so the default campaign is the paper's Monte Carlo grid.
+    /// Road carpet seed (the same carpet for every crossing; its low 31 bits); default:
+    /// --seed, as in `tsd paper`, so the default campaign is the paper's Monte Carlo grid.
     #[arg(long, value_name = "N", value_parser = parse_u64, allow_hyphen_values = true)]
     pub road_seed: Option<u64>,
     /// Discard the journal of an interrupted run (OUT.journal next to --out) and start again.

@@ -84,8 +84,7 @@ pub fn compare(a: &CompareArgs) -> Result<(), HarnessError> {
 pub fn cosim(args: &CosimArgs) -> Result<(), HarnessError> {
     let params = args.chain.model.apply(&Params::default());
     engine::validate(&params)?;
-    let bridge = cosim::load_fmu("--bridge", &args.chain.bridge)?;
-    let processor = cosim::load_fmu("--processor", &args.chain.processor)?;
+    let (bridge, processor) = cosim::load_chain(&args.chain.bridge, &args.chain.processor)?;
     output::to_out_or_stdout(args.out.as_deref(), |out| {
         cosim::write_csv(&bridge, &processor, &params, args.chain.filter, out)
     })?;

@@ -329,3 +329,43 @@ fn merge_refuses_other_grids_duplicates_and_gaps() {
 fn whole_path(dir: &tempfile::TempDir) -> String {
     dir.path().join("whole.csv").to_str().unwrap().to_owned()
 }
+
+/// The campaign CSV's columns listed in host-harness/README.md are those a campaign writes,
+/// and its seed columns are the derivation `--seed`'s help describes (one seed per run and
+/// level, the same at every speed).
+#[test]
+fn the_readme_lists_the_columns_a_campaign_writes() {
+    let out = ok(&[
+        "campaign",
+        "--in-process",
+        "--runs",
+        "1",
+        "--damage",
+        "0,0.3",
+        "--speeds",
+        "20,25",
+        "--snr",
+        "none",
+        "--quiet",
+    ]);
+    let csv = String::from_utf8(out.stdout).unwrap();
+    let mut lines = csv.lines();
+    let header = lines.next().unwrap();
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md"))
+        .unwrap();
+    let start = "CSV columns (`harness_core::campaign::CSV_HEADER`): `";
+    let listed = readme.split(start).nth(1).expect("the README lists the columns");
+    let listed: String = listed[..listed.find('`').unwrap()]
+        .split_whitespace()
+        .collect();
+    assert_eq!(listed, header);
+    let column = |name: &str| header.split(',').position(|c| c == name).unwrap();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 4, "{csv}");
+    let (seed, reference) = (column("seed"), column("reference_seed"));
+    // The same run and level at both speeds: the same seeds; the damaged crossing's seed is
+    // not its reference's.
+    assert_eq!(rows[1][seed], rows[3][seed]);
+    assert_eq!(rows[1][reference], rows[3][reference]);
+    assert_ne!(rows[1][seed], rows[1][reference]);
+}

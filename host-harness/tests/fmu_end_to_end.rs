@@ -471,9 +471,10 @@ fn fmu_errors_reach_the_user_through_the_logger() {
     };
     let e = runner
         .run(&bad, RecordedOutputs::Firmware, &mut |_| {})
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("damage"), "{e}");
+        .unwrap_err();
+    // A refusal is bad input, one line in the option's words, as in-process.
+    assert_eq!(e.exit_code(), 2, "{e}");
+    assert_eq!(e.to_string(), "--damage 1.5: must be in [0, 1)");
     // The instance is still usable after the error (fmi2Reset on the next crossing).
     let good = paper_crossing(0.0, SensorLayout::Three, Noise::None, 1);
     let mut n = 0;
@@ -570,4 +571,122 @@ fn long_crossings_end_on_their_stop_time_through_the_fmu() {
     let steps = 2_480_000usize;
     let summed = (0..steps).fold(0.0f64, |t, _| t + 1e-3);
     assert!((summed - steps as f64 * 1e-3).abs() > fmi2::TIME_TOLERANCE);
+}
+
+/// `tsd` with `args`, in `dir`: (exit code, stdout, stderr).
+fn tsd_status(dir: &Path, args: &[&str]) -> (i32, String, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_tsd"))
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .expect("tsd runs");
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+/// A road file the FMU refuses at fmi2ExitInitializationMode (malformed, missing, too short)
+/// is bad input through the FMU as in-process: exit code 2, nothing written, and the same one
+/// line naming the file and the line and column or the ranges.
+#[test]
+fn a_road_file_the_fmu_refuses_is_one_line_and_exit_2_as_in_process() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("broken.csv"), "x,elevation\n-200,0\n0,abc\n").unwrap();
+    std::fs::write(dir.path().join("short.csv"), "x,elevation\n-200,0\n0,0\n").unwrap();
+    let fmu = fmu().to_str().unwrap();
+    for (road, needles) in [
+        ("file:broken.csv", &["broken.csv, line 3: column 2 (elevation)", "'abc'"][..]),
+        ("file:short.csv", &["short.csv: covers x = -200 .. 0 m", "needs x = -104.12"]),
+        ("file:missing.csv", &["missing.csv: cannot read"]),
+    ] {
+        let mut lines = Vec::new();
+        for engine in [&["--fmu", fmu][..], &["--in-process"]] {
+            let mut args = vec!["simulate", "--road", road, "--out", "out.csv"];
+            args.extend(engine);
+            let (code, stdout, stderr) = tsd_status(dir.path(), &args);
+            assert_eq!(code, 2, "{args:?}: {stderr}");
+            assert!(stdout.is_empty(), "{args:?}: {stdout}");
+            assert_eq!(stderr.lines().count(), 1, "{args:?}: {stderr}");
+            assert!(!stderr.contains("fmi2"), "{args:?}: {stderr}");
+            for n in needles {
+                assert!(stderr.contains(n), "{args:?}: {stderr} lacks {n}");
+            }
+            assert!(!dir.path().join("out.csv").exists());
+            lines.push(stderr);
+        }
+        assert_eq!(lines[0], lines[1], "{road}: FMU and in-process differ");
+    }
+}
+
+/// `tsd ssp --road file:` packs the road into the bridge FMU: the bridge FMU taken out of the
+/// package reads it from its own resources/ (the relative name bound in the SSD) and gives the
+/// crossing of the original file, bit for bit. The two FMUs swapped are named as such.
+#[test]
+fn ssp_carries_its_road_file_and_names_swapped_fmus() {
+    use std::io::Read;
+    let dir = tempfile::tempdir().unwrap();
+    let mut profile = String::from("x,elevation\n");
+    for i in 0..=1500 {
+        let x = -120.0 + 0.1 * i as f64;
+        profile.push_str(&format!("{x},{}\n", 2e-3 * (0.7 * x).sin()));
+    }
+    std::fs::write(dir.path().join("measured.csv"), profile).unwrap();
+    let processor = fmu().with_file_name("TsdProcessor.fmu");
+    let (bridge, processor) = (fmu().to_str().unwrap(), processor.to_str().unwrap());
+    let (code, _, stderr) = tsd_status(
+        dir.path(),
+        &[
+            "ssp", "--bridge", bridge, "--processor", processor, "--road",
+            "file:measured.csv", "--out", "system.ssp",
+        ],
+    );
+    assert_eq!(code, 0, "{stderr}");
+    let bytes = std::fs::read(dir.path().join("system.ssp")).unwrap();
+    let mut ssp = zip::ZipArchive::new(std::io::Cursor::new(bytes)).unwrap();
+    let mut ssd = String::new();
+    ssp.by_name("SystemStructure.ssd")
+        .unwrap()
+        .read_to_string(&mut ssd)
+        .unwrap();
+    assert!(ssd.contains(r#"<ssv:String value="file:measured.csv"/>"#), "{ssd}");
+    assert!(!ssd.contains(dir.path().to_str().unwrap()));
+    let mut inner = Vec::new();
+    ssp.by_name("resources/TsdBridge.fmu")
+        .unwrap()
+        .read_to_end(&mut inner)
+        .unwrap();
+    let packaged = dir.path().join("packaged").join("TsdBridge.fmu");
+    std::fs::create_dir_all(packaged.parent().unwrap()).unwrap();
+    std::fs::write(&packaged, inner).unwrap();
+    // The packaged FMU with the relative road, against the in-process model on the file.
+    let params = |road: PathBuf| Params {
+        road: RoadKind::File(road),
+        ..Params::default()
+    };
+    let engine = Engine::load(&EngineChoice::Fmu(packaged)).unwrap();
+    let mut through_fmu = Vec::new();
+    engine
+        .runner("packaged")
+        .unwrap()
+        .run(&params("measured.csv".into()), RecordedOutputs::All, &mut |o| {
+            through_fmu.push(*o)
+        })
+        .unwrap();
+    let oracle = Simulation::run(params(dir.path().join("measured.csv"))).unwrap();
+    assert_eq!(through_fmu.len(), oracle.len());
+    assert!(through_fmu == oracle, "the packaged road is not the file's");
+    assert!(oracle[0].road[0] != 0.0);
+    // Swapped: one line naming both, exit code 2, in ssp and in cosim.
+    for sub in ["ssp", "cosim"] {
+        let (code, _, stderr) = tsd_status(
+            dir.path(),
+            &[sub, "--bridge", processor, "--processor", bridge, "--out", "x"],
+        );
+        assert_eq!(code, 2, "{sub}: {stderr}");
+        assert_eq!(stderr.lines().count(), 1, "{sub}: {stderr}");
+        assert!(stderr.contains("are swapped"), "{sub}: {stderr}");
+        assert!(!dir.path().join("x").exists());
+    }
 }

@@ -119,6 +119,15 @@ pub fn index_html() -> String {
          <p>The default experiment is one paper crossing: 0 to {} s (the rear axle leaves the \
          bridge). The <code>vehicle_speed</code> input can be driven with fmpy's \
          <code>input=</code>; the vehicle position integrates it.</p>\n\
+         <p>Stop time: a crossing ends when the rear axle leaves the bridge, the output \
+         <code>x_front</code> reaching <code>span + axle_spacing</code>, then \
+         <code>extra_time</code> more. At a constant speed v that is at t = (approach_length + \
+         axle_spacing + span) / v + extra_time, the default experiment for the defaults; the \
+         default experiment does not follow other parameters or the input. Driving \
+         <code>vehicle_speed</code>, give the importer a stop time that covers the slowest speed \
+         (fmpy: <code>simulate_fmu(..., stop_time=(approach_length + axle_spacing + span) / \
+         v_min + extra_time, input=...)</code>) and keep the samples up to the first with \
+         <code>x_front &gt;= span + axle_spacing</code>, or step until that sample.</p>\n\
          <p>Capabilities: variable communication step size, get/set and (de)serialize FMU state, \
          any number of independent instances in one process and on different threads. \
          Model Exchange, directional derivatives, input interpolation and asynchronous steps are \
