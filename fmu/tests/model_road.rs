@@ -269,11 +269,18 @@ fn a_first_line_of_numbers_is_a_sample_not_a_header() {
     assert_eq!(t.x, vec![-1.0, 0.0]);
     assert_eq!(t.tracks, vec![vec![0.5, 1.0]]);
     // A header of names (after comments and a byte-order mark) is skipped.
-    let t = parse(at, "\u{feff}# measured\nx_m,left_m,right_m\n-1,0.5,0\n0,1,0\n").unwrap();
+    let t = parse(
+        at,
+        "\u{feff}# measured\nx_m,left_m,right_m\n-1,0.5,0\n0,1,0\n",
+    )
+    .unwrap();
     assert_eq!((t.x.len(), t.tracks.len()), (2, 2));
     // A first line mixing a name and numbers is neither: refused, not dropped.
     let e = parse(at, "x,0.5\n0,1\n1,1\n").unwrap_err().to_string();
-    assert!(e.contains("line 1") && e.contains("'x' is not a number"), "{e}");
+    assert!(
+        e.contains("line 1") && e.contains("'x' is not a number"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -282,7 +289,10 @@ fn a_road_file_shorter_than_the_crossing_is_refused_with_both_ranges() {
     // 0.24 m tyre patch reads 0.12 m further on both sides.
     let p = Params::default();
     let (lo, hi) = fmu::model::road::needed_range(&p);
-    assert!((lo - -104.12).abs() < 1e-9 && (hi - 24.12).abs() < 1e-9, "{lo} {hi}");
+    assert!(
+        (lo - -104.12).abs() < 1e-9 && (hi - 24.12).abs() < 1e-9,
+        "{lo} {hi}"
+    );
     let file = |from: f64, to: f64, name: &str| {
         let mut text = String::from("x,elevation\n");
         let n = ((to - from) / 0.5).round() as usize;

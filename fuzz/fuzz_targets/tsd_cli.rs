@@ -1,9 +1,9 @@
-//! The `tsd` argument parser (`Cli::try_parse_from`) with arbitrary argument vectors (NUL
+//! The `tsd` argument parser (`cli::parse_from`, the command `tsd` runs) with arbitrary argument vectors (NUL
 //! separates arguments; bytes need not be UTF-8): never panics, errors render as one line, and
 //! accepted model options apply to `Params`.
 #![no_main]
 use fmu::model::Params;
-use host_harness::cli::{one_line, Cli, Command};
+use host_harness::cli::{one_line, parse_from, Command};
 use libfuzzer_sys::fuzz_target;
 use std::ffi::OsString;
 use std::os::unix::ffi::OsStringExt;
@@ -14,8 +14,7 @@ fuzz_target!(|data: &[u8]| {
             .take(32)
             .map(|a| OsString::from_vec(a.to_vec())),
     );
-    use clap::Parser;
-    match Cli::try_parse_from(args) {
+    match parse_from(args) {
         Ok(cli) => {
             let base = Params::default();
             match cli.command {

@@ -203,7 +203,12 @@ pub fn write_csv(
 pub fn load_chain(bridge: &Path, processor: &Path) -> Result<(Fmu, Fmu), HarnessError> {
     let b = load_fmu("--bridge", bridge)?;
     let p = load_fmu("--processor", processor)?;
-    coupling::check_roles(bridge, b.model_description(), processor, p.model_description())?;
+    coupling::check_roles(
+        bridge,
+        b.model_description(),
+        processor,
+        p.model_description(),
+    )?;
     Ok((b, p))
 }
 

@@ -104,9 +104,8 @@ pub fn connections(
 fn role(md: &ModelDescription) -> Option<&'static str> {
     let all = |causality: Causality| {
         fmu::fmi::FRAME_CHANNELS.iter().all(|name| {
-            md.variable(name).is_some_and(|v| {
-                v.causality == causality && v.base_type == BaseType::Integer
-            })
+            md.variable(name)
+                .is_some_and(|v| v.causality == causality && v.base_type == BaseType::Integer)
         })
     };
     if all(Causality::Output) {

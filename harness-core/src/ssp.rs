@@ -251,7 +251,12 @@ pub fn write(
     out: &Path,
 ) -> Result<(), HarnessError> {
     let (b, p) = (FmuFile::read(bridge)?, FmuFile::read(processor)?);
-    coupling::check_roles(bridge, &b.model_description, processor, &p.model_description)?;
+    coupling::check_roles(
+        bridge,
+        &b.model_description,
+        processor,
+        &p.model_description,
+    )?;
     if b.file_name == p.file_name {
         return Err(HarnessError::Usage(format!(
             "the bridge and the processor FMU have the same file name {}",

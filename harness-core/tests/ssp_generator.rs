@@ -140,7 +140,10 @@ fn fmus_given_the_wrong_way_round_are_named_as_swapped() {
     use harness_core::coupling::check_roles;
     use std::path::Path;
     let (b, p) = files(&processor_xml());
-    let (bp, pp) = (Path::new("a/TsdBridge.fmu"), Path::new("b/TsdProcessor.fmu"));
+    let (bp, pp) = (
+        Path::new("a/TsdBridge.fmu"),
+        Path::new("b/TsdProcessor.fmu"),
+    );
     let (bmd, pmd) = (&b.model_description, &p.model_description);
     check_roles(bp, bmd, pp, pmd).unwrap();
     let e = check_roles(pp, pmd, bp, bmd).unwrap_err();
@@ -160,8 +163,11 @@ fn fmus_given_the_wrong_way_round_are_named_as_swapped() {
 fn zipped_bridge() -> FmuFile {
     use std::io::Write;
     let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
-    zip.start_file("modelDescription.xml", zip::write::SimpleFileOptions::default())
-        .unwrap();
+    zip.start_file(
+        "modelDescription.xml",
+        zip::write::SimpleFileOptions::default(),
+    )
+    .unwrap();
     zip.write_all(contract("modelDescription.xml").as_bytes())
         .unwrap();
     FmuFile {

@@ -794,7 +794,9 @@ mod tests {
     /// clap's "unexpected argument".
     #[test]
     fn every_numeric_option_takes_a_negative_value() {
-        let not_numbers = ["PATH", "DIR", "FILE", "CSV", "REC.csv", "KIND", "CLASS", "NAME"];
+        let not_numbers = [
+            "PATH", "DIR", "FILE", "CSV", "REC.csv", "KIND", "CLASS", "NAME",
+        ];
         let mut checked = 0;
         for sub in command().get_subcommands() {
             for arg in sub.get_arguments() {
@@ -841,7 +843,10 @@ mod tests {
             (["cosim", "--road-seed", "-1"], "must be in [0, 2147483647]"),
         ] {
             let line = one_line(&parse(&args).unwrap_err());
-            assert!(line.contains(needle) && line.contains("'-"), "{args:?}: {line}");
+            assert!(
+                line.contains(needle) && line.contains("'-"),
+                "{args:?}: {line}"
+            );
         }
     }
 
@@ -870,7 +875,10 @@ mod tests {
             assert!(flat.contains(&note), "{field}: {note} not in the help");
         }
         assert_eq!(model_note("dt"), "Default: 0.001. Allowed: [1e-6, 0.1].");
-        assert_eq!(model_note("snr"), "Default: none (no noise). Allowed: [1, 300].");
+        assert_eq!(
+            model_note("snr"),
+            "Default: none (no noise). Allowed: [1, 300]."
+        );
         assert!(model_note("sensors").contains("5 (at 2, 1, 0, -1, -2 m)"));
         // Every model option carries a note, in every command that has the model options.
         for sub in ["simulate", "cosim", "ssp"] {
@@ -878,7 +886,10 @@ mod tests {
             for id in ["damage", "road", "elements", "track", "noise_std"] {
                 let arg = c.get_arguments().find(|a| a.get_id() == id).unwrap();
                 let h = arg.get_help().unwrap().to_string();
-                assert!(h.contains("Default: ") && h.contains("Allowed: "), "{sub} {id}: {h}");
+                assert!(
+                    h.contains("Default: ") && h.contains("Allowed: "),
+                    "{sub} {id}: {h}"
+                );
             }
         }
     }

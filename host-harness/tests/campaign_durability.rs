@@ -351,10 +351,13 @@ fn the_readme_lists_the_columns_a_campaign_writes() {
     let csv = String::from_utf8(out.stdout).unwrap();
     let mut lines = csv.lines();
     let header = lines.next().unwrap();
-    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md"))
-        .unwrap();
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
     let start = "CSV columns (`harness_core::campaign::CSV_HEADER`): `";
-    let listed = readme.split(start).nth(1).expect("the README lists the columns");
+    let listed = readme
+        .split(start)
+        .nth(1)
+        .expect("the README lists the columns");
     let listed: String = listed[..listed.find('`').unwrap()]
         .split_whitespace()
         .collect();

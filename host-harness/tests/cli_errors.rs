@@ -132,8 +132,21 @@ fn a_negative_value_gets_the_range_message_however_written() {
             "--speed -5: must be in (0, 100]",
         ),
         (
-            &["paper", "--in-process", "--out", "/nonexistent/p", "--noise-std", "-1"],
-            &["paper", "--in-process", "--out", "/nonexistent/p", "--noise-std=-1"],
+            &[
+                "paper",
+                "--in-process",
+                "--out",
+                "/nonexistent/p",
+                "--noise-std",
+                "-1",
+            ],
+            &[
+                "paper",
+                "--in-process",
+                "--out",
+                "/nonexistent/p",
+                "--noise-std=-1",
+            ],
             "--noise-std -1: must be in [0, 1]",
         ),
     ] {
@@ -153,7 +166,12 @@ fn huge_and_tiny_values_print_readably() {
             &["--damage 1e300: must be in [0, 1)"][..],
         ),
         (
-            &["simulate", "--in-process", "--dt", "2.2250738585072014e-308"],
+            &[
+                "simulate",
+                "--in-process",
+                "--dt",
+                "2.2250738585072014e-308",
+            ],
             &["--dt 2.2250738585072014e-308: must be in [1e-6, 0.1]"],
         ),
         (

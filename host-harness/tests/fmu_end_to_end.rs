@@ -593,12 +593,22 @@ fn tsd_status(dir: &Path, args: &[&str]) -> (i32, String, String) {
 #[test]
 fn a_road_file_the_fmu_refuses_is_one_line_and_exit_2_as_in_process() {
     let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("broken.csv"), "x,elevation\n-200,0\n0,abc\n").unwrap();
+    std::fs::write(
+        dir.path().join("broken.csv"),
+        "x,elevation\n-200,0\n0,abc\n",
+    )
+    .unwrap();
     std::fs::write(dir.path().join("short.csv"), "x,elevation\n-200,0\n0,0\n").unwrap();
     let fmu = fmu().to_str().unwrap();
     for (road, needles) in [
-        ("file:broken.csv", &["broken.csv, line 3: column 2 (elevation)", "'abc'"][..]),
-        ("file:short.csv", &["short.csv: covers x = -200 .. 0 m", "needs x = -104.12"]),
+        (
+            "file:broken.csv",
+            &["broken.csv, line 3: column 2 (elevation)", "'abc'"][..],
+        ),
+        (
+            "file:short.csv",
+            &["short.csv: covers x = -200 .. 0 m", "needs x = -104.12"],
+        ),
         ("file:missing.csv", &["missing.csv: cannot read"]),
     ] {
         let mut lines = Vec::new();
@@ -638,8 +648,15 @@ fn ssp_carries_its_road_file_and_names_swapped_fmus() {
     let (code, _, stderr) = tsd_status(
         dir.path(),
         &[
-            "ssp", "--bridge", bridge, "--processor", processor, "--road",
-            "file:measured.csv", "--out", "system.ssp",
+            "ssp",
+            "--bridge",
+            bridge,
+            "--processor",
+            processor,
+            "--road",
+            "file:measured.csv",
+            "--out",
+            "system.ssp",
         ],
     );
     assert_eq!(code, 0, "{stderr}");
@@ -650,7 +667,10 @@ fn ssp_carries_its_road_file_and_names_swapped_fmus() {
         .unwrap()
         .read_to_string(&mut ssd)
         .unwrap();
-    assert!(ssd.contains(r#"<ssv:String value="file:measured.csv"/>"#), "{ssd}");
+    assert!(
+        ssd.contains(r#"<ssv:String value="file:measured.csv"/>"#),
+        "{ssd}"
+    );
     assert!(!ssd.contains(dir.path().to_str().unwrap()));
     let mut inner = Vec::new();
     ssp.by_name("resources/TsdBridge.fmu")
@@ -670,9 +690,11 @@ fn ssp_carries_its_road_file_and_names_swapped_fmus() {
     engine
         .runner("packaged")
         .unwrap()
-        .run(&params("measured.csv".into()), RecordedOutputs::All, &mut |o| {
-            through_fmu.push(*o)
-        })
+        .run(
+            &params("measured.csv".into()),
+            RecordedOutputs::All,
+            &mut |o| through_fmu.push(*o),
+        )
         .unwrap();
     let oracle = Simulation::run(params(dir.path().join("measured.csv"))).unwrap();
     assert_eq!(through_fmu.len(), oracle.len());
@@ -682,7 +704,15 @@ fn ssp_carries_its_road_file_and_names_swapped_fmus() {
     for sub in ["ssp", "cosim"] {
         let (code, _, stderr) = tsd_status(
             dir.path(),
-            &[sub, "--bridge", processor, "--processor", bridge, "--out", "x"],
+            &[
+                sub,
+                "--bridge",
+                processor,
+                "--processor",
+                bridge,
+                "--out",
+                "x",
+            ],
         );
         assert_eq!(code, 2, "{sub}: {stderr}");
         assert_eq!(stderr.lines().count(), 1, "{sub}: {stderr}");

@@ -26,8 +26,8 @@
 
 use crate::model::spellings::RoadSpellingError;
 use crate::model::{
-    ranges, readable, Integrator, Noise, Outputs, ParamError, Params, Range, RoadClass,
-    RoadKind, SensorLayout,
+    ranges, readable, Integrator, Noise, Outputs, ParamError, Params, Range, RoadClass, RoadKind,
+    SensorLayout,
 };
 use fmi2::description::{BaseUnit, Initial, Unit, Variability};
 use fmi2::variables::Value;
