@@ -2,8 +2,13 @@
 few lines. Both FMUs are instantiated, given the same crossing (the processor configured for
 the bridge's sensor layout), and stepped together at 1 ms; after each step the bridge's frame
 outputs (its Integer outputs that the processor has as inputs, name for name) are copied into
-the processor, which pushes them as one frame in its next step. Prints and plots the filtered
-kurtosis against the front axle's position on the bridge.
+the processor, which pushes them as one frame in its next step. The crossing ends when the
+rear axle leaves the bridge (x_front >= span + axle_spacing), not at the default experiment's
+stop time. It runs the cracked crossing and the healthy one (same seed: same road, track and
+noise), places the filtered kurtosis on the bridge as the report does (the point one sensor
+spacing ahead of the centre of gravity, the sample the filter's group delay earlier), prints
+the RMS of their difference over the bridge and where it peaks, and plots healthy, cracked and
+the difference against position with the crack marked.
 
     python examples/couple_fmus.py --bridge target/fmu/TsdBridge.fmu \
         --processor target/fmu/TsdProcessor.fmu --damage 0.3 --out kurtosis.png
@@ -49,20 +54,12 @@ class Slave:
         shutil.rmtree(self.dir, ignore_errors=True)
 
 
-def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--bridge", default="target/fmu/TsdBridge.fmu")
-    parser.add_argument("--processor", default="target/fmu/TsdProcessor.fmu")
-    parser.add_argument("--damage", type=float, default=0.3)
-    parser.add_argument("--snr", type=float, default=75.0)
-    parser.add_argument("--approach-length", type=float, default=100.0)
-    parser.add_argument("--filter", choices=["q31", "f32"], default="q31")
-    parser.add_argument("--out", help="PNG of the filtered kurtosis against position")
-    args = parser.parse_args(argv)
-
+def crossing(args, damage):
+    """One crossing of both FMUs: x_front, the filtered kurtosis and its validity per frame,
+    the filter's group delay (s) and the bridge's start values used."""
     bridge, processor = Slave(args.bridge, "bridge"), Slave(args.processor, "processor")
     # The paper's 5-sensor TSD (1 m spacing): the processor's start values already match it.
-    bridge.set({"damage": args.damage, "snr": args.snr, "sensors": 5,
+    bridge.set({"damage": damage, "snr": args.snr, "sensors": 5,
                 "approach_length": args.approach_length})
     processor.set({"sensor_count": 5, "sensor_spacing_m": 1.0, "filter": args.filter})
     for s in (bridge, processor):
@@ -76,7 +73,8 @@ def main(argv=None):
     x_front, kurtosis, status = bridge.vr("x_front"), processor.vr("kurtosis_filtered"), \
         processor.vr("status")
     # The crossing ends when the rear axle has left the bridge.
-    start = {n: float(bridge.vars[n].start) for n in ("span", "axle_spacing", "speed")}
+    start = {n: float(bridge.vars[n].start)
+             for n in ("span", "axle_spacing", "speed", "crack_position")}
     x, k, valid = [], [], []
     t = 0.0
     while not x or x[-1] < start["span"] + start["axle_spacing"]:
@@ -91,30 +89,64 @@ def main(argv=None):
     delay = processor.fmu.getReal([processor.vr("filter_group_delay")])[0]
     bridge.close()
     processor.close()
+    return np.array(x), np.array(k), np.array(valid), delay, start
 
-    x, k, valid = np.array(x), np.array(k), np.array(valid)
-    # A filtered value belongs to the frame the filter's group delay earlier: plot it at the
-    # front-axle position of that frame.
-    position = x - start["speed"] * delay
-    on = valid & (position >= 0.0) & (position <= start["span"] + start["axle_spacing"])
-    print(f"{len(x)} steps; kurtosis valid at {valid.sum()} frames; filtered kurtosis from "
-          f"{k[on].min():.3e} to {k[on].max():.3e} m with the front axle on the bridge "
-          f"(group delay {delay * 1e3:.2f} ms)")
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--bridge", default="target/fmu/TsdBridge.fmu")
+    parser.add_argument("--processor", default="target/fmu/TsdProcessor.fmu")
+    parser.add_argument("--damage", type=float, default=0.3)
+    parser.add_argument("--snr", type=float, default=75.0)
+    parser.add_argument("--approach-length", type=float, default=100.0)
+    parser.add_argument("--filter", choices=["q31", "f32"], default="q31")
+    parser.add_argument("--out", help="PNG of the filtered kurtosis against position")
+    args = parser.parse_args(argv)
+
+    x, k, valid, delay, start = crossing(args, args.damage)
+    _, healthy, healthy_valid, _, _ = crossing(args, 0.0)
+    # Same seed, same speed: the same positions frame for frame, so the difference is taken
+    # frame by frame.
+    difference = k - healthy
+    # The report's position axis: a filtered value belongs to the frame round(group delay)
+    # frames earlier, placed one sensor spacing (1 m) ahead of the centre of gravity.
+    d = int(round(delay / DT))
+    position = np.full(len(x), np.nan)
+    position[d:] = x[: len(x) - d] - start["axle_spacing"] / 2.0 + 1.0
+    on = valid & healthy_valid & (position >= 0.0) & (position <= start["span"])
+    rms = np.sqrt(np.mean(difference[on] ** 2))
+    peak = position[on][np.argmax(np.abs(difference[on]))]
+    print(f"{len(x)} steps; kurtosis valid at {valid.sum()} frames (group delay "
+          f"{delay * 1e3:.2f} ms); on the bridge the cracked - healthy filtered kurtosis has "
+          f"RMS {rms * 1e6:.3f} um, peak at {peak:.2f} m (crack at "
+          f"{start['crack_position']:g} m)")
     if args.out:
         import matplotlib
 
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
-        fig, ax = plt.subplots(figsize=(8, 3.5))
-        ax.plot(position[on], k[on] * 1e6)
-        ax.set_xlabel("front-axle position (group-delay compensated), m from the left support")
-        ax.set_ylabel(f"filtered kurtosis ({args.filter}), um")
-        ax.set_title(f"TsdBridge.fmu -> TsdProcessor.fmu, damage {args.damage}")
+        fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
+        top.plot(position[on], healthy[on] * 1e6, label="healthy")
+        top.plot(position[on], k[on] * 1e6, label=f"damage {args.damage:g}")
+        top.set_ylabel(f"filtered kurtosis ({args.filter}), um")
+        top.legend(loc="lower left", fontsize="small")
+        bottom.plot(position[on], difference[on] * 1e6, color="C3")
+        bottom.set_ylabel("cracked - healthy, um")
+        bottom.set_xlabel("position on the bridge, m from the left support")
+        for ax in (top, bottom):
+            ax.axvline(start["crack_position"], color="0.4", linestyle="--", linewidth=1)
+            ax.set_xlim(0.0, start["span"])
+        bottom.annotate("crack", (start["crack_position"], 0), xytext=(4, 4),
+                        textcoords="offset points", color="0.3", fontsize="small",
+                        xycoords=("data", "axes fraction"))
+        top.set_title(f"TsdBridge.fmu -> TsdProcessor.fmu: RMS difference {rms * 1e6:.2f} um, "
+                      f"peak at {peak:.2f} m")
         fig.tight_layout()
         fig.savefig(args.out, dpi=100)
         print(f"wrote {args.out}")
-    return {"x_front": x, "position": position, "kurtosis": k, "valid": valid}
+    return {"x_front": x, "position": position, "kurtosis": k, "valid": valid,
+            "healthy_kurtosis": healthy, "difference": difference, "rms": rms, "peak": peak}
 
 
 if __name__ == "__main__":

@@ -35,7 +35,8 @@ def test_plot_crossing_writes_the_figure_of_a_whole_crossing(fmu_path, tmp_path,
 
 def test_couple_fmus_is_the_paper_path(fmu_path, processor_fmu, tsd_bin, tmp_path, capsys):
     """examples/couple_fmus.py, a master written by hand with FMU2Slave, gives the kurtosis
-    `tsd simulate --processed` gives, bit for bit, and plots it."""
+    `tsd simulate --processed` gives, bit for bit, for the cracked and the healthy crossing,
+    and plots both and their difference."""
     import subprocess
 
     spec = importlib.util.spec_from_file_location("couple_fmus", ROOT / "examples" / "couple_fmus.py")
@@ -56,6 +57,16 @@ def test_couple_fmus_is_the_paper_path(fmu_path, processor_fmu, tsd_bin, tmp_pat
     assert np.array_equal(run["x_front"][:n], ref["x_front"])
     assert np.array_equal(run["kurtosis"][:n], ref["kurtosis_filtered"])
     assert run["valid"].sum() > n // 2
+    # The healthy crossing it subtracts is tsd's healthy crossing of the same seed, and the
+    # crack shows: micrometres of difference on the bridge.
+    healthy_csv = tmp_path / "healthy.csv"
+    subprocess.run([tsd_bin, "simulate", "--fmu", fmu_path, "--processed", "--filter", "f32",
+                    "--damage", "0", "--snr", "75", "--approach-length", "20",
+                    "--out", str(healthy_csv)], check=True, cwd=ROOT)
+    healthy = np.genfromtxt(healthy_csv, delimiter=",", names=True)
+    assert np.array_equal(run["healthy_kurtosis"][:n], healthy["kurtosis_filtered"])
+    assert np.array_equal(run["difference"], run["kurtosis"] - run["healthy_kurtosis"])
+    assert 1e-6 < run["rms"] < 1e-4 and 0.0 <= run["peak"] <= 20.0
     png = out.read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10_000
     assert f"wrote {out}" in capsys.readouterr().out
