@@ -21,7 +21,7 @@ pub enum EngineChoice {
 }
 
 /// Where the user asked crossings to run: `--fmu PATH`, `--in-process`, or neither (the
-/// default FMU, located or built only when [`EngineRequest::resolve`] is called).
+/// default FMU, located only when [`EngineRequest::resolve`] is called).
 #[derive(Clone, Debug, Default)]
 pub struct EngineRequest {
     pub fmu: Option<PathBuf>,

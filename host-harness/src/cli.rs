@@ -63,8 +63,9 @@ pub enum Command {
 /// Where crossings are simulated.
 #[derive(Args, Debug, Clone)]
 pub struct EngineArgs {
-    /// The FMU to drive (FMI 2.0 co-simulation). Default: target/fmu/TsdBridge.fmu of the
-    /// workspace (built by `cargo xtask fmu`).
+    /// The FMU to drive (FMI 2.0 co-simulation). Default: $TSD_FMU, else
+    /// ../fmu/TsdBridge.fmu from this executable's directory (target/fmu/ for
+    /// target/release/tsd, where `cargo xtask fmu` writes it), else TsdBridge.fmu next to it.
     #[arg(long, value_name = "PATH")]
     pub fmu: Option<PathBuf>,
     /// Run the model in-process instead of through the FMU (the test oracle).
