@@ -182,6 +182,21 @@ fn bad_recordings_are_one_line_and_exit_code_2_with_no_output() {
             &["h1.csv", "sensor_spacing_m = 0", "[0.1, 10]"],
         ),
         (
+            vec![
+                "process",
+                "h1.csv",
+                "--sensor-spacing",
+                "1e300",
+                "--out",
+                "o",
+            ],
+            &["h1.csv", "sensor_spacing_m = 1e300: must be in [0.1, 10] m"],
+        ),
+        (
+            compare(&["h1.csv", "h2.csv"], "h2.csv", "1e300"),
+            &["h1.csv: the bridge (--bridge-start 1e300 m"],
+        ),
+        (
             compare(&["h1.csv"], "h2.csv", "10"),
             &["--baseline: 1 file(s) given, at least 2"],
         ),

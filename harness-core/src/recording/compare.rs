@@ -25,6 +25,7 @@ use crate::processing::{
     Stage,
 };
 use firmware_core::{Indicator, Output};
+use fmu::model::readable;
 use report::stats;
 
 /// Step of the common position grid, m.
@@ -50,13 +51,13 @@ impl Geometry {
         if !self.bridge_start_m.is_finite() {
             return Err(HarnessError::Usage(format!(
                 "--bridge-start {}: must be a finite distance_m, m",
-                self.bridge_start_m
+                readable(self.bridge_start_m)
             )));
         }
         if !(self.bridge_length_m.is_finite() && self.bridge_length_m > 0.0) {
             return Err(HarnessError::Usage(format!(
                 "--bridge-length {}: must be a finite length > 0, m",
-                self.bridge_length_m
+                readable(self.bridge_length_m)
             )));
         }
         Ok(())
@@ -105,9 +106,13 @@ pub fn curves(
     );
     if start < first || end > last {
         return Err(HarnessError::Usage(format!(
-            "{}: the bridge (--bridge-start {start} m + --bridge-length {} m) is outside the \
-             recording: its distance_m runs from {first} to {last} m",
-            rec.source, geometry.bridge_length_m
+            "{}: the bridge (--bridge-start {} m + --bridge-length {} m) is outside the \
+             recording: its distance_m runs from {} to {} m",
+            rec.source,
+            readable(start),
+            readable(geometry.bridge_length_m),
+            readable(first),
+            readable(last)
         )));
     }
     // (processor spacing factor, sensor slots) of the two processors.

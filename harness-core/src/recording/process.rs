@@ -67,9 +67,12 @@ impl FirmwareOptions {
         c.max_gap_frames = self.max_gap_frames;
         c.validate().map_err(|e| {
             HarnessError::Usage(format!(
-                "{}: the firmware cannot process it: {e} (sample rate from {}, spacing from \
-                 --sensor-spacing, the rest from the firmware options)",
+                "{}: the firmware cannot process it: {} = {}: {} (sample rate from {}, \
+                 spacing from --sensor-spacing, the rest from the firmware options)",
                 rec.source,
+                e.field.name(),
+                fmu::model::readable(e.value),
+                e.allowed,
                 super::format::TIME
             ))
         })?;
