@@ -17,6 +17,8 @@ use fmu::model::{
 use harness_core::campaign::Shard;
 use harness_core::engine::EngineRequest;
 use std::path::PathBuf;
+use studies::detectability::Settings;
+use studies::paper::PAPER_SNR_DB;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -217,7 +219,7 @@ pub struct PaperArgs {
     #[arg(long, value_name = "N", default_value_t = 2017, value_parser = parse_u64, allow_hyphen_values = true)]
     pub seed: u64,
     /// Noise of the repeated crossings (sections 4.1, 5), signal-to-noise ratio in dB.
-    #[arg(long, value_name = "DB", default_value_t = 75.0, value_parser = parse_f64, allow_hyphen_values = true)]
+    #[arg(long, value_name = "DB", default_value_t = PAPER_SNR_DB, value_parser = parse_f64, allow_hyphen_values = true)]
     pub snr: f64,
     /// Noise of the repeated crossings as an absolute standard deviation, m (replaces --snr:
     /// every sensor reading gets this sigma, the measured pitch sigma / axle spacing).
@@ -299,33 +301,32 @@ pub struct DetectabilityArgs {
     #[arg(long)]
     pub quiet: bool,
     /// Runs per grid cell: each failure probability is counted over this many independent
-    /// pairs. Default 240 (24 with --quick).
+    /// pairs.
     #[arg(long, value_name = "N", value_parser = parse_positive_count, allow_hyphen_values = true)]
     pub runs: Option<usize>,
     /// Damage levels, crack depth ratios > 0, increasing (the healthy reference and a second
-    /// healthy crossing for the noise floor are added). Default 0.02,0.05,0.1,0.15,0.2,0.3,0.5.
+    /// healthy crossing for the noise floor are added).
     #[arg(long, value_name = "LIST", value_parser = parse_f64_list, allow_hyphen_values = true)]
     pub damage: Option<F64List>,
     /// Noise standard deviations on every sensor reading, m (as every other --noise-std).
-    /// Default 0.5e-6,1e-6,2e-6,5e-6,10e-6.
     #[arg(long, value_name = "LIST", value_parser = parse_f64_list, allow_hyphen_values = true)]
     pub noise_std: Option<F64List>,
-    /// Vehicle speeds, m/s. Default 10,15,20,25,30.
+    /// Vehicle speeds, m/s.
     #[arg(long, value_name = "LIST", value_parser = parse_f64_list, allow_hyphen_values = true)]
     pub speeds: Option<F64List>,
     /// Crack positions from the left support, m; the first is the one of the noise x speed
-    /// map, the others are run at --side-speed. Default 13.5,5,10.
+    /// map, the others are run at --side-speed.
     #[arg(long, value_name = "LIST", value_parser = parse_f64_list, allow_hyphen_values = true)]
     pub crack_positions: Option<F64List>,
     /// Spreads of Young's modulus between crossings (relative standard deviations, 0.01 =
-    /// 1 %), run at --side-speed and the first crack position. Default 0,0.005,0.01,0.03.
+    /// 1 %), run at --side-speed and the first crack position.
     #[arg(long, value_name = "LIST", value_parser = parse_f64_list, allow_hyphen_values = true)]
     pub youngs_sigma: Option<F64List>,
     /// Speed of the crack-position and Young's-modulus blocks, m/s (one of --speeds).
-    #[arg(long, value_name = "M/S", default_value_t = 20.0, value_parser = parse_f64, allow_hyphen_values = true)]
+    #[arg(long, value_name = "M/S", default_value_t = Settings::full().side_speed, value_parser = parse_f64, allow_hyphen_values = true)]
     pub side_speed: f64,
     /// Master seed: every crossing's seed is derived from it, the run and the level.
-    #[arg(long, value_name = "N", default_value_t = 2017, value_parser = parse_u64, allow_hyphen_values = true)]
+    #[arg(long, value_name = "N", default_value_t = Settings::full().seed, value_parser = parse_u64, allow_hyphen_values = true)]
     pub seed: u64,
     /// Simulate only piece K of N (1-based) and write its crossings to DIR/campaign.csv;
     /// `tsd merge` the pieces and analyse the result with --from.
@@ -484,7 +485,39 @@ pub fn command() -> clap::Command {
             c
         });
     }
-    cmd
+    // The detection-limit study's grid: its defaults from its own settings.
+    let (full, quick) = (Settings::full(), Settings::quick());
+    let list = |v: &[f64]| v.iter().map(|&x| readable(x)).collect::<Vec<_>>().join(",");
+    let defaults = [
+        ("runs", full.runs.to_string(), quick.runs.to_string()),
+        ("damage", list(&full.damage), list(&quick.damage)),
+        ("noise_std", list(&full.noise_std), list(&quick.noise_std)),
+        ("speeds", list(&full.speeds), list(&quick.speeds)),
+        (
+            "crack_positions",
+            list(&full.crack_positions),
+            list(&quick.crack_positions),
+        ),
+        (
+            "youngs_sigma",
+            list(&full.youngs_sigma),
+            list(&quick.youngs_sigma),
+        ),
+    ];
+    cmd.mut_subcommand("detectability", |mut c| {
+        for (id, full, quick) in defaults {
+            c = c.mut_arg(id, |a| {
+                let help = a.get_help().map(ToString::to_string).unwrap_or_default();
+                let quick = if quick == full {
+                    String::new()
+                } else {
+                    format!(" ({quick} with --quick)")
+                };
+                a.help(format!("{help}. Default: {full}{quick}."))
+            });
+        }
+        c
+    })
 }
 
 /// Parses `tsd`'s arguments (the first is the program name) with [`command`].
