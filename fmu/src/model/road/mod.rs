@@ -132,10 +132,11 @@ fn check_covers(p: &Params, path: &std::path::Path, x: &[f64]) -> Result<(), sup
         return Ok(());
     }
     // To the millimetre, each range rounded towards the other's side (the file's inwards, the
-    // need outwards), so a shortfall never displays as equal bounds.
+    // need outwards), so a shortfall never displays as equal bounds (a whole millimetre within
+    // rounding error stays itself).
     let (down, up) = (
-        |v: f64| super::params::readable((v * 1000.0).floor() / 1000.0),
-        |v: f64| super::params::readable((v * 1000.0).ceil() / 1000.0),
+        |v: f64| super::params::readable((v * 1000.0 + 1e-6).floor() / 1000.0),
+        |v: f64| super::params::readable((v * 1000.0 - 1e-6).ceil() / 1000.0),
     );
     Err(super::ModelError::RoadFile {
         path: path.to_path_buf(),
