@@ -164,6 +164,31 @@ def test_ssp_in_importer_equals_tsd_simulate_processed(importer, sensors, filt, 
     assert np.ptp(ref["curvature_filtered"]) > 0
 
 
+@pytest.mark.parametrize("importer", sorted(IMPORTERS))
+def test_ssp_carries_its_road_file(importer, tsd_bin, fmu_path, processor_fmu, tmp_path):
+    """`tsd ssp --road file:` packs the profile into the bridge FMU: with the file gone from
+    the disk, the importer's bridge reads it from its own resources and the processor's outputs
+    equal `tsd simulate --processed` on the file, bit for bit."""
+    x = np.arange(-120.0, 40.0001, 0.1)
+    np.savetxt(tmp_path / "measured.csv", np.column_stack([x, 2e-3 * np.sin(0.7 * x)]),
+               delimiter=",", header="x,elevation", comments="", fmt="%.17g")
+    ref_csv, ssp = tmp_path / "reference.csv", tmp_path / "road.ssp"
+    road = ["--road", "file:measured.csv", *SCENARIO]
+    subprocess.run([tsd_bin, "simulate", "--fmu", fmu_path, "--processed", *road,
+                    "--out", str(ref_csv)], check=True, cwd=tmp_path)
+    subprocess.run([tsd_bin, "ssp", "--bridge", fmu_path, "--processor", processor_fmu, *road,
+                    "--out", str(ssp)], check=True, cwd=tmp_path)
+    (tmp_path / "measured.csv").unlink()
+    with zipfile.ZipFile(ssp) as z:
+        assert str(tmp_path) not in z.read("SystemStructure.ssd").decode()
+    ref = read_csv(ref_csv)
+    names = processor_outputs(processor_fmu)
+    steps = len(ref["t"]) - 1
+    got = IMPORTERS[importer](str(ssp), names, steps, constant_outputs(processor_fmu))
+    for n, _ in names:
+        assert_bit_identical(n, got[n], ref[n][:steps], importer)
+
+
 @pytest.mark.parametrize("sensors,filt", CASES)
 def test_tsd_cosim_equals_tsd_simulate_processed(sensors, filt, tsd_bin, fmu_path, processor_fmu,
                                                  reference, workdir):
