@@ -32,6 +32,7 @@ use crate::processing::{
     Stage,
 };
 use firmware_core::{FilterVariant, Indicator, Output};
+use fmu::model::readable;
 use report::stats;
 
 /// Step of the common position grid, m.
@@ -57,13 +58,13 @@ impl Geometry {
         if !self.bridge_start_m.is_finite() {
             return Err(HarnessError::Usage(format!(
                 "--bridge-start {}: must be a finite distance_m, m",
-                self.bridge_start_m
+                readable(self.bridge_start_m)
             )));
         }
         if !(self.bridge_length_m.is_finite() && self.bridge_length_m > 0.0) {
             return Err(HarnessError::Usage(format!(
                 "--bridge-length {}: must be a finite length > 0, m",
-                self.bridge_length_m
+                readable(self.bridge_length_m)
             )));
         }
         Ok(())
@@ -162,9 +163,13 @@ pub fn curves(
     );
     if start < first || end > last {
         return Err(HarnessError::Usage(format!(
-            "{}: the bridge (--bridge-start {start} m + --bridge-length {} m) is outside the \
-             recording: its distance_m runs from {first} to {last} m",
-            rec.source, geometry.bridge_length_m
+            "{}: the bridge (--bridge-start {} m + --bridge-length {} m) is outside the \
+             recording: its distance_m runs from {} to {} m",
+            rec.source,
+            readable(start),
+            readable(geometry.bridge_length_m),
+            readable(first),
+            readable(last)
         )));
     }
     // (processor spacing factor, sensor slots) of the two processors.
@@ -411,7 +416,8 @@ pub fn check_speed_tolerance(tolerance_m_s: f64) -> Result<(), HarnessError> {
         Ok(())
     } else {
         Err(HarnessError::Usage(format!(
-            "--speed-tolerance {tolerance_m_s}: must be a finite speed >= 0, m/s"
+            "--speed-tolerance {}: must be a finite speed >= 0, m/s",
+            readable(tolerance_m_s)
         )))
     }
 }
@@ -462,11 +468,12 @@ pub fn compare(
                 format!(
                     "{}: not judged: its speed over the bridge is {}; {} of the baselines \
                      (speeds {lo:.2}-{hi:.2} m/s) match it within --speed-tolerance \
-                     {speed_tolerance_m_s} m/s, at least 2 needed (record baselines driven \
-                     like it: the bridge's response depends on the speed)",
+                     {} m/s, at least 2 needed (record baselines driven like it: the \
+                     bridge's response depends on the speed)",
                     c.source,
                     c.speed,
-                    matched.len()
+                    matched.len(),
+                    readable(speed_tolerance_m_s)
                 )
             });
             let used: Vec<usize> = if not_judged.is_some() {
