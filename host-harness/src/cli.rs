@@ -194,7 +194,8 @@ pub struct PaperArgs {
     /// Output directory (created): report.md, fig*.png, fig*.csv, table2.csv.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
-    /// Reduced run for tests: 3 runs per level instead of 15, a Monte Carlo of 8 runs.
+    /// Reduced run for tests: 3 runs per level instead of 15, a Monte Carlo of 8 runs, and
+    /// fewer seeds, runs and crossings in the seed spread, sensitivity and speed adjustment.
     #[arg(long)]
     pub quick: bool,
     /// No progress bar.
@@ -210,13 +211,20 @@ pub struct PaperArgs {
     /// Master seed of the study: every crossing's seed is derived from it.
     #[arg(long, value_name = "N", default_value_t = 2017, value_parser = parse_u64)]
     pub seed: u64,
-    /// Noise of the repeated crossings (sections 4.1, 5), signal-to-noise ratio in dB.
+    /// The first of the two noise blocks of the repeated crossings (sections 4.1, 5): eq. 13
+    /// as written, signal-to-noise ratio in dB (the paper's "SNR level of 75").
     #[arg(long, value_name = "DB", default_value_t = 75.0, value_parser = parse_f64, allow_negative_numbers = true)]
     pub snr: f64,
-    /// Noise of the repeated crossings as an absolute standard deviation, m (replaces --snr:
-    /// every sensor reading gets this sigma, the measured pitch sigma / axle spacing).
+    /// The second noise block: an absolute standard deviation, m, on every sensor reading (the
+    /// measured pitch gets sigma / axle spacing). Both blocks always run; this sets the second
+    /// block's sigma. Default 5e-6 (the paper's "noise of 5 microns").
     #[arg(long, value_name = "M", value_parser = parse_f64)]
     pub noise_std: Option<f64>,
+    /// A finished `tsd detectability` output directory: report.md's verdict cites its
+    /// minimum detectable damage (min_detectable.csv, detectability.csv). `cargo xtask paper`
+    /// runs that study first and passes OUT/detectability.
+    #[arg(long, value_name = "DIR")]
+    pub detectability: Option<PathBuf>,
     /// Worker threads (default: all cores). Results do not depend on it.
     #[arg(long, value_name = "N", value_parser = parse_positive_count)]
     pub threads: Option<usize>,

@@ -128,6 +128,7 @@ pub fn study(a: &PaperArgs) -> Study {
         threads: campaign::thread_count(a.threads),
         quiet: a.quiet,
         quick: a.quick,
+        detectability: a.detectability.clone(),
     }
 }
 

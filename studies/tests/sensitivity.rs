@@ -155,9 +155,18 @@ fn quick_run_invariants_and_files() {
         1 + settings.spread_blocks.len() * STUDIED.len() * 4 * settings.seeds
     );
     assert_eq!(table.lines().count(), 1 + s.cells.len());
-    let md = sensitivity::markdown(&s);
+    let md = sensitivity::markdown(&s, settings.runs, &settings.spread_blocks);
     assert!(md.contains("| (a) noisy, per run | (i) bridge 0-L | (1) causal + delay shift |"));
     assert!(md.contains("(paper 0.06680)"));
+    assert!(md.contains("its column equals this study's Table 2"));
+    // A study with other runs (a --quick paper study has 3) is not claimed to match.
+    let md = sensitivity::markdown(&s, 3, &settings.spread_blocks);
+    assert!(!md.contains("equals this study's Table 2"), "{md}");
+    assert!(md.contains("with 5 runs per level where this study's Table 2 has 3"));
+    // Nor one at another noise.
+    let other = [settings.spread_blocks[0].clone(), paper::NoiseBlock::std(2e-6)];
+    let md = sensitivity::markdown(&s, settings.runs, &other);
+    assert!(!md.contains("equals this study's Table 2"), "{md}");
 }
 
 /// The full default run (`Scope::full`) printed with its wall time; engine: the FMU at
@@ -173,7 +182,11 @@ fn full_run_report() {
     let started = std::time::Instant::now();
     let s = sensitivity::compute(&engine, SEED, 2, false).unwrap();
     let wall = started.elapsed().as_secs_f64();
-    println!("{}", sensitivity::markdown(&s));
+    let full = Scope::full();
+    println!(
+        "{}",
+        sensitivity::markdown(&s, full.runs, &full.spread_blocks)
+    );
     for (name, text) in sensitivity::csv_files(&s) {
         std::fs::write(std::env::temp_dir().join(name), text).unwrap();
     }

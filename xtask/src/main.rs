@@ -2,7 +2,7 @@
 //!
 //! - `cargo xtask fmu`      build `target/fmu/TsdBridge.fmu` (release cdylib + modelDescription)
 //! - `cargo xtask qemu`     run firmware-core's golden vectors on emulated Cortex-M4F and M7, and the C example on the PC
-//! - `cargo xtask paper …`  package the FMU, run `tsd paper …` and `tsd detectability` on it (the main job)
+//! - `cargo xtask paper …`  package the FMU, run `tsd detectability` and `tsd paper …` on it (the main job)
 //! - `cargo xtask coeffs`   regenerate firmware-core's Butterworth table
 //! - `cargo xtask golden`   regenerate firmware-core's golden vectors under tests/golden
 //! - `cargo xtask fw-checks` firmware-core thumb builds: no panic path, C header compile test, sizes
@@ -66,8 +66,10 @@ fn main() -> ExitCode {
     }
 }
 
-/// The main job: package the FMU, run the paper study through it, then the detection-limit
-/// study (`tsd detectability`) into `OUT/detectability` (its `--quick` with `--quick`).
+/// The main job: package the FMU, run the detection-limit study (`tsd detectability`) into
+/// `OUT/detectability` (its `--quick` with `--quick`), then the paper study, whose report.md
+/// opens with a verdict citing both (`tsd paper --detectability OUT/detectability`). Each
+/// study writes its own directory; report.md is written last.
 fn paper(rest: &[String]) -> util::Result {
     let fmu = fmu::package_bridge_for_this_machine()?;
     // The binary that build made (`cargo run -p host-harness` would resolve features without
@@ -82,9 +84,9 @@ fn paper(rest: &[String]) -> util::Result {
                 .args(extra),
         )
     };
-    tsd("paper", rest)?;
     // The options both studies share; the paper's own (--runs, --snr, ...) stay with it.
     let mut shared = Vec::new();
+    let mut limits = None;
     let mut it = rest.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -95,14 +97,22 @@ fn paper(rest: &[String]) -> util::Result {
             }
             "--out" => {
                 if let Some(dir) = it.next() {
+                    let d = format!("{dir}/detectability");
                     shared.push("--out".into());
-                    shared.push(format!("{dir}/detectability"));
+                    shared.push(d.clone());
+                    limits = Some(d);
                 }
             }
             _ => {}
         }
     }
-    tsd("detectability", &shared)
+    tsd("detectability", &shared)?;
+    let mut args = rest.to_vec();
+    if let Some(d) = limits {
+        args.push("--detectability".into());
+        args.push(d);
+    }
+    tsd("paper", &args)
 }
 
 /// Every test, after installing what is missing ([`setup::all`]): formatting, clippy, Rust

@@ -51,16 +51,20 @@
 //! spread, 0.5-1 % crossings a few kelvin apart.
 //!
 //! Files: `settings` (the grid), `analysis` (probabilities, minimum detectable damage),
-//! `tables` (CSVs), `figures`, `markdown` (detectability.md); this module writes them.
+//! `tables` (CSVs), `figures`, `markdown` (detectability.md), `limits` (the minimum
+//! detectable damage read back from a written directory, for the paper report's verdict);
+//! this module writes them.
 
 mod analysis;
 mod figures;
+mod limits;
 mod markdown;
 mod settings;
 mod tables;
 
 pub use analysis::*;
 pub use figures::*;
+pub use limits::*;
 pub use markdown::*;
 pub use settings::*;
 pub use tables::*;

@@ -3,6 +3,7 @@
 use super::statistics::{fmt_p, LocationRow, TableRow};
 use super::study::{offsets_text, Study, CURVATURE, KURTOSIS, LEVELS, PAPER_SNR_DB, STUDIED};
 use super::{BlockOutcome, Outcome};
+use crate::detectability::Limits;
 use firmware_core::Indicator;
 use harness_core::processing;
 use std::fmt::Write as _;
@@ -110,8 +111,19 @@ fn scenario(s: &mut String, study: &Study) {
     );
     let _ = writeln!(
         s,
-        "- Reproduce with `cargo xtask paper --out DIR --seed {}{}{}{}{}`.\n",
+        "- Reproduce with `{}`.\n",
+        reproduce_command(study)
+    );
+}
+
+/// The command that reproduces this study: `--quick` when it was quick (its reduced seed
+/// spread, sensitivity and speed adjustment follow only from that), the runs when changed.
+pub fn reproduce_command(study: &Study) -> String {
+    let (runs, mc_runs) = if study.quick { (3, 8) } else { (15, 1000) };
+    format!(
+        "cargo xtask paper --out DIR --seed {}{}{}{}{}{}",
         study.seed,
+        if study.quick { " --quick" } else { "" },
         match study.blocks[0].noise {
             fmu::model::Noise::SnrDb(db) if db != PAPER_SNR_DB => format!(" --snr {db}"),
             _ => String::new(),
@@ -122,59 +134,265 @@ fn scenario(s: &mut String, study: &Study) {
             }
             _ => String::new(),
         },
-        if study.runs == 15 {
+        if study.runs == runs {
             String::new()
         } else {
             format!(" --runs {}", study.runs)
         },
-        if study.mc_runs == 1000 {
+        if study.mc_runs == mc_runs {
             String::new()
         } else {
             format!(" --mc-runs {}", study.mc_runs)
         }
-    );
+    )
 }
 
-fn summary(s: &mut String, study: &Study, o: &Outcome) {
-    let _ = writeln!(s, "## Summary\n");
-    for b in &o.blocks {
-        let k = &STUDIED[KURTOSIS];
-        let c = &STUDIED[CURVATURE];
-        let _ = writeln!(
-            s,
-            "- **{}**: the largest failed-diagnosis probability between adjacent levels \
-             (normal assumption, {} runs) is {} for the kurtosis (the paper's Table 2: \
-             0.00289 to 0.0668) and {} for the curvature without pitch; empirically, over {} \
-             independent pairs per level pair, {} kurtosis and {} curvature failures.",
-            b.block.title,
-            study.runs,
-            fmt_p(worst(b, k.key)),
-            fmt_p(worst(b, c.key)),
-            rows_of(b, k.key).map(|r| r.pairs).max().unwrap_or(0),
-            rows_of(b, k.key).map(|r| r.failures).sum::<usize>(),
-            rows_of(b, c.key).map(|r| r.failures).sum::<usize>(),
-        );
+/// Sigma (m) of eq. 13 at the paper's 75 dB on sensor A's noiseless reading (the healthy
+/// single-track crossing), and how many times the paper's stated 5 um that is: computed once,
+/// printed from these values wherever the two statements are compared.
+pub fn paper_noise_ratio(o: &Outcome) -> Option<(f64, f64)> {
+    let std_d = o.signal_readings.first()?.std_m;
+    let sigma = sigma_at(std_d, PAPER_SNR_DB);
+    Some((sigma, super::PAPER_NOISE_STD_M / sigma))
+}
+
+/// The failed pairs per level pair: "10% - 20%: 92, 20% - 30%: 86, … of 1000 pairs each".
+pub fn failures_per_pair(o: &BlockOutcome, key: &str) -> String {
+    let rows: Vec<&TableRow> = rows_of(o, key).collect();
+    let pairs = rows.iter().map(|r| r.pairs).max().unwrap_or(0);
+    let same = rows.iter().all(|r| r.pairs == pairs);
+    let list = rows
+        .iter()
+        .map(|r| {
+            if same {
+                format!("{}: {}", r.label, r.failures)
+            } else {
+                format!("{}: {} of {}", r.label, r.failures, r.pairs)
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(", ");
+    if same {
+        format!("{list} of {pairs} pairs each")
+    } else {
+        list
     }
-    if let (Some(std_d), Some(b)) = (o.signal_readings.first(), o.blocks.first()) {
-        if let Some(&sigma) = b.noise_sigma.first() {
-            let _ = writeln!(
-                s,
-                "- The two noise statements are {:.1}x apart here: {} is sigma = {:.2} um on \
-                 sensor A (std(D) = {:.2} mm); 5 um would need std(D) = {:.1} mm at 75 dB, or \
-                 SNR {:.1} dB with this model's D. See *Why Table 2 differs from the paper*.",
-                5e-6 / sigma,
-                b.block.label,
-                sigma * 1e6,
-                std_d.std_m * 1e3,
-                5e-6 * 10f64.powf(PAPER_SNR_DB / 20.0) * 1e3,
-                snr_for(std_d.std_m, 5e-6),
-            );
+}
+
+/// The sigma of a block on sensor A, m (eq. 13 on the model's reading for an SNR block).
+fn block_sigma(o: &Outcome, b: &BlockOutcome) -> Option<f64> {
+    match b.block.noise {
+        fmu::model::Noise::SnrDb(db) => o.signal_readings.first().map(|r| sigma_at(r.std_m, db)),
+        fmu::model::Noise::Std(v) => Some(v),
+        fmu::model::Noise::None => None,
+    }
+}
+
+/// Consecutive equal values merged: [("10", "5 %"), ("15", "5 %"), ("20", "10 %")] with unit
+/// "m/s" reads "5 % at 10-15 m/s, 10 % at 20 m/s".
+fn runs_of(items: &[(String, String)], unit: &str) -> String {
+    let mut groups: Vec<(String, String, String)> = Vec::new();
+    for (x, v) in items {
+        match groups.last_mut() {
+            Some(g) if &g.2 == v => g.1 = x.clone(),
+            _ => groups.push((x.clone(), x.clone(), v.clone())),
         }
     }
-    for (i, key) in [
-        (KURTOSIS, STUDIED[KURTOSIS].key),
-        (CURVATURE, STUDIED[CURVATURE].key),
-    ] {
+    groups
+        .iter()
+        .map(|(a, b, v)| {
+            if a == b {
+                format!("{v} at {a} {unit}")
+            } else {
+                format!("{v} at {a}-{b} {unit}")
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn um_text(m: f64) -> String {
+    let s = format!("{:.2}", m * 1e6);
+    s.trim_end_matches('0').trim_end_matches('.').to_owned()
+}
+
+/// The detection limits of a `tsd detectability` run, a bullet each: noise, speed, temperature.
+fn limits_bullets(s: &mut String, l: &Limits, link: &str) {
+    use crate::detectability::{Block, STUDIED as DSTUDIED};
+    let map: Vec<&crate::detectability::LimitRow> =
+        l.rows.iter().filter(|r| r.block == Block::Map).collect();
+    let side = l
+        .rows
+        .iter()
+        .find(|r| r.block != Block::Map)
+        .map(|r| r.speed)
+        .or_else(|| map.first().map(|r| r.speed))
+        .unwrap_or(f64::NAN);
+    let low = map.iter().map(|r| r.noise_std).fold(f64::INFINITY, f64::min);
+    let crack = map.first().map_or(f64::NAN, |r| r.crack_position);
+    let _ = writeln!(
+        s,
+        "- **Detection limits** ([detection-limit study]({link}), {} runs per cell, crack at \
+         {crack} m): the minimum detectable damage is the smallest damage level from which on \
+         a healthy and a damaged crossing are told apart with P(fail) <= 0.05.",
+        l.runs
+    );
+    let per = |pick: &dyn Fn(&crate::detectability::LimitRow) -> Option<String>,
+               unit: &str| {
+        DSTUDIED
+            .iter()
+            .map(|st| {
+                let items: Vec<(String, String)> = l
+                    .rows
+                    .iter()
+                    .filter(|r| r.indicator == st.key)
+                    .filter_map(|r| pick(r).map(|x| (x, l.text(r.min_detectable))))
+                    .collect();
+                let name = if st.indicator == Indicator::Kurtosis {
+                    "kurtosis"
+                } else {
+                    "curvature"
+                };
+                format!("{name}: {}", runs_of(&items, unit))
+            })
+            .collect::<Vec<_>>()
+            .join("; ")
+    };
+    let _ = writeln!(
+        s,
+        "  - noise, at {side} m/s: {}.",
+        per(
+            &|r| (r.block == Block::Map && r.speed == side).then(|| um_text(r.noise_std)),
+            "um"
+        )
+    );
+    let _ = writeln!(
+        s,
+        "  - speed, at {} um: {}.",
+        um_text(low),
+        per(
+            &|r| (r.block == Block::Map && r.noise_std == low).then(|| format!("{}", r.speed)),
+            "m/s"
+        )
+    );
+    let has_youngs = l.rows.iter().any(|r| r.block == Block::Youngs);
+    if has_youngs {
+        let _ = writeln!(
+            s,
+            "  - temperature (spread of Young's modulus between crossings, sigma_E; 1 % is \
+             about 3 K), at {side} m/s and {} um: {}.",
+            um_text(low),
+            per(
+                &|r| {
+                    let at = r.speed == side && r.noise_std == low && r.crack_position == crack;
+                    let row = r.block == Block::Youngs || (r.block == Block::Map && at);
+                    (at && row).then(|| format!("{}", r.youngs_sigma * 100.0))
+                },
+                "% sigma_E"
+            )
+        );
+    }
+}
+
+/// The first section: which indicator detects what at which noise, the two noise readings,
+/// where the crack is found, and the detection limits of the detection-limit study.
+fn verdict(s: &mut String, study: &Study, o: &Outcome) {
+    let k = &STUDIED[KURTOSIS];
+    let c = &STUDIED[CURVATURE];
+    let _ = writeln!(s, "## Verdict\n");
+    if study.quick || study.runs != 15 || study.mc_runs != 1000 {
+        let _ = writeln!(
+            s,
+            "- **A reduced run**: {} runs per level for Fig. 12 / 15 (the paper's 15) and {} \
+             for the Monte Carlo (the study's 1000){}; its probabilities show the method, not \
+             the paper's statistics. `{}` without `--quick` / `--runs` / `--mc-runs` gives them.",
+            study.runs,
+            study.total_runs(),
+            if study.quick {
+                ", and a reduced seed spread, sensitivity and speed adjustment (`--quick`)"
+            } else {
+                ""
+            },
+            "cargo xtask paper --out DIR"
+        );
+    }
+    let c_fail = o
+        .blocks
+        .iter()
+        .flat_map(|b| rows_of(b, c.key))
+        .map(|r| r.failures)
+        .max()
+        .unwrap_or(0);
+    let c_worst = o.blocks.iter().map(|b| worst(b, c.key)).fold(0.0, f64::max);
+    let pairs = o
+        .blocks
+        .iter()
+        .flat_map(|b| rows_of(b, c.key))
+        .map(|r| r.pairs)
+        .max()
+        .unwrap_or(0);
+    let labels = o
+        .blocks
+        .iter()
+        .map(|b| b.block.label.clone())
+        .collect::<Vec<_>>()
+        .join(" and ");
+    let _ = writeln!(
+        s,
+        "- **Which indicator detects what.** The {} {} every 10 % damage step (10 to 50 %) at \
+         {labels}: {} of {pairs} independent pairs per level pair failed, the normal-assumption \
+         failure probability is at most {}; but it does not locate the crack (below). The {} \
+         locates the crack; how often it confuses two levels depends on the noise (next \
+         bullets).",
+        c.title,
+        if c_fail == 0 { "separates" } else { "mostly separates" },
+        if c_fail == 0 {
+            "none".to_owned()
+        } else {
+            format!("at most {c_fail}")
+        },
+        fmt_p(c_worst),
+        k.title,
+    );
+    let ratio = paper_noise_ratio(o);
+    for b in &o.blocks {
+        let sigma = block_sigma(o, b).map_or("-".into(), um_text);
+        let what = match b.block.noise {
+            fmu::model::Noise::SnrDb(db) => format!(
+                "sigma = {sigma} um on sensor A here: eq. 13 at {db} dB scales the noise \
+                 with this model's signal, std(D) = {:.2} mm",
+                o.signal_readings.first().map_or(f64::NAN, |r| r.std_m * 1e3),
+            ),
+            fmu::model::Noise::Std(v) if v == super::PAPER_NOISE_STD_M => match ratio {
+                Some((_, r)) => format!(
+                    "{r:.1}x the 75 dB sigma; SNR {:.1} dB on this model's signal",
+                    o.signal_readings
+                        .first()
+                        .map_or(f64::NAN, |x| snr_for(x.std_m, v))
+                ),
+                None => "the paper's 5 um".into(),
+            },
+            _ => format!("sigma = {sigma} um on every reading"),
+        };
+        let _ = writeln!(
+            s,
+            "- **{}** ({what}): the kurtosis fails {}, at most {} under the normal assumption \
+             over {} runs (the paper's Table 2: 0.00289 to 0.0668); the curvature {}.",
+            b.block.title,
+            failures_per_pair(b, k.key),
+            fmt_p(worst(b, k.key)),
+            study.runs,
+            if rows_of(b, c.key).all(|r| r.failures == 0) {
+                format!("fails none (at most {})", fmt_p(worst(b, c.key)))
+            } else {
+                format!("fails {}", failures_per_pair(b, c.key))
+            },
+        );
+    }
+    // Location.
+    let mut parts = Vec::new();
+    for i in [KURTOSIS, CURVATURE] {
+        let key = STUDIED[i].key;
         let qs = locations(o, "quasi-static", key);
         let (lo, hi) = span(&qs, |r| r.mean_curve_peak);
         let mc: Vec<&LocationRow> = o
@@ -183,17 +401,50 @@ fn summary(s: &mut String, study: &Study, o: &Outcome) {
             .flat_map(|b| locations(o, &b.block.label, key))
             .collect();
         let (mlo, mhi) = span(&mc, |r| r.median_peak_mc);
-        let _ = writeln!(
-            s,
-            "- Location, {}: (damaged - healthy) peaks at {mlo:.2} to {mhi:.2} m (median over \
-             the Monte Carlo runs, 10-50 %, both noise blocks) for the crack at {} m; the \
-             quasi-static control (no dynamics, no road, no noise) peaks at {lo:.2} to {hi:.2} m.",
-            STUDIED[i].title,
-            qs.first().map_or(f64::NAN, |r| r.true_x),
-        );
+        parts.push(format!(
+            "the {} difference peaks at {mlo:.2} to {mhi:.2} m (median over the Monte Carlo \
+             runs, 10-50 %, both noise blocks; the quasi-static control: {lo:.2} to {hi:.2} m)",
+            if i == KURTOSIS { "kurtosis" } else { "curvature" }
+        ));
+    }
+    let _ = writeln!(
+        s,
+        "- **Where.** The crack is at {} m: {}. The curvature's late peak is built into eq. 11 \
+         without pitch (*Damage location*).",
+        study.base_params().crack_position,
+        parts.join("; ")
+    );
+    match &o.limits {
+        Some(l) => {
+            let link = match &study.detectability {
+                Some(d) if d.file_name().is_some_and(|n| n == "detectability") => {
+                    "detectability/detectability.md".to_owned()
+                }
+                Some(d) => d.join("detectability.md").display().to_string(),
+                None => "detectability/detectability.md".to_owned(),
+            };
+            limits_bullets(s, l, &link);
+        }
+        None => {
+            let _ = writeln!(
+                s,
+                "- **Detection limits** (speed, noise, temperature): not part of this run; \
+                 `tsd detectability --out DIR` computes them and `tsd paper --detectability \
+                 DIR` cites them here (`cargo xtask paper` runs both)."
+            );
+        }
     }
     let _ = writeln!(s);
 }
+
+/// Why the indicators are lengths: what eq. 11 and eq. 14 combine.
+pub const UNITS: &str = "Units: the time-shifted \"curvature\" (eq. 11, (h_A - h_B) - (h'_B - \
+h'_C)) and the time-shifted kurtosis (eq. 14, (h_A - 2 h_B + h_C) - (h'_C - 2 h'_D + h'_E)) are \
+sums and differences of displacement readings (sensor to road, m) at the same road points at two \
+times, so they are lengths and are shown in um. They are not curvatures in 1/m: the curvature's \
+value is a second difference of the deflection line over the 2 m sensor spacing, so divided by \
+(2 m)^2 it would approximate w'' (1 um of indicator = 2.5e-7 1/m); the kurtosis is the \
+difference of two second differences 1 m apart.";
 
 fn reconciliation(s: &mut String, o: &Outcome) {
     let _ = writeln!(s, "## Why Table 2 differs from the paper\n");
@@ -207,6 +458,32 @@ fn reconciliation(s: &mut String, o: &Outcome) {
     let snr_block = o.blocks.iter().find(|b| b.block.key == "snr");
     let std_block = o.blocks.iter().find(|b| b.block.key == "std");
     let k = STUDIED[KURTOSIS].key;
+    let paper_blocks = snr_block
+        .is_some_and(|b| b.block.noise == fmu::model::Noise::SnrDb(PAPER_SNR_DB))
+        && std_block
+            .is_some_and(|b| b.block.noise == fmu::model::Noise::Std(super::PAPER_NOISE_STD_M));
+    let tail = if paper_blocks {
+        format!(
+            ", and the RMS clusters of Fig. 12 / 15 lie many standard deviations apart: the \
+             kurtosis's normal-assumption failure probabilities are at most {} (paper: up to \
+             0.0668). With the paper's stated 5 um the same crossings give at most {} — the \
+             paper's order of magnitude. The paper's Table 2 is therefore consistent with noise \
+             of about 5 um, not with eq. 13 at 75 dB on a signal like this model's; both blocks \
+             are reported below. How much 15 runs can scatter is in *Seed spread*.",
+            snr_block.map_or("-".into(), |b| fmt_p(worst(b, k))),
+            std_block.map_or("-".into(), |b| fmt_p(worst(b, k))),
+        )
+    } else {
+        format!(
+            ". This run's noise blocks are {} (not the paper's 75 dB and 5 um); their Table 2 \
+             is below.",
+            o.blocks
+                .iter()
+                .map(|b| b.block.title.clone())
+                .collect::<Vec<_>>()
+                .join("; ")
+        )
+    };
     let _ = writeln!(
         s,
         "The paper states its noise twice: \"an SNR level of 75\" by eq. 12-13, with var(D) \
@@ -218,20 +495,12 @@ fn reconciliation(s: &mut String, o: &Outcome) {
          reading of \"the original signal\" comes near 28 mm (table below: the largest is \
          {:.2} mm; the road's std is set by the ISO class-A level and the generated band, \
          the bridge's by a 2.7 mm static deflection). So at 75 dB the noise is about {:.2} \
-         um, {:.1}x below the paper's 5 um, and the RMS clusters of Fig. 12 / 15 lie many \
-         standard deviations apart: the kurtosis's normal-assumption failure probabilities are \
-         at most {} (paper: up to 0.0668). With the paper's stated 5 um the same crossings \
-         give at most {} — the paper's order of magnitude. The paper's Table 2 is therefore \
-         consistent with noise of about 5 um, not with eq. 13 at 75 dB on a signal like this \
-         model's; both blocks are reported below. How much 15 runs can scatter is in *Seed \
-         spread*.\n",
+         um, {:.1}x below the paper's 5 um{tail}\n",
         needed * 1e3,
         model * 1e3,
         max_reading * 1e3,
-        sigma_at(model, PAPER_SNR_DB) * 1e6,
-        5e-6 / sigma_at(model, PAPER_SNR_DB),
-        snr_block.map_or("-".into(), |b| fmt_p(worst(b, k))),
-        std_block.map_or("-".into(), |b| fmt_p(worst(b, k))),
+        paper_noise_ratio(o).map_or(f64::NAN, |r| r.0) * 1e6,
+        paper_noise_ratio(o).map_or(f64::NAN, |r| r.1),
     );
     let _ = writeln!(
         s,
@@ -450,8 +719,8 @@ fn detectability(s: &mut String, study: &Study) {
          m/s), crack position and the spread of Young's modulus between crossings \
          (temperature) on `tsd campaign`'s machinery and writes the minimum detectable damage \
          per noise and speed as a heat map and curves, with the CSVs behind them. `cargo \
-         xtask paper` runs it after this study into [`detectability/`](detectability/\
-         detectability.md) (seed {}).\n",
+         xtask paper` runs it before this study into [`detectability/`](detectability/\
+         detectability.md) (seed {}); the verdict at the top cites its limits.\n",
         study.seed
     );
 }
@@ -583,13 +852,15 @@ fn figures_and_rms(s: &mut String, study: &Study, o: &Outcome) {
     );
 }
 
-/// report.md
+/// report.md: the verdict first, then how it was computed and the details.
 pub fn report(study: &Study, engine_desc: &str, o: &Outcome) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
         "# Drive-by damage detection with a TSD: sections 3-5 reproduced and reconciled\n"
     );
+    verdict(&mut s, study, o);
+    let _ = writeln!(s, "## How it was computed\n");
     let _ = writeln!(
         s,
         "Every crossing was simulated by {engine_desc}, driven through the FMI 2.0 C ABI at the \
@@ -597,13 +868,16 @@ pub fn report(study: &Study, engine_desc: &str, o: &Outcome) -> String {
          odometer counts) were fed as frames to firmware-core's `Processor` (the on-vehicle \
          code), whose raw and Butterworth-filtered (fixed-point path) indicators are shown. \
          The harness computes no indicator, shift or filter itself; it compares crossings \
-         (differences, RMS, peak positions) and makes the statistics.\n"
+         (differences, RMS, peak positions) and makes the statistics. {UNITS}\n"
     );
     scenario(&mut s, study);
-    summary(&mut s, study, o);
     reconciliation(&mut s, o);
     table2(&mut s, study, o);
-    s.push_str(&crate::sensitivity::markdown(&o.sensitivity));
+    s.push_str(&crate::sensitivity::markdown(
+        &o.sensitivity,
+        study.runs,
+        &study.blocks,
+    ));
     s.push('\n');
     location(&mut s, study, o);
     speed_adjustment(&mut s, o);

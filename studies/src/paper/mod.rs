@@ -88,6 +88,8 @@ pub struct Outcome {
     pub sensitivity: crate::sensitivity::Sensitivity,
     /// The speed adjustment: distance-indexed vs fixed-frame shift while braking / accelerating.
     pub speed: crate::speed_adjustment::SpeedAdjustment,
+    /// The detection limits of [`Study::detectability`] (the verdict cites them).
+    pub limits: Option<crate::detectability::Limits>,
 }
 
 fn pool(threads: usize) -> Result<rayon::ThreadPool, HarnessError> {
@@ -161,6 +163,12 @@ fn signal_readings(t: &Trace) -> Vec<SignalReading> {
 
 /// Runs the whole study (no files written).
 pub fn compute(engine: &Engine, study: &Study) -> Result<Outcome, HarnessError> {
+    // Read first: a missing or broken detection-limit directory fails before the work.
+    let limits = study
+        .detectability
+        .as_deref()
+        .map(crate::detectability::Limits::read)
+        .transpose()?;
     let grid = study.grid();
     grid.validate()?;
     for &d in &LEVELS {
@@ -453,6 +461,7 @@ pub fn compute(engine: &Engine, study: &Study) -> Result<Outcome, HarnessError> 
         road_text,
         sensitivity,
         speed,
+        limits,
     })
 }
 

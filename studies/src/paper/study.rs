@@ -60,11 +60,16 @@ impl NoiseBlock {
         }
     }
 
-    /// An absolute sigma on every reading (the pitch channel gets sigma / axle spacing).
+    /// An absolute sigma on every reading (the pitch channel gets sigma / axle spacing);
+    /// titled as the paper's stated noise only at the paper's 5 um.
     pub fn std(sigma_m: f64) -> NoiseBlock {
         NoiseBlock {
             key: "std",
-            title: format!("the paper's stated noise, sigma = {} um", sigma_m * 1e6),
+            title: if sigma_m == PAPER_NOISE_STD_M {
+                format!("the paper's stated noise, sigma = {} um", sigma_m * 1e6)
+            } else {
+                format!("absolute noise, sigma = {} um", sigma_m * 1e6)
+            },
             label: format!("{} um", sigma_m * 1e6),
             noise: Noise::Std(sigma_m),
         }
@@ -122,6 +127,9 @@ pub struct Study {
     pub quiet: bool,
     /// Reduced run (`--quick`): fewer study seeds for the seed spread.
     pub quick: bool,
+    /// A finished `tsd detectability` directory whose detection limits the report's verdict
+    /// cites (`cargo xtask paper` runs that study first and passes its directory).
+    pub detectability: Option<std::path::PathBuf>,
 }
 
 impl Study {
@@ -138,6 +146,7 @@ impl Study {
             threads,
             quiet: true,
             quick: false,
+            detectability: None,
         }
     }
 

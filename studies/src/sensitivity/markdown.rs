@@ -5,16 +5,39 @@ use super::*;
 pub(super) const KURTOSIS_KEY: &str = "kurtosis";
 
 /// The report section: the seed spread, the sensitivity table and a paragraph reading them.
-pub fn markdown(s: &Sensitivity) -> String {
+/// `study_runs` and `study_blocks` are the paper study's (its Table 2): the text says the
+/// first seed's column equals it only when the runs and the noise are the same.
+pub fn markdown(s: &Sensitivity, study_runs: usize, study_blocks: &[NoiseBlock]) -> String {
     let mut out = String::new();
     let runs = s.settings.runs;
     let _ = writeln!(out, "## How firm is Table 2: seed spread\n");
+    let same_noise = s
+        .settings
+        .spread_blocks
+        .iter()
+        .all(|b| study_blocks.contains(b));
+    let first = if runs == study_runs && same_noise {
+        "the first is this study's, so its column equals this study's Table 2 at that noise"
+            .to_owned()
+    } else if runs == study_runs {
+        format!(
+            "the first is this study's seed, but at the paper's noise ({}), not all of this \
+             study's ({}): a column equals this study's Table 2 only where the noise is the same",
+            labels(&s.settings.spread_blocks),
+            labels(study_blocks)
+        )
+    } else {
+        format!(
+            "the first is this study's seed, but with {runs} runs per level where this study's \
+             Table 2 has {study_runs}: its column is not this study's Table 2"
+        )
+    };
     let _ = writeln!(
         out,
         "Table 2's {runs}-run normal-assumption probability of a failed diagnosis for {} study \
-         seeds ({} to {}; each seed has its own carpet, tracks and noise; the first is this \
-         study's, so its column equals this study's Table 2 at that noise). The paper's values \
-         are the kurtosis'. *inside*: the paper's value lies within the seeds' [min, max].\n",
+         seeds ({} to {}; each seed has its own carpet, tracks and noise; {first}). The paper's \
+         values are the kurtosis'. *inside*: the paper's value lies within the seeds' [min, \
+         max].\n",
         s.seeds.len(),
         s.seeds.first().copied().unwrap_or(s.seed),
         s.seeds.last().copied().unwrap_or(s.seed),
@@ -278,4 +301,13 @@ pub(super) fn reading(s: &Sensitivity) -> String {
         ),
     );
     t
+}
+
+/// "5 um, 75 dB".
+fn labels(blocks: &[NoiseBlock]) -> String {
+    blocks
+        .iter()
+        .map(|b| b.label.clone())
+        .collect::<Vec<_>>()
+        .join(", ")
 }
