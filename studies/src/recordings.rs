@@ -164,7 +164,7 @@ pub fn compare(job: &CompareJob) -> Result<Vec<CrossingVerdict>, HarnessError> {
                     },
                 ];
                 panel.colours = vec![0, 1, 1];
-                panel.vlines = vec![v.peak_position_m];
+                panel.vlines = vec![plot::VLine::labelled(v.peak_position_m, "peak")];
                 panel
             })
             .collect();

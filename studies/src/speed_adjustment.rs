@@ -317,8 +317,7 @@ pub fn compute_runs(
             };
             let mut panel = crate::paper::figures::position_panel(
                 &format!(
-                    "{}: filtered, track +{:.1} m minus centre track, healthy, no noise; \
-                     dashed: supports, crack",
+                    "{}: filtered, track +{:.1} m minus centre track, healthy, no noise",
                     indicator_name(indicator),
                     LEAKAGE_TRACK_OFFSET as f64 * base.carpet_spacing
                 ),
@@ -371,21 +370,24 @@ pub fn compute_runs(
             });
         }
     }
-    // Detection while braking: run 0's (10 % - healthy) and (healthy 1 - healthy 0) curves.
+    // Detection while braking: run 0's (10 % - healthy) and (healthy 1 - healthy 0) curves, a
+    // panel per indicator and shift mode, each on its own scale (the fixed frame shift's are
+    // hundreds of times the distance-indexed shift's).
     let mut panels = Vec::new();
     for &(indicator, layout) in &INDICATORS {
         let l = layout_index(layout);
-        let mut panel = crate::paper::figures::position_panel(
-            &format!(
-                "{}, {}: run 0, SNR {SNR_DB} dB, drawn tracks",
-                indicator_name(indicator),
-                CASES[0].name
-            ),
-            "filtered difference (um)",
-            1e6,
-            &base,
-        );
         for (m, &mode) in MODES.iter().enumerate() {
+            let mut panel = crate::paper::figures::position_panel(
+                &format!(
+                    "{}, {}, {}: run 0, SNR {SNR_DB} dB, drawn tracks",
+                    indicator_name(indicator),
+                    mode_name(mode),
+                    CASES[0].name
+                ),
+                "filtered difference (um)",
+                1e6,
+                &base,
+            );
             let h = &find(0, Role::Healthy(0))[l][m];
             for (what, other) in [
                 ("10 % - healthy", &find(0, Role::Damaged(0))[l][m]),
@@ -396,13 +398,13 @@ pub fn compute_runs(
             ] {
                 let curve = difference_curve(other, h, indicator, delay);
                 panel.series.push(PlotSeries {
-                    name: format!("{}: {what}", mode_name(mode)),
+                    name: what.to_owned(),
                     points: curve.x.into_iter().zip(curve.value).collect(),
                     mark: Mark::Line,
                 });
             }
+            panels.push(panel);
         }
-        panels.push(panel);
     }
     figures.push(Figure {
         stem: "fig_speed_braking_detection".into(),

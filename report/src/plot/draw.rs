@@ -92,15 +92,143 @@ pub(super) fn log_label_count(lo: f64, hi: f64) -> usize {
     ((hi.floor() - lo.ceil()) as usize + 1).clamp(2, 12)
 }
 
+/// Height (px) above a panel's plot area for the labels of its vertical lines.
+const VLINE_LABEL_ROOM: u32 = 18;
+
+/// Legend entries of a panel: the named series, then the bands.
+fn legend_entries(panel: &Panel) -> Vec<(String, LegendSwatch)> {
+    let mut e: Vec<(String, LegendSwatch)> = panel
+        .series
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| !s.name.is_empty())
+        .map(|(i, s)| (s.name.clone(), LegendSwatch::Series(s.mark, series_colour(panel, i))))
+        .collect();
+    e.extend(
+        panel
+            .bands
+            .iter()
+            .filter(|b| !b.label.is_empty())
+            .map(|b| (b.label.clone(), LegendSwatch::Band)),
+    );
+    e
+}
+
+#[derive(Clone, Copy)]
+enum LegendSwatch {
+    Series(Mark, RGBColor),
+    Band,
+}
+
+/// Colour of a band's shading.
+const BAND_COLOUR: RGBColor = RGBColor(232, 232, 232);
+
+fn series_colour(panel: &Panel, i: usize) -> RGBColor {
+    COLOURS[panel.colours.get(i).copied().unwrap_or(i) % COLOURS.len()]
+}
+
+/// Font size of legend text.
+const LEGEND_FONT: u32 = 14;
+
+/// Width (px) of the legend column the figure's panels need (0: no legend), at most a third
+/// of the figure's width (longer labels wrap).
+pub(super) fn legend_width<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    fig: &Figure,
+) -> u32 {
+    let style = (FONT_FAMILY, LEGEND_FONT).into_text_style(area);
+    let widest = fig
+        .panels
+        .iter()
+        .flat_map(legend_entries)
+        .map(|(name, _)| area.estimate_text_size(&name, &style).map_or(0, |(w, _)| w))
+        .max();
+    match widest {
+        None => 0,
+        Some(w) => (w + 44).min(area.dim_in_pixel().0 / 3),
+    }
+}
+
+/// The legend, top-aligned in its column at `top` (px from the column's top).
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    panel: &Panel,
+    top: i32,
+) -> DrawResult<()>
+where
+    DB::ErrorType: 'static,
+{
+    let entries = legend_entries(panel);
+    if entries.is_empty() {
+        return Ok(());
+    }
+    let (w, _) = area.dim_in_pixel();
+    // Labels wider than the column wrap onto further lines.
+    let lines: Vec<Vec<String>> = entries
+        .iter()
+        .map(|(name, _)| wrap(area, name, LEGEND_FONT, w.saturating_sub(44)))
+        .collect();
+    let line = 17;
+    let gap = 4;
+    let height: i32 = lines
+        .iter()
+        .map(|l| line * l.len().max(1) as i32 + gap)
+        .sum::<i32>()
+        + 8;
+    area.draw(&Rectangle::new(
+        [(4, top), (w as i32 - 4, top + height)],
+        RGBColor(180, 180, 180).stroke_width(1),
+    ))?;
+    let mut y0 = top + 6;
+    for ((_, swatch), text) in entries.iter().zip(&lines) {
+        let y = y0 + 8;
+        let (x0, x1) = (10, 30);
+        match *swatch {
+            LegendSwatch::Series(Mark::Line, c) => {
+                area.draw(&PathElement::new([(x0, y), (x1, y)], c.stroke_width(2)))?
+            }
+            LegendSwatch::Series(Mark::Dashed, c) => {
+                area.draw(&PathElement::new([(x0, y), (x0 + 7, y)], c.stroke_width(2)))?;
+                area.draw(&PathElement::new([(x0 + 12, y), (x1, y)], c.stroke_width(2)))?
+            }
+            LegendSwatch::Series(Mark::Points, c) => {
+                area.draw(&Circle::new((x0 + 10, y), 4, c.filled()))?
+            }
+            LegendSwatch::Series(Mark::Crosses, c) => {
+                area.draw(&Cross::new((x0 + 10, y), 5, c.stroke_width(2)))?
+            }
+            LegendSwatch::Band => area.draw(&Rectangle::new(
+                [(x0, y - 6), (x1, y + 6)],
+                BAND_COLOUR.filled(),
+            ))?,
+        }
+        for (i, t) in text.iter().enumerate() {
+            area.draw(&Text::new(
+                t.clone(),
+                (36, y0 + line * i as i32),
+                (FONT_FAMILY, LEGEND_FONT).into_font(),
+            ))?;
+        }
+        y0 += line * text.len().max(1) as i32 + gap;
+    }
+    Ok(())
+}
+
+/// Draws `panel` into `area`, its legend into `legend` (a column on its right).
 fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, plotters::coord::Shift>,
+    legend: Option<&DrawingArea<DB, plotters::coord::Shift>>,
     panel: &Panel,
 ) -> DrawResult<()>
 where
     DB::ErrorType: 'static,
 {
     if let Some(h) = &panel.heat_map {
-        return draw_heat_map(area, panel, h);
+        draw_heat_map(area, panel, h)?;
+        if let Some(l) = legend {
+            draw_legend(l, panel, 40)?;
+        }
+        return Ok(());
     }
     let (xs_, ys_) = (panel.x_scale, panel.y_scale);
     let (xl, yl) = (panel.x_log, panel.y_log);
@@ -113,7 +241,16 @@ where
             display(lo, xs_, xl).unwrap_or(0.0),
             display(hi, xs_, xl).unwrap_or(1.0),
         ),
-        None => bounds(xs.chain(panel.vlines.iter().filter_map(|&v| display(v, xs_, xl)))),
+        None => bounds(
+            xs.chain(panel.vlines.iter().filter_map(|v| display(v.x, xs_, xl)))
+                .chain(
+                    panel
+                        .x_ticks
+                        .iter()
+                        .flatten()
+                        .filter_map(|&v| display(v, xs_, xl)),
+                ),
+        ),
     };
     let ys = panel
         .series
@@ -126,18 +263,13 @@ where
         ),
         None => bounds(ys),
     };
-    // Scatter panels (values per run) get room on the right for the legend.
-    let x1 = match (
-        panel.x_range,
-        panel.series.iter().all(|s| s.mark == Mark::Points),
-    ) {
-        (None, true) => x1 + 0.25 * (x1 - x0),
-        _ => x1,
-    };
     let caption_size = fitting_font_size(area, &panel.title, 20);
-    let mut chart = ChartBuilder::on(area)
-        .caption(&panel.title, (FONT_FAMILY, caption_size))
+    let labelled = panel.vlines.iter().any(|v| !v.label.is_empty());
+    // The caption, then (with labelled lines) room for their labels above the plot area.
+    let body = area.titled(&panel.title, (FONT_FAMILY, caption_size))?;
+    let mut chart = ChartBuilder::on(&body)
         .margin(12)
+        .margin_top(if labelled { VLINE_LABEL_ROOM } else { 4 })
         .x_label_area_size(42)
         .y_label_area_size(78)
         .build_cartesian_2d(x0..x1, y0..y1)?;
@@ -155,6 +287,12 @@ where
             tick_label(*v)
         }
     };
+    let ticks: Option<Vec<f64>> = panel.x_ticks.as_ref().map(|t| {
+        t.iter()
+            .filter_map(|&v| display(v, xs_, xl))
+            .filter(|v| (x0.min(x1)..=x0.max(x1)).contains(v))
+            .collect()
+    });
     let mut mesh = chart.configure_mesh();
     mesh.x_desc(&panel.x_label)
         .y_desc(&panel.y_label)
@@ -163,30 +301,78 @@ where
         .y_label_formatter(&y_fmt)
         .axis_desc_style((FONT_FAMILY, 16))
         .light_line_style(RGBColor(235, 235, 235));
-    if xl {
+    if ticks.is_some() {
+        mesh.x_labels(0).disable_x_mesh();
+    } else if xl {
         mesh.x_labels(log_label_count(x0, x1));
     }
     if yl {
         mesh.y_labels(log_label_count(y0, y1));
     }
     mesh.draw()?;
-    for x in panel.vlines.iter().filter_map(|&v| display(v, xs_, xl)) {
+    let base = area.get_base_pixel();
+    if let Some(ticks) = &ticks {
+        for &t in ticks {
+            chart.draw_series(std::iter::once(PathElement::new(
+                [(t, y0), (t, y1)],
+                RGBColor(215, 215, 215).stroke_width(1),
+            )))?;
+            let (px, py) = chart.backend_coord(&(t, y0.min(y1)));
+            let (px, py) = (px - base.0, py - base.1);
+            area.draw(&PathElement::new([(px, py), (px, py + 5)], BLACK.stroke_width(1)))?;
+            let text = if xl {
+                // The grid value itself, not a rounded power of ten.
+                significant(10f64.powf(t))
+            } else {
+                tick_label(t)
+            };
+            area.draw(&Text::new(
+                text,
+                (px, py + 8),
+                (FONT_FAMILY, 14).into_font().color(&BLACK).pos(plotters::style::text_anchor::Pos::new(
+                    plotters::style::text_anchor::HPos::Center,
+                    plotters::style::text_anchor::VPos::Top,
+                )),
+            ))?;
+        }
+    }
+    for b in &panel.bands {
+        if let (Some(lo), Some(hi)) = (display(b.lo, xs_, xl), display(b.hi, xs_, xl)) {
+            chart.draw_series(std::iter::once(Rectangle::new(
+                [(lo, y0), (hi, y1)],
+                BAND_COLOUR.mix(0.6).filled(),
+            )))?;
+        }
+    }
+    for v in &panel.vlines {
+        let Some(x) = display(v.x, xs_, xl) else {
+            continue;
+        };
         chart.draw_series(DashedLineSeries::new(
             [(x, y0), (x, y1)],
             8,
             5,
             RGBColor(90, 90, 90).stroke_width(1),
         ))?;
+        if !v.label.is_empty() && (x0.min(x1)..=x0.max(x1)).contains(&x) {
+            let (px, py) = chart.backend_coord(&(x, y0.max(y1)));
+            area.draw(&Text::new(
+                v.label.clone(),
+                (px - base.0, py - base.1 - 3),
+                (FONT_FAMILY, 13)
+                    .into_font()
+                    .color(&RGBColor(60, 60, 60))
+                    .pos(plotters::style::text_anchor::Pos::new(
+                        plotters::style::text_anchor::HPos::Center,
+                        plotters::style::text_anchor::VPos::Bottom,
+                    )),
+            ))?;
+        }
     }
     draw_series(&mut chart, panel)?;
-    if panel.series.iter().any(|s| !s.name.is_empty()) {
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(180, 180, 180))
-            .label_font((FONT_FAMILY, 14))
-            .position(panel.legend.position())
-            .draw()?;
+    if let Some(l) = legend {
+        let top = chart.backend_coord(&(x0, y0.max(y1))).1 - base.1;
+        draw_legend(l, panel, top)?;
     }
     Ok(())
 }
@@ -207,7 +393,7 @@ where
         panel.y_log && panel.heat_map.is_none(),
     );
     for (i, s) in panel.series.iter().enumerate() {
-        let colour = COLOURS[panel.colours.get(i).copied().unwrap_or(i) % COLOURS.len()];
+        let colour = series_colour(panel, i);
         let pts: Vec<(f64, f64)> = s
             .points
             .iter()
@@ -219,23 +405,22 @@ where
             })
             .collect();
         match s.mark {
-            Mark::Line => chart
-                .draw_series(LineSeries::new(pts, colour.stroke_width(2)))?
-                .label(&s.name)
-                .legend(move |(x, y)| {
-                    PathElement::new([(x, y), (x + 18, y)], colour.stroke_width(2))
-                }),
-            Mark::Dashed => chart
-                .draw_series(DashedLineSeries::new(pts, 7, 5, colour.stroke_width(2)))?
-                .label(&s.name)
-                .legend(move |(x, y)| {
-                    PathElement::new([(x, y), (x + 7, y)], colour.stroke_width(2))
-                }),
-            Mark::Points => chart
-                .draw_series(pts.into_iter().map(|p| Circle::new(p, 4, colour.filled())))?
-                .label(&s.name)
-                .legend(move |(x, y)| Circle::new((x + 9, y), 4, colour.filled())),
-        };
+            Mark::Line => {
+                chart.draw_series(LineSeries::new(pts, colour.stroke_width(2)))?;
+            }
+            Mark::Dashed => {
+                chart.draw_series(DashedLineSeries::new(pts, 7, 5, colour.stroke_width(2)))?;
+            }
+            Mark::Points => {
+                chart.draw_series(pts.into_iter().map(|p| Circle::new(p, 4, colour.filled())))?;
+            }
+            Mark::Crosses => {
+                chart.draw_series(
+                    pts.into_iter()
+                        .map(|p| Cross::new(p, 6, colour.stroke_width(2))),
+                )?;
+            }
+        }
     }
     Ok(())
 }
@@ -330,7 +515,7 @@ where
             }
         }
     }
-    for x in panel.vlines.iter().map(|v| v * panel.x_scale) {
+    for x in panel.vlines.iter().map(|v| v.x * panel.x_scale) {
         chart.draw_series(DashedLineSeries::new(
             [(x, y_lo), (x, y_hi)],
             8,
@@ -339,17 +524,14 @@ where
         ))?;
     }
     draw_series(&mut chart, panel)?;
-    if panel.series.iter().any(|s| !s.name.is_empty()) {
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(180, 180, 180))
-            .label_font((FONT_FAMILY, 14))
-            .position(panel.legend.position())
-            .draw()?;
-    }
-    // Colour bar: the scale on the right, with the NaN swatch under it.
-    let bottom = if has_nan { 62 } else { 42 };
+    // Colour bar: the scale on the right, with the NaN swatch and its label (wrapped to the
+    // bar's width) under it.
+    let nan_lines = if has_nan {
+        wrap(&bar, &h.nan_label, 12, bar.dim_in_pixel().0.saturating_sub(32))
+    } else {
+        Vec::new()
+    };
+    let bottom = 42 + 16 * nan_lines.len() as u32 + if has_nan { 6 } else { 0 };
     let mut cb = ChartBuilder::on(&bar)
         .margin_top(4)
         .margin_bottom(bottom)
@@ -374,21 +556,59 @@ where
         Rectangle::new([(0.0, a), (1.0, b)], colour.filled())
     }))?;
     if has_nan {
-        let (bw, bh) = bar.dim_in_pixel();
-        let y = bh as i32 - 30;
+        let (_, bh) = bar.dim_in_pixel();
+        let y = bh as i32 - 10 - 16 * nan_lines.len() as i32;
         bar.draw(&Rectangle::new(
-            [(8, y), (26, y + 16)],
+            [(8, y), (26, y + 14)],
             NO_VALUE_COLOUR.filled(),
         ))?;
-        let size = fitting_font_size(&bar, &h.nan_label, 13).min(13);
-        let _ = bw;
-        bar.draw(&Text::new(
-            h.nan_label.clone(),
-            (30, y + 1),
-            (FONT_FAMILY, size).into_font(),
-        ))?;
+        for (i, line) in nan_lines.iter().enumerate() {
+            bar.draw(&Text::new(
+                line.clone(),
+                (30, y + 16 * i as i32),
+                (FONT_FAMILY, 12).into_font(),
+            ))?;
+        }
     }
     Ok(())
+}
+
+/// `text` broken at spaces into lines at most `width` px wide at font `size` (a word longer
+/// than the width stays on its own line).
+pub(super) fn wrap<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    text: &str,
+    size: u32,
+    width: u32,
+) -> Vec<String> {
+    let style = (FONT_FAMILY, size).into_text_style(area);
+    let fits = |t: &str| {
+        area.estimate_text_size(t, &style)
+            .is_ok_and(|(w, _)| w <= width)
+    };
+    // A unit or a closing mark stays with the word before it ("20 %", "(m)").
+    let mut words: Vec<String> = Vec::new();
+    for w in text.split_whitespace() {
+        match words.last_mut() {
+            Some(last) if w.len() <= 2 && !w.chars().any(|c| c.is_alphanumeric()) => {
+                last.push(' ');
+                last.push_str(w);
+            }
+            _ => words.push(w.to_owned()),
+        }
+    }
+    let mut lines: Vec<String> = Vec::new();
+    for word in &words {
+        let word = word.as_str();
+        match lines.last_mut() {
+            Some(l) if fits(&format!("{l} {word}")) => {
+                l.push(' ');
+                l.push_str(word);
+            }
+            _ => lines.push(word.to_owned()),
+        }
+    }
+    lines
 }
 
 /// A value with three significant digits and no trailing zeros ("0.0123", "45.6", "1.2e-5").
@@ -433,12 +653,18 @@ pub fn write_figure(fig: &Figure, dir: &Path) -> Result<PathBuf, String> {
             root.fill(&WHITE)?;
             let title_size = fitting_font_size(&root, &fig.title, 24);
             let body = root.titled(&fig.title, (FONT_FAMILY, title_size))?;
+            let lw = legend_width(&root, fig);
             for (area, panel) in body
                 .split_evenly((fig.panels.len(), 1))
                 .iter()
                 .zip(&fig.panels)
             {
-                draw_panel(area, panel)?;
+                if lw == 0 {
+                    draw_panel(area, None, panel)?;
+                } else {
+                    let (plot, legend) = area.split_horizontally(width - lw);
+                    draw_panel(&plot, Some(&legend), panel)?;
+                }
             }
             root.present()?;
             Ok(())

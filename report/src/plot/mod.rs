@@ -5,7 +5,9 @@
 //! under /usr/share/fonts. On a bare machine install `fonts-dejavu-core`.
 
 //! - `fonts`: finding and registering the TrueType font.
-//! - `draw`: panels, series, heat maps and the PNG file.
+//! - `draw`: panels, series, heat maps, the legend column and the PNG file.
+//!
+//! Every legend is drawn in a column on the right of its panel, never over the data.
 
 mod draw;
 mod fonts;
@@ -25,6 +27,41 @@ pub enum Mark {
     Points,
     /// Dashed line (reference curves: bounds, requested values).
     Dashed,
+    /// A cross per point (values that are not a measurement, e.g. "not detected").
+    Crosses,
+}
+
+/// A dashed vertical reference line at `x` (SI), its label (if any) above the plot area.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VLine {
+    pub x: f64,
+    pub label: String,
+}
+
+impl VLine {
+    /// An unlabelled line.
+    pub fn at(x: f64) -> VLine {
+        VLine {
+            x,
+            label: String::new(),
+        }
+    }
+
+    /// A line labelled above the plot area ("crack 13.5 m").
+    pub fn labelled(x: f64, label: &str) -> VLine {
+        VLine {
+            x,
+            label: label.into(),
+        }
+    }
+}
+
+/// A shaded x interval behind the data (SI), named in the legend ("search window").
+#[derive(Clone, Debug, PartialEq)]
+pub struct Band {
+    pub lo: f64,
+    pub hi: f64,
+    pub label: String,
 }
 
 /// One named data series, in SI units.
@@ -46,13 +83,16 @@ pub struct Panel {
     pub x_scale: f64,
     pub y_scale: f64,
     pub series: Vec<Series>,
-    /// Dashed vertical reference lines at these x (SI), e.g. the supports and the crack.
-    pub vlines: Vec<f64>,
+    /// Dashed vertical reference lines, e.g. the supports and the crack.
+    pub vlines: Vec<VLine>,
+    /// Shaded x intervals behind the data, e.g. where a peak is searched.
+    pub bands: Vec<Band>,
     /// Fixed x / y range (SI); the data's range when `None`. Data outside is clipped.
     pub x_range: Option<(f64, f64)>,
     pub y_range: Option<(f64, f64)>,
-    /// Corner of the legend.
-    pub legend: Legend,
+    /// The x tick labels at exactly these values (SI; e.g. a grid's values on a log axis);
+    /// automatic when `None`.
+    pub x_ticks: Option<Vec<f64>>,
     /// Logarithmic x / y axis (ticks at decades). Points with a non-positive display value
     /// are not drawn (they stay in the CSV).
     pub x_log: bool,
@@ -75,9 +115,10 @@ impl Panel {
             y_scale,
             series: Vec::new(),
             vlines: Vec::new(),
+            bands: Vec::new(),
             x_range: None,
             y_range: None,
-            legend: Legend::UpperRight,
+            x_ticks: None,
             x_log: false,
             y_log: false,
             heat_map: None,
@@ -90,26 +131,6 @@ impl Panel {
         Panel {
             heat_map: Some(heat_map),
             ..Panel::new(title, x_label, y_label, 1.0)
-        }
-    }
-}
-
-/// Where a panel's legend goes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Legend {
-    UpperRight,
-    UpperLeft,
-    LowerLeft,
-    LowerRight,
-}
-
-impl Legend {
-    fn position(self) -> SeriesLabelPosition {
-        match self {
-            Legend::UpperRight => SeriesLabelPosition::UpperRight,
-            Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
-            Legend::LowerLeft => SeriesLabelPosition::LowerLeft,
-            Legend::LowerRight => SeriesLabelPosition::LowerRight,
         }
     }
 }
@@ -415,7 +436,12 @@ mod tests {
                 .collect(),
             mark: Mark::Line,
         });
-        p.vlines.push(5.0);
+        p.vlines.push(VLine::labelled(5.0, "five"));
+        p.bands.push(Band {
+            lo: 2.0,
+            hi: 4.0,
+            label: "band".into(),
+        });
         let fig = Figure {
             stem: "t".into(),
             title: "test".into(),

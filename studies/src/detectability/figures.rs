@@ -50,28 +50,47 @@ pub(super) fn min_vs_noise_panel(
     );
     panel.x_scale = 1e6;
     panel.x_log = true;
-    // (key value, series name, points)
-    let mut groups: Vec<(f64, String, Points)> = Vec::new();
+    // Labelled at the grid's noise values.
+    panel.x_ticks = Some(o.settings.noise_std.clone());
+    let top = o.settings.damage.last().copied().unwrap_or(f64::NAN);
+    // (key value, series name, detected points, not detected: noise values)
+    let mut groups: Vec<(f64, String, Points, Vec<f64>)> = Vec::new();
     for r in find(o, k, pred) {
         let (kv, name) = key(&r.cell);
         let entry = match groups.iter_mut().position(|g| g.0 == kv) {
             Some(i) => &mut groups[i],
             None => {
-                groups.push((kv, name, Vec::new()));
+                groups.push((kv, name, Vec::new(), Vec::new()));
                 groups.last_mut().expect("just pushed")
             }
         };
-        if let Some(d) = r.min.interpolated {
-            entry.2.push((r.cell.noise_std, d));
+        match r.min.interpolated {
+            Some(d) => entry.2.push((r.cell.noise_std, d)),
+            None => entry.3.push(r.cell.noise_std),
         }
     }
     groups.sort_by(|a, b| a.0.total_cmp(&b.0));
-    for (_, name, points) in groups {
+    let mut missing = Vec::new();
+    for (i, (_, name, points, not_detected)) in groups.into_iter().enumerate() {
         panel.series.push(Series {
-            name,
+            name: name.clone(),
             points,
             mark: Mark::Line,
         });
+        panel.colours.push(i);
+        if !not_detected.is_empty() {
+            missing.push((i, name.clone(), not_detected));
+        }
+    }
+    // A cell not detected is a cross at the top level in its line's colour, not a line that
+    // just ends.
+    for (i, name, noise) in missing {
+        panel.series.push(Series {
+            name: format!("{name}: not detected up to {} %", pct(top)),
+            points: noise.into_iter().map(|n| (n, top)).collect(),
+            mark: Mark::Crosses,
+        });
+        panel.colours.push(i);
     }
     panel
 }

@@ -5,8 +5,8 @@ use super::statistics::Matrix;
 use super::study::{level_name, LEVELS};
 use firmware_core::Indicator;
 use fmu::model::Params;
-use harness_core::processing::{Stage, Trace};
-use report::plot::{Figure, Mark, Panel, Series as PlotSeries};
+use harness_core::processing::{self, Stage, Trace};
+use report::plot::{Band, Figure, Mark, Panel, Series as PlotSeries, VLine};
 use report::stats;
 
 /// The x-axis label of every position figure.
@@ -23,12 +23,42 @@ fn windowed(points: impl Iterator<Item = (f64, f64)>) -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// A panel against position on the bridge: the common window, supports and crack marked.
+/// A panel against position on the bridge: the common window, supports and crack marked and
+/// labelled.
 pub fn position_panel(title: &str, y_label: &str, y_scale: f64, p: &Params) -> Panel {
     let mut panel = Panel::new(title, X_LABEL, y_label, y_scale);
-    panel.vlines = vec![0.0, p.span, p.crack_position];
+    panel.vlines = vec![
+        VLine::labelled(0.0, "support"),
+        VLine::labelled(p.span, "support"),
+        VLine::labelled(p.crack_position, &format!("crack {} m", p.crack_position)),
+    ];
     panel.x_range = Some(WINDOW);
     panel
+}
+
+/// Marks where a damage-location peak is searched: `margin` m inside each support.
+pub fn search_window(panel: &mut Panel, p: &Params, margin: f64) {
+    panel.bands.push(Band {
+        lo: margin,
+        hi: p.span - margin,
+        label: format!("peak search, {} to {} m", margin, p.span - margin),
+    });
+}
+
+/// Every point whose x is at least `dx` past the last one kept (the first is kept): a record
+/// far denser than its plot thinned to what is drawn.
+pub fn thinned(points: Vec<(f64, f64)>, dx: f64) -> Vec<(f64, f64)> {
+    let mut last = f64::NEG_INFINITY;
+    points
+        .into_iter()
+        .filter(|&(x, _)| {
+            let keep = x - last >= dx;
+            if keep {
+                last = x;
+            }
+            keep
+        })
+        .collect()
 }
 
 /// Position of sensor `j` at sample `k` (the model's CG position and layout offsets).
@@ -55,7 +85,7 @@ pub fn per_sensor_figure(
         .map(|j| {
             let mut panel = position_panel(
                 &format!(
-                    "sensor {} (offset {:+} m); dashed: supports, crack",
+                    "sensor {} (offset {:+} m)",
                     SENSOR_NAMES[j],
                     clean[0].params.sensors.offsets()[j]
                 ),
@@ -88,7 +118,7 @@ pub fn per_sensor_figure(
 pub fn bounce_pitch_figure(clean: &[Trace]) -> Figure {
     let p = &clean[0].params;
     let mut bounce = position_panel(
-        "body bounce (up-positive), against the CG position; dashed: supports, crack",
+        "body bounce (up-positive), against the CG position",
         "bounce (mm)",
         1e3,
         p,
@@ -152,9 +182,9 @@ pub fn indicator_figure(
 ) -> Figure {
     let mut panel = position_panel(
         match stage {
-            Stage::Raw => "raw; dashed: supports, crack",
+            Stage::Raw => "raw",
             Stage::Filtered => {
-                "Butterworth 9th order 20 Hz, group delay compensated; dashed: supports, crack"
+                "Butterworth 9th order 20 Hz, group delay compensated"
             }
         },
         "indicator (um)",
@@ -278,6 +308,11 @@ pub fn rms_figure(stem: &str, title: &str, m: &Matrix, runs: usize) -> Figure {
             mark: Mark::Points,
         });
     }
+    // The run axis ends at the data: runs 1 ..= runs, each labelled while that stays legible.
+    panel.x_range = Some((0.5, runs as f64 + 0.5));
+    if runs <= 30 {
+        panel.x_ticks = Some((1..=runs).map(|r| r as f64).collect());
+    }
     Figure {
         stem: stem.into(),
         title: title.into(),
@@ -294,13 +329,22 @@ pub fn quasi_static_figure(panels: &[(&str, Indicator, &[Trace])], delay: usize)
         panels: panels
             .iter()
             .map(|(title, indicator, traces)| {
-                let mut panel = position_panel(
-                    &format!("{title}; dashed: supports and the crack"),
-                    "damaged - healthy, filtered (um)",
-                    1e6,
-                    &traces[0].params,
+                let p = &traces[0].params;
+                let mut panel =
+                    position_panel(title, "damaged - healthy, filtered (um)", 1e6, p);
+                // The 0.5 m/s record has a sample every 0.5 mm: 1 cm is finer than a pixel.
+                panel.series = differences(traces, *indicator, Stage::Filtered, delay)
+                    .into_iter()
+                    .map(|s| PlotSeries {
+                        points: thinned(s.points, 0.01),
+                        ..s
+                    })
+                    .collect();
+                search_window(
+                    &mut panel,
+                    p,
+                    processing::indicator_half_span(p.sensors, *indicator),
                 );
-                panel.series = differences(traces, *indicator, Stage::Filtered, delay);
                 panel
             })
             .collect(),

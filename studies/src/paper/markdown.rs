@@ -786,6 +786,23 @@ fn position_axis(s: &mut String, study: &Study, o: &Outcome) {
     );
 }
 
+/// The paper's number of a figure from its stem ("fig07_…" is 7), if it has one.
+fn paper_number(stem: &str) -> Option<u32> {
+    stem.strip_prefix("fig")?
+        .split('_')
+        .next()?
+        .parse()
+        .ok()
+}
+
+/// The figures in the paper's numbering (Fig. 2, 3, …, 15, the 75 dB block before the 5 um
+/// block of each), then the study's own (location, control, speed) in the order made.
+pub fn figure_order(figures: &[report::plot::Figure]) -> Vec<&report::plot::Figure> {
+    let mut v: Vec<&report::plot::Figure> = figures.iter().collect();
+    v.sort_by_key(|f| paper_number(&f.stem).unwrap_or(u32::MAX));
+    v
+}
+
 fn figures_and_rms(s: &mut String, study: &Study, o: &Outcome) {
     let _ = writeln!(s, "## Figures\n");
     if let Some(&(_, _, signal)) = o.same_track_contrast.first() {
@@ -813,7 +830,7 @@ fn figures_and_rms(s: &mut String, study: &Study, o: &Outcome) {
          the body's bounce and pitch (top two panels, one motion), not for what each sensor \
          reads of them, bounce + e * pitch, which differs by the lever arm e (bottom panel).\n"
     );
-    for f in &o.figures {
+    for f in figure_order(&o.figures) {
         let _ = writeln!(
             s,
             "### {}\n\n![{}]({}.png)\n\nData: [`{}.csv`]({}.csv) (columns panel, series, x, y in SI units)\n",

@@ -363,13 +363,15 @@ pub fn compute(engine: &Engine, study: &Study) -> Result<Outcome, HarnessError> 
             table.extend(table_rows((block.key, &block.label), s, &m, runs));
             let curves = mean_difference_curves(&results, &grid, s.indicator, cond, runs, delay);
             let mut panel = figures::position_panel(
-                &format!(
-                    "{}: mean over {runs} runs; dashed: supports and the true crack at {} m",
-                    block.label, grid.base.crack_position
-                ),
+                &format!("{}: mean over {runs} runs", block.label),
                 "mean (damaged - healthy) filtered (um)",
                 1e6,
                 &grid.base,
+            );
+            figures::search_window(
+                &mut panel,
+                &grid.base,
+                processing::indicator_half_span(s.layout, s.indicator),
             );
             for (level, &d) in LEVELS.iter().enumerate().skip(1) {
                 let Some(curve) = curves.iter().find(|c| c.name == level_name(d)) else {

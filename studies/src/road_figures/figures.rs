@@ -76,7 +76,10 @@ pub fn fig2(p: &Params, a: &RoadAnalysis) -> Figure {
             Mark::Line,
         ),
     ];
-    elevation.vlines = vec![0.0, p.span];
+    elevation.vlines = vec![
+        VLine::labelled(0.0, "left support"),
+        VLine::labelled(p.span, "right support"),
+    ];
     let requested = p.road_class.gd_n0();
     let (class_lo, class_hi) = p.road_class.gd_band();
     let (lo, hi) = a.fit.band;
@@ -153,7 +156,6 @@ pub fn fig2(p: &Params, a: &RoadAnalysis) -> Figure {
         .fold(0.0, f64::max)
         * 3.0;
     psd.y_range = Some((floor, top));
-    psd.legend = Legend::LowerLeft;
     Figure {
         stem: "fig02_road_profile".into(),
         title: format!(
@@ -203,7 +205,6 @@ pub fn fig9(p: &Params, a: &RoadAnalysis) -> Figure {
         1.0,
     );
     coherence.x_log = true;
-    coherence.legend = Legend::LowerLeft;
     for (i, (bands, d)) in a.coherence.iter().zip(SEPARATIONS).enumerate() {
         let b = d as f64 * p.carpet_spacing;
         let e = coherence_error(bands);

@@ -43,7 +43,7 @@ use fmu::model::noise;
 use fmu::model::road::{self, carpet, iso8608};
 use fmu::model::{Integrator, Noise, Params, RoadClass, RoadKind, SensorLayout};
 use harness_core::engine::HarnessError;
-use report::plot::{ColourMap, Figure, GridAxis, HeatMap, Legend, Mark, Panel, Series};
+use report::plot::{ColourMap, Figure, GridAxis, HeatMap, Mark, Panel, Series, VLine};
 use std::fmt::Write as _;
 
 /// Lowest periodogram bin used: the Hann window's main lobe is ±2 bins wide, so bins 0-3 carry
