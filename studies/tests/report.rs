@@ -69,7 +69,10 @@ fn the_first_screen_is_the_verdict_with_the_detection_limits() {
         head.contains("kurtosis: 10 % at 10 m/s, 5 % at 20 m/s, 20 % at 30 m/s"),
         "{head}"
     );
-    assert!(head.contains("kurtosis: 5 % at 0.5 um, > 50 % at 10 um"), "{head}");
+    assert!(
+        head.contains("kurtosis: 5 % at 0.5 um, > 50 % at 10 um"),
+        "{head}"
+    );
     assert!(head.contains("50 % at 3 % sigma_E"), "{head}");
     assert!(head.contains("240 runs per cell"), "{head}");
     // The engine paragraph is below the verdict.
@@ -102,7 +105,10 @@ fn failures_are_given_per_level_pair_and_the_noise_ratio_once() {
             .iter()
             .filter(|t| t.indicator == "kurtosis")
             .map(|t| {
-                assert!(text.contains(&format!("{}: {}", t.label, t.failures)), "{text}");
+                assert!(
+                    text.contains(&format!("{}: {}", t.label, t.failures)),
+                    "{text}"
+                );
                 t.failures
             })
             .sum();
@@ -137,7 +143,9 @@ fn a_reduced_run_says_so_and_claims_no_equality() {
     let r = run();
     assert!(r.report.contains("**A reduced run**"));
     assert!(!r.report.contains("equals this study's Table 2"));
-    assert!(r.report.contains("with 5 runs per level where this study's Table 2 has 3"));
+    assert!(r
+        .report
+        .contains("with 5 runs per level where this study's Table 2 has 3"));
     assert!(r
         .report
         .contains("Reproduce with `cargo xtask paper --out DIR --seed 2017 --quick`"));

@@ -164,7 +164,10 @@ fn quick_run_invariants_and_files() {
     assert!(!md.contains("equals this study's Table 2"), "{md}");
     assert!(md.contains("with 5 runs per level where this study's Table 2 has 3"));
     // Nor one at another noise.
-    let other = [settings.spread_blocks[0].clone(), paper::NoiseBlock::std(2e-6)];
+    let other = [
+        settings.spread_blocks[0].clone(),
+        paper::NoiseBlock::std(2e-6),
+    ];
     let md = sensitivity::markdown(&s, settings.runs, &other);
     assert!(!md.contains("equals this study's Table 2"), "{md}");
 }

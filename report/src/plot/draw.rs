@@ -102,7 +102,12 @@ fn legend_entries(panel: &Panel) -> Vec<(String, LegendSwatch)> {
         .iter()
         .enumerate()
         .filter(|(_, s)| !s.name.is_empty())
-        .map(|(i, s)| (s.name.clone(), LegendSwatch::Series(s.mark, series_colour(panel, i))))
+        .map(|(i, s)| {
+            (
+                s.name.clone(),
+                LegendSwatch::Series(s.mark, series_colour(panel, i)),
+            )
+        })
         .collect();
     e.extend(
         panel
@@ -189,7 +194,10 @@ where
             }
             LegendSwatch::Series(Mark::Dashed, c) => {
                 area.draw(&PathElement::new([(x0, y), (x0 + 7, y)], c.stroke_width(2)))?;
-                area.draw(&PathElement::new([(x0 + 12, y), (x1, y)], c.stroke_width(2)))?
+                area.draw(&PathElement::new(
+                    [(x0 + 12, y), (x1, y)],
+                    c.stroke_width(2),
+                ))?
             }
             LegendSwatch::Series(Mark::Points, c) => {
                 area.draw(&Circle::new((x0 + 10, y), 4, c.filled()))?
@@ -319,7 +327,10 @@ where
             )))?;
             let (px, py) = chart.backend_coord(&(t, y0.min(y1)));
             let (px, py) = (px - base.0, py - base.1);
-            area.draw(&PathElement::new([(px, py), (px, py + 5)], BLACK.stroke_width(1)))?;
+            area.draw(&PathElement::new(
+                [(px, py), (px, py + 5)],
+                BLACK.stroke_width(1),
+            ))?;
             let text = if xl {
                 // The grid value itself, not a rounded power of ten.
                 significant(10f64.powf(t))
@@ -329,10 +340,12 @@ where
             area.draw(&Text::new(
                 text,
                 (px, py + 8),
-                (FONT_FAMILY, 14).into_font().color(&BLACK).pos(plotters::style::text_anchor::Pos::new(
-                    plotters::style::text_anchor::HPos::Center,
-                    plotters::style::text_anchor::VPos::Top,
-                )),
+                (FONT_FAMILY, 14).into_font().color(&BLACK).pos(
+                    plotters::style::text_anchor::Pos::new(
+                        plotters::style::text_anchor::HPos::Center,
+                        plotters::style::text_anchor::VPos::Top,
+                    ),
+                ),
             ))?;
         }
     }
@@ -527,7 +540,12 @@ where
     // Colour bar: the scale on the right, with the NaN swatch and its label (wrapped to the
     // bar's width) under it.
     let nan_lines = if has_nan {
-        wrap(&bar, &h.nan_label, 12, bar.dim_in_pixel().0.saturating_sub(32))
+        wrap(
+            &bar,
+            &h.nan_label,
+            12,
+            bar.dim_in_pixel().0.saturating_sub(32),
+        )
     } else {
         Vec::new()
     };

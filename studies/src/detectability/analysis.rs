@@ -107,6 +107,8 @@ pub struct Outcome {
     /// Wall time of the simulation, s (`None` when analysed from a file).
     pub simulated_s: Option<f64>,
     pub engine: String,
+    /// The crack's signature per speed ([`signatures`]; empty when analysed from a file).
+    pub signature: Vec<Signature>,
 }
 
 /// Groups of shard `k` of `n` (1-based; all for `None`): the campaign's rule (by unit).
@@ -160,6 +162,7 @@ pub fn compute(
     let mut o = analyse(settings, &text)?;
     o.simulated_s = Some(simulated);
     o.engine = engine.describe();
+    o.signature = signatures(engine, settings, threads)?;
     Ok(o)
 }
 
@@ -294,6 +297,7 @@ pub fn analyse(settings: &Settings, csv_text: &str) -> Result<Outcome, HarnessEr
         campaign_csv: csv_text.to_owned(),
         simulated_s: None,
         engine: String::new(),
+        signature: Vec::new(),
     })
 }
 

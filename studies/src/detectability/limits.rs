@@ -133,7 +133,11 @@ impl Limits {
     }
 
     /// The rows of one indicator and block, as [`Limits::rows`] orders them.
-    pub fn of<'a>(&'a self, indicator: &'a str, block: Block) -> impl Iterator<Item = &'a LimitRow> {
+    pub fn of<'a>(
+        &'a self,
+        indicator: &'a str,
+        block: Block,
+    ) -> impl Iterator<Item = &'a LimitRow> {
         self.rows
             .iter()
             .filter(move |r| r.indicator == indicator && r.block == block)

@@ -115,6 +115,21 @@ pub fn markdown_section(o: &Outcome, link_prefix: &str) -> String {
         link("detectability_map.png"),
         link("detectability_curves.png")
     );
+    if let Some(p) = signature_paragraph(o) {
+        let _ = writeln!(
+            m,
+            "{}",
+            p.replace(
+                "](detectability_signature.png)",
+                &format!("]({})", link("detectability_signature.png"))
+            )
+        );
+        let _ = writeln!(
+            m,
+            "![signature against speed]({})\n",
+            link("detectability_signature.png")
+        );
+    }
     // Temperature and crack position.
     let _ = writeln!(
         m,

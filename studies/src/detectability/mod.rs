@@ -60,6 +60,7 @@ mod figures;
 mod limits;
 mod markdown;
 mod settings;
+mod signature;
 mod tables;
 
 pub use analysis::*;
@@ -67,6 +68,7 @@ pub use figures::*;
 pub use limits::*;
 pub use markdown::*;
 pub use settings::*;
+pub use signature::*;
 pub use tables::*;
 
 use firmware_core::Indicator;
@@ -90,8 +92,8 @@ pub fn write_outputs(dir: &Path, o: &Outcome) -> Result<(), HarnessError> {
     write("campaign.csv", &o.campaign_csv)?;
     write("detectability.csv", &levels_csv(o))?;
     write("min_detectable.csv", &min_csv(o))?;
-    for f in figures(o) {
-        plot::write_figure(&f, dir).map_err(HarnessError::Runtime)?;
+    for f in figures(o).iter().chain(signature_figure(o).as_ref()) {
+        plot::write_figure(f, dir).map_err(HarnessError::Runtime)?;
     }
     write("detectability.md", &report(o))
 }

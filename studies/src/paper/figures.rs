@@ -183,9 +183,7 @@ pub fn indicator_figure(
     let mut panel = position_panel(
         match stage {
             Stage::Raw => "raw",
-            Stage::Filtered => {
-                "Butterworth 9th order 20 Hz, group delay compensated"
-            }
+            Stage::Filtered => "Butterworth 9th order 20 Hz, group delay compensated",
         },
         "indicator (um)",
         1e6,
@@ -330,8 +328,7 @@ pub fn quasi_static_figure(panels: &[(&str, Indicator, &[Trace])], delay: usize)
             .iter()
             .map(|(title, indicator, traces)| {
                 let p = &traces[0].params;
-                let mut panel =
-                    position_panel(title, "damaged - healthy, filtered (um)", 1e6, p);
+                let mut panel = position_panel(title, "damaged - healthy, filtered (um)", 1e6, p);
                 // The 0.5 m/s record has a sample every 0.5 mm: 1 cm is finer than a pixel.
                 panel.series = differences(traces, *indicator, Stage::Filtered, delay)
                     .into_iter()

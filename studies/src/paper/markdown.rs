@@ -109,11 +109,7 @@ fn scenario(s: &mut String, study: &Study) {
             ", no larger Monte Carlo (`--mc-runs 0`)".to_owned()
         }
     );
-    let _ = writeln!(
-        s,
-        "- Reproduce with `{}`.\n",
-        reproduce_command(study)
-    );
+    let _ = writeln!(s, "- Reproduce with `{}`.\n", reproduce_command(study));
 }
 
 /// The command that reproduces this study: `--quick` when it was quick (its reduced seed
@@ -228,7 +224,10 @@ fn limits_bullets(s: &mut String, l: &Limits, link: &str) {
         .map(|r| r.speed)
         .or_else(|| map.first().map(|r| r.speed))
         .unwrap_or(f64::NAN);
-    let low = map.iter().map(|r| r.noise_std).fold(f64::INFINITY, f64::min);
+    let low = map
+        .iter()
+        .map(|r| r.noise_std)
+        .fold(f64::INFINITY, f64::min);
     let crack = map.first().map_or(f64::NAN, |r| r.crack_position);
     let _ = writeln!(
         s,
@@ -237,8 +236,7 @@ fn limits_bullets(s: &mut String, l: &Limits, link: &str) {
          a healthy and a damaged crossing are told apart with P(fail) <= 0.05.",
         l.runs
     );
-    let per = |pick: &dyn Fn(&crate::detectability::LimitRow) -> Option<String>,
-               unit: &str| {
+    let per = |pick: &dyn Fn(&crate::detectability::LimitRow) -> Option<String>, unit: &str| {
         DSTUDIED
             .iter()
             .map(|st| {
@@ -345,7 +343,11 @@ fn verdict(s: &mut String, study: &Study, o: &Outcome) {
          locates the crack; how often it confuses two levels depends on the noise (next \
          bullets).",
         c.title,
-        if c_fail == 0 { "separates" } else { "mostly separates" },
+        if c_fail == 0 {
+            "separates"
+        } else {
+            "mostly separates"
+        },
         if c_fail == 0 {
             "none".to_owned()
         } else {
@@ -361,7 +363,9 @@ fn verdict(s: &mut String, study: &Study, o: &Outcome) {
             fmu::model::Noise::SnrDb(db) => format!(
                 "sigma = {sigma} um on sensor A here: eq. 13 at {db} dB scales the noise \
                  with this model's signal, std(D) = {:.2} mm",
-                o.signal_readings.first().map_or(f64::NAN, |r| r.std_m * 1e3),
+                o.signal_readings
+                    .first()
+                    .map_or(f64::NAN, |r| r.std_m * 1e3),
             ),
             fmu::model::Noise::Std(v) if v == super::PAPER_NOISE_STD_M => match ratio {
                 Some((_, r)) => format!(
@@ -404,7 +408,11 @@ fn verdict(s: &mut String, study: &Study, o: &Outcome) {
         parts.push(format!(
             "the {} difference peaks at {mlo:.2} to {mhi:.2} m (median over the Monte Carlo \
              runs, 10-50 %, both noise blocks; the quasi-static control: {lo:.2} to {hi:.2} m)",
-            if i == KURTOSIS { "kurtosis" } else { "curvature" }
+            if i == KURTOSIS {
+                "kurtosis"
+            } else {
+                "curvature"
+            }
         ));
     }
     let _ = writeln!(
@@ -788,11 +796,7 @@ fn position_axis(s: &mut String, study: &Study, o: &Outcome) {
 
 /// The paper's number of a figure from its stem ("fig07_…" is 7), if it has one.
 fn paper_number(stem: &str) -> Option<u32> {
-    stem.strip_prefix("fig")?
-        .split('_')
-        .next()?
-        .parse()
-        .ok()
+    stem.strip_prefix("fig")?.split('_').next()?.parse().ok()
 }
 
 /// The figures in the paper's numbering (Fig. 2, 3, …, 15, the 75 dB block before the 5 um
