@@ -247,6 +247,11 @@ fn shards_merge_to_the_unsharded_output_whatever_the_threads() {
         assert_eq!(read(&from.join(f)), read(&whole.join(f)), "{f}");
     }
     assert!(read(&whole.join("detectability.md")).contains("Minimum detectable damage"));
+    // The speed paragraph and its figure need crossings: the simulating run has them.
+    assert!(read(&whole.join("detectability.md")).contains("depends on the speed"));
+    let signature = read(&whole.join("detectability_signature.csv"));
+    assert!(signature.contains("largest midspan deflection"));
+    assert!(!read(&from.join("detectability.md")).contains("depends on the speed"));
     // a shard alone is refused by --from
     let mut args = grid.to_vec();
     let out = d("x");

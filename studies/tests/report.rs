@@ -131,7 +131,7 @@ fn failures_are_given_per_level_pair_and_the_noise_ratio_once() {
         .chain(r.report.match_indices("x below the paper's 5 um"))
         .map(|(i, _)| {
             let start = r.report[..i].rfind(' ').unwrap() + 1;
-            &r.report[start..=i]
+            r.report[start..=i].trim_start_matches('(')
         })
         .collect();
     assert_eq!(printed.len(), 2, "{printed:?}");

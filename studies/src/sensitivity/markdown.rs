@@ -22,7 +22,7 @@ pub fn markdown(s: &Sensitivity, study_runs: usize, study_blocks: &[NoiseBlock])
     } else if runs == study_runs {
         format!(
             "the first is this study's seed, but at the paper's noise ({}), not all of this \
-             study's ({}): a column equals this study's Table 2 only where the noise is the same",
+             study's ({}): only a noise both have gives this study's Table 2",
             labels(&s.settings.spread_blocks),
             labels(study_blocks)
         )
