@@ -584,6 +584,33 @@ mod tests {
     }
 
     #[test]
+    fn legend_text_wraps_to_its_column_and_keeps_units() {
+        ensure_font().unwrap();
+        let mut buf = vec![0u8; 3 * 400 * 100];
+        let root = BitMapBackend::with_buffer(&mut buf, (400, 100)).into_drawing_area();
+        let lines = wrap(&root, "not detected up to 20 %", 12, 120);
+        assert!(lines.len() >= 2, "{lines:?}");
+        assert!(lines.last().unwrap().ends_with("20 %"), "{lines:?}");
+        assert_eq!(wrap(&root, "short", 12, 120), vec!["short"]);
+        // A figure whose legend is long: the column is at most a third of the width.
+        let mut p = Panel::new("t", "x", "y", 1.0);
+        p.series.push(Series {
+            name: "a label far longer than a third of the figure's width, wrapped onto lines"
+                .into(),
+            points: vec![(0.0, 0.0), (1.0, 1.0)],
+            mark: Mark::Crosses,
+        });
+        let fig = Figure {
+            stem: "legend".into(),
+            title: "legend".into(),
+            panels: vec![p],
+        };
+        assert!(legend_width(&root, &fig) <= 400 / 3);
+        let dir = tempfile::tempdir().unwrap();
+        write_figure(&fig, dir.path()).unwrap();
+    }
+
+    #[test]
     fn tick_labels_drop_trailing_zeros() {
         for (v, want) in [
             (2.0, "2"),
