@@ -56,7 +56,7 @@ fn raw_rms(damaged: &Trace, healthy: &Trace, indicator: Indicator) -> f64 {
             diffs.push(d.value[i] - h.value[j]);
         }
     }
-    stats::rms(diffs.into_iter())
+    stats::rms(diffs)
 }
 
 /// The signature at every speed of the map: per speed a healthy and one crossing per damage

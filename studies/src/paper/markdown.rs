@@ -299,11 +299,14 @@ fn verdict(s: &mut String, study: &Study, o: &Outcome) {
     let c = &STUDIED[CURVATURE];
     let _ = writeln!(s, "## Verdict\n");
     if study.quick || study.runs != 15 || study.mc_runs != 1000 {
+        let reduced = study.quick || study.runs < 15 || study.total_runs() < 1000;
         let _ = writeln!(
             s,
-            "- **A reduced run**: {} runs per level for Fig. 12 / 15 (the paper's 15) and {} \
-             for the Monte Carlo (the study's 1000){}; its probabilities show the method, not \
-             the paper's statistics. `{}` without `--quick` / `--runs` / `--mc-runs` gives them.",
+            "- **A {} run**: {} runs per level for Fig. 12 / 15 (the paper's 15) and {} \
+             for the Monte Carlo (the study's 1000){}; its probabilities are not the paper \
+             study's. `cargo xtask paper --out DIR` without `--quick` / `--runs` / `--mc-runs` \
+             gives those.",
+            if reduced { "reduced" } else { "changed" },
             study.runs,
             study.total_runs(),
             if study.quick {
@@ -311,7 +314,6 @@ fn verdict(s: &mut String, study: &Study, o: &Outcome) {
             } else {
                 ""
             },
-            "cargo xtask paper --out DIR"
         );
     }
     let c_fail = o
