@@ -405,6 +405,13 @@ where
         panel.x_log && panel.heat_map.is_none(),
         panel.y_log && panel.heat_map.is_none(),
     );
+    // Crosses of earlier series are drawn larger (and below the later ones), so crosses at one
+    // point stay visible.
+    let mut crosses = panel
+        .series
+        .iter()
+        .filter(|s| s.mark == Mark::Crosses)
+        .count();
     for (i, s) in panel.series.iter().enumerate() {
         let colour = series_colour(panel, i);
         let pts: Vec<(f64, f64)> = s
@@ -428,9 +435,11 @@ where
                 chart.draw_series(pts.into_iter().map(|p| Circle::new(p, 4, colour.filled())))?;
             }
             Mark::Crosses => {
+                crosses -= 1;
+                let size = 6 + 4 * crosses as u32;
                 chart.draw_series(
                     pts.into_iter()
-                        .map(|p| Cross::new(p, 6, colour.stroke_width(2))),
+                        .map(|p| Cross::new(p, size, colour.stroke_width(2))),
                 )?;
             }
         }

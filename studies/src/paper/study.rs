@@ -289,6 +289,17 @@ mod tests {
     }
 
     #[test]
+    fn only_the_papers_sigma_is_called_the_papers_stated_noise() {
+        assert_eq!(
+            NoiseBlock::std(PAPER_NOISE_STD_M).title,
+            "the paper's stated noise, sigma = 5 um"
+        );
+        let custom = NoiseBlock::std(2e-6);
+        assert_eq!(custom.title, "absolute noise, sigma = 2 um");
+        assert_eq!(custom.label, "2 um");
+    }
+
+    #[test]
     fn offsets_are_written_with_signs() {
         assert_eq!(offsets_text(SensorLayout::Three), "+2, 0, -2");
         assert_eq!(offsets_text(SensorLayout::Five), "+2, +1, 0, -1, -2");
