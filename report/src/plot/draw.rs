@@ -686,7 +686,9 @@ pub fn write_figure(fig: &Figure, dir: &Path) -> Result<PathBuf, String> {
                 .iter()
                 .zip(&fig.panels)
             {
-                if lw == 0 {
+                // A heat map without legend entries keeps the whole width for its colour bar.
+                let bare_heat = panel.heat_map.is_some() && legend_entries(panel).is_empty();
+                if lw == 0 || bare_heat {
                     draw_panel(area, None, panel)?;
                 } else {
                     let (plot, legend) = area.split_horizontally(width - lw);

@@ -248,8 +248,8 @@ pub fn raw_rms_on_bridge(t: &Trace, indicator: Indicator) -> f64 {
 }
 
 /// Fig. 7 both ways: on the same track without noise the curvature with pitch does change
-/// with damage (left: damaged − healthy), but by a few per cent of a pitch-dominated signal;
-/// on a random track per crossing the RMS of (damaged − healthy) is flat in damage (right).
+/// with damage (top: damaged − healthy), but by a few per cent of a pitch-dominated signal;
+/// on a random track per crossing the RMS of (damaged − healthy) is flat in damage (bottom).
 pub fn curvature_contrast_figure(clean: &[Trace], with_pitch: &Matrix, runs: usize) -> Figure {
     let p = &clean[0].params;
     let mut same = position_panel(
@@ -285,7 +285,7 @@ pub fn curvature_contrast_figure(clean: &[Trace], with_pitch: &Matrix, runs: usi
     Figure {
         stem: "fig07_curvature_contrast".into(),
         title:
-            "Fig. 7 contrast: the curvature with pitch, same track (left) and random tracks (right)"
+            "Fig. 7 contrast: the curvature with pitch, same track (top) and random tracks (bottom)"
                 .into(),
         panels: vec![same, random],
     }

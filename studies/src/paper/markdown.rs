@@ -816,7 +816,7 @@ fn figures_and_rms(s: &mut String, study: &Study, o: &Outcome) {
             s,
             "Fig. 7 contrast, same track without noise: the RMS over the bridge of (damaged - \
              healthy) raw curvature with pitch is {} of the healthy signal's RMS ({:.1} um), \
-             so it grows with damage but is hidden by the pitch; on random tracks (right panel) \
+             so it grows with damage but is hidden by the pitch; on random tracks (bottom panel) \
              the RMS of the difference is flat in damage.\n",
             o.same_track_contrast
                 .iter()
