@@ -88,6 +88,8 @@ pub struct Outcome {
     pub sensitivity: crate::sensitivity::Sensitivity,
     /// The speed adjustment: distance-indexed vs fixed-frame shift while braking / accelerating.
     pub speed: crate::speed_adjustment::SpeedAdjustment,
+    /// The detection limits of [`Study::detectability`] (the verdict cites them).
+    pub limits: Option<crate::detectability::Limits>,
 }
 
 fn pool(threads: usize) -> Result<rayon::ThreadPool, HarnessError> {
@@ -161,6 +163,12 @@ fn signal_readings(t: &Trace) -> Vec<SignalReading> {
 
 /// Runs the whole study (no files written).
 pub fn compute(engine: &Engine, study: &Study) -> Result<Outcome, HarnessError> {
+    // Read first: a missing or broken detection-limit directory fails before the work.
+    let limits = study
+        .detectability
+        .as_deref()
+        .map(crate::detectability::Limits::read)
+        .transpose()?;
     let grid = study.grid();
     grid.validate()?;
     for &d in &LEVELS {
@@ -355,13 +363,15 @@ pub fn compute(engine: &Engine, study: &Study) -> Result<Outcome, HarnessError> 
             table.extend(table_rows((block.key, &block.label), s, &m, runs));
             let curves = mean_difference_curves(&results, &grid, s.indicator, cond, runs, delay);
             let mut panel = figures::position_panel(
-                &format!(
-                    "{}: mean over {runs} runs; dashed: supports and the true crack at {} m",
-                    block.label, grid.base.crack_position
-                ),
+                &format!("{}: mean over {runs} runs", block.label),
                 "mean (damaged - healthy) filtered (um)",
                 1e6,
                 &grid.base,
+            );
+            figures::search_window(
+                &mut panel,
+                &grid.base,
+                processing::indicator_half_span(s.layout, s.indicator),
             );
             for (level, &d) in LEVELS.iter().enumerate().skip(1) {
                 let Some(curve) = curves.iter().find(|c| c.name == level_name(d)) else {
@@ -453,6 +463,7 @@ pub fn compute(engine: &Engine, study: &Study) -> Result<Outcome, HarnessError> 
         road_text,
         sensitivity,
         speed,
+        limits,
     })
 }
 

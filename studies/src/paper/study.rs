@@ -60,11 +60,16 @@ impl NoiseBlock {
         }
     }
 
-    /// An absolute sigma on every reading (the pitch channel gets sigma / axle spacing).
+    /// An absolute sigma on every reading (the pitch channel gets sigma / axle spacing);
+    /// titled as the paper's stated noise only at the paper's 5 um.
     pub fn std(sigma_m: f64) -> NoiseBlock {
         NoiseBlock {
             key: "std",
-            title: format!("the paper's stated noise, sigma = {} um", sigma_m * 1e6),
+            title: if sigma_m == PAPER_NOISE_STD_M {
+                format!("the paper's stated noise, sigma = {} um", sigma_m * 1e6)
+            } else {
+                format!("absolute noise, sigma = {} um", sigma_m * 1e6)
+            },
             label: format!("{} um", sigma_m * 1e6),
             noise: Noise::Std(sigma_m),
         }
@@ -122,6 +127,9 @@ pub struct Study {
     pub quiet: bool,
     /// Reduced run (`--quick`): fewer study seeds for the seed spread.
     pub quick: bool,
+    /// A finished `tsd detectability` directory whose detection limits the report's verdict
+    /// cites (`cargo xtask paper` runs that study first and passes its directory).
+    pub detectability: Option<std::path::PathBuf>,
 }
 
 impl Study {
@@ -138,6 +146,7 @@ impl Study {
             threads,
             quiet: true,
             quick: false,
+            detectability: None,
         }
     }
 
@@ -277,6 +286,17 @@ mod tests {
         // Each 3-sensor condition is computed with the 5-sensor one of its noise block.
         assert_eq!(grid.five_sensor_partner(0), Some(2 * grid.runs));
         assert_eq!(grid.five_sensor_partner(grid.runs), Some(3 * grid.runs));
+    }
+
+    #[test]
+    fn only_the_papers_sigma_is_called_the_papers_stated_noise() {
+        assert_eq!(
+            NoiseBlock::std(PAPER_NOISE_STD_M).title,
+            "the paper's stated noise, sigma = 5 um"
+        );
+        let custom = NoiseBlock::std(2e-6);
+        assert_eq!(custom.title, "absolute noise, sigma = 2 um");
+        assert_eq!(custom.label, "2 um");
     }
 
     #[test]
