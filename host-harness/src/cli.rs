@@ -224,10 +224,10 @@ pub struct PaperArgs {
     #[arg(long)]
     pub quiet: bool,
     /// Runs per damage level of the large Monte Carlo behind the empirical failure
-    /// probabilities (values below --runs add nothing). Default 1000 (8 with --quick).
+    /// probabilities (values below --runs add nothing)
     #[arg(long, value_name = "N", value_parser = parse_count, allow_hyphen_values = true)]
     pub mc_runs: Option<usize>,
-    /// Runs per damage level for Fig. 12 / 15 and the normal-assumption Table 2 (paper: 15).
+    /// Runs per damage level for Fig. 12 / 15 and the normal-assumption Table 2
     #[arg(long, value_name = "N", value_parser = parse_positive_count, allow_hyphen_values = true)]
     pub runs: Option<usize>,
     /// Master seed of the study: every crossing's seed is derived from it.
@@ -239,7 +239,7 @@ pub struct PaperArgs {
     pub snr: f64,
     /// The second noise block: an absolute standard deviation, m, on every sensor reading (the
     /// measured pitch gets sigma / axle spacing). Both blocks always run; this sets the second
-    /// block's sigma. Default 5e-6 (the paper's "noise of 5 microns").
+    /// block's sigma (the paper's "noise of 5 microns" by default)
     #[arg(long, value_name = "M", value_parser = parse_f64, allow_hyphen_values = true)]
     pub noise_std: Option<f64>,
     /// A finished `tsd detectability` output directory: report.md's verdict cites its
@@ -526,6 +526,25 @@ pub fn command() -> clap::Command {
             list(&quick.youngs_sigma),
         ),
     ];
+    // The paper study's run counts from its settings.
+    let cmd = cmd.mut_subcommand("paper", |mut c| {
+        for (id, (full, quick)) in [
+            ("runs", studies::paper::RUNS),
+            ("mc_runs", studies::paper::MC_RUNS),
+        ] {
+            c = c.mut_arg(id, |a| {
+                let help = a.get_help().map(ToString::to_string).unwrap_or_default();
+                a.help(format!("{help}. Default: {full} ({quick} with --quick)."))
+            });
+        }
+        c.mut_arg("noise_std", |a| {
+            let help = a.get_help().map(ToString::to_string).unwrap_or_default();
+            a.help(format!(
+                "{help}. Default: {}.",
+                readable(studies::paper::PAPER_NOISE_STD_M)
+            ))
+        })
+    });
     cmd.mut_subcommand("detectability", |mut c| {
         for (id, full, quick) in defaults {
             c = c.mut_arg(id, |a| {

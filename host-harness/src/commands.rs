@@ -117,8 +117,9 @@ pub fn paper(a: &PaperArgs) -> Result<(), HarnessError> {
 
 /// The paper study of `tsd paper`'s options.
 pub fn study(a: &PaperArgs) -> Study {
-    let runs = a.runs.unwrap_or(if a.quick { 3 } else { 15 });
-    let mc_runs = a.mc_runs.unwrap_or(if a.quick { 8 } else { 1000 });
+    let pick = |(full, quick): (usize, usize)| if a.quick { quick } else { full };
+    let runs = a.runs.unwrap_or(pick(studies::paper::RUNS));
+    let mc_runs = a.mc_runs.unwrap_or(pick(studies::paper::MC_RUNS));
     Study {
         runs,
         mc_runs,

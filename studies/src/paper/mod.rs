@@ -29,7 +29,8 @@ pub mod study;
 
 pub use statistics::{LocationRow, TableRow};
 pub use study::{
-    NoiseBlock, Studied, Study, LEVELS, PAPER_NOISE_STD_M, PAPER_SNR_DB, PAPER_TABLE2, STUDIED,
+    NoiseBlock, Studied, Study, LEVELS, MC_RUNS, PAPER_NOISE_STD_M, PAPER_SNR_DB, PAPER_TABLE2,
+    RUNS, STUDIED,
 };
 
 use firmware_core::Indicator;

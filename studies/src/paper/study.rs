@@ -24,6 +24,12 @@ pub const PAPER_SNR_DB: f64 = 75.0;
 /// The paper's "noise of 5 microns" (section 4.1), m.
 pub const PAPER_NOISE_STD_M: f64 = 5e-6;
 
+/// Runs per level of Fig. 12 / 15 and the normal-assumption Table 2: (the paper's, `--quick`).
+pub const RUNS: (usize, usize) = (15, 3);
+
+/// Runs per level of the large Monte Carlo: (default, `--quick`).
+pub const MC_RUNS: (usize, usize) = (1000, 8);
+
 /// Speed of the quasi-static control crossing, m/s: slow enough that the bridge and the
 /// vehicle follow the load statically (the crossing takes 68 s; f1 = 4.3 Hz).
 pub const QUASI_STATIC_SPEED: f64 = 0.5;
@@ -136,8 +142,8 @@ impl Study {
     /// The paper's settings: 15 runs, 1000 Monte Carlo runs, 75 dB and 5 um.
     pub fn paper(seed: u64, threads: usize) -> Study {
         Study {
-            runs: 15,
-            mc_runs: 1000,
+            runs: RUNS.0,
+            mc_runs: MC_RUNS.0,
             seed,
             blocks: vec![
                 NoiseBlock::snr(PAPER_SNR_DB),
