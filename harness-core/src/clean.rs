@@ -18,7 +18,9 @@
 
 use crate::engine::{RecordedOutputs, Runner};
 use crate::error::HarnessError;
+use firmware_core::Frame;
 use fmu::model::noise::CHANNELS;
+use fmu::model::sensors::MAX_SENSORS;
 use fmu::model::{NoiseAdder, Outputs, Params, RoadKind};
 use std::collections::VecDeque;
 use std::sync::{Arc, Mutex};
@@ -30,6 +32,9 @@ pub struct CleanRecord {
     pub odometer_counts: Vec<i32>,
     /// [`Outputs::noise_channels`]: h1..h5 (float, before quantization), then the pitch.
     pub channels: Vec<[f64; CHANNELS]>,
+    /// var(D) per noise channel of the record for its layout
+    /// ([`fmu::model::simulation::clean_variances`]), taken once: an SNR's sigma.
+    pub variances: [f64; CHANNELS],
 }
 
 impl CleanRecord {
@@ -52,13 +57,51 @@ impl CleanRecord {
             x_front: Vec::with_capacity(n),
             odometer_counts: Vec::with_capacity(n),
             channels: Vec::with_capacity(n),
+            variances: [0.0; CHANNELS],
         };
         runner.run(&noiseless, RecordedOutputs::Noiseless, &mut |o| {
             r.x_front.push(o.x_front);
             r.odometer_counts.push(o.odometer_counts);
             r.channels.push(o.noise_channels());
         })?;
+        r.variances = fmu::model::simulation::clean_variances(&r.channels, params.sensors.count());
         Ok(r)
+    }
+
+    /// The noise of crossing `params` (of this record's noiseless physics and layout).
+    fn noise(&self, params: &Params) -> Result<NoiseAdder, HarnessError> {
+        NoiseAdder::with_variances(params, &self.variances)
+            .map_err(|e| HarnessError::Usage(e.to_string()))
+    }
+
+    /// The firmware frames of the crossing `params` (of this record's noiseless physics and
+    /// layout) with its noise, each with the front-axle position of its sample: the frames
+    /// [`crate::processing::frame_of`] makes of [`CleanRecord::noisy_samples`], bit for bit
+    /// (the noise and quantization by [`NoiseAdder::counts`]), without the samples.
+    pub fn noisy_frames(
+        &self,
+        params: &Params,
+        on_frame: &mut dyn FnMut(f64, &Frame),
+    ) -> Result<(), HarnessError> {
+        let mut noise = self.noise(params)?;
+        for (k, ((&x_front, &odometer_counts), c)) in self
+            .x_front
+            .iter()
+            .zip(&self.odometer_counts)
+            .zip(&self.channels)
+            .enumerate()
+        {
+            let h: [f64; MAX_SENSORS] = std::array::from_fn(|i| c[i]);
+            let (h_counts, pitch_counts) = noise.counts(&h, c[CHANNELS - 1]);
+            let frame = Frame {
+                seq: k as u32,
+                h_counts,
+                pitch_counts,
+                odometer_counts,
+            };
+            on_frame(x_front, &frame);
+        }
+        Ok(())
     }
 
     /// The samples of the crossing `params` (of this record's noiseless physics) with its
@@ -69,8 +112,7 @@ impl CleanRecord {
         params: &Params,
         on_sample: &mut dyn FnMut(&Outputs),
     ) -> Result<(), HarnessError> {
-        let mut noise = NoiseAdder::new(params, &self.channels)
-            .map_err(|e| HarnessError::Usage(e.to_string()))?;
+        let mut noise = self.noise(params)?;
         let n = params.sensors.count();
         for (k, ((&x_front, &odometer_counts), c)) in self
             .x_front
@@ -153,17 +195,15 @@ impl CleanCrossings {
         self.state.lock().unwrap_or_else(|p| p.into_inner()).bytes
     }
 
-    /// The samples of crossing `params` with its noise: from the cached noiseless crossing of
-    /// its physics, simulated with `runner` first if it is not there. A road file's crossing
-    /// is simulated as it is.
-    pub fn run(
+    /// The cached noiseless crossing of `params`' physics, simulated with `runner` first if it
+    /// is not there; None for a road file (not cached).
+    fn record(
         &self,
         runner: &mut Runner<'_>,
         params: &Params,
-        on_sample: &mut dyn FnMut(&Outputs),
-    ) -> Result<(), HarnessError> {
+    ) -> Result<Option<Arc<CleanRecord>>, HarnessError> {
         let Some(key) = Self::key(params) else {
-            return runner.run(params, RecordedOutputs::Firmware, on_sample);
+            return Ok(None);
         };
         let found = {
             let mut s = self.state.lock().unwrap_or_else(|p| p.into_inner());
@@ -175,25 +215,58 @@ impl CleanCrossings {
                 record
             })
         };
-        let record = match found {
-            Some(r) => r,
-            None => {
-                let r = Arc::new(CleanRecord::simulate(runner, params)?);
-                let mut s = self.state.lock().unwrap_or_else(|p| p.into_inner());
-                s.simulated += 1;
-                if !s.entries.iter().any(|(k, _)| *k == key) {
-                    s.bytes += r.bytes();
-                    s.entries.push_back((key, Arc::clone(&r)));
-                    while s.bytes > self.capacity_bytes {
-                        let Some((_, old)) = s.entries.pop_front() else {
-                            break;
-                        };
-                        s.bytes -= old.bytes();
-                    }
-                }
-                r
+        if let Some(r) = found {
+            return Ok(Some(r));
+        }
+        let r = Arc::new(CleanRecord::simulate(runner, params)?);
+        let mut s = self.state.lock().unwrap_or_else(|p| p.into_inner());
+        s.simulated += 1;
+        if !s.entries.iter().any(|(k, _)| *k == key) {
+            s.bytes += r.bytes();
+            s.entries.push_back((key, Arc::clone(&r)));
+            while s.bytes > self.capacity_bytes {
+                let Some((_, old)) = s.entries.pop_front() else {
+                    break;
+                };
+                s.bytes -= old.bytes();
             }
-        };
-        record.noisy_samples(params, on_sample)
+        }
+        Ok(Some(r))
+    }
+
+    /// The samples of crossing `params` with its noise: from the cached noiseless crossing of
+    /// its physics, simulated with `runner` first if it is not there. A road file's crossing
+    /// is simulated as it is.
+    pub fn run(
+        &self,
+        runner: &mut Runner<'_>,
+        params: &Params,
+        on_sample: &mut dyn FnMut(&Outputs),
+    ) -> Result<(), HarnessError> {
+        match self.record(runner, params)? {
+            Some(record) => record.noisy_samples(params, on_sample),
+            None => runner.run(params, RecordedOutputs::Firmware, on_sample),
+        }
+    }
+
+    /// [`CleanCrossings::run`] as firmware frames, each with its sample's front-axle position
+    /// ([`CleanRecord::noisy_frames`]; a road file's crossing simulated and framed by
+    /// [`crate::processing::frame_of`]): the same frames, bit for bit.
+    pub fn frames(
+        &self,
+        runner: &mut Runner<'_>,
+        params: &Params,
+        on_frame: &mut dyn FnMut(f64, &Frame),
+    ) -> Result<(), HarnessError> {
+        match self.record(runner, params)? {
+            Some(record) => record.noisy_frames(params, on_frame),
+            None => {
+                let mut seq = 0u32;
+                runner.run(params, RecordedOutputs::Firmware, &mut |o| {
+                    on_frame(o.x_front, &crate::processing::frame_of(seq, o));
+                    seq = seq.wrapping_add(1);
+                })
+            }
+        }
     }
 }

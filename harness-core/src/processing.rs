@@ -6,7 +6,9 @@
 
 use crate::clean::CleanCrossings;
 use crate::engine::{HarnessError, RecordedOutputs, Runner};
-use firmware_core::{Config as FirmwareConfig, Frame, Indicator, Output, Processor};
+use firmware_core::{
+    Channels, Config as FirmwareConfig, FilterVariant, Frame, Indicator, Output, Processor,
+};
 use fmu::model::{Outputs, Params, SensorLayout};
 use report::stats;
 
@@ -65,14 +67,26 @@ struct Recorder {
     seq: u32,
 }
 
+/// The filter channels of the campaigns' crossings ([`process_crossing_clean`],
+/// [`process_crossing_both_layouts_clean`]): every indicator through the Q31 cascade, the
+/// filtered value the studies read ([`Stage::Filtered`]); the f32 cascades do not run, so
+/// [`Output::filtered_float_m`] stays 0 and everything else is bit-identical to
+/// [`Channels::ALL`] (firmware-core's [`Channels`] contract).
+pub const CAMPAIGN_CHANNELS: Channels = Channels::new(&[FilterVariant::Q31], &Indicator::ALL);
+
 impl Recorder {
     fn new(params: &Params) -> Result<Recorder, HarnessError> {
-        let processor = Processor::new(&firmware_config(params)).map_err(|e| {
-            HarnessError::Usage(format!(
-                "the firmware cannot process this crossing: {e} (from --dt / --sensors / \
+        Recorder::with_channels(params, Channels::ALL)
+    }
+
+    fn with_channels(params: &Params, channels: Channels) -> Result<Recorder, HarnessError> {
+        let processor =
+            Processor::with_channels(&firmware_config(params), channels).map_err(|e| {
+                HarnessError::Usage(format!(
+                    "the firmware cannot process this crossing: {e} (from --dt / --sensors / \
                  resolutions)"
-            ))
-        })?;
+                ))
+            })?;
         let n = crate::engine::step_count(params) + 1;
         Ok(Recorder {
             processor,
@@ -111,16 +125,82 @@ pub fn process_crossing(
 
 /// [`process_crossing`] with [`RecordedOutputs::Firmware`], the crossing's noiseless physics
 /// simulated only if `clean` does not hold it yet and its noise added by the model's code
-/// ([`CleanCrossings::run`]): the same trace, bit for bit.
+/// ([`CleanCrossings::frames`]), through a processor of [`CAMPAIGN_CHANNELS`]: the same
+/// trace, bit for bit, but for `filtered_float_m` (0).
 pub fn process_crossing_clean(
     runner: &mut Runner<'_>,
     clean: &CleanCrossings,
     params: &Params,
 ) -> Result<Trace, HarnessError> {
-    let channels = RecordedOutputs::Firmware;
-    let mut recorder = Recorder::new(params)?;
-    clean.run(runner, params, &mut |o| recorder.push(o, channels))?;
-    Ok(recorder.trace)
+    let mut firmware = Vec::with_capacity(crate::engine::step_count(params) + 1);
+    let x_front =
+        stream_crossing_clean(runner, clean, params, &mut |_, out, _| firmware.push(*out))?;
+    Ok(Trace {
+        params: params.clone(),
+        x_front,
+        firmware,
+        outputs: Vec::new(),
+    })
+}
+
+/// What a streamed crossing hands on per frame: the frame index k, the processor's output
+/// and the front-axle positions of frames 0 ..= k.
+pub type OutputSink<'a> = dyn FnMut(usize, &Output, &[f64]) + 'a;
+
+fn campaign_processor(params: &Params) -> Result<Processor, HarnessError> {
+    Recorder::with_channels(params, CAMPAIGN_CHANNELS).map(|r| r.processor)
+}
+
+/// [`process_crossing_clean`] with each output handed to `sink` as it is made instead of
+/// kept (a comparison needs nothing else: [`Comparer`]); returns the front-axle positions.
+pub fn stream_crossing_clean(
+    runner: &mut Runner<'_>,
+    clean: &CleanCrossings,
+    params: &Params,
+    sink: &mut OutputSink<'_>,
+) -> Result<Vec<f64>, HarnessError> {
+    let mut processor = campaign_processor(params)?;
+    let mut x_front = Vec::with_capacity(crate::engine::step_count(params) + 1);
+    clean.frames(runner, params, &mut |x, f| {
+        x_front.push(x);
+        sink(x_front.len() - 1, processor.push_ref(f), &x_front);
+    })?;
+    Ok(x_front)
+}
+
+/// [`process_crossing_both_layouts_clean`] with the 5-sensor TSD's outputs handed to `five`
+/// and the 3-sensor TSD's to `three` as they are made ([`stream_crossing_clean`]); returns
+/// the front-axle positions (one motion for both).
+pub fn stream_both_layouts_clean(
+    runner: &mut Runner<'_>,
+    clean: &CleanCrossings,
+    params: &Params,
+    five: &mut OutputSink<'_>,
+    three: &mut OutputSink<'_>,
+) -> Result<Vec<f64>, HarnessError> {
+    if params.sensors != SensorLayout::Five {
+        return Err(HarnessError::Runtime(
+            "process_crossing_both_layouts needs the 5-sensor layout".into(),
+        ));
+    }
+    let three_params = Params {
+        sensors: SensorLayout::Three,
+        ..params.clone()
+    };
+    let mut five_processor = campaign_processor(params)?;
+    let mut three_processor = campaign_processor(&three_params)?;
+    let mut x_front = Vec::with_capacity(crate::engine::step_count(params) + 1);
+    clean.frames(runner, params, &mut |x, f| {
+        x_front.push(x);
+        let k = x_front.len() - 1;
+        five(k, five_processor.push_ref(f), &x_front);
+        three(
+            k,
+            three_processor.push_ref(&three_sensor_frame(f)),
+            &x_front,
+        );
+    })?;
+    Ok(x_front)
 }
 
 /// One 5-sensor crossing (`params.sensors` must be [`SensorLayout::Five`]) processed twice:
@@ -145,15 +225,48 @@ pub fn process_crossing_both_layouts(
 }
 
 /// [`process_crossing_both_layouts`] with [`RecordedOutputs::Firmware`] from `clean`
-/// ([`process_crossing_clean`]): the same traces, bit for bit.
+/// ([`process_crossing_clean`]: [`CAMPAIGN_CHANNELS`]): the same traces, bit for bit, but
+/// for `filtered_float_m` (0). The 3-sensor frame is the 5-sensor frame's A, C, E
+/// ([`three_sensor_frame`]).
 pub fn process_crossing_both_layouts_clean(
     runner: &mut Runner<'_>,
     clean: &CleanCrossings,
     params: &Params,
 ) -> Result<(Trace, Trace), HarnessError> {
-    both_layouts(params, RecordedOutputs::Firmware, &mut |on_sample| {
-        clean.run(runner, params, on_sample)
-    })
+    let n = crate::engine::step_count(params) + 1;
+    let (mut five, mut three) = (Vec::with_capacity(n), Vec::with_capacity(n));
+    let x_front = stream_both_layouts_clean(
+        runner,
+        clean,
+        params,
+        &mut |_, out, _| five.push(*out),
+        &mut |_, out, _| three.push(*out),
+    )?;
+    let trace = |params: Params, firmware: Vec<Output>, x_front: Vec<f64>| Trace {
+        params,
+        x_front,
+        firmware,
+        outputs: Vec::new(),
+    };
+    let three_params = Params {
+        sensors: SensorLayout::Three,
+        ..params.clone()
+    };
+    Ok((
+        trace(params.clone(), five, x_front.clone()),
+        trace(three_params, three, x_front),
+    ))
+}
+
+/// The frame of the 3-sensor TSD (A, B, C) that is a 5-sensor frame's A, C, E: the frame
+/// [`frame_of`] makes of [`Outputs::three_sensor_subset`] of the 5-sensor sample.
+#[inline]
+pub fn three_sensor_frame(five: &Frame) -> Frame {
+    let mut h_counts = [0; firmware_core::MAX_SENSORS];
+    for (h, &slot) in h_counts.iter_mut().zip(SensorLayout::Three.slots_in_five()) {
+        *h = five.h_counts[slot];
+    }
+    Frame { h_counts, ..*five }
 }
 
 /// A crossing's samples, given one by one to the callback.
@@ -373,49 +486,109 @@ pub fn compare_with(
     indicator: Indicator,
     delay_samples: usize,
 ) -> Result<Comparison, HarnessError> {
-    if damaged.x_front != reference.x_front {
+    same_motion(&damaged.x_front, reference)?;
+    let mut c = Comparer::new(&damaged.params, r, indicator, delay_samples);
+    for (k, out) in damaged.firmware.iter().enumerate() {
+        c.push(k, out, &damaged.x_front);
+    }
+    c.finish()
+}
+
+/// The error of comparing crossings whose front-axle positions differ.
+pub fn same_motion(x_front: &[f64], reference: &Trace) -> Result<(), HarnessError> {
+    if x_front != reference.x_front.as_slice() {
         return Err(HarnessError::Runtime(
             "cannot compare crossings with different vehicle motion (speed, dt, approach)".into(),
         ));
     }
-    let d = damaged.series(indicator, Stage::Filtered, delay_samples);
-    let span = damaged.params.span;
-    let margin = indicator_half_span(damaged.params.sensors, indicator);
-    let mut diffs = Vec::with_capacity(d.x.len());
-    let (mut peak, mut peak_x) = (-1.0f64, f64::NAN);
-    // Valid flags depend only on the odometer, identical for both: indices line up, but
-    // match them explicitly anyway.
-    let mut j = 0;
-    for i in 0..d.x.len() {
-        while j < r.index.len() && r.index[j] < d.index[i] {
-            j += 1;
+    Ok(())
+}
+
+/// [`compare_with`] built frame by frame as the damaged crossing is processed (its outputs
+/// need not be kept): the damaged crossing's filtered series ([`Trace::series`]) sample by
+/// sample, frame k's value placed at frame k - delay's position, against the reference's.
+/// The caller checks the motion ([`same_motion`]).
+pub struct Comparer<'a> {
+    params: &'a Params,
+    r: &'a PositionSeries,
+    indicator: Indicator,
+    delay: usize,
+    /// [`indicator_offset`] of the damaged crossing's layout.
+    offset: f64,
+    margin: f64,
+    /// The reference sample matched last.
+    j: usize,
+    diffs: Vec<f64>,
+    peak: f64,
+    peak_x: f64,
+}
+
+impl<'a> Comparer<'a> {
+    /// A comparison of `indicator` of the crossing with `params` (the damaged one) against
+    /// the reference's filtered series `r`.
+    pub fn new(
+        params: &'a Params,
+        r: &'a PositionSeries,
+        indicator: Indicator,
+        delay_samples: usize,
+    ) -> Comparer<'a> {
+        Comparer {
+            params,
+            r,
+            indicator,
+            delay: delay_samples,
+            offset: indicator_offset(params.sensors, indicator),
+            margin: indicator_half_span(params.sensors, indicator),
+            j: 0,
+            diffs: Vec::with_capacity(r.index.len()),
+            peak: -1.0,
+            peak_x: f64::NAN,
         }
-        if j == r.index.len() || r.index[j] != d.index[i] {
-            continue;
+    }
+
+    /// Frame `k`'s output (frames in order); `x_front` holds at least frames 0 ..= k.
+    #[inline]
+    pub fn push(&mut self, k: usize, out: &Output, x_front: &[f64]) {
+        if k < self.delay || !out.is_valid(self.indicator) {
+            return;
         }
-        let x = d.x[i];
+        // Valid flags depend only on the odometer, identical for both: indices line up, but
+        // match them explicitly anyway.
+        let r = self.r;
+        while self.j < r.index.len() && r.index[self.j] < k {
+            self.j += 1;
+        }
+        if self.j == r.index.len() || r.index[self.j] != k {
+            return;
+        }
+        let span = self.params.span;
+        let x = self.params.cg_position(x_front[k - self.delay]) + self.offset;
         if !(0.0..=span).contains(&x) {
-            continue;
+            return;
         }
-        let diff = d.value[i] - r.value[j];
-        if diff.abs() > peak && (margin..=span - margin).contains(&x) {
-            peak = diff.abs();
-            peak_x = x;
+        let diff = out.filtered_fixed_m(self.indicator) - r.value[self.j];
+        if diff.abs() > self.peak && (self.margin..=span - self.margin).contains(&x) {
+            self.peak = diff.abs();
+            self.peak_x = x;
         }
-        diffs.push(diff);
+        self.diffs.push(diff);
     }
-    if diffs.is_empty() {
-        return Err(HarnessError::Runtime(format!(
-            "no valid {indicator:?} sample on the bridge to compare (the firmware flagged every \
-             frame; speed {} m/s)",
-            damaged.params.speed
-        )));
+
+    /// The comparison of the frames pushed.
+    pub fn finish(self) -> Result<Comparison, HarnessError> {
+        if self.diffs.is_empty() {
+            return Err(HarnessError::Runtime(format!(
+                "no valid {:?} sample on the bridge to compare (the firmware flagged every \
+                 frame; speed {} m/s)",
+                self.indicator, self.params.speed
+            )));
+        }
+        Ok(Comparison {
+            rms: stats::rms(self.diffs.iter().copied()),
+            peak_x: self.peak_x,
+            samples: self.diffs.len(),
+        })
     }
-    Ok(Comparison {
-        rms: stats::rms(diffs.iter().copied()),
-        peak_x,
-        samples: diffs.len(),
-    })
 }
 
 /// The difference curve (damaged − healthy filtered indicator) against position on the

@@ -88,8 +88,32 @@ impl Outputs {
 }
 
 /// `round(value / resolution)` as i32, saturating (NaN gives 0).
+#[inline]
 pub fn counts(value: f64, resolution: f64) -> i32 {
-    (value / resolution).round() as i32
+    round_to_i32(value / resolution)
+}
+
+/// `x.round() as i32` (half away from zero, saturating, NaN gives 0), for every `x`, without
+/// the `round` library call the baseline x86-64 target makes (no SSE4.1 rounding
+/// instruction): below 2^52 in magnitude the truncation `x as i64` is exact and so is the
+/// fraction `x - trunc(x)`, which decides the step away from zero; from 2^52 on (and for NaN
+/// and the infinities) `x` is already integral and the cast does the rest.
+#[inline(always)]
+fn round_to_i32(x: f64) -> i32 {
+    const INTEGRAL_FROM: f64 = 4_503_599_627_370_496.0; // 2^52
+    if !(x.abs() < INTEGRAL_FROM) {
+        return x as i32;
+    }
+    let t = x as i64;
+    let fraction = x - t as f64;
+    let r = if fraction >= 0.5 {
+        t + 1
+    } else if fraction <= -0.5 {
+        t - 1
+    } else {
+        t
+    };
+    r.clamp(i32::MIN as i64, i32::MAX as i64) as i32
 }
 
 /// `round(value / resolution)` modulo 2^32 as i32 (two's complement wrap).
@@ -133,5 +157,65 @@ impl Outputs {
             }
         }
         writeln!(w)
+    }
+}
+
+#[cfg(test)]
+mod round_tests {
+    use super::round_to_i32;
+
+    /// The rounding is `f64::round` then the saturating cast, on the edges and on a sweep of
+    /// bit patterns.
+    #[test]
+    fn round_to_i32_is_round_then_cast() {
+        let mut xs = vec![
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.5,
+            -1.5,
+            2.5,
+            -2.5,
+            0.49999999999999994,
+            -0.49999999999999994,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MAX,
+            f64::MIN,
+            f64::MIN_POSITIVE,
+            4_503_599_627_370_495.5,
+            -4_503_599_627_370_495.5,
+            4_503_599_627_370_496.0,
+            9_007_199_254_740_993.0,
+            i32::MAX as f64 + 0.5,
+            i32::MIN as f64 - 0.5,
+            i32::MAX as f64 - 0.5,
+            i32::MIN as f64 + 0.5,
+            2_147_483_647.4,
+            -2_147_483_648.4,
+        ];
+        for k in -2000i64..2000 {
+            xs.push(k as f64 / 4.0);
+            xs.push(k as f64 * 1e6 + 0.5);
+        }
+        let mut z = 0x9E37_79B9_7F4A_7C15u64;
+        for _ in 0..200_000 {
+            z = z
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            xs.push(f64::from_bits(z));
+            // Magnitudes the readings have: up to 2^31 counts.
+            xs.push((z >> 11) as f64 / (1u64 << 53) as f64 * 4.4e9 - 2.2e9);
+        }
+        for x in xs {
+            assert_eq!(
+                round_to_i32(x),
+                x.round() as i32,
+                "{x:e} ({:#x})",
+                x.to_bits()
+            );
+        }
     }
 }

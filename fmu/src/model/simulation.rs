@@ -367,17 +367,41 @@ impl Simulation {
 /// Adds the noise (if enabled) to a clean sample and quantises the counts.
 fn finish(p: &Params, clean: Outputs, noise: &mut NoiseChannels) -> Outputs {
     let mut o = clean;
-    if noise.enabled {
-        for k in 0..o.n_sensors {
-            o.h[k] += noise.draw(k);
-        }
-        o.pitch_measured = o.pitch + noise.draw(PITCH_CHANNEL);
-    }
-    for k in 0..o.n_sensors {
-        o.h_counts[k] = counts(o.h[k], p.sensor_resolution);
-    }
-    o.pitch_counts = counts(o.pitch_measured, p.pitch_resolution);
+    o.pitch_counts = noisy_readings(
+        p,
+        o.n_sensors,
+        &mut o.h,
+        &mut o.h_counts,
+        o.pitch,
+        &mut o.pitch_measured,
+        noise,
+    );
     o
+}
+
+/// The one place noise is added and readings are quantised: the first `n` readings `h` and
+/// the measured pitch get their noise (if enabled: sensors in order, then the pitch), the
+/// first `n` counts are written and the pitch counts returned.
+#[inline(always)]
+fn noisy_readings(
+    p: &Params,
+    n: usize,
+    h: &mut [f64; MAX_SENSORS],
+    h_counts: &mut [i32; MAX_SENSORS],
+    pitch: f64,
+    pitch_measured: &mut f64,
+    noise: &mut NoiseChannels,
+) -> i32 {
+    if noise.enabled {
+        for (k, hk) in h.iter_mut().enumerate().take(n) {
+            *hk += noise.draw(k);
+        }
+        *pitch_measured = pitch + noise.draw(PITCH_CHANNEL);
+    }
+    for (c, &hk) in h_counts.iter_mut().zip(h.iter()).take(n) {
+        *c = counts(hk, p.sensor_resolution);
+    }
+    counts(*pitch_measured, p.pitch_resolution)
 }
 
 /// Sigmas for an absolute noise level: `std` m on the sensors, `std / axle_spacing` rad on pitch.
@@ -445,11 +469,25 @@ impl NoiseAdder {
     /// The noise of a crossing with `params` whose noiseless record has the noise channels
     /// `clean` per sample ([`Outputs::noise_channels`]; read only for an SNR).
     pub fn new(params: &Params, clean: &[[f64; CHANNELS]]) -> Result<NoiseAdder, ModelError> {
+        let variances = match params.noise {
+            Noise::SnrDb(_) => clean_variances(clean, params.sensors.count()),
+            _ => [0.0; CHANNELS],
+        };
+        NoiseAdder::with_variances(params, &variances)
+    }
+
+    /// [`NoiseAdder::new`] with the noiseless record's variances already taken
+    /// ([`clean_variances`] of the record for `params`' layout; read only for an SNR): a
+    /// caller adding many noises to one record takes them once.
+    pub fn with_variances(
+        params: &Params,
+        variances: &[f64; CHANNELS],
+    ) -> Result<NoiseAdder, ModelError> {
         let n = params.sensors.count();
         let (sigma, enabled) = match params.noise {
             Noise::None => ([0.0; CHANNELS], false),
             Noise::Std(s) => (std_sigma(params, s), true),
-            Noise::SnrDb(db) => (snr_sigma(&clean_variances(clean, n), n, db)?, true),
+            Noise::SnrDb(db) => (snr_sigma(variances, n, db)?, true),
         };
         Ok(NoiseAdder {
             params: params.clone(),
@@ -460,6 +498,27 @@ impl NoiseAdder {
     /// The noise sigma per channel ([`Simulation::noise_sigma`]).
     pub fn sigma(&self) -> [f64; CHANNELS] {
         self.channels.sigma
+    }
+
+    /// The next sample's counts only: the clean readings `h` (the layout's first sensors;
+    /// the rest are not read) and the clean `pitch`, with the noise added and quantised as
+    /// [`NoiseAdder::apply`] does (the same draws, the same arithmetic): `(h_counts,
+    /// pitch_counts)`, the counts of the sensors the layout lacks 0.
+    #[inline]
+    pub fn counts(&mut self, h: &[f64; MAX_SENSORS], pitch: f64) -> ([i32; MAX_SENSORS], i32) {
+        let mut h = *h;
+        let mut h_counts = [0; MAX_SENSORS];
+        let mut pitch_measured = pitch;
+        let pitch_counts = noisy_readings(
+            &self.params,
+            self.params.sensors.count(),
+            &mut h,
+            &mut h_counts,
+            pitch,
+            &mut pitch_measured,
+            &mut self.channels,
+        );
+        (h_counts, pitch_counts)
     }
 
     /// The next sample: `clean` (its `h`, `pitch` and `n_sensors` are read) with the noise

@@ -37,7 +37,7 @@ mod workers;
 pub use job::{run_campaign, CampaignJob, Shard};
 pub use merge::{merge_files, merge_texts};
 pub use rows::{csv_row, CSV_HEADER};
-pub use workers::{progress_bar, run_groups, run_groups_with, thread_count};
+pub use workers::{progress_bar, run_groups, run_groups_with, thread_count, Workers};
 
 use crate::engine;
 use crate::error::HarnessError;

@@ -1,18 +1,94 @@
 //! The groups of a grid on worker threads: units (a group, or a 5-sensor group with its
 //! 3-sensor partners) taken from a shared counter, results put back in index order.
 
-use super::{Grid, GroupResult, Keep, Row, INDICATORS};
+use super::{Condition, Grid, GroupResult, Keep, Row, INDICATORS};
 use crate::clean::CleanCrossings;
 use crate::engine::{self, Engine};
 use crate::error::HarnessError;
-use crate::processing::{self, compare_with, Trace};
+use crate::processing::{self, compare_with, Comparison, PositionSeries, Trace};
+use firmware_core::Indicator;
+use fmu::model::Noise;
+use fmu::model::Params;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
 
+/// The traces of `groups` (a unit, in that order) for the reference (`level` None) or a
+/// level: one crossing, processed as each group's layout.
+fn unit_traces(
+    runner: &mut engine::Runner<'_>,
+    clean: &CleanCrossings,
+    grid: &Grid,
+    groups: &[usize],
+    level: Option<usize>,
+) -> Result<Vec<Trace>, HarnessError> {
+    let params = grid.crossing_params(groups[0], level);
+    if groups.len() == 1 {
+        return Ok(vec![processing::process_crossing_clean(
+            runner, clean, &params,
+        )?]);
+    }
+    let (five, three) = processing::process_crossing_both_layouts_clean(runner, clean, &params)?;
+    let mut traces = vec![five];
+    // The last partner takes the 3-sensor trace itself.
+    if let Some((&last, rest)) = groups[1..].split_last() {
+        for &g in rest {
+            let mut t = three.clone();
+            t.params = grid.crossing_params(g, level);
+            traces.push(t);
+        }
+        let mut t = three;
+        t.params = grid.crossing_params(last, level);
+        traces.push(t);
+    }
+    Ok(traces)
+}
+
+/// Per indicator ([`INDICATORS`]), the comparison of a crossing of `params`' layout with
+/// its reference, from its outputs as they are made ([`processing::Comparer`]).
+struct Comparers<'a>(Vec<(usize, processing::Comparer<'a>)>);
+
+impl<'a> Comparers<'a> {
+    fn new(params: &'a Params, series: &'a [PositionSeries], delay: usize) -> Comparers<'a> {
+        let layout_has = |ind: Indicator| {
+            ind != Indicator::Kurtosis || params.sensors == fmu::model::SensorLayout::Five
+        };
+        Comparers(
+            INDICATORS
+                .iter()
+                .enumerate()
+                .filter(|&(_, &ind)| layout_has(ind))
+                .map(|(slot, &ind)| {
+                    (
+                        slot,
+                        processing::Comparer::new(params, &series[slot], ind, delay),
+                    )
+                })
+                .collect(),
+        )
+    }
+
+    #[inline]
+    fn push(&mut self, k: usize, out: &firmware_core::Output, x_front: &[f64]) {
+        for (_, c) in &mut self.0 {
+            c.push(k, out, x_front);
+        }
+    }
+
+    fn finish(self) -> Result<[Option<Comparison>; 3], HarnessError> {
+        let mut out = [None; 3];
+        for (slot, c) in self.0 {
+            out[slot] = Some(c.finish()?);
+        }
+        Ok(out)
+    }
+}
+
 /// Computes the groups of one unit: `groups` is one group, or a 5-sensor group followed by
 /// the 3-sensor groups whose partner it is. With partners every crossing is simulated once as
-/// the 5-sensor TSD and also processed as the 3-sensor TSD.
+/// the 5-sensor TSD and also processed as the 3-sensor TSD. The references are kept; a
+/// level's crossings are kept only if a group keeps its traces, else each is compared with
+/// its reference as it is processed.
 fn compute_unit(
     runner: &mut engine::Runner<'_>,
     clean: &CleanCrossings,
@@ -22,86 +98,111 @@ fn compute_unit(
     keep: &dyn Fn(usize) -> Keep,
     progress: &ProgressBar,
 ) -> Result<Vec<GroupResult>, HarnessError> {
-    let lead = groups[0];
-    // Traces of `groups` (in that order) for the reference (`None`) or a level.
-    let mut crossing = |level: Option<usize>| -> Result<Vec<Trace>, HarnessError> {
-        let params = grid.crossing_params(lead, level);
-        let traces = if groups.len() == 1 {
-            vec![processing::process_crossing_clean(runner, clean, &params)?]
-        } else {
-            let (five, three) =
-                processing::process_crossing_both_layouts_clean(runner, clean, &params)?;
-            let mut traces = vec![five];
-            for &g in &groups[1..] {
-                let mut t = three.clone();
-                t.params = grid.crossing_params(g, level);
-                traces.push(t);
-            }
-            traces
-        };
-        progress.inc(traces.len() as u64);
-        Ok(traces)
-    };
-    let references = crossing(None)?;
-    let mut levels: Vec<Option<Vec<Trace>>> = Vec::with_capacity(grid.damage.len());
-    for level in 0..grid.damage.len() {
+    let keeps: Vec<Keep> = groups.iter().map(|&g| keep(g)).collect();
+    let keep_any = keeps.contains(&Keep::Traces);
+    let references = unit_traces(runner, clean, grid, groups, None)?;
+    progress.inc(groups.len() as u64);
+    let reference_series: Vec<Vec<PositionSeries>> = references
+        .iter()
+        .map(|reference| {
+            INDICATORS
+                .iter()
+                .map(|&ind| reference.series(ind, processing::Stage::Filtered, delay))
+                .collect()
+        })
+        .collect();
+    // [level][group of the unit]: the comparisons, and the traces kept.
+    let levels = grid.damage.len();
+    let mut comparisons: Vec<Vec<[Option<Comparison>; 3]>> = Vec::with_capacity(levels);
+    let mut kept: Vec<Vec<Trace>> = vec![Vec::new(); groups.len()];
+    for level in 0..levels {
         // The reference level is the reference crossing itself.
-        levels.push(if grid.is_reference_level(level) {
-            None
+        if grid.is_reference_level(level) {
+            comparisons.push(vec![[None; 3]; groups.len()]);
+            for (j, reference) in references.iter().enumerate() {
+                if keeps[j] == Keep::Traces {
+                    kept[j].push(reference.clone());
+                }
+            }
+            continue;
+        }
+        let mut level_comparisons = Vec::with_capacity(groups.len());
+        if keep_any {
+            let traces = unit_traces(runner, clean, grid, groups, Some(level))?;
+            for (j, trace) in traces.into_iter().enumerate() {
+                let mut slots = [None; 3];
+                for (slot, &ind) in INDICATORS.iter().enumerate() {
+                    if trace.has(ind) {
+                        slots[slot] = Some(compare_with(
+                            &trace,
+                            &references[j],
+                            &reference_series[j][slot],
+                            ind,
+                            delay,
+                        )?);
+                    }
+                }
+                level_comparisons.push(slots);
+                if keeps[j] == Keep::Traces {
+                    kept[j].push(trace);
+                }
+            }
         } else {
-            Some(crossing(Some(level))?)
-        });
+            let params: Vec<Params> = groups
+                .iter()
+                .map(|&g| grid.crossing_params(g, Some(level)))
+                .collect();
+            let mut comparers: Vec<Comparers<'_>> = params
+                .iter()
+                .zip(&reference_series)
+                .map(|(p, series)| Comparers::new(p, series, delay))
+                .collect();
+            let x_front = if groups.len() == 1 {
+                processing::stream_crossing_clean(runner, clean, &params[0], &mut |k, out, x| {
+                    comparers[0].push(k, out, x)
+                })?
+            } else {
+                let (five, threes) = comparers.split_at_mut(1);
+                processing::stream_both_layouts_clean(
+                    runner,
+                    clean,
+                    &params[0],
+                    &mut |k, out, x| five[0].push(k, out, x),
+                    &mut |k, out, x| {
+                        for c in threes.iter_mut() {
+                            c.push(k, out, x);
+                        }
+                    },
+                )?
+            };
+            for (c, reference) in comparers.into_iter().zip(&references) {
+                processing::same_motion(&x_front, reference)?;
+                level_comparisons.push(c.finish()?);
+            }
+        }
+        progress.inc(groups.len() as u64);
+        comparisons.push(level_comparisons);
     }
     let mut results = Vec::with_capacity(groups.len());
-    for (j, (&group, reference)) in groups.iter().zip(references).enumerate() {
+    for (j, ((&group, reference), traces)) in groups.iter().zip(references).zip(kept).enumerate() {
         let (c, run) = grid.group_coordinates(group);
-        let keep = keep(group);
         let reference_seed = grid.crossing_params(group, None).seed;
-        let reference_series: Vec<processing::PositionSeries> = INDICATORS
-            .iter()
-            .map(|&ind| reference.series(ind, processing::Stage::Filtered, delay))
-            .collect();
-        let mut rows = Vec::with_capacity(grid.damage.len());
-        let mut traces = Vec::new();
-        for (level, level_traces) in levels.iter().enumerate() {
-            let mut comparison = [None; 3];
-            match level_traces {
-                None => {
-                    if keep == Keep::Traces {
-                        traces.push(reference.clone());
-                    }
-                }
-                Some(level_traces) => {
-                    let trace = &level_traces[j];
-                    for ((slot, &ind), r) in comparison
-                        .iter_mut()
-                        .zip(&INDICATORS)
-                        .zip(&reference_series)
-                    {
-                        if trace.has(ind) {
-                            *slot = Some(compare_with(trace, &reference, r, ind, delay)?);
-                        }
-                    }
-                    if keep == Keep::Traces {
-                        traces.push(trace.clone());
-                    }
-                }
-            }
-            rows.push(Row {
-                index: group * grid.damage.len() + level,
+        let rows = (0..levels)
+            .map(|level| Row {
+                index: group * levels + level,
                 condition: grid.conditions[c],
                 run,
                 level,
                 damage: grid.damage[level],
                 seed: grid.crossing_params(group, Some(level)).seed,
                 reference_seed,
-                comparison,
-            });
-        }
+                comparison: comparisons[level][j],
+            })
+            .collect();
         results.push(GroupResult {
             group,
             rows,
-            traces: (keep == Keep::Traces).then_some((reference, traces)),
+            traces: (keeps[j] == Keep::Traces).then_some((reference, traces)),
         });
     }
     Ok(results)
@@ -147,72 +248,168 @@ pub fn run_groups_with(
     progress: &ProgressBar,
     finished: &(dyn Fn(&[GroupResult]) -> Result<(), HarnessError> + Sync),
 ) -> Result<Vec<GroupResult>, HarnessError> {
-    let delay = processing::filter_group_delay_samples().round() as usize;
-    // Units of work in the order of their first group; a 3-sensor group joins its 5-sensor
-    // partner's unit if the partner is requested too (else it is simulated on its own: the
-    // same bits, twice the cost).
-    let mut units: Vec<Vec<(usize, usize)>> = Vec::new();
-    let mut unit_slot: std::collections::HashMap<usize, usize> = std::collections::HashMap::new();
-    for (i, &g) in groups.iter().enumerate() {
-        let u = *unit_slot.entry(grid.unit_of(g)).or_insert_with(|| {
-            units.push(Vec::new());
-            units.len() - 1
-        });
-        units[u].push((i, g));
-    }
-    // The 5-sensor group leads its unit.
-    for unit in &mut units {
-        unit.sort_by_key(|&(_, g)| grid.five_sensor_partner(g).is_some());
-    }
     // Each distinct noiseless crossing simulated once for the whole call (bounded memory).
     let clean = CleanCrossings::default();
-    let clean = &clean;
-    let next = AtomicUsize::new(0);
-    let abort = AtomicBool::new(false);
-    let first_error: Mutex<Option<HarnessError>> = Mutex::new(None);
-    let results: Mutex<Vec<(usize, GroupResult)>> = Mutex::new(Vec::with_capacity(groups.len()));
-    let workers = threads.max(1).min(units.len().max(1));
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(workers)
-        .build()
-        .map_err(|e| HarnessError::Runtime(format!("cannot start {workers} threads: {e}")))?;
-    pool.scope(|s| {
-        for w in 0..workers {
-            let (next, abort, first_error, results, units) =
-                (&next, &abort, &first_error, &results, &units);
-            s.spawn(move |_| {
-                let fail = |e: HarnessError| {
-                    abort.store(true, Ordering::SeqCst);
-                    let mut slot = first_error.lock().unwrap_or_else(|p| p.into_inner());
-                    slot.get_or_insert(e);
-                };
-                let mut runner = match engine.runner(&format!("tsd-worker-{w}")) {
-                    Ok(r) => r,
-                    Err(e) => return fail(e),
-                };
-                while !abort.load(Ordering::SeqCst) {
-                    let u = next.fetch_add(1, Ordering::SeqCst);
-                    let Some(unit) = units.get(u) else { break };
-                    let members: Vec<usize> = unit.iter().map(|&(_, g)| g).collect();
-                    match compute_unit(&mut runner, clean, grid, &members, delay, keep, progress)
-                        .and_then(|rs| finished(&rs).map(|()| rs))
-                    {
-                        Ok(rs) => results
-                            .lock()
-                            .unwrap_or_else(|p| p.into_inner())
-                            .extend(unit.iter().map(|&(i, _)| i).zip(rs)),
-                        Err(e) => return fail(e),
-                    }
-                }
+    let workers = Workers {
+        engine,
+        threads,
+        clean: &clean,
+        progress,
+    };
+    workers.run(grid, groups, keep, finished)
+}
+
+/// Where a campaign's groups run: the engine, the number of worker threads, the cache of
+/// noiseless crossings (shared by several grids of one study when their physics overlap,
+/// e.g. the noise blocks of one carpet) and the progress bar.
+#[derive(Clone, Copy)]
+pub struct Workers<'a> {
+    pub engine: &'a Engine,
+    pub threads: usize,
+    pub clean: &'a CleanCrossings,
+    pub progress: &'a ProgressBar,
+}
+
+impl Workers<'_> {
+    /// [`run_groups_with`] on these workers and this cache.
+    ///
+    /// Units that share their noiseless crossings (the same run of conditions that differ
+    /// only in their noise: a detection-limit map's noise cells, the paper's noise blocks)
+    /// are computed one after another by one worker, so the cache holds a crossing while they
+    /// need it and two workers do not simulate it at once; the results come back in the
+    /// order of `groups` whatever the order of computation.
+    pub fn run(
+        &self,
+        grid: &Grid,
+        groups: &[usize],
+        keep: &(dyn Fn(usize) -> Keep + Sync),
+        finished: &(dyn Fn(&[GroupResult]) -> Result<(), HarnessError> + Sync),
+    ) -> Result<Vec<GroupResult>, HarnessError> {
+        let Workers {
+            engine,
+            threads,
+            clean,
+            progress,
+        } = *self;
+        let delay = processing::filter_group_delay_samples().round() as usize;
+        // Units of work in the order of their first group; a 3-sensor group joins its
+        // 5-sensor partner's unit if the partner is requested too (else it is simulated on
+        // its own: the same bits, twice the cost).
+        let mut units: Vec<Vec<(usize, usize)>> = Vec::new();
+        let mut unit_slot: std::collections::HashMap<usize, usize> =
+            std::collections::HashMap::new();
+        for (i, &g) in groups.iter().enumerate() {
+            let u = *unit_slot.entry(grid.unit_of(g)).or_insert_with(|| {
+                units.push(Vec::new());
+                units.len() - 1
             });
+            units[u].push((i, g));
         }
-    });
-    if let Some(e) = first_error.into_inner().unwrap_or_else(|p| p.into_inner()) {
-        return Err(e);
+        // The 5-sensor group leads its unit.
+        for unit in &mut units {
+            unit.sort_by_key(|&(_, g)| grid.five_sensor_partner(g).is_some());
+        }
+        let batches = physics_batches(grid, &units);
+        let next = AtomicUsize::new(0);
+        let abort = AtomicBool::new(false);
+        let first_error: Mutex<Option<HarnessError>> = Mutex::new(None);
+        let results: Mutex<Vec<(usize, GroupResult)>> =
+            Mutex::new(Vec::with_capacity(groups.len()));
+        let workers = threads.max(1).min(batches.len().max(1));
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(workers)
+            .build()
+            .map_err(|e| HarnessError::Runtime(format!("cannot start {workers} threads: {e}")))?;
+        pool.scope(|s| {
+            for w in 0..workers {
+                let (next, abort, first_error, results, units, batches) =
+                    (&next, &abort, &first_error, &results, &units, &batches);
+                s.spawn(move |_| {
+                    let fail = |e: HarnessError| {
+                        abort.store(true, Ordering::SeqCst);
+                        let mut slot = first_error.lock().unwrap_or_else(|p| p.into_inner());
+                        slot.get_or_insert(e);
+                    };
+                    let mut runner = match engine.runner(&format!("tsd-worker-{w}")) {
+                        Ok(r) => r,
+                        Err(e) => return fail(e),
+                    };
+                    while !abort.load(Ordering::SeqCst) {
+                        let b = next.fetch_add(1, Ordering::SeqCst);
+                        let Some(batch) = batches.get(b) else { break };
+                        for &u in batch {
+                            if abort.load(Ordering::SeqCst) {
+                                return;
+                            }
+                            let unit = &units[u];
+                            let members: Vec<usize> = unit.iter().map(|&(_, g)| g).collect();
+                            match compute_unit(
+                                &mut runner,
+                                clean,
+                                grid,
+                                &members,
+                                delay,
+                                keep,
+                                progress,
+                            )
+                            .and_then(|rs| finished(&rs).map(|()| rs))
+                            {
+                                Ok(rs) => results
+                                    .lock()
+                                    .unwrap_or_else(|p| p.into_inner())
+                                    .extend(unit.iter().map(|&(i, _)| i).zip(rs)),
+                                Err(e) => return fail(e),
+                            }
+                        }
+                    }
+                });
+            }
+        });
+        if let Some(e) = first_error.into_inner().unwrap_or_else(|p| p.into_inner()) {
+            return Err(e);
+        }
+        let mut results = results.into_inner().unwrap_or_else(|p| p.into_inner());
+        results.sort_by_key(|(i, _)| *i);
+        Ok(results.into_iter().map(|(_, r)| r).collect())
     }
-    let mut results = results.into_inner().unwrap_or_else(|p| p.into_inner());
-    results.sort_by_key(|(i, _)| *i);
-    Ok(results.into_iter().map(|(_, r)| r).collect())
+}
+
+/// The units (indices into `units`, each led by its first group) in batches of one run of
+/// the conditions that are equal but for their noise: the crossings of a batch share their
+/// noiseless physics. Batches are in the order of their first unit, units in a batch in
+/// their own order.
+fn physics_batches(grid: &Grid, units: &[Vec<(usize, usize)>]) -> Vec<Vec<usize>> {
+    let noiseless = |c: &Condition| Condition {
+        noise: Noise::None,
+        ..*c
+    };
+    // Per condition, the first condition equal to it but for the noise.
+    let class: Vec<usize> = grid
+        .conditions
+        .iter()
+        .enumerate()
+        .map(|(c, cond)| {
+            grid.conditions
+                .iter()
+                .position(|o| noiseless(o) == noiseless(cond))
+                .unwrap_or(c)
+        })
+        .collect();
+    let mut batches: Vec<Vec<usize>> = Vec::new();
+    let mut slot: std::collections::HashMap<(usize, usize), usize> =
+        std::collections::HashMap::new();
+    for (u, unit) in units.iter().enumerate() {
+        let Some(&(_, lead)) = unit.first() else {
+            continue;
+        };
+        let (c, run) = grid.group_coordinates(lead);
+        let b = *slot.entry((class[c], run)).or_insert_with(|| {
+            batches.push(Vec::new());
+            batches.len() - 1
+        });
+        batches[b].push(u);
+    }
+    batches
 }
 
 /// Worker threads: `--threads` or all cores.

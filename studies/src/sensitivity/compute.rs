@@ -157,34 +157,53 @@ pub fn compute_with(
     let seeds: Vec<u64> = (0..settings.seeds as u64)
         .map(|i| seed.wrapping_add(i))
         .collect();
-    let run = |seed: u64, block: &NoiseBlock, keep: Keep| {
+    // One carpet per seed: both noise blocks of a seed share their noiseless crossings, so
+    // each seed's grids run on one cache.
+    let run = |seed: u64, block: &NoiseBlock, keep: Keep, clean: &CleanCrossings| {
         let grid = study_grid(seed, block, settings.runs);
         grid.validate()?;
         let groups: Vec<usize> = (0..grid.groups()).collect();
-        let results = campaign::run_groups(engine, &grid, &groups, threads, &|_| keep, progress)?;
+        let workers = campaign::Workers {
+            engine,
+            threads,
+            clean,
+            progress,
+        };
+        let results = workers.run(&grid, &groups, &|_| keep, &|_| Ok(()))?;
         Ok::<_, HarnessError>((grid, results))
     };
 
     // The sensitivity table's crossings (traces kept); their rows are also the spread's first
     // seed at that noise.
-    let (grid, results) = run(seed, &settings.block, Keep::Traces)?;
-    let mut spread = Vec::new();
-    for block in &settings.spread_blocks {
-        // seed -> studied -> pairs
-        let mut per_seed: Vec<Vec<Vec<f64>>> = Vec::new();
-        for &s in &seeds {
+    let first_seed_cache = CleanCrossings::default();
+    let (grid, results) = run(seed, &settings.block, Keep::Traces, &first_seed_cache)?;
+    // block -> seed -> studied -> pairs
+    let mut per_block: Vec<Vec<Vec<Vec<f64>>>> = vec![Vec::new(); settings.spread_blocks.len()];
+    for &s in &seeds {
+        let own_cache;
+        let clean = if s == seed {
+            &first_seed_cache
+        } else {
+            own_cache = CleanCrossings::default();
+            &own_cache
+        };
+        for (block, per_seed) in settings.spread_blocks.iter().zip(&mut per_block) {
             let ps = if s == seed && *block == settings.block {
                 (0..STUDIED.len())
                     .map(|si| pair_probabilities(&rows_matrix(&grid, &results, si)))
                     .collect()
             } else {
-                let (g, r) = run(s, block, Keep::Nothing)?;
+                let (g, r) = run(s, block, Keep::Nothing, clean)?;
                 (0..STUDIED.len())
                     .map(|si| pair_probabilities(&rows_matrix(&g, &r, si)))
                     .collect()
             };
             per_seed.push(ps);
         }
+    }
+    drop(first_seed_cache);
+    let mut spread = Vec::new();
+    for (block, per_seed) in settings.spread_blocks.iter().zip(&per_block) {
         for (si, st) in STUDIED.iter().enumerate() {
             for (i, lower) in (1..LEVELS.len() - 1).enumerate() {
                 let label = pair_label(lower);

@@ -39,6 +39,7 @@ use crate::paper::{self, NoiseBlock, Studied, LEVELS, PAPER_NOISE_STD_M, STUDIED
 use firmware_core::butterworth::{coefficients, FixedCascadeState};
 use fmu::model::{Noise, Params, SensorLayout};
 use harness_core::campaign::{self, Grid, GroupResult, Keep};
+use harness_core::clean::CleanCrossings;
 use harness_core::engine::{Engine, HarnessError, RecordedOutputs};
 use harness_core::processing::{self, Stage, Trace};
 use indicatif::ProgressBar;
