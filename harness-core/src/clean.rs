@@ -21,7 +21,7 @@ use crate::error::HarnessError;
 use firmware_core::Frame;
 use fmu::model::noise::CHANNELS;
 use fmu::model::sensors::MAX_SENSORS;
-use fmu::model::{NoiseAdder, Outputs, Params, RoadKind};
+use fmu::model::{NoiseAdder, NormalDraws, Outputs, Params, RoadKind};
 use std::collections::VecDeque;
 use std::sync::{Arc, Mutex};
 
@@ -83,7 +83,24 @@ impl CleanRecord {
         params: &Params,
         on_frame: &mut dyn FnMut(f64, &Frame),
     ) -> Result<(), HarnessError> {
+        self.noisy_frames_with(params, None, on_frame)
+    }
+
+    /// [`CleanRecord::noisy_frames`] with the noise's standard normal draws from `draws`
+    /// ([`NormalDraws::record`] of `params`' seed and layout, at least as many samples as the
+    /// record; [`NoiseAdder::counts_with_draws`]) instead of the streams: the same frames.
+    pub fn noisy_frames_with(
+        &self,
+        params: &Params,
+        draws: Option<&NormalDraws>,
+        on_frame: &mut dyn FnMut(f64, &Frame),
+    ) -> Result<(), HarnessError> {
         let mut noise = self.noise(params)?;
+        if draws.is_some_and(|d| d.samples.len() < self.x_front.len()) {
+            return Err(HarnessError::Runtime(
+                "the recorded noise draws are shorter than the crossing".into(),
+            ));
+        }
         for (k, ((&x_front, &odometer_counts), c)) in self
             .x_front
             .iter()
@@ -92,7 +109,10 @@ impl CleanRecord {
             .enumerate()
         {
             let h: [f64; MAX_SENSORS] = std::array::from_fn(|i| c[i]);
-            let (h_counts, pitch_counts) = noise.counts(&h, c[CHANNELS - 1]);
+            let (h_counts, pitch_counts) = match draws {
+                Some(d) => noise.counts_with_draws(&h, c[CHANNELS - 1], &d.samples[k]),
+                None => noise.counts(&h, c[CHANNELS - 1]),
+            };
             let frame = Frame {
                 seq: k as u32,
                 h_counts,
@@ -137,9 +157,14 @@ impl CleanRecord {
     }
 }
 
+/// A seed's noise draws: (seed, sensors, samples).
+type DrawsKey = (u64, usize, usize);
+
 struct State {
     entries: VecDeque<(String, Arc<CleanRecord>)>,
     bytes: usize,
+    draws: VecDeque<(DrawsKey, Arc<NormalDraws>)>,
+    draws_bytes: usize,
     simulated: u64,
     served: u64,
 }
@@ -161,11 +186,19 @@ impl CleanCrossings {
     /// 440 distinct ones).
     pub const DEFAULT_CAPACITY_BYTES: usize = 256 << 20;
 
+    /// The noise draws kept besides ([`NormalDraws`], 48 bytes a sample, 298 kB per paper
+    /// crossing): 32 MiB, about 110 seeds, more than a unit batch's (the detection-limit
+    /// map's 9 seeds of one run, used by its 5 noise cells; the paper's 6, used by both noise
+    /// blocks).
+    pub const DRAWS_CAPACITY_BYTES: usize = 32 << 20;
+
     pub fn new(capacity_bytes: usize) -> Self {
         CleanCrossings {
             state: Mutex::new(State {
                 entries: VecDeque::new(),
                 bytes: 0,
+                draws: VecDeque::new(),
+                draws_bytes: 0,
                 simulated: 0,
                 served: 0,
             }),
@@ -234,6 +267,35 @@ impl CleanCrossings {
         Ok(Some(r))
     }
 
+    /// The first `samples` standard normal draws of `params`' seed and layout, recorded if not
+    /// kept (bounded by [`CleanCrossings::DRAWS_CAPACITY_BYTES`], least recently used first).
+    fn draws(&self, params: &Params, samples: usize) -> Arc<NormalDraws> {
+        let key = (params.seed, params.sensors.count(), samples);
+        {
+            let mut s = self.state.lock().unwrap_or_else(|p| p.into_inner());
+            if let Some(i) = s.draws.iter().position(|(k, _)| *k == key) {
+                if let Some(e) = s.draws.remove(i) {
+                    let d = Arc::clone(&e.1);
+                    s.draws.push_back(e);
+                    return d;
+                }
+            }
+        }
+        let d = Arc::new(NormalDraws::record(params.seed, params.sensors, samples));
+        let mut s = self.state.lock().unwrap_or_else(|p| p.into_inner());
+        if !s.draws.iter().any(|(k, _)| *k == key) {
+            s.draws_bytes += d.bytes();
+            s.draws.push_back((key, Arc::clone(&d)));
+            while s.draws_bytes > Self::DRAWS_CAPACITY_BYTES {
+                let Some((_, old)) = s.draws.pop_front() else {
+                    break;
+                };
+                s.draws_bytes -= old.bytes();
+            }
+        }
+        d
+    }
+
     /// The samples of crossing `params` with its noise: from the cached noiseless crossing of
     /// its physics, simulated with `runner` first if it is not there. A road file's crossing
     /// is simulated as it is.
@@ -259,7 +321,13 @@ impl CleanCrossings {
         on_frame: &mut dyn FnMut(f64, &Frame),
     ) -> Result<(), HarnessError> {
         match self.record(runner, params)? {
-            Some(record) => record.noisy_frames(params, on_frame),
+            Some(record) if params.noise == fmu::model::Noise::None => {
+                record.noisy_frames(params, on_frame)
+            }
+            Some(record) => {
+                let draws = self.draws(params, record.x_front.len());
+                record.noisy_frames_with(params, Some(&draws), on_frame)
+            }
             None => {
                 let mut seq = 0u32;
                 runner.run(params, RecordedOutputs::Firmware, &mut |o| {

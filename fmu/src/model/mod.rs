@@ -44,4 +44,4 @@ pub mod spellings;
 
 pub use params::*;
 pub use sensors::Outputs;
-pub use simulation::{DynamicState, ModelError, NoiseAdder, PreRunCache, Simulation};
+pub use simulation::{DynamicState, ModelError, NoiseAdder, NormalDraws, PreRunCache, Simulation};

@@ -69,9 +69,15 @@ impl NoiseChannels {
     }
 
     /// One noise sample `E_noise N` of `channel`.
+    #[inline]
     pub fn draw(&mut self, channel: usize) -> f64 {
-        let n: f64 = self.rngs[channel].sample(StandardNormal);
-        self.sigma[channel] * n
+        self.sigma[channel] * self.standard_normal(channel)
+    }
+
+    /// The next standard normal draw `N` of `channel`'s stream.
+    #[inline]
+    pub fn standard_normal(&mut self, channel: usize) -> f64 {
+        self.rngs[channel].sample(StandardNormal)
     }
 }
 

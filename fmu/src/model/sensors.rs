@@ -106,13 +106,8 @@ fn round_to_i32(x: f64) -> i32 {
     }
     let t = x as i64;
     let fraction = x - t as f64;
-    let r = if fraction >= 0.5 {
-        t + 1
-    } else if fraction <= -0.5 {
-        t - 1
-    } else {
-        t
-    };
+    // Without branches: the fraction of a noisy reading is as likely above 0.5 as below.
+    let r = t + (fraction >= 0.5) as i64 - (fraction <= -0.5) as i64;
     r.clamp(i32::MIN as i64, i32::MAX as i64) as i32
 }
 

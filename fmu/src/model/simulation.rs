@@ -367,6 +367,7 @@ impl Simulation {
 /// Adds the noise (if enabled) to a clean sample and quantises the counts.
 fn finish(p: &Params, clean: Outputs, noise: &mut NoiseChannels) -> Outputs {
     let mut o = clean;
+    let enabled = noise.enabled;
     o.pitch_counts = noisy_readings(
         p,
         o.n_sensors,
@@ -374,15 +375,18 @@ fn finish(p: &Params, clean: Outputs, noise: &mut NoiseChannels) -> Outputs {
         &mut o.h_counts,
         o.pitch,
         &mut o.pitch_measured,
-        noise,
+        enabled,
+        |c| noise.draw(c),
     );
     o
 }
 
 /// The one place noise is added and readings are quantised: the first `n` readings `h` and
-/// the measured pitch get their noise (if enabled: sensors in order, then the pitch), the
-/// first `n` counts are written and the pitch counts returned.
+/// the measured pitch get their noise `draw(channel)` (if enabled: sensors in order, then the
+/// pitch; [`NoiseChannels::draw`], or the same sigma times a recorded draw,
+/// [`NormalDraws`]), the first `n` counts are written and the pitch counts returned.
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 fn noisy_readings(
     p: &Params,
     n: usize,
@@ -390,13 +394,14 @@ fn noisy_readings(
     h_counts: &mut [i32; MAX_SENSORS],
     pitch: f64,
     pitch_measured: &mut f64,
-    noise: &mut NoiseChannels,
+    enabled: bool,
+    mut draw: impl FnMut(usize) -> f64,
 ) -> i32 {
-    if noise.enabled {
+    if enabled {
         for (k, hk) in h.iter_mut().enumerate().take(n) {
-            *hk += noise.draw(k);
+            *hk += draw(k);
         }
-        *pitch_measured = pitch + noise.draw(PITCH_CHANNEL);
+        *pitch_measured = pitch + draw(PITCH_CHANNEL);
     }
     for (c, &hk) in h_counts.iter_mut().zip(h.iter()).take(n) {
         *c = counts(hk, p.sensor_resolution);
@@ -509,6 +514,7 @@ impl NoiseAdder {
         let mut h = *h;
         let mut h_counts = [0; MAX_SENSORS];
         let mut pitch_measured = pitch;
+        let channels = &mut self.channels;
         let pitch_counts = noisy_readings(
             &self.params,
             self.params.sensors.count(),
@@ -516,7 +522,36 @@ impl NoiseAdder {
             &mut h_counts,
             pitch,
             &mut pitch_measured,
-            &mut self.channels,
+            channels.enabled,
+            |c| channels.draw(c),
+        );
+        (h_counts, pitch_counts)
+    }
+
+    /// [`NoiseAdder::counts`] with the standard normal draws of this sample taken from
+    /// `normal` (sample k of [`NormalDraws::record`] of this crossing's seed and layout, not
+    /// from the streams): the same noise `sigma * draw`, bit for bit, and the streams are not
+    /// advanced.
+    #[inline]
+    pub fn counts_with_draws(
+        &self,
+        h: &[f64; MAX_SENSORS],
+        pitch: f64,
+        normal: &[f64; CHANNELS],
+    ) -> ([i32; MAX_SENSORS], i32) {
+        let mut h = *h;
+        let mut h_counts = [0; MAX_SENSORS];
+        let mut pitch_measured = pitch;
+        let sigma = &self.channels.sigma;
+        let pitch_counts = noisy_readings(
+            &self.params,
+            self.params.sensors.count(),
+            &mut h,
+            &mut h_counts,
+            pitch,
+            &mut pitch_measured,
+            self.channels.enabled,
+            |c| sigma[c] * normal[c],
         );
         (h_counts, pitch_counts)
     }
@@ -525,6 +560,42 @@ impl NoiseAdder {
     /// added to the readings and the measured pitch, and the counts quantised.
     pub fn apply(&mut self, clean: Outputs) -> Outputs {
         finish(&self.params, clean, &mut self.channels)
+    }
+}
+
+/// The standard normal draws of a crossing's noise channels, per sample: what
+/// [`NoiseChannels::draw`] multiplies by sigma, from the streams of the crossing's seed and
+/// layout ([`NoiseChannels::new`]) in their order. They depend on the seed and the layout
+/// only, not on the noise level: the crossings of one seed at several noise levels (common
+/// random numbers) draw them once ([`NoiseAdder::counts_with_draws`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct NormalDraws {
+    /// Per sample, the draw of each channel (0 for the sensors the layout lacks).
+    pub samples: Vec<[f64; CHANNELS]>,
+}
+
+impl NormalDraws {
+    /// The first `samples` draws of each channel of `seed`'s streams for `layout`.
+    pub fn record(seed: u64, layout: super::params::SensorLayout, samples: usize) -> NormalDraws {
+        let mut channels = NoiseChannels::new(seed, layout, [1.0; CHANNELS], true);
+        let n = layout.count();
+        let samples = (0..samples)
+            .map(|_| {
+                let mut d = [0.0; CHANNELS];
+                for (c, v) in d.iter_mut().enumerate() {
+                    if c < n || c == PITCH_CHANNEL {
+                        *v = channels.standard_normal(c);
+                    }
+                }
+                d
+            })
+            .collect();
+        NormalDraws { samples }
+    }
+
+    /// Bytes held.
+    pub fn bytes(&self) -> usize {
+        self.samples.len() * std::mem::size_of::<[f64; CHANNELS]>()
     }
 }
 
