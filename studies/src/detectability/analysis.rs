@@ -1,6 +1,7 @@
 //! Failure probabilities and minimum detectable damage from the crossings' comparisons.
 
 use super::*;
+use harness_core::clean::CleanCrossings;
 
 /// Level of the noise-floor crossing in [`Settings::grid`]; damage level i is `FIRST_DAMAGED + i`.
 pub(super) const FLOOR_LEVEL: usize = 1;
@@ -106,6 +107,9 @@ pub struct Outcome {
     pub campaign_csv: String,
     /// Wall time of the simulation, s (`None` when analysed from a file).
     pub simulated_s: Option<f64>,
+    /// Distinct noiseless crossings the engine simulated (`None` when analysed from a file);
+    /// every crossing of the grid is one of them with its own noise, processed on its own.
+    pub distinct_simulated: Option<u64>,
     pub engine: String,
 }
 
@@ -125,6 +129,17 @@ pub fn simulate_rows(
     threads: usize,
     quiet: bool,
 ) -> Result<Vec<String>, HarnessError> {
+    simulate_rows_counted(engine, settings, shard, threads, quiet).map(|(rows, _)| rows)
+}
+
+/// [`simulate_rows`] and the number of distinct noiseless crossings simulated.
+fn simulate_rows_counted(
+    engine: &Engine,
+    settings: &Settings,
+    shard: Option<(usize, usize)>,
+    threads: usize,
+    quiet: bool,
+) -> Result<(Vec<String>, u64), HarnessError> {
     let grid = settings.grid();
     grid.validate()?;
     let groups = shard_groups(&grid, shard);
@@ -133,12 +148,20 @@ pub fn simulate_rows(
         quiet,
         "detectability",
     );
-    let results = campaign::run_groups(engine, &grid, &groups, threads, &|_| Keep::Nothing, &bar)?;
+    let clean = CleanCrossings::default();
+    let workers = campaign::Workers {
+        engine,
+        threads,
+        clean: &clean,
+        progress: &bar,
+    };
+    let results = workers.run(&grid, &groups, &|_| Keep::Nothing, &|_| Ok(()))?;
     bar.finish_and_clear();
-    Ok(results
+    let rows = results
         .iter()
         .flat_map(|g| g.rows.iter().map(campaign::csv_row))
-        .collect())
+        .collect();
+    Ok((rows, clean.counts().0))
 }
 
 /// Runs the whole study (no files written).
@@ -149,7 +172,7 @@ pub fn compute(
     quiet: bool,
 ) -> Result<Outcome, HarnessError> {
     let started = Instant::now();
-    let rows = simulate_rows(engine, settings, None, threads, quiet)?;
+    let (rows, distinct) = simulate_rows_counted(engine, settings, None, threads, quiet)?;
     let simulated = started.elapsed().as_secs_f64();
     let mut text = String::from(campaign::CSV_HEADER);
     text.push('\n');
@@ -159,6 +182,7 @@ pub fn compute(
     }
     let mut o = analyse(settings, &text)?;
     o.simulated_s = Some(simulated);
+    o.distinct_simulated = Some(distinct);
     o.engine = engine.describe();
     Ok(o)
 }
@@ -293,6 +317,7 @@ pub fn analyse(settings: &Settings, csv_text: &str) -> Result<Outcome, HarnessEr
         results,
         campaign_csv: csv_text.to_owned(),
         simulated_s: None,
+        distinct_simulated: None,
         engine: String::new(),
     })
 }

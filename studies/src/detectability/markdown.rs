@@ -255,14 +255,19 @@ pub fn report(o: &Outcome) -> String {
         String::from("# Detectability: how small a crack, how much noise, how fast, how warm\n\n");
     if let Some(t) = o.simulated_s {
         let g = o.settings.grid();
+        let distinct = o.distinct_simulated.map_or(String::new(), |n| {
+            format!("{n} distinct noiseless crossings simulated once each by the engine, ")
+        });
         let _ = writeln!(
             m,
-            "{} crossings simulated ({} cells x 2 layouts from one crossing each, {} runs, {} \
-             crossings per run) in {:.0} s; engine: {}; seed {}.\n",
+            "{} crossings processed ({} cells x 2 layouts from one crossing each, {} runs, {} \
+             crossings per run: {}each crossing's noise added by the model's noise code and \
+             its frames run through firmware-core) in {:.0} s; engine: {}; seed {}.\n",
             g.groups() / 2 * g.crossings_per_group(),
             o.settings.cells().len(),
             o.settings.runs,
             g.crossings_per_group(),
+            distinct,
             t,
             o.engine,
             o.settings.seed

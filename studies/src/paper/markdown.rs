@@ -590,12 +590,20 @@ pub fn report(study: &Study, engine_desc: &str, o: &Outcome) -> String {
         s,
         "# Drive-by damage detection with a TSD: sections 3-5 reproduced and reconciled\n"
     );
+    let (mc_simulated, mc_processed) = o.monte_carlo_counts;
+    let (grid_simulated, grid_processed) = o.sensitivity.counts;
     let _ = writeln!(
         s,
-        "Every crossing was simulated by {engine_desc}, driven through the FMI 2.0 C ABI at the \
-         sensor rate; each step's Integer outputs (sensor counts, measured-pitch counts, \
-         odometer counts) were fed as frames to firmware-core's `Processor` (the on-vehicle \
-         code), whose raw and Butterworth-filtered (fixed-point path) indicators are shown. \
+        "Every crossing's physics was simulated by {engine_desc}, driven through the FMI 2.0 C \
+         ABI at the sensor rate, each distinct noiseless crossing once: the Monte Carlo's \
+         {mc_processed} crossings are {mc_simulated} distinct noiseless ones, the seed \
+         spread's and sensitivity table's {grid_processed} are {grid_simulated} (the figures', \
+         controls' and speed adjustment's crossings are simulated as they are); each crossing \
+         then got its own noise from the model's noise code (the FMU's streams, sigma and \
+         quantization: bit for bit the crossing simulated with its noise). Each sample's \
+         Integer outputs (sensor counts, measured-pitch counts, odometer counts) were fed as \
+         frames to firmware-core's `Processor` (the on-vehicle code), once per crossing and \
+         layout, whose raw and Butterworth-filtered (fixed-point path) indicators are shown. \
          The harness computes no indicator, shift or filter itself; it compares crossings \
          (differences, RMS, peak positions) and makes the statistics.\n"
     );

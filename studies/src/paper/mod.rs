@@ -35,6 +35,7 @@ pub use study::{
 use firmware_core::Indicator;
 use fmu::model::Simulation;
 use harness_core::campaign::{self, Keep};
+use harness_core::clean::CleanCrossings;
 use harness_core::engine::{self, Engine, EngineRequest, HarnessError, RecordedOutputs};
 use harness_core::processing::{self, Stage, Trace};
 use rayon::prelude::*;
@@ -79,6 +80,9 @@ pub struct Outcome {
     /// Fig. 7 contrast: per damaged level, RMS over the bridge of (damaged − healthy) raw
     /// curvature with pitch on the same noiseless track, and of the healthy signal itself, m.
     pub same_track_contrast: Vec<(f64, f64, f64)>,
+    /// The Monte Carlo's (distinct noiseless crossings simulated, crossings processed from
+    /// them; each read by both layouts).
+    pub monte_carlo_counts: (u64, u64),
     /// Every Monte Carlo crossing as a `tsd campaign` CSV (the same grid and seeds as
     /// `tsd campaign --runs N --seed S` with the study's conditions, so the same bytes).
     pub monte_carlo_csv: String,
@@ -200,7 +204,16 @@ pub fn compute(engine: &Engine, study: &Study) -> Result<Outcome, HarnessError> 
             Keep::Nothing
         }
     };
-    let results = campaign::run_groups(engine, &grid, &groups, study.threads, &keep, &bar)?;
+    let clean_mc = CleanCrossings::default();
+    let workers = campaign::Workers {
+        engine,
+        threads: study.threads,
+        clean: &clean_mc,
+        progress: &bar,
+    };
+    let results = workers.run(&grid, &groups, &keep, &|_| Ok(()))?;
+    let monte_carlo_counts = clean_mc.counts();
+    drop(clean_mc);
     bar.finish_and_clear();
 
     let mut figures = vec![
@@ -450,6 +463,7 @@ pub fn compute(engine: &Engine, study: &Study) -> Result<Outcome, HarnessError> 
         signal_readings: signal_readings(&clean[0]),
         same_track_contrast,
         monte_carlo_csv,
+        monte_carlo_counts,
         road_text,
         sensitivity,
         speed,

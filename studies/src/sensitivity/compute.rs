@@ -75,6 +75,9 @@ pub struct Sensitivity {
     pub delay: usize,
     /// The crossings' shared parameters (span, axle spacing, approach).
     pub params: Params,
+    /// The grids' (distinct noiseless crossings simulated, crossings processed from them;
+    /// each read by both layouts).
+    pub counts: (u64, u64),
 }
 
 impl Sensitivity {
@@ -177,6 +180,11 @@ pub fn compute_with(
     // seed at that noise.
     let first_seed_cache = CleanCrossings::default();
     let (grid, results) = run(seed, &settings.block, Keep::Traces, &first_seed_cache)?;
+    let mut counts = (0u64, 0u64);
+    let mut count = |c: &CleanCrossings| {
+        let (simulated, served) = c.counts();
+        counts = (counts.0 + simulated, counts.1 + served);
+    };
     // block -> seed -> studied -> pairs
     let mut per_block: Vec<Vec<Vec<Vec<f64>>>> = vec![Vec::new(); settings.spread_blocks.len()];
     for &s in &seeds {
@@ -200,7 +208,11 @@ pub fn compute_with(
             };
             per_seed.push(ps);
         }
+        if s != seed {
+            count(clean);
+        }
     }
+    count(&first_seed_cache);
     drop(first_seed_cache);
     let mut spread = Vec::new();
     for (block, per_seed) in settings.spread_blocks.iter().zip(&per_block) {
@@ -316,5 +328,6 @@ pub fn compute_with(
         cells,
         delay,
         params: grid.base.clone(),
+        counts,
     })
 }
