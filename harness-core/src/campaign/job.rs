@@ -73,6 +73,9 @@ pub fn run_campaign(a: &CampaignJob) -> Result<(), HarnessError> {
         .copied()
         .filter(|g| !done.contains_key(g))
         .collect();
+    if let Some(available) = available_memory_bytes() {
+        check_memory(todo.len(), levels, available)?;
+    }
     if !todo.is_empty() {
         let engine = Engine::load(&a.engine.resolve())?;
         let bar = progress_bar(todo.len() * grid.crossings_per_group(), a.quiet, "campaign");
@@ -125,5 +128,55 @@ pub fn run_campaign(a: &CampaignJob) -> Result<(), HarnessError> {
             .unwrap_or_else(|p| p.into_inner())
             .finish(out, &text),
         _ => write_output(None, &text),
+    }
+}
+
+/// Bytes a run holds per group until it writes its output: the group's scheduling entry and
+/// result, and per crossing its row and CSV line (about 0.3 kB).
+fn held_bytes_per_group(levels: usize) -> usize {
+    std::mem::size_of::<(usize, GroupResult)>()
+        + 128
+        + levels * (std::mem::size_of::<super::Row>() + 300)
+}
+
+/// Refuses, before any crossing, a run whose rows cannot be held until the output is written
+/// (they are kept to write it in index order): one line naming the number of crossings, the
+/// memory they need and what is available, and the way out (shards).
+fn check_memory(groups: usize, levels: usize, available: u64) -> Result<(), HarnessError> {
+    let need = (groups as u64).saturating_mul(held_bytes_per_group(levels) as u64);
+    if need > available / 10 * 8 {
+        return Err(HarnessError::Usage(format!(
+            "{} crossings: their rows need about {:.1} GB until the output is written and {:.1} GB \
+             of memory is available; split the grid with --shard K/N and `tsd merge` the pieces",
+            groups * levels,
+            need as f64 / 1e9,
+            available as f64 / 1e9
+        )));
+    }
+    Ok(())
+}
+
+/// `MemAvailable` of /proc/meminfo, bytes (None where there is none).
+fn available_memory_bytes() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_run_whose_rows_cannot_be_held_is_refused_up_front() {
+        // 10^7 runs of one condition and 6 levels against 8 GB.
+        let e = check_memory(10_000_000, 6, 8 << 30).unwrap_err();
+        assert_eq!(e.exit_code(), 2);
+        let m = e.to_string();
+        assert!(m.starts_with("60000000 crossings: their rows need about"), "{m}");
+        assert!(m.contains("--shard K/N") && !m.contains('\n'), "{m}");
+        // The paper's Monte Carlo fits easily.
+        check_memory(4000, 6, 8 << 30).unwrap();
     }
 }
