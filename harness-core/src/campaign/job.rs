@@ -51,6 +51,11 @@ pub fn run_campaign(a: &CampaignJob) -> Result<(), HarnessError> {
         .shard
         .map_or("all".to_owned(), |s| format!("{}/{}", s.index, s.count));
     let levels = grid.damage.len();
+    // Every row is held until the output is written (in index order): refused up front,
+    // before the journal, if they cannot be.
+    if let Some(available) = available_memory_bytes() {
+        check_memory(groups.len(), levels, available)?;
+    }
     // The journal first: an unwritable --out fails before any crossing is computed.
     let (journal, mut done) = match &a.out {
         Some(out) => {
@@ -73,9 +78,6 @@ pub fn run_campaign(a: &CampaignJob) -> Result<(), HarnessError> {
         .copied()
         .filter(|g| !done.contains_key(g))
         .collect();
-    if let Some(available) = available_memory_bytes() {
-        check_memory(todo.len(), levels, available)?;
-    }
     if !todo.is_empty() {
         let engine = Engine::load(&a.engine.resolve())?;
         let bar = progress_bar(todo.len() * grid.crossings_per_group(), a.quiet, "campaign");
