@@ -2,6 +2,7 @@
 //! those of the crossings simulated with their noise, bit for bit (in-process; the FMU path is
 //! checked by the studies' byte-identical outputs), and each distinct physics is simulated once.
 
+use firmware_core::Output;
 use fmu::model::{Noise, Params, SensorLayout};
 use harness_core::clean::CleanCrossings;
 use harness_core::engine::{RecordedOutputs, Runner};
@@ -10,7 +11,22 @@ use harness_core::processing::{
     process_crossing_clean, Trace,
 };
 
+/// `a` simulated with its noise (every filter channel), `b` from the cache (the campaigns'
+/// channels, `processing::CAMPAIGN_CHANNELS`: the Q31 filter only, the f32 outputs 0): the
+/// same frames, hence the same outputs but for the f32 filter.
 fn same(a: &Trace, b: &Trace) {
+    let a = &Trace {
+        firmware: a
+            .firmware
+            .iter()
+            .map(|o| Output {
+                filtered_float_m: [0.0; 3],
+                ..*o
+            })
+            .collect(),
+        ..a.clone()
+    };
+    assert!(b.firmware.iter().all(|o| o.filtered_float_m == [0.0; 3]));
     assert_eq!(a.params, b.params);
     assert_eq!(a.x_front.len(), b.x_front.len());
     assert!(a

@@ -101,7 +101,7 @@ pub fn counts(value: f64, resolution: f64) -> i32 {
 #[inline(always)]
 fn round_to_i32(x: f64) -> i32 {
     const INTEGRAL_FROM: f64 = 4_503_599_627_370_496.0; // 2^52
-    if !(x.abs() < INTEGRAL_FROM) {
+    if x.is_nan() || x.abs() >= INTEGRAL_FROM {
         return x as i32;
     }
     let t = x as i64;

@@ -176,7 +176,10 @@ mod tests {
         let e = check_memory(10_000_000, 6, 8 << 30).unwrap_err();
         assert_eq!(e.exit_code(), 2);
         let m = e.to_string();
-        assert!(m.starts_with("60000000 crossings: their rows need about"), "{m}");
+        assert!(
+            m.starts_with("60000000 crossings: their rows need about"),
+            "{m}"
+        );
         assert!(m.contains("--shard K/N") && !m.contains('\n'), "{m}");
         // The paper's Monte Carlo fits easily.
         check_memory(4000, 6, 8 << 30).unwrap();
