@@ -167,6 +167,8 @@ struct State {
     draws_bytes: usize,
     simulated: u64,
     served: u64,
+    /// Hashes of every key served (the distinct physics, whatever the timing).
+    distinct: std::collections::HashSet<u64>,
 }
 
 /// Noiseless crossings by their physics, bounded by bytes (LRU), shared by worker threads.
@@ -201,6 +203,7 @@ impl CleanCrossings {
                 draws_bytes: 0,
                 simulated: 0,
                 served: 0,
+                distinct: std::collections::HashSet::new(),
             }),
             capacity_bytes,
         }
@@ -223,6 +226,17 @@ impl CleanCrossings {
         (s.simulated, s.served)
     }
 
+    /// Distinct noiseless crossings served so far: a function of the crossings asked for
+    /// only (the simulations, [`CleanCrossings::counts`], can be more: two workers missing
+    /// the same crossing at once, or one evicted and needed again).
+    pub fn distinct(&self) -> u64 {
+        self.state
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .distinct
+            .len() as u64
+    }
+
     /// Bytes held now.
     pub fn bytes(&self) -> usize {
         self.state.lock().unwrap_or_else(|p| p.into_inner()).bytes
@@ -241,6 +255,13 @@ impl CleanCrossings {
         let found = {
             let mut s = self.state.lock().unwrap_or_else(|p| p.into_inner());
             s.served += 1;
+            let hash = {
+                use std::hash::{Hash, Hasher};
+                let mut h = std::collections::hash_map::DefaultHasher::new();
+                key.hash(&mut h);
+                h.finish()
+            };
+            s.distinct.insert(hash);
             let i = s.entries.iter().position(|(k, _)| *k == key);
             i.and_then(|i| s.entries.remove(i)).map(|e| {
                 let record = Arc::clone(&e.1);

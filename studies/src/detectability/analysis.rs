@@ -107,7 +107,8 @@ pub struct Outcome {
     pub campaign_csv: String,
     /// Wall time of the simulation, s (`None` when analysed from a file).
     pub simulated_s: Option<f64>,
-    /// Distinct noiseless crossings the engine simulated (`None` when analysed from a file);
+    /// Distinct noiseless crossings the engine simulated (`None` when analysed from a file;
+    /// each once while the cache holds it);
     /// every crossing of the grid is one of them with its own noise, processed on its own.
     pub distinct_simulated: Option<u64>,
     pub engine: String,
@@ -132,7 +133,7 @@ pub fn simulate_rows(
     simulate_rows_counted(engine, settings, shard, threads, quiet).map(|(rows, _)| rows)
 }
 
-/// [`simulate_rows`] and the number of distinct noiseless crossings simulated.
+/// [`simulate_rows`] and the number of distinct noiseless crossings.
 fn simulate_rows_counted(
     engine: &Engine,
     settings: &Settings,
@@ -161,7 +162,7 @@ fn simulate_rows_counted(
         .iter()
         .flat_map(|g| g.rows.iter().map(campaign::csv_row))
         .collect();
-    Ok((rows, clean.counts().0))
+    Ok((rows, clean.distinct()))
 }
 
 /// Runs the whole study (no files written).

@@ -256,7 +256,7 @@ pub fn report(o: &Outcome) -> String {
     if let Some(t) = o.simulated_s {
         let g = o.settings.grid();
         let distinct = o.distinct_simulated.map_or(String::new(), |n| {
-            format!("{n} distinct noiseless crossings simulated once each by the engine, ")
+            format!("{n} distinct noiseless crossings simulated by the engine, ")
         });
         let _ = writeln!(
             m,

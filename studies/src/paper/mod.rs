@@ -80,8 +80,8 @@ pub struct Outcome {
     /// Fig. 7 contrast: per damaged level, RMS over the bridge of (damaged − healthy) raw
     /// curvature with pitch on the same noiseless track, and of the healthy signal itself, m.
     pub same_track_contrast: Vec<(f64, f64, f64)>,
-    /// The Monte Carlo's (distinct noiseless crossings simulated, crossings processed from
-    /// them; each read by both layouts).
+    /// The Monte Carlo's (distinct noiseless crossings, crossings processed from them; each
+    /// read by both layouts).
     pub monte_carlo_counts: (u64, u64),
     /// Every Monte Carlo crossing as a `tsd campaign` CSV (the same grid and seeds as
     /// `tsd campaign --runs N --seed S` with the study's conditions, so the same bytes).
@@ -212,7 +212,7 @@ pub fn compute(engine: &Engine, study: &Study) -> Result<Outcome, HarnessError> 
         progress: &bar,
     };
     let results = workers.run(&grid, &groups, &keep, &|_| Ok(()))?;
-    let monte_carlo_counts = clean_mc.counts();
+    let monte_carlo_counts = (clean_mc.distinct(), clean_mc.counts().1);
     drop(clean_mc);
     bar.finish_and_clear();
 

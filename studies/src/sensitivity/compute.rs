@@ -75,8 +75,8 @@ pub struct Sensitivity {
     pub delay: usize,
     /// The crossings' shared parameters (span, axle spacing, approach).
     pub params: Params,
-    /// The grids' (distinct noiseless crossings simulated, crossings processed from them;
-    /// each read by both layouts).
+    /// The grids' (distinct noiseless crossings, crossings processed from them; each read
+    /// by both layouts).
     pub counts: (u64, u64),
 }
 
@@ -182,8 +182,7 @@ pub fn compute_with(
     let (grid, results) = run(seed, &settings.block, Keep::Traces, &first_seed_cache)?;
     let mut counts = (0u64, 0u64);
     let mut count = |c: &CleanCrossings| {
-        let (simulated, served) = c.counts();
-        counts = (counts.0 + simulated, counts.1 + served);
+        counts = (counts.0 + c.distinct(), counts.1 + c.counts().1);
     };
     // block -> seed -> studied -> pairs
     let mut per_block: Vec<Vec<Vec<Vec<f64>>>> = vec![Vec::new(); settings.spread_blocks.len()];
