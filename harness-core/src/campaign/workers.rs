@@ -420,3 +420,36 @@ pub fn thread_count(requested: Option<usize>) -> usize {
             .unwrap_or(1)
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The units of one run that differ only in their noise form one batch (they share their
+    /// noiseless crossings); other conditions and runs are batches of their own.
+    #[test]
+    fn units_that_share_their_physics_are_batched() {
+        let cond = |speed: f64, noise: Noise| Condition {
+            speed,
+            noise,
+            ..Condition::default()
+        };
+        let grid = Grid {
+            base: Params::default(),
+            conditions: vec![
+                cond(20.0, Noise::Std(1e-6)),
+                cond(20.0, Noise::Std(5e-6)),
+                cond(10.0, Noise::Std(1e-6)),
+            ],
+            damage: vec![0.0, 0.1],
+            runs: 2,
+            seed: 1,
+        };
+        let units: Vec<Vec<(usize, usize)>> = (0..grid.groups()).map(|g| vec![(g, g)]).collect();
+        // groups: condition * runs + run
+        assert_eq!(
+            physics_batches(&grid, &units),
+            vec![vec![0, 2], vec![1, 3], vec![4], vec![5]]
+        );
+    }
+}
