@@ -13,8 +13,15 @@
 //! Memory: a kept crossing is x_front, the odometer counts and the 6 noise channels per
 //! sample, 60 bytes a sample (372 kB for the paper's 6 201-sample crossing); the cache holds at
 //! most [`CleanCrossings::DEFAULT_CAPACITY_BYTES`] (the least recently used goes first), shared
-//! by the workers of one [`crate::campaign::run_groups`] call and dropped at its end. Road
-//! files are not cached (their contents could change): those crossings run as before.
+//! by the workers of one [`crate::campaign::run_groups`] call (or of the grids one
+//! [`crate::campaign::Workers`] runs) and dropped at its end. Road files are not cached (their
+//! contents could change): those crossings run as before.
+//!
+//! A seed's standard normal draws depend on the seed and the layout only (not on the noise
+//! level), so they are recorded once ([`NormalDraws`], 48 bytes a sample, at most
+//! [`CleanCrossings::DRAWS_CAPACITY_BYTES`]) and every noise level of that seed scales them by
+//! its own sigma ([`NoiseAdder::counts_with_draws`]); [`CleanCrossings::frames`] hands the
+//! frames straight to the firmware, without building the samples.
 
 use crate::engine::{RecordedOutputs, Runner};
 use crate::error::HarnessError;
