@@ -367,17 +367,46 @@ impl Simulation {
 /// Adds the noise (if enabled) to a clean sample and quantises the counts.
 fn finish(p: &Params, clean: Outputs, noise: &mut NoiseChannels) -> Outputs {
     let mut o = clean;
-    if noise.enabled {
-        for k in 0..o.n_sensors {
-            o.h[k] += noise.draw(k);
-        }
-        o.pitch_measured = o.pitch + noise.draw(PITCH_CHANNEL);
-    }
-    for k in 0..o.n_sensors {
-        o.h_counts[k] = counts(o.h[k], p.sensor_resolution);
-    }
-    o.pitch_counts = counts(o.pitch_measured, p.pitch_resolution);
+    let enabled = noise.enabled;
+    o.pitch_counts = noisy_readings(
+        p,
+        o.n_sensors,
+        &mut o.h,
+        &mut o.h_counts,
+        o.pitch,
+        &mut o.pitch_measured,
+        enabled,
+        |c| noise.draw(c),
+    );
     o
+}
+
+/// The one place noise is added and readings are quantised: the first `n` readings `h` and
+/// the measured pitch get their noise `draw(channel)` (if enabled: sensors in order, then the
+/// pitch; [`NoiseChannels::draw`], or the same sigma times a recorded draw,
+/// [`NormalDraws`]), the first `n` counts are written and the pitch counts returned.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn noisy_readings(
+    p: &Params,
+    n: usize,
+    h: &mut [f64; MAX_SENSORS],
+    h_counts: &mut [i32; MAX_SENSORS],
+    pitch: f64,
+    pitch_measured: &mut f64,
+    enabled: bool,
+    mut draw: impl FnMut(usize) -> f64,
+) -> i32 {
+    if enabled {
+        for (k, hk) in h.iter_mut().enumerate().take(n) {
+            *hk += draw(k);
+        }
+        *pitch_measured = pitch + draw(PITCH_CHANNEL);
+    }
+    for (c, &hk) in h_counts.iter_mut().zip(h.iter()).take(n) {
+        *c = counts(hk, p.sensor_resolution);
+    }
+    counts(*pitch_measured, p.pitch_resolution)
 }
 
 /// Sigmas for an absolute noise level: `std` m on the sensors, `std / axle_spacing` rad on pitch.
@@ -445,11 +474,25 @@ impl NoiseAdder {
     /// The noise of a crossing with `params` whose noiseless record has the noise channels
     /// `clean` per sample ([`Outputs::noise_channels`]; read only for an SNR).
     pub fn new(params: &Params, clean: &[[f64; CHANNELS]]) -> Result<NoiseAdder, ModelError> {
+        let variances = match params.noise {
+            Noise::SnrDb(_) => clean_variances(clean, params.sensors.count()),
+            _ => [0.0; CHANNELS],
+        };
+        NoiseAdder::with_variances(params, &variances)
+    }
+
+    /// [`NoiseAdder::new`] with the noiseless record's variances already taken
+    /// ([`clean_variances`] of the record for `params`' layout; read only for an SNR): a
+    /// caller adding many noises to one record takes them once.
+    pub fn with_variances(
+        params: &Params,
+        variances: &[f64; CHANNELS],
+    ) -> Result<NoiseAdder, ModelError> {
         let n = params.sensors.count();
         let (sigma, enabled) = match params.noise {
             Noise::None => ([0.0; CHANNELS], false),
             Noise::Std(s) => (std_sigma(params, s), true),
-            Noise::SnrDb(db) => (snr_sigma(&clean_variances(clean, n), n, db)?, true),
+            Noise::SnrDb(db) => (snr_sigma(variances, n, db)?, true),
         };
         Ok(NoiseAdder {
             params: params.clone(),
@@ -462,10 +505,97 @@ impl NoiseAdder {
         self.channels.sigma
     }
 
+    /// The next sample's counts only: the clean readings `h` (the layout's first sensors;
+    /// the rest are not read) and the clean `pitch`, with the noise added and quantised as
+    /// [`NoiseAdder::apply`] does (the same draws, the same arithmetic): `(h_counts,
+    /// pitch_counts)`, the counts of the sensors the layout lacks 0.
+    #[inline]
+    pub fn counts(&mut self, h: &[f64; MAX_SENSORS], pitch: f64) -> ([i32; MAX_SENSORS], i32) {
+        let mut h = *h;
+        let mut h_counts = [0; MAX_SENSORS];
+        let mut pitch_measured = pitch;
+        let channels = &mut self.channels;
+        let pitch_counts = noisy_readings(
+            &self.params,
+            self.params.sensors.count(),
+            &mut h,
+            &mut h_counts,
+            pitch,
+            &mut pitch_measured,
+            channels.enabled,
+            |c| channels.draw(c),
+        );
+        (h_counts, pitch_counts)
+    }
+
+    /// [`NoiseAdder::counts`] with the standard normal draws of this sample taken from
+    /// `normal` (sample k of [`NormalDraws::record`] of this crossing's seed and layout, not
+    /// from the streams): the same noise `sigma * draw`, bit for bit, and the streams are not
+    /// advanced.
+    #[inline]
+    pub fn counts_with_draws(
+        &self,
+        h: &[f64; MAX_SENSORS],
+        pitch: f64,
+        normal: &[f64; CHANNELS],
+    ) -> ([i32; MAX_SENSORS], i32) {
+        let mut h = *h;
+        let mut h_counts = [0; MAX_SENSORS];
+        let mut pitch_measured = pitch;
+        let sigma = &self.channels.sigma;
+        let pitch_counts = noisy_readings(
+            &self.params,
+            self.params.sensors.count(),
+            &mut h,
+            &mut h_counts,
+            pitch,
+            &mut pitch_measured,
+            self.channels.enabled,
+            |c| sigma[c] * normal[c],
+        );
+        (h_counts, pitch_counts)
+    }
+
     /// The next sample: `clean` (its `h`, `pitch` and `n_sensors` are read) with the noise
     /// added to the readings and the measured pitch, and the counts quantised.
     pub fn apply(&mut self, clean: Outputs) -> Outputs {
         finish(&self.params, clean, &mut self.channels)
+    }
+}
+
+/// The standard normal draws of a crossing's noise channels, per sample: what
+/// [`NoiseChannels::draw`] multiplies by sigma, from the streams of the crossing's seed and
+/// layout ([`NoiseChannels::new`]) in their order. They depend on the seed and the layout
+/// only, not on the noise level: the crossings of one seed at several noise levels (common
+/// random numbers) draw them once ([`NoiseAdder::counts_with_draws`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct NormalDraws {
+    /// Per sample, the draw of each channel (0 for the sensors the layout lacks).
+    pub samples: Vec<[f64; CHANNELS]>,
+}
+
+impl NormalDraws {
+    /// The first `samples` draws of each channel of `seed`'s streams for `layout`.
+    pub fn record(seed: u64, layout: super::params::SensorLayout, samples: usize) -> NormalDraws {
+        let mut channels = NoiseChannels::new(seed, layout, [1.0; CHANNELS], true);
+        let n = layout.count();
+        let samples = (0..samples)
+            .map(|_| {
+                let mut d = [0.0; CHANNELS];
+                for (c, v) in d.iter_mut().enumerate() {
+                    if c < n || c == PITCH_CHANNEL {
+                        *v = channels.standard_normal(c);
+                    }
+                }
+                d
+            })
+            .collect();
+        NormalDraws { samples }
+    }
+
+    /// Bytes held.
+    pub fn bytes(&self) -> usize {
+        self.samples.len() * std::mem::size_of::<[f64; CHANNELS]>()
     }
 }
 
