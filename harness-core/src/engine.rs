@@ -97,7 +97,7 @@ impl Engine {
         match self {
             Engine::InProcess => "the in-process model (oracle)".into(),
             Engine::Fmu(f) => format!(
-                "{} (FMI {}, GUID {})",
+                "{} (FMI {}, GUID {}) through its C ABI, one step per sample",
                 f.path().display(),
                 f.fmi_version(),
                 f.model_description().guid

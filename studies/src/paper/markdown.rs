@@ -745,12 +745,9 @@ fn open_choices(s: &mut String, study: &Study, o: &Outcome) {
         s,
         "## What the paper does not give, and the values chosen\n"
     );
-    // The table's noise row names the paper's stated noise, not the noiseless base.
-    let noisy = fmu::model::Params {
-        noise: study.blocks[0].noise,
-        ..p.clone()
-    };
-    let _ = writeln!(s, "{}", crate::road_figures::assumptions_table(&noisy));
+    // The table's noise row names the study's noise blocks, not the noiseless base.
+    let noise: Vec<fmu::model::Noise> = study.blocks.iter().map(|b| b.noise).collect();
+    let _ = writeln!(s, "{}", crate::road_figures::assumptions_table(&p, &noise));
     let _ = writeln!(
         s,
         "Choices of the comparison (their effect on Table 2: *sensitivity* above):\n\n\
@@ -888,8 +885,8 @@ pub fn report(study: &Study, engine_desc: &str, o: &Outcome) -> String {
     let (grid_simulated, grid_processed) = o.sensitivity.counts;
     let _ = writeln!(
         s,
-        "Every crossing's physics was simulated by {engine_desc}, driven through the FMI 2.0 C \
-         ABI at the sensor rate, each distinct noiseless crossing once: the Monte Carlo's \
+        "Every crossing's physics was simulated by {engine_desc}, each distinct noiseless \
+         crossing once: the Monte Carlo's \
          {mc_processed} crossings are {mc_simulated} distinct noiseless ones, the seed \
          spread's and sensitivity table's {grid_processed} are {grid_simulated} (the figures', \
          controls' and speed adjustment's crossings are simulated as they are); each crossing \

@@ -519,7 +519,7 @@ mod tests {
                 format!(
                     "{text}\n\n{}\n{}",
                     table1(&road_params(SEED).unwrap()),
-                    assumptions_table(&road_params(SEED).unwrap())
+                    assumptions_table(&road_params(SEED).unwrap(), &[])
                 ),
             )
             .unwrap();
@@ -543,7 +543,11 @@ mod tests {
             t.contains("31\u{2009}000") && t.contains("700 (front), 650 (rear)"),
             "{t}"
         );
-        let a = assumptions_table(&Params::default());
+        let a = assumptions_table(&Params::default(), &[Noise::SnrDb(75.0), Noise::Std(5e-6)]);
+        assert!(
+            a.contains("| Noise | 2 blocks, each crossing run with each: SNR 75 dB (eq. 13); sigma = 5e-6 m on every reading |"),
+            "{a}"
+        );
         for want in [
             "24\u{2009}000 kg m²",
             "0.1 m apart",

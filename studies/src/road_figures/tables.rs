@@ -146,7 +146,7 @@ pub fn table1(p: &Params) -> String {
 
 /// Every modelling value the paper does not give (or gives only in words), the value the model
 /// uses (read from `p` and the model's constants) and its source.
-pub fn assumptions_table(p: &Params) -> String {
+pub fn assumptions_table(p: &Params, noise: &[Noise]) -> String {
     let (spec, x0) = road::iso_carpet(p);
     let dx = iso8608::ROAD_DX;
     let five = SensorLayout::Five;
@@ -164,10 +164,19 @@ pub fn assumptions_table(p: &Params) -> String {
             .collect::<Vec<_>>()
             .join(", ")
     };
-    let noise = match p.noise {
-        Noise::None => "none in this parameter set".to_owned(),
-        Noise::SnrDb(db) => format!("SNR {db} dB"),
-        Noise::Std(sd) => format!("{sd} m"),
+    let one = |n: &Noise| match *n {
+        Noise::None => "none".to_owned(),
+        Noise::SnrDb(db) => format!("SNR {} dB (eq. 13)", value(db)),
+        Noise::Std(sd) => format!("sigma = {} m on every reading", value(sd)),
+    };
+    let noise = match noise {
+        [] => "none in this parameter set".to_owned(),
+        [n] => one(n),
+        all => format!(
+            "{} blocks, each crossing run with each: {}",
+            all.len(),
+            all.iter().map(one).collect::<Vec<_>>().join("; ")
+        ),
     };
     let integrator = match p.integrator {
         Integrator::Wilson => format!("Wilson-θ, θ = {}", p.wilson_theta),
@@ -279,7 +288,11 @@ pub fn assumptions_table(p: &Params) -> String {
             ),
             "chosen (the paper: \"var(D) is easily determined\")",
         ),
-        ("Noise", noise, "paper: SNR 75 dB"),
+        (
+            "Noise",
+            noise,
+            "paper: \"an SNR level of 75\" (which corresponds to noise of 5 microns)",
+        ),
         (
             "Time integration, step",
             format!("{integrator}, dt = {} s", p.dt),
