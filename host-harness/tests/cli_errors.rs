@@ -284,11 +284,18 @@ fn the_default_fmu_is_found_at_run_time_or_the_error_says_where_it_looked() {
     let exe = dir.path().join("bin").join("tsd");
     std::fs::copy(env!("CARGO_BIN_EXE_tsd"), &exe).unwrap();
     let run = |args: &[&str]| {
-        let o = Command::new(&exe)
-            .args(args)
-            .env_remove("TSD_FMU")
-            .output()
-            .unwrap();
+        // A test thread forking while the copy's write handle is open can leave the copy
+        // "text file busy" for a moment (ETXTBSY): retry that one error.
+        let mut tries = 0;
+        let o = loop {
+            match Command::new(&exe).args(args).env_remove("TSD_FMU").output() {
+                Err(e) if e.kind() == std::io::ErrorKind::ExecutableFileBusy && tries < 100 => {
+                    tries += 1;
+                    std::thread::sleep(std::time::Duration::from_millis(20));
+                }
+                r => break r.unwrap(),
+            }
+        };
         (
             o.status.code().unwrap_or(-1),
             String::from_utf8_lossy(&o.stdout).into_owned(),

@@ -77,7 +77,10 @@ fn the_first_screen_is_the_verdict_with_the_detection_limits() {
     assert!(head.contains("240 runs per cell"), "{head}");
     // The engine paragraph is below the verdict.
     let verdict = r.report.find("## Verdict").unwrap();
-    let engine = r.report.find("Every crossing's physics was simulated by").unwrap();
+    let engine = r
+        .report
+        .find("Every crossing's physics was simulated by")
+        .unwrap();
     assert!(engine > verdict);
     // Without a directory the verdict says where the limits come from.
     let mut o = paper::compute(
