@@ -162,21 +162,26 @@ fn bad_recordings_are_one_line_and_exit_code_2_with_no_output() {
     write("short.csv", &(short.join("\n") + "\n"));
 
     let process = |f: &'static str| vec!["process", f, "--sensor-spacing", "1", "--out", "o"];
-    let compare = |b: &[&'static str], c: &'static str, start: &'static str| {
-        let mut v = vec!["compare", "--baseline"];
-        v.extend_from_slice(b);
-        v.extend_from_slice(&[
-            "--crossing",
-            c,
-            "--sensor-spacing",
-            "1",
-            "--bridge-start",
-            start,
-            "--bridge-length",
-            "20",
-            "--out",
-            "o",
-        ]);
+    let compare =
+        |b: &[&'static str], c: &'static str, start: &'static str, length: &'static str| {
+            let mut v = vec!["compare", "--baseline"];
+            v.extend_from_slice(b);
+            v.extend_from_slice(&[
+                "--crossing",
+                c,
+                "--sensor-spacing",
+                "1",
+                "--bridge-start",
+                start,
+                "--bridge-length",
+                length,
+                "--out",
+                "o",
+            ]);
+            v
+        };
+    let with = |mut v: Vec<&'static str>, extra: &[&'static str]| {
+        v.extend_from_slice(extra);
         v
     };
     let cases: Vec<(Vec<&str>, &[&str])> = vec![
@@ -220,19 +225,19 @@ fn bad_recordings_are_one_line_and_exit_code_2_with_no_output() {
             &["h1.csv", "sensor_spacing_m = 1e300: must be in [0.1, 10] m"],
         ),
         (
-            compare(&["h1.csv", "h2.csv"], "h2.csv", "1e300"),
+            compare(&["h1.csv", "h2.csv"], "h2.csv", "1e300", "20"),
             &["h1.csv: the bridge (--bridge-start 1e300 m"],
         ),
         (
-            compare(&["h1.csv"], "h2.csv", "10"),
+            compare(&["h1.csv"], "h2.csv", "10", "20"),
             &["--baseline: 1 file(s) given, at least 2"],
         ),
         (
-            compare(&["h1.csv", "h2.csv"], "h2.csv", "500"),
+            compare(&["h1.csv", "h2.csv"], "h2.csv", "500", "20"),
             &["h1.csv: the bridge", "outside the recording"],
         ),
         (
-            compare(&["h1.csv", "h2.csv"], "short.csv", "10"),
+            compare(&["h1.csv", "h2.csv"], "short.csv", "10", "20"),
             &[
                 "short.csv: the bridge",
                 "outside the recording",
@@ -240,67 +245,32 @@ fn bad_recordings_are_one_line_and_exit_code_2_with_no_output() {
             ],
         ),
         (
-            compare(&["h1.csv", "h2.csv"], "h2.csv", "1"),
+            compare(&["h1.csv", "h2.csv"], "h2.csv", "1", "20"),
             &[
                 "h1.csv: the recording is too short before the bridge",
                 "200 needed",
             ],
         ),
         (
-            vec![
-                "compare",
-                "--baseline",
-                "h1.csv",
-                "h2.csv",
-                "--crossing",
-                "h1.csv",
-                "--sensor-spacing",
-                "1",
-                "--bridge-start",
-                "10",
-                "--bridge-length",
-                "27",
-                "--out",
-                "o",
-            ],
+            compare(&["h1.csv", "h2.csv"], "h1.csv", "10", "27"),
             &[
                 "h1.csv: the filtered curvature does not cover the bridge",
                 "needed 0 to 27 m",
             ],
         ),
         (
-            vec![
-                "compare",
-                "--baseline",
-                "h1.csv",
-                "h2.csv",
-                "--crossing",
-                "h1.csv",
-                "--sensor-spacing",
-                "1",
-                "--bridge-start",
-                "10",
-                "--bridge-length",
-                "-3",
-                "--out",
-                "o",
-            ],
+            compare(&["h1.csv", "h2.csv"], "h1.csv", "10", "-3"),
             &["--bridge-length -3", "> 0"],
         ),
         (
-            {
-                let mut v = process("h1.csv");
-                v.extend_from_slice(&["--frames", "f.bin"]);
-                v
-            },
+            with(process("h1.csv"), &["--frames", "f.bin"]),
             &["h1.csv: --frames", "--speed-max 100 (the log needs 40)"],
         ),
         (
-            {
-                let mut v = compare(&["h1.csv", "h2.csv"], "h2.csv", "10");
-                v.extend_from_slice(&["--speed-tolerance", "-0.1"]);
-                v
-            },
+            with(
+                compare(&["h1.csv", "h2.csv"], "h2.csv", "10", "20"),
+                &["--speed-tolerance", "-0.1"],
+            ),
             &["--speed-tolerance -0.1", "finite speed >= 0, m/s"],
         ),
     ];
