@@ -10,7 +10,6 @@ use firmware_core::{
     Channels, Config as FirmwareConfig, FilterVariant, Frame, Indicator, Output, Processor,
 };
 use fmu::model::{Outputs, Params, SensorLayout};
-use report::stats;
 
 /// The firmware configuration matching a crossing's sensors (layout, spacing, resolutions,
 /// frame rate = 1 / dt), firmware-core's [`FirmwareConfig::for_sensors`]. The firmware flags a
@@ -474,7 +473,7 @@ pub fn compare(
     delay_samples: usize,
 ) -> Result<Comparison, HarnessError> {
     let r = reference.series(indicator, Stage::Filtered, delay_samples);
-    compare_with(damaged, reference, &r, indicator, delay_samples)
+    compare_with(damaged, reference, &r, indicator)
 }
 
 /// [`compare`] with the reference's filtered series already computed (a group compares
@@ -484,12 +483,12 @@ pub fn compare_with(
     reference: &Trace,
     r: &PositionSeries,
     indicator: Indicator,
-    delay_samples: usize,
 ) -> Result<Comparison, HarnessError> {
     same_motion(&damaged.x_front, reference)?;
-    let mut c = Comparer::new(&damaged.params, r, indicator, delay_samples);
+    same_geometry(&damaged.params, &reference.params)?;
+    let mut c = Comparer::new(&damaged.params, r, indicator);
     for (k, out) in damaged.firmware.iter().enumerate() {
-        c.push(k, out, &damaged.x_front);
+        c.push(k, out);
     }
     c.finish()
 }
@@ -504,79 +503,90 @@ pub fn same_motion(x_front: &[f64], reference: &Trace) -> Result<(), HarnessErro
     Ok(())
 }
 
+/// The error of comparing crossings whose indicators sit at different positions (layout,
+/// axle spacing or span differ).
+pub fn same_geometry(damaged: &Params, reference: &Params) -> Result<(), HarnessError> {
+    if damaged.sensors != reference.sensors
+        || damaged.axle_spacing != reference.axle_spacing
+        || damaged.span != reference.span
+    {
+        return Err(HarnessError::Runtime(
+            "cannot compare crossings of different sensor layouts, axle spacings or spans".into(),
+        ));
+    }
+    Ok(())
+}
+
 /// [`compare_with`] built frame by frame as the damaged crossing is processed (its outputs
 /// need not be kept): the damaged crossing's filtered series ([`Trace::series`]) sample by
 /// sample, frame k's value placed at frame k - delay's position, against the reference's.
-/// The caller checks the motion ([`same_motion`]).
+/// The damaged crossing has the reference's motion (the caller checks it: [`same_motion`])
+/// and geometry (layout, axle spacing, span): a sample's position is the reference's.
 pub struct Comparer<'a> {
     params: &'a Params,
     r: &'a PositionSeries,
     indicator: Indicator,
-    delay: usize,
-    /// [`indicator_offset`] of the damaged crossing's layout.
-    offset: f64,
-    margin: f64,
-    /// The reference sample matched last.
+    /// The reference sample to match next.
     j: usize,
-    diffs: Vec<f64>,
+    span: f64,
+    /// [`indicator_half_span`]: the peak is searched this far from the supports.
+    margin: f64,
+    /// Sum of the squared differences in frame order, and their number.
+    sum_squares: f64,
+    samples: usize,
     peak: f64,
     peak_x: f64,
 }
 
 impl<'a> Comparer<'a> {
     /// A comparison of `indicator` of the crossing with `params` (the damaged one) against
-    /// the reference's filtered series `r`.
-    pub fn new(
-        params: &'a Params,
-        r: &'a PositionSeries,
-        indicator: Indicator,
-        delay_samples: usize,
-    ) -> Comparer<'a> {
+    /// the reference's filtered series `r` ([`Trace::series`]: it has no sample for the
+    /// frames before the group delay).
+    pub fn new(params: &'a Params, r: &'a PositionSeries, indicator: Indicator) -> Comparer<'a> {
         Comparer {
             params,
             r,
             indicator,
-            delay: delay_samples,
-            offset: indicator_offset(params.sensors, indicator),
-            margin: indicator_half_span(params.sensors, indicator),
             j: 0,
-            diffs: Vec::with_capacity(r.index.len()),
+            span: params.span,
+            margin: indicator_half_span(params.sensors, indicator),
+            sum_squares: 0.0,
+            samples: 0,
             peak: -1.0,
             peak_x: f64::NAN,
         }
     }
 
-    /// Frame `k`'s output (frames in order); `x_front` holds at least frames 0 ..= k.
+    /// Frame `k`'s output (frames in order, each once).
     #[inline]
-    pub fn push(&mut self, k: usize, out: &Output, x_front: &[f64]) {
-        if k < self.delay || !out.is_valid(self.indicator) {
-            return;
-        }
-        // Valid flags depend only on the odometer, identical for both: indices line up, but
-        // match them explicitly anyway.
+    pub fn push(&mut self, k: usize, out: &Output) {
+        // Reference samples are in frame order; those of frames the crossing skipped (none:
+        // valid flags depend on the odometer only) are passed over.
         let r = self.r;
         while self.j < r.index.len() && r.index[self.j] < k {
             self.j += 1;
         }
-        if self.j == r.index.len() || r.index[self.j] != k {
+        let j = self.j;
+        if j == r.index.len() || r.index[j] != k {
             return;
         }
-        let span = self.params.span;
-        let x = self.params.cg_position(x_front[k - self.delay]) + self.offset;
-        if !(0.0..=span).contains(&x) {
+        let x = r.x[j];
+        if !(0.0..=self.span).contains(&x) || !out.is_valid(self.indicator) {
             return;
         }
-        let diff = out.filtered_fixed_m(self.indicator) - r.value[self.j];
-        if diff.abs() > self.peak && (self.margin..=span - self.margin).contains(&x) {
+        let diff = out.filtered_fixed_m(self.indicator) - r.value[j];
+        if diff.abs() > self.peak && (self.margin..=self.span - self.margin).contains(&x) {
             self.peak = diff.abs();
             self.peak_x = x;
         }
-        self.diffs.push(diff);
+        // `report::stats::rms`'s sum, in the same order.
+        self.sum_squares += diff * diff;
+        self.samples += 1;
     }
 
     /// The comparison of the frames pushed.
     pub fn finish(self) -> Result<Comparison, HarnessError> {
-        if self.diffs.is_empty() {
+        if self.samples == 0 {
             return Err(HarnessError::Runtime(format!(
                 "no valid {:?} sample on the bridge to compare (the firmware flagged every \
                  frame; speed {} m/s)",
@@ -584,9 +594,9 @@ impl<'a> Comparer<'a> {
             )));
         }
         Ok(Comparison {
-            rms: stats::rms(self.diffs.iter().copied()),
+            rms: (self.sum_squares / self.samples as f64).sqrt(),
             peak_x: self.peak_x,
-            samples: self.diffs.len(),
+            samples: self.samples,
         })
     }
 }

@@ -49,7 +49,7 @@ fn unit_traces(
 struct Comparers<'a>(Vec<(usize, processing::Comparer<'a>)>);
 
 impl<'a> Comparers<'a> {
-    fn new(params: &'a Params, series: &'a [PositionSeries], delay: usize) -> Comparers<'a> {
+    fn new(params: &'a Params, series: &'a [PositionSeries]) -> Comparers<'a> {
         let layout_has = |ind: Indicator| {
             ind != Indicator::Kurtosis || params.sensors == fmu::model::SensorLayout::Five
         };
@@ -58,20 +58,15 @@ impl<'a> Comparers<'a> {
                 .iter()
                 .enumerate()
                 .filter(|&(_, &ind)| layout_has(ind))
-                .map(|(slot, &ind)| {
-                    (
-                        slot,
-                        processing::Comparer::new(params, &series[slot], ind, delay),
-                    )
-                })
+                .map(|(slot, &ind)| (slot, processing::Comparer::new(params, &series[slot], ind)))
                 .collect(),
         )
     }
 
     #[inline]
-    fn push(&mut self, k: usize, out: &firmware_core::Output, x_front: &[f64]) {
+    fn push(&mut self, k: usize, out: &firmware_core::Output) {
         for (_, c) in &mut self.0 {
-            c.push(k, out, x_front);
+            c.push(k, out);
         }
     }
 
@@ -138,7 +133,6 @@ fn compute_unit(
                             &references[j],
                             &reference_series[j][slot],
                             ind,
-                            delay,
                         )?);
                     }
                 }
@@ -155,11 +149,11 @@ fn compute_unit(
             let mut comparers: Vec<Comparers<'_>> = params
                 .iter()
                 .zip(&reference_series)
-                .map(|(p, series)| Comparers::new(p, series, delay))
+                .map(|(p, series)| Comparers::new(p, series))
                 .collect();
             let x_front = if groups.len() == 1 {
-                processing::stream_crossing_clean(runner, clean, &params[0], &mut |k, out, x| {
-                    comparers[0].push(k, out, x)
+                processing::stream_crossing_clean(runner, clean, &params[0], &mut |k, out, _| {
+                    comparers[0].push(k, out)
                 })?
             } else {
                 let (five, threes) = comparers.split_at_mut(1);
@@ -167,16 +161,17 @@ fn compute_unit(
                     runner,
                     clean,
                     &params[0],
-                    &mut |k, out, x| five[0].push(k, out, x),
-                    &mut |k, out, x| {
+                    &mut |k, out, _| five[0].push(k, out),
+                    &mut |k, out, _| {
                         for c in threes.iter_mut() {
-                            c.push(k, out, x);
+                            c.push(k, out);
                         }
                     },
                 )?
             };
-            for (c, reference) in comparers.into_iter().zip(&references) {
+            for ((c, reference), p) in comparers.into_iter().zip(&references).zip(&params) {
                 processing::same_motion(&x_front, reference)?;
+                processing::same_geometry(p, &reference.params)?;
                 level_comparisons.push(c.finish()?);
             }
         }
