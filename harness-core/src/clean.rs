@@ -85,10 +85,10 @@ impl CleanRecord {
     /// layout) with its noise, each with the front-axle position of its sample: the frames
     /// [`crate::processing::frame_of`] makes of [`CleanRecord::noisy_samples`], bit for bit
     /// (the noise and quantization by [`NoiseAdder::counts`]), without the samples.
-    pub fn noisy_frames(
+    pub fn noisy_frames<F: FnMut(f64, &Frame) + ?Sized>(
         &self,
         params: &Params,
-        on_frame: &mut dyn FnMut(f64, &Frame),
+        on_frame: &mut F,
     ) -> Result<(), HarnessError> {
         self.noisy_frames_with(params, None, on_frame)
     }
@@ -96,11 +96,11 @@ impl CleanRecord {
     /// [`CleanRecord::noisy_frames`] with the noise's standard normal draws from `draws`
     /// ([`NormalDraws::record`] of `params`' seed and layout, at least as many samples as the
     /// record; [`NoiseAdder::counts_with_draws`]) instead of the streams: the same frames.
-    pub fn noisy_frames_with(
+    pub fn noisy_frames_with<F: FnMut(f64, &Frame) + ?Sized>(
         &self,
         params: &Params,
         draws: Option<&NormalDraws>,
-        on_frame: &mut dyn FnMut(f64, &Frame),
+        on_frame: &mut F,
     ) -> Result<(), HarnessError> {
         let mut noise = self.noise(params)?;
         if draws.is_some_and(|d| d.samples.len() < self.x_front.len()) {
@@ -342,11 +342,11 @@ impl CleanCrossings {
     /// [`CleanCrossings::run`] as firmware frames, each with its sample's front-axle position
     /// ([`CleanRecord::noisy_frames`]; a road file's crossing simulated and framed by
     /// [`crate::processing::frame_of`]): the same frames, bit for bit.
-    pub fn frames(
+    pub fn frames<F: FnMut(f64, &Frame) + ?Sized>(
         &self,
         runner: &mut Runner<'_>,
         params: &Params,
-        on_frame: &mut dyn FnMut(f64, &Frame),
+        on_frame: &mut F,
     ) -> Result<(), HarnessError> {
         match self.record(runner, params)? {
             Some(record) if params.noise == fmu::model::Noise::None => {

@@ -142,21 +142,19 @@ pub fn process_crossing_clean(
     })
 }
 
-/// What a streamed crossing hands on per frame: the frame index k, the processor's output
-/// and the front-axle positions of frames 0 ..= k.
-pub type OutputSink<'a> = dyn FnMut(usize, &Output, &[f64]) + 'a;
-
 fn campaign_processor(params: &Params) -> Result<Processor, HarnessError> {
     Recorder::with_channels(params, CAMPAIGN_CHANNELS).map(|r| r.processor)
 }
 
 /// [`process_crossing_clean`] with each output handed to `sink` as it is made instead of
 /// kept (a comparison needs nothing else: [`Comparer`]); returns the front-axle positions.
-pub fn stream_crossing_clean(
+/// A sink gets the frame index k, the processor's output and the front-axle positions of
+/// frames 0 ..= k (generic: the per-frame call inlines).
+pub fn stream_crossing_clean<S: FnMut(usize, &Output, &[f64]) + ?Sized>(
     runner: &mut Runner<'_>,
     clean: &CleanCrossings,
     params: &Params,
-    sink: &mut OutputSink<'_>,
+    sink: &mut S,
 ) -> Result<Vec<f64>, HarnessError> {
     let mut processor = campaign_processor(params)?;
     let mut x_front = Vec::with_capacity(crate::engine::step_count(params) + 1);
@@ -170,12 +168,15 @@ pub fn stream_crossing_clean(
 /// [`process_crossing_both_layouts_clean`] with the 5-sensor TSD's outputs handed to `five`
 /// and the 3-sensor TSD's to `three` as they are made ([`stream_crossing_clean`]); returns
 /// the front-axle positions (one motion for both).
-pub fn stream_both_layouts_clean(
+pub fn stream_both_layouts_clean<
+    S5: FnMut(usize, &Output, &[f64]) + ?Sized,
+    S3: FnMut(usize, &Output, &[f64]) + ?Sized,
+>(
     runner: &mut Runner<'_>,
     clean: &CleanCrossings,
     params: &Params,
-    five: &mut OutputSink<'_>,
-    three: &mut OutputSink<'_>,
+    five: &mut S5,
+    three: &mut S3,
 ) -> Result<Vec<f64>, HarnessError> {
     if params.sensors != SensorLayout::Five {
         return Err(HarnessError::Runtime(
@@ -387,6 +388,29 @@ pub struct PositionSeries {
     pub value: Vec<f64>,
     /// Sample index in the crossing (the value of sample i came from frame `index[i]`).
     pub index: Vec<usize>,
+}
+
+impl PositionSeries {
+    /// The samples at positions in `lo ..= hi` (m), in their order.
+    ///
+    /// ```rust
+    /// use harness_core::processing::PositionSeries;
+    ///
+    /// let s = PositionSeries { x: vec![-1.0, 0.0, 5.0, 21.0], value: vec![1.0, 2.0, 3.0, 4.0], index: vec![7, 8, 9, 10] };
+    /// let on = s.within(0.0, 20.0);
+    /// assert_eq!((on.x, on.value, on.index), (vec![0.0, 5.0], vec![2.0, 3.0], vec![8, 9]));
+    /// ```
+    pub fn within(&self, lo: f64, hi: f64) -> PositionSeries {
+        let mut out = PositionSeries::default();
+        for ((&x, &v), &k) in self.x.iter().zip(&self.value).zip(&self.index) {
+            if (lo..=hi).contains(&x) {
+                out.x.push(x);
+                out.value.push(v);
+                out.index.push(k);
+            }
+        }
+        out
+    }
 }
 
 impl Trace {

@@ -102,7 +102,12 @@ fn compute_unit(
         .map(|reference| {
             INDICATORS
                 .iter()
-                .map(|&ind| reference.series(ind, processing::Stage::Filtered, delay))
+                // Only the samples on the bridge are compared (fewer to pass over per frame).
+                .map(|&ind| {
+                    reference
+                        .series(ind, processing::Stage::Filtered, delay)
+                        .within(0.0, reference.params.span)
+                })
                 .collect()
         })
         .collect();
