@@ -135,6 +135,30 @@ impl FixedCascadeState {
     // `Processor::push` (register pressure), and a symbol of its own for the benchmark.
     #[inline(never)]
     pub fn step(&mut self, sections: &[FixedSectionCoefficients; SECTIONS], x: i32) -> i32 {
+        self.step_inline(sections, x)
+    }
+
+    /// [`FixedCascadeState::step`] with the compiled-in table [`coefficients::SECTIONS_FIXED`]
+    /// folded into the code: its taps become immediate operands and the first-order
+    /// section's zero taps vanish. The same arithmetic on integers, so the same bits:
+    ///
+    /// ```rust
+    /// use firmware_core::butterworth::{coefficients, FixedCascadeState};
+    ///
+    /// let (mut a, mut b) = (FixedCascadeState::new(), FixedCascadeState::new());
+    /// for k in 0..3000i32 {
+    ///     let x = k.wrapping_mul(0x2545_f491) >> 1; // every magnitude up to the clamp
+    ///     assert_eq!(a.step_compiled_table(x), b.step(&coefficients::SECTIONS_FIXED, x));
+    /// }
+    /// assert_eq!(a, b);
+    /// ```
+    #[inline(never)]
+    pub fn step_compiled_table(&mut self, x: i32) -> i32 {
+        self.step_inline(&coefficients::SECTIONS_FIXED, x)
+    }
+
+    #[inline(always)]
+    fn step_inline(&mut self, sections: &[FixedSectionCoefficients; SECTIONS], x: i32) -> i32 {
         let x = x.clamp(-FIXED_INPUT_LIMIT, FIXED_INPUT_LIMIT);
         let (mut x0, mut x1, mut x2) = (x, self.x[0], self.x[1]);
         self.x = [x, self.x[0]];
