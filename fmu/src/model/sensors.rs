@@ -93,6 +93,62 @@ pub fn counts(value: f64, resolution: f64) -> i32 {
     round_to_i32(value / resolution)
 }
 
+/// [`counts`] of one resolution for many values, by a multiplication with the reciprocal
+/// where that provably gives the same count, else by the division: the same counts, bit
+/// for bit, mostly without a division.
+///
+/// Why it is exact: with `u = 2^-53`, `p = value * (1 / resolution)` (two roundings) and
+/// `d = value / resolution` (one) differ by less than `4 u |p|`. Counts round half away from
+/// zero, so they change only at the half-integers; when `p` is farther than that bound from
+/// the nearest half-integer, `p` and `d` lie between the same two half-integers and round
+/// to the same count. Otherwise (about 2 in 10^12 readings of 1 000 counts), and outside
+/// +-2^31, the division decides.
+///
+/// ```rust
+/// use fmu::model::sensors::{counts, Quantizer};
+///
+/// let q = Quantizer::new(1e-6);
+/// for v in [2.5e-6, -2.5e-6, 0.0012345, 7.0000005e-3, f64::NAN, 1e300, -3e-9] {
+///     assert_eq!(q.counts(v), counts(v, 1e-6));
+/// }
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Quantizer {
+    resolution: f64,
+    inverse: f64,
+}
+
+impl Quantizer {
+    /// The quantizer of `resolution` (one LSB, in the value's unit).
+    pub fn new(resolution: f64) -> Quantizer {
+        Quantizer {
+            resolution,
+            inverse: 1.0 / resolution,
+        }
+    }
+
+    /// `counts(value, resolution)`.
+    #[inline(always)]
+    pub fn counts(&self, value: f64) -> i32 {
+        const LIMIT: f64 = 2_147_483_648.0; // 2^31
+                                            // 4 u = 2^-51, doubled for margin; the absolute term covers underflow.
+        const RELATIVE: f64 = 1.0 / 2_251_799_813_685_248.0; // 2^-51
+        const ABSOLUTE: f64 = 1e-300;
+        let p = value * self.inverse;
+        let magnitude = p.abs();
+        // False for NaN and the infinities too.
+        if magnitude < LIMIT {
+            let t = p as i64;
+            let fraction = p - t as f64;
+            let from_half = (fraction.abs() - 0.5).abs();
+            if from_half > 2.0 * RELATIVE * magnitude + ABSOLUTE {
+                return (t + (fraction >= 0.5) as i64 - (fraction <= -0.5) as i64) as i32;
+            }
+        }
+        counts(value, self.resolution)
+    }
+}
+
 /// `x.round() as i32` (half away from zero, saturating, NaN gives 0), for every `x`, without
 /// the `round` library call the baseline x86-64 target makes (no SSE4.1 rounding
 /// instruction): below 2^52 in magnitude the truncation `x as i64` is exact and so is the
@@ -212,5 +268,88 @@ mod round_tests {
                 x.to_bits()
             );
         }
+    }
+}
+
+#[cfg(test)]
+mod quantizer_tests {
+    use super::{counts, Quantizer};
+
+    fn next_up(x: f64) -> f64 {
+        if x == 0.0 {
+            f64::from_bits(1)
+        } else if x > 0.0 {
+            f64::from_bits(x.to_bits() + 1)
+        } else {
+            f64::from_bits(x.to_bits() - 1)
+        }
+    }
+
+    fn next_down(x: f64) -> f64 {
+        -next_up(-x)
+    }
+
+    /// The multiplication path gives the division's count: on values within a few ulps of
+    /// every half-integer multiple of the resolution (where the two could round apart), on
+    /// random readings of every magnitude, and on the edges, for the default resolutions
+    /// and random ones.
+    #[test]
+    fn quantizer_counts_are_the_divisions() {
+        let mut z = 0x2545_F491_4F6C_DD1Du64;
+        let mut next = || {
+            z ^= z << 13;
+            z ^= z >> 7;
+            z ^= z << 17;
+            z
+        };
+        let mut resolutions = vec![1e-6, 1e-7, 1e-5, 2.5e-7, 3e-6, 1.0, 0.1];
+        for _ in 0..20 {
+            resolutions.push(10f64.powf(-8.0 + 6.0 * (next() >> 11) as f64 / (1u64 << 53) as f64));
+        }
+        let mut checked = 0usize;
+        for &r in &resolutions {
+            let q = Quantizer::new(r);
+            let mut check = |v: f64| {
+                assert_eq!(q.counts(v), counts(v, r), "value {v:e}, resolution {r:e}");
+                checked += 1;
+            };
+            for v in [
+                0.0,
+                -0.0,
+                f64::NAN,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::MAX,
+                f64::MIN,
+                f64::MIN_POSITIVE,
+                -f64::MIN_POSITIVE,
+                2_147_483_647.5 * r,
+                -2_147_483_648.5 * r,
+            ] {
+                check(v);
+            }
+            for k in 0..20_000u64 {
+                // A half-integer count m + 1/2 (some near 2^31) and its neighbours.
+                let m = if k % 4 == 0 {
+                    (next() % (1 << 31)) as f64
+                } else {
+                    (next() % 200_000) as f64
+                };
+                let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
+                let mut v = sign * (m + 0.5) * r;
+                let mut w = v;
+                for _ in 0..4 {
+                    check(v);
+                    check(w);
+                    v = next_up(v);
+                    w = next_down(w);
+                }
+                // A random reading of up to 2^31 counts.
+                let u = (next() >> 11) as f64 / (1u64 << 53) as f64;
+                check((u * 4.4e9 - 2.2e9) * r);
+                check(f64::from_bits(next()));
+            }
+        }
+        assert!(checked > 4_000_000);
     }
 }

@@ -6,7 +6,7 @@ use super::half_car::HalfCar;
 use super::noise::{self, NoiseChannels, CHANNELS, PITCH_CHANNEL, TRACK_STREAM};
 use super::params::{check_speed, Noise, ParamError, Params};
 use super::road::{self, Profile, ProfileCache};
-use super::sensors::{counts, wrapping_counts, Outputs, MAX_SENSORS};
+use super::sensors::{wrapping_counts, Outputs, Quantizer, MAX_SENSORS};
 use std::collections::VecDeque;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -369,7 +369,7 @@ fn finish(p: &Params, clean: Outputs, noise: &mut NoiseChannels) -> Outputs {
     let mut o = clean;
     let enabled = noise.enabled;
     o.pitch_counts = noisy_readings(
-        p,
+        &Quantizers::of(p),
         o.n_sensors,
         &mut o.h,
         &mut o.h_counts,
@@ -388,7 +388,7 @@ fn finish(p: &Params, clean: Outputs, noise: &mut NoiseChannels) -> Outputs {
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn noisy_readings(
-    p: &Params,
+    q: &Quantizers,
     n: usize,
     h: &mut [f64; MAX_SENSORS],
     h_counts: &mut [i32; MAX_SENSORS],
@@ -404,9 +404,26 @@ fn noisy_readings(
         *pitch_measured = pitch + draw(PITCH_CHANNEL);
     }
     for (c, &hk) in h_counts.iter_mut().zip(h.iter()).take(n) {
-        *c = counts(hk, p.sensor_resolution);
+        *c = q.sensor.counts(hk);
     }
-    counts(*pitch_measured, p.pitch_resolution)
+    q.pitch.counts(*pitch_measured)
+}
+
+/// The sensors' and the pitch's quantizers ([`Params::sensor_resolution`],
+/// [`Params::pitch_resolution`]).
+#[derive(Clone, Copy, Debug)]
+struct Quantizers {
+    sensor: Quantizer,
+    pitch: Quantizer,
+}
+
+impl Quantizers {
+    fn of(p: &Params) -> Quantizers {
+        Quantizers {
+            sensor: Quantizer::new(p.sensor_resolution),
+            pitch: Quantizer::new(p.pitch_resolution),
+        }
+    }
 }
 
 /// Sigmas for an absolute noise level: `std` m on the sensors, `std / axle_spacing` rad on pitch.
@@ -468,6 +485,7 @@ fn snr_sigma(
 pub struct NoiseAdder {
     params: Params,
     channels: NoiseChannels,
+    quantizers: Quantizers,
 }
 
 impl NoiseAdder {
@@ -497,6 +515,7 @@ impl NoiseAdder {
         Ok(NoiseAdder {
             params: params.clone(),
             channels: NoiseChannels::new(params.seed, params.sensors, sigma, enabled),
+            quantizers: Quantizers::of(params),
         })
     }
 
@@ -516,7 +535,7 @@ impl NoiseAdder {
         let mut pitch_measured = pitch;
         let channels = &mut self.channels;
         let pitch_counts = noisy_readings(
-            &self.params,
+            &self.quantizers,
             self.params.sensors.count(),
             &mut h,
             &mut h_counts,
@@ -544,7 +563,7 @@ impl NoiseAdder {
         let mut pitch_measured = pitch;
         let sigma = &self.channels.sigma;
         let pitch_counts = noisy_readings(
-            &self.params,
+            &self.quantizers,
             self.params.sensors.count(),
             &mut h,
             &mut h_counts,
