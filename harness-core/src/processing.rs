@@ -474,6 +474,62 @@ pub fn series_of(
     s
 }
 
+/// [`Trace::series`] of the [`Stage::Filtered`] values cut to `lo ..= hi`
+/// ([`PositionSeries::within`]), built frame by frame as a crossing is processed (its
+/// outputs need not be kept): the same samples, bit for bit.
+pub struct FilteredSeries {
+    indicator: Indicator,
+    delay: usize,
+    params: Params,
+    offset: f64,
+    lo: f64,
+    hi: f64,
+    series: PositionSeries,
+}
+
+impl FilteredSeries {
+    /// The filtered series of `indicator` of a crossing with `params`, its samples at
+    /// positions in `lo ..= hi` (m from the left support).
+    pub fn new(
+        params: &Params,
+        indicator: Indicator,
+        delay_samples: usize,
+        lo: f64,
+        hi: f64,
+    ) -> FilteredSeries {
+        FilteredSeries {
+            indicator,
+            delay: delay_samples,
+            params: params.clone(),
+            offset: indicator_offset(params.sensors, indicator),
+            lo,
+            hi,
+            series: PositionSeries::default(),
+        }
+    }
+
+    /// Frame `k`'s output (frames in order); `x_front` holds at least frames 0 ..= k.
+    #[inline]
+    pub fn push(&mut self, k: usize, out: &Output, x_front: &[f64]) {
+        if !out.is_valid(self.indicator) || k < self.delay {
+            return;
+        }
+        // Trace::reference_position of frame k - delay.
+        let x = self.params.cg_position(x_front[k - self.delay]) + self.offset;
+        if (self.lo..=self.hi).contains(&x) {
+            let s = &mut self.series;
+            s.x.push(x);
+            s.value.push(out.filtered_fixed_m(self.indicator));
+            s.index.push(k);
+        }
+    }
+
+    /// The series.
+    pub fn finish(self) -> PositionSeries {
+        self.series
+    }
+}
+
 /// A damaged crossing compared with a healthy reference crossing of the same speed and layout.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Comparison {
@@ -508,7 +564,7 @@ pub fn compare_with(
     r: &PositionSeries,
     indicator: Indicator,
 ) -> Result<Comparison, HarnessError> {
-    same_motion(&damaged.x_front, reference)?;
+    same_motion(&damaged.x_front, &reference.x_front)?;
     same_geometry(&damaged.params, &reference.params)?;
     let mut c = Comparer::new(&damaged.params, r, indicator);
     for (k, out) in damaged.firmware.iter().enumerate() {
@@ -518,8 +574,8 @@ pub fn compare_with(
 }
 
 /// The error of comparing crossings whose front-axle positions differ.
-pub fn same_motion(x_front: &[f64], reference: &Trace) -> Result<(), HarnessError> {
-    if x_front != reference.x_front.as_slice() {
+pub fn same_motion(x_front: &[f64], reference_x_front: &[f64]) -> Result<(), HarnessError> {
+    if x_front != reference_x_front {
         return Err(HarnessError::Runtime(
             "cannot compare crossings with different vehicle motion (speed, dt, approach)".into(),
         ));

@@ -44,6 +44,100 @@ fn unit_traces(
     Ok(traces)
 }
 
+/// A group's healthy reference crossing as its comparisons need it: its parameters, its
+/// motion and, per indicator ([`INDICATORS`]), its filtered series on the bridge; its trace
+/// too where the group keeps traces.
+struct Reference {
+    params: Params,
+    x_front: Vec<f64>,
+    series: Vec<PositionSeries>,
+    trace: Option<Trace>,
+}
+
+impl Reference {
+    fn of_trace(trace: Trace, delay: usize) -> Reference {
+        let series = INDICATORS
+            .iter()
+            .map(|&ind| {
+                trace
+                    .series(ind, processing::Stage::Filtered, delay)
+                    .within(0.0, trace.params.span)
+            })
+            .collect();
+        Reference {
+            params: trace.params.clone(),
+            x_front: trace.x_front.clone(),
+            series,
+            trace: Some(trace),
+        }
+    }
+}
+
+/// The references of `groups` (a unit, in that order) without their traces: each series
+/// built as the crossing is processed ([`processing::FilteredSeries`]), the same samples as
+/// [`Reference::of_trace`] without keeping the outputs.
+fn stream_references(
+    runner: &mut engine::Runner<'_>,
+    clean: &CleanCrossings,
+    grid: &Grid,
+    groups: &[usize],
+    delay: usize,
+) -> Result<Vec<Reference>, HarnessError> {
+    let builders = |params: &Params| -> Vec<processing::FilteredSeries> {
+        INDICATORS
+            .iter()
+            .map(|&ind| processing::FilteredSeries::new(params, ind, delay, 0.0, params.span))
+            .collect()
+    };
+    let push =
+        |b: &mut [processing::FilteredSeries], k: usize, out: &firmware_core::Output, x: &[f64]| {
+            for s in b.iter_mut() {
+                s.push(k, out, x);
+            }
+        };
+    let finish = |b: Vec<processing::FilteredSeries>| -> Vec<PositionSeries> {
+        b.into_iter().map(|s| s.finish()).collect()
+    };
+    let params = grid.crossing_params(groups[0], None);
+    let mut five = builders(&params);
+    if groups.len() == 1 {
+        let x_front = processing::stream_crossing_clean(runner, clean, &params, &mut |k, o, x| {
+            push(&mut five, k, o, x)
+        })?;
+        return Ok(vec![Reference {
+            params,
+            x_front,
+            series: finish(five),
+            trace: None,
+        }]);
+    }
+    let three_params = grid.crossing_params(groups[1], None);
+    let mut three = builders(&three_params);
+    let x_front = processing::stream_both_layouts_clean(
+        runner,
+        clean,
+        &params,
+        &mut |k, o, x| push(&mut five, k, o, x),
+        &mut |k, o, x| push(&mut three, k, o, x),
+    )?;
+    let three = finish(three);
+    let mut references = vec![Reference {
+        params,
+        x_front: x_front.clone(),
+        series: finish(five),
+        trace: None,
+    }];
+    for &g in &groups[1..] {
+        references.push(Reference {
+            params: grid.crossing_params(g, None),
+            x_front: x_front.clone(),
+            series: three.clone(),
+            trace: None,
+        });
+    }
+    Ok(references)
+}
+
 /// Per indicator ([`INDICATORS`]), the comparison of a crossing of `params`' layout with
 /// its reference, from its outputs as they are made ([`processing::Comparer`]).
 struct Comparers<'a>(Vec<(usize, processing::Comparer<'a>)>);
@@ -95,22 +189,15 @@ fn compute_unit(
 ) -> Result<Vec<GroupResult>, HarnessError> {
     let keeps: Vec<Keep> = groups.iter().map(|&g| keep(g)).collect();
     let keep_any = keeps.contains(&Keep::Traces);
-    let references = unit_traces(runner, clean, grid, groups, None)?;
+    let references = if keep_any {
+        unit_traces(runner, clean, grid, groups, None)?
+            .into_iter()
+            .map(|t| Reference::of_trace(t, delay))
+            .collect()
+    } else {
+        stream_references(runner, clean, grid, groups, delay)?
+    };
     progress.inc(groups.len() as u64);
-    let reference_series: Vec<Vec<PositionSeries>> = references
-        .iter()
-        .map(|reference| {
-            INDICATORS
-                .iter()
-                // Only the samples on the bridge are compared (fewer to pass over per frame).
-                .map(|&ind| {
-                    reference
-                        .series(ind, processing::Stage::Filtered, delay)
-                        .within(0.0, reference.params.span)
-                })
-                .collect()
-        })
-        .collect();
     // [level][group of the unit]: the comparisons, and the traces kept.
     let levels = grid.damage.len();
     let mut comparisons: Vec<Vec<[Option<Comparison>; 3]>> = Vec::with_capacity(levels);
@@ -120,8 +207,8 @@ fn compute_unit(
         if grid.is_reference_level(level) {
             comparisons.push(vec![[None; 3]; groups.len()]);
             for (j, reference) in references.iter().enumerate() {
-                if keeps[j] == Keep::Traces {
-                    kept[j].push(reference.clone());
+                if let (Keep::Traces, Some(t)) = (keeps[j], &reference.trace) {
+                    kept[j].push(t.clone());
                 }
             }
             continue;
@@ -133,10 +220,14 @@ fn compute_unit(
                 let mut slots = [None; 3];
                 for (slot, &ind) in INDICATORS.iter().enumerate() {
                     if trace.has(ind) {
+                        let reference = &references[j];
+                        let reference_trace = reference.trace.as_ref().ok_or_else(|| {
+                            HarnessError::Runtime("a kept unit's reference has no trace".into())
+                        })?;
                         slots[slot] = Some(compare_with(
                             &trace,
-                            &references[j],
-                            &reference_series[j][slot],
+                            reference_trace,
+                            &reference.series[slot],
                             ind,
                         )?);
                     }
@@ -153,8 +244,8 @@ fn compute_unit(
                 .collect();
             let mut comparers: Vec<Comparers<'_>> = params
                 .iter()
-                .zip(&reference_series)
-                .map(|(p, series)| Comparers::new(p, series))
+                .zip(&references)
+                .map(|(p, reference)| Comparers::new(p, &reference.series))
                 .collect();
             let x_front = if groups.len() == 1 {
                 processing::stream_crossing_clean(runner, clean, &params[0], &mut |k, out, _| {
@@ -175,7 +266,7 @@ fn compute_unit(
                 )?
             };
             for ((c, reference), p) in comparers.into_iter().zip(&references).zip(&params) {
-                processing::same_motion(&x_front, reference)?;
+                processing::same_motion(&x_front, &reference.x_front)?;
                 processing::same_geometry(p, &reference.params)?;
                 level_comparisons.push(c.finish()?);
             }
@@ -202,7 +293,10 @@ fn compute_unit(
         results.push(GroupResult {
             group,
             rows,
-            traces: (keeps[j] == Keep::Traces).then_some((reference, traces)),
+            traces: match (keeps[j], reference.trace) {
+                (Keep::Traces, Some(t)) => Some((t, traces)),
+                _ => None,
+            },
         });
     }
     Ok(results)
