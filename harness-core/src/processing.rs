@@ -10,7 +10,6 @@ use firmware_core::{
     Channels, Config as FirmwareConfig, FilterVariant, Frame, Indicator, Output, Processor,
 };
 use fmu::model::{Outputs, Params, SensorLayout};
-use report::stats;
 
 /// The firmware configuration matching a crossing's sensors (layout, spacing, resolutions,
 /// frame rate = 1 / dt), firmware-core's [`FirmwareConfig::for_sensors`]. The firmware flags a
@@ -143,21 +142,19 @@ pub fn process_crossing_clean(
     })
 }
 
-/// What a streamed crossing hands on per frame: the frame index k, the processor's output
-/// and the front-axle positions of frames 0 ..= k.
-pub type OutputSink<'a> = dyn FnMut(usize, &Output, &[f64]) + 'a;
-
 fn campaign_processor(params: &Params) -> Result<Processor, HarnessError> {
     Recorder::with_channels(params, CAMPAIGN_CHANNELS).map(|r| r.processor)
 }
 
 /// [`process_crossing_clean`] with each output handed to `sink` as it is made instead of
 /// kept (a comparison needs nothing else: [`Comparer`]); returns the front-axle positions.
-pub fn stream_crossing_clean(
+/// A sink gets the frame index k, the processor's output and the front-axle positions of
+/// frames 0 ..= k (generic: the per-frame call inlines).
+pub fn stream_crossing_clean<S: FnMut(usize, &Output, &[f64]) + ?Sized>(
     runner: &mut Runner<'_>,
     clean: &CleanCrossings,
     params: &Params,
-    sink: &mut OutputSink<'_>,
+    sink: &mut S,
 ) -> Result<Vec<f64>, HarnessError> {
     let mut processor = campaign_processor(params)?;
     let mut x_front = Vec::with_capacity(crate::engine::step_count(params) + 1);
@@ -171,12 +168,15 @@ pub fn stream_crossing_clean(
 /// [`process_crossing_both_layouts_clean`] with the 5-sensor TSD's outputs handed to `five`
 /// and the 3-sensor TSD's to `three` as they are made ([`stream_crossing_clean`]); returns
 /// the front-axle positions (one motion for both).
-pub fn stream_both_layouts_clean(
+pub fn stream_both_layouts_clean<
+    S5: FnMut(usize, &Output, &[f64]) + ?Sized,
+    S3: FnMut(usize, &Output, &[f64]) + ?Sized,
+>(
     runner: &mut Runner<'_>,
     clean: &CleanCrossings,
     params: &Params,
-    five: &mut OutputSink<'_>,
-    three: &mut OutputSink<'_>,
+    five: &mut S5,
+    three: &mut S3,
 ) -> Result<Vec<f64>, HarnessError> {
     if params.sensors != SensorLayout::Five {
         return Err(HarnessError::Runtime(
@@ -390,6 +390,29 @@ pub struct PositionSeries {
     pub index: Vec<usize>,
 }
 
+impl PositionSeries {
+    /// The samples at positions in `lo ..= hi` (m), in their order.
+    ///
+    /// ```rust
+    /// use harness_core::processing::PositionSeries;
+    ///
+    /// let s = PositionSeries { x: vec![-1.0, 0.0, 5.0, 21.0], value: vec![1.0, 2.0, 3.0, 4.0], index: vec![7, 8, 9, 10] };
+    /// let on = s.within(0.0, 20.0);
+    /// assert_eq!((on.x, on.value, on.index), (vec![0.0, 5.0], vec![2.0, 3.0], vec![8, 9]));
+    /// ```
+    pub fn within(&self, lo: f64, hi: f64) -> PositionSeries {
+        let mut out = PositionSeries::default();
+        for ((&x, &v), &k) in self.x.iter().zip(&self.value).zip(&self.index) {
+            if (lo..=hi).contains(&x) {
+                out.x.push(x);
+                out.value.push(v);
+                out.index.push(k);
+            }
+        }
+        out
+    }
+}
+
 impl Trace {
     /// Position (m from the left support) of the point an indicator refers to, per sample.
     fn reference_position(&self, indicator: Indicator, k: usize) -> f64 {
@@ -451,6 +474,62 @@ pub fn series_of(
     s
 }
 
+/// [`Trace::series`] of the [`Stage::Filtered`] values cut to `lo ..= hi`
+/// ([`PositionSeries::within`]), built frame by frame as a crossing is processed (its
+/// outputs need not be kept): the same samples, bit for bit.
+pub struct FilteredSeries {
+    indicator: Indicator,
+    delay: usize,
+    params: Params,
+    offset: f64,
+    lo: f64,
+    hi: f64,
+    series: PositionSeries,
+}
+
+impl FilteredSeries {
+    /// The filtered series of `indicator` of a crossing with `params`, its samples at
+    /// positions in `lo ..= hi` (m from the left support).
+    pub fn new(
+        params: &Params,
+        indicator: Indicator,
+        delay_samples: usize,
+        lo: f64,
+        hi: f64,
+    ) -> FilteredSeries {
+        FilteredSeries {
+            indicator,
+            delay: delay_samples,
+            params: params.clone(),
+            offset: indicator_offset(params.sensors, indicator),
+            lo,
+            hi,
+            series: PositionSeries::default(),
+        }
+    }
+
+    /// Frame `k`'s output (frames in order); `x_front` holds at least frames 0 ..= k.
+    #[inline]
+    pub fn push(&mut self, k: usize, out: &Output, x_front: &[f64]) {
+        if !out.is_valid(self.indicator) || k < self.delay {
+            return;
+        }
+        // Trace::reference_position of frame k - delay.
+        let x = self.params.cg_position(x_front[k - self.delay]) + self.offset;
+        if (self.lo..=self.hi).contains(&x) {
+            let s = &mut self.series;
+            s.x.push(x);
+            s.value.push(out.filtered_fixed_m(self.indicator));
+            s.index.push(k);
+        }
+    }
+
+    /// The series.
+    pub fn finish(self) -> PositionSeries {
+        self.series
+    }
+}
+
 /// A damaged crossing compared with a healthy reference crossing of the same speed and layout.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Comparison {
@@ -474,7 +553,7 @@ pub fn compare(
     delay_samples: usize,
 ) -> Result<Comparison, HarnessError> {
     let r = reference.series(indicator, Stage::Filtered, delay_samples);
-    compare_with(damaged, reference, &r, indicator, delay_samples)
+    compare_with(damaged, reference, &r, indicator)
 }
 
 /// [`compare`] with the reference's filtered series already computed (a group compares
@@ -484,21 +563,35 @@ pub fn compare_with(
     reference: &Trace,
     r: &PositionSeries,
     indicator: Indicator,
-    delay_samples: usize,
 ) -> Result<Comparison, HarnessError> {
-    same_motion(&damaged.x_front, reference)?;
-    let mut c = Comparer::new(&damaged.params, r, indicator, delay_samples);
+    same_motion(&damaged.x_front, &reference.x_front)?;
+    same_geometry(&damaged.params, &reference.params)?;
+    let mut c = Comparer::new(&damaged.params, r, indicator);
     for (k, out) in damaged.firmware.iter().enumerate() {
-        c.push(k, out, &damaged.x_front);
+        c.push(k, out);
     }
     c.finish()
 }
 
 /// The error of comparing crossings whose front-axle positions differ.
-pub fn same_motion(x_front: &[f64], reference: &Trace) -> Result<(), HarnessError> {
-    if x_front != reference.x_front.as_slice() {
+pub fn same_motion(x_front: &[f64], reference_x_front: &[f64]) -> Result<(), HarnessError> {
+    if x_front != reference_x_front {
         return Err(HarnessError::Runtime(
             "cannot compare crossings with different vehicle motion (speed, dt, approach)".into(),
+        ));
+    }
+    Ok(())
+}
+
+/// The error of comparing crossings whose indicators sit at different positions (layout,
+/// axle spacing or span differ).
+pub fn same_geometry(damaged: &Params, reference: &Params) -> Result<(), HarnessError> {
+    if damaged.sensors != reference.sensors
+        || damaged.axle_spacing != reference.axle_spacing
+        || damaged.span != reference.span
+    {
+        return Err(HarnessError::Runtime(
+            "cannot compare crossings of different sensor layouts, axle spacings or spans".into(),
         ));
     }
     Ok(())
@@ -507,76 +600,73 @@ pub fn same_motion(x_front: &[f64], reference: &Trace) -> Result<(), HarnessErro
 /// [`compare_with`] built frame by frame as the damaged crossing is processed (its outputs
 /// need not be kept): the damaged crossing's filtered series ([`Trace::series`]) sample by
 /// sample, frame k's value placed at frame k - delay's position, against the reference's.
-/// The caller checks the motion ([`same_motion`]).
+/// The damaged crossing has the reference's motion (the caller checks it: [`same_motion`])
+/// and geometry (layout, axle spacing, span): a sample's position is the reference's.
 pub struct Comparer<'a> {
     params: &'a Params,
     r: &'a PositionSeries,
     indicator: Indicator,
-    delay: usize,
-    /// [`indicator_offset`] of the damaged crossing's layout.
-    offset: f64,
-    margin: f64,
-    /// The reference sample matched last.
+    /// The reference sample to match next.
     j: usize,
-    diffs: Vec<f64>,
+    span: f64,
+    /// [`indicator_half_span`]: the peak is searched this far from the supports.
+    margin: f64,
+    /// Sum of the squared differences in frame order, and their number.
+    sum_squares: f64,
+    samples: usize,
     peak: f64,
     peak_x: f64,
 }
 
 impl<'a> Comparer<'a> {
     /// A comparison of `indicator` of the crossing with `params` (the damaged one) against
-    /// the reference's filtered series `r`.
-    pub fn new(
-        params: &'a Params,
-        r: &'a PositionSeries,
-        indicator: Indicator,
-        delay_samples: usize,
-    ) -> Comparer<'a> {
+    /// the reference's filtered series `r` ([`Trace::series`]: it has no sample for the
+    /// frames before the group delay).
+    pub fn new(params: &'a Params, r: &'a PositionSeries, indicator: Indicator) -> Comparer<'a> {
         Comparer {
             params,
             r,
             indicator,
-            delay: delay_samples,
-            offset: indicator_offset(params.sensors, indicator),
-            margin: indicator_half_span(params.sensors, indicator),
             j: 0,
-            diffs: Vec::with_capacity(r.index.len()),
+            span: params.span,
+            margin: indicator_half_span(params.sensors, indicator),
+            sum_squares: 0.0,
+            samples: 0,
             peak: -1.0,
             peak_x: f64::NAN,
         }
     }
 
-    /// Frame `k`'s output (frames in order); `x_front` holds at least frames 0 ..= k.
+    /// Frame `k`'s output (frames in order, each once).
     #[inline]
-    pub fn push(&mut self, k: usize, out: &Output, x_front: &[f64]) {
-        if k < self.delay || !out.is_valid(self.indicator) {
-            return;
-        }
-        // Valid flags depend only on the odometer, identical for both: indices line up, but
-        // match them explicitly anyway.
+    pub fn push(&mut self, k: usize, out: &Output) {
+        // Reference samples are in frame order; those of frames the crossing skipped (none:
+        // valid flags depend on the odometer only) are passed over.
         let r = self.r;
         while self.j < r.index.len() && r.index[self.j] < k {
             self.j += 1;
         }
-        if self.j == r.index.len() || r.index[self.j] != k {
+        let j = self.j;
+        if j == r.index.len() || r.index[j] != k {
             return;
         }
-        let span = self.params.span;
-        let x = self.params.cg_position(x_front[k - self.delay]) + self.offset;
-        if !(0.0..=span).contains(&x) {
+        let x = r.x[j];
+        if !(0.0..=self.span).contains(&x) || !out.is_valid(self.indicator) {
             return;
         }
-        let diff = out.filtered_fixed_m(self.indicator) - r.value[self.j];
-        if diff.abs() > self.peak && (self.margin..=span - self.margin).contains(&x) {
+        let diff = out.filtered_fixed_m(self.indicator) - r.value[j];
+        if diff.abs() > self.peak && (self.margin..=self.span - self.margin).contains(&x) {
             self.peak = diff.abs();
             self.peak_x = x;
         }
-        self.diffs.push(diff);
+        // `report::stats::rms`'s sum, in the same order.
+        self.sum_squares += diff * diff;
+        self.samples += 1;
     }
 
     /// The comparison of the frames pushed.
     pub fn finish(self) -> Result<Comparison, HarnessError> {
-        if self.diffs.is_empty() {
+        if self.samples == 0 {
             return Err(HarnessError::Runtime(format!(
                 "no valid {:?} sample on the bridge to compare (the firmware flagged every \
                  frame; speed {} m/s)",
@@ -584,9 +674,9 @@ impl<'a> Comparer<'a> {
             )));
         }
         Ok(Comparison {
-            rms: stats::rms(self.diffs.iter().copied()),
+            rms: (self.sum_squares / self.samples as f64).sqrt(),
             peak_x: self.peak_x,
-            samples: self.diffs.len(),
+            samples: self.samples,
         })
     }
 }
