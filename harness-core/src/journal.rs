@@ -22,7 +22,7 @@
 use crate::engine::HarnessError;
 use std::collections::BTreeMap;
 use std::fs::{File, OpenOptions};
-use std::io::{Read, Seek, SeekFrom, Write};
+use std::io::{BufRead, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
 /// The first line of a journal; the format version is part of it.
@@ -197,13 +197,32 @@ pub fn write_atomically(path: &Path, text: &str) -> Result<(), HarnessError> {
     write_bytes_atomically(path, text.as_bytes())
 }
 
+/// [`write_atomically`] of the text `write` writes (buffered): `PATH.tmp`, fsync, rename,
+/// fsync of the directory; on failure the temporary is removed and `path` is untouched.
+pub fn write_atomically_with(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> Result<(), HarnessError>,
+) -> Result<(), HarnessError> {
+    let tmp = with_suffix(path, ".tmp");
+    let fail = |e: std::io::Error| io_error(path, "write", e);
+    let result = File::create(&tmp).map_err(fail).and_then(|file| {
+        let mut w = std::io::BufWriter::with_capacity(1 << 16, file);
+        write(&mut w)?;
+        let file = w.into_inner().map_err(|e| fail(e.into_error()))?;
+        file.sync_all().map_err(fail)?;
+        std::fs::rename(&tmp, path).map_err(fail)
+    });
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result?;
+    sync_dir(path).map_err(fail)
+}
+
 /// [`write_atomically`] for binary files.
 pub fn write_bytes_atomically(path: &Path, bytes: &[u8]) -> Result<(), HarnessError> {
     replace_file(path, bytes).map_err(|e| io_error(path, "write", e))
 }
-
-/// Rows of the groups a journal already holds: group → its CSV lines.
-pub type DoneRows = BTreeMap<usize, Vec<String>>;
 
 /// An open journal, appended to as units finish.
 pub struct Journal {
@@ -302,18 +321,19 @@ fn parse_record(line: &str, levels: usize) -> Option<Vec<(usize, Vec<String>)>> 
 
 impl Journal {
     /// Opens the journal of `out` for a campaign of `identity`, shard `shard` (`K/N` or
-    /// `all`) and `levels` rows per group: continues an existing one (its complete records;
-    /// a torn last line is cut off) unless `restart`, else creates it. Refuses a journal of
-    /// another grid or shard, naming the difference, and one another process is writing.
+    /// `all`) and `levels` rows per group: continues an existing one (its complete records,
+    /// read line by line and handed to `done` one group and its CSV lines at a time; a torn
+    /// last line is cut off) unless `restart`, else creates it. Refuses a journal of another
+    /// grid or shard, naming the difference, and one another process is writing.
     pub fn open(
         out: &Path,
         identity: &Identity,
         shard: &str,
         levels: usize,
         restart: bool,
-    ) -> Result<(Journal, DoneRows), HarnessError> {
+        done: &mut dyn FnMut(usize, Vec<String>) -> Result<(), HarnessError>,
+    ) -> Result<Journal, HarnessError> {
         let path = journal_path(out);
-        let mut done = DoneRows::new();
         // Failing here, before any crossing is computed, is a bad --out: exit code 2.
         let cannot = |e: std::io::Error| {
             HarnessError::Usage(format!(
@@ -342,10 +362,6 @@ impl Journal {
             }
             Err(std::fs::TryLockError::Error(e)) => return Err(io_error(&path, "lock", e)),
         }
-        let mut bytes = Vec::new();
-        file.read_to_end(&mut bytes)
-            .map_err(|e| io_error(&path, "read", e))?;
-        let text = String::from_utf8_lossy(&bytes);
         let refuse = |why: String| {
             HarnessError::Usage(format!(
                 "--out {}: {} is the journal of another campaign ({why}); rerun with --restart to discard it, or choose another --out",
@@ -353,8 +369,29 @@ impl Journal {
                 path.display()
             ))
         };
-        let (theirs, their_shard, header_len) =
-            parse_header(&text).ok_or_else(|| refuse("not a tsd campaign journal".into()))?;
+        let mut reader = std::io::BufReader::with_capacity(1 << 16, &file);
+        let mut line: Vec<u8> = Vec::new();
+        let mut read_line = |line: &mut Vec<u8>| {
+            line.clear();
+            reader
+                .read_until(b'\n', line)
+                .map_err(|e| io_error(&path, "read", e))
+        };
+        // The header: the magic line, the identity's entries, `# end`.
+        let mut header = String::new();
+        let mut total = 0u64;
+        loop {
+            let n = read_line(&mut line)?;
+            total += n as u64;
+            let text = String::from_utf8_lossy(&line);
+            let ends = text == "# end\n";
+            header.push_str(&text);
+            if n == 0 || ends || !header.starts_with(JOURNAL_MAGIC) {
+                break;
+            }
+        }
+        let (theirs, their_shard, _) =
+            parse_header(&header).ok_or_else(|| refuse("not a tsd campaign journal".into()))?;
         if let Some(d) = identity.first_difference(&theirs, "the journal") {
             return Err(refuse(d));
         }
@@ -365,39 +402,46 @@ impl Journal {
         }
         // Complete records; a last line without newline or with a bad checksum is a write
         // that was cut off and is dropped, anything else damaged is refused.
-        let mut valid = header_len;
-        let body = &text[header_len..];
-        let lines: Vec<&str> = body.split_inclusive('\n').collect();
-        for (n, line) in lines.iter().enumerate() {
-            let last = n + 1 == lines.len();
-            match line
+        let mut valid = total;
+        let mut records = 0usize;
+        let mut damaged: Option<usize> = None;
+        loop {
+            let n = read_line(&mut line)?;
+            if n == 0 {
+                break;
+            }
+            total += n as u64;
+            records += 1;
+            if damaged.is_some() {
+                continue;
+            }
+            let text = String::from_utf8_lossy(&line);
+            match text
                 .strip_suffix('\n')
                 .and_then(|l| parse_record(l, levels))
             {
                 Some(groups) => {
                     for (g, rows) in groups {
-                        done.insert(g, rows);
+                        done(g, rows)?;
                     }
-                    valid += line.len();
+                    valid += n as u64;
                 }
-                None if last => {}
-                None => {
-                    return Err(refuse(format!(
-                        "record {} of {} is damaged and not the last one",
-                        n + 1,
-                        lines.len()
-                    )))
-                }
+                None => damaged = Some(records),
             }
         }
-        if valid < bytes.len() {
-            file.set_len(valid as u64)
+        if let Some(d) = damaged.filter(|&d| d < records) {
+            return Err(refuse(format!(
+                "record {d} of {records} is damaged and not the last one"
+            )));
+        }
+        if valid < total {
+            file.set_len(valid)
                 .and_then(|()| file.sync_all())
                 .map_err(|e| io_error(&path, "cut off its torn last record", e))?;
         }
         file.seek(SeekFrom::End(0))
             .map_err(|e| io_error(&path, "seek", e))?;
-        Ok((Journal { path, file }, done))
+        Ok(Journal { path, file })
     }
 
     /// Appends the rows of one finished unit (each group with its CSV lines) durably.
@@ -409,9 +453,13 @@ impl Journal {
             .map_err(|e| io_error(&self.path, "append to the journal", e))
     }
 
-    /// Writes the final file atomically, then removes the journal.
-    pub fn finish(self, out: &Path, text: &str) -> Result<(), HarnessError> {
-        write_atomically(out, text)?;
+    /// Writes the final file atomically (the text `write` writes), then removes the journal.
+    pub fn finish(
+        self,
+        out: &Path,
+        write: impl FnOnce(&mut dyn Write) -> Result<(), HarnessError>,
+    ) -> Result<(), HarnessError> {
+        write_atomically_with(out, write)?;
         drop(self.file);
         std::fs::remove_file(&self.path)
             .and_then(|()| sync_dir(&self.path))
@@ -557,8 +605,16 @@ mod tests {
         let id = Identity::of(&grid(3, 75.0));
         let rows0 = vec!["0,a".to_owned(), "1,b".to_owned()];
         let rows1 = vec!["2,c".to_owned(), "3,d".to_owned()];
+        let open = |id: &Identity, shard: &str, restart: bool| {
+            let mut done = Vec::new();
+            Journal::open(&out, id, shard, 2, restart, &mut |g, rows| {
+                done.push((g, rows));
+                Ok(())
+            })
+            .map(|j| (j, done))
+        };
         {
-            let (mut j, done) = Journal::open(&out, &id, "all", 2, false).unwrap();
+            let (mut j, done) = open(&id, "all", false).unwrap();
             assert!(done.is_empty());
             j.append(&[(0, &rows0)]).unwrap();
             j.append(&[(1, &rows1)]).unwrap();
@@ -571,28 +627,29 @@ mod tests {
         drop(f);
         let size = std::fs::metadata(&path).unwrap().len();
         {
-            let (_j, done) = Journal::open(&out, &id, "all", 2, false).unwrap();
-            assert_eq!(
-                done.into_iter().collect::<Vec<_>>(),
-                vec![(0, rows0), (1, rows1)]
-            );
+            let (_j, done) = open(&id, "all", false).unwrap();
+            assert_eq!(done, vec![(0, rows0), (1, rows1)]);
         }
         assert_eq!(std::fs::metadata(&path).unwrap().len(), size - 9);
         let other = Identity::of(&grid(4, 75.0));
-        let e = Journal::open(&out, &other, "all", 2, false).err().unwrap();
+        let e = open(&other, "all", false).err().unwrap();
         assert!(
             e.to_string().contains("runs is 3 in the journal, 4 here"),
             "{e}"
         );
-        let e = Journal::open(&out, &id, "2/4", 2, false).err().unwrap();
+        let e = open(&id, "2/4", false).err().unwrap();
         assert!(
             e.to_string()
                 .contains("shard is all in the journal, 2/4 here"),
             "{e}"
         );
-        let (j, done) = Journal::open(&out, &other, "all", 2, true).unwrap();
+        let (j, done) = open(&other, "all", true).unwrap();
         assert!(done.is_empty());
-        j.finish(&out, "final\n").unwrap();
+        j.finish(&out, |w| {
+            w.write_all(b"final\n")
+                .map_err(|e| HarnessError::Runtime(e.to_string()))
+        })
+        .unwrap();
         assert_eq!(std::fs::read_to_string(&out).unwrap(), "final\n");
         assert!(!path.exists());
         assert!(!with_suffix(&out, ".tmp").exists());

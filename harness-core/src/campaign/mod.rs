@@ -32,11 +32,15 @@
 mod job;
 mod merge;
 mod rows;
+mod schedule;
+mod sorted_rows;
 mod workers;
 
 pub use job::{run_campaign, CampaignJob, Shard};
 pub use merge::{merge_files, merge_texts};
 pub use rows::{csv_row, CSV_HEADER};
+pub use schedule::Batches;
+pub use sorted_rows::{SortedRows, MERGE_FAN_IN, ROW_BUDGET_BYTES};
 pub use workers::{progress_bar, run_groups, run_groups_with, thread_count, Workers};
 
 use crate::engine;

@@ -1,16 +1,19 @@
 //! The groups of a grid on worker threads: units (a group, or a 5-sensor group with its
-//! 3-sensor partners) taken from a shared counter, results put back in index order.
+//! 3-sensor partners) taken in physics batches from a shared lazy schedule
+//! ([`super::schedule`]), results handed on as each unit finishes (or put back in the order
+//! the caller asked for them).
 
-use super::{Condition, Grid, GroupResult, Keep, Row, INDICATORS};
+use super::schedule::Batches;
+use super::{Grid, GroupResult, Keep, Row, INDICATORS};
 use crate::clean::CleanCrossings;
 use crate::engine::{self, Engine};
 use crate::error::HarnessError;
 use crate::processing::{self, compare_with, Comparison, PositionSeries, Trace};
 use firmware_core::Indicator;
-use fmu::model::Noise;
 use fmu::model::Params;
 use indicatif::{ProgressBar, ProgressStyle};
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
 
 /// The traces of `groups` (a unit, in that order) for the reference (`level` None) or a
@@ -271,13 +274,8 @@ pub struct Workers<'a> {
 }
 
 impl Workers<'_> {
-    /// [`run_groups_with`] on these workers and this cache.
-    ///
-    /// Units that share their noiseless crossings (the same run of conditions that differ
-    /// only in their noise: a detection-limit map's noise cells, the paper's noise blocks)
-    /// are computed one after another by one worker, so the cache holds a crossing while they
-    /// need it and two workers do not simulate it at once; the results come back in the
-    /// order of `groups` whatever the order of computation.
+    /// [`run_groups_with`] on these workers and this cache: `groups` in any order (a group
+    /// given twice is computed once); results in the order of `groups`.
     pub fn run(
         &self,
         grid: &Grid,
@@ -285,6 +283,55 @@ impl Workers<'_> {
         keep: &(dyn Fn(usize) -> Keep + Sync),
         finished: &(dyn Fn(&[GroupResult]) -> Result<(), HarnessError> + Sync),
     ) -> Result<Vec<GroupResult>, HarnessError> {
+        // Where each group's result goes: its first position in `groups`.
+        let mut first: HashMap<usize, usize> = HashMap::with_capacity(groups.len());
+        for (i, &g) in groups.iter().enumerate() {
+            first.entry(g).or_insert(i);
+        }
+        let slots: Mutex<Vec<Option<GroupResult>>> = Mutex::new(vec![None; groups.len()]);
+        self.run_each(grid, &|g| first.contains_key(&g), keep, &|unit: Vec<
+            GroupResult,
+        >| {
+            finished(&unit)?;
+            let mut slots = slots.lock().unwrap_or_else(|p| p.into_inner());
+            for r in unit {
+                let i = first[&r.group];
+                slots[i] = Some(r);
+            }
+            Ok(())
+        })?;
+        let mut slots = slots.into_inner().unwrap_or_else(|p| p.into_inner());
+        let mut results = Vec::with_capacity(groups.len());
+        for (i, &g) in groups.iter().enumerate() {
+            let r = match slots[i].take() {
+                Some(r) => r,
+                None => results
+                    .get(first[&g])
+                    .cloned()
+                    .ok_or_else(|| HarnessError::Runtime(format!("group {g} was not computed")))?,
+            };
+            results.push(r);
+        }
+        Ok(results)
+    }
+
+    /// Computes the groups of `grid` that `requested` accepts and hands each unit's results to
+    /// `finished` as soon as it is computed (on the worker's thread, in no particular order;
+    /// an error stops the run and is returned). Units come lazily from the grid's conditions
+    /// ([`Batches`]): memory does not grow with the number of groups.
+    ///
+    /// Units that share their noiseless crossings (the same run of conditions that differ
+    /// only in their noise: a detection-limit map's noise cells, the paper's noise blocks)
+    /// are computed one after another by one worker, so the cache holds a crossing while they
+    /// need it and two workers do not simulate it at once. A group's result does not depend
+    /// on which worker computes it or when.
+    pub fn run_each(
+        &self,
+        grid: &Grid,
+        requested: &(dyn Fn(usize) -> bool + Sync),
+        keep: &(dyn Fn(usize) -> Keep + Sync),
+        finished: &(dyn Fn(Vec<GroupResult>) -> Result<(), HarnessError> + Sync),
+    ) -> Result<(), HarnessError> {
         let Workers {
             engine,
             threads,
@@ -292,124 +339,56 @@ impl Workers<'_> {
             progress,
         } = *self;
         let delay = processing::filter_group_delay_samples().round() as usize;
-        // Units of work in the order of their first group; a 3-sensor group joins its
-        // 5-sensor partner's unit if the partner is requested too (else it is simulated on
-        // its own: the same bits, twice the cost).
-        let mut units: Vec<Vec<(usize, usize)>> = Vec::new();
-        let mut unit_slot: std::collections::HashMap<usize, usize> =
-            std::collections::HashMap::new();
-        for (i, &g) in groups.iter().enumerate() {
-            let u = *unit_slot.entry(grid.unit_of(g)).or_insert_with(|| {
-                units.push(Vec::new());
-                units.len() - 1
-            });
-            units[u].push((i, g));
-        }
-        // The 5-sensor group leads its unit.
-        for unit in &mut units {
-            unit.sort_by_key(|&(_, g)| grid.five_sensor_partner(g).is_some());
-        }
-        let batches = physics_batches(grid, &units);
-        let next = AtomicUsize::new(0);
+        let batches = Batches::new(grid, requested);
+        let workers = threads.max(1).min(batches.max_len().max(1));
+        let batches = Mutex::new(batches);
         let abort = AtomicBool::new(false);
         let first_error: Mutex<Option<HarnessError>> = Mutex::new(None);
-        let results: Mutex<Vec<(usize, GroupResult)>> =
-            Mutex::new(Vec::with_capacity(groups.len()));
-        let workers = threads.max(1).min(batches.len().max(1));
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(workers)
             .build()
             .map_err(|e| HarnessError::Runtime(format!("cannot start {workers} threads: {e}")))?;
         pool.scope(|s| {
             for w in 0..workers {
-                let (next, abort, first_error, results, units, batches) =
-                    (&next, &abort, &first_error, &results, &units, &batches);
+                let (batches, abort, first_error) = (&batches, &abort, &first_error);
                 s.spawn(move |_| {
                     let fail = |e: HarnessError| {
                         abort.store(true, Ordering::SeqCst);
                         let mut slot = first_error.lock().unwrap_or_else(|p| p.into_inner());
                         slot.get_or_insert(e);
                     };
-                    let mut runner = match engine.runner(&format!("tsd-worker-{w}")) {
-                        Ok(r) => r,
-                        Err(e) => return fail(e),
-                    };
+                    let next = || batches.lock().unwrap_or_else(|p| p.into_inner()).next();
+                    // The runner is started with the worker's first batch (none without one).
+                    let mut runner = None;
                     while !abort.load(Ordering::SeqCst) {
-                        let b = next.fetch_add(1, Ordering::SeqCst);
-                        let Some(batch) = batches.get(b) else { break };
-                        for &u in batch {
+                        let Some(batch) = next() else { break };
+                        let runner = match &mut runner {
+                            Some(r) => r,
+                            None => match engine.runner(&format!("tsd-worker-{w}")) {
+                                Ok(r) => runner.insert(r),
+                                Err(e) => return fail(e),
+                            },
+                        };
+                        for members in batch {
                             if abort.load(Ordering::SeqCst) {
                                 return;
                             }
-                            let unit = &units[u];
-                            let members: Vec<usize> = unit.iter().map(|&(_, g)| g).collect();
-                            match compute_unit(
-                                &mut runner,
-                                clean,
-                                grid,
-                                &members,
-                                delay,
-                                keep,
-                                progress,
-                            )
-                            .and_then(|rs| finished(&rs).map(|()| rs))
+                            if let Err(e) =
+                                compute_unit(runner, clean, grid, &members, delay, keep, progress)
+                                    .and_then(finished)
                             {
-                                Ok(rs) => results
-                                    .lock()
-                                    .unwrap_or_else(|p| p.into_inner())
-                                    .extend(unit.iter().map(|&(i, _)| i).zip(rs)),
-                                Err(e) => return fail(e),
+                                return fail(e);
                             }
                         }
                     }
                 });
             }
         });
-        if let Some(e) = first_error.into_inner().unwrap_or_else(|p| p.into_inner()) {
-            return Err(e);
+        match first_error.into_inner().unwrap_or_else(|p| p.into_inner()) {
+            Some(e) => Err(e),
+            None => Ok(()),
         }
-        let mut results = results.into_inner().unwrap_or_else(|p| p.into_inner());
-        results.sort_by_key(|(i, _)| *i);
-        Ok(results.into_iter().map(|(_, r)| r).collect())
     }
-}
-
-/// The units (indices into `units`, each led by its first group) in batches of one run of
-/// the conditions that are equal but for their noise: the crossings of a batch share their
-/// noiseless physics. Batches are in the order of their first unit, units in a batch in
-/// their own order.
-fn physics_batches(grid: &Grid, units: &[Vec<(usize, usize)>]) -> Vec<Vec<usize>> {
-    let noiseless = |c: &Condition| Condition {
-        noise: Noise::None,
-        ..*c
-    };
-    // Per condition, the first condition equal to it but for the noise.
-    let class: Vec<usize> = grid
-        .conditions
-        .iter()
-        .enumerate()
-        .map(|(c, cond)| {
-            grid.conditions
-                .iter()
-                .position(|o| noiseless(o) == noiseless(cond))
-                .unwrap_or(c)
-        })
-        .collect();
-    let mut batches: Vec<Vec<usize>> = Vec::new();
-    let mut slot: std::collections::HashMap<(usize, usize), usize> =
-        std::collections::HashMap::new();
-    for (u, unit) in units.iter().enumerate() {
-        let Some(&(_, lead)) = unit.first() else {
-            continue;
-        };
-        let (c, run) = grid.group_coordinates(lead);
-        let b = *slot.entry((class[c], run)).or_insert_with(|| {
-            batches.push(Vec::new());
-            batches.len() - 1
-        });
-        batches[b].push(u);
-    }
-    batches
 }
 
 /// Worker threads: `--threads` or all cores.
@@ -419,37 +398,4 @@ pub fn thread_count(requested: Option<usize>) -> usize {
             .map(|n| n.get())
             .unwrap_or(1)
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The units of one run that differ only in their noise form one batch (they share their
-    /// noiseless crossings); other conditions and runs are batches of their own.
-    #[test]
-    fn units_that_share_their_physics_are_batched() {
-        let cond = |speed: f64, noise: Noise| Condition {
-            speed,
-            noise,
-            ..Condition::default()
-        };
-        let grid = Grid {
-            base: Params::default(),
-            conditions: vec![
-                cond(20.0, Noise::Std(1e-6)),
-                cond(20.0, Noise::Std(5e-6)),
-                cond(10.0, Noise::Std(1e-6)),
-            ],
-            damage: vec![0.0, 0.1],
-            runs: 2,
-            seed: 1,
-        };
-        let units: Vec<Vec<(usize, usize)>> = (0..grid.groups()).map(|g| vec![(g, g)]).collect();
-        // groups: condition * runs + run
-        assert_eq!(
-            physics_batches(&grid, &units),
-            vec![vec![0, 2], vec![1, 3], vec![4], vec![5]]
-        );
-    }
 }
