@@ -10,8 +10,9 @@
 //!   identity and the shard) written atomically, then one record per finished unit of work,
 //!   appended, flushed and fsync'ed. A record is one line, `<fnv64 hex> <length> <payload>`,
 //!   so a line torn by a kill or a crash is recognised and dropped. A rerun of the same command
-//!   continues from the journal and computes only the units it lacks; a journal of another
-//!   grid or shard is refused, naming the first difference.
+//!   continues from the journal (read line by line, its rows handed on one group at a time)
+//!   and computes only the units it lacks; a journal of another grid or shard is refused,
+//!   naming the first difference.
 //! - **Atomic files.** The final file is written to `OUT.tmp` in the same directory, fsync'ed
 //!   and renamed over `OUT` (then the directory is fsync'ed and the journal removed): a reader
 //!   sees the old file or the complete new one, never a truncated one.

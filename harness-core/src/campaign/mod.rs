@@ -17,14 +17,17 @@
 //! to simulating the 3-sensor layout on its own, tested; half the cost).
 //!
 //! Determinism: a group's result depends on the grid and its index only. Workers (one FMU
-//! instance each) take units from a shared counter and results are put back in index order,
-//! so the output is bit-identical whatever the thread count. `--shard K/N` keeps the groups
+//! instance each) take batches of units from a shared lazy schedule and the rows are put back
+//! in index order (in bounded memory, [`SortedRows`]), so the output is bit-identical whatever
+//! the thread count and the order units finish in. `--shard K/N` keeps the groups
 //! whose unit ([`Grid::unit_of`]) has `index % N == K - 1`; every row carries its global
 //! crossing index and `tsd merge` sorts the shards' rows back into the unsharded order.
 
 //!
 //! - this module: [`Condition`], [`Grid`], the seeds, [`Row`] and [`GroupResult`];
+//! - `schedule`: units and physics batches made lazily from the conditions ([`Batches`]);
 //! - `workers`: units of groups on worker threads, one engine runner each ([`run_groups`]);
+//! - `sorted_rows`: rows in index order within a memory budget, spilling to disk ([`SortedRows`]);
 //! - `rows`: the campaign CSV ([`CSV_HEADER`], [`csv_row`]);
 //! - `job`: a whole `tsd campaign` run with its journal and shard line ([`run_campaign`]);
 //! - `merge`: shards back into one file ([`merge_texts`], [`merge_files`]).
