@@ -22,10 +22,8 @@ pub const ROW_BUDGET_BYTES: usize = 64 << 20;
 /// Most sorted runs merged at once (and so files open at once).
 pub const MERGE_FAN_IN: usize = 64;
 
-/// Bytes a held row costs: its text and its entry.
-fn cost(line: &str) -> usize {
-    line.len() + std::mem::size_of::<(usize, String)>()
-}
+/// Bytes of one entry of the buffer (the index and the row's `String`).
+const ENTRY_BYTES: usize = std::mem::size_of::<(usize, String)>();
 
 /// The crossing index of a row: its first field.
 fn index_of(line: &str) -> Option<usize> {
@@ -40,7 +38,8 @@ pub struct SortedRows {
     created: bool,
     budget: usize,
     buffer: Vec<(usize, String)>,
-    held: usize,
+    /// Bytes of the rows' text in the buffer.
+    text: usize,
     /// The sorted runs, oldest first, each with its level (0: a spill; L + 1: a merge of
     /// [`MERGE_FAN_IN`] runs of level L).
     runs: Vec<(PathBuf, usize)>,
@@ -63,7 +62,7 @@ impl SortedRows {
             created: false,
             budget,
             buffer: Vec::new(),
-            held: 0,
+            text: 0,
             runs: Vec::new(),
             next_run: 0,
             peak_held: 0,
@@ -72,21 +71,41 @@ impl SortedRows {
     }
 
     /// Adds one row (a CSV line, no newline, starting with its crossing index).
-    pub fn push(&mut self, line: String) -> Result<(), HarnessError> {
+    pub fn push(&mut self, mut line: String) -> Result<(), HarnessError> {
         let index = index_of(&line).ok_or_else(|| {
             HarnessError::Runtime(format!("a campaign row without its index: {line}"))
         })?;
-        let c = cost(&line);
-        if self.held + c > self.budget && !self.buffer.is_empty() {
+        line.shrink_to_fit();
+        // The buffer's entries grow by doubling, counted as allocated.
+        let grown = |b: &Vec<(usize, String)>| {
+            if b.len() < b.capacity() {
+                b.capacity()
+            } else {
+                (b.capacity() * 2).max(1)
+            }
+        };
+        if self.text + line.len() + grown(&self.buffer) * ENTRY_BYTES > self.budget
+            && !self.buffer.is_empty()
+        {
             self.spill()?;
         }
+        if self.buffer.len() == self.buffer.capacity() {
+            let more = grown(&self.buffer) - self.buffer.len();
+            self.buffer.reserve_exact(more);
+        }
+        self.text += line.len();
         self.buffer.push((index, line));
-        self.held += c;
-        self.peak_held = self.peak_held.max(self.held);
+        self.peak_held = self.peak_held.max(self.held_bytes());
         Ok(())
     }
 
-    /// The most bytes of rows held at once (at most the budget, or one row if a row is larger).
+    /// Bytes of rows held now: their text and the buffer's entries (allocated).
+    pub fn held_bytes(&self) -> usize {
+        self.text + self.buffer.capacity() * ENTRY_BYTES
+    }
+
+    /// The most bytes of rows held at once ([`SortedRows::held_bytes`]): at most the budget,
+    /// unless one row alone is larger.
     pub fn peak_held_bytes(&self) -> usize {
         self.peak_held
     }
@@ -140,7 +159,7 @@ impl SortedRows {
         write(&path, &self.buffer).map_err(|e| self.io(&path, "write a sorted run", e))?;
         self.runs.push((path, 0));
         self.buffer.clear();
-        self.held = 0;
+        self.text = 0;
         self.spills += 1;
         // Runs of one level merge into one of the next when there are MERGE_FAN_IN of them
         // (each row is rewritten once per level: log_64 of the number of spills).
@@ -302,7 +321,7 @@ mod tests {
         let spill = dir.join("spill");
         let n = 20_000usize;
         let row = |i: usize| format!("{i},row {i},{}", "x".repeat(i % 7));
-        let budget = 4 * cost(&row(n));
+        let budget = 4 * (row(n).len() + ENTRY_BYTES);
         let mut sorted = SortedRows::with_budget(spill.clone(), budget);
         // A permutation of 0..n: i * 7919 mod n (7919 is prime, n = 2^5 * 5^4).
         for k in 0..n {
