@@ -102,7 +102,7 @@ pub(crate) fn run_campaign_with_budget(
                     return Ok(());
                 }
                 done.insert(g)?;
-                rows.into_iter().try_for_each(|r| sorter.push(r))
+                rows.iter().try_for_each(|r| sorter.push(r))
             };
             let j =
                 journal::Journal::open(out, &identity, &shard, levels, a.restart, &mut resumed)?;
@@ -140,7 +140,7 @@ pub(crate) fn run_campaign_with_budget(
                 j.lock().unwrap_or_else(|p| p.into_inner()).append(&refs)?;
             }
             let mut sorter = sorter.lock().unwrap_or_else(|p| p.into_inner());
-            rows.into_iter()
+            rows.iter()
                 .flat_map(|(_, r)| r)
                 .try_for_each(|r| sorter.push(r))
         };

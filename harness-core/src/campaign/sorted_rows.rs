@@ -22,8 +22,11 @@ pub const ROW_BUDGET_BYTES: usize = 64 << 20;
 /// Most sorted runs merged at once (and so files open at once).
 pub const MERGE_FAN_IN: usize = 64;
 
-/// Bytes of one entry of the buffer (the index and the row's `String`).
-const ENTRY_BYTES: usize = std::mem::size_of::<(usize, String)>();
+/// A held row: its crossing index and where its text is in the buffer.
+type Entry = (usize, usize, usize);
+
+/// Bytes of one entry.
+const ENTRY_BYTES: usize = std::mem::size_of::<Entry>();
 
 /// The crossing index of a row: its first field.
 fn index_of(line: &str) -> Option<usize> {
@@ -37,9 +40,11 @@ pub struct SortedRows {
     /// Created at the first spill; removed on drop.
     created: bool,
     budget: usize,
-    buffer: Vec<(usize, String)>,
-    /// Bytes of the rows' text in the buffer.
-    text: usize,
+    /// The held rows' text, one after another: one allocation, reused after a spill (at most
+    /// 7/8 of the budget unless one row is larger).
+    text: String,
+    /// The held rows (at most 1/8 of the budget, at least one).
+    entries: Vec<Entry>,
     /// The sorted runs, oldest first, each with its level (0: a spill; L + 1: a merge of
     /// [`MERGE_FAN_IN`] runs of level L).
     runs: Vec<(PathBuf, usize)>,
@@ -61,8 +66,8 @@ impl SortedRows {
             spill_dir,
             created: false,
             budget,
-            buffer: Vec::new(),
-            text: 0,
+            text: String::new(),
+            entries: Vec::new(),
             runs: Vec::new(),
             next_run: 0,
             peak_held: 0,
@@ -71,37 +76,43 @@ impl SortedRows {
     }
 
     /// Adds one row (a CSV line, no newline, starting with its crossing index).
-    pub fn push(&mut self, mut line: String) -> Result<(), HarnessError> {
-        let index = index_of(&line).ok_or_else(|| {
+    pub fn push(&mut self, line: &str) -> Result<(), HarnessError> {
+        let index = index_of(line).ok_or_else(|| {
             HarnessError::Runtime(format!("a campaign row without its index: {line}"))
         })?;
-        line.shrink_to_fit();
-        // The buffer's entries grow by doubling, counted as allocated.
-        let grown = |b: &Vec<(usize, String)>| {
-            if b.len() < b.capacity() {
-                b.capacity()
-            } else {
-                (b.capacity() * 2).max(1)
-            }
+        let text_limit = self.budget / 8 * 7;
+        let entries_limit = (self.budget / 8 / ENTRY_BYTES).max(1);
+        let fits = |s: &SortedRows| {
+            let need = s.text.len() + line.len();
+            (need <= s.text.capacity() || need <= text_limit)
+                && (s.entries.len() < s.entries.capacity() || s.entries.len() < entries_limit)
         };
-        if self.text + line.len() + grown(&self.buffer) * ENTRY_BYTES > self.budget
-            && !self.buffer.is_empty()
-        {
+        if !fits(self) && !self.entries.is_empty() {
             self.spill()?;
         }
-        if self.buffer.len() == self.buffer.capacity() {
-            let more = grown(&self.buffer) - self.buffer.len();
-            self.buffer.reserve_exact(more);
+        // Both grow by doubling up to their limits (or to one row larger than the budget).
+        let need = self.text.len() + line.len();
+        if need > self.text.capacity() {
+            let cap = (2 * self.text.capacity())
+                .max(need)
+                .min(text_limit.max(need));
+            self.text.reserve_exact(cap - self.text.len());
         }
-        self.text += line.len();
-        self.buffer.push((index, line));
+        if self.entries.len() == self.entries.capacity() {
+            let len = self.entries.len();
+            let cap = (2 * len).max(1).min(entries_limit.max(len + 1));
+            self.entries.reserve_exact(cap - len);
+        }
+        let start = self.text.len();
+        self.text.push_str(line);
+        self.entries.push((index, start, self.text.len()));
         self.peak_held = self.peak_held.max(self.held_bytes());
         Ok(())
     }
 
-    /// Bytes of rows held now: their text and the buffer's entries (allocated).
+    /// Bytes of rows held now: the allocated text and entries.
     pub fn held_bytes(&self) -> usize {
-        self.text + self.buffer.capacity() * ENTRY_BYTES
+        self.text.capacity() + self.entries.capacity() * ENTRY_BYTES
     }
 
     /// The most bytes of rows held at once ([`SortedRows::held_bytes`]): at most the budget,
@@ -117,7 +128,7 @@ impl SortedRows {
 
     /// Rows held in memory now.
     pub fn held_rows(&self) -> usize {
-        self.buffer.len()
+        self.entries.len()
     }
 
     fn io(&self, path: &Path, what: &str, e: std::io::Error) -> HarnessError {
@@ -144,22 +155,22 @@ impl SortedRows {
         Ok(path)
     }
 
-    /// Sorts the buffer and writes it as a sorted run.
+    /// Sorts the held rows and writes them as a sorted run.
     fn spill(&mut self) -> Result<(), HarnessError> {
-        self.buffer.sort_unstable_by_key(|r| r.0);
+        self.entries.sort_unstable_by_key(|e| e.0);
         let path = self.new_run_path()?;
-        let write = |path: &Path, rows: &[(usize, String)]| -> std::io::Result<()> {
+        let write = |path: &Path, s: &SortedRows| -> std::io::Result<()> {
             let mut w = BufWriter::with_capacity(1 << 16, File::create(path)?);
-            for (_, line) in rows {
-                w.write_all(line.as_bytes())?;
+            for &(_, start, end) in &s.entries {
+                w.write_all(s.text[start..end].as_bytes())?;
                 w.write_all(b"\n")?;
             }
             w.flush()
         };
-        write(&path, &self.buffer).map_err(|e| self.io(&path, "write a sorted run", e))?;
+        write(&path, self).map_err(|e| self.io(&path, "write a sorted run", e))?;
         self.runs.push((path, 0));
-        self.buffer.clear();
-        self.text = 0;
+        self.entries.clear();
+        self.text.clear();
         self.spills += 1;
         // Runs of one level merge into one of the next when there are MERGE_FAN_IN of them
         // (each row is rewritten once per level: log_64 of the number of spills).
@@ -184,7 +195,8 @@ impl SortedRows {
         let file = File::create(&path).map_err(|e| self.io(&path, "write a sorted run", e))?;
         let mut w = BufWriter::with_capacity(1 << 16, file);
         let fail = |e: std::io::Error| self.io(&path, "write a sorted run", e);
-        merge_into(&newest, Vec::new(), &mut w, &fail).and_then(|()| w.flush().map_err(fail))?;
+        merge_into(&newest, Held::default(), &mut w, &fail)
+            .and_then(|()| w.flush().map_err(fail))?;
         for p in &newest {
             std::fs::remove_file(p).map_err(|e| self.io(p, "remove a sorted run", e))?;
         }
@@ -203,10 +215,14 @@ impl SortedRows {
             let level = self.runs[self.runs.len() - MERGE_FAN_IN].1 + 1;
             self.merge_newest(MERGE_FAN_IN, level)?;
         }
-        let mut buffer = std::mem::take(&mut self.buffer);
-        buffer.sort_unstable_by_key(|r| r.0);
+        let mut held = Held {
+            text: std::mem::take(&mut self.text),
+            entries: std::mem::take(&mut self.entries),
+            next: 0,
+        };
+        held.entries.sort_unstable_by_key(|e| e.0);
         let runs: Vec<PathBuf> = self.runs.iter().map(|(p, _)| p.clone()).collect();
-        merge_into(&runs, buffer, out, fail)
+        merge_into(&runs, held, out, fail)
     }
 
     /// Removes a spill directory of this name left by a killed run (call only while the name
@@ -226,21 +242,32 @@ impl Drop for SortedRows {
     }
 }
 
-/// One sorted source of a merge: a run file or the sorted buffer.
+/// The held rows, sorted, as a source of a merge.
+#[derive(Default)]
+struct Held {
+    text: String,
+    entries: Vec<Entry>,
+    next: usize,
+}
+
+/// One sorted source of a merge: a run file or the held rows.
 enum Source {
     File {
         path: PathBuf,
         reader: BufReader<File>,
         line: String,
     },
-    Buffer(std::vec::IntoIter<(usize, String)>),
+    Held(Held),
 }
 
 impl Source {
     /// The next row (without newline) and its index.
     fn next(&mut self) -> Result<Option<(usize, String)>, HarnessError> {
         match self {
-            Source::Buffer(rows) => Ok(rows.next()),
+            Source::Held(h) => Ok(h.entries.get(h.next).map(|&(index, start, end)| {
+                h.next += 1;
+                (index, h.text[start..end].to_owned())
+            })),
             Source::File { path, reader, line } => {
                 line.clear();
                 let n = reader.read_line(line).map_err(|e| {
@@ -262,10 +289,10 @@ impl Source {
     }
 }
 
-/// Merges the sorted run files `runs` and the sorted `buffer` into `out` in index order.
+/// Merges the sorted run files `runs` and the sorted `held` rows into `out` in index order.
 fn merge_into(
     runs: &[PathBuf],
-    buffer: Vec<(usize, String)>,
+    held: Held,
     out: &mut dyn Write,
     fail: &dyn Fn(std::io::Error) -> HarnessError,
 ) -> Result<(), HarnessError> {
@@ -280,7 +307,7 @@ fn merge_into(
             line: String::new(),
         });
     }
-    sources.push(Source::Buffer(buffer.into_iter()));
+    sources.push(Source::Held(held));
     // (index, source) of each source's next row; equal indices keep the sources' order.
     let mut heap = BinaryHeap::new();
     let mut heads: Vec<Option<String>> = Vec::with_capacity(sources.len());
@@ -321,12 +348,13 @@ mod tests {
         let spill = dir.join("spill");
         let n = 20_000usize;
         let row = |i: usize| format!("{i},row {i},{}", "x".repeat(i % 7));
-        let budget = 4 * (row(n).len() + ENTRY_BYTES);
+        // Four entries (an eighth of the budget); the text fits in the rest.
+        let budget = 8 * 4 * ENTRY_BYTES;
         let mut sorted = SortedRows::with_budget(spill.clone(), budget);
         // A permutation of 0..n: i * 7919 mod n (7919 is prime, n = 2^5 * 5^4).
         for k in 0..n {
-            sorted.push(row(k * 7919 % n)).unwrap();
-            assert!(sorted.held_rows() <= 4);
+            sorted.push(&row(k * 7919 % n)).unwrap();
+            assert!(sorted.held_bytes() <= budget && sorted.held_rows() <= 4);
         }
         // Two levels of merges: more than 64^2 spills.
         assert!(
@@ -346,16 +374,16 @@ mod tests {
         // Dropped before the end (an error elsewhere): removed too.
         let mut unfinished = SortedRows::with_budget(spill.clone(), budget);
         for i in 0..100 {
-            unfinished.push(row(i)).unwrap();
+            unfinished.push(&row(i)).unwrap();
         }
         assert!(spill.is_dir());
         drop(unfinished);
         assert!(!spill.exists());
         // No spill, no directory; a row larger than the budget is held alone.
         let mut small = SortedRows::with_budget(spill.clone(), 1);
-        small.push(row(1)).unwrap();
+        small.push(&row(1)).unwrap();
         assert!(!spill.exists());
-        small.push(row(0)).unwrap();
+        small.push(&row(0)).unwrap();
         assert_eq!(small.held_rows(), 1);
         let mut out = Vec::new();
         small.write_sorted(&mut out, &fail).unwrap();
@@ -364,7 +392,7 @@ mod tests {
             row(0) + "\n" + &row(1) + "\n"
         );
         assert!(!spill.exists());
-        assert!(SortedRows::new(spill).push("no index".into()).is_err());
+        assert!(SortedRows::new(spill).push("no index").is_err());
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

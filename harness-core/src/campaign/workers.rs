@@ -289,9 +289,7 @@ impl Workers<'_> {
             first.entry(g).or_insert(i);
         }
         let slots: Mutex<Vec<Option<GroupResult>>> = Mutex::new(vec![None; groups.len()]);
-        self.run_each(grid, &|g| first.contains_key(&g), keep, &|unit: Vec<
-            GroupResult,
-        >| {
+        let store = |unit: Vec<GroupResult>| -> Result<(), HarnessError> {
             finished(&unit)?;
             let mut slots = slots.lock().unwrap_or_else(|p| p.into_inner());
             for r in unit {
@@ -299,7 +297,8 @@ impl Workers<'_> {
                 slots[i] = Some(r);
             }
             Ok(())
-        })?;
+        };
+        self.run_each(grid, &|g| first.contains_key(&g), keep, &store)?;
         let mut slots = slots.into_inner().unwrap_or_else(|p| p.into_inner());
         let mut results = Vec::with_capacity(groups.len());
         for (i, &g) in groups.iter().enumerate() {
