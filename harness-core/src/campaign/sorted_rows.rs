@@ -162,7 +162,7 @@ impl SortedRows {
         let write = |path: &Path, s: &SortedRows| -> std::io::Result<()> {
             let mut w = BufWriter::with_capacity(1 << 16, File::create(path)?);
             for &(_, start, end) in &s.entries {
-                w.write_all(s.text[start..end].as_bytes())?;
+                w.write_all(&s.text.as_bytes()[start..end])?;
                 w.write_all(b"\n")?;
             }
             w.flush()
