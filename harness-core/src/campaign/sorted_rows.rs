@@ -15,7 +15,7 @@ use std::io::{BufRead, BufReader, BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 /// Bytes of rows a campaign holds in memory before it spills them to disk (64 MiB: about
-/// 200 000 rows). Peak memory of `tsd campaign` is this plus the workers' own, whatever the
+/// 300 000 rows). Peak memory of `tsd campaign` is this plus the workers' own, whatever the
 /// size of the grid.
 pub const ROW_BUDGET_BYTES: usize = 64 << 20;
 
@@ -195,7 +195,7 @@ impl SortedRows {
         let file = File::create(&path).map_err(|e| self.io(&path, "write a sorted run", e))?;
         let mut w = BufWriter::with_capacity(1 << 16, file);
         let fail = |e: std::io::Error| self.io(&path, "write a sorted run", e);
-        merge_into(&newest, Held::default(), &mut w, &fail)
+        merge_into(&newest, HeldRows::default(), &mut w, &fail)
             .and_then(|()| w.flush().map_err(fail))?;
         for p in &newest {
             std::fs::remove_file(p).map_err(|e| self.io(p, "remove a sorted run", e))?;
@@ -215,7 +215,7 @@ impl SortedRows {
             let level = self.runs[self.runs.len() - MERGE_FAN_IN].1 + 1;
             self.merge_newest(MERGE_FAN_IN, level)?;
         }
-        let mut held = Held {
+        let mut held = HeldRows {
             text: std::mem::take(&mut self.text),
             entries: std::mem::take(&mut self.entries),
             next: 0,
@@ -244,7 +244,7 @@ impl Drop for SortedRows {
 
 /// The held rows, sorted, as a source of a merge.
 #[derive(Default)]
-struct Held {
+struct HeldRows {
     text: String,
     entries: Vec<Entry>,
     next: usize,
@@ -257,14 +257,14 @@ enum Source {
         reader: BufReader<File>,
         line: String,
     },
-    Held(Held),
+    HeldRows(HeldRows),
 }
 
 impl Source {
     /// The next row (without newline) and its index.
     fn next(&mut self) -> Result<Option<(usize, String)>, HarnessError> {
         match self {
-            Source::Held(h) => Ok(h.entries.get(h.next).map(|&(index, start, end)| {
+            Source::HeldRows(h) => Ok(h.entries.get(h.next).map(|&(index, start, end)| {
                 h.next += 1;
                 (index, h.text[start..end].to_owned())
             })),
@@ -292,7 +292,7 @@ impl Source {
 /// Merges the sorted run files `runs` and the sorted `held` rows into `out` in index order.
 fn merge_into(
     runs: &[PathBuf],
-    held: Held,
+    held: HeldRows,
     out: &mut dyn Write,
     fail: &dyn Fn(std::io::Error) -> HarnessError,
 ) -> Result<(), HarnessError> {
@@ -307,7 +307,7 @@ fn merge_into(
             line: String::new(),
         });
     }
-    sources.push(Source::Held(held));
+    sources.push(Source::HeldRows(held));
     // (index, source) of each source's next row; equal indices keep the sources' order.
     let mut heap = BinaryHeap::new();
     let mut heads: Vec<Option<String>> = Vec::with_capacity(sources.len());
