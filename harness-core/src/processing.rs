@@ -178,11 +178,7 @@ pub fn stream_both_layouts_clean<
     five: &mut S5,
     three: &mut S3,
 ) -> Result<Vec<f64>, HarnessError> {
-    if params.sensors != SensorLayout::Five {
-        return Err(HarnessError::Runtime(
-            "process_crossing_both_layouts needs the 5-sensor layout".into(),
-        ));
-    }
+    needs_five_sensors(params)?;
     let three_params = Params {
         sensors: SensorLayout::Three,
         ..params.clone()
@@ -203,6 +199,16 @@ pub fn stream_both_layouts_clean<
     Ok(x_front)
 }
 
+/// The error of processing a crossing as both layouts unless it is the 5-sensor one.
+fn needs_five_sensors(params: &Params) -> Result<(), HarnessError> {
+    if params.sensors != SensorLayout::Five {
+        return Err(HarnessError::Runtime(
+            "process_crossing_both_layouts needs the 5-sensor layout".into(),
+        ));
+    }
+    Ok(())
+}
+
 /// One 5-sensor crossing (`params.sensors` must be [`SensorLayout::Five`]) processed twice:
 /// as the 5-sensor TSD, and as the 3-sensor TSD its sensors A, C, E form
 /// ([`Outputs::three_sensor_subset`]), each through its own firmware [`Processor`]. The
@@ -214,11 +220,7 @@ pub fn process_crossing_both_layouts(
     params: &Params,
     channels: RecordedOutputs,
 ) -> Result<(Trace, Trace), HarnessError> {
-    if params.sensors != SensorLayout::Five {
-        return Err(HarnessError::Runtime(
-            "process_crossing_both_layouts needs the 5-sensor layout".into(),
-        ));
-    }
+    needs_five_sensors(params)?;
     both_layouts(params, channels, &mut |on_sample| {
         runner.run(params, channels, on_sample)
     })
@@ -278,11 +280,7 @@ fn both_layouts(
     channels: RecordedOutputs,
     run: &mut SampleSource<'_>,
 ) -> Result<(Trace, Trace), HarnessError> {
-    if params.sensors != SensorLayout::Five {
-        return Err(HarnessError::Runtime(
-            "process_crossing_both_layouts needs the 5-sensor layout".into(),
-        ));
-    }
+    needs_five_sensors(params)?;
     let three = Params {
         sensors: SensorLayout::Three,
         ..params.clone()
@@ -342,6 +340,12 @@ pub enum Stage {
     /// Butterworth-filtered, fixed-point (Q31) path, plotted at the group-delay-compensated
     /// position.
     Filtered,
+}
+
+/// Position (m from the left support) of the point an indicator sample refers to when the
+/// front axle is at `x_front`: the CG plus [`indicator_offset`].
+pub fn indicator_position(params: &Params, indicator: Indicator, x_front: f64) -> f64 {
+    params.cg_position(x_front) + indicator_offset(params.sensors, indicator)
 }
 
 /// Offset from the body's CG (m, forward positive) of the point an indicator sample refers
@@ -416,7 +420,7 @@ impl PositionSeries {
 impl Trace {
     /// Position (m from the left support) of the point an indicator refers to, per sample.
     fn reference_position(&self, indicator: Indicator, k: usize) -> f64 {
-        self.params.cg_position(self.x_front[k]) + indicator_offset(self.params.sensors, indicator)
+        indicator_position(&self.params, indicator, self.x_front[k])
     }
 
     /// The valid samples of an indicator against position. Filtered values are placed where
@@ -481,7 +485,6 @@ pub struct FilteredSeries {
     indicator: Indicator,
     delay: usize,
     params: Params,
-    offset: f64,
     lo: f64,
     hi: f64,
     series: PositionSeries,
@@ -501,7 +504,6 @@ impl FilteredSeries {
             indicator,
             delay: delay_samples,
             params: params.clone(),
-            offset: indicator_offset(params.sensors, indicator),
             lo,
             hi,
             series: PositionSeries::default(),
@@ -514,8 +516,7 @@ impl FilteredSeries {
         if !out.is_valid(self.indicator) || k < self.delay {
             return;
         }
-        // Trace::reference_position of frame k - delay.
-        let x = self.params.cg_position(x_front[k - self.delay]) + self.offset;
+        let x = indicator_position(&self.params, self.indicator, x_front[k - self.delay]);
         if (self.lo..=self.hi).contains(&x) {
             let s = &mut self.series;
             s.x.push(x);

@@ -211,6 +211,24 @@ impl Outputs {
     }
 }
 
+/// The sensors' and the pitch's quantizers of a crossing ([`Params::sensor_resolution`],
+/// [`Params::pitch_resolution`]).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Quantizers {
+    pub sensor: Quantizer,
+    pub pitch: Quantizer,
+}
+
+impl Quantizers {
+    /// The quantizers of `p`'s resolutions.
+    pub fn of(p: &super::params::Params) -> Quantizers {
+        Quantizers {
+            sensor: Quantizer::new(p.sensor_resolution),
+            pitch: Quantizer::new(p.pitch_resolution),
+        }
+    }
+}
+
 #[cfg(test)]
 mod round_tests {
     use super::round_to_i32;

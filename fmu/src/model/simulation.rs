@@ -6,7 +6,7 @@ use super::half_car::HalfCar;
 use super::noise::{self, NoiseChannels, CHANNELS, PITCH_CHANNEL, TRACK_STREAM};
 use super::params::{check_speed, Noise, ParamError, Params};
 use super::road::{self, Profile, ProfileCache};
-use super::sensors::{wrapping_counts, Outputs, Quantizer, MAX_SENSORS};
+use super::sensors::{wrapping_counts, Outputs, Quantizers, MAX_SENSORS};
 use std::collections::VecDeque;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -409,21 +409,30 @@ fn noisy_readings(
     q.pitch.counts(*pitch_measured)
 }
 
-/// The sensors' and the pitch's quantizers ([`Params::sensor_resolution`],
-/// [`Params::pitch_resolution`]).
-#[derive(Clone, Copy, Debug)]
-struct Quantizers {
-    sensor: Quantizer,
-    pitch: Quantizer,
-}
-
-impl Quantizers {
-    fn of(p: &Params) -> Quantizers {
-        Quantizers {
-            sensor: Quantizer::new(p.sensor_resolution),
-            pitch: Quantizer::new(p.pitch_resolution),
-        }
-    }
+/// [`noisy_readings`] of a sample's clean readings `h` and `pitch`: `(h_counts, pitch_counts)`.
+#[inline(always)]
+fn counts_of(
+    q: &Quantizers,
+    n: usize,
+    h: &[f64; MAX_SENSORS],
+    pitch: f64,
+    enabled: bool,
+    draw: impl FnMut(usize) -> f64,
+) -> ([i32; MAX_SENSORS], i32) {
+    let mut h = *h;
+    let mut h_counts = [0; MAX_SENSORS];
+    let mut pitch_measured = pitch;
+    let pitch_counts = noisy_readings(
+        q,
+        n,
+        &mut h,
+        &mut h_counts,
+        pitch,
+        &mut pitch_measured,
+        enabled,
+        draw,
+    );
+    (h_counts, pitch_counts)
 }
 
 /// Sigmas for an absolute noise level: `std` m on the sensors, `std / axle_spacing` rad on pitch.
@@ -530,21 +539,13 @@ impl NoiseAdder {
     /// pitch_counts)`, the counts of the sensors the layout lacks 0.
     #[inline]
     pub fn counts(&mut self, h: &[f64; MAX_SENSORS], pitch: f64) -> ([i32; MAX_SENSORS], i32) {
-        let mut h = *h;
-        let mut h_counts = [0; MAX_SENSORS];
-        let mut pitch_measured = pitch;
-        let channels = &mut self.channels;
-        let pitch_counts = noisy_readings(
-            &self.quantizers,
+        let (q, n, channels) = (
+            self.quantizers,
             self.params.sensors.count(),
-            &mut h,
-            &mut h_counts,
-            pitch,
-            &mut pitch_measured,
-            channels.enabled,
-            |c| channels.draw(c),
+            &mut self.channels,
         );
-        (h_counts, pitch_counts)
+        let enabled = channels.enabled;
+        counts_of(&q, n, h, pitch, enabled, |c| channels.draw(c))
     }
 
     /// [`NoiseAdder::counts`] with the standard normal draws of this sample taken from
@@ -558,21 +559,11 @@ impl NoiseAdder {
         pitch: f64,
         normal: &[f64; CHANNELS],
     ) -> ([i32; MAX_SENSORS], i32) {
-        let mut h = *h;
-        let mut h_counts = [0; MAX_SENSORS];
-        let mut pitch_measured = pitch;
         let sigma = &self.channels.sigma;
-        let pitch_counts = noisy_readings(
-            &self.quantizers,
-            self.params.sensors.count(),
-            &mut h,
-            &mut h_counts,
-            pitch,
-            &mut pitch_measured,
-            self.channels.enabled,
-            |c| sigma[c] * normal[c],
-        );
-        (h_counts, pitch_counts)
+        let n = self.params.sensors.count();
+        counts_of(&self.quantizers, n, h, pitch, self.channels.enabled, |c| {
+            sigma[c] * normal[c]
+        })
     }
 
     /// The next sample: `clean` (its `h`, `pitch` and `n_sensors` are read) with the noise
