@@ -130,22 +130,32 @@ impl Quantizer {
     /// `counts(value, resolution)`.
     #[inline(always)]
     pub fn counts(&self, value: f64) -> i32 {
-        const LIMIT: f64 = 2_147_483_648.0; // 2^31
-                                            // 4 u = 2^-51, doubled for margin; the absolute term covers underflow.
-        const RELATIVE: f64 = 1.0 / 2_251_799_813_685_248.0; // 2^-51
+        match self.certain(value) {
+            (c, true) => c,
+            _ => counts(value, self.resolution),
+        }
+    }
+
+    /// The count by the reciprocal and whether it is certain (the same as [`counts`]), without
+    /// branches: `p = value * (1 / resolution)` rounded to the nearest integer `n` by adding
+    /// and taking away `1.5 * 2^52` (exact for |p| < 2^51; ties to even, but a tie is never
+    /// certain), the count the low 32 bits of `p + 1.5 * 2^52`. Certain when |p| < 2^31 - 1
+    /// (so the count fits) and `p` is farther than `2^-50 |p| + 10^-300` from the nearest
+    /// half-integer, `0.5 - |p - n|` (`p - n` is exact). False for NaN and the infinities.
+    #[inline(always)]
+    fn certain(&self, value: f64) -> (i32, bool) {
+        const LIMIT: f64 = 2_147_483_647.0; // 2^31 - 1
+        const ROUNDER: f64 = 6_755_399_441_055_744.0; // 1.5 * 2^52
+                                                      // 4 u = 2^-51, doubled for margin; the absolute term covers underflow.
+        const RELATIVE: f64 = 1.0 / 1_125_899_906_842_624.0; // 2^-50
         const ABSOLUTE: f64 = 1e-300;
         let p = value * self.inverse;
         let magnitude = p.abs();
-        // False for NaN and the infinities too.
-        if magnitude < LIMIT {
-            let t = p as i64;
-            let fraction = p - t as f64;
-            let from_half = (fraction.abs() - 0.5).abs();
-            if from_half > 2.0 * RELATIVE * magnitude + ABSOLUTE {
-                return (t + (fraction >= 0.5) as i64 - (fraction <= -0.5) as i64) as i32;
-            }
-        }
-        counts(value, self.resolution)
+        let shifted = p + ROUNDER;
+        let nearest = shifted - ROUNDER;
+        let from_half = 0.5 - (p - nearest).abs();
+        let certain = (magnitude < LIMIT) & (from_half > RELATIVE * magnitude + ABSOLUTE);
+        (shifted.to_bits() as u32 as i32, certain)
     }
 }
 
@@ -226,6 +236,45 @@ impl Quantizers {
             sensor: Quantizer::new(p.sensor_resolution),
             pitch: Quantizer::new(p.pitch_resolution),
         }
+    }
+
+    /// The counts of the first `n` readings `h` (the others 0) and of the `pitch`:
+    /// [`Quantizer::counts`] of each, all six taken together without branches and the
+    /// division done only when one of them is not certain.
+    #[inline(always)]
+    pub fn readings(
+        &self,
+        n: usize,
+        h: &[f64; MAX_SENSORS],
+        pitch: f64,
+    ) -> ([i32; MAX_SENSORS], i32) {
+        let quantizer = |i: usize| {
+            if i < MAX_SENSORS {
+                self.sensor
+            } else {
+                self.pitch
+            }
+        };
+        let value = |i: usize| match i {
+            _ if i < n => h[i],
+            MAX_SENSORS => pitch,
+            _ => 0.0,
+        };
+        let mut counts = [0; MAX_SENSORS + 1];
+        let mut all_certain = true;
+        for (i, c) in counts.iter_mut().enumerate() {
+            let (count, certain) = quantizer(i).certain(value(i));
+            *c = count;
+            all_certain &= certain;
+        }
+        if !all_certain {
+            for (i, c) in counts.iter_mut().enumerate() {
+                *c = quantizer(i).counts(value(i));
+            }
+        }
+        let mut h_counts = [0; MAX_SENSORS];
+        h_counts.copy_from_slice(&counts[..MAX_SENSORS]);
+        (h_counts, counts[MAX_SENSORS])
     }
 }
 
@@ -343,6 +392,13 @@ mod quantizer_tests {
                 -f64::MIN_POSITIVE,
                 2_147_483_647.5 * r,
                 -2_147_483_648.5 * r,
+                // Counts of 2^31 - 1 and beyond: saturated, not wrapped.
+                2_147_483_646.7 * r,
+                2_147_483_647.3 * r,
+                2_147_483_647.7 * r,
+                -2_147_483_647.7 * r,
+                -2_147_483_648.3 * r,
+                2_147_483_648.7 * r,
             ] {
                 check(v);
             }

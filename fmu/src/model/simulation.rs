@@ -403,10 +403,9 @@ fn noisy_readings(
         }
         *pitch_measured = pitch + draw(PITCH_CHANNEL);
     }
-    for (c, &hk) in h_counts.iter_mut().zip(h.iter()).take(n) {
-        *c = q.sensor.counts(hk);
-    }
-    q.pitch.counts(*pitch_measured)
+    let pitch_counts;
+    (*h_counts, pitch_counts) = q.readings(n, h, *pitch_measured);
+    pitch_counts
 }
 
 /// [`noisy_readings`] of a sample's clean readings `h` and `pitch`: `(h_counts, pitch_counts)`.
