@@ -29,7 +29,7 @@ use firmware_core::Frame;
 use fmu::model::noise::CHANNELS;
 use fmu::model::sensors::MAX_SENSORS;
 use fmu::model::{NoiseAdder, NormalDraws, Outputs, Params, RoadKind};
-use std::collections::VecDeque;
+use std::collections::{HashMap, VecDeque};
 use std::sync::{Arc, Mutex};
 
 /// One noiseless crossing, per sample.
@@ -167,8 +167,15 @@ impl CleanRecord {
 /// A seed's noise draws: (seed, sensors, samples).
 type DrawsKey = (u64, usize, usize);
 
+/// A kept noiseless crossing and when it was last served (a count of lookups).
+struct Entry {
+    record: Arc<CleanRecord>,
+    last_used: u64,
+}
+
 struct State {
-    entries: VecDeque<(String, Arc<CleanRecord>)>,
+    /// By [`CleanCrossings::key`]; the least recently used goes first.
+    entries: HashMap<String, Entry>,
     bytes: usize,
     draws: VecDeque<(DrawsKey, Arc<NormalDraws>)>,
     draws_bytes: usize,
@@ -204,7 +211,7 @@ impl CleanCrossings {
     pub fn new(capacity_bytes: usize) -> Self {
         CleanCrossings {
             state: Mutex::new(State {
-                entries: VecDeque::new(),
+                entries: HashMap::new(),
                 bytes: 0,
                 draws: VecDeque::new(),
                 draws_bytes: 0,
@@ -269,11 +276,10 @@ impl CleanCrossings {
                 h.finish()
             };
             s.distinct.insert(hash);
-            let i = s.entries.iter().position(|(k, _)| *k == key);
-            i.and_then(|i| s.entries.remove(i)).map(|e| {
-                let record = Arc::clone(&e.1);
-                s.entries.push_back(e);
-                record
+            let now = s.served;
+            s.entries.get_mut(&key).map(|e| {
+                e.last_used = now;
+                Arc::clone(&e.record)
             })
         };
         if let Some(r) = found {
@@ -282,14 +288,28 @@ impl CleanCrossings {
         let r = Arc::new(CleanRecord::simulate(runner, params)?);
         let mut s = self.state.lock().unwrap_or_else(|p| p.into_inner());
         s.simulated += 1;
-        if !s.entries.iter().any(|(k, _)| *k == key) {
+        if !s.entries.contains_key(&key) {
             s.bytes += r.bytes();
-            s.entries.push_back((key, Arc::clone(&r)));
+            let last_used = s.served;
+            s.entries.insert(
+                key,
+                Entry {
+                    record: Arc::clone(&r),
+                    last_used,
+                },
+            );
             while s.bytes > self.capacity_bytes {
-                let Some((_, old)) = s.entries.pop_front() else {
+                let Some(oldest) = s
+                    .entries
+                    .iter()
+                    .min_by_key(|(_, e)| e.last_used)
+                    .map(|(k, _)| k.clone())
+                else {
                     break;
                 };
-                s.bytes -= old.bytes();
+                if let Some(old) = s.entries.remove(&oldest) {
+                    s.bytes -= old.record.bytes();
+                }
             }
         }
         Ok(Some(r))

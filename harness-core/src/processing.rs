@@ -607,8 +607,9 @@ pub struct Comparer<'a> {
     params: &'a Params,
     r: &'a PositionSeries,
     indicator: Indicator,
-    /// The reference sample to match next.
+    /// The reference sample to match next, and its frame (`usize::MAX` past the last).
     j: usize,
+    next_frame: usize,
     span: f64,
     /// [`indicator_half_span`]: the peak is searched this far from the supports.
     margin: f64,
@@ -629,6 +630,7 @@ impl<'a> Comparer<'a> {
             r,
             indicator,
             j: 0,
+            next_frame: r.index.first().copied().unwrap_or(usize::MAX),
             span: params.span,
             margin: indicator_half_span(params.sensors, indicator),
             sum_squares: 0.0,
@@ -641,6 +643,10 @@ impl<'a> Comparer<'a> {
     /// Frame `k`'s output (frames in order, each once).
     #[inline]
     pub fn push(&mut self, k: usize, out: &Output) {
+        // Most frames have no reference sample (the approach, before the group delay).
+        if k < self.next_frame {
+            return;
+        }
         // Reference samples are in frame order; those of frames the crossing skipped (none:
         // valid flags depend on the odometer only) are passed over.
         let r = self.r;
@@ -648,9 +654,12 @@ impl<'a> Comparer<'a> {
             self.j += 1;
         }
         let j = self.j;
+        self.next_frame = r.index.get(j).copied().unwrap_or(usize::MAX);
         if j == r.index.len() || r.index[j] != k {
             return;
         }
+        self.j += 1;
+        self.next_frame = r.index.get(self.j).copied().unwrap_or(usize::MAX);
         let x = r.x[j];
         if !(0.0..=self.span).contains(&x) || !out.is_valid(self.indicator) {
             return;
