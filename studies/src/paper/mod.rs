@@ -26,6 +26,7 @@ pub mod figures;
 pub mod markdown;
 pub mod statistics;
 pub mod study;
+mod verdict;
 
 pub use statistics::{LocationRow, TableRow};
 pub use study::{
