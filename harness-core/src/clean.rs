@@ -30,7 +30,7 @@ use fmu::model::noise::CHANNELS;
 use fmu::model::sensors::MAX_SENSORS;
 use fmu::model::{NoiseAdder, NormalDraws, Outputs, Params, RoadKind};
 use std::collections::{HashMap, VecDeque};
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Mutex, OnceLock};
 
 /// One noiseless crossing, per sample.
 #[derive(Debug, Default)]
@@ -39,9 +39,12 @@ pub struct CleanRecord {
     pub odometer_counts: Vec<i32>,
     /// [`Outputs::noise_channels`]: h1..h5 (float, before quantization), then the pitch.
     pub channels: Vec<[f64; CHANNELS]>,
+    /// The sensors of the record's layout.
+    pub sensors: usize,
     /// var(D) per noise channel of the record for its layout
-    /// ([`fmu::model::simulation::clean_variances`]), taken once: an SNR's sigma.
-    pub variances: [f64; CHANNELS],
+    /// ([`fmu::model::simulation::clean_variances`]): an SNR's sigma, taken when an SNR
+    /// crossing first asks ([`CleanRecord::variances`]).
+    variances: OnceLock<[f64; CHANNELS]>,
 }
 
 impl CleanRecord {
@@ -64,20 +67,32 @@ impl CleanRecord {
             x_front: Vec::with_capacity(n),
             odometer_counts: Vec::with_capacity(n),
             channels: Vec::with_capacity(n),
-            variances: [0.0; CHANNELS],
+            sensors: params.sensors.count(),
+            variances: OnceLock::new(),
         };
         runner.run(&noiseless, RecordedOutputs::Noiseless, &mut |o| {
             r.x_front.push(o.x_front);
             r.odometer_counts.push(o.odometer_counts);
             r.channels.push(o.noise_channels());
         })?;
-        r.variances = fmu::model::simulation::clean_variances(&r.channels, params.sensors.count());
         Ok(r)
+    }
+
+    /// var(D) per noise channel of the record for its layout
+    /// ([`fmu::model::simulation::clean_variances`]), taken once.
+    pub fn variances(&self) -> &[f64; CHANNELS] {
+        self.variances
+            .get_or_init(|| fmu::model::simulation::clean_variances(&self.channels, self.sensors))
     }
 
     /// The noise of crossing `params` (of this record's noiseless physics and layout).
     fn noise(&self, params: &Params) -> Result<NoiseAdder, HarnessError> {
-        NoiseAdder::with_variances(params, &self.variances)
+        let none = [0.0; CHANNELS];
+        let variances = match params.noise {
+            fmu::model::Noise::SnrDb(_) => self.variances(),
+            _ => &none,
+        };
+        NoiseAdder::with_variances(params, variances)
             .map_err(|e| HarnessError::Usage(e.to_string()))
     }
 
