@@ -101,14 +101,14 @@ pub fn counts(value: f64, resolution: f64) -> i32 {
 /// `d = value / resolution` (one) differ by less than `4 u |p|`. Counts round half away from
 /// zero, so they change only at the half-integers; when `p` is farther than that bound from
 /// the nearest half-integer, `p` and `d` lie between the same two half-integers and round
-/// to the same count. Otherwise (about 2 in 10^12 readings of 1 000 counts), and outside
-/// +-2^31, the division decides.
+/// to the same count. Otherwise (about 2 in 10^12 readings of 1 000 counts), and from
+/// |p| = 2^31 - 1 on (where the count saturates), the division decides.
 ///
 /// ```rust
 /// use fmu::model::sensors::{counts, Quantizer};
 ///
 /// let q = Quantizer::new(1e-6);
-/// for v in [2.5e-6, -2.5e-6, 0.0012345, 7.0000005e-3, f64::NAN, 1e300, -3e-9] {
+/// for v in [2.5e-6, -2.5e-6, 0.0012345, 7.0000005e-3, f64::NAN, 1e300, -3e-9, 2147.4836477] {
 ///     assert_eq!(q.counts(v), counts(v, 1e-6));
 /// }
 /// ```
