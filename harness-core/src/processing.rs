@@ -641,12 +641,16 @@ impl<'a> Comparer<'a> {
     }
 
     /// Frame `k`'s output (frames in order, each once).
-    #[inline]
+    #[inline(always)]
     pub fn push(&mut self, k: usize, out: &Output) {
         // Most frames have no reference sample (the approach, before the group delay).
-        if k < self.next_frame {
-            return;
+        if k >= self.next_frame {
+            self.push_sample(k, out);
         }
+    }
+
+    #[inline(never)]
+    fn push_sample(&mut self, k: usize, out: &Output) {
         // Reference samples are in frame order; those of frames the crossing skipped (none:
         // valid flags depend on the odometer only) are passed over.
         let r = self.r;
