@@ -340,3 +340,27 @@ pub fn model_sample(o: &fmu::model::Outputs) -> Vec<u64> {
         )
         .collect()
 }
+
+/// Sets the FMI parameters that stand for `p` (only those the tests vary).
+pub fn configure(inst: &ImportedInstance, damage: f64, seed: i32, road: &str, snr: f64) {
+    assert_eq!(inst.set_real("damage", damage), OK);
+    assert_eq!(inst.set_integer("seed", seed), OK);
+    assert_eq!(inst.set_string("road", road), OK);
+    assert_eq!(inst.set_real("snr", snr), OK);
+}
+
+/// A new instance with these parameters, set up and initialized.
+pub fn start<'a>(
+    api: &'a Library,
+    damage: f64,
+    seed: i32,
+    road: &str,
+    snr: f64,
+) -> ImportedInstance<'a> {
+    let inst = new_instance(api);
+    configure(&inst, damage, seed, road, snr);
+    assert_eq!(inst.setup(None), OK);
+    assert_eq!(inst.enter_init(), OK);
+    assert_eq!(inst.exit_init(), OK, "{}", inst.last_error());
+    inst
+}
