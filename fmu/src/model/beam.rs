@@ -124,7 +124,8 @@ impl Beam {
             return PointMap::default();
         }
         let u = x / self.element_length;
-        let e = (u.floor() as usize).min(self.elements - 1);
+        // u > 0 (x > 0 above): the truncating cast is the floor (and saturates as it would).
+        let e = (u as usize).min(self.elements - 1);
         let xi = u - e as f64;
         let shape = hermite_shape(xi, self.element_length);
         let map = element_dofs(self.elements, e);

@@ -32,6 +32,7 @@
 pub mod banded;
 pub mod beam;
 pub mod coupling;
+pub mod floor;
 pub mod half_car;
 pub mod integrator;
 pub mod noise;

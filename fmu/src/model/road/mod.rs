@@ -58,7 +58,7 @@ impl Profile {
             Profile::Periodic { x0, dx, h } => {
                 let n = h.len();
                 let u = (x - x0) / dx;
-                let fl = u.floor();
+                let fl = super::floor::floor(u);
                 let frac = u - fl;
                 let idx = fl as i64;
                 if idx >= 0 && idx + 1 < n as i64 {
