@@ -4,6 +4,8 @@
 /// Half-bandwidth of the Hermite beam matrices: an element couples 4 consecutive DOFs.
 pub const HALF_BANDWIDTH: usize = 3;
 const B: usize = HALF_BANDWIDTH;
+// The unrolled loops below are written for B = 3.
+const _: () = assert!(B == 3);
 
 /// Symmetric banded matrix stored by its lower band: `lower[i][k] = A[i][i - k]`.
 #[derive(Clone, Debug, PartialEq)]
@@ -68,27 +70,37 @@ impl SymBanded {
         assert!(p.len() == n && q.len() == n && y.len() == n && other.dim() == n);
         let (a, b) = (&self.lower, &other.lower);
         // y_i = sum over the band; lower part from row i, upper part from rows i+1..i+3.
-        for i in 0..n {
+        // Rows with the whole band (B..n-B) read a window of 2B + 1 rows centred on i; the
+        // first and last B rows the general loops. The same sums in the same order.
+        let edge = |i: usize| -> f64 {
             let mut acc = a[i][0] * p[i] + b[i][0] * q[i];
-            if i >= B {
-                acc += a[i][1] * p[i - 1] + b[i][1] * q[i - 1];
-                acc += a[i][2] * p[i - 2] + b[i][2] * q[i - 2];
-                acc += a[i][3] * p[i - 3] + b[i][3] * q[i - 3];
-            } else {
-                for k in 1..=i {
-                    acc += a[i][k] * p[i - k] + b[i][k] * q[i - k];
-                }
+            for k in 1..=B.min(i) {
+                acc += a[i][k] * p[i - k] + b[i][k] * q[i - k];
             }
-            if i + B < n {
-                acc += a[i + 1][1] * p[i + 1] + b[i + 1][1] * q[i + 1];
-                acc += a[i + 2][2] * p[i + 2] + b[i + 2][2] * q[i + 2];
-                acc += a[i + 3][3] * p[i + 3] + b[i + 3][3] * q[i + 3];
-            } else {
-                for k in 1..n - i {
-                    acc += a[i + k][k] * p[i + k] + b[i + k][k] * q[i + k];
-                }
+            for k in 1..=B.min(n - 1 - i) {
+                acc += a[i + k][k] * p[i + k] + b[i + k][k] * q[i + k];
             }
+            acc
+        };
+        let head = B.min(n);
+        let tail = n.saturating_sub(B).max(head);
+        for (i, yi) in y.iter_mut().enumerate().take(head) {
+            *yi = edge(i);
+        }
+        for i in head..tail {
+            let w = i - B..=i + B;
+            let (a, b, p, q) = (&a[w.clone()], &b[w.clone()], &p[w.clone()], &q[w]);
+            let mut acc = a[3][0] * p[3] + b[3][0] * q[3];
+            acc += a[3][1] * p[2] + b[3][1] * q[2];
+            acc += a[3][2] * p[1] + b[3][2] * q[1];
+            acc += a[3][3] * p[0] + b[3][3] * q[0];
+            acc += a[4][1] * p[4] + b[4][1] * q[4];
+            acc += a[5][2] * p[5] + b[5][2] * q[5];
+            acc += a[6][3] * p[6] + b[6][3] * q[6];
             y[i] = acc;
+        }
+        for (i, yi) in y.iter_mut().enumerate().skip(tail) {
+            *yi = edge(i);
         }
     }
 
@@ -172,10 +184,14 @@ impl BandedCholesky {
         let n = self.dim();
         assert_eq!(b.len(), n);
         let (fwd, bwd) = (&self.fwd, &self.bwd);
-        for i in 0..n {
+        // The first rows have fewer than B predecessors (the general loop); from row B on
+        // every row has all B, kept in registers (`w[k - 1]` = row i - k): the same
+        // operations in the same order.
+        let head = B.min(n);
+        for i in 0..head {
             let f = fwd[i];
             let mut acc = [b[i][0] * f[0], b[i][1] * f[0], b[i][2] * f[0]];
-            for k in (1..=B.min(i)).rev() {
+            for k in (1..=i).rev() {
                 let prev = b[i - k];
                 for c in 0..3 {
                     acc[c] -= f[k] * prev[c];
@@ -183,16 +199,31 @@ impl BandedCholesky {
             }
             b[i] = acc;
         }
-        for i in (0..n).rev() {
+        if n > B {
+            let mut w = [b[B - 1], b[B - 2], b[B - 3]];
+            for (row, f) in b[B..].iter_mut().zip(&fwd[B..]) {
+                *row = row3(*row, f, &w);
+                w = [*row, w[0], w[1]];
+            }
+        }
+        let tail = n.saturating_sub(B);
+        for i in (tail..n).rev() {
             let g = bwd[i];
             let mut acc = [b[i][0] * g[0], b[i][1] * g[0], b[i][2] * g[0]];
-            for k in (1..=B.min(n - 1 - i)).rev() {
+            for k in (1..n - i).rev() {
                 let next = b[i + k];
                 for c in 0..3 {
                     acc[c] -= g[k] * next[c];
                 }
             }
             b[i] = acc;
+        }
+        if n > B {
+            let mut w = [b[tail], b[tail + 1], b[tail + 2]];
+            for (row, g) in b[..tail].iter_mut().zip(&bwd[..tail]).rev() {
+                *row = row3(*row, g, &w);
+                w = [*row, w[0], w[1]];
+            }
         }
     }
 
@@ -219,6 +250,19 @@ impl BandedCholesky {
             b[i] = acc * self.inv_diag[i];
         }
     }
+}
+
+/// One full row of [`BandedCholesky::solve3_in_place`]: `x f[0] - f[3] w[2] - f[2] w[1] -
+/// f[1] w[0]` per column, in that order (`w[k - 1]`: the row k away).
+#[inline(always)]
+fn row3(x: [f64; 3], f: &[f64; B + 1], w: &[[f64; 3]; B]) -> [f64; 3] {
+    let mut acc = [x[0] * f[0], x[1] * f[0], x[2] * f[0]];
+    for k in (1..=B).rev() {
+        for c in 0..3 {
+            acc[c] -= f[k] * w[k - 1][c];
+        }
+    }
+    acc
 }
 
 impl BandedCholesky {
