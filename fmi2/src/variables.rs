@@ -424,8 +424,9 @@ pub fn get_real<M: Variables>(
     vrs: &[u32],
     out: &mut [f64],
 ) -> CallResult {
+    let table = M::table();
     for (&vr, out) in vrs.iter().zip(out) {
-        let row = M::table().row(vr)?;
+        let row = table.row(vr)?;
         *out = match row.access {
             Access::Real { get, .. } => get(m.values()),
             Access::RealOutput(get) => get(m.outputs(ctx)?),
@@ -442,8 +443,9 @@ pub fn get_integer<M: Variables>(
     vrs: &[u32],
     out: &mut [i32],
 ) -> CallResult {
+    let table = M::table();
     for (&vr, out) in vrs.iter().zip(out) {
-        let row = M::table().row(vr)?;
+        let row = table.row(vr)?;
         *out = match row.access {
             Access::Integer { get, .. } => get(m.values()),
             Access::IntegerOutput(get) => get(m.outputs(ctx)?),

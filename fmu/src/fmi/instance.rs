@@ -54,16 +54,25 @@ pub struct TsdBridge {
 impl TsdBridge {
     /// The simulation, built from the current parameters if it is not yet (`resources`: the
     /// FMU's unpacked `resources/`, for relative road files).
+    #[inline]
     fn simulation(&mut self, resources: Option<&Path>) -> CallResult<&mut Simulation> {
         if self.simulation.is_none() {
-            let params = self.values.to_params(resources)?;
-            let mut sim = Simulation::new_with(params, &mut self.profiles, &mut self.pre_runs)?;
-            if let Some(v) = self.values.vehicle_speed {
-                sim.set_speed(v)?;
-            }
-            self.simulation = Some(sim);
+            self.build_simulation(resources)?;
         }
         Ok(self.simulation.as_mut().expect("built above"))
+    }
+
+    /// Builds the simulation from the current parameters (the first access of a crossing).
+    #[cold]
+    #[inline(never)]
+    fn build_simulation(&mut self, resources: Option<&Path>) -> CallResult {
+        let params = self.values.to_params(resources)?;
+        let mut sim = Simulation::new_with(params, &mut self.profiles, &mut self.pre_runs)?;
+        if let Some(v) = self.values.vehicle_speed {
+            sim.set_speed(v)?;
+        }
+        self.simulation = Some(sim);
+        Ok(())
     }
 
     /// Whether the crossing has reached its end time (the rear axle left the bridge plus
@@ -87,6 +96,7 @@ impl Variables for TsdBridge {
         &self.values
     }
 
+    #[inline]
     fn outputs(&mut self, ctx: &Context) -> CallResult<&Outputs> {
         Ok(self.simulation(ctx.resources)?.outputs())
     }
