@@ -1,6 +1,6 @@
 //! [`Simulation`]: one TSD crossing, stepped in time (the API of the FMI layer and `tsd`).
 
-use super::beam::Beam;
+use super::beam::{Beam, PointMap};
 use super::coupling::{CoupledIntegrator, DynState};
 use super::half_car::HalfCar;
 use super::noise::{self, NoiseChannels, CHANNELS, PITCH_CHANNEL, TRACK_STREAM};
@@ -81,6 +81,10 @@ pub struct Simulation {
     steps_since_origin: u64,
     noise: NoiseChannels,
     outputs: Outputs,
+    /// Derived from `params` once: the quantizers of the counts and the beam's midspan
+    /// interpolation (for `w_mid`).
+    quantizers: Quantizers,
+    midspan: PointMap,
 }
 
 impl Simulation {
@@ -136,7 +140,7 @@ impl Simulation {
         if let Some(sigma) = sigma {
             sim.noise = NoiseChannels::new(sim.params.seed, sim.params.sensors, sigma, true);
             let clean = sim.outputs;
-            sim.outputs = finish(&sim.params, clean, &mut sim.noise);
+            sim.outputs = finish(&sim.quantizers, clean, &mut sim.noise);
         }
         Ok(sim)
     }
@@ -154,6 +158,8 @@ impl Simulation {
         let xw = engine.wheel_positions(x_front0);
         let r = [road.height(xw[0]), road.height(xw[1])];
         let state = engine.rest_state(engine.car.static_equilibrium(r));
+        let quantizers = Quantizers::of(&params);
+        let midspan = engine.beam.point(0.5 * engine.beam.span);
         let mut sim = Simulation {
             speed: params.speed,
             noise: NoiseChannels::new(params.seed, params.sensors, [0.0; CHANNELS], false),
@@ -167,8 +173,10 @@ impl Simulation {
             t_origin: 0.0,
             steps_since_origin: 0,
             outputs: Outputs::default(),
+            quantizers,
+            midspan,
         };
-        sim.outputs = finish(&sim.params, sim.clean_outputs(), &mut sim.noise);
+        sim.outputs = finish(&sim.quantizers, sim.clean_outputs(), &mut sim.noise);
         Ok(sim)
     }
 
@@ -257,7 +265,7 @@ impl Simulation {
             .step(&mut self.state, self.x_front, self.speed, dt, &self.road);
         self.x_front += self.speed * dt;
         let clean = self.clean_outputs();
-        self.outputs = finish(&self.params, clean, &mut self.noise);
+        self.outputs = finish(&self.quantizers, clean, &mut self.noise);
     }
 
     /// Advances to time `t`: full `dt` steps, then one shorter step if `t` is not on the grid
@@ -342,7 +350,7 @@ impl Simulation {
             pitch,
             axle: [s.vehicle_u[2], s.vehicle_u[3]],
             force: self.engine.contact_forces(s, self.x_front, &self.road),
-            w_mid: beam.displacement_at(&s.beam_u, 0.5 * beam.span),
+            w_mid: self.midspan.dot(&s.beam_u),
             pitch_measured: pitch,
             n_sensors: p.sensors.count(),
             ..Outputs::default()
@@ -364,12 +372,13 @@ impl Simulation {
     }
 }
 
-/// Adds the noise (if enabled) to a clean sample and quantises the counts.
-fn finish(p: &Params, clean: Outputs, noise: &mut NoiseChannels) -> Outputs {
+/// Adds the noise (if enabled) to a clean sample and quantises the counts with `q`
+/// ([`Quantizers::of`] the crossing's parameters).
+fn finish(q: &Quantizers, clean: Outputs, noise: &mut NoiseChannels) -> Outputs {
     let mut o = clean;
     let enabled = noise.enabled;
     o.pitch_counts = noisy_readings(
-        &Quantizers::of(p),
+        q,
         o.n_sensors,
         &mut o.h,
         &mut o.h_counts,
@@ -569,7 +578,7 @@ impl NoiseAdder {
     /// The next sample: `clean` (its `h`, `pitch` and `n_sensors` are read) with the noise
     /// added to the readings and the measured pitch, and the counts quantised.
     pub fn apply(&mut self, clean: Outputs) -> Outputs {
-        finish(&self.params, clean, &mut self.channels)
+        finish(&self.quantizers, clean, &mut self.channels)
     }
 }
 
