@@ -156,21 +156,40 @@ impl Quantizer {
 /// and the infinities) `x` is already integral and the cast does the rest.
 #[inline(always)]
 fn round_to_i32(x: f64) -> i32 {
-    const INTEGRAL_FROM: f64 = 4_503_599_627_370_496.0; // 2^52
     if x.is_nan() || x.abs() >= INTEGRAL_FROM {
         return x as i32;
     }
+    round_below_2_52(x).clamp(i32::MIN as i64, i32::MAX as i64) as i32
+}
+
+/// 2^52: from here on every `f64` is an integer.
+const INTEGRAL_FROM: f64 = 4_503_599_627_370_496.0;
+
+/// `x.round()` as i64 for |x| < 2^52 ([`round_to_i32`] says why it is exact).
+#[inline(always)]
+fn round_below_2_52(x: f64) -> i64 {
     let t = x as i64;
     let fraction = x - t as f64;
     // Without branches: the fraction of a noisy reading is as likely above 0.5 as below.
-    let r = t + (fraction >= 0.5) as i64 - (fraction <= -0.5) as i64;
-    r.clamp(i32::MIN as i64, i32::MAX as i64) as i32
+    t + (fraction >= 0.5) as i64 - (fraction <= -0.5) as i64
 }
 
-/// `round(value / resolution)` modulo 2^32 as i32 (two's complement wrap).
+/// `round(value / resolution)` modulo 2^32 as i32 (two's complement wrap). Below 2^52 in
+/// magnitude without the `round` and `fmod` library calls: the rounded quotient is an
+/// integer `r` of less than 2^52, `r.rem_euclid(2^32)` (exact for integers) is its low 32
+/// bits, which the wrapping cast `r as u32` takes directly.
 pub fn wrapping_counts(value: f64, resolution: f64) -> i32 {
-    let c = (value / resolution).round();
-    (c.rem_euclid(4_294_967_296.0) as u64 as u32) as i32
+    let c = value / resolution;
+    if c.abs() < INTEGRAL_FROM {
+        return round_below_2_52(c) as u32 as i32;
+    }
+    wrapping_counts_by_library(c)
+}
+
+/// [`wrapping_counts`] of the quotient `c` by `f64::round` and `f64::rem_euclid` (NaN and
+/// the infinities give 0).
+fn wrapping_counts_by_library(c: f64) -> i32 {
+    (c.round().rem_euclid(4_294_967_296.0) as u64 as u32) as i32
 }
 
 impl Outputs {
@@ -284,6 +303,69 @@ mod round_tests {
                 x.round() as i32,
                 "{x:e} ({:#x})",
                 x.to_bits()
+            );
+        }
+    }
+}
+
+#[cfg(test)]
+mod wrapping_tests {
+    use super::{wrapping_counts, wrapping_counts_by_library};
+
+    /// The same counts as `round` then `rem_euclid(2^32)` then the casts, on the edges and
+    /// on a sweep of bit patterns and odometer-sized values.
+    #[test]
+    fn wrapping_counts_is_round_then_rem_euclid() {
+        let two52 = 4_503_599_627_370_496.0f64;
+        let mut cs = vec![
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.5,
+            -1.5,
+            0.49999999999999994,
+            -0.49999999999999994,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MAX,
+            f64::MIN,
+            two52,
+            -two52,
+            two52 - 0.5,
+            -(two52 - 0.5),
+            two52 - 1.0,
+            -(two52 - 1.0),
+            4_294_967_296.0,
+            -4_294_967_296.0,
+            4_294_967_295.5,
+            -4_294_967_295.5,
+            2_147_483_647.5,
+            -2_147_483_648.5,
+        ];
+        for k in -20_000i64..20_000 {
+            cs.extend([
+                k as f64 / 4.0,
+                k as f64 * 1e6 + 0.5,
+                k as f64 * 4.3e11 - 0.5,
+            ]);
+        }
+        let mut z = 0x9E37_79B9_7F4A_7C15u64;
+        for _ in 0..500_000 {
+            z = z
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            cs.push(f64::from_bits(z));
+            cs.push((z >> 11) as f64 / (1u64 << 53) as f64 * 2e13 - 1e13);
+        }
+        for c in cs {
+            // value / 1.0 is the value itself: the quotient is c.
+            assert_eq!(
+                wrapping_counts(c, 1.0),
+                wrapping_counts_by_library(c),
+                "{c:e} ({:#x})",
+                c.to_bits()
             );
         }
     }
