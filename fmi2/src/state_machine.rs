@@ -182,10 +182,18 @@ impl StateMachine {
 
     /// `Ok` if `function` is allowed now (its phases are `allowed`); otherwise the reason,
     /// naming the phase, the allowed ones and, in `Error`, how the instance got there.
+    #[inline]
     pub fn check(&self, allowed: u32) -> Result<(), String> {
         if self.phase as u32 & allowed != 0 {
             return Ok(());
         }
+        Err(self.refusal(allowed))
+    }
+
+    /// Why a function allowed in the phases `allowed` is refused now ([`StateMachine::check`]).
+    #[cold]
+    #[inline(never)]
+    fn refusal(&self, allowed: u32) -> String {
         let mut reason = format!(
             "not allowed in phase {} (illegal call sequence; allowed in: {})",
             self.phase.name(),
@@ -206,7 +214,7 @@ impl StateMachine {
             Phase::Fatal => reason.push_str("; after fmi2Fatal only fmi2FreeInstance"),
             _ => {}
         }
-        Err(reason)
+        reason
     }
 
     /// What a call that returned `status` with `message` (`"<function>: <reason>"`) does to
