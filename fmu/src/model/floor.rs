@@ -1,4 +1,4 @@
-//! [`floor`]: `f64::floor` without the library call.
+//! [`floor`] and [`floor_and_index`]: `f64::floor` without the library call.
 
 /// `x.floor()`, bit for bit, for every `x`, without the `floor` library call the baseline
 /// x86-64 target makes (no SSE4.1 rounding instruction).
@@ -13,21 +13,37 @@
 /// are returned as they are (`f64::floor` returns them too).
 #[inline(always)]
 pub fn floor(x: f64) -> f64 {
+    floor_and_index(x).0
+}
+
+/// `(x.floor(), x.floor() as i64)`, bit for bit, for every `x` ([`floor`]): below 2^52 the
+/// index is the corrected truncation itself (exactly the floor, so casting the floor back
+/// gives it), without a second conversion.
+#[inline(always)]
+pub fn floor_and_index(x: f64) -> (f64, i64) {
     const INTEGRAL_FROM: f64 = 4_503_599_627_370_496.0; // 2^52
     if !(x.abs() < INTEGRAL_FROM) {
-        return x;
+        return (x, x as i64);
     }
     let t = x as i64;
     let t = t - ((t as f64) > x) as i64;
-    (t as f64).copysign(x)
+    ((t as f64).copysign(x), t)
 }
 
 #[cfg(test)]
 mod tests {
-    use super::floor;
+    use super::{floor, floor_and_index};
 
     fn same(x: f64) {
         let (got, want) = (floor(x), x.floor());
+        let (pair_floor, pair_index) = floor_and_index(x);
+        assert_eq!(pair_index, want as i64, "{x:e} ({:#x})", x.to_bits());
+        assert_eq!(
+            pair_floor.to_bits(),
+            got.to_bits(),
+            "{x:e} ({:#x})",
+            x.to_bits()
+        );
         if want.is_nan() {
             assert!(got.is_nan(), "{x:e} ({:#x}): {got}", x.to_bits());
         } else {

@@ -52,15 +52,15 @@ pub enum Profile {
 
 impl Profile {
     /// Road height at `x` (m).
+    #[inline]
     pub fn height(&self, x: f64) -> f64 {
         match self {
             Profile::Smooth => 0.0,
             Profile::Periodic { x0, dx, h } => {
                 let n = h.len();
                 let u = (x - x0) / dx;
-                let fl = super::floor::floor(u);
+                let (fl, idx) = super::floor::floor_and_index(u);
                 let frac = u - fl;
-                let idx = fl as i64;
                 if idx >= 0 && idx + 1 < n as i64 {
                     let i = idx as usize;
                     return h[i] + frac * (h[i + 1] - h[i]);
