@@ -41,10 +41,12 @@ pub struct PointMap {
 }
 
 impl PointMap {
+    #[inline]
     pub fn is_zero(&self) -> bool {
         self.n == [0.0; 4]
     }
     /// Value at the point of the field with free-DOF values `u` (m).
+    #[inline]
     pub fn dot(&self, u: &[f64]) -> f64 {
         self.n[0] * u[self.dofs[0]]
             + self.n[1] * u[self.dofs[1]]
@@ -119,6 +121,7 @@ impl Beam {
     }
 
     /// The [`PointMap`] of position `x` (m from the left support).
+    #[inline]
     pub fn point(&self, x: f64) -> PointMap {
         if !(x > 0.0 && x < self.span) {
             return PointMap::default();
@@ -140,6 +143,7 @@ impl Beam {
     }
 
     /// Displacement (m, up-positive) at `x` of the nodal displacement vector `u`.
+    #[inline]
     pub fn displacement_at(&self, u: &[f64], x: f64) -> f64 {
         self.point(x).dot(u)
     }

@@ -204,11 +204,10 @@ impl CoupledIntegrator {
         s.beam_active = true;
 
         // Beam right-hand side M p + C q - Σ g_i (P_i + k_i r_i), and g_1, g_2 beside it.
-        let n = self.beam.dofs();
-        for i in 0..n {
-            let (bu, bv, ba) = (s.beam_u[i], s.beam_v[i], s.beam_a[i]);
-            self.p[i] = sc.m[0] * bu + sc.m[1] * bv + sc.m[2] * ba;
-            self.q[i] = sc.c[0] * bu + sc.c[1] * bv + sc.c[2] * ba;
+        let dofs = (s.beam_u.iter().zip(&s.beam_v)).zip(&s.beam_a);
+        for ((p, q), ((&bu, &bv), &ba)) in self.p.iter_mut().zip(self.q.iter_mut()).zip(dofs) {
+            *p = sc.m[0] * bu + sc.m[1] * bv + sc.m[2] * ba;
+            *q = sc.c[0] * bu + sc.c[1] * bv + sc.c[2] * ba;
         }
         self.beam
             .mass
