@@ -52,8 +52,30 @@ pub enum Profile {
 
 impl Profile {
     /// Road height at `x` (m).
+    ///
+    /// Inline: the smooth road and a periodic profile inside its samples (every lookup of a
+    /// planned crossing); the wrap-around and measured tables in [`Profile::height_rest`].
     #[inline]
     pub fn height(&self, x: f64) -> f64 {
+        match self {
+            Profile::Smooth => 0.0,
+            Profile::Periodic { x0, dx, h } => {
+                let u = (x - x0) / dx;
+                let (fl, idx) = super::floor::floor_and_index(u);
+                if idx >= 0 && idx + 1 < h.len() as i64 {
+                    let i = idx as usize;
+                    let frac = u - fl;
+                    return h[i] + frac * (h[i + 1] - h[i]);
+                }
+                self.height_rest(x)
+            }
+            Profile::Table { .. } => self.height_rest(x),
+        }
+    }
+
+    /// [`Profile::height`] of the lookups it does not do inline (the same arithmetic).
+    #[inline(never)]
+    fn height_rest(&self, x: f64) -> f64 {
         match self {
             Profile::Smooth => 0.0,
             Profile::Periodic { x0, dx, h } => {
@@ -61,10 +83,6 @@ impl Profile {
                 let u = (x - x0) / dx;
                 let (fl, idx) = super::floor::floor_and_index(u);
                 let frac = u - fl;
-                if idx >= 0 && idx + 1 < n as i64 {
-                    let i = idx as usize;
-                    return h[i] + frac * (h[i + 1] - h[i]);
-                }
                 let i = idx.rem_euclid(n as i64) as usize;
                 let j = if i + 1 == n { 0 } else { i + 1 };
                 h[i] + frac * (h[j] - h[i])
