@@ -72,7 +72,9 @@ impl SymBanded {
         // y_i = sum over the band; lower part from row i, upper part from rows i+1..i+3.
         // Rows with the whole band (B..n-B) read a window of 2B + 1 rows centred on i; the
         // first and last B rows the general loops. The same sums in the same order.
-        let edge = |i: usize| -> f64 {
+        #[inline(always)]
+        fn edge(a: &[[f64; B + 1]], b: &[[f64; B + 1]], p: &[f64], q: &[f64], i: usize) -> f64 {
+            let n = a.len();
             let mut acc = a[i][0] * p[i] + b[i][0] * q[i];
             for k in 1..=B.min(i) {
                 acc += a[i][k] * p[i - k] + b[i][k] * q[i - k];
@@ -81,11 +83,11 @@ impl SymBanded {
                 acc += a[i + k][k] * p[i + k] + b[i + k][k] * q[i + k];
             }
             acc
-        };
+        }
         let head = B.min(n);
         let tail = n.saturating_sub(B).max(head);
         for (i, yi) in y.iter_mut().enumerate().take(head) {
-            *yi = edge(i);
+            *yi = edge(a, b, p, q, i);
         }
         for i in head..tail {
             let w = i - B..=i + B;
@@ -100,7 +102,7 @@ impl SymBanded {
             y[i] = acc;
         }
         for (i, yi) in y.iter_mut().enumerate().skip(tail) {
-            *yi = edge(i);
+            *yi = edge(a, b, p, q, i);
         }
     }
 
