@@ -89,7 +89,7 @@ impl SymBanded {
         for (i, yi) in y.iter_mut().enumerate().take(head) {
             *yi = edge(a, b, p, q, i);
         }
-        for i in head..tail {
+        for (i, yi) in y.iter_mut().enumerate().take(tail).skip(head) {
             let w = i - B..=i + B;
             let (a, b, p, q) = (&a[w.clone()], &b[w.clone()], &p[w.clone()], &q[w]);
             let mut acc = a[3][0] * p[3] + b[3][0] * q[3];
@@ -99,7 +99,7 @@ impl SymBanded {
             acc += a[4][1] * p[4] + b[4][1] * q[4];
             acc += a[5][2] * p[5] + b[5][2] * q[5];
             acc += a[6][3] * p[6] + b[6][3] * q[6];
-            y[i] = acc;
+            *yi = acc;
         }
         for (i, yi) in y.iter_mut().enumerate().skip(tail) {
             *yi = edge(a, b, p, q, i);

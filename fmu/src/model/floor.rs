@@ -22,7 +22,7 @@ pub fn floor(x: f64) -> f64 {
 #[inline(always)]
 pub fn floor_and_index(x: f64) -> (f64, i64) {
     const INTEGRAL_FROM: f64 = 4_503_599_627_370_496.0; // 2^52
-    if !(x.abs() < INTEGRAL_FROM) {
+    if x.is_nan() || x.abs() >= INTEGRAL_FROM {
         return (x, x as i64);
     }
     let t = x as i64;
