@@ -89,7 +89,7 @@ impl SymBanded {
         for (i, yi) in y.iter_mut().enumerate().take(head) {
             *yi = edge(a, b, p, q, i);
         }
-        for (i, yi) in y.iter_mut().enumerate().take(tail).skip(head) {
+        for (yi, i) in y[head..tail].iter_mut().zip(head..) {
             let w = i - B..=i + B;
             let (a, b, p, q) = (&a[w.clone()], &b[w.clone()], &p[w.clone()], &q[w]);
             let mut acc = a[3][0] * p[3] + b[3][0] * q[3];
