@@ -68,9 +68,13 @@ fn reseeded_crossings_pre_run_once_and_equal_fresh_instances_bit_for_bit() {
         let mut fresh = instance();
         configure(&mut fresh, seed, 5, 75.0);
         assert_eq!(got, crossing(&mut fresh), "seed {seed}");
-        assert_eq!(fresh.model().pre_runs.runs(), 1);
+        assert_eq!(fresh.model().caches.borrow().pre_runs.runs(), 1);
         // One pre-run for all the seeds so far: the physics is the same (the track is fixed).
-        assert_eq!(reused.model().pre_runs.runs(), 1, "after seed {seed}");
+        assert_eq!(
+            reused.model().caches.borrow().pre_runs.runs(),
+            1,
+            "after seed {seed}"
+        );
         // And the noise is the model's, with its sigma.
         let model = Simulation::new(Params {
             approach_length: 10.0,
@@ -88,11 +92,11 @@ fn reseeded_crossings_pre_run_once_and_equal_fresh_instances_bit_for_bit() {
     configure(&mut reused, 7, 5, 75.0);
     reused.set_real(&[vr("damage")], &[0.3]).unwrap();
     crossing(&mut reused);
-    assert_eq!(reused.model().pre_runs.runs(), 2);
+    assert_eq!(reused.model().caches.borrow().pre_runs.runs(), 2);
     reused.reset().unwrap();
     configure(&mut reused, 11, 5, 60.0); // another SNR: the same var(D)
     crossing(&mut reused);
-    assert_eq!(reused.model().pre_runs.runs(), 2);
+    assert_eq!(reused.model().caches.borrow().pre_runs.runs(), 2);
 }
 
 #[test]
@@ -108,7 +112,10 @@ fn a_drawn_track_is_part_of_the_physics() {
         configure(&mut reused, seed, -1, 75.0);
         let got = crossing(&mut reused);
         tracks.insert(reused.model().simulation.as_ref().unwrap().track().unwrap());
-        assert_eq!(reused.model().pre_runs.runs(), tracks.len() as u64);
+        assert_eq!(
+            reused.model().caches.borrow().pre_runs.runs(),
+            tracks.len() as u64
+        );
         if n % 4 == 0 {
             let mut fresh = instance();
             configure(&mut fresh, seed, -1, 75.0);
@@ -161,4 +168,44 @@ fn absurd_snr_and_unbounded_pre_runs_are_refused_at_initialization() {
     inst.setup_experiment(None, 0.0, None).unwrap();
     inst.enter_initialization_mode().unwrap();
     inst.exit_initialization_mode().unwrap();
+}
+
+#[test]
+fn a_deserialized_state_of_a_physics_run_before_does_not_pre_run_again() {
+    // A state taken half-way through an SNR crossing, serialized; the instance then runs
+    // another physics; the state deserialized and restored continues bit for bit as the
+    // uninterrupted crossing, without a third pre-run.
+    let mut inst = instance();
+    configure(&mut inst, 7, 5, 75.0);
+    let whole = crossing(&mut inst);
+    inst.reset().unwrap();
+    configure(&mut inst, 7, 5, 75.0);
+    inst.setup_experiment(None, 0.0, None).unwrap();
+    inst.enter_initialization_mode().unwrap();
+    inst.exit_initialization_mode().unwrap();
+    let half = whole.len() / 2;
+    for k in 0..half {
+        inst.do_step(k as f64 * 1e-3, 1e-3).unwrap();
+    }
+    let bytes = fmi2::state::encode::<TsdBridge>(&inst.snapshot());
+    inst.reset().unwrap();
+    configure(&mut inst, 7, 5, 75.0);
+    inst.set_real(&[vr("damage")], &[0.3]).unwrap();
+    crossing(&mut inst);
+    assert_eq!(inst.model().caches.borrow().pre_runs.runs(), 2);
+    let state = inst.deserialize(&bytes).unwrap();
+    inst.restore(state);
+    assert_eq!(inst.model().caches.borrow().pre_runs.runs(), 2);
+    let ints: Vec<u32> = fmu::fmi::FRAME_CHANNELS.iter().map(|n| vr(n)).collect();
+    for (k, expected) in whole.iter().enumerate().skip(half + 1) {
+        inst.do_step((k - 1) as f64 * 1e-3, 1e-3).unwrap();
+        let mut i = vec![0; ints.len()];
+        inst.get_integer(&ints, &mut i).unwrap();
+        assert_eq!(i, expected.0, "sample {k}");
+    }
+    // A fresh instance has no cache: its deserialization pre-runs once.
+    let mut fresh = instance();
+    let state = fresh.deserialize(&bytes).unwrap();
+    fresh.restore(state);
+    assert_eq!(fresh.model().caches.borrow().pre_runs.runs(), 1);
 }

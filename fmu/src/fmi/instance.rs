@@ -14,6 +14,7 @@ use crate::model::road::ProfileCache;
 use crate::model::{ModelError, Outputs, PreRunCache, Simulation};
 use fmi2::variables::{self, Changed, Variables};
 use fmi2::{CallError, CallResult, Context, Model, StateReader, StateWriter};
+use std::cell::RefCell;
 use std::path::Path;
 
 /// The bridge model's part of an FMU state (the layer adds phase, experiment and time).
@@ -42,13 +43,28 @@ pub struct TsdBridge {
     /// Built lazily in initialization mode (outputs are initial unknowns) and at
     /// fmi2ExitInitializationMode; rebuilt when a parameter changes before that.
     pub simulation: Option<Simulation>,
-    /// Road profiles built by this instance's crossings, kept across fmi2Reset (an importer
-    /// running many crossings on one carpet generates each track once; same results).
+    /// What this instance's crossings built, kept across fmi2Reset and used by every
+    /// simulation it builds, also from a deserialized state ([`Caches`]).
+    pub caches: RefCell<Caches>,
+}
+
+/// What an instance keeps from one crossing for the next (results never depend on them).
+#[derive(Default)]
+pub struct Caches {
+    /// Road profiles: an importer running many crossings on one carpet generates each track
+    /// once.
     pub profiles: ProfileCache,
-    /// var(D) of the SNR's noiseless pre-runs by their noiseless physics, kept across
-    /// fmi2Reset (an importer running many crossings of one physics with different noise
-    /// seeds pre-runs it once; same results).
+    /// var(D) of the SNR's noiseless pre-runs by their noiseless physics: an importer running
+    /// many crossings of one physics with different noise seeds (fmi2Reset + `seed`, or
+    /// fmi2DeSerializeFMUstate of a state of that physics) pre-runs it once.
     pub pre_runs: PreRunCache,
+}
+
+impl Caches {
+    /// The simulation of `params` with these caches ([`Simulation::new_with`]).
+    pub fn simulation(&mut self, params: crate::model::Params) -> Result<Simulation, ModelError> {
+        Simulation::new_with(params, &mut self.profiles, &mut self.pre_runs)
+    }
 }
 
 impl TsdBridge {
@@ -67,7 +83,7 @@ impl TsdBridge {
     #[inline(never)]
     fn build_simulation(&mut self, resources: Option<&Path>) -> CallResult {
         let params = self.values.to_params(resources)?;
-        let mut sim = Simulation::new_with(params, &mut self.profiles, &mut self.pre_runs)?;
+        let mut sim = self.caches.borrow_mut().simulation(params)?;
         if let Some(v) = self.values.vehicle_speed {
             sim.set_speed(v)?;
         }
@@ -128,8 +144,7 @@ impl Model for TsdBridge {
         Ok(TsdBridge {
             values: ParameterValues::default(),
             simulation: None,
-            profiles: ProfileCache::default(),
-            pre_runs: PreRunCache::default(),
+            caches: RefCell::new(Caches::default()),
         })
     }
 
@@ -216,6 +231,6 @@ impl Model for TsdBridge {
     }
 
     fn decode_state(&self, ctx: &mut Context, input: &mut StateReader) -> Result<Snapshot, String> {
-        state_bytes::decode(input, ctx, self.simulation.as_ref())
+        state_bytes::decode(input, ctx, self.simulation.as_ref(), &self.caches)
     }
 }

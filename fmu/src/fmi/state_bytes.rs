@@ -22,10 +22,11 @@
 //! parameter goes through its fmi2Set* check, every Real of the simulation must be finite and
 //! the beam size must be the one the parameters build.
 
-use super::instance::Snapshot;
+use super::instance::{Caches, Snapshot};
 use super::variables::{ParameterValues, VARIABLES};
 use crate::model::{DynamicState, Outputs, Simulation};
 use fmi2::{Context, StateReader, StateWriter};
+use std::cell::RefCell;
 
 /// The first bytes of a TsdBridge FMU state.
 pub const MAGIC: [u8; 8] = *b"TSDFMUS1";
@@ -137,11 +138,13 @@ fn decode_dynamic(r: &mut StateReader, sim: &Simulation) -> Result<DynamicState,
 /// Reads the model's part of a serialized state. `ctx` holds the experiment and time read
 /// from the state and the instance's resources; `current` is the instance's own simulation:
 /// reused (cloned, then given the state) when its parameters match, which avoids rebuilding
-/// the beam and the road.
+/// the beam and the road; otherwise the simulation is built with the instance's `caches`
+/// (no new pre-run for an SNR physics the instance ran before).
 pub fn decode(
     r: &mut StateReader,
     ctx: &Context,
     current: Option<&Simulation>,
+    caches: &RefCell<Caches>,
 ) -> Result<Snapshot, String> {
     let vehicle_speed = r.opt_f64("vehicle_speed")?;
     if vehicle_speed.is_some_and(|v| !v.is_finite()) {
@@ -154,7 +157,10 @@ pub fn decode(
         let params = values.to_params(ctx.resources).map_err(|e| e.to_string())?;
         let mut sim = match current {
             Some(s) if *s.params() == params => s.clone(),
-            _ => Simulation::new(params).map_err(|e| e.to_string())?,
+            _ => caches
+                .borrow_mut()
+                .simulation(params)
+                .map_err(|e| e.to_string())?,
         };
         let dynamic = decode_dynamic(r, &sim)?;
         sim.set_dynamic_state(dynamic).map_err(|e| e.to_string())?;
@@ -309,7 +315,13 @@ mod tests {
             &mut w,
         );
         let good = w.into_bytes();
-        let back = decode(&mut StateReader::new(&good), &ctx, Some(&sim)).unwrap();
+        let back = decode(
+            &mut StateReader::new(&good),
+            &ctx,
+            Some(&sim),
+            &Default::default(),
+        )
+        .unwrap();
         assert_eq!(
             back.simulation.unwrap().dynamic_state(),
             sim.dynamic_state()
@@ -329,22 +341,37 @@ mod tests {
                         .collect()
                 }
             }
-            let _ = decode(&mut StateReader::new(&bytes), &ctx, Some(&sim));
+            let _ = decode(
+                &mut StateReader::new(&bytes),
+                &ctx,
+                Some(&sim),
+                &Default::default(),
+            );
         }
         // The beam size follows the parameters; the first beam DOF count is after the
         // simulation flag.
         let dofs_at = good.len() - simulation_part_len(&sim);
         let mut other = good.clone();
         other[dofs_at] ^= 1;
-        let e = decode(&mut StateReader::new(&other), &ctx, Some(&sim))
-            .err()
-            .unwrap();
+        let e = decode(
+            &mut StateReader::new(&other),
+            &ctx,
+            Some(&sim),
+            &Default::default(),
+        )
+        .err()
+        .unwrap();
         assert!(e.contains("beam DOFs"), "{e}");
         let mut nan = good.clone();
         nan[dofs_at + 4..dofs_at + 12].copy_from_slice(&f64::NAN.to_le_bytes());
-        let e = decode(&mut StateReader::new(&nan), &ctx, Some(&sim))
-            .err()
-            .unwrap();
+        let e = decode(
+            &mut StateReader::new(&nan),
+            &ctx,
+            Some(&sim),
+            &Default::default(),
+        )
+        .err()
+        .unwrap();
         assert!(e.contains("not finite"), "{e}");
     }
 
