@@ -54,7 +54,7 @@ impl Profile {
     /// Road height at `x` (m).
     ///
     /// Inline: the smooth road and a periodic profile inside its samples (every lookup of a
-    /// planned crossing); the wrap-around and measured tables in [`Profile::height_rest`].
+    /// planned crossing); the wrap-around and measured tables out of line.
     #[inline]
     pub fn height(&self, x: f64) -> f64 {
         match self {
