@@ -119,15 +119,10 @@ mod tests {
                 -p.next_down(),
             ]);
         }
-        let mut z = 0x9E37_79B9_7F4A_7C15u64;
-        for _ in 0..2_000_000 {
-            z = z
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            xs.push(f64::from_bits(z));
-            // Magnitudes the road lookups have: sample indices of up to 2^20, either sign.
-            xs.push((z >> 11) as f64 / (1u64 << 53) as f64 * 2e6 - 1e6);
-        }
+        // Magnitudes the road lookups have: sample indices of up to 2^20, either sign.
+        xs.extend(crate::model::test_values::patterns_and_uniform(
+            2_000_000, 1e6,
+        ));
         for x in xs {
             same(x);
         }

@@ -43,6 +43,26 @@ pub mod simulation;
 pub mod sinha_crack;
 pub mod spellings;
 
+/// Inputs of the tests that compare the library-call-free roundings (floor, counts) with the
+/// library's.
+#[cfg(test)]
+pub(crate) mod test_values {
+    /// `n` pseudo-random f64 bit patterns (every exponent, NaNs and infinities included), each
+    /// followed by a value uniform in `[-half, half)`.
+    pub fn patterns_and_uniform(n: usize, half: f64) -> Vec<f64> {
+        let mut z = 0x9E37_79B9_7F4A_7C15u64;
+        let mut xs = Vec::with_capacity(2 * n);
+        for _ in 0..n {
+            z = z
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            xs.push(f64::from_bits(z));
+            xs.push((z >> 11) as f64 / (1u64 << 53) as f64 * (2.0 * half) - half);
+        }
+        xs
+    }
+}
+
 pub use params::*;
 pub use sensors::Outputs;
 pub use simulation::{DynamicState, ModelError, NoiseAdder, NormalDraws, PreRunCache, Simulation};

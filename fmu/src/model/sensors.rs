@@ -337,15 +337,10 @@ mod round_tests {
             xs.push(k as f64 / 4.0);
             xs.push(k as f64 * 1e6 + 0.5);
         }
-        let mut z = 0x9E37_79B9_7F4A_7C15u64;
-        for _ in 0..200_000 {
-            z = z
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            xs.push(f64::from_bits(z));
-            // Magnitudes the readings have: up to 2^31 counts.
-            xs.push((z >> 11) as f64 / (1u64 << 53) as f64 * 4.4e9 - 2.2e9);
-        }
+        // Magnitudes the readings have: up to 2^31 counts.
+        xs.extend(crate::model::test_values::patterns_and_uniform(
+            200_000, 2.2e9,
+        ));
         for x in xs {
             assert_eq!(
                 round_to_i32(x),
@@ -400,14 +395,9 @@ mod wrapping_tests {
                 k as f64 * 4.3e11 - 0.5,
             ]);
         }
-        let mut z = 0x9E37_79B9_7F4A_7C15u64;
-        for _ in 0..500_000 {
-            z = z
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            cs.push(f64::from_bits(z));
-            cs.push((z >> 11) as f64 / (1u64 << 53) as f64 * 2e13 - 1e13);
-        }
+        cs.extend(crate::model::test_values::patterns_and_uniform(
+            500_000, 1e13,
+        ));
         for c in cs {
             // value / 1.0 is the value itself: the quotient is c.
             assert_eq!(
