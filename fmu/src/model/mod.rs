@@ -43,6 +43,10 @@ pub mod simulation;
 pub mod sinha_crack;
 pub mod spellings;
 
+pub use params::*;
+pub use sensors::Outputs;
+pub use simulation::{DynamicState, ModelError, NoiseAdder, NormalDraws, PreRunCache, Simulation};
+
 /// Inputs of the tests that compare the library-call-free roundings (floor, counts) with the
 /// library's.
 #[cfg(test)]
@@ -62,7 +66,3 @@ pub(crate) mod test_values {
         xs
     }
 }
-
-pub use params::*;
-pub use sensors::Outputs;
-pub use simulation::{DynamicState, ModelError, NoiseAdder, NormalDraws, PreRunCache, Simulation};
