@@ -658,12 +658,14 @@ impl<'a> Comparer<'a> {
             self.j += 1;
         }
         let j = self.j;
-        self.next_frame = r.index.get(j).copied().unwrap_or(usize::MAX);
-        if j == r.index.len() || r.index[j] != k {
+        let matched = r.index.get(j) == Some(&k);
+        if matched {
+            self.j += 1;
+        }
+        self.next_frame = r.index.get(self.j).copied().unwrap_or(usize::MAX);
+        if !matched {
             return;
         }
-        self.j += 1;
-        self.next_frame = r.index.get(self.j).copied().unwrap_or(usize::MAX);
         let x = r.x[j];
         if !(0.0..=self.span).contains(&x) || !out.is_valid(self.indicator) {
             return;
