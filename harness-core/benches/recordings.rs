@@ -26,7 +26,7 @@ fn bench(c: &mut Criterion) {
     let options = FirmwareOptions::with_spacing(1.0);
     let parsed = Recording::parse("r.csv", &text).unwrap();
     assert_eq!(parsed.len(), 6201);
-    let config = options.config(&parsed, 5, 1.0).unwrap();
+    let config = options.config(&parsed.info(), 5, 1.0).unwrap();
     let frames = process::frames(&parsed, &config, &[0, 1, 2, 3, 4]);
 
     let mut g = c.benchmark_group("recording_6201_rows");

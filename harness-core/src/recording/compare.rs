@@ -184,7 +184,7 @@ pub fn curves(
         if slots.len() > rec.sensors {
             continue;
         }
-        let config = options.config(rec, slots.len(), *factor)?;
+        let config = options.config(&rec.info(), slots.len(), *factor)?;
         outputs.push((
             config.sensor_spacing_m,
             run(&config, &frames(rec, &config, slots))?,

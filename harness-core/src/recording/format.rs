@@ -49,6 +49,36 @@ pub fn header(sensors: usize, pitch: bool) -> String {
     s
 }
 
+/// What a reader knows of a recording before its samples: enough to configure the firmware.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Info {
+    /// Where it came from (the file name), for messages.
+    pub source: String,
+    /// Number of sensors, 3 or 5.
+    pub sensors: usize,
+    /// Whether the file has the pitch column.
+    pub pitch: bool,
+    /// The sample period, s.
+    pub period_s: f64,
+    /// Columns of the file that are not part of the format.
+    pub ignored_columns: Vec<String>,
+}
+
+/// One sample of a recording, as a reader yields it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    /// The frame's sequence number (the sample's index; a gap skips numbers).
+    pub seq: u32,
+    /// Sample time, s.
+    pub time_s: f64,
+    /// Odometer of sensor 1, m.
+    pub distance_m: f64,
+    /// Sensor readings, m, sensor 1 first; slots >= the sensor count are 0.
+    pub h_m: [f64; MAX_SENSORS],
+    /// Measured pitch, rad (0 without the column).
+    pub pitch_rad: f64,
+}
+
 /// One recorded crossing.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Recording {
@@ -79,6 +109,33 @@ impl Recording {
     /// True if there is no sample (never for a parsed recording).
     pub fn is_empty(&self) -> bool {
         self.time_s.is_empty()
+    }
+
+    /// What a reader of the file would know before the samples.
+    pub fn info(&self) -> Info {
+        Info {
+            source: self.source.clone(),
+            sensors: self.sensors,
+            pitch: self.pitch_rad.is_some(),
+            period_s: self.period_s,
+            ignored_columns: self.ignored_columns.clone(),
+        }
+    }
+
+    /// Sample `k`.
+    pub fn sample(&self, k: usize) -> Sample {
+        Sample {
+            seq: k as u32,
+            time_s: self.time_s[k],
+            distance_m: self.distance_m[k],
+            h_m: self.h_m[k],
+            pitch_rad: self.pitch_rad.as_ref().map_or(0.0, |p| p[k]),
+        }
+    }
+
+    /// The samples in order, as a streaming reader yields them.
+    pub fn samples(&self) -> impl Iterator<Item = Result<Sample, HarnessError>> + '_ {
+        (0..self.len()).map(|k| Ok(self.sample(k)))
     }
 
     /// Reads and parses the recording file `path`.

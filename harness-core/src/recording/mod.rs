@@ -7,7 +7,7 @@ pub mod compare;
 pub mod format;
 pub mod process;
 
-pub use format::Recording;
+pub use format::{Info, Recording, Sample};
 
 use crate::engine::{Engine, RecordedOutputs};
 use crate::error::HarnessError;

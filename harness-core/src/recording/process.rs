@@ -4,7 +4,7 @@
 //! [`fmu::model::sensors::counts`]; the odometer modulo 2^32,
 //! [`fmu::model::sensors::wrapping_counts`]), sample k is frame k.
 
-use super::format::Recording;
+use super::format::{Info, Recording};
 use crate::error::HarnessError;
 use crate::processed::{indicator_output, STATUS};
 use crate::processing::{firmware_config, Stage};
@@ -48,17 +48,17 @@ impl FirmwareOptions {
     }
 
     /// The firmware configuration for `sensors` sensors `spacing_factor` spacings apart
-    /// sampled as `rec`, checked by firmware-core ([`Config::validate`]).
+    /// sampled as `info` says, checked by firmware-core ([`Config::validate`]).
     pub fn config(
         &self,
-        rec: &Recording,
+        info: &Info,
         sensors: usize,
         spacing_factor: f64,
     ) -> Result<Config, HarnessError> {
         let mut c = Config::for_sensors(
             sensors as u32,
             self.sensor_spacing_m * spacing_factor,
-            rec.period_s,
+            info.period_s,
             self.sensor_resolution_m,
             self.pitch_resolution_rad,
             self.odometer_resolution_m,
@@ -69,7 +69,7 @@ impl FirmwareOptions {
             HarnessError::Usage(format!(
                 "{}: the firmware cannot process it: {} = {}: {} (sample rate from {}, \
                  spacing from --sensor-spacing, the rest from the firmware options)",
-                rec.source,
+                info.source,
                 e.field.name(),
                 fmu::model::readable(e.value),
                 e.allowed,
@@ -129,7 +129,7 @@ pub fn indicators(rec: &Recording) -> Vec<Indicator> {
 /// `Config::five_sensor()` / `Config::three_sensor()`, so the recording's configuration (its
 /// sample rate, `--sensor-spacing` and the firmware options) must be that one.
 pub fn frame_log(rec: &Recording, options: &FirmwareOptions) -> Result<Vec<u8>, HarnessError> {
-    let config = options.config(rec, rec.sensors, 1.0)?;
+    let config = options.config(&rec.info(), rec.sensors, 1.0)?;
     let fixed = if rec.sensors == 3 {
         Config::three_sensor()
     } else {
@@ -209,7 +209,7 @@ pub fn process(
     options: &FirmwareOptions,
     filter: FilterVariant,
 ) -> Result<Processed, HarnessError> {
-    let config = options.config(rec, rec.sensors, 1.0)?;
+    let config = options.config(&rec.info(), rec.sensors, 1.0)?;
     let slots: Vec<usize> = (0..rec.sensors).collect();
     let outputs = run(&config, &frames(rec, &config, &slots))?;
     Ok(Processed {

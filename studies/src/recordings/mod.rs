@@ -1,0 +1,30 @@
+//! `tsd process` and `tsd compare` as whole jobs: harness-core's recording processing and
+//! comparison ([`harness_core::recording`]) plus their figures. Every file is complete when
+//! it appears: each is written atomically (figures through a scratch directory), the summary
+//! (`summary.md`, `compare.md`) last.
+
+mod compare;
+mod process;
+
+pub use compare::{compare, CompareJob};
+pub use process::{process, ProcessJob};
+
+use harness_core::recording::{OutDir, Recording};
+use harness_core::HarnessError;
+use report::plot::{self, Figure};
+
+pub(crate) fn write_figure(out: &OutDir, fig: &Figure) -> Result<(), HarnessError> {
+    plot::write_figure(fig, out.scratch()).map_err(HarnessError::Runtime)?;
+    out.publish(&format!("{}.png", fig.stem))?;
+    out.publish(&format!("{}.csv", fig.stem))
+}
+
+pub(crate) fn note_ignored(rec: &Recording) {
+    if !rec.ignored_columns.is_empty() {
+        eprintln!(
+            "note: {}: ignored columns {}",
+            rec.source,
+            rec.ignored_columns.join(", ")
+        );
+    }
+}
