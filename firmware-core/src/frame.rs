@@ -106,6 +106,75 @@ impl Indicator {
             Indicator::Kurtosis => "kurtosis_filtered",
         }
     }
+    /// Sensors the indicator needs: 3 for the curvatures (A, B, C), 5 for the kurtosis.
+    ///
+    /// ```rust
+    /// use firmware_core::Indicator;
+    /// assert_eq!(Indicator::Kurtosis.sensors(), 5);
+    /// assert_eq!(Indicator::CurvatureNoPitch.sensors(), 3);
+    /// ```
+    pub const fn sensors(self) -> usize {
+        match self {
+            Indicator::Curvature | Indicator::CurvatureNoPitch => 3,
+            Indicator::Kurtosis => 5,
+        }
+    }
+    /// Whether it uses the measured pitch (only the curvature without pitch removes it).
+    pub const fn uses_pitch(self) -> bool {
+        matches!(self, Indicator::CurvatureNoPitch)
+    }
+    /// Whether it detects damage: not the curvature with the pitch left in, which the body's
+    /// pitch dominates (the paper's section 4).
+    pub const fn is_damage_indicator(self) -> bool {
+        !matches!(self, Indicator::Curvature)
+    }
+    /// Whether a TSD of `sensors` sensors, with or without a pitch measurement, gives it.
+    ///
+    /// ```rust
+    /// use firmware_core::Indicator;
+    /// assert!(Indicator::Curvature.available(3, false));
+    /// assert!(!Indicator::CurvatureNoPitch.available(5, false));
+    /// assert!(!Indicator::Kurtosis.available(3, true));
+    /// ```
+    pub const fn available(self, sensors: usize, pitch: bool) -> bool {
+        sensors >= self.sensors() && (pitch || !self.uses_pitch())
+    }
+    /// The sensors (0-based, front first) of a `sensors`-sensor TSD that feed the indicator's
+    /// processor, and that processor's spacing in TSD spacings: a 5-sensor TSD's curvatures
+    /// come from the 3-sensor TSD of its sensors 1, 3 and 5 (spacing doubled). `None` when the
+    /// TSD lacks the sensors.
+    ///
+    /// ```rust
+    /// use firmware_core::Indicator;
+    /// assert_eq!(Indicator::Curvature.sensor_slots(5), Some((&[0, 2, 4][..], 2.0)));
+    /// assert_eq!(Indicator::Curvature.sensor_slots(3), Some((&[0, 1, 2][..], 1.0)));
+    /// assert_eq!(Indicator::Kurtosis.sensor_slots(5), Some((&[0, 1, 2, 3, 4][..], 1.0)));
+    /// assert_eq!(Indicator::Kurtosis.sensor_slots(3), None);
+    /// ```
+    pub const fn sensor_slots(self, sensors: usize) -> Option<(&'static [usize], f64)> {
+        match (self.sensors(), sensors) {
+            (3, 3) => Some((&[0, 1, 2], 1.0)),
+            (3, 5) => Some((&[0, 2, 4], 2.0)),
+            (5, 5) => Some((&[0, 1, 2, 3, 4], 1.0)),
+            _ => None,
+        }
+    }
+    /// Where a sample's reference point lies, in processor spacings from sensor 1 (negative:
+    /// behind it): 1.5 for the curvatures (between B and C), 3 for the kurtosis (under D).
+    pub const fn offset_spacings(self) -> f64 {
+        match self {
+            Indicator::Curvature | Indicator::CurvatureNoPitch => -1.5,
+            Indicator::Kurtosis => -3.0,
+        }
+    }
+    /// Half the length of road a sample spans around its reference point, in processor
+    /// spacings: B to C (0.5) for the curvatures, C to E (1) for the kurtosis.
+    pub const fn half_span_spacings(self) -> f64 {
+        match self {
+            Indicator::Curvature | Indicator::CurvatureNoPitch => 0.5,
+            Indicator::Kurtosis => 1.0,
+        }
+    }
     /// The indicator whose [`Indicator::name`] is `name`.
     pub fn from_name(name: &str) -> Option<Indicator> {
         Indicator::ALL.into_iter().find(|i| i.name() == name)

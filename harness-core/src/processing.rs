@@ -360,10 +360,7 @@ pub fn indicator_offset(layout: SensorLayout, indicator: Indicator) -> f64 {
 /// refers to, for sensors `spacing` m apart: 1.5 spacings behind it for the curvatures
 /// (between B and C), 3 spacings for the kurtosis (under D).
 pub fn offset_from_first_sensor(spacing: f64, indicator: Indicator) -> f64 {
-    match indicator {
-        Indicator::Curvature | Indicator::CurvatureNoPitch => -1.5 * spacing,
-        Indicator::Kurtosis => -3.0 * spacing,
-    }
+    indicator.offset_spacings() * spacing
 }
 
 /// Half the length of road an indicator sample spans around its reference point, m: the
@@ -377,10 +374,7 @@ pub fn indicator_half_span(layout: SensorLayout, indicator: Indicator) -> f64 {
 /// [`indicator_half_span`] for sensors `spacing` m apart: half a spacing for the curvatures,
 /// one for the kurtosis.
 pub fn half_span(spacing: f64, indicator: Indicator) -> f64 {
-    match indicator {
-        Indicator::Curvature | Indicator::CurvatureNoPitch => 0.5 * spacing,
-        Indicator::Kurtosis => spacing,
-    }
+    indicator.half_span_spacings() * spacing
 }
 
 /// An indicator against position on the bridge.
@@ -442,7 +436,7 @@ impl Trace {
 
     /// True if the layout has this indicator (kurtosis needs five sensors).
     pub fn has(&self, indicator: Indicator) -> bool {
-        indicator != Indicator::Kurtosis || self.params.sensors == SensorLayout::Five
+        indicator.available(self.params.sensors.count(), true)
     }
 }
 

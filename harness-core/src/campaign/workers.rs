@@ -148,7 +148,7 @@ struct Comparers<'a>(Vec<(usize, processing::Comparer<'a>)>);
 impl<'a> Comparers<'a> {
     fn new(params: &'a Params, series: &'a [PositionSeries]) -> Comparers<'a> {
         let layout_has = |ind: Indicator| {
-            ind != Indicator::Kurtosis || params.sensors == fmu::model::SensorLayout::Five
+            ind.available(params.sensors.count(), true)
         };
         Comparers(
             INDICATORS

@@ -3,6 +3,7 @@
 //! crossing judged against healthy baseline crossings ([`compare`], `tsd compare`). The
 //! format, the rounding to counts and the decision rule: `docs/recordings.md`.
 
+pub mod align;
 pub mod compare;
 pub mod format;
 pub mod process;

@@ -1,0 +1,368 @@
+//! Odometers aligned by the road: each recording's `distance_m` mapped onto the reference's by
+//! cross-correlating the road its sensor 1 saw with the road the reference's sensor 1 saw, as
+//! repeat profiler runs are aligned (Karamihas & Gillespie, UMTRI 2002; ProVAL, AASHTO R 56).
+//!
+//! The model of a recording's odometer is `d = a + s · x`: `x` the reference's odometer,
+//! `s` the recording's [`Alignment::odometer_scale`] relative to the reference's, `a` its
+//! offset. The signal is sensor 1's reading against distance, resampled onto a
+//! [`GRID_STEP_M`] grid and band-passed to wavelengths [`BAND_M`] (a box mean over the shorter
+//! minus one over the longer), where the road dominates the body's motion (its bounce and
+//! pitch, 1–2 Hz, are wavelengths of 7 m and more at 14 m/s and above). A window of the
+//! reference's road before the bridge (and one after it where both files have it) is
+//! searched for in the recording within ±[`search_m`]; the normalised correlation's peak is
+//! interpolated by a parabola to a fraction of the grid step. Two windows (or the two halves of
+//! the one window) give the offset at two places and so the scale; a second pass at that
+//! scale refines both. `docs/recordings.md` gives the measured accuracy.
+
+use rustfft::{num_complex::Complex64, FftPlanner};
+
+/// Step of the distance grid the road is resampled onto, m.
+pub const GRID_STEP_M: f64 = 0.01;
+/// Wavelengths the road is band-passed to, m (shortest, longest).
+pub const BAND_M: (f64, f64) = (0.1, 2.0);
+/// Length of a road window, m.
+pub const WINDOW_M: f64 = 40.0;
+/// Shortest window used, m (a shorter stretch of road before the bridge is not aligned).
+pub const MIN_WINDOW_M: f64 = 8.0;
+/// Distance between a window and the nearer support, m.
+pub const WINDOW_GAP_M: f64 = 1.0;
+/// Smallest correlation at which a recording counts as aligned. Recordings of the same road
+/// on another track of the lane correlate at 0.8 and more; another road, a reversed run or
+/// another stretch of road at 0.2 and less (`docs/recordings.md`).
+pub const CORRELATION_FLOOR: f64 = 0.5;
+/// The offset searched for at the reference's odometer 0, m; [`search_m`].
+pub const SEARCH_OFFSET_M: f64 = 10.0;
+/// The scale error searched for, relative ([`search_m`]).
+pub const SEARCH_SCALE: f64 = 0.002;
+
+/// How far from the reference's position `x_m` the road is searched for, m:
+/// [`SEARCH_OFFSET_M`] plus [`SEARCH_SCALE`] of the odometer reading.
+pub fn search_m(x_m: f64) -> f64 {
+    SEARCH_OFFSET_M + SEARCH_SCALE * x_m.abs()
+}
+
+/// A recording's odometer against the reference's.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Alignment {
+    /// The recording's `distance_m` at the reference's odometer 0, m (`a`).
+    pub offset_m: f64,
+    /// The recording's metres per reference metre (`s`).
+    pub odometer_scale: f64,
+    /// The smallest normalised correlation of the windows at their peaks.
+    pub correlation: f64,
+}
+
+impl Alignment {
+    /// The reference against itself.
+    pub const IDENTITY: Alignment = Alignment {
+        offset_m: 0.0,
+        odometer_scale: 1.0,
+        correlation: 1.0,
+    };
+
+    /// The recording's `distance_m` at the reference's `x_m`.
+    ///
+    /// ```rust
+    /// use harness_core::recording::align::Alignment;
+    /// let a = Alignment { offset_m: 2.0, odometer_scale: 1.001, correlation: 0.9 };
+    /// assert!((a.recording_m(1000.0) - 1003.0).abs() < 1e-9);
+    /// assert!((a.reference_m(1003.0) - 1000.0).abs() < 1e-9);
+    /// ```
+    pub fn recording_m(&self, x_m: f64) -> f64 {
+        self.offset_m + self.odometer_scale * x_m
+    }
+
+    /// The reference's odometer at the recording's `d_m`.
+    pub fn reference_m(&self, d_m: f64) -> f64 {
+        (d_m - self.offset_m) / self.odometer_scale
+    }
+}
+
+/// Sensor 1's reading against the recording's own distance, as recorded (distance
+/// non-decreasing).
+#[derive(Clone, Debug, Default)]
+pub struct Road {
+    pub distance_m: Vec<f64>,
+    pub h1_m: Vec<f64>,
+}
+
+impl Road {
+    /// Appends one sample.
+    pub fn push(&mut self, distance_m: f64, h1_m: f64) {
+        self.distance_m.push(distance_m);
+        self.h1_m.push(h1_m);
+    }
+
+    /// The distance range it covers, m.
+    pub fn range(&self) -> Option<(f64, f64)> {
+        Some((*self.distance_m.first()?, *self.distance_m.last()?))
+    }
+
+    /// The band-passed road at `n` grid points `d(x_0 + j · step)` for the map `d` from
+    /// reference to recording metres; `None` if the recording does not cover them.
+    fn band_passed(&self, map: impl Fn(f64) -> f64, x0: f64, n: usize) -> Option<Vec<f64>> {
+        // Resample with a margin for the longer box mean, then take the difference of the
+        // centred box means.
+        let long = (BAND_M.1 / GRID_STEP_M).round() as usize | 1;
+        let short = (BAND_M.0 / GRID_STEP_M).round() as usize | 1;
+        let pad = long / 2;
+        let total = n + 2 * pad;
+        let (lo, hi) = self.range()?;
+        let first = map(x0 - pad as f64 * GRID_STEP_M);
+        let last = map(x0 + (total - 1 - pad) as f64 * GRID_STEP_M);
+        if first < lo || last > hi {
+            return None;
+        }
+        let mut raw = Vec::with_capacity(total);
+        let mut k = self.distance_m.partition_point(|&d| d < first).saturating_sub(1);
+        for j in 0..total {
+            let d = map(x0 + (j as f64 - pad as f64) * GRID_STEP_M);
+            while k + 2 < self.distance_m.len() && self.distance_m[k + 1] <= d {
+                k += 1;
+            }
+            let (d0, d1) = (self.distance_m[k], self.distance_m[k + 1]);
+            let (h0, h1) = (self.h1_m[k], self.h1_m[k + 1]);
+            raw.push(if d1 > d0 {
+                h0 + (h1 - h0) * ((d - d0) / (d1 - d0)).clamp(0.0, 1.0)
+            } else {
+                h1
+            });
+        }
+        let mut prefix = Vec::with_capacity(total + 1);
+        prefix.push(0.0);
+        for v in &raw {
+            prefix.push(prefix.last().unwrap() + v);
+        }
+        let mean = |c: usize, w: usize| (prefix[c + w / 2 + 1] - prefix[c - w / 2]) / w as f64;
+        Some(
+            (pad..pad + n)
+                .map(|c| mean(c, short) - mean(c, long))
+                .collect(),
+        )
+    }
+}
+
+/// The normalised cross-correlation of `window` slid along `trace` (`trace.len() >=
+/// window.len()`): for each lag `l` the Pearson correlation of `window` with
+/// `trace[l..l + window.len()]`.
+fn correlation(window: &[f64], trace: &[f64]) -> Vec<f64> {
+    let (m, n) = (window.len(), trace.len());
+    let mean_w = window.iter().sum::<f64>() / m as f64;
+    let w: Vec<f64> = window.iter().map(|v| v - mean_w).collect();
+    let energy_w: f64 = w.iter().map(|v| v * v).sum();
+    let size = (n + m).next_power_of_two();
+    let mut planner = FftPlanner::<f64>::new();
+    let (fwd, inv) = (planner.plan_fft_forward(size), planner.plan_fft_inverse(size));
+    let mut a: Vec<Complex64> = trace.iter().map(|&v| Complex64::new(v, 0.0)).collect();
+    a.resize(size, Complex64::default());
+    let mut b: Vec<Complex64> = w.iter().map(|&v| Complex64::new(v, 0.0)).collect();
+    b.resize(size, Complex64::default());
+    fwd.process(&mut a);
+    fwd.process(&mut b);
+    for (x, y) in a.iter_mut().zip(&b) {
+        *x *= y.conj();
+    }
+    inv.process(&mut a);
+    let (mut s1, mut s2) = (vec![0.0; n + 1], vec![0.0; n + 1]);
+    for (k, v) in trace.iter().enumerate() {
+        s1[k + 1] = s1[k] + v;
+        s2[k + 1] = s2[k] + v * v;
+    }
+    (0..=n - m)
+        .map(|l| {
+            let sum = s1[l + m] - s1[l];
+            let var = (s2[l + m] - s2[l]) - sum * sum / m as f64;
+            let den = (energy_w * var).sqrt();
+            if den > 0.0 {
+                a[l].re / size as f64 / den
+            } else {
+                0.0
+            }
+        })
+        .collect()
+}
+
+/// The lag of the largest correlation, interpolated by a parabola through it and its
+/// neighbours (in grid steps), and that correlation.
+fn peak(c: &[f64]) -> (f64, f64) {
+    let (k, &best) = c
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(b.1))
+        .expect("a correlation of at least one lag");
+    if k == 0 || k + 1 == c.len() {
+        return (k as f64, best);
+    }
+    let (l, r) = (c[k - 1], c[k + 1]);
+    let den = l - 2.0 * best + r;
+    let frac = if den < 0.0 { 0.5 * (l - r) / den } else { 0.0 };
+    (k as f64 + frac.clamp(-0.5, 0.5), best)
+}
+
+/// A window of the reference's road: its start on the reference's odometer and its
+/// band-passed road.
+#[derive(Clone, Debug)]
+pub struct Window {
+    pub start_m: f64,
+    pub road: Vec<f64>,
+}
+
+impl Window {
+    /// The window of `reference` over `[lo_m, hi_m]` (the reference's odometer), if it covers
+    /// at least [`MIN_WINDOW_M`] of it (the part it has).
+    pub fn of(reference: &Road, lo_m: f64, hi_m: f64) -> Option<Window> {
+        let (first, last) = reference.range()?;
+        let margin = BAND_M.1;
+        let (lo, hi) = (lo_m.max(first + margin), hi_m.min(last - margin));
+        if hi - lo < MIN_WINDOW_M {
+            return None;
+        }
+        let n = ((hi - lo) / GRID_STEP_M) as usize;
+        Some(Window {
+            start_m: lo,
+            road: reference.band_passed(|x| x, lo, n)?,
+        })
+    }
+
+    fn centre_m(&self) -> f64 {
+        self.start_m + 0.5 * (self.road.len() - 1) as f64 * GRID_STEP_M
+    }
+
+    /// The halves of the window.
+    fn halves(&self) -> [Window; 2] {
+        let h = self.road.len() / 2;
+        [
+            Window {
+                start_m: self.start_m,
+                road: self.road[..h].to_vec(),
+            },
+            Window {
+                start_m: self.start_m + h as f64 * GRID_STEP_M,
+                road: self.road[h..].to_vec(),
+            },
+        ]
+    }
+
+    /// Where the window lies in `rec` under the guess `guess`, searched within ±`search`
+    /// reference metres: (the recording's distance at the window's centre, the correlation).
+    fn find(&self, rec: &Road, guess: &Alignment, search: f64) -> Option<(f64, f64)> {
+        let lags = (search / GRID_STEP_M).ceil() as usize;
+        let x0 = self.start_m - lags as f64 * GRID_STEP_M;
+        let trace = rec.band_passed(|x| guess.recording_m(x), x0, self.road.len() + 2 * lags)?;
+        let (lag, c) = peak(&correlation(&self.road, &trace));
+        let shift = (lag - lags as f64) * GRID_STEP_M;
+        Some((guess.recording_m(self.centre_m() + shift), c))
+    }
+}
+
+/// Why a recording could not be aligned.
+#[derive(Clone, Debug, PartialEq)]
+pub enum AlignError {
+    /// The recording does not hold the road of a window (with the search margin).
+    NotCovered,
+    /// The correlation is below [`CORRELATION_FLOOR`].
+    Uncorrelated(f64),
+}
+
+/// The alignment of `rec` to the reference whose road windows are `windows` (one or two,
+/// along the road), starting from the guess that the odometers agree.
+pub fn align(windows: &[Window], rec: &Road) -> Result<Alignment, AlignError> {
+    let mut guess = Alignment::IDENTITY;
+    // First pass: each window over the full search, at scale 1.
+    let search = search_m(windows.iter().map(Window::centre_m).fold(0.0, f64::max));
+    let mut found = Vec::new();
+    for w in windows {
+        found.push(w.find(rec, &guess, search).ok_or(AlignError::NotCovered)?);
+    }
+    let worst = found.iter().map(|f| f.1).fold(f64::INFINITY, f64::min);
+    if worst < CORRELATION_FLOOR {
+        return Err(AlignError::Uncorrelated(worst));
+    }
+    guess.offset_m = found[0].0 - windows[0].centre_m();
+    // Then twice: the offset at two places (the two windows, or the halves of the one), so
+    // the scale, searched near the previous guess.
+    let parts: Vec<Window> = if windows.len() >= 2 {
+        vec![windows[0].clone(), windows[windows.len() - 1].clone()]
+    } else {
+        windows[0].halves().to_vec()
+    };
+    let mut correlation = worst;
+    for _ in 0..2 {
+        let mut at = Vec::new();
+        for w in &parts {
+            at.push((w.centre_m(), w.find(rec, &guess, 0.5).ok_or(AlignError::NotCovered)?));
+        }
+        let ((x1, (d1, c1)), (x2, (d2, c2))) = (at[0], at[1]);
+        let scale = (d2 - d1) / (x2 - x1);
+        guess = Alignment {
+            offset_m: d1 - scale * x1,
+            odometer_scale: scale,
+            correlation: c1.min(c2),
+        };
+        correlation = if windows.len() >= 2 { c1.min(c2) } else { worst };
+    }
+    guess.correlation = correlation;
+    Ok(guess)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A rough road: a sum of sines of wavelengths 0.15–3 m with fixed pseudo-random phases.
+    fn road(x: f64) -> f64 {
+        (1..60)
+            .map(|k| {
+                let wl = 0.1 + 0.05 * k as f64;
+                let phase = (k as f64 * 2.399).sin() * 3.0;
+                1e-3 * wl * (std::f64::consts::TAU * x / wl + phase).sin()
+            })
+            .sum()
+    }
+
+    /// Sensor 1 over `road` at true positions 0.02 m apart from -20 to 200 m, with a slow
+    /// body motion, recorded by an odometer `offset + scale · x`.
+    fn recording(offset: f64, scale: f64) -> Road {
+        let mut r = Road::default();
+        for k in 0..11_000 {
+            let x = -20.0 + 0.02 * k as f64;
+            r.push(offset + scale * x, 0.5 - road(x) + 2e-3 * (0.3 * x).sin());
+        }
+        r
+    }
+
+    #[test]
+    fn offsets_and_scales_are_recovered_to_a_millimetre() {
+        let reference = recording(0.0, 1.0);
+        let windows = [
+            Window::of(&reference, 50.0, 90.0).unwrap(),
+            Window::of(&reference, 120.0, 160.0).unwrap(),
+        ];
+        for (offset, scale) in [(0.0, 1.0), (4.87, 1.001), (-5.0, 0.999), (0.037, 1.0004)] {
+            let rec = recording(offset, scale);
+            for w in [&windows[..], &windows[..1]] {
+                let a = align(w, &rec).unwrap();
+                // The bridge start at reference 100 m.
+                let err = a.recording_m(100.0) - (offset + scale * 100.0);
+                assert!(err.abs() < 1e-3, "{offset} {scale} ({} windows): {err}", w.len());
+                assert!((a.odometer_scale - scale).abs() < 1e-4, "{a:?}");
+                assert!(a.correlation > 0.99, "{a:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn another_road_is_not_aligned() {
+        let reference = recording(0.0, 1.0);
+        let windows = [Window::of(&reference, 50.0, 90.0).unwrap()];
+        let mut other = Road::default();
+        for k in 0..11_000 {
+            let x = -20.0 + 0.02 * k as f64;
+            other.push(x, 0.5 - road(1.37 * x + 500.0));
+        }
+        match align(&windows, &other) {
+            Err(AlignError::Uncorrelated(c)) => assert!(c < CORRELATION_FLOOR, "{c}"),
+            e => panic!("{e:?}"),
+        }
+    }
+}
