@@ -2,14 +2,16 @@
 //! 30 % crack, SNR 75 dB, as `tsd simulate --recording` writes it): the CSV parse, firmware-core's
 //! `Processor::push` over its frames, the whole process path (parse, counts, push,
 //! `indicators.csv` text, summary; no figures) and a comparison of one crossing against 100
-//! baseline crossings (every recording parsed and processed).
+//! baseline crossings of their own seeds (every recording parsed, processed and aligned).
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use firmware_core::{FilterVariant, Processor};
 use fmu::model::{Noise, Params, SensorLayout};
 use harness_core::engine::Engine;
-use harness_core::recording::compare::{self, Geometry};
+use harness_core::recording::capture::{capture, Capture};
+use harness_core::recording::compare;
 use harness_core::recording::process::{self, FirmwareOptions};
+use harness_core::recording::route::Bridge;
 use harness_core::recording::{self as rec, Recording};
 use std::time::Duration;
 
@@ -52,32 +54,43 @@ fn bench(c: &mut Criterion) {
     });
     g.finish();
 
-    let geometry = Geometry {
-        bridge_start_m: rec::bridge_start_m(&params),
-        bridge_length_m: params.span,
-    };
+    // 101 crossings of their own seeds (tracks and noise), as CSV text.
+    let texts: Vec<String> = (0..101u64)
+        .map(|seed| {
+            let p = Params {
+                seed: 1000 + seed,
+                ..params.clone()
+            };
+            rec::simulate(&Engine::InProcess, &p, &format!("r{seed}.csv"))
+                .unwrap()
+                .to_csv()
+        })
+        .collect();
+    let bridges = [Bridge {
+        name: "b".into(),
+        start_m: rec::bridge_start_m(&params),
+        length_m: params.span,
+    }];
     let mut g = c.benchmark_group("compare");
     g.sample_size(10).measurement_time(Duration::from_secs(5));
     g.bench_function("100_baselines_1_crossing", |b| {
         b.iter(|| {
-            let curves = |n: usize| -> Vec<compare::Curves> {
-                (0..n)
-                    .map(|_| {
-                        let r = Recording::parse("r.csv", &text).unwrap();
-                        compare::curves(&r, &options, &geometry, FilterVariant::Q31).unwrap()
-                    })
-                    .collect()
-            };
-            let (base, new) = (curves(100), curves(1));
+            let captured: Vec<Capture> = texts
+                .iter()
+                .map(|t| {
+                    let r = Recording::parse("r.csv", t).unwrap();
+                    capture(
+                        &r.info(),
+                        r.samples(),
+                        &options,
+                        &bridges,
+                        FilterVariant::Q31,
+                    )
+                    .unwrap()
+                })
+                .collect();
             black_box(
-                compare::compare(
-                    &base,
-                    &new,
-                    1.0,
-                    &geometry,
-                    compare::DEFAULT_SPEED_TOLERANCE_M_S,
-                )
-                .unwrap(),
+                compare::compare(None, &captured[..100], &captured[100..], &bridges).unwrap(),
             );
         })
     });

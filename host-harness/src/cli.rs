@@ -16,7 +16,6 @@ use fmu::model::{
 };
 use harness_core::campaign::Shard;
 use harness_core::engine::EngineRequest;
-use harness_core::recording::compare;
 use std::path::PathBuf;
 use studies::detectability::Settings;
 use studies::paper::PAPER_SNR_DB;
@@ -154,20 +153,25 @@ pub struct CompareArgs {
     pub crossing: Vec<PathBuf>,
     #[command(flatten)]
     pub firmware: FirmwareArgs,
-    /// distance_m at which sensor 1 is over the bridge's first support, m.
-    #[arg(long, value_name = "M", value_parser = parse_f64, allow_hyphen_values = true)]
-    pub bridge_start: f64,
+    /// The recording whose odometer the bridge positions are given in (default: the first
+    /// --baseline); every other recording is aligned to it by the road.
+    #[arg(long, value_name = "FILE")]
+    pub reference: Option<PathBuf>,
+    /// distance_m of the reference at which sensor 1 is over the bridge's first support, m.
+    #[arg(long, value_name = "M", value_parser = parse_f64, allow_hyphen_values = true,
+          required_unless_present = "bridges", conflicts_with = "bridges", requires = "bridge_length")]
+    pub bridge_start: Option<f64>,
     /// Span between the supports, m.
-    #[arg(long, value_name = "M", value_parser = parse_f64, allow_hyphen_values = true)]
-    pub bridge_length: f64,
+    #[arg(long, value_name = "M", value_parser = parse_f64, allow_hyphen_values = true,
+          conflicts_with = "bridges", requires = "bridge_start")]
+    pub bridge_length: Option<f64>,
+    /// Every bridge of a route: CSV `name,start_m,length_m` on the reference's odometer
+    /// (instead of --bridge-start and --bridge-length).
+    #[arg(long, value_name = "FILE.csv")]
+    pub bridges: Option<PathBuf>,
     /// The filter arithmetic of the compared indicators: q31 (fixed point) or f32.
     #[arg(long, value_name = "q31|f32", default_value = "q31", value_parser = parse_filter)]
     pub filter: FilterVariant,
-    /// A crossing is judged only against baselines whose lowest and highest speed over the
-    /// bridge are each within this of its own, m/s (>= 0; fewer than 2: not judged).
-    #[arg(long, value_name = "M/S", default_value_t = compare::DEFAULT_SPEED_TOLERANCE_M_S,
-          value_parser = parse_f64, allow_hyphen_values = true)]
-    pub speed_tolerance: f64,
     /// Output directory.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,

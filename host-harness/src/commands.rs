@@ -7,7 +7,7 @@ use crate::cli::{
 use fmu::model::{Noise, Params};
 use harness_core::campaign::{self, CampaignJob, Condition, Grid};
 use harness_core::engine::{self, Engine};
-use harness_core::recording::{self, compare::Geometry, process::FirmwareOptions};
+use harness_core::recording::{self, process::FirmwareOptions, route::Bridge};
 use harness_core::{cosim, crossing_csv, output, ssp, HarnessError};
 use studies::detectability;
 use studies::paper::{NoiseBlock, Study, PAPER_NOISE_STD_M, PAPER_SNR_DB};
@@ -66,16 +66,30 @@ pub fn process(a: &ProcessArgs) -> Result<(), HarnessError> {
 
 /// `tsd compare`.
 pub fn compare(a: &CompareArgs) -> Result<(), HarnessError> {
+    let bridges = match (&a.bridges, a.bridge_start, a.bridge_length) {
+        (Some(file), _, _) => recording::route::read(file)?,
+        (None, Some(start_m), Some(length_m)) => {
+            let b = Bridge {
+                name: "bridge".into(),
+                start_m,
+                length_m,
+            };
+            b.validate("--bridge-start", "--bridge-length")?;
+            vec![b]
+        }
+        _ => {
+            return Err(HarnessError::Usage(
+                "--bridge-start and --bridge-length, or --bridges FILE.csv, are needed".into(),
+            ))
+        }
+    };
     let job = recordings::CompareJob {
         baselines: a.baseline.clone(),
         crossings: a.crossing.clone(),
+        reference: a.reference.clone(),
         options: firmware_options(&a.firmware),
         filter: a.filter,
-        speed_tolerance_m_s: a.speed_tolerance,
-        geometry: Geometry {
-            bridge_start_m: a.bridge_start,
-            bridge_length_m: a.bridge_length,
-        },
+        bridges,
         out: a.out.clone(),
     };
     recordings::compare(&job)?;

@@ -25,9 +25,11 @@ fn simulate(dir: &Path, file: &str, seed: &str, damage: &str) {
             "--snr",
             "75",
             "--approach-length",
-            "10",
+            "30",
             "--extra-time",
             "0.2",
+            "--track",
+            "5",
             "--seed",
             seed,
             "--damage",
@@ -40,7 +42,7 @@ fn simulate(dir: &Path, file: &str, seed: &str, damage: &str) {
     assert_eq!(code, 0, "{stderr}");
     assert!(stdout.is_empty());
     assert!(
-        stderr.contains("--sensor-spacing 1 --bridge-start 10 --bridge-length 20"),
+        stderr.contains("--sensor-spacing 1 --bridge-start 30 --bridge-length 20"),
         "{stderr}"
     );
 }
@@ -108,7 +110,7 @@ fn from_simulated_recordings_to_a_verdict() {
         "--sensor-spacing",
         "1",
         "--bridge-start",
-        "10",
+        "30",
         "--bridge-length",
         "20",
         "--out",
@@ -116,17 +118,43 @@ fn from_simulated_recordings_to_a_verdict() {
     ];
     let (code, _, stderr) = tsd(&args, d);
     assert_eq!(code, 0, "{stderr}");
-    let json = std::fs::read_to_string(d.join("c/compare.json")).unwrap();
-    assert!(json.contains("\"file\": \"d30.csv\""), "{json}");
-    assert!(json.contains("\"name\": \"kurtosis\""));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("c/compare.json")).unwrap()).unwrap();
+    let bridge = &json["bridges"][0];
+    assert_eq!(bridge["name"], "bridge");
+    let c = &bridge["crossings"][0];
+    assert_eq!(c["file"], "d30.csv");
     // Three baselines of the crossing's speed: all used, false-alarm rate 1/4.
-    assert!(json.contains("\"false_alarm_rate\": 0.25"), "{json}");
-    assert!(json.contains("\"not_judged\": null"), "{json}");
-    assert!(json.contains("\"speed_tolerance_m_s\": 0.05"), "{json}");
-    // The kurtosis verdict on the 30 % crack: detected.
-    let k = &json[json.find("\"name\": \"kurtosis\"").unwrap()..];
-    assert!(k.contains("\"damage_detected\": true"), "{k}");
-    assert!(d.join("c/compare.md").is_file() && d.join("c/compare-1.png").is_file());
+    assert_eq!(c["false_alarm_rate"], 0.25, "{c}");
+    assert_eq!(c["not_judged"], serde_json::Value::Null, "{c}");
+    // The verdict and the kurtosis on the 30 % crack: detected.
+    assert_eq!(c["verdict"]["damage_detected"], true, "{c}");
+    assert_eq!(c["verdict"]["false_alarm_rate"], 0.25, "{c}");
+    let k = &c["indicators"][2];
+    assert_eq!(
+        (&k["name"], &k["damage_detected"]),
+        (&"kurtosis".into(), &true.into()),
+        "{k}"
+    );
+    // The curvature with the pitch left in decides nothing.
+    assert_eq!(c["indicators"][0]["damage_indicator"], false);
+    assert_eq!(
+        c["indicators"][0]["damage_detected"],
+        serde_json::Value::Null
+    );
+    // The same odometers: the alignment finds the bridge where it is.
+    let a = &c["alignment"];
+    assert!(
+        (a["bridge_start_m"].as_f64().unwrap() - 30.0).abs() < 2e-3,
+        "{a}"
+    );
+    assert!(a["correlation"].as_f64().unwrap() > 0.9, "{a}");
+    let md = std::fs::read_to_string(d.join("c/compare.md")).unwrap();
+    assert!(
+        md.contains("| d30.csv | **damage detected** | 0.250 |"),
+        "{md}"
+    );
+    assert!(d.join("c/compare-bridge-d30.png").is_file());
 }
 
 #[test]
@@ -158,6 +186,24 @@ fn bad_recordings_are_one_line_and_exit_code_2_with_no_output() {
     write("back.csv", &(back.join("\n") + "\n"));
     lines[0] = lines[0].replace("h5_m", "h4_m");
     write("dup.csv", &(lines.join("\n") + "\n"));
+    write("overlap.csv", "name,start_m,length_m\na,30,20\nb,35,20\n");
+    write("far.csv", "name,start_m,length_m\nnear,30,20\nfar,900,20\n");
+    let (code, _, stderr) = tsd(
+        &[
+            "simulate",
+            "--in-process",
+            "--snr",
+            "75",
+            "--approach-length",
+            "30",
+            "--road-seed",
+            "9",
+            "--recording",
+            "other.csv",
+        ],
+        d,
+    );
+    assert_eq!(code, 0, "{stderr}");
     let short: Vec<&str> = good.lines().take(400).collect();
     write("short.csv", &(short.join("\n") + "\n"));
 
@@ -226,52 +272,87 @@ fn bad_recordings_are_one_line_and_exit_code_2_with_no_output() {
         ),
         (
             compare(&["h1.csv", "h2.csv"], "h2.csv", "1e300", "20"),
-            &["h1.csv: the bridge (--bridge-start 1e300 m"],
+            &["h1.csv: bridge \"bridge\"", "less than 8 m of road"],
         ),
         (
-            compare(&["h1.csv"], "h2.csv", "10", "20"),
+            compare(&["h1.csv"], "h2.csv", "30", "20"),
             &["--baseline: 1 file(s) given, at least 2"],
         ),
         (
-            compare(&["h1.csv", "h2.csv"], "h2.csv", "500", "20"),
-            &["h1.csv: the bridge", "outside the recording"],
+            compare(&["h1.csv", "h1.csv"], "h2.csv", "30", "20"),
+            &["--baseline h1.csv: the same file as h1.csv", "1/(n+1)"],
         ),
         (
-            compare(&["h1.csv", "h2.csv"], "short.csv", "10", "20"),
+            compare(&["h1.csv", "h2.csv"], "h2.csv", "500", "20"),
+            &["h1.csv: bridge \"bridge\"", "less than 8 m of road"],
+        ),
+        (
+            compare(&["h1.csv", "h2.csv"], "short.csv", "30", "20"),
             &[
-                "short.csv: the bridge",
+                "short.csv: bridge \"bridge\"",
                 "outside the recording",
                 "runs from 0 to 7.9",
             ],
         ),
         (
             compare(&["h1.csv", "h2.csv"], "h2.csv", "1", "20"),
-            &[
-                "h1.csv: the recording is too short before the bridge",
-                "200 needed",
-            ],
+            &["the recording is too short before the bridge", "200 needed"],
         ),
         (
-            compare(&["h1.csv", "h2.csv"], "h1.csv", "10", "27"),
+            compare(&["h1.csv", "h2.csv"], "h1.csv", "30", "27"),
             &[
-                "h1.csv: the filtered curvature does not cover the bridge",
+                "the filtered curvature does not cover the bridge",
                 "needed 0 to 27 m",
             ],
         ),
         (
-            compare(&["h1.csv", "h2.csv"], "h1.csv", "10", "-3"),
+            compare(&["h1.csv", "h2.csv"], "h1.csv", "30", "-3"),
             &["--bridge-length -3", "> 0"],
+        ),
+        (
+            compare(&["h1.csv", "other.csv"], "h2.csv", "30", "20"),
+            &[
+                "the reference h1.csv cannot be aligned with any baseline",
+                "other.csv",
+            ],
         ),
         (
             with(process("h1.csv"), &["--frames", "f.bin"]),
             &["h1.csv: --frames", "--speed-max 100 (the log needs 40)"],
         ),
         (
-            with(
-                compare(&["h1.csv", "h2.csv"], "h2.csv", "10", "20"),
-                &["--speed-tolerance", "-0.1"],
-            ),
-            &["--speed-tolerance -0.1", "finite speed >= 0, m/s"],
+            vec![
+                "compare",
+                "--baseline",
+                "h1.csv",
+                "h2.csv",
+                "--crossing",
+                "h2.csv",
+                "--sensor-spacing",
+                "1",
+                "--bridges",
+                "overlap.csv",
+                "--out",
+                "o",
+            ],
+            &["overlap.csv: row 3: b (35 to 55 m) overlaps a (30 to 50 m)"],
+        ),
+        (
+            vec![
+                "compare",
+                "--baseline",
+                "h1.csv",
+                "h2.csv",
+                "--crossing",
+                "h2.csv",
+                "--sensor-spacing",
+                "1",
+                "--bridges",
+                "far.csv",
+                "--out",
+                "o",
+            ],
+            &["bridge \"far\"", "less than 8 m of road"],
         ),
     ];
     for (args, needles) in &cases {

@@ -147,9 +147,7 @@ struct Comparers<'a>(Vec<(usize, processing::Comparer<'a>)>);
 
 impl<'a> Comparers<'a> {
     fn new(params: &'a Params, series: &'a [PositionSeries]) -> Comparers<'a> {
-        let layout_has = |ind: Indicator| {
-            ind.available(params.sensors.count(), true)
-        };
+        let layout_has = |ind: Indicator| ind.available(params.sensors.count(), true);
         Comparers(
             INDICATORS
                 .iter()

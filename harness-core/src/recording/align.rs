@@ -21,14 +21,15 @@ pub const GRID_STEP_M: f64 = 0.01;
 /// Wavelengths the road is band-passed to, m (shortest, longest).
 pub const BAND_M: (f64, f64) = (0.1, 2.0);
 /// Length of a road window, m.
-pub const WINDOW_M: f64 = 40.0;
+pub const WINDOW_M: f64 = 80.0;
 /// Shortest window used, m (a shorter stretch of road before the bridge is not aligned).
 pub const MIN_WINDOW_M: f64 = 8.0;
 /// Distance between a window and the nearer support, m.
 pub const WINDOW_GAP_M: f64 = 1.0;
-/// Smallest correlation at which a recording counts as aligned. Recordings of the same road
-/// on another track of the lane correlate at 0.8 and more; another road, a reversed run or
-/// another stretch of road at 0.2 and less (`docs/recordings.md`).
+/// Smallest correlation at which a recording counts as aligned. Measured on the model's
+/// ISO 8608 carpet with 80 m windows: runs on the reference's wheel path correlate at 0.99 and
+/// more; runs wandering with a 0.2 m standard deviation at 0.29 to 1.0 (21 of 24 above
+/// 0.5); another road at 0.15 to 0.24 (`docs/recordings.md`).
 pub const CORRELATION_FLOOR: f64 = 0.5;
 /// The offset searched for at the reference's odometer 0, m; [`search_m`].
 pub const SEARCH_OFFSET_M: f64 = 10.0;
@@ -103,8 +104,9 @@ impl Road {
     fn band_passed(&self, map: impl Fn(f64) -> f64, x0: f64, n: usize) -> Option<Vec<f64>> {
         // Resample with a margin for the longer box mean, then take the difference of the
         // centred box means.
-        let long = (BAND_M.1 / GRID_STEP_M).round() as usize | 1;
-        let short = (BAND_M.0 / GRID_STEP_M).round() as usize | 1;
+        let band = BAND_M;
+        let long = (band.1 / GRID_STEP_M).round() as usize | 1;
+        let short = (band.0 / GRID_STEP_M).round() as usize | 1;
         let pad = long / 2;
         let total = n + 2 * pad;
         let (lo, hi) = self.range()?;
@@ -114,7 +116,10 @@ impl Road {
             return None;
         }
         let mut raw = Vec::with_capacity(total);
-        let mut k = self.distance_m.partition_point(|&d| d < first).saturating_sub(1);
+        let mut k = self
+            .distance_m
+            .partition_point(|&d| d < first)
+            .saturating_sub(1);
         for j in 0..total {
             let d = map(x0 + (j as f64 - pad as f64) * GRID_STEP_M);
             while k + 2 < self.distance_m.len() && self.distance_m[k + 1] <= d {
@@ -152,7 +157,10 @@ fn correlation(window: &[f64], trace: &[f64]) -> Vec<f64> {
     let energy_w: f64 = w.iter().map(|v| v * v).sum();
     let size = (n + m).next_power_of_two();
     let mut planner = FftPlanner::<f64>::new();
-    let (fwd, inv) = (planner.plan_fft_forward(size), planner.plan_fft_inverse(size));
+    let (fwd, inv) = (
+        planner.plan_fft_forward(size),
+        planner.plan_fft_inverse(size),
+    );
     let mut a: Vec<Complex64> = trace.iter().map(|&v| Complex64::new(v, 0.0)).collect();
     a.resize(size, Complex64::default());
     let mut b: Vec<Complex64> = w.iter().map(|&v| Complex64::new(v, 0.0)).collect();
@@ -244,14 +252,35 @@ impl Window {
     }
 
     /// Where the window lies in `rec` under the guess `guess`, searched within ±`search`
-    /// reference metres: (the recording's distance at the window's centre, the correlation).
-    fn find(&self, rec: &Road, guess: &Alignment, search: f64) -> Option<(f64, f64)> {
-        let lags = (search / GRID_STEP_M).ceil() as usize;
-        let x0 = self.start_m - lags as f64 * GRID_STEP_M;
-        let trace = rec.band_passed(|x| guess.recording_m(x), x0, self.road.len() + 2 * lags)?;
-        let (lag, c) = peak(&correlation(&self.road, &trace));
-        let shift = (lag - lags as f64) * GRID_STEP_M;
-        Some((guess.recording_m(self.centre_m() + shift), c))
+    /// reference metres (less where the recording ends sooner), over the part of the window
+    /// the recording holds: (that part's centre on the reference's odometer, the recording's
+    /// distance there, the correlation); `None` if the recording holds less than
+    /// [`MIN_WINDOW_M`] of the window's road.
+    fn find(&self, rec: &Road, guess: &Alignment, search: f64) -> Option<(f64, f64, f64)> {
+        let (first, last) = rec.range()?;
+        let pad = BAND_M.1;
+        let room_before = guess.reference_m(first) + pad;
+        let room_after = guess.reference_m(last) - pad;
+        // The part of the window the recording holds.
+        let i0 = ((room_before - self.start_m) / GRID_STEP_M).ceil().max(0.0) as usize;
+        let i1 = (((room_after - self.start_m) / GRID_STEP_M).floor() as isize)
+            .min(self.road.len() as isize - 1);
+        if i1 < 0 || (i1 as f64 - i0 as f64) * GRID_STEP_M < MIN_WINDOW_M {
+            return None;
+        }
+        let road = &self.road[i0..=i1 as usize];
+        let start_m = self.start_m + i0 as f64 * GRID_STEP_M;
+        let end_m = start_m + (road.len() - 1) as f64 * GRID_STEP_M;
+        let steps = |m: f64| (m.min(search) / GRID_STEP_M).floor().max(0.0) as usize;
+        let lags_before = steps(start_m - room_before);
+        let lags_after = steps(room_after - end_m);
+        let x0 = start_m - lags_before as f64 * GRID_STEP_M;
+        let n = road.len() + lags_before + lags_after;
+        let trace = rec.band_passed(|x| guess.recording_m(x), x0, n)?;
+        let (lag, c) = peak(&correlation(road, &trace));
+        let shift = (lag - lags_before as f64) * GRID_STEP_M;
+        let centre = start_m + 0.5 * (road.len() - 1) as f64 * GRID_STEP_M;
+        Some((centre, guess.recording_m(centre + shift), c))
     }
 }
 
@@ -268,40 +297,43 @@ pub enum AlignError {
 /// along the road), starting from the guess that the odometers agree.
 pub fn align(windows: &[Window], rec: &Road) -> Result<Alignment, AlignError> {
     let mut guess = Alignment::IDENTITY;
-    // First pass: each window over the full search, at scale 1.
-    let search = search_m(windows.iter().map(Window::centre_m).fold(0.0, f64::max));
+    // First pass: each window the recording holds, over the full search, at scale 1.
     let mut found = Vec::new();
     for w in windows {
-        found.push(w.find(rec, &guess, search).ok_or(AlignError::NotCovered)?);
+        if let Some(f) = w.find(rec, &guess, search_m(w.centre_m())) {
+            found.push((w, f));
+        }
     }
-    let worst = found.iter().map(|f| f.1).fold(f64::INFINITY, f64::min);
+    if found.is_empty() {
+        return Err(AlignError::NotCovered);
+    }
+    let worst = found.iter().map(|f| f.1 .2).fold(f64::INFINITY, f64::min);
     if worst < CORRELATION_FLOOR {
         return Err(AlignError::Uncorrelated(worst));
     }
-    guess.offset_m = found[0].0 - windows[0].centre_m();
-    // Then twice: the offset at two places (the two windows, or the halves of the one), so
-    // the scale, searched near the previous guess.
-    let parts: Vec<Window> = if windows.len() >= 2 {
-        vec![windows[0].clone(), windows[windows.len() - 1].clone()]
+    guess.offset_m = found[0].1 .1 - found[0].1 .0;
+    // Then twice: the offset at two places (the first and last window, or the halves of the
+    // one), so the scale, searched near the previous guess.
+    let parts: Vec<Window> = if found.len() >= 2 {
+        vec![found[0].0.clone(), found[found.len() - 1].0.clone()]
+    } else if found[0].0.road.len() as f64 * GRID_STEP_M >= 2.0 * MIN_WINDOW_M {
+        found[0].0.halves().to_vec()
     } else {
-        windows[0].halves().to_vec()
+        // Too short a window to measure the scale: the offset alone.
+        guess.correlation = worst;
+        return Ok(guess);
     };
-    let mut correlation = worst;
     for _ in 0..2 {
         let mut at = Vec::new();
         for w in &parts {
-            at.push((w.centre_m(), w.find(rec, &guess, 0.5).ok_or(AlignError::NotCovered)?));
+            at.push(w.find(rec, &guess, 0.5).ok_or(AlignError::NotCovered)?);
         }
-        let ((x1, (d1, c1)), (x2, (d2, c2))) = (at[0], at[1]);
+        let ((x1, d1, _), (x2, d2, _)) = (at[0], at[1]);
         let scale = (d2 - d1) / (x2 - x1);
-        guess = Alignment {
-            offset_m: d1 - scale * x1,
-            odometer_scale: scale,
-            correlation: c1.min(c2),
-        };
-        correlation = if windows.len() >= 2 { c1.min(c2) } else { worst };
+        guess.offset_m = d1 - scale * x1;
+        guess.odometer_scale = scale;
     }
-    guess.correlation = correlation;
+    guess.correlation = worst;
     Ok(guess)
 }
 
@@ -344,7 +376,11 @@ mod tests {
                 let a = align(w, &rec).unwrap();
                 // The bridge start at reference 100 m.
                 let err = a.recording_m(100.0) - (offset + scale * 100.0);
-                assert!(err.abs() < 1e-3, "{offset} {scale} ({} windows): {err}", w.len());
+                assert!(
+                    err.abs() < 1e-3,
+                    "{offset} {scale} ({} windows): {err}",
+                    w.len()
+                );
                 assert!((a.odometer_scale - scale).abs() < 1e-4, "{a:?}");
                 assert!(a.correlation > 0.99, "{a:?}");
             }

@@ -4,9 +4,12 @@
 //! format, the rounding to counts and the decision rule: `docs/recordings.md`.
 
 pub mod align;
+pub mod baselines;
+pub mod capture;
 pub mod compare;
 pub mod format;
 pub mod process;
+pub mod route;
 
 pub use format::{Info, Recording, Sample};
 

@@ -4,7 +4,7 @@
 //! [`fmu::model::sensors::counts`]; the odometer modulo 2^32,
 //! [`fmu::model::sensors::wrapping_counts`]), sample k is frame k.
 
-use super::format::{Info, Recording};
+use super::format::{Info, Recording, Sample};
 use crate::error::HarnessError;
 use crate::processed::{indicator_output, STATUS};
 use crate::processing::{firmware_config, Stage};
@@ -85,22 +85,23 @@ impl FirmwareOptions {
 /// Without a pitch column the pitch counts are 0.
 pub fn frames(rec: &Recording, config: &Config, slots: &[usize]) -> Vec<Frame> {
     (0..rec.len())
-        .map(|k| {
-            let mut h_counts = [0; MAX_SENSORS];
-            for (i, &s) in slots.iter().enumerate() {
-                h_counts[i] = counts(rec.h_m[k][s], config.sensor_resolution_m);
-            }
-            Frame {
-                seq: k as u32,
-                h_counts,
-                pitch_counts: rec
-                    .pitch_rad
-                    .as_ref()
-                    .map_or(0, |p| counts(p[k], config.pitch_resolution_rad)),
-                odometer_counts: wrapping_counts(rec.distance_m[k], config.odometer_resolution_m),
-            }
-        })
+        .map(|k| frame(&rec.sample(k), config, slots))
         .collect()
+}
+
+/// The frame of one sample: the readings of the sensors in `slots` in counts of `config`'s
+/// resolutions, the sample's `seq`.
+pub fn frame(s: &Sample, config: &Config, slots: &[usize]) -> Frame {
+    let mut h_counts = [0; MAX_SENSORS];
+    for (i, &k) in slots.iter().enumerate() {
+        h_counts[i] = counts(s.h_m[k], config.sensor_resolution_m);
+    }
+    Frame {
+        seq: s.seq,
+        h_counts,
+        pitch_counts: counts(s.pitch_rad, config.pitch_resolution_rad),
+        odometer_counts: wrapping_counts(s.distance_m, config.odometer_resolution_m),
+    }
 }
 
 /// Every frame pushed through a fresh [`Processor`] of `config`.
