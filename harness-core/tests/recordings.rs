@@ -166,7 +166,10 @@ fn a_3_sensor_recording_gives_the_curvatures_and_bad_geometry_is_one_line() {
     };
     // Outside the recordings.
     let e = error(bridge(&p, 500.0, 20.0));
-    assert!(e.contains("bridge b") && e.contains("outside"), "{e}");
+    assert!(
+        e.contains("bridge \"b\"") && e.contains("less than 8 m of road"),
+        "{e}"
+    );
     // Too short before the bridge for the time shift and the filter's start.
     let e = error(bridge(&p, 2.0, 20.0));
     assert!(

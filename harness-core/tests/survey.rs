@@ -85,7 +85,7 @@ fn start_errors(v: &BridgeVerdict, truth: &[f64]) -> (Vec<f64>, Vec<String>) {
         .skip(1)
         .chain(v.crossings.iter().map(|c| &c.on_bridge));
     for (o, t) in on.zip(truth) {
-        match o.alignment {
+        match &o.alignment {
             Some(a) => errors.push(a.bridge_start_m - t),
             None => not.push(o.source.clone()),
         }
@@ -147,12 +147,13 @@ fn odometer_offsets_and_scales_are_recovered_to_a_centimetre() {
         if wander == 0.0 {
             assert!(not.is_empty(), "{not:?}");
             for (o, (_, s)) in v[0].baselines.iter().skip(1).zip(&cases) {
-                let a = o.alignment.unwrap();
+                let a = o.alignment.as_ref().unwrap();
                 assert!((a.odometer_scale - s).abs() < 2e-5, "{a:?}");
                 assert!(a.correlation > 0.98, "{a:?}");
             }
         } else {
-            assert!(errors.len() >= 4, "{not:?}");
+            // Those far from the reference's wheel path are aligned through a baseline.
+            assert!(not.is_empty(), "{not:?}");
         }
     }
 }
@@ -535,7 +536,7 @@ fn a_route_of_two_bridges_gives_one_verdict_per_bridge() {
         } else {
             panic!("{}: {:?}", b.bridge.name, c.not_judged);
         }
-        let a = c.on_bridge.alignment.unwrap();
+        let a = c.on_bridge.alignment.as_ref().unwrap();
         assert!(
             (a.bridge_start_m - (b.bridge.start_m + 2.2)).abs() < 0.01,
             "{a:?}"
@@ -561,4 +562,74 @@ fn the_pass_keeps_only_the_road_around_the_bridges() {
     let keep = Keep::around(&b[0]);
     let per_m = 50.0; // 20 m/s at 1 kHz
     assert!(sixteen.bridges[0].kept.len() as f64 <= (keep.hi_m - keep.lo_m) * per_m + 1.0);
+}
+
+#[test]
+fn aligned_constant_speed_baselines_give_the_numbers_of_the_fixed_odometer_rule() {
+    // The README's scenario on one wheel path (`tsd simulate --in-process --snr 75 --track 5
+    // --seed S --recording F`, 100 m approach): four baselines, a 30 % crack (seed 13) and a
+    // healthy crossing (seed 14). The numbers the comparison gave when the odometers were
+    // taken as they are (tsd compare of commit bfc451e, µm: RMS, threshold, peak m): the
+    // alignment moves each curve by a fraction of a millimetre, so they hold to 1 %.
+    let one = |seed: u64, damage: f64| {
+        let p = Params {
+            damage,
+            seed,
+            track: Some(5),
+            sensors: SensorLayout::Five,
+            noise: Noise::SnrDb(75.0),
+            ..Params::default()
+        };
+        recording(&format!("s{seed}.csv"), &p, None, 0.0, 1.0)
+    };
+    let p = Params::default();
+    let b = [Bridge {
+        name: "b".into(),
+        start_m: p.approach_length,
+        length_m: p.span,
+    }];
+    let base: Vec<Capture> = (1..=4).map(|s| captured(&one(s, 0.0), &b)).collect();
+    let crossings = [captured(&one(13, 0.3), &b), captured(&one(14, 0.0), &b)];
+    let v = compare::compare(None, &base, &crossings, &b).unwrap();
+    let today: [[(f64, f64, f64); 3]; 2] = [
+        [
+            (95.9603, 24.1206, 17.78),
+            (59.9931, 15.1207, 18.10),
+            (6.1536, 1.7444, 13.18),
+        ],
+        [
+            (0.3974, 0.5058, 10.74),
+            (0.3947, 0.5470, 10.74),
+            (0.7380, 0.7303, 5.48),
+        ],
+    ];
+    for (c, t) in v[0].crossings.iter().zip(today) {
+        assert_eq!(
+            c.model,
+            Some(harness_core::recording::baselines::Model::Mean)
+        );
+        assert_eq!(c.false_alarm_rate(), Some(0.2));
+        for (i, (rms, threshold, peak)) in c.indicators.iter().zip(t) {
+            let close = |a: f64, b: f64| (a * 1e6 - b).abs() <= 0.01 * b;
+            assert!(
+                close(i.rms_m, rms),
+                "{}: {:?} rms {}",
+                c.on_bridge.source,
+                i.indicator,
+                i.rms_m
+            );
+            assert!(
+                close(i.threshold_m.unwrap(), threshold),
+                "{:?} {:?}",
+                i.indicator,
+                i.threshold_m
+            );
+            assert!(
+                (i.peak_position_m - peak).abs() < 0.015,
+                "{:?} {}",
+                i.indicator,
+                i.peak_position_m
+            );
+        }
+    }
 }

@@ -2,8 +2,10 @@
 //!
 //! Each recording has been through one streaming pass ([`super::capture`]). Per bridge:
 //! 1. **Alignment** ([`super::align`]): every recording's odometer is mapped onto the
-//!    reference's (the first baseline, or a reference file) by the road before and after the
-//!    bridge. A recording that does not correlate with the reference is not judged.
+//!    reference's (the first baseline, or a reference file) by the road before the bridge and
+//!    from its deck on. One that does not correlate with the reference is aligned through a
+//!    baseline it correlates with ([`MAX_LINKS`]); one that correlates with neither is not
+//!    judged.
 //! 2. **Placement**: the filtered indicator of frame k is placed where its input was measured:
 //!    sensor 1's position at frame k − round(group delay), on the reference's odometer, minus
 //!    the bridge start, plus the indicator's offset from sensor 1; then it is interpolated
@@ -101,14 +103,18 @@ pub struct Placed {
 }
 
 /// A recording's alignment on one bridge as the outputs give it.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct AlignmentReport {
     /// The recording's own `distance_m` at which sensor 1 is over the first support, m.
     pub bridge_start_m: f64,
     /// Its odometer's metres per reference metre.
     pub odometer_scale: f64,
-    /// The correlation of its road with the reference's.
+    /// The correlation of its road with the reference's (through `via`: the smaller of the
+    /// two links').
     pub correlation: f64,
+    /// The baseline it was aligned through, when it does not correlate with the reference
+    /// itself ([`MAX_LINKS`]).
+    pub via: Option<String>,
 }
 
 impl AlignmentReport {
@@ -117,6 +123,7 @@ impl AlignmentReport {
             bridge_start_m: a.recording_m(bridge.start_m),
             odometer_scale: a.odometer_scale,
             correlation: a.correlation,
+            via: None,
         }
     }
 }
@@ -198,22 +205,27 @@ pub fn check_counts(baselines: usize, crossings: usize) -> Result<(), HarnessErr
     Ok(())
 }
 
-/// The road windows of `bridge` in the reference: before it, and from its deck on past it.
-fn windows(reference: &Capture, k: usize, bridge: &Bridge) -> Result<Vec<Window>, HarnessError> {
-    let road = &reference.bridges[k].road;
+/// The road windows of a bridge whose first support is at `start_m` on `road`'s odometer:
+/// before it, and from its deck on past it. The second window starts on the deck (its road is
+/// the road; the deck's deflection is a span-long shape far outside the band) and runs past
+/// the bridge as far as the file goes.
+fn window_set(road: &align::Road, start_m: f64) -> Vec<Window> {
     let before = Window::of(
         road,
-        bridge.start_m - WINDOW_GAP_M - WINDOW_M,
-        bridge.start_m - WINDOW_GAP_M,
+        start_m - WINDOW_GAP_M - WINDOW_M,
+        start_m - WINDOW_GAP_M,
     );
-    // The second window starts on the deck (its road is the road; the deck's deflection is a
-    // span-long shape far outside the band) and runs past the bridge as far as the file goes.
     let after = Window::of(
         road,
-        bridge.start_m + WINDOW_GAP_M,
-        bridge.start_m + WINDOW_GAP_M + WINDOW_M,
+        start_m + WINDOW_GAP_M,
+        start_m + WINDOW_GAP_M + WINDOW_M,
     );
-    let w: Vec<Window> = before.into_iter().chain(after).collect();
+    before.into_iter().chain(after).collect()
+}
+
+/// The road windows of `bridge` in the reference.
+fn windows(reference: &Capture, k: usize, bridge: &Bridge) -> Result<Vec<Window>, HarnessError> {
+    let w = window_set(&reference.bridges[k].road, bridge.start_m);
     if w.is_empty() {
         return Err(HarnessError::Usage(format!(
             "{}: bridge {:?}: the reference holds less than {} m of road before and after it \
@@ -229,6 +241,40 @@ fn windows(reference: &Capture, k: usize, bridge: &Bridge) -> Result<Vec<Window>
         )));
     }
     Ok(w)
+}
+
+/// Baselines a recording that does not correlate with the reference is tried against, at
+/// most ([`chained`]).
+pub const MAX_LINKS: usize = 8;
+
+/// `capture` aligned through one of `links` (aligned baselines, best correlated first): its
+/// road against the link's, composed with the link's alignment; the correlation is the
+/// smaller of the two. A run on a wheel path far from the reference's is often close to
+/// another baseline's.
+fn chained(
+    capture: &Capture,
+    k: usize,
+    bridge: &Bridge,
+    links: &[(&Capture, Alignment)],
+) -> Option<(Alignment, String)> {
+    for (b, ab) in links.iter().take(MAX_LINKS) {
+        if std::ptr::eq(*b, capture) {
+            continue;
+        }
+        let w = window_set(&b.bridges[k].road, ab.recording_m(bridge.start_m));
+        if w.is_empty() {
+            continue;
+        }
+        if let Ok(a) = align::align(&w, &capture.bridges[k].road) {
+            let composed = Alignment {
+                offset_m: a.offset_m + a.odometer_scale * ab.offset_m,
+                odometer_scale: a.odometer_scale * ab.odometer_scale,
+                correlation: a.correlation.min(ab.correlation),
+            };
+            return Some((composed, b.info.source.clone()));
+        }
+    }
+    None
 }
 
 /// `capture`'s alignment on bridge `k`, or the reason it is not aligned. A recording that does
@@ -450,19 +496,41 @@ pub fn compare(
         .map(|(k, bridge)| {
             let w = windows(reference_capture, k, bridge)?;
             let is_reference = |c: &Capture| std::ptr::eq(c, reference_capture);
-            let on = |c: &Capture| -> Result<(OnBridge, Option<Placed>), HarnessError> {
-                let a = if is_reference(c) {
-                    Ok(Alignment::IDENTITY)
+            let direct = |c: &Capture| -> Result<Result<Alignment, String>, HarnessError> {
+                if is_reference(c) {
+                    Ok(Ok(Alignment::IDENTITY))
                 } else {
-                    alignment_of(c, k, bridge, &w)?
+                    alignment_of(c, k, bridge, &w)
+                }
+            };
+            let first: Vec<Result<Alignment, String>> =
+                baselines.iter().map(direct).collect::<Result<_, _>>()?;
+            let mut links: Vec<(&Capture, Alignment)> = baselines
+                .iter()
+                .zip(&first)
+                .filter(|(c, a)| a.is_ok() && !is_reference(c))
+                .map(|(c, a)| (c, *a.as_ref().unwrap()))
+                .collect();
+            links.sort_by(|a, b| b.1.correlation.total_cmp(&a.1.correlation));
+            let on = |c: &Capture,
+                      a: Result<Alignment, String>|
+             -> Result<(OnBridge, Option<Placed>), HarnessError> {
+                let (a, via) = match a {
+                    Ok(a) => (Ok(a), None),
+                    Err(why) => match chained(c, k, bridge, &links) {
+                        Some((a, via)) => (Ok(a), Some(via)),
+                        None => (Err(why), None),
+                    },
                 };
                 match a {
                     Ok(a) => {
                         let p = place(c, k, bridge, a)?;
+                        let mut report = AlignmentReport::of(&a, bridge);
+                        report.via = via;
                         Ok((
                             OnBridge {
                                 source: c.info.source.clone(),
-                                alignment: Some(AlignmentReport::of(&a, bridge)),
+                                alignment: Some(report),
                                 speed: Some(p.speed),
                                 not_aligned: None,
                             },
@@ -480,11 +548,12 @@ pub fn compare(
                     )),
                 }
             };
-            let base: Vec<(OnBridge, Option<Placed>)> =
-                baselines.iter().map(on).collect::<Result<_, _>>()?;
-            let aligned =
-                base.iter().filter(|b| b.1.is_some()).count() - usize::from(reference.is_none());
-            if aligned == 0 {
+            let base: Vec<(OnBridge, Option<Placed>)> = baselines
+                .iter()
+                .zip(first)
+                .map(|(c, a)| on(c, a))
+                .collect::<Result<_, _>>()?;
+            if links.is_empty() && baselines.len() > usize::from(reference.is_none()) {
                 let why = base
                     .iter()
                     .filter_map(|b| {
@@ -502,7 +571,7 @@ pub fn compare(
             let crossing_verdicts = crossings
                 .iter()
                 .map(|c| {
-                    let (ob, placed) = on(c)?;
+                    let (ob, placed) = on(c, direct(c)?)?;
                     Ok(judge_crossing(
                         ob,
                         placed.as_ref(),

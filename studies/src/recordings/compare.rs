@@ -203,6 +203,7 @@ fn on_bridge_json(o: &OnBridge) -> serde_json::Map<String, Value> {
                 "bridge_start_m": number(a.bridge_start_m),
                 "odometer_scale": number(a.odometer_scale),
                 "correlation": number(a.correlation),
+                "via": a.via,
             }),
             None => Value::Null,
         },
@@ -363,11 +364,14 @@ pub fn markdown(verdicts: &[BridgeVerdict]) -> String {
         {
             match &o.alignment {
                 Some(a) => s.push_str(&format!(
-                    "| {} | {:.3} | {:.5} | {:.3} | {} |\n",
+                    "| {} | {:.3} | {:.5} | {:.3}{} | {} |\n",
                     o.source,
                     a.bridge_start_m,
                     a.odometer_scale,
                     a.correlation,
+                    a.via
+                        .as_ref()
+                        .map_or(String::new(), |v| format!(" (through {v})")),
                     o.speed.map_or("–".into(), |v| v.to_string())
                 )),
                 None => s.push_str(&format!(
