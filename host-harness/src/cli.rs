@@ -99,30 +99,52 @@ pub struct SimulateArgs {
     /// of `tsd process` and `tsd compare`) to this file instead of the crossing CSV.
     #[arg(long, value_name = "FILE", conflicts_with_all = ["out", "processed"])]
     pub recording: Option<PathBuf>,
+    /// The recording's odometer offset, m (an instrument error: distance_m = offset + scale *
+    /// travel since the first sample); finite, |offset| <= 1e6 m (needs --recording).
+    #[arg(long, value_name = "M", default_value_t = 0.0, value_parser = parse_odometer_offset,
+          allow_hyphen_values = true, requires = "recording")]
+    pub odometer_offset: f64,
+    /// The recording's odometer scale (an instrument error: distance_m = offset + scale *
+    /// travel), in [0.9, 1.1] (needs --recording).
+    #[arg(long, value_name = "F", default_value_t = 1.0, value_parser = parse_odometer_scale,
+          allow_hyphen_values = true, requires = "recording")]
+    pub odometer_scale: f64,
 }
 
-/// The firmware options of a recording (absent: the paper's, `Config::for_sensors`).
+/// The firmware options of a recording (defaults: the paper's, `Config::for_sensors`).
 #[derive(Args, Debug, Clone)]
 pub struct FirmwareArgs {
     /// Distance between neighbouring sensors, m (sensor 1 foremost).
     #[arg(long, value_name = "M", value_parser = parse_f64, allow_hyphen_values = true)]
     pub sensor_spacing: f64,
     /// Sensor resolution, m per count (readings become round(h / resolution)).
-    #[arg(long, value_name = "M", value_parser = parse_f64, allow_hyphen_values = true)]
-    pub sensor_resolution: Option<f64>,
+    #[arg(long, value_name = "M", value_parser = parse_f64, allow_hyphen_values = true,
+          default_value_t = FIRMWARE_DEFAULTS.sensor_resolution_m)]
+    pub sensor_resolution: f64,
     /// Measured-pitch resolution, rad per count.
-    #[arg(long, value_name = "RAD", value_parser = parse_f64, allow_hyphen_values = true)]
-    pub pitch_resolution: Option<f64>,
+    #[arg(long, value_name = "RAD", value_parser = parse_f64, allow_hyphen_values = true,
+          default_value_t = FIRMWARE_DEFAULTS.pitch_resolution_rad)]
+    pub pitch_resolution: f64,
     /// Odometer resolution, m per count.
-    #[arg(long, value_name = "M", value_parser = parse_f64, allow_hyphen_values = true)]
-    pub odometer_resolution: Option<f64>,
+    #[arg(long, value_name = "M", value_parser = parse_f64, allow_hyphen_values = true,
+          default_value_t = FIRMWARE_DEFAULTS.odometer_resolution_m)]
+    pub odometer_resolution: f64,
     /// Highest speed, m/s: a larger odometer step restarts the firmware's buffers.
-    #[arg(long, value_name = "M/S", value_parser = parse_f64, allow_hyphen_values = true)]
-    pub speed_max: Option<f64>,
-    /// Longest run of missing frames the firmware bridges by interpolation.
-    #[arg(long, value_name = "N", value_parser = parse_u32, allow_hyphen_values = true)]
-    pub max_gap_frames: Option<u32>,
+    #[arg(long, value_name = "M/S", value_parser = parse_f64, allow_hyphen_values = true,
+          default_value_t = FIRMWARE_DEFAULTS.speed_max_m_s)]
+    pub speed_max: f64,
+    /// Longest run of missing frames (a gap in time_s) the firmware bridges by interpolation;
+    /// a longer gap in a recording is refused.
+    #[arg(long, value_name = "N", value_parser = parse_u32, allow_hyphen_values = true,
+          default_value_t = FIRMWARE_DEFAULTS.max_gap_frames)]
+    pub max_gap_frames: u32,
 }
+
+/// The defaults of [`FirmwareArgs`].
+static FIRMWARE_DEFAULTS: std::sync::LazyLock<harness_core::recording::process::FirmwareOptions> =
+    std::sync::LazyLock::new(|| {
+        harness_core::recording::process::FirmwareOptions::with_spacing(1.0)
+    });
 
 #[derive(Args, Debug)]
 pub struct ProcessArgs {
@@ -134,9 +156,15 @@ pub struct ProcessArgs {
     /// The filter arithmetic of the _filtered columns: q31 (fixed point) or f32.
     #[arg(long, value_name = "q31|f32", default_value = "q31", value_parser = parse_filter)]
     pub filter: FilterVariant,
+    /// The recording's odometer calibration: distance_m times this is the travel the
+    /// firmware counts, in [0.9, 1.1] (a 0.1 % scale error changes the kurtosis by more than
+    /// a 30 % crack does).
+    #[arg(long, value_name = "F", default_value_t = 1.0, value_parser = parse_odometer_scale,
+          allow_hyphen_values = true)]
+    pub odometer_scale: f64,
     /// Also write the frames as firmware-core's frame log (the golden-vector format, replayed
     /// on Cortex-M by `cargo xtask qemu-recording FILE`); needs firmware-core's default
-    /// configuration for the sensor count.
+    /// configuration for the sensor count, and no more frames than the test image holds.
     #[arg(long, value_name = "FILE")]
     pub frames: Option<PathBuf>,
     /// Output directory.
@@ -644,6 +672,18 @@ fn parse_u64(s: &str) -> Result<u64, String> {
     s.trim()
         .parse::<u64>()
         .map_err(|_| format!("expected an integer in [0, {}]", u64::MAX))
+}
+
+fn parse_odometer_offset(s: &str) -> Result<f64, String> {
+    let v = parse_f64(s)?;
+    harness_core::recording::check_odometer_offset(v)?;
+    Ok(v)
+}
+
+fn parse_odometer_scale(s: &str) -> Result<f64, String> {
+    let v = parse_f64(s)?;
+    harness_core::recording::check_odometer_scale(v)?;
+    Ok(v)
 }
 
 fn parse_u32(s: &str) -> Result<u32, String> {

@@ -19,7 +19,14 @@ pub fn simulate(args: &SimulateArgs) -> Result<(), HarnessError> {
     engine::validate(&params)?;
     let engine = Engine::load(&args.engine.request().resolve()?)?;
     if let Some(path) = &args.recording {
-        eprintln!("{}", recording::write_simulated(&engine, &params, path)?);
+        let odometer = recording::Odometer {
+            offset_m: args.odometer_offset,
+            scale: args.odometer_scale,
+        };
+        eprintln!(
+            "{}",
+            recording::write_simulated_with(&engine, &params, odometer, path)?
+        );
         return Ok(());
     }
     let processed = args.processed.then_some(args.filter);
@@ -39,14 +46,13 @@ fn wrote(command: &str, out: Option<&std::path::Path>) {
 
 /// The firmware options of `tsd process` / `tsd compare`.
 fn firmware_options(a: &FirmwareArgs) -> FirmwareOptions {
-    let d = FirmwareOptions::with_spacing(a.sensor_spacing);
     FirmwareOptions {
-        sensor_resolution_m: a.sensor_resolution.unwrap_or(d.sensor_resolution_m),
-        pitch_resolution_rad: a.pitch_resolution.unwrap_or(d.pitch_resolution_rad),
-        odometer_resolution_m: a.odometer_resolution.unwrap_or(d.odometer_resolution_m),
-        speed_max_m_s: a.speed_max.unwrap_or(d.speed_max_m_s),
-        max_gap_frames: a.max_gap_frames.unwrap_or(d.max_gap_frames),
-        ..d
+        sensor_resolution_m: a.sensor_resolution,
+        pitch_resolution_rad: a.pitch_resolution,
+        odometer_resolution_m: a.odometer_resolution,
+        speed_max_m_s: a.speed_max,
+        max_gap_frames: a.max_gap_frames,
+        ..FirmwareOptions::with_spacing(a.sensor_spacing)
     }
 }
 
@@ -54,7 +60,10 @@ fn firmware_options(a: &FirmwareArgs) -> FirmwareOptions {
 pub fn process(a: &ProcessArgs) -> Result<(), HarnessError> {
     let job = recordings::ProcessJob {
         recording: a.recording.clone(),
-        options: firmware_options(&a.firmware),
+        options: FirmwareOptions {
+            odometer_scale: a.odometer_scale,
+            ..firmware_options(&a.firmware)
+        },
         filter: a.filter,
         frames: a.frames.clone(),
         out: a.out.clone(),

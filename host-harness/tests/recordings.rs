@@ -147,7 +147,7 @@ fn bad_recordings_are_one_line_and_exit_code_2_with_no_output() {
     };
     write("nan.csv", &(nan.join("\n") + "\n"));
     let mut gap = lines.clone();
-    gap.remove(100);
+    gap.drain(100..112);
     write("gap.csv", &(gap.join("\n") + "\n"));
     let mut back = lines.clone();
     back[50] = {

@@ -688,8 +688,8 @@ fn simulated_recording_log() -> Result<Vec<u8>> {
     recording::process::frame_log(&rec, &options).map_err(|e| e.to_string())
 }
 
-/// Largest frame log the `recording` image holds (its 4 MiB flash less room for the code).
-const RECORDING_LOG_MAX_BYTES: u64 = 3 << 20;
+/// Largest frame log the `recording` image holds.
+const RECORDING_LOG_MAX_BYTES: u64 = firmware_core::golden::RECORDING_IMAGE_LOG_BYTES as u64;
 
 /// `cargo xtask qemu-recording FILE.bin`: builds the `recording` image with the frame log
 /// `path` compiled in, runs it on QEMU mps2-an386 (Cortex-M4F) and mps2-an500 (Cortex-M7) and

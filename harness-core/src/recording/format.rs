@@ -2,22 +2,44 @@
 //!
 //! | column | meaning |
 //! |---|---|
-//! | `time_s` | sample time, s (fixed rate, read from the file) |
+//! | `time_s` | sample time, s (a fixed rate, measured from the file) |
 //! | `distance_m` | odometer of sensor 1 (the foremost), m, non-decreasing |
 //! | `h1_m` … `hN_m` | each sensor's distance to the road surface, m, sensor 1 foremost; N = 3 or 5 |
 //! | `pitch_rad` | measured body pitch, rad, nose-up positive (optional; only `curvature_no_pitch` uses it) |
 //!
-//! Column order is free; other columns are ignored (and listed in
-//! [`Recording::ignored_columns`]). The header is row 1 and frame k is row k + 2: only the end
-//! of the file may have empty rows. The step between consecutive
-//! `time_s` values must stay within [`JITTER_TOLERANCE`] of the median step; a larger step is a
-//! gap. Every error is one line naming the file, the row (the header is row 1), the column,
-//! the value and what is allowed.
+//! Column order is free; other columns are ignored (and listed in [`Info::ignored_columns`]).
+//! The header is row 1 and frame k is at the earliest row k + 2: only the end of the file may
+//! have empty rows. Spreadsheet exports are read as well: a UTF-8 byte-order mark, `;` or tab
+//! as the delimiter (then a decimal comma is allowed), and names or numbers in double quotes.
+//!
+//! **Time.** The sample period is measured over the first [`LOOKAHEAD_ROWS`] rows (the median
+//! step, then the mean over the whole periods those rows span). Each step between consecutive
+//! rows must be within [`JITTER_TOLERANCE`] periods of a whole number k ≥ 1 of periods; the
+//! k − 1 missing samples of a step k > 1 are the firmware's dropped frames ([`Sample::seq`]
+//! skips them), at most `max_gap_frames` in a row ([`Reader::max_gap_frames`]).
+//!
+//! **Odometer.** An odometer whose readings (relative to the first) over the first rows are all
+//! whole multiples of one of [`ODOMETER_STEPS_M`] (1 mm or coarser), in steps that are not all
+//! equal, is smoothed: each
+//! `distance_m` becomes the value at that sample of a linear fit of distance against the frame
+//! number over the samples within [`SMOOTHING_TRAVEL_M`] of travel on either side (at least
+//! 1, at most [`MAX_SMOOTHING_HALF_WINDOW`] samples), kept non-decreasing ([`Info::odometer`]).
+//!
+//! **Memory.** A [`Reader`] holds one row (at most [`MAX_ROW_BYTES`]), the parsed cells of a
+//! row, [`LOOKAHEAD_ROWS`] rows read ahead and at most 2 [`MAX_SMOOTHING_HALF_WINDOW`] + 1
+//! samples of the smoothing window: under 1 MiB whatever the file's length
+//! ([`Reader::buffer_bytes`]).
+//!
+//! Every error is one line naming the file, the row (the header is row 1), the column, the
+//! value and what is allowed.
 
 use crate::error::HarnessError;
 use firmware_core::frame::MAX_SENSORS;
-use fmu::model::Outputs;
+use fmu::model::{readable, Outputs};
+use std::collections::VecDeque;
 use std::fmt::Write as _;
+use std::io::BufRead;
+use std::path::Path;
 
 /// The time column.
 pub const TIME: &str = "time_s";
@@ -27,8 +49,25 @@ pub const DISTANCE: &str = "distance_m";
 pub const PITCH: &str = "pitch_rad";
 /// The sensor counts a recording may have.
 pub const SENSOR_COUNTS: [usize; 2] = [3, 5];
-/// Largest allowed relative deviation of one time step from the recording's median step.
-pub const JITTER_TOLERANCE: f64 = 0.1;
+/// Largest allowed deviation of one time step from a whole number of sample periods, in
+/// periods.
+pub const JITTER_TOLERANCE: f64 = 0.25;
+/// Rows read ahead, before the first sample, to measure the sample period and the odometer's
+/// resolution.
+pub const LOOKAHEAD_ROWS: usize = 1000;
+/// The longest row, bytes.
+pub const MAX_ROW_BYTES: usize = 64 * 1024;
+/// Odometer resolutions recognised as coarse (then smoothed), m, coarsest first.
+pub const ODOMETER_STEPS_M: [f64; 7] = [0.1, 0.05, 0.02, 0.01, 0.005, 0.002, 0.001];
+/// A coarse odometer is recognised only over at least this many of its steps of travel and
+/// [`ODOMETER_MIN_ROWS`] rows read ahead.
+pub const ODOMETER_MIN_STEPS: f64 = 20.0;
+/// See [`ODOMETER_MIN_STEPS`].
+pub const ODOMETER_MIN_ROWS: usize = 100;
+/// Travel on either side of a sample over which a coarse odometer is fitted, m.
+pub const SMOOTHING_TRAVEL_M: f64 = 2.0;
+/// The most samples on either side of a sample in the fit of a coarse odometer.
+pub const MAX_SMOOTHING_HALF_WINDOW: usize = 500;
 
 /// The column of sensor `k` (1-based): `h1_m`, `h2_m`, ….
 pub fn sensor_column(k: usize) -> String {
@@ -49,6 +88,34 @@ pub fn header(sensors: usize, pitch: bool) -> String {
     s
 }
 
+/// `v` rounded to 6 significant digits, written as [`readable`] writes numbers (for messages).
+pub fn rounded(v: f64) -> String {
+    if !v.is_finite() || v == 0.0 {
+        return readable(v);
+    }
+    readable(format!("{v:.5e}").parse().unwrap_or(v))
+}
+
+/// A time for messages: to 1 ns (a file's `0.013` may parse to 0.013000000000000001).
+fn time_text(t: f64) -> String {
+    readable((t * 1e9).round() / 1e9)
+}
+
+/// The longest run of missing samples a [`Reader`] accepts unless told otherwise:
+/// firmware-core's default `max_gap_frames`.
+pub fn default_max_gap_frames() -> u32 {
+    firmware_core::Config::five_sensor().max_gap_frames
+}
+
+/// A coarse odometer found in a recording and how it is smoothed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CoarseOdometer {
+    /// The resolution found (one of [`ODOMETER_STEPS_M`]), m.
+    pub resolution_m: f64,
+    /// Samples on either side of a sample in its linear fit.
+    pub half_window: usize,
+}
+
 /// What a reader knows of a recording before its samples: enough to configure the firmware.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Info {
@@ -58,10 +125,12 @@ pub struct Info {
     pub sensors: usize,
     /// Whether the file has the pitch column.
     pub pitch: bool,
-    /// The sample period, s.
+    /// The sample period measured over the first rows, s.
     pub period_s: f64,
     /// Columns of the file that are not part of the format.
     pub ignored_columns: Vec<String>,
+    /// The odometer, if coarse and therefore smoothed.
+    pub odometer: Option<CoarseOdometer>,
 }
 
 /// One sample of a recording, as a reader yields it.
@@ -71,7 +140,7 @@ pub struct Sample {
     pub seq: u32,
     /// Sample time, s.
     pub time_s: f64,
-    /// Odometer of sensor 1, m.
+    /// Odometer of sensor 1, m (smoothed if [`Info::odometer`] says so).
     pub distance_m: f64,
     /// Sensor readings, m, sensor 1 first; slots >= the sensor count are 0.
     pub h_m: [f64; MAX_SENSORS],
@@ -79,13 +148,553 @@ pub struct Sample {
     pub pitch_rad: f64,
 }
 
-/// One recorded crossing.
+/// What a [`Reader`] has yielded so far.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Stats {
+    /// Samples yielded.
+    pub samples: u64,
+    /// Missing samples (frames the firmware sees as dropped).
+    pub dropped_frames: u64,
+    /// Steps with missing samples.
+    pub gaps: u64,
+    /// The first sample.
+    pub first: Option<Sample>,
+    /// The last sample.
+    pub last: Option<Sample>,
+}
+
+impl Stats {
+    /// The sample period over all samples yielded (time over frames), s.
+    pub fn period_s(&self) -> Option<f64> {
+        match (self.first, self.last) {
+            (Some(a), Some(b)) if b.seq > a.seq => {
+                Some((b.time_s - a.time_s) / f64::from(b.seq - a.seq))
+            }
+            _ => None,
+        }
+    }
+}
+
+/// A row as read, before its time is checked.
+#[derive(Clone, Copy, Debug)]
+struct Raw {
+    row: usize,
+    time_s: f64,
+    distance_m: f64,
+    h_m: [f64; MAX_SENSORS],
+    pitch_rad: f64,
+}
+
+/// The streaming reader of a recording: the header and [`LOOKAHEAD_ROWS`] rows when made,
+/// then one sample per [`Iterator::next`]. Its memory does not depend on the file's length
+/// (the bound: the module's documentation). After an error it yields nothing more.
+pub struct Reader<R> {
+    input: R,
+    info: Info,
+    names: Vec<String>,
+    cols: Columns,
+    delimiter: u8,
+    decimal_comma: bool,
+    max_gap_frames: u32,
+    /// Rows read (the header is row 1).
+    row: usize,
+    blank: Option<usize>,
+    line: Vec<u8>,
+    cells: Vec<f64>,
+    scratch: String,
+    ahead: VecDeque<Raw>,
+    previous_distance: Option<f64>,
+    /// Time and sequence number of the last sample timed.
+    previous: Option<(f64, u32)>,
+    /// The smoothing window: samples timed, `centre` the next to yield.
+    window: VecDeque<Sample>,
+    centre: usize,
+    eof: bool,
+    failed: bool,
+    stats: Stats,
+}
+
+impl Reader<std::io::BufReader<std::fs::File>> {
+    /// A reader of the file `path` (named by its path in errors).
+    pub fn open(path: &Path) -> Result<Self, HarnessError> {
+        let file = std::fs::File::open(path)
+            .map_err(|e| HarnessError::Usage(format!("{}: cannot read: {e}", path.display())))?;
+        Reader::new(
+            &path.display().to_string(),
+            std::io::BufReader::with_capacity(1 << 16, file),
+        )
+    }
+}
+
+impl<R: BufRead> Reader<R> {
+    /// Reads the header and the rows that fix the sample period; `source` names the input in
+    /// errors. Accepts gaps up to [`default_max_gap_frames`] missing samples.
+    pub fn new(source: &str, input: R) -> Result<Self, HarnessError> {
+        let mut r = Reader {
+            input,
+            info: Info {
+                source: source.to_string(),
+                sensors: 0,
+                pitch: false,
+                period_s: 0.0,
+                ignored_columns: Vec::new(),
+                odometer: None,
+            },
+            names: Vec::new(),
+            cols: Columns::default(),
+            delimiter: b',',
+            decimal_comma: false,
+            max_gap_frames: default_max_gap_frames(),
+            row: 0,
+            blank: None,
+            line: Vec::new(),
+            cells: Vec::new(),
+            scratch: String::new(),
+            ahead: VecDeque::with_capacity(LOOKAHEAD_ROWS),
+            previous_distance: None,
+            previous: None,
+            window: VecDeque::new(),
+            centre: 0,
+            eof: false,
+            failed: false,
+            stats: Stats::default(),
+        };
+        r.start().map_err(|m| r.bad(m))?;
+        Ok(r)
+    }
+
+    /// Accept gaps of up to `n` missing samples in a row (the firmware's `max_gap_frames`).
+    pub fn max_gap_frames(mut self, n: u32) -> Self {
+        self.max_gap_frames = n;
+        self
+    }
+
+    /// What the header and the first rows say.
+    pub fn info(&self) -> &Info {
+        &self.info
+    }
+
+    /// What has been yielded so far.
+    pub fn stats(&self) -> &Stats {
+        &self.stats
+    }
+
+    /// The bytes the reader's buffers hold (their capacities), bounded as the module's
+    /// documentation says.
+    pub fn buffer_bytes(&self) -> usize {
+        self.line.capacity()
+            + self.scratch.capacity()
+            + self.cells.capacity() * std::mem::size_of::<f64>()
+            + self.ahead.capacity() * std::mem::size_of::<Raw>()
+            + self.window.capacity() * std::mem::size_of::<Sample>()
+            + self.names.iter().map(String::capacity).sum::<usize>()
+            + self.names.capacity() * std::mem::size_of::<String>()
+    }
+
+    fn bad(&self, msg: String) -> HarnessError {
+        HarnessError::Usage(format!("{}: {msg}", self.info.source))
+    }
+
+    /// The next line without its end (`\n`, `\r\n`); false at the end of the input.
+    fn next_line(&mut self) -> Result<bool, String> {
+        self.line.clear();
+        let n = <&mut R as std::io::Read>::take(&mut self.input, MAX_ROW_BYTES as u64 + 2)
+            .read_until(b'\n', &mut self.line)
+            .map_err(|e| format!("cannot read: {e}"))?;
+        if n == 0 {
+            return Ok(false);
+        }
+        self.row += 1;
+        if self.line.last() == Some(&b'\n') {
+            self.line.pop();
+        }
+        if self.line.last() == Some(&b'\r') {
+            self.line.pop();
+        }
+        if self.line.len() > MAX_ROW_BYTES {
+            return Err(format!(
+                "row {}: longer than {MAX_ROW_BYTES} bytes: not a recording's row",
+                self.row
+            ));
+        }
+        Ok(true)
+    }
+
+    fn start(&mut self) -> Result<(), String> {
+        let expected = format!("expected a header row {}", header_pattern());
+        if !self.next_line()? || self.line.iter().all(u8::is_ascii_whitespace) {
+            return Err(format!("empty file: {expected} in row 1"));
+        }
+        let mut header = &self.line[..];
+        if let Some(rest) = header.strip_prefix(b"\xEF\xBB\xBF") {
+            header = rest;
+        }
+        let header = std::str::from_utf8(header)
+            .map_err(|_| format!("row 1: not UTF-8 text: {expected}"))?;
+        let count = |c: char| header.matches(c).count();
+        self.delimiter = [b';', b'\t']
+            .into_iter()
+            .filter(|&d| count(d as char) > count(','))
+            .max_by_key(|&d| count(d as char))
+            .unwrap_or(b',');
+        self.decimal_comma = self.delimiter != b',';
+        self.names = header
+            .split(self.delimiter as char)
+            .map(|n| unquote(n.trim()).trim().to_string())
+            .collect();
+        self.cols = Columns::find(&self.names).map_err(|m| format!("row 1: {m}"))?;
+        self.info.sensors = self.cols.sensors.len();
+        self.info.pitch = self.cols.pitch.is_some();
+        self.info.ignored_columns = self
+            .cols
+            .ignored
+            .iter()
+            .map(|&c| self.names[c].clone())
+            .collect();
+        self.cells = vec![0.0; self.names.len()];
+        while self.ahead.len() < LOOKAHEAD_ROWS {
+            match self.read_raw()? {
+                Some(raw) => self.ahead.push_back(raw),
+                None => break,
+            }
+        }
+        if self.ahead.len() < 2 {
+            return Err(format!(
+                "{} data rows: a recording needs at least 2 (and enough travel for the time \
+                 shift)",
+                self.ahead.len()
+            ));
+        }
+        self.info.period_s = self.measure_period()?;
+        self.info.odometer = self.find_coarse_odometer();
+        let h = self.half_window();
+        self.window = VecDeque::with_capacity(2 * h + 2);
+        Ok(())
+    }
+
+    /// The median step of the rows read ahead, refined to their time over the whole periods
+    /// they span.
+    fn measure_period(&self) -> Result<f64, String> {
+        let t: Vec<f64> = self.ahead.iter().map(|r| r.time_s).collect();
+        let mut steps: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+        steps.sort_by(f64::total_cmp);
+        let median = steps[steps.len() / 2];
+        if median <= 0.0 {
+            return Err(format!(
+                "column {} ({TIME}): the median step of rows 2 to {} is {} s: time must increase",
+                self.cols.time + 1,
+                self.ahead.back().map_or(0, |r| r.row),
+                rounded(median)
+            ));
+        }
+        // The steps within the jitter tolerance of whole periods, over those periods.
+        let (mut time, mut periods) = (0.0, 0.0);
+        for w in t.windows(2) {
+            let n = (w[1] - w[0]) / median;
+            if n.round() >= 1.0 && (n - n.round()).abs() <= JITTER_TOLERANCE {
+                time += w[1] - w[0];
+                periods += n.round();
+            }
+        }
+        let period = time / periods;
+        Ok(if period.is_finite() && period > 0.0 {
+            period
+        } else {
+            median
+        })
+    }
+
+    fn find_coarse_odometer(&self) -> Option<CoarseOdometer> {
+        let d0 = self.ahead.front()?.distance_m;
+        let first = self.ahead.front()?.time_s;
+        let last = self.ahead.back()?;
+        let travel = last.distance_m - d0;
+        let frames = ((last.time_s - first) / self.info.period_s).round();
+        let q = ODOMETER_STEPS_M.into_iter().find(|&q| {
+            self.ahead.len() >= ODOMETER_MIN_ROWS
+                && travel >= ODOMETER_MIN_STEPS * q
+                && self.ahead.iter().all(|r| {
+                    let n = (r.distance_m - d0) / q;
+                    (n - n.round()).abs() <= 1e-6
+                })
+        })?;
+        // Equal steps (a constant speed that is a whole number of steps per sample) are exact:
+        // nothing to smooth.
+        let step = |r: (&Raw, &Raw)| ((r.1.distance_m - r.0.distance_m) / q).round();
+        let mut steps = self.ahead.iter().zip(self.ahead.iter().skip(1)).map(step);
+        let first_step = steps.next()?;
+        if steps.all(|s| s == first_step) {
+            return None;
+        }
+        let per_frame = travel / frames.max(1.0);
+        let half = (SMOOTHING_TRAVEL_M / per_frame).ceil();
+        Some(CoarseOdometer {
+            resolution_m: q,
+            half_window: if half.is_finite() {
+                (half as usize).clamp(1, MAX_SMOOTHING_HALF_WINDOW)
+            } else {
+                MAX_SMOOTHING_HALF_WINDOW
+            },
+        })
+    }
+
+    fn half_window(&self) -> usize {
+        self.info.odometer.map_or(0, |o| o.half_window)
+    }
+
+    /// The next data row, parsed and checked, without its time check.
+    fn read_raw(&mut self) -> Result<Option<Raw>, String> {
+        loop {
+            if !self.next_line()? {
+                return Ok(None);
+            }
+            if self.line.iter().all(u8::is_ascii_whitespace) {
+                self.blank = self.blank.or(Some(self.row));
+                continue;
+            }
+            if let Some(b) = self.blank {
+                return Err(format!(
+                    "row {b} is empty and row {} has data: only the end of the file may have \
+                     empty rows (frame k is row k + 2)",
+                    self.row
+                ));
+            }
+            break;
+        }
+        let row = self.row;
+        let ncols = self.names.len();
+        let mut n = 0;
+        for (c, cell) in self.line.split(|&b| b == self.delimiter).enumerate() {
+            n = c + 1;
+            if c >= ncols || self.cols.ignored.contains(&c) {
+                continue;
+            }
+            let v = number(cell, self.decimal_comma, &mut self.scratch).ok_or_else(|| {
+                let shown: String = String::from_utf8_lossy(cell).chars().take(40).collect();
+                format!(
+                    "row {row}, column {} ({}): {:?} is not a number",
+                    c + 1,
+                    self.names[c],
+                    shown.trim()
+                )
+            })?;
+            if !v.is_finite() {
+                return Err(format!(
+                    "row {row}, column {} ({}): {} is not allowed: values must be finite",
+                    c + 1,
+                    self.names[c],
+                    String::from_utf8_lossy(cell).trim()
+                ));
+            }
+            self.cells[c] = v;
+        }
+        if n != ncols {
+            return Err(format!(
+                "row {row}: {n} cells, the header (row 1) has {ncols}{}",
+                if n == 1 && ncols > 1 {
+                    format!(" (the header's delimiter is {:?})", self.delimiter as char)
+                } else {
+                    String::new()
+                }
+            ));
+        }
+        let distance = self.cells[self.cols.distance];
+        if let Some(previous) = self.previous_distance {
+            if distance < previous {
+                return Err(format!(
+                    "row {row}, column {} ({DISTANCE}): {} is less than the row before ({}): \
+                     the odometer must not decrease",
+                    self.cols.distance + 1,
+                    readable(distance),
+                    readable(previous)
+                ));
+            }
+        }
+        self.previous_distance = Some(distance);
+        let mut h_m = [0.0; MAX_SENSORS];
+        for (k, &c) in self.cols.sensors.iter().enumerate() {
+            h_m[k] = self.cells[c];
+        }
+        Ok(Some(Raw {
+            row,
+            time_s: self.cells[self.cols.time],
+            distance_m: distance,
+            h_m,
+            pitch_rad: self.cols.pitch.map_or(0.0, |c| self.cells[c]),
+        }))
+    }
+
+    /// The next row with its time checked and its frame number.
+    fn timed(&mut self) -> Result<Option<Sample>, String> {
+        let raw = match self.ahead.pop_front() {
+            Some(r) => r,
+            None => match self.read_raw()? {
+                Some(r) => r,
+                None => return Ok(None),
+            },
+        };
+        let seq = match self.previous {
+            None => 0,
+            Some((t, seq)) => {
+                let period = self.info.period_s;
+                let step = raw.time_s - t;
+                let periods = step / period;
+                let k = periods.round();
+                let column = self.cols.time + 1;
+                let at = format!(
+                    "row {}, column {column} ({TIME}): {} is {} ms after the row before",
+                    raw.row,
+                    time_text(raw.time_s),
+                    rounded(step * 1e3)
+                );
+                if step <= 0.0 {
+                    return Err(format!(
+                        "row {}, column {column} ({TIME}): {} is not after the row before ({}): \
+                         time must increase",
+                        raw.row,
+                        time_text(raw.time_s),
+                        time_text(t)
+                    ));
+                }
+                if k < 1.0 || (periods - k).abs() > JITTER_TOLERANCE {
+                    return Err(format!(
+                        "{at}, {} sample periods of {} ms: each step must be within {} periods \
+                         of a whole number of periods (jitter beyond the tolerance)",
+                        rounded(periods),
+                        rounded(period * 1e3),
+                        JITTER_TOLERANCE
+                    ));
+                }
+                let missing = k - 1.0;
+                if missing > f64::from(self.max_gap_frames) {
+                    return Err(format!(
+                        "{at}: a gap of {} missing samples at {} ms; the firmware bridges at most \
+                         --max-gap-frames {} in a row",
+                        missing,
+                        rounded(period * 1e3),
+                        self.max_gap_frames
+                    ));
+                }
+                let next = f64::from(seq) + k;
+                if next > f64::from(u32::MAX) {
+                    return Err(format!(
+                        "{at}: frame {next} is beyond the firmware's 32-bit frame numbers"
+                    ));
+                }
+                if k > 1.0 {
+                    self.stats.gaps += 1;
+                    self.stats.dropped_frames += missing as u64;
+                }
+                next as u32
+            }
+        };
+        self.previous = Some((raw.time_s, seq));
+        Ok(Some(Sample {
+            seq,
+            time_s: raw.time_s,
+            distance_m: raw.distance_m,
+            h_m: raw.h_m,
+            pitch_rad: raw.pitch_rad,
+        }))
+    }
+
+    /// The sample at the window's centre, its distance smoothed if the odometer is coarse.
+    fn emit(&mut self) -> Sample {
+        let h = self.half_window();
+        let mut s = self.window[self.centre];
+        if h > 0 {
+            // A least-squares line through (seq - seq_c, d - d_c), evaluated at 0.
+            let (mut sx, mut sy, mut sxx, mut sxy) = (0.0, 0.0, 0.0, 0.0);
+            let n = self.window.len() as f64;
+            for w in &self.window {
+                let x = f64::from(w.seq) - f64::from(s.seq);
+                let y = w.distance_m - s.distance_m;
+                sx += x;
+                sy += y;
+                sxx += x * x;
+                sxy += x * y;
+            }
+            let var = sxx - sx * sx / n;
+            let fit = if var > 0.0 {
+                let slope = (sxy - sx * sy / n) / var;
+                sy / n - slope * sx / n
+            } else {
+                sy / n
+            };
+            s.distance_m += fit;
+            if let Some(last) = self.stats.last {
+                s.distance_m = s.distance_m.max(last.distance_m);
+            }
+        }
+        self.stats.samples += 1;
+        self.stats.first = self.stats.first.or(Some(s));
+        self.stats.last = Some(s);
+        self.centre += 1;
+        while self.centre > h {
+            self.window.pop_front();
+            self.centre -= 1;
+        }
+        s
+    }
+}
+
+impl<R: BufRead> Iterator for Reader<R> {
+    type Item = Result<Sample, HarnessError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.failed {
+            return None;
+        }
+        let h = self.half_window();
+        loop {
+            if self.centre < self.window.len() && (self.eof || self.window.len() > self.centre + h)
+            {
+                return Some(Ok(self.emit()));
+            }
+            if self.eof {
+                return None;
+            }
+            match self.timed() {
+                Ok(Some(s)) => self.window.push_back(s),
+                Ok(None) => self.eof = true,
+                Err(m) => {
+                    self.failed = true;
+                    return Some(Err(self.bad(m)));
+                }
+            }
+        }
+    }
+}
+
+/// `s` without one pair of enclosing double quotes.
+fn unquote(s: &str) -> &str {
+    s.strip_prefix('"')
+        .and_then(|r| r.strip_suffix('"'))
+        .unwrap_or(s)
+}
+
+/// The number in `cell` (trimmed, unquoted; with `decimal_comma` a `,` is the decimal point).
+fn number(cell: &[u8], decimal_comma: bool, scratch: &mut String) -> Option<f64> {
+    let text = std::str::from_utf8(cell).ok()?.trim();
+    let text = unquote(text).trim();
+    if decimal_comma && text.contains(',') {
+        scratch.clear();
+        scratch.extend(text.chars().map(|c| if c == ',' { '.' } else { c }));
+        return scratch.parse().ok();
+    }
+    text.parse().ok()
+}
+
+/// One recorded crossing, whole in memory (small files and tests; a long recording is read
+/// with a [`Reader`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Recording {
     /// Where it came from (the file name), for messages.
     pub source: String,
     /// Number of sensors, 3 or 5.
     pub sensors: usize,
+    /// Each sample's frame number ([`Sample::seq`]).
+    pub seq: Vec<u32>,
     /// Sample times, s.
     pub time_s: Vec<f64>,
     /// Odometer of sensor 1, m.
@@ -94,10 +703,12 @@ pub struct Recording {
     pub h_m: Vec<[f64; MAX_SENSORS]>,
     /// Measured pitch, rad, if the file has the column.
     pub pitch_rad: Option<Vec<f64>>,
-    /// The median time step, s.
+    /// The sample period measured over the first rows, s ([`Info::period_s`]).
     pub period_s: f64,
     /// Columns of the file that are not part of the format.
     pub ignored_columns: Vec<String>,
+    /// The odometer, if coarse and therefore smoothed ([`Info::odometer`]).
+    pub odometer: Option<CoarseOdometer>,
 }
 
 impl Recording {
@@ -119,13 +730,14 @@ impl Recording {
             pitch: self.pitch_rad.is_some(),
             period_s: self.period_s,
             ignored_columns: self.ignored_columns.clone(),
+            odometer: self.odometer,
         }
     }
 
     /// Sample `k`.
     pub fn sample(&self, k: usize) -> Sample {
         Sample {
-            seq: k as u32,
+            seq: self.seq[k],
             time_s: self.time_s[k],
             distance_m: self.distance_m[k],
             h_m: self.h_m[k],
@@ -138,116 +750,42 @@ impl Recording {
         (0..self.len()).map(|k| Ok(self.sample(k)))
     }
 
+    /// Every sample of `reader`.
+    pub fn collect<R: BufRead>(reader: Reader<R>) -> Result<Recording, HarnessError> {
+        let info = reader.info().clone();
+        let mut rec = Recording {
+            source: info.source,
+            sensors: info.sensors,
+            seq: Vec::new(),
+            time_s: Vec::new(),
+            distance_m: Vec::new(),
+            h_m: Vec::new(),
+            pitch_rad: info.pitch.then(Vec::new),
+            period_s: info.period_s,
+            ignored_columns: info.ignored_columns,
+            odometer: info.odometer,
+        };
+        for s in reader {
+            let s = s?;
+            rec.seq.push(s.seq);
+            rec.time_s.push(s.time_s);
+            rec.distance_m.push(s.distance_m);
+            rec.h_m.push(s.h_m);
+            if let Some(p) = rec.pitch_rad.as_mut() {
+                p.push(s.pitch_rad);
+            }
+        }
+        Ok(rec)
+    }
+
     /// Reads and parses the recording file `path`.
-    pub fn read(path: &std::path::Path) -> Result<Recording, HarnessError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| HarnessError::Usage(format!("{}: cannot read: {e}", path.display())))?;
-        Recording::parse(&path.display().to_string(), &text)
+    pub fn read(path: &Path) -> Result<Recording, HarnessError> {
+        Recording::collect(Reader::open(path)?)
     }
 
     /// Parses the text of a recording; `source` names it in errors.
     pub fn parse(source: &str, text: &str) -> Result<Recording, HarnessError> {
-        let bad = |msg: String| HarnessError::Usage(format!("{source}: {msg}"));
-        let mut lines = text
-            .lines()
-            .enumerate()
-            .map(|(i, l)| (i + 1, l.trim_end_matches('\r')));
-        let expected = format!("expected a header row {}", header_pattern());
-        let (header_row, header_line) = match lines.next() {
-            Some((r, l)) if !l.trim().is_empty() => (r, l),
-            _ => return Err(bad(format!("empty file: {expected} in row 1"))),
-        };
-        let names: Vec<&str> = header_line.split(',').map(str::trim).collect();
-        let cols = Columns::find(&names).map_err(|m| bad(format!("row {header_row}: {m}")))?;
-
-        let mut rec = Recording {
-            source: source.to_string(),
-            sensors: cols.sensors.len(),
-            time_s: Vec::new(),
-            distance_m: Vec::new(),
-            h_m: Vec::new(),
-            pitch_rad: cols.pitch.map(|_| Vec::new()),
-            period_s: 0.0,
-            ignored_columns: cols.ignored.iter().map(|&c| names[c].to_string()).collect(),
-        };
-        let mut cells: Vec<f64> = vec![0.0; names.len()];
-        let mut rows = Vec::new();
-        let mut blank = None;
-        for (row, line) in lines {
-            if line.trim().is_empty() {
-                blank = blank.or(Some(row));
-                continue;
-            }
-            if let Some(b) = blank {
-                return Err(bad(format!(
-                    "row {b} is empty and row {row} has data: only the end of the file may \
-                     have empty rows (frame k is row k + 2)"
-                )));
-            }
-            let mut n = 0;
-            for (c, cell) in line.split(',').enumerate() {
-                if c >= names.len() {
-                    n = c + 1;
-                    continue;
-                }
-                n = c + 1;
-                if cols.ignored.contains(&c) {
-                    continue;
-                }
-                let cell = cell.trim();
-                let v: f64 = cell.parse().map_err(|_| {
-                    bad(format!(
-                        "row {row}, column {} ({}): {cell:?} is not a number",
-                        c + 1,
-                        names[c]
-                    ))
-                })?;
-                if !v.is_finite() {
-                    return Err(bad(format!(
-                        "row {row}, column {} ({}): {cell} is not allowed: values must be finite",
-                        c + 1,
-                        names[c]
-                    )));
-                }
-                cells[c] = v;
-            }
-            if n != names.len() {
-                return Err(bad(format!(
-                    "row {row}: {n} cells, the header (row {header_row}) has {}",
-                    names.len()
-                )));
-            }
-            let distance = cells[cols.distance];
-            if let Some(&previous) = rec.distance_m.last() {
-                if distance < previous {
-                    return Err(bad(format!(
-                        "row {row}, column {} ({DISTANCE}): {distance} is less than the row \
-                         before ({previous}): the odometer must not decrease",
-                        cols.distance + 1
-                    )));
-                }
-            }
-            rec.time_s.push(cells[cols.time]);
-            rec.distance_m.push(distance);
-            let mut h = [0.0; MAX_SENSORS];
-            for (k, &c) in cols.sensors.iter().enumerate() {
-                h[k] = cells[c];
-            }
-            rec.h_m.push(h);
-            if let (Some(p), Some(c)) = (rec.pitch_rad.as_mut(), cols.pitch) {
-                p.push(cells[c]);
-            }
-            rows.push(row);
-        }
-        if rec.time_s.len() < 2 {
-            return Err(bad(format!(
-                "{} data rows: a recording needs at least 2 (and enough travel for the time \
-                 shift)",
-                rec.time_s.len()
-            )));
-        }
-        rec.period_s = check_time(&rec.time_s, &rows, cols.time + 1).map_err(bad)?;
-        Ok(rec)
+        Recording::collect(Reader::new(source, text.as_bytes())?)
     }
 
     /// The recording as CSV text (header and rows; floats round-trip).
@@ -277,19 +815,21 @@ impl Recording {
         let sensors = samples.first().map_or(0, |o| o.n_sensors);
         let time_s: Vec<f64> = samples.iter().map(|o| o.t).collect();
         let period_s = if time_s.len() > 1 {
-            median_step(&time_s)
+            (time_s[time_s.len() - 1] - time_s[0]) / (time_s.len() - 1) as f64
         } else {
             0.0
         };
         Recording {
             source: source.to_string(),
             sensors,
+            seq: (0..samples.len() as u32).collect(),
             time_s,
             distance_m: samples.iter().map(|o| o.x_front - x0).collect(),
             h_m: samples.iter().map(|o| o.h).collect(),
             pitch_rad: Some(samples.iter().map(|o| o.pitch_measured).collect()),
             period_s,
             ignored_columns: Vec::new(),
+            odometer: None,
         }
     }
 }
@@ -299,6 +839,7 @@ fn header_pattern() -> String {
 }
 
 /// Where the format's columns are in a file.
+#[derive(Clone, Debug, Default)]
 struct Columns {
     time: usize,
     distance: usize,
@@ -308,7 +849,7 @@ struct Columns {
 }
 
 impl Columns {
-    fn find(names: &[&str]) -> Result<Columns, String> {
+    fn find(names: &[String]) -> Result<Columns, String> {
         for (i, n) in names.iter().enumerate() {
             if let Some(j) = names[..i].iter().position(|m| m == n) {
                 return Err(format!(
@@ -318,9 +859,30 @@ impl Columns {
                 ));
             }
         }
-        let at = |name: &str| names.iter().position(|n| *n == name);
-        let need =
-            |name: &str| at(name).ok_or_else(|| format!("no column {name}: {}", header_pattern()));
+        let at = |name: &str| names.iter().position(|n| n == name);
+        let found = || {
+            let shown: Vec<String> = names
+                .iter()
+                .take(12)
+                .map(|n| format!("{:?}", n.chars().take(40).collect::<String>()))
+                .collect();
+            format!(
+                "{}{}",
+                shown.join(", "),
+                if names.len() > 12 { ", …" } else { "" }
+            )
+        };
+        let need = |name: &str| {
+            at(name).ok_or_else(|| {
+                format!(
+                    "no column {name}: found {} column{} ({}); {}",
+                    names.len(),
+                    if names.len() == 1 { "" } else { "s" },
+                    found(),
+                    header_pattern()
+                )
+            })
+        };
         let time = need(TIME)?;
         let distance = need(DISTANCE)?;
         let mut sensors = Vec::new();
@@ -370,41 +932,6 @@ impl Columns {
     }
 }
 
-fn median_step(t: &[f64]) -> f64 {
-    let mut steps: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
-    steps.sort_by(f64::total_cmp);
-    steps[steps.len() / 2]
-}
-
-/// Checks the time steps (each within [`JITTER_TOLERANCE`] of the median step) and returns
-/// the median step.
-fn check_time(t: &[f64], rows: &[usize], column: usize) -> Result<f64, String> {
-    let period = median_step(t);
-    if period <= 0.0 {
-        return Err(format!(
-            "column {column} ({TIME}): the median time step is {period} s: time must increase"
-        ));
-    }
-    for (k, w) in t.windows(2).enumerate() {
-        let step = w[1] - w[0];
-        if (step - period).abs() > JITTER_TOLERANCE * period {
-            let what = if step > 1.5 * period {
-                "a gap (missing samples)"
-            } else {
-                "jitter beyond the tolerance"
-            };
-            return Err(format!(
-                "row {}, column {column} ({TIME}): {} is {step:e} s after the row before; the \
-                 recording's step is {period:e} s and each step must be within {}% of it: {what}",
-                rows[k + 1],
-                w[1],
-                JITTER_TOLERANCE * 100.0
-            ));
-        }
-    }
-    Ok(period)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -421,6 +948,15 @@ mod tests {
     const GOOD: &str = "time_s,distance_m,h1_m,h2_m,h3_m,pitch_rad\n\
                         0,0,0.5,0.5,0.5,0\n0.001,0.02,0.5,0.501,0.5,1e-4\n0.002,0.04,0.5,0.5,0.5,0\n";
 
+    /// No number in `m` is written with more than 7 significant digits.
+    fn assert_rounded(m: &str) {
+        let mut run = 0;
+        for c in m.chars() {
+            run = if c.is_ascii_digit() { run + 1 } else { 0 };
+            assert!(run <= 7, "{m}");
+        }
+    }
+
     #[test]
     fn parses_columns_in_any_order_and_ignores_extras() {
         let r = ok("speed,h2_m,time_s,h1_m,distance_m,h3_m\n\
@@ -431,6 +967,7 @@ mod tests {
         assert_eq!(r.pitch_rad, None);
         assert_eq!(r.ignored_columns, ["speed"]);
         assert_eq!(r.period_s, 0.001);
+        assert_eq!(r.seq, [0, 1]);
     }
 
     #[test]
@@ -443,79 +980,331 @@ mod tests {
 
     #[test]
     fn each_bad_input_names_file_row_column_and_rule() {
-        let cases: &[(&str, &[&str])] = &[
-            ("", &["r.csv: empty file", "time_s,distance_m,h1_m"]),
+        let h = "time_s,distance_m,h1_m,h2_m,h3_m\n";
+        let rows = |times: &[&str]| -> String {
+            let mut s = h.to_string();
+            for t in times {
+                s.push_str(&format!("{t},0,1,1,1\n"));
+            }
+            s
+        };
+        let cases: Vec<(String, &[&str])> = vec![
+            ("".into(), &["r.csv: empty file", "time_s,distance_m,h1_m"]),
+            (format!("\n{h}"), &["r.csv: empty file", "row 1"]),
             (
-                "\ntime_s,distance_m,h1_m,h2_m,h3_m\n",
-                &["r.csv: empty file", "row 1"],
-            ),
-            (
-                "time_s,distance_m,h1_m,h2_m,h3_m\n0,0,1,1,1\n\n0.001,0,1,1,1\n",
+                format!("{h}0,0,1,1,1\n\n0.001,0,1,1,1\n"),
                 &["row 3 is empty and row 4 has data"],
             ),
             (
-                "time_s,h1_m,h2_m,h3_m\n0,1,1,1\n",
-                &["row 1", "no column distance_m"],
+                "time_s,h1_m,h2_m,h3_m\n0,1,1,1\n".into(),
+                &[
+                    "row 1",
+                    "no column distance_m",
+                    "found 4 columns (\"time_s\", \"h1_m\", \"h2_m\", \"h3_m\")",
+                ],
             ),
             (
-                "time_s,distance_m,h1_m,h2_m,h3_m,h2_m\n",
+                "time_s,distance_m,h1_m,h2_m,h3_m,h2_m\n".into(),
                 &["row 1", "column 6 (h2_m) duplicates column 4"],
             ),
             (
-                "time_s,distance_m,h1_m,h2_m,h3_m,h4_m\n",
+                "time_s,distance_m,h1_m,h2_m,h3_m,h4_m\n".into(),
                 &["4 sensor columns", "allowed 3 or 5"],
             ),
             (
-                "time_s,distance_m,h1_m,h3_m\n",
+                "time_s,distance_m,h1_m,h3_m\n".into(),
                 &["column 4 (h3_m)", "without a gap"],
             ),
-            ("time_s,distance_m,h1_m,h2_m,h3_m\n", &["0 data rows"]),
+            (h.into(), &["0 data rows"]),
             (
-                "time_s,distance_m,h1_m,h2_m,h3_m\n0,0,0.5,x,0.5\n",
+                format!("{h}0,0,0.5,x,0.5\n"),
                 &["row 2, column 4 (h2_m): \"x\" is not a number"],
             ),
             (
-                "time_s,distance_m,h1_m,h2_m,h3_m\n0,0,0.5,0.5,NaN\n",
+                format!("{h}0,0,0.5,0.5,NaN\n"),
                 &["row 2, column 5 (h3_m): NaN", "finite"],
             ),
             (
-                "time_s,distance_m,h1_m,h2_m,h3_m\n0,0,0.5,0.5,inf\n",
+                format!("{h}0,0,0.5,0.5,inf\n"),
                 &["row 2, column 5 (h3_m): inf", "finite"],
             ),
             (
-                "time_s,distance_m,h1_m,h2_m,h3_m\n0,0,0.5,0.5\n",
+                format!("{h}0,0,0.5,0.5\n"),
                 &["row 2: 4 cells, the header (row 1) has 5"],
             ),
             (
-                "time_s,distance_m,h1_m,h2_m,h3_m\n0,1,1,1,1\n0.001,0.9,1,1,1\n",
+                format!("{h}0,1,1,1,1\n0.001,0.9,1,1,1\n"),
                 &["row 3, column 2 (distance_m): 0.9 is less than the row before (1)"],
             ),
             (
-                "time_s,distance_m,h1_m,h2_m,h3_m\n0,0,1,1,1\n0.001,0,1,1,1\n0.002,0,1,1,1\n\
-                 0.004,0,1,1,1\n",
-                &["row 5, column 1 (time_s)", "a gap"],
+                rows(&[
+                    "0", "0.001", "0.002", "0.003", "0.004", "0.005", "0.006", "0.019",
+                ]),
+                &[
+                    "row 9, column 1 (time_s): 0.019 is 13 ms after the row before",
+                    "a gap of 12 missing samples",
+                    "--max-gap-frames 10",
+                ],
             ),
             (
-                "time_s,distance_m,h1_m,h2_m,h3_m\n0,0,1,1,1\n0.001,0,1,1,1\n0.002,0,1,1,1\n\
-                 0.00315,0,1,1,1\n",
-                &["row 5", "within 10% of it", "jitter"],
+                rows(&[
+                    "0", "0.001", "0.002", "0.003", "0.004", "0.005", "0.006", "0.0074",
+                ]),
+                &[
+                    "row 9, column 1 (time_s): 0.0074 is 1.4 ms after the row before",
+                    "1.4 sample periods of 1 ms",
+                    "within 0.25 periods",
+                    "jitter",
+                ],
+            ),
+            (
+                rows(&["0", "0.001", "0.002", "0.002"]),
+                &["row 5, column 1 (time_s): 0.002 is not after the row before"],
+            ),
+            (
+                rows(&["0", "0", "0"]),
+                &["column 1 (time_s): the median step of rows 2 to 4 is 0 s"],
+            ),
+            (
+                format!("{h}0,0,1,1,{}\n", "1".repeat(MAX_ROW_BYTES)),
+                &["row 2: longer than 65536 bytes"],
+            ),
+            (
+                "time_s,distance_m,h1_m,h2_m,h3_m\n0,0,1,1,\u{e9}\n".into(),
+                &["row 2, column 5 (h3_m): \"\u{e9}\" is not a number"],
             ),
         ];
-        for (text, needles) in cases {
+        for (text, needles) in &cases {
             let m = err(text);
             assert!(!m.contains('\n'), "{m}");
+            assert!(m.starts_with("r.csv: "), "{m}");
+            assert_rounded(&m);
             for n in *needles {
                 assert!(m.contains(n), "{m:?} lacks {n:?}");
             }
         }
+        // Not UTF-8.
+        let bytes = b"time_s,distance_m,h1_m,h2_m,h3_m\n0,0,1,1,\xff\n0.001,0,1,1,1\n";
+        let e = Reader::new("r.csv", &bytes[..])
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default();
+        assert!(e.contains("row 2, column 5 (h3_m)"), "{e}");
+    }
+
+    /// A recording of `n` rows at the times `t(k)`, distance 20 m/s · k ms.
+    fn timed(n: usize, t: impl Fn(usize) -> String) -> String {
+        let mut s = String::from("time_s,distance_m,h1_m,h2_m,h3_m\n");
+        for k in 0..n {
+            let _ = writeln!(s, "{},{},0.5,0.5,0.5", t(k), 0.02 * k as f64);
+        }
+        s
     }
 
     #[test]
-    fn jitter_within_the_tolerance_is_accepted() {
-        let r = ok(
-            "time_s,distance_m,h1_m,h2_m,h3_m\n0,0,1,1,1\n0.00109,0,1,1,1\n\
-                    0.002,0,1,1,1\n0.003,0,1,1,1\n",
+    fn real_logger_clocks_give_consecutive_frames() {
+        // (what, time of row k, the measured rate it must give, Hz, to 1e-6 relative)
+        type Clock = Box<dyn Fn(usize) -> String>;
+        let clocks: [(&str, Clock, f64); 4] = [
+            (
+                "10 ppm fast",
+                Box::new(|k| format!("{:?}", k as f64 * 1e-3 / (1.0 + 1e-5))),
+                1000.01,
+            ),
+            (
+                "1 ppm slow",
+                Box::new(|k| format!("{:?}", k as f64 * 1e-3 / (1.0 - 1e-6))),
+                999.999,
+            ),
+            (
+                "from 86 000 s",
+                Box::new(|k| format!("{:?}", 86_000.0 + k as f64 * 1e-3)),
+                1000.0,
+            ),
+            (
+                "UNIX epoch, %.6f",
+                Box::new(|k| format!("{:.6}", 1_766_570_000.0 + k as f64 * 1e-3)),
+                1000.0,
+            ),
+        ];
+        for (what, t, rate) in &clocks {
+            let r = ok(&timed(5000, t));
+            assert!(
+                r.seq.iter().enumerate().all(|(k, &s)| s as usize == k),
+                "{what}"
+            );
+            let measured = 1.0 / r.period_s;
+            assert!((measured / rate - 1.0).abs() < 2e-6, "{what}: {measured}");
+        }
+    }
+
+    #[test]
+    fn jitter_of_20_us_is_accepted_and_ignored() {
+        // σ = 20 µs: Gaussian by Box-Muller from a fixed LCG.
+        let mut state = 12345u64;
+        let mut uniform = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+        };
+        let jitter: Vec<f64> = (0..100_000)
+            .map(|_| {
+                let (a, b) = (uniform(), uniform());
+                20e-6 * (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
+            })
+            .collect();
+        let sd = (jitter.iter().map(|j| j * j).sum::<f64>() / jitter.len() as f64).sqrt();
+        assert!((sd / 20e-6 - 1.0).abs() < 0.02, "{sd}");
+        let r = ok(&timed(jitter.len(), |k| {
+            format!("{:?}", k as f64 * 1e-3 + jitter[k])
+        }));
+        assert_eq!(r.seq.last(), Some(&99_999));
+        assert!((r.period_s - 1e-3).abs() < 1e-7, "{}", r.period_s);
+    }
+
+    #[test]
+    fn gaps_are_dropped_frames_up_to_the_limit() {
+        // Rows 0..10, then 3 missing samples, then 4 more; and a 1-sample gap later.
+        let times: Vec<usize> = (0..10).chain(13..17).chain(18..20).collect();
+        let text = timed(times.len(), |k| format!("{:?}", times[k] as f64 * 1e-3));
+        let r = ok(&text);
+        assert_eq!(r.seq, times.iter().map(|&t| t as u32).collect::<Vec<_>>());
+        let reader = Reader::new("r.csv", text.as_bytes())
+            .unwrap()
+            .max_gap_frames(3);
+        let mut reader = reader;
+        assert!(reader.by_ref().all(|s| s.is_ok()));
+        assert_eq!((reader.stats().gaps, reader.stats().dropped_frames), (2, 4));
+        let e = Reader::new("r.csv", text.as_bytes())
+            .unwrap()
+            .max_gap_frames(2)
+            .find_map(Result::err)
+            .unwrap()
+            .to_string();
+        assert!(
+            e.contains(
+                "row 12, column 1 (time_s): 0.013 is 4 ms after the row before: a gap of 3 \
+                        missing samples at 1 ms; the firmware bridges at most --max-gap-frames 2"
+            ),
+            "{e}"
         );
-        assert!((r.period_s - 0.001).abs() < 1e-15, "{}", r.period_s);
+    }
+
+    #[test]
+    fn spreadsheet_exports_read_as_the_plain_file() {
+        let plain =
+            "time_s,distance_m,h1_m,h2_m,h3_m\n0,0,0.5,0.25,0.125\n0.001,0.02,0.5,0.25,0.125\n";
+        let want = ok(plain);
+        for text in [
+            "\u{feff}time_s,distance_m,h1_m,h2_m,h3_m\r\n0,0,0.5,0.25,0.125\r\n0.001,0.02,0.5,0.25,0.125\r\n",
+            "\"time_s\",\"distance_m\",\"h1_m\",\"h2_m\",\"h3_m\"\n0,0,0.5,0.25,0.125\n\"0.001\",0.02,0.5,0.25,0.125\n",
+            "time_s;distance_m;h1_m;h2_m;h3_m\n0;0;0,5;0,25;0,125\n0,001;0,02;0,5;0,25;0,125\n",
+            "\u{feff}\"time_s\";\"distance_m\";\"h1_m\";\"h2_m\";\"h3_m\"\n0;0;0.5;0.25;0.125\n0.001;0.02;0.5;0.25;0.125\n",
+            "time_s\tdistance_m\th1_m\th2_m\th3_m\n0\t0\t0,5\t0,25\t0,125\n0,001\t0,02\t0.5\t0.25\t0.125\n",
+        ] {
+            assert_eq!(ok(text), want, "{text:?}");
+        }
+        // A `;` file with a decimal comma in a cell that is not a number names the cell.
+        let e = err("time_s;distance_m;h1_m;h2_m;h3_m\n0;0;0,5;0,2,5;0\n");
+        assert!(
+            e.contains("row 2, column 4 (h2_m): \"0,2,5\" is not a number"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn a_coarse_odometer_is_found_and_smoothed() {
+        // 1 cm steps at 20.3 m/s: the smoothed odometer is within 1 mm of the true travel,
+        // non-decreasing, and a fine one is left alone.
+        let n = 20_000;
+        let truth = |k: usize| 5.0 + 20.3 * k as f64 * 1e-3;
+        let mut text = String::from("time_s,distance_m,h1_m,h2_m,h3_m\n");
+        for k in 0..n {
+            let d = (truth(k) / 0.01).round() * 0.01;
+            let _ = writeln!(text, "{:?},{d:.2},0.5,0.5,0.5", k as f64 * 1e-3);
+        }
+        let r = ok(&text);
+        let o = r.odometer.expect("a coarse odometer");
+        assert_eq!(o.resolution_m, 0.01);
+        assert_eq!(o.half_window, 99);
+        assert!(r.distance_m.windows(2).all(|w| w[0] <= w[1]));
+        let err: Vec<f64> = (0..n).map(|k| r.distance_m[k] - truth(k)).collect();
+        // Within the fit's half window of either end the window is one-sided.
+        let h = o.half_window;
+        let worst = |e: &[f64]| e.iter().fold(0.0f64, |a, e| a.max(e.abs()));
+        let rms = (err[h..n - h].iter().map(|e| e * e).sum::<f64>() / (n - 2 * h) as f64).sqrt();
+        assert!(worst(&err[h..n - h]) < 1e-3, "{}", worst(&err[h..n - h]));
+        assert!(worst(&err) < 0.005, "{}", worst(&err));
+        assert!(rms < 6e-4, "{rms}");
+        // (The raw quantisation error is 1/sqrt(12) cm = 2.9 mm RMS.) Equal steps are exact,
+        // and one reading off the 1 mm grid in the first rows is not coarse.
+        let fine = timed(2000, |k| format!("{:?}", k as f64 * 1e-3));
+        assert_eq!(ok(&fine).odometer, None);
+        let text = text.replacen("0.001,5.02,", "0.001,5.0200001,", 1);
+        assert_eq!(ok(&text).odometer, None);
+    }
+
+    /// A recording of `rows` rows generated as it is read (1 kHz, 20.3 m/s, a 1 cm odometer).
+    struct Generated {
+        rows: usize,
+        next: usize,
+        line: Vec<u8>,
+        at: usize,
+    }
+
+    impl std::io::Read for Generated {
+        fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+            if self.at == self.line.len() {
+                if self.next > self.rows {
+                    return Ok(0);
+                }
+                self.line.clear();
+                if self.next == 0 {
+                    self.line
+                        .extend_from_slice(b"time_s,distance_m,h1_m,h2_m,h3_m,h4_m,h5_m\n");
+                } else {
+                    let k = (self.next - 1) as f64;
+                    let d = (k * 0.0203 / 0.01).round() * 0.01;
+                    use std::io::Write as _;
+                    let _ = writeln!(&mut self.line, "{},{d:.2},0.5,0.5,0.5,0.5,0.5", k * 1e-3);
+                }
+                self.next += 1;
+                self.at = 0;
+            }
+            let n = buf.len().min(self.line.len() - self.at);
+            buf[..n].copy_from_slice(&self.line[self.at..self.at + n]);
+            self.at += n;
+            Ok(n)
+        }
+    }
+
+    #[test]
+    fn memory_does_not_grow_with_the_length() {
+        let rows = 2_000_000;
+        let input = std::io::BufReader::new(Generated {
+            rows,
+            next: 0,
+            line: Vec::new(),
+            at: 0,
+        });
+        let mut r = Reader::new("g.csv", input).unwrap();
+        assert!(
+            r.info().odometer.is_some(),
+            "the window buffer is exercised too"
+        );
+        let mut n = 0usize;
+        let mut early = 0;
+        while let Some(s) = r.next() {
+            s.unwrap();
+            n += 1;
+            if n == 2 * LOOKAHEAD_ROWS {
+                early = r.buffer_bytes();
+            }
+        }
+        assert_eq!(n, rows);
+        assert_eq!(r.buffer_bytes(), early);
+        assert_eq!(r.stats().last.map(|s| s.seq), Some(rows as u32 - 1));
+        assert!(r.buffer_bytes() < 1 << 20, "{}", r.buffer_bytes());
     }
 }

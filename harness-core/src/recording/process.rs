@@ -2,17 +2,35 @@
 //! would: readings become counts with the configuration's resolutions
 //! (`round(value / resolution)`, half away from zero, the model's own
 //! [`fmu::model::sensors::counts`]; the odometer modulo 2^32,
-//! [`fmu::model::sensors::wrapping_counts`]), sample k is frame k.
+//! [`fmu::model::sensors::wrapping_counts`]), sample k is frame `seq` (a gap in the recording
+//! is a run of dropped frames). [`Run`] does it one sample at a time, in constant memory.
 
-use super::format::{Info, Recording};
+use super::format::{rounded, Info, Recording, Sample, Stats, TIME};
 use crate::error::HarnessError;
 use crate::processed::{indicator_output, STATUS};
 use crate::processing::{firmware_config, Stage};
+use firmware_core::butterworth::coefficients::SAMPLE_RATE_HZ;
 use firmware_core::frame::MAX_SENSORS;
 use firmware_core::{status, Config, FilterVariant, Frame, Indicator, Output, Processor};
 use fmu::model::sensors::{counts, wrapping_counts};
-use fmu::model::Params;
+use fmu::model::{readable, Params};
 use std::fmt::Write as _;
+
+/// Largest relative difference between a recording's measured sample rate and the rate of
+/// firmware-core's filter table (1000 Hz) that is processed as that rate: the firmware counts
+/// frames, not seconds, so a logger clock this far off only stretches the time axis.
+pub const RATE_TOLERANCE: f64 = 1e-3;
+
+/// A filtered indicator counts for summary.md's largest value only from this many
+/// consecutive valid frames on (the filter's start-up transient is over;
+/// [`super::compare::FILTER_SETTLE_FRAMES`]).
+pub const SETTLE_FRAMES: u64 = super::compare::FILTER_SETTLE_FRAMES as u64;
+
+/// The frames the `recording` test image of `cargo xtask qemu-recording` holds: its log is at
+/// most [`firmware_core::golden::RECORDING_IMAGE_LOG_BYTES`].
+pub const RECORDING_IMAGE_FRAMES: usize = (firmware_core::golden::RECORDING_IMAGE_LOG_BYTES
+    - firmware_core::golden::HEADER_BYTES)
+    / firmware_core::golden::RECORD_BYTES;
 
 /// The firmware options a recording is processed with (everything else is
 /// [`Config::for_sensors`]'s).
@@ -30,7 +48,13 @@ pub struct FirmwareOptions {
     pub speed_max_m_s: f64,
     /// Longest run of missing frames bridged by interpolation.
     pub max_gap_frames: u32,
+    /// The recording's odometer calibration: `distance_m` times this is the travel the
+    /// firmware counts (1: as recorded; [`ODOMETER_SCALE_RANGE`]).
+    pub odometer_scale: f64,
 }
+
+/// The range of [`FirmwareOptions::odometer_scale`] (the simulated odometer's range).
+pub const ODOMETER_SCALE_RANGE: [f64; 2] = super::ODOMETER_SCALE_RANGE;
 
 impl FirmwareOptions {
     /// The defaults of the harness (the paper's resolutions, [`firmware_config`] of the
@@ -44,21 +68,26 @@ impl FirmwareOptions {
             odometer_resolution_m: c.odometer_resolution_m,
             speed_max_m_s: c.speed_max_m_s,
             max_gap_frames: c.max_gap_frames,
+            odometer_scale: 1.0,
         }
     }
 
     /// The firmware configuration for `sensors` sensors `spacing_factor` spacings apart
-    /// sampled as `info` says, checked by firmware-core ([`Config::validate`]).
+    /// sampled as `info` says, checked by firmware-core ([`Config::validate`]). A measured
+    /// rate within [`RATE_TOLERANCE`] of the filter table's is processed as the table's rate.
     pub fn config(
         &self,
         info: &Info,
         sensors: usize,
         spacing_factor: f64,
     ) -> Result<Config, HarnessError> {
+        check_rate(info)?;
+        super::check_odometer_scale(self.odometer_scale)
+            .map_err(|m| HarnessError::Usage(format!("{}: --odometer-scale {m}", info.source)))?;
         let mut c = Config::for_sensors(
             sensors as u32,
             self.sensor_spacing_m * spacing_factor,
-            info.period_s,
+            1.0 / SAMPLE_RATE_HZ,
             self.sensor_resolution_m,
             self.pitch_resolution_rad,
             self.odometer_resolution_m,
@@ -67,39 +96,59 @@ impl FirmwareOptions {
         c.max_gap_frames = self.max_gap_frames;
         c.validate().map_err(|e| {
             HarnessError::Usage(format!(
-                "{}: the firmware cannot process it: {} = {}: {} (sample rate from {}, \
-                 spacing from --sensor-spacing, the rest from the firmware options)",
+                "{}: the firmware cannot process it: {} = {}: {} (spacing from \
+                 --sensor-spacing, the rest from the firmware options)",
                 info.source,
                 e.field.name(),
                 fmu::model::readable(e.value),
                 e.allowed,
-                super::format::TIME
             ))
         })?;
         Ok(c)
     }
 }
 
-/// The frames of a recording: sample k → frame k, the readings of the sensors in `slots`
-/// (indices into the recording's sensors, front first) in counts of `config`'s resolutions.
-/// Without a pitch column the pitch counts are 0.
+/// The recording's measured sample rate, Hz, if within [`RATE_TOLERANCE`] of the filter
+/// table's [`SAMPLE_RATE_HZ`]; otherwise the error naming both.
+pub fn check_rate(info: &Info) -> Result<f64, HarnessError> {
+    let measured = 1.0 / info.period_s;
+    if (measured / SAMPLE_RATE_HZ - 1.0).abs() <= RATE_TOLERANCE {
+        return Ok(measured);
+    }
+    Err(HarnessError::Usage(format!(
+        "{}: column {TIME}: the sample rate is {} Hz (a step of {} ms over the first rows); \
+         firmware-core's filter is designed for {} Hz and accepts rates within ±{} % of it \
+         ({} to {} Hz)",
+        info.source,
+        rounded(measured),
+        rounded(info.period_s * 1e3),
+        SAMPLE_RATE_HZ,
+        RATE_TOLERANCE * 100.0,
+        rounded(SAMPLE_RATE_HZ * (1.0 - RATE_TOLERANCE)),
+        rounded(SAMPLE_RATE_HZ * (1.0 + RATE_TOLERANCE)),
+    )))
+}
+
+/// Sample `s` as a frame: the readings of the sensors in `slots` (indices into the
+/// recording's sensors, front first) in counts of `config`'s resolutions, frame number
+/// `s.seq`. Without a pitch column the pitch counts are 0.
+pub fn frame(s: &Sample, config: &Config, slots: &[usize]) -> Frame {
+    let mut h_counts = [0; MAX_SENSORS];
+    for (i, &k) in slots.iter().enumerate() {
+        h_counts[i] = counts(s.h_m[k], config.sensor_resolution_m);
+    }
+    Frame {
+        seq: s.seq,
+        h_counts,
+        pitch_counts: counts(s.pitch_rad, config.pitch_resolution_rad),
+        odometer_counts: wrapping_counts(s.distance_m, config.odometer_resolution_m),
+    }
+}
+
+/// The frames of a recording ([`frame`] of each sample).
 pub fn frames(rec: &Recording, config: &Config, slots: &[usize]) -> Vec<Frame> {
     (0..rec.len())
-        .map(|k| {
-            let mut h_counts = [0; MAX_SENSORS];
-            for (i, &s) in slots.iter().enumerate() {
-                h_counts[i] = counts(rec.h_m[k][s], config.sensor_resolution_m);
-            }
-            Frame {
-                seq: k as u32,
-                h_counts,
-                pitch_counts: rec
-                    .pitch_rad
-                    .as_ref()
-                    .map_or(0, |p| counts(p[k], config.pitch_resolution_rad)),
-                odometer_counts: wrapping_counts(rec.distance_m[k], config.odometer_resolution_m),
-            }
-        })
+        .map(|k| frame(&rec.sample(k), config, slots))
         .collect()
 }
 
@@ -123,14 +172,23 @@ pub fn indicators(rec: &Recording) -> Vec<Indicator> {
         .collect()
 }
 
-/// The recording's frames as firmware-core's frame log (the golden-vector format,
-/// [`firmware_core::golden`]), the input the Cortex-M test image replays
-/// (`cargo xtask qemu-recording`). The format holds no configuration: it is read with
-/// `Config::five_sensor()` / `Config::three_sensor()`, so the recording's configuration (its
-/// sample rate, `--sensor-spacing` and the firmware options) must be that one.
-pub fn frame_log(rec: &Recording, options: &FirmwareOptions) -> Result<Vec<u8>, HarnessError> {
-    let config = options.config(&rec.info(), rec.sensors, 1.0)?;
-    let fixed = if rec.sensors == 3 {
+/// [`indicators`] of a recording a reader reads.
+pub fn indicators_of(info: &Info) -> Vec<Indicator> {
+    Indicator::ALL
+        .into_iter()
+        .filter(|&i| match i {
+            Indicator::Curvature => true,
+            Indicator::CurvatureNoPitch => info.pitch,
+            Indicator::Kurtosis => info.sensors == 5,
+        })
+        .collect()
+}
+
+/// Refuses a frame log for a recording not processed with firmware-core's default
+/// configuration for its sensor count (the log holds no configuration).
+pub fn check_frame_log(info: &Info, options: &FirmwareOptions) -> Result<Config, HarnessError> {
+    let config = options.config(info, info.sensors, 1.0)?;
+    let fixed = if info.sensors == 3 {
         Config::three_sensor()
     } else {
         Config::five_sensor()
@@ -164,22 +222,17 @@ pub fn frame_log(rec: &Recording, options: &FirmwareOptions) -> Result<Vec<u8>, 
                 config.max_gap_frames as f64,
                 fixed.max_gap_frames as f64,
             ),
-            (
-                "the sample rate of time_s, Hz",
-                config.sample_rate_hz,
-                fixed.sample_rate_hz,
-            ),
         ];
         let differ: Vec<String> = fields
             .iter()
             .filter(|(_, a, b)| a != b)
-            .map(|(name, a, b)| format!("{name} {a} (the log needs {b})"))
+            .map(|(name, a, b)| format!("{name} {} (the log needs {})", rounded(*a), rounded(*b)))
             .collect();
         return Err(HarnessError::Usage(format!(
             "{}: --frames: the frame log holds no configuration and is replayed with \
              firmware-core's {}-sensor default; this recording's differs: {}",
-            rec.source,
-            rec.sensors,
+            info.source,
+            info.sensors,
             if differ.is_empty() {
                 "in a derived field".to_string()
             } else {
@@ -187,11 +240,62 @@ pub fn frame_log(rec: &Recording, options: &FirmwareOptions) -> Result<Vec<u8>, 
             }
         )));
     }
-    let slots: Vec<usize> = (0..rec.sensors).collect();
-    Ok(firmware_core::golden::encode(
-        rec.sensors as u32,
-        &frames(rec, &config, &slots),
-    ))
+    Ok(config)
+}
+
+/// A frame log being collected, refused beyond [`RECORDING_IMAGE_FRAMES`] frames.
+pub struct FrameLog {
+    sensors: usize,
+    frames: Vec<Frame>,
+}
+
+impl FrameLog {
+    /// An empty log of `info`'s recording, which must be processed with firmware-core's
+    /// default configuration ([`check_frame_log`]).
+    pub fn new(info: &Info, options: &FirmwareOptions) -> Result<FrameLog, HarnessError> {
+        check_frame_log(info, options)?;
+        Ok(FrameLog {
+            sensors: info.sensors,
+            frames: Vec::new(),
+        })
+    }
+
+    /// Adds a frame; refuses the one beyond what the QEMU image holds.
+    pub fn push(&mut self, source: &str, frame: Frame) -> Result<(), HarnessError> {
+        if self.frames.len() == RECORDING_IMAGE_FRAMES {
+            return Err(HarnessError::Usage(format!(
+                "{source}: --frames: more than {RECORDING_IMAGE_FRAMES} frames ({} s at {} Hz): \
+                 the recording test image of `cargo xtask qemu-recording` holds at most {} MiB \
+                 of frame log; cut the recording",
+                RECORDING_IMAGE_FRAMES as f64 / SAMPLE_RATE_HZ,
+                SAMPLE_RATE_HZ,
+                firmware_core::golden::RECORDING_IMAGE_LOG_BYTES >> 20
+            )));
+        }
+        self.frames.push(frame);
+        Ok(())
+    }
+
+    /// The log's bytes (the golden-vector format).
+    pub fn encode(&self) -> Vec<u8> {
+        firmware_core::golden::encode(self.sensors as u32, &self.frames)
+    }
+}
+
+/// The recording's frames as firmware-core's frame log (the golden-vector format,
+/// [`firmware_core::golden`]), the input the Cortex-M test image replays
+/// (`cargo xtask qemu-recording`). The format holds no configuration: it is read with
+/// `Config::five_sensor()` / `Config::three_sensor()`, so the recording's configuration (its
+/// `--sensor-spacing` and the firmware options) must be that one; and it holds at most
+/// [`RECORDING_IMAGE_FRAMES`] frames.
+pub fn frame_log(rec: &Recording, options: &FirmwareOptions) -> Result<Vec<u8>, HarnessError> {
+    let info = rec.info();
+    let mut log = FrameLog::new(&info, options)?;
+    let run = Run::new(&info, options, FilterVariant::Q31)?;
+    for k in 0..rec.len() {
+        log.push(&rec.source, run.frame(&rec.sample(k)))?;
+    }
+    Ok(log.encode())
 }
 
 /// A processed recording: the firmware's output for every frame.
@@ -209,15 +313,146 @@ pub fn process(
     options: &FirmwareOptions,
     filter: FilterVariant,
 ) -> Result<Processed, HarnessError> {
-    let config = options.config(&rec.info(), rec.sensors, 1.0)?;
-    let slots: Vec<usize> = (0..rec.sensors).collect();
-    let outputs = run(&config, &frames(rec, &config, &slots))?;
+    let mut run = Run::new(&rec.info(), options, filter)?;
+    let outputs = (0..rec.len()).map(|k| run.push(&rec.sample(k))).collect();
     Ok(Processed {
-        config,
+        config: run.config,
         filter,
-        indicators: indicators(rec),
+        indicators: run.indicators,
         outputs,
     })
+}
+
+/// The status flags summary.md counts, with their names.
+pub const STATUS_FLAGS: [(&str, u32); 7] = [
+    ("CURVATURE_VALID", status::CURVATURE_VALID),
+    ("KURTOSIS_VALID", status::KURTOSIS_VALID),
+    ("WARMING_UP", status::WARMING_UP),
+    ("DROPPED", status::DROPPED),
+    ("INVALID_INPUT", status::INVALID_INPUT),
+    ("RESTARTED", status::RESTARTED),
+    ("SATURATED", status::SATURATED),
+];
+
+/// What summary.md says of one indicator, gathered frame by frame.
+#[derive(Clone, Copy, Debug, Default)]
+struct IndicatorTally {
+    valid: u64,
+    /// Consecutive valid frames up to the last one.
+    run: u64,
+    /// The largest |filtered| from the [`SETTLE_FRAMES`]th consecutive valid frame on and
+    /// its distance_m.
+    settled: Option<(f64, f64)>,
+    /// The largest |filtered| of all valid frames and its distance_m.
+    any: Option<(f64, f64)>,
+}
+
+/// What summary.md says, gathered frame by frame (constant memory).
+#[derive(Clone, Debug)]
+pub struct Tally {
+    flags: [u64; STATUS_FLAGS.len()],
+    indicators: Vec<(Indicator, IndicatorTally)>,
+}
+
+impl Tally {
+    /// An empty tally of `indicators`.
+    pub fn new(indicators: &[Indicator]) -> Tally {
+        Tally {
+            flags: [0; STATUS_FLAGS.len()],
+            indicators: indicators
+                .iter()
+                .map(|&i| (i, IndicatorTally::default()))
+                .collect(),
+        }
+    }
+
+    /// Adds the output `o` of the frame of sample `s`.
+    pub fn add(&mut self, s: &Sample, o: &Output, filter: FilterVariant) {
+        for (n, (_, bit)) in self.flags.iter_mut().zip(STATUS_FLAGS) {
+            *n += u64::from(o.status & bit != 0);
+        }
+        let restarted = o.status & status::RESTARTED != 0;
+        for (i, t) in &mut self.indicators {
+            if !o.is_valid(*i) || restarted {
+                t.run = 0;
+                if !o.is_valid(*i) {
+                    continue;
+                }
+            }
+            t.valid += 1;
+            t.run += 1;
+            let v = o.filtered_m(*i, filter).abs();
+            let larger = |best: Option<(f64, f64)>| best.is_none_or(|(b, _)| v > b);
+            if larger(t.any) {
+                t.any = Some((v, s.distance_m));
+            }
+            if t.run >= SETTLE_FRAMES && larger(t.settled) {
+                t.settled = Some((v, s.distance_m));
+            }
+        }
+    }
+}
+
+/// One recording through a [`Processor`], one sample at a time: the frames, the outputs and
+/// the [`Tally`] for summary.md.
+pub struct Run {
+    pub config: Config,
+    pub filter: FilterVariant,
+    pub indicators: Vec<Indicator>,
+    processor: Processor,
+    slots: Vec<usize>,
+    odometer_scale: f64,
+    tally: Tally,
+}
+
+impl Run {
+    /// A fresh processor for `info`'s recording with all its sensors.
+    pub fn new(
+        info: &Info,
+        options: &FirmwareOptions,
+        filter: FilterVariant,
+    ) -> Result<Run, HarnessError> {
+        let config = options.config(info, info.sensors, 1.0)?;
+        let processor = Processor::new(&config)
+            .map_err(|e| HarnessError::Usage(format!("the firmware configuration: {e}")))?;
+        let indicators = indicators_of(info);
+        Ok(Run {
+            config,
+            filter,
+            tally: Tally::new(&indicators),
+            indicators,
+            processor,
+            slots: (0..info.sensors).collect(),
+            odometer_scale: options.odometer_scale,
+        })
+    }
+
+    /// The frame of `s` (its distance times [`FirmwareOptions::odometer_scale`]).
+    pub fn frame(&self, s: &Sample) -> Frame {
+        let scaled = Sample {
+            distance_m: s.distance_m * self.odometer_scale,
+            ..*s
+        };
+        frame(&scaled, &self.config, &self.slots)
+    }
+
+    /// Pushes the frame of `s`; returns the firmware's output.
+    pub fn push(&mut self, s: &Sample) -> Output {
+        let f = self.frame(s);
+        self.push_frame(s, &f)
+    }
+
+    /// Pushes `f`, the frame of `s`.
+    pub fn push_frame(&mut self, s: &Sample, f: &Frame) -> Output {
+        let o = self.processor.push(f);
+        self.tally.add(s, &o, self.filter);
+        o
+    }
+
+    /// `summary.md` of what has been pushed: `info` and the reader's `stats`.
+    pub fn summary(&self, info: &Info, stats: &Stats) -> String {
+        render_summary(info, stats, &self.config, self.filter, &self.tally)
+    }
 }
 
 /// The columns of `indicators.csv`: `time_s`, `distance_m`, `<indicator>_raw`,
@@ -235,6 +470,27 @@ pub fn indicators_header(indicators: &[Indicator]) -> String {
     s
 }
 
+/// Appends the `indicators.csv` row of sample `s` and its output `out` to `line`.
+pub fn indicators_row(
+    line: &mut String,
+    s: &Sample,
+    out: &Output,
+    indicators: &[Indicator],
+    filter: FilterVariant,
+) {
+    let mut buf = ryu::Buffer::new();
+    line.push_str(buf.format(s.time_s));
+    line.push(',');
+    line.push_str(buf.format(s.distance_m));
+    for &i in indicators {
+        line.push(',');
+        line.push_str(buf.format(out.raw_m(i)));
+        line.push(',');
+        line.push_str(buf.format(out.filtered_m(i, filter)));
+    }
+    let _ = writeln!(line, ",{}", out.status);
+}
+
 /// `indicators.csv`: one row per frame (floats in their shortest round-trip form, `ryu`).
 pub fn indicators_csv(rec: &Recording, p: &Processed) -> String {
     // At most 24 bytes a float (`-1.2345678901234567e-100,`), 12 for the status.
@@ -242,81 +498,131 @@ pub fn indicators_csv(rec: &Recording, p: &Processed) -> String {
     let mut s = String::with_capacity((rec.len() + 1) * row);
     s.push_str(&indicators_header(&p.indicators));
     s.push('\n');
-    let mut buf = ryu::Buffer::new();
     for (k, out) in p.outputs.iter().enumerate() {
-        s.push_str(buf.format(rec.time_s[k]));
-        s.push(',');
-        s.push_str(buf.format(rec.distance_m[k]));
-        for &i in &p.indicators {
-            s.push(',');
-            s.push_str(buf.format(out.raw_m(i)));
-            s.push(',');
-            s.push_str(buf.format(out.filtered_m(i, p.filter)));
-        }
-        let _ = writeln!(s, ",{}", out.status);
+        indicators_row(&mut s, &rec.sample(k), out, &p.indicators, p.filter);
     }
     s
 }
 
 /// `summary.md`: the recording, the configuration, the status flags and each filtered
-/// indicator's largest magnitude.
+/// indicator's largest magnitude once the filter has settled.
 pub fn summary(rec: &Recording, p: &Processed) -> String {
-    let n = rec.len();
-    let mut s = format!("# {}\n\n", rec.source);
+    let mut tally = Tally::new(&p.indicators);
+    let mut stats = Stats::default();
+    for (k, o) in p.outputs.iter().enumerate() {
+        let s = rec.sample(k);
+        tally.add(&s, o, p.filter);
+        stats.samples += 1;
+        stats.first = stats.first.or(Some(s));
+        stats.last = Some(s);
+        if k > 0 {
+            let missing = u64::from(s.seq - rec.seq[k - 1] - 1);
+            stats.dropped_frames += missing;
+            stats.gaps += u64::from(missing > 0);
+        }
+    }
+    render_summary(&rec.info(), &stats, &p.config, p.filter, &tally)
+}
+
+fn render_summary(
+    info: &Info,
+    stats: &Stats,
+    config: &Config,
+    filter: FilterVariant,
+    tally: &Tally,
+) -> String {
+    let mut s = format!("# {}\n\n", info.source);
+    let (first, last) = match (stats.first, stats.last) {
+        (Some(a), Some(b)) => (a, b),
+        _ => return s + "No samples.\n",
+    };
     let _ = writeln!(
         s,
-        "{n} frames, {} sensors {} m apart, {:.1} Hz, {:.3} s, distance_m {:.3} to {:.3} m; \
+        "{} samples ({} frames), {} sensors {} m apart, {:.3} s, distance_m {:.3} to {:.3} m; \
          filter {}{}.\n",
-        rec.sensors,
-        p.config.sensor_spacing_m,
-        1.0 / rec.period_s,
-        rec.time_s[n - 1] - rec.time_s[0],
-        rec.distance_m[0],
-        rec.distance_m[n - 1],
-        p.filter.name(),
-        if rec.pitch_rad.is_some() {
+        stats.samples,
+        u64::from(last.seq - first.seq) + 1,
+        info.sensors,
+        config.sensor_spacing_m,
+        last.time_s - first.time_s,
+        first.distance_m,
+        last.distance_m,
+        filter.name(),
+        if info.pitch {
             ""
         } else {
             "; no pitch_rad column (pitch 0, curvature_no_pitch not reported)"
         }
     );
-    if !rec.ignored_columns.is_empty() {
-        let _ = writeln!(s, "Ignored columns: {}.\n", rec.ignored_columns.join(", "));
-    }
-    s.push_str("| status flag | frames |\n|---|---|\n");
-    for (name, bit) in [
-        ("CURVATURE_VALID", status::CURVATURE_VALID),
-        ("KURTOSIS_VALID", status::KURTOSIS_VALID),
-        ("WARMING_UP", status::WARMING_UP),
-        ("DROPPED", status::DROPPED),
-        ("INVALID_INPUT", status::INVALID_INPUT),
-        ("RESTARTED", status::RESTARTED),
-        ("SATURATED", status::SATURATED),
-    ] {
-        let c = p.outputs.iter().filter(|o| o.status & bit != 0).count();
-        let _ = writeln!(s, "| {name} | {c} |");
-    }
-    s.push_str("\n| indicator | valid frames | max abs filtered, um | at distance_m, m |\n");
-    s.push_str("|---|---|---|---|\n");
-    for &i in &p.indicators {
-        let mut best = (0.0f64, f64::NAN);
-        let mut valid = 0;
-        for (k, o) in p.outputs.iter().enumerate() {
-            if o.is_valid(i) {
-                valid += 1;
-                let v = o.filtered_m(i, p.filter).abs();
-                if v > best.0 {
-                    best = (v, rec.distance_m[k]);
-                }
-            }
-        }
+    let measured = stats.period_s().map_or(1.0 / info.period_s, |p| 1.0 / p);
+    let _ = writeln!(
+        s,
+        "Sample rate: {} Hz measured over the whole file ({} Hz over the first rows), within \
+         ±{} % of the filter table's {} Hz, so processed as {} Hz: the firmware counts \
+         frames, not seconds.\n",
+        rounded(measured),
+        rounded(1.0 / info.period_s),
+        RATE_TOLERANCE * 100.0,
+        SAMPLE_RATE_HZ,
+        config.sample_rate_hz
+    );
+    if stats.gaps > 0 {
         let _ = writeln!(
             s,
-            "| {} | {valid} | {:.3} | {:.3} |",
-            i.name(),
-            best.0 * 1e6,
-            best.1
+            "Gaps: {} with {} missing samples in all, each at most --max-gap-frames {}; the \
+             firmware sees them as dropped frames.\n",
+            stats.gaps, stats.dropped_frames, config.max_gap_frames
         );
+    }
+    if let Some(o) = info.odometer {
+        let _ = writeln!(
+            s,
+            "Odometer: distance_m in steps of {} m; smoothed by a linear fit against the frame \
+             number over {} samples on either side.\n",
+            readable(o.resolution_m),
+            o.half_window
+        );
+    }
+    if !info.ignored_columns.is_empty() {
+        let _ = writeln!(s, "Ignored columns: {}.\n", info.ignored_columns.join(", "));
+    }
+    s.push_str("| status flag | frames |\n|---|---|\n");
+    for ((name, _), n) in STATUS_FLAGS.iter().zip(tally.flags) {
+        let _ = writeln!(s, "| {name} | {n} |");
+    }
+    s.push_str(
+        "\nRESTARTED marks a frame on which the firmware's buffers start again; the first \
+         frame always does (there is nothing before it), so 1 means no restart after it.\n",
+    );
+    let _ = writeln!(
+        s,
+        "\n| indicator | valid frames | max abs filtered after settling, µm | at distance_m, \
+         m |\n|---|---|---|---|"
+    );
+    for (i, t) in &tally.indicators {
+        let (v, at) = match t.settled {
+            Some((v, at)) => (format!("{:.3}", v * 1e6), format!("{at:.3}")),
+            None => ("–".into(), "–".into()),
+        };
+        let _ = writeln!(s, "| {} | {} | {v} | {at} |", i.name(), t.valid);
+    }
+    let _ = writeln!(
+        s,
+        "\nAfter settling: from the {SETTLE_FRAMES}th consecutive valid frame of an indicator \
+         on (a restart starts the count again), so the filter's start-up transient is not \
+         reported as the largest value."
+    );
+    for (i, t) in &tally.indicators {
+        if let (Some((a, at)), Some((b, _))) = (t.any, t.settled) {
+            if a > b {
+                let _ = writeln!(
+                    s,
+                    "{}: {:.3} µm at distance_m {at:.3} m during settling.",
+                    i.name(),
+                    a * 1e6
+                );
+            }
+        }
     }
     s
 }

@@ -1,7 +1,8 @@
 //! `tsd process` and `tsd compare` as whole jobs: harness-core's recording processing and
 //! comparison ([`harness_core::recording`]) plus their figures. Every file is complete when
-//! it appears: each is written atomically (figures through a scratch directory), the summary
-//! (`summary.md`, `compare.md`) last.
+//! it appears: each is written into the output directory's scratch directory and moved in
+//! when the run finishes, the summary (`summary.md`, `compare.md`) last
+//! ([`harness_core::recording::OutDir`]).
 
 mod compare;
 mod process;
@@ -20,11 +21,14 @@ pub(crate) fn write_figure(out: &OutDir, fig: &Figure) -> Result<(), HarnessErro
 }
 
 pub(crate) fn note_ignored(rec: &Recording) {
-    if !rec.ignored_columns.is_empty() {
+    note_ignored_columns(&rec.source, &rec.ignored_columns);
+}
+
+pub(crate) fn note_ignored_columns(source: &str, ignored_columns: &[String]) {
+    if !ignored_columns.is_empty() {
         eprintln!(
-            "note: {}: ignored columns {}",
-            rec.source,
-            rec.ignored_columns.join(", ")
+            "note: {source}: ignored columns {}",
+            ignored_columns.join(", ")
         );
     }
 }
