@@ -272,3 +272,50 @@ impl Drop for OutDir {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn an_unfinished_out_dir_is_marked_and_an_abandoned_one_leaves_nothing() {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path().join("o");
+        // Killed (no destructor runs): the marker says so.
+        let out = OutDir::create_owning(&dir, "--out", |n| n.ends_with(".csv")).unwrap();
+        out.write("a.csv", "1").unwrap();
+        let scratch = out.scratch().to_path_buf();
+        std::mem::forget(out);
+        assert!(dir.join(INCOMPLETE).is_file());
+        assert!(scratch.join("a.csv").is_file());
+        // Dropped after an error: what it wrote goes, the marker too; a directory it did not
+        // create stays.
+        let out = OutDir::create_owning(&dir, "--out", |n| n.ends_with(".csv")).unwrap();
+        out.write("b.csv", "2").unwrap();
+        drop(out);
+        assert!(!dir.join(INCOMPLETE).exists());
+        assert!(!dir.join("b.csv").exists());
+        // Finished: this run's files, a previous run's owned files removed, a killed run's
+        // scratch removed, other files kept.
+        std::fs::write(dir.join("old.csv"), "stale").unwrap();
+        std::fs::write(dir.join("notes.md"), "mine").unwrap();
+        let out = OutDir::create_owning(&dir, "--out", |n| n.ends_with(".csv")).unwrap();
+        out.write("c.csv", "3").unwrap();
+        out.write("summary.md", "done").unwrap();
+        out.finish().unwrap();
+        assert_eq!(names(&dir), ["c.csv", "notes.md", "summary.md"]);
+        // A directory it created is removed when abandoned empty.
+        let fresh = tmp.path().join("fresh");
+        drop(OutDir::create(&fresh, "--out").unwrap());
+        assert!(!fresh.exists());
+    }
+}
