@@ -105,7 +105,7 @@ fn the_f32_filter_compares_the_float_indicators() {
     let b = [bridge(&p, p.approach_length, p.span)];
     let on = |filter| {
         let c = capture(&rec.info(), rec.samples(), &options, &b, filter).unwrap();
-        c.bridges[0].kept.clone()
+        c.processed(0, 1.0).unwrap()
     };
     let (q31, f32) = (on(FilterVariant::Q31), on(FilterVariant::F32));
     assert_eq!(q31.len(), f32.len());

@@ -453,6 +453,8 @@ fn join(a: &Recording, b: &Recording) -> Recording {
         .extend(b.time_s.iter().map(|t| t0 + t - b.time_s[0]));
     r.distance_m
         .extend(b.distance_m.iter().map(|d| d0 + d - b.distance_m[0]));
+    let q0 = a.seq[a.len() - 1] + 1;
+    r.seq.extend(b.seq.iter().map(|q| q0 + q - b.seq[0]));
     r.h_m.extend_from_slice(&b.h_m);
     if let (Some(p), Some(q)) = (r.pitch_rad.as_mut(), b.pitch_rad.as_ref()) {
         p.extend_from_slice(q);
@@ -531,10 +533,13 @@ fn a_route_of_two_bridges_gives_one_verdict_per_bridge() {
             "{}: {:?} {:?} {:?}",
             b.bridge.name, c.verdict, c.not_judged, c.on_bridge.alignment
         );
-        if let Some(verdict) = c.verdict {
-            assert_eq!(verdict.damage_detected, cracked, "{}", b.bridge.name);
-        } else {
-            panic!("{}: {:?}", b.bridge.name, c.not_judged);
+        // Each bridge judged; the cracked one flagged by twice its threshold (the healthy
+        // one is flagged with probability 1/6, so only its score is compared).
+        let verdict = c.verdict.unwrap_or_else(|| panic!("{:?}", c.not_judged));
+        if cracked {
+            assert!(verdict.damage_detected && verdict.score > 2.0 * verdict.threshold);
+            let healthy = v[0].crossings[0].verdict.unwrap();
+            assert!(healthy.score < 0.5 * verdict.score, "{healthy:?}");
         }
         let a = c.on_bridge.alignment.as_ref().unwrap();
         assert!(
@@ -558,10 +563,13 @@ fn the_pass_keeps_only_the_road_around_the_bridges() {
     }
     let sixteen = captured(&long, &b);
     assert!(long.len() >= 16 * rec.len());
-    assert_eq!(two.bridges[0].kept.len(), sixteen.bridges[0].kept.len());
+    assert_eq!(
+        two.bridges[0].samples.len(),
+        sixteen.bridges[0].samples.len()
+    );
     let keep = Keep::around(&b[0]);
     let per_m = 50.0; // 20 m/s at 1 kHz
-    assert!(sixteen.bridges[0].kept.len() as f64 <= (keep.hi_m - keep.lo_m) * per_m + 1.0);
+    assert!(sixteen.bridges[0].samples.len() as f64 <= (keep.hi_m - keep.lo_m) * per_m + 1.0);
 }
 
 #[test]

@@ -24,6 +24,9 @@ pub const BAND_M: (f64, f64) = (0.1, 2.0);
 pub const WINDOW_M: f64 = 80.0;
 /// Shortest window used, m (a shorter stretch of road before the bridge is not aligned).
 pub const MIN_WINDOW_M: f64 = 8.0;
+/// Shortest single window whose halves measure the scale, m (shorter: the offset alone, at
+/// scale 1; the halves of a shorter window measure it to worse than the 0.1 % it corrects).
+pub const MIN_SCALE_WINDOW_M: f64 = 40.0;
 /// Distance between a window and the nearer support, m.
 pub const WINDOW_GAP_M: f64 = 1.0;
 /// Smallest correlation at which a recording counts as aligned. Measured on the model's
@@ -316,7 +319,7 @@ pub fn align(windows: &[Window], rec: &Road) -> Result<Alignment, AlignError> {
     // one), so the scale, searched near the previous guess.
     let parts: Vec<Window> = if found.len() >= 2 {
         vec![found[0].0.clone(), found[found.len() - 1].0.clone()]
-    } else if found[0].0.road.len() as f64 * GRID_STEP_M >= 2.0 * MIN_WINDOW_M {
+    } else if found[0].0.road.len() as f64 * GRID_STEP_M >= MIN_SCALE_WINDOW_M {
         found[0].0.halves().to_vec()
     } else {
         // Too short a window to measure the scale: the offset alone.
@@ -329,7 +332,7 @@ pub fn align(windows: &[Window], rec: &Road) -> Result<Alignment, AlignError> {
             at.push(w.find(rec, &guess, 0.5).ok_or(AlignError::NotCovered)?);
         }
         let ((x1, d1, _), (x2, d2, _)) = (at[0], at[1]);
-        let scale = (d2 - d1) / (x2 - x1);
+        let scale = ((d2 - d1) / (x2 - x1)).clamp(1.0 - SEARCH_SCALE, 1.0 + SEARCH_SCALE);
         guess.offset_m = d1 - scale * x1;
         guess.odometer_scale = scale;
     }

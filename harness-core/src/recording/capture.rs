@@ -1,9 +1,11 @@
-//! One streaming pass over a recording for `tsd compare`: every sample goes through
-//! firmware-core's processors (the 5-sensor TSD's kurtosis, the curvatures of its 3-sensor
-//! TSD), and around each bridge of the route the pass keeps what the comparison needs: sensor
-//! 1's road for the alignment and the filtered indicators. Nothing else is kept, so memory is
-//! bounded by the number of bridges and the length kept around each ([`Keep`]), not by the
-//! file's length.
+//! One streaming pass over a recording for `tsd compare`: around each bridge of the route the
+//! pass keeps the samples ([`Keep`]); nothing else is kept, so memory is bounded by the number
+//! of bridges and the length kept around each (about 230 m, 11 500 samples of 72 bytes at
+//! 20 m/s and 1 kHz: under 1 MB a bridge), not by the file's length. Once the recording is
+//! aligned, each stretch goes through firmware-core's processors (the 5-sensor TSD's
+//! kurtosis, the curvatures of its 3-sensor TSD) with the odometer corrected to the
+//! reference's scale ([`Capture::processed`]): a 0.1 % scale error moves the time shift by a
+//! millimetre a metre, which changes the kurtosis by more than a 30 % crack does.
 
 use super::align::{search_m, Road, BAND_M, WINDOW_GAP_M, WINDOW_M};
 use super::format::{Info, Sample};
@@ -45,7 +47,8 @@ impl Keep {
     }
 }
 
-/// One kept sample: its frame, time and distance, and each indicator's filtered output.
+/// One sample of a bridge's stretch through the processors: its frame, time and distance,
+/// and each indicator's filtered output.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Kept {
     pub seq: u32,
@@ -57,11 +60,11 @@ pub struct Kept {
     pub valid_run: [u32; INDICATORS],
 }
 
-/// What the pass kept around one bridge.
+/// What the pass kept around one bridge: sensor 1's road and the samples.
 #[derive(Clone, Debug, Default)]
 pub struct BridgeCapture {
     pub road: Road,
-    pub kept: Vec<Kept>,
+    pub samples: Vec<Sample>,
 }
 
 /// One recording's pass.
@@ -72,6 +75,9 @@ pub struct Capture {
     pub indicators: Vec<Indicator>,
     /// Per indicator its processor's sensor spacing, m.
     pub spacing_m: [f64; INDICATORS],
+    /// The firmware options and filter the stretches are processed with.
+    pub options: FirmwareOptions,
+    pub filter: FilterVariant,
     /// Per bridge of the route, in order.
     pub bridges: Vec<BridgeCapture>,
     /// The range of `distance_m` the file covers, m.
@@ -87,7 +93,30 @@ pub fn compared_indicators(sensors: usize, pitch: bool) -> Vec<Indicator> {
         .collect()
 }
 
+/// One processor per sensor set of `indicators`: (slots, its configuration, the indicators
+/// it gives).
+type Processors = Vec<(&'static [usize], Config, Vec<Indicator>)>;
+
+fn processors(
+    info: &Info,
+    options: &FirmwareOptions,
+    indicators: &[Indicator],
+) -> Result<Processors, HarnessError> {
+    let mut out: Processors = Vec::new();
+    for &i in indicators {
+        let (slots, factor) = i
+            .sensor_slots(info.sensors)
+            .expect("compared indicators are available");
+        match out.iter_mut().find(|p| p.0 == slots) {
+            Some(p) => p.2.push(i),
+            None => out.push((slots, options.config(info, slots.len(), factor)?, vec![i])),
+        }
+    }
+    Ok(out)
+}
+
 /// The pass over `samples` (the recording `info` describes) keeping what `bridges` need.
+/// The firmware configuration is checked here, so a bad one is reported before any work.
 pub fn capture(
     info: &Info,
     samples: impl Iterator<Item = Result<Sample, HarnessError>>,
@@ -96,22 +125,10 @@ pub fn capture(
     filter: FilterVariant,
 ) -> Result<Capture, HarnessError> {
     let indicators = compared_indicators(info.sensors, info.pitch);
-    // One processor per sensor set: (slots, its processor, the indicators it gives).
-    let mut processors: Vec<(&'static [usize], Processor, Vec<Indicator>, Config)> = Vec::new();
     let mut spacing_m = [0.0; INDICATORS];
-    for &i in &indicators {
-        let (slots, factor) = i
-            .sensor_slots(info.sensors)
-            .expect("compared indicators are available");
-        let config = options.config(info, slots.len(), factor)?;
-        spacing_m[i as usize] = config.sensor_spacing_m;
-        match processors.iter_mut().find(|p| p.0 == slots) {
-            Some(p) => p.2.push(i),
-            None => {
-                let p = Processor::new(&config)
-                    .map_err(|e| HarnessError::Usage(format!("the firmware configuration: {e}")))?;
-                processors.push((slots, p, vec![i], config));
-            }
+    for (_, config, given) in processors(info, options, &indicators)? {
+        for i in given {
+            spacing_m[i as usize] = config.sensor_spacing_m;
         }
     }
     let keeps: Vec<Keep> = bridges.iter().map(Keep::around).collect();
@@ -119,10 +136,11 @@ pub fn capture(
         info: info.clone(),
         indicators,
         spacing_m,
+        options: *options,
+        filter,
         bridges: vec![BridgeCapture::default(); bridges.len()],
         distance_range_m: (f64::NAN, f64::NAN),
     };
-    let mut run = [0u32; INDICATORS];
     let mut first = true;
     for s in samples {
         let s = s?;
@@ -131,27 +149,60 @@ pub fn capture(
             first = false;
         }
         out.distance_range_m.1 = s.distance_m;
-        let mut filtered_m = [0.0; INDICATORS];
-        for (slots, p, given, config) in processors.iter_mut() {
-            let o = p.push(&frame(&s, config, slots));
-            for &i in given.iter() {
-                let k = i as usize;
-                run[k] = if o.is_valid(i) { run[k] + 1 } else { 0 };
-                filtered_m[k] = o.filtered_m(i, filter);
-            }
-        }
         for (keep, b) in keeps.iter().zip(out.bridges.iter_mut()) {
             if keep.contains(s.distance_m) {
                 b.road.push(s.distance_m, s.h_m[0]);
-                b.kept.push(Kept {
-                    seq: s.seq,
-                    time_s: s.time_s,
-                    distance_m: s.distance_m,
-                    filtered_m,
-                    valid_run: run,
-                });
+                b.samples.push(s);
             }
         }
     }
     Ok(out)
+}
+
+impl Capture {
+    /// The stretch of bridge `k` through fresh processors, its distance times
+    /// `odometer_scale` for the firmware's counts (the alignment's correction of the
+    /// odometer to the reference's; the processors start at the stretch's first sample, tens
+    /// of metres before the bridge).
+    pub fn processed(&self, k: usize, odometer_scale: f64) -> Result<Vec<Kept>, HarnessError> {
+        let options = FirmwareOptions {
+            odometer_scale: self.options.odometer_scale * odometer_scale,
+            ..self.options
+        };
+        let mut ps: Vec<(&'static [usize], Config, Vec<Indicator>, Processor)> =
+            processors(&self.info, &options, &self.indicators)?
+                .into_iter()
+                .map(|(slots, config, given)| {
+                    let p = Processor::new(&config).map_err(|e| {
+                        HarnessError::Usage(format!("the firmware configuration: {e}"))
+                    })?;
+                    Ok((slots, config, given, p))
+                })
+                .collect::<Result<_, HarnessError>>()?;
+        let mut run = [0u32; INDICATORS];
+        let mut out = Vec::with_capacity(self.bridges[k].samples.len());
+        for s in &self.bridges[k].samples {
+            let counted = Sample {
+                distance_m: s.distance_m * options.odometer_scale,
+                ..*s
+            };
+            let mut filtered_m = [0.0; INDICATORS];
+            for (slots, config, given, p) in ps.iter_mut() {
+                let o = p.push(&frame(&counted, config, slots));
+                for &i in given.iter() {
+                    let j = i as usize;
+                    run[j] = if o.is_valid(i) { run[j] + 1 } else { 0 };
+                    filtered_m[j] = o.filtered_m(i, self.filter);
+                }
+            }
+            out.push(Kept {
+                seq: s.seq,
+                time_s: s.time_s,
+                distance_m: s.distance_m,
+                filtered_m,
+                valid_run: run,
+            });
+        }
+        Ok(out)
+    }
 }

@@ -22,7 +22,7 @@
 
 use super::align::{self, AlignError, Alignment, Window, WINDOW_GAP_M, WINDOW_M};
 use super::baselines::{self, combined, IndicatorVerdict, Model, LINEAR_MIN_BASELINES};
-use super::capture::{BridgeCapture, Capture};
+use super::capture::{Capture, Kept};
 use super::route::Bridge;
 use crate::error::HarnessError;
 use crate::processing::filter_group_delay_samples;
@@ -100,6 +100,14 @@ pub struct Placed {
     pub speed: Speed,
     /// The indicators, in [`Indicator::ALL`] order, each with its value per grid point, m.
     pub curves: Vec<(Indicator, Vec<f64>)>,
+}
+
+impl Placed {
+    /// Whether `other` is the same recording placed the same way (a file given both as a
+    /// baseline and as a crossing).
+    fn same_recording_as(&self, other: &Placed) -> bool {
+        self.alignment == other.alignment && self.curves == other.curves
+    }
 }
 
 /// A recording's alignment on one bridge as the outputs give it.
@@ -308,8 +316,13 @@ fn alignment_of(
     }
 }
 
+/// A bridge's stretch through the processors.
+struct BridgeKept {
+    kept: Vec<Kept>,
+}
+
 /// The time at which the kept samples' aligned position passes `x_m`, s (linear).
-fn time_at(kept: &BridgeCapture, a: &Alignment, x_m: f64) -> Option<f64> {
+fn time_at(kept: &BridgeKept, a: &Alignment, x_m: f64) -> Option<f64> {
     let d = a.recording_m(x_m);
     let j = kept.kept.partition_point(|s| s.distance_m < d);
     if j == 0 || j >= kept.kept.len() {
@@ -327,7 +340,9 @@ fn place(
     bridge: &Bridge,
     alignment: Alignment,
 ) -> Result<Placed, HarnessError> {
-    let kept = &capture.bridges[k];
+    let kept = &BridgeKept {
+        kept: capture.processed(k, 1.0 / alignment.odometer_scale)?,
+    };
     let source = &capture.info.source;
     let part = bridge.length_m / PROFILE_PARTS as f64;
     let times: Option<Vec<f64>> = (0..=PROFILE_PARTS)
@@ -618,7 +633,7 @@ fn judge_crossing(
         if p.is_none() {
             continue;
         }
-        if b.source == source {
+        if b.source == source && p.as_ref().is_some_and(|p| p.same_recording_as(c)) {
             v.notes.push(format!(
                 "{source} is also a baseline: it is judged against the other baselines"
             ));
