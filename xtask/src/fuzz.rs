@@ -16,7 +16,7 @@ use std::time::Instant;
 
 /// The targets, in the order they run (`fuzz/fuzz_targets/<name>.rs`), with the executions
 /// each gets in the test command (about 10-40 s each on an idle core).
-pub const TARGETS: [(&str, u64); 8] = [
+pub const TARGETS: [(&str, u64); 9] = [
     ("state_bytes", 10_000),
     ("fmi_calls", 10_000),
     ("processor_state_bytes", 20_000),
@@ -25,6 +25,7 @@ pub const TARGETS: [(&str, u64); 8] = [
     ("model_description", 20_000),
     ("tsd_cli", 20_000),
     ("processor_push", 50_000),
+    ("recording_csv", 100_000),
 ];
 
 /// Seconds per target of `cargo xtask fuzz` when none are given.

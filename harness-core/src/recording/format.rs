@@ -541,12 +541,14 @@ impl<R: BufRead> Reader<R> {
                 let periods = step / period;
                 let k = periods.round();
                 let column = self.cols.time + 1;
-                let at = format!(
-                    "row {}, column {column} ({TIME}): {} is {} ms after the row before",
-                    raw.row,
-                    time_text(raw.time_s),
-                    rounded(step * 1e3)
-                );
+                let at = || {
+                    format!(
+                        "row {}, column {column} ({TIME}): {} is {} ms after the row before",
+                        raw.row,
+                        time_text(raw.time_s),
+                        rounded(step * 1e3)
+                    )
+                };
                 if step <= 0.0 {
                     return Err(format!(
                         "row {}, column {column} ({TIME}): {} is not after the row before ({}): \
@@ -558,8 +560,9 @@ impl<R: BufRead> Reader<R> {
                 }
                 if k < 1.0 || (periods - k).abs() > JITTER_TOLERANCE {
                     return Err(format!(
-                        "{at}, {} sample periods of {} ms: each step must be within {} periods \
+                        "{}, {} sample periods of {} ms: each step must be within {} periods \
                          of a whole number of periods (jitter beyond the tolerance)",
+                        at(),
                         rounded(periods),
                         rounded(period * 1e3),
                         JITTER_TOLERANCE
@@ -568,8 +571,9 @@ impl<R: BufRead> Reader<R> {
                 let missing = k - 1.0;
                 if missing > f64::from(self.max_gap_frames) {
                     return Err(format!(
-                        "{at}: a gap of {} missing samples at {} ms; the firmware bridges at most \
+                        "{}: a gap of {} missing samples at {} ms; the firmware bridges at most \
                          --max-gap-frames {} in a row",
+                        at(),
                         missing,
                         rounded(period * 1e3),
                         self.max_gap_frames
@@ -578,7 +582,8 @@ impl<R: BufRead> Reader<R> {
                 let next = f64::from(seq) + k;
                 if next > f64::from(u32::MAX) {
                     return Err(format!(
-                        "{at}: frame {next} is beyond the firmware's 32-bit frame numbers"
+                        "{}: frame {next} is beyond the firmware's 32-bit frame numbers",
+                        at()
                     ));
                 }
                 if k > 1.0 {

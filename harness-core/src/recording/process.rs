@@ -610,7 +610,11 @@ fn render_summary(
         s,
         "\nAfter settling: from the {SETTLE_FRAMES}th consecutive valid frame of an indicator \
          on (a restart starts the count again), so the filter's start-up transient is not \
-         reported as the largest value."
+         reported as the largest value. A largest value is not where a bridge is damaged: \
+         on a bridge the indicators are largest where an axle drives onto or off the span \
+         (for the paper's TSD the kurtosis peaks as the rear axle, 4 m behind sensor 1, \
+         enters); a damage is what differs from healthy crossings of the same bridge \
+         (`tsd compare`)."
     );
     for (i, t) in &tally.indicators {
         if let (Some((a, at)), Some((b, _))) = (t.any, t.settled) {
