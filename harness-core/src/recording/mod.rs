@@ -136,12 +136,14 @@ pub const INCOMPLETE: &str = "INCOMPLETE";
 /// files the command owns that this run did not write (a previous run's), moves the new ones
 /// into `dir` one by one in the order they were written (the summary last), then removes the
 /// scratch directory and the marker. Dropped unfinished (an error), it removes the scratch
-/// directory and the marker and leaves `dir` as it was; killed (Ctrl-C), the marker and the
-/// scratch directory stay.
+/// directory and its marker and leaves `dir` as it was (an earlier unfinished run's marker
+/// stays); killed (Ctrl-C), the marker and the scratch directory stay.
 pub struct OutDir {
     pub dir: PathBuf,
     scratch: PathBuf,
     created: bool,
+    /// A marker of an earlier run that did not finish was there (kept if this one fails).
+    was_incomplete: bool,
     owns: fn(&str) -> bool,
     staged: std::cell::RefCell<Vec<String>>,
     finished: bool,
@@ -162,6 +164,7 @@ impl OutDir {
         owns: fn(&str) -> bool,
     ) -> Result<OutDir, HarnessError> {
         let created = !dir.exists();
+        let was_incomplete = dir.join(INCOMPLETE).exists();
         let scratch = dir.join(format!(".tsd-partial-{}", std::process::id()));
         let cannot = |e: std::io::Error| {
             HarnessError::Usage(format!("{option} {}: cannot create: {e}", dir.display()))
@@ -171,6 +174,7 @@ impl OutDir {
             dir: dir.to_path_buf(),
             scratch,
             created,
+            was_incomplete,
             owns,
             staged: Default::default(),
             finished: false,
@@ -265,7 +269,9 @@ impl Drop for OutDir {
             return;
         }
         let _ = std::fs::remove_dir_all(&self.scratch);
-        let _ = std::fs::remove_file(self.dir.join(INCOMPLETE));
+        if !self.was_incomplete {
+            let _ = std::fs::remove_file(self.dir.join(INCOMPLETE));
+        }
         if self.created {
             // Only if empty: nothing of another run or the user's is removed.
             let _ = std::fs::remove_dir(&self.dir);
@@ -297,13 +303,17 @@ mod tests {
         std::mem::forget(out);
         assert!(dir.join(INCOMPLETE).is_file());
         assert!(scratch.join("a.csv").is_file());
-        // Dropped after an error: what it wrote goes, the marker too; a directory it did not
-        // create stays.
+        // Dropped after an error: what it wrote goes; the killed run's marker stays.
         let out = OutDir::create_owning(&dir, "--out", |n| n.ends_with(".csv")).unwrap();
         out.write("b.csv", "2").unwrap();
         drop(out);
-        assert!(!dir.join(INCOMPLETE).exists());
+        assert!(dir.join(INCOMPLETE).exists());
         assert!(!dir.join("b.csv").exists());
+        // Its own marker goes; a directory it did not create stays.
+        std::fs::remove_file(dir.join(INCOMPLETE)).unwrap();
+        drop(OutDir::create(&dir, "--out").unwrap());
+        assert!(!dir.join(INCOMPLETE).exists());
+        assert!(dir.is_dir());
         // Finished: this run's files, a previous run's owned files removed, a killed run's
         // scratch removed, other files kept.
         std::fs::write(dir.join("old.csv"), "stale").unwrap();
