@@ -42,7 +42,7 @@ fn panic_message(payload: &(dyn Any + Send)) -> String {
 /// # Safety
 /// `c` is NULL or a live instance from fmi2Instantiate, used by one thread at a time and not
 /// otherwise borrowed for `'a`.
-unsafe fn instance<'a, M: Model>(c: Component) -> Option<&'a mut Instance<M>> {
+pub unsafe fn instance<'a, M: Model>(c: Component) -> Option<&'a mut Instance<M>> {
     // SAFETY: the caller's contract.
     unsafe { (c as *mut Instance<M>).as_mut() }
 }
@@ -51,7 +51,7 @@ unsafe fn instance<'a, M: Model>(c: Component) -> Option<&'a mut Instance<M>> {
 /// instance (a NULL fmi2Component) is fmi2Error with nothing to log to.
 /// A call that succeeded with warnings ([`crate::Context::warn`]) returns fmi2Warning, each
 /// logged as `"<function>: <warning>"`.
-fn call<M: Model>(
+pub fn call<M: Model>(
     inst: Option<&mut Instance<M>>,
     function: &'static str,
     allowed: u32,
@@ -109,7 +109,7 @@ fn call<M: Model>(
 ///
 /// # Safety
 /// A non-NULL `ptr` must point to `n` valid `T` that outlive the call.
-unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> CallResult<&'a [T]> {
+pub unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> CallResult<&'a [T]> {
     if n == 0 {
         Ok(&[])
     } else if ptr.is_null() {
@@ -121,8 +121,8 @@ unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> CallResult<&'a [T
 }
 
 /// # Safety
-/// As [`slice`], writable.
-unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> CallResult<&'a mut [T]> {
+/// As [`slice()`], writable.
+pub unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> CallResult<&'a mut [T]> {
     if n == 0 {
         Ok(&mut [])
     } else if ptr.is_null() {
@@ -135,7 +135,7 @@ unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> CallResult<&'a 
 
 /// # Safety
 /// A non-NULL `p` must point to a NUL-terminated string.
-unsafe fn text<'a>(p: *const c_char, what: &str) -> CallResult<&'a str> {
+pub unsafe fn text<'a>(p: *const c_char, what: &str) -> CallResult<&'a str> {
     if p.is_null() {
         return Err(CallError::error(format!("{what} is NULL")));
     }
@@ -147,7 +147,7 @@ unsafe fn text<'a>(p: *const c_char, what: &str) -> CallResult<&'a str> {
 
 /// # Safety
 /// A non-NULL `p` must be writable.
-unsafe fn out<'a, T>(p: *mut T, what: &str) -> CallResult<&'a mut T> {
+pub unsafe fn out<'a, T>(p: *mut T, what: &str) -> CallResult<&'a mut T> {
     if p.is_null() {
         Err(CallError::error(format!("{what} is NULL")))
     } else {
@@ -182,7 +182,7 @@ fn not_provided(reason: &str) -> CallResult {
 ///
 /// # Safety
 /// A non-NULL `slot` must be writable. `*slot` is only compared, never dereferenced.
-unsafe fn put_state<M: Model>(
+pub unsafe fn put_state<M: Model>(
     inst: &mut Instance<M>,
     slot: *mut FmuState,
     snapshot: Stored<M::Snapshot>,

@@ -183,6 +183,9 @@ pub struct ScalarVariable {
     /// Declared `min` / `max` (Real, Integer).
     pub min: Option<f64>,
     pub max: Option<f64>,
+    /// An Integer whose `i32` carries the bits of an unsigned 32-bit count (wrapping modulo
+    /// 2^32): FMI 3.0 `UInt32`. FMI 2.0 has no unsigned type; its writer ignores the flag.
+    pub unsigned: bool,
 }
 
 /// SI base-unit exponents of a `<Unit>` (`<BaseUnit kg=".." m=".." .../>`; all 0 = no
@@ -457,6 +460,21 @@ fn xml_with_guid(info: &ModelInfo, variables: &[ScalarVariable], guid: &str) -> 
     out
 }
 
+/// The GUID of a model description whose text (with the GUID left empty) is `xml`: SHA-256,
+/// its first 16 bytes as `{8-4-4-4-12}` hex (FMI 3.0's instantiation token uses it too).
+pub fn content_guid(xml: &str) -> String {
+    let digest = Sha256::digest(xml.as_bytes());
+    let h: String = digest[..16].iter().map(|b| format!("{b:02x}")).collect();
+    format!(
+        "{{{}-{}-{}-{}-{}}}",
+        &h[0..8],
+        &h[8..12],
+        &h[12..16],
+        &h[16..20],
+        &h[20..32]
+    )
+}
+
 /// A generated model description: its GUID and XML text.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Description {
@@ -468,16 +486,7 @@ impl Description {
     /// Writes the XML of `info` and `variables` (in value-reference order or not: the list
     /// order is the `<ModelVariables>` order) with the content-hash GUID.
     pub fn new(info: &ModelInfo, variables: &[ScalarVariable]) -> Description {
-        let digest = Sha256::digest(xml_with_guid(info, variables, "").as_bytes());
-        let h: String = digest[..16].iter().map(|b| format!("{b:02x}")).collect();
-        let guid = format!(
-            "{{{}-{}-{}-{}-{}}}",
-            &h[0..8],
-            &h[8..12],
-            &h[12..16],
-            &h[16..20],
-            &h[20..32]
-        );
+        let guid = content_guid(&xml_with_guid(info, variables, ""));
         let xml = xml_with_guid(info, variables, &guid);
         Description { guid, xml }
     }
@@ -574,6 +583,7 @@ mod tests {
             unit: None,
             min: None,
             max: None,
+            unsigned: false,
         }
     }
 

@@ -9,7 +9,7 @@ use crate::fmu_states::FmuStates;
 use crate::logger::{c_string, Category, Logger};
 use crate::model::{Context, Experiment, Model};
 use crate::state::{self, Stored};
-use crate::state_machine::{Phase, StateMachine};
+use crate::state_machine::{Phase, Standard, StateMachine};
 use std::ffi::CString;
 use std::path::PathBuf;
 
@@ -48,18 +48,34 @@ pub struct Instance<M: Model> {
     fmu_states: FmuStates<Stored<M::Snapshot>>,
     /// Warnings of the call in progress ([`Context::warn`]).
     warnings: Vec<String>,
+    /// The FMI version the instance is called through.
+    standard: Standard,
+    /// The GUID (FMI 2.0) or instantiation token (FMI 3.0) its serialized states carry.
+    token: &'static str,
     model: M,
 }
 
 impl<M: Model> Instance<M> {
-    /// A new instance in phase `Instantiated` ([`Model::instantiate`]).
+    /// A new FMI 2.0 instance in phase `Instantiated` ([`Model::instantiate`]).
     pub fn new(logger: Logger, resources: Option<PathBuf>) -> CallResult<Instance<M>> {
+        Instance::for_standard(logger, resources, Standard::Fmi2, M::guid())
+    }
+
+    /// A new instance called through `standard`, its serialized states framed with `token`
+    /// (the FMI 3.0 instantiation token).
+    pub fn for_standard(
+        logger: Logger,
+        resources: Option<PathBuf>,
+        standard: Standard,
+        token: &'static str,
+    ) -> CallResult<Instance<M>> {
         let mut ctx = Context {
             phase: Phase::Instantiated,
             logger: &logger,
             resources: resources.as_deref(),
             experiment: Experiment::default(),
             time: 0.0,
+            standard,
             warnings: Vec::new(),
         };
         let model = M::instantiate(&mut ctx)?;
@@ -67,14 +83,21 @@ impl<M: Model> Instance<M> {
         Ok(Instance {
             logger,
             resources,
-            state: StateMachine::default(),
+            state: StateMachine::for_standard(Phase::Instantiated, standard),
             experiment: Experiment::default(),
             time: 0.0,
             string_buffer: Vec::new(),
             fmu_states: FmuStates::default(),
             warnings,
+            standard,
+            token,
             model,
         })
+    }
+
+    /// The FMI version the instance is called through.
+    pub fn standard(&self) -> Standard {
+        self.standard
     }
 
     pub fn phase(&self) -> Phase {
@@ -141,6 +164,7 @@ impl<M: Model> Instance<M> {
             resources: self.resources.as_deref(),
             experiment: self.experiment,
             time: self.time,
+            standard: self.standard,
             warnings: Vec::new(),
         };
         let result = f(&mut self.model, &mut ctx);
@@ -228,7 +252,7 @@ impl<M: Model> Instance<M> {
         self.logger.log(
             Status::Ok,
             Category::Events,
-            "fmi2Reset: back to Instantiated",
+            &format!("{}Reset: back to Instantiated", self.standard.prefix()),
         );
         Ok(())
     }
@@ -293,8 +317,8 @@ impl<M: Model> Instance<M> {
         if let Some(stop) = self.experiment.stop_time {
             if target > stop + time_tolerance(stop) {
                 return Err(CallError::error(format!(
-                    "the step ends at {target} s, past the stop time {stop} s given to \
-                     fmi2SetupExperiment"
+                    "the step ends at {target} s, past the stop time {stop} s given to {}",
+                    self.standard.experiment_function()
                 )));
             }
         }
@@ -327,13 +351,20 @@ impl<M: Model> Instance<M> {
         self.logger.log(
             Status::Ok,
             Category::Events,
-            &format!("fmi2SetFMUstate: restored t = {} s", self.time),
+            &format!(
+                "{}: restored t = {} s",
+                self.standard.set_fmu_state(),
+                self.time
+            ),
         );
     }
 
     /// The serialized bytes of the FMU state behind `handle`.
     pub fn serialize(&self, handle: FmuState) -> CallResult<Vec<u8>> {
-        Ok(state::encode::<M>(self.fmu_states.get(handle, "FMUstate")?))
+        Ok(state::encode_with::<M>(
+            self.fmu_states.get(handle, "FMUstate")?,
+            self.token,
+        ))
     }
 
     /// Reads serialized bytes into a state (not yet stored under a handle).
@@ -344,9 +375,10 @@ impl<M: Model> Instance<M> {
             resources: self.resources.as_deref(),
             experiment: self.experiment,
             time: self.time,
+            standard: self.standard,
             warnings: Vec::new(),
         };
-        let result = state::decode::<M>(bytes, &self.model, &mut ctx)
+        let result = state::decode_with::<M>(bytes, &self.model, &mut ctx, self.token)
             .map_err(|e| CallError::error(format!("malformed state: {e}")));
         self.warnings.extend(ctx.warnings);
         result

@@ -51,4 +51,4 @@ pub use instance::{Instance, MAX_COMMUNICATION_STEP, TIME_TOLERANCE};
 pub use logger::{Category, Logger};
 pub use model::{no_variables_of_type, Context, Experiment, Model};
 pub use state::{StateReader, StateWriter, Stored};
-pub use state_machine::Phase;
+pub use state_machine::{Phase, Standard};

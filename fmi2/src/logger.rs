@@ -1,9 +1,15 @@
-//! The importer's logger (`fmi2CallbackLogger`) and the log categories: the generic ones every
-//! FMU of this layer has ([`LOG_CATEGORIES`]) and those a model adds
-//! ([`crate::Model::LOG_CATEGORIES`], logged as [`Category::Model`]).
+//! The importer's logger and the log categories: the generic ones every FMU of this layer has
+//! ([`LOG_CATEGORIES`]) and those a model adds ([`crate::Model::LOG_CATEGORIES`], logged as
+//! [`Category::Model`]). The categories, their switches and the message text are shared by
+//! both ABIs; only the callback differs ([`Sink`]: `fmi2CallbackLogger` here, the `fmi3`
+//! crate's `fmi3LogMessageCallback` there).
 
 use crate::ffi::{call_logger, CallbackLogger, ComponentEnvironment, Status};
-use std::ffi::CString;
+use std::ffi::{CStr, CString};
+
+/// Where a message goes: `(status, category, message)`; the closure holds the importer's
+/// callback and environment.
+pub type Sink = Box<dyn Fn(Status, &CStr, &CStr)>;
 
 /// The generic log categories: (name, description), index = [`Category`] discriminant. Names
 /// as the standard recommends.
@@ -79,9 +85,7 @@ pub fn all_categories(model: &[(&'static str, &'static str)]) -> Vec<(&'static s
 
 /// The importer's logger and which categories are switched on.
 pub struct Logger {
-    callback: Option<CallbackLogger>,
-    environment: ComponentEnvironment,
-    instance_name: CString,
+    sink: Option<Sink>,
     /// (name, description) of every category, index = [`Category::index`].
     categories: Vec<(&'static str, &'static str)>,
     enabled: Vec<bool>,
@@ -97,6 +101,28 @@ impl Logger {
         logging_on: bool,
         model_categories: &[(&'static str, &'static str)],
     ) -> Logger {
+        let sink = callback.map(|callback| {
+            let instance_name = c_string(instance_name);
+            Box::new(move |status: Status, category: &CStr, message: &CStr| {
+                call_logger(
+                    callback,
+                    environment,
+                    &instance_name,
+                    status,
+                    category,
+                    message,
+                )
+            }) as Sink
+        });
+        Logger::with_sink(sink, logging_on, model_categories)
+    }
+
+    /// A logger sending to `sink` (`None`: nowhere), with the categories of [`Logger::new`].
+    pub fn with_sink(
+        sink: Option<Sink>,
+        logging_on: bool,
+        model_categories: &[(&'static str, &'static str)],
+    ) -> Logger {
         let categories = all_categories(model_categories);
         let mut enabled = vec![logging_on; categories.len()];
         for c in [
@@ -108,9 +134,7 @@ impl Logger {
             enabled[c.index()] = true;
         }
         Logger {
-            callback,
-            environment,
-            instance_name: c_string(instance_name),
+            sink,
             categories,
             enabled,
         }
@@ -124,7 +148,7 @@ impl Logger {
     /// Whether a message in `category` reaches the importer (`logAll` switches every category
     /// on; a model category outside the model's list is never on).
     pub fn is_on(&self, category: Category) -> bool {
-        self.callback.is_some()
+        self.sink.is_some()
             && (self.enabled.get(category.index()).copied().unwrap_or(false)
                 || self.enabled[Category::All.index()])
             && category.index() < self.enabled.len()
@@ -135,11 +159,8 @@ impl Logger {
         if !self.is_on(category) {
             return;
         }
-        if let Some(callback) = self.callback {
-            call_logger(
-                callback,
-                self.environment,
-                &self.instance_name,
+        if let Some(sink) = &self.sink {
+            sink(
                 status,
                 &c_string(self.categories[category.index()].0),
                 &c_string(message),

@@ -4,7 +4,7 @@
 use crate::error::{CallError, CallResult};
 use crate::logger::{Category, Logger};
 use crate::state::{StateReader, StateWriter};
-use crate::state_machine::Phase;
+use crate::state_machine::{Phase, Standard};
 use std::path::Path;
 
 /// fmi2SetupExperiment values, checked by the layer (start finite, stop finite and after the
@@ -41,6 +41,8 @@ pub struct Context<'a> {
     /// Communication time, s: the end of the last successful step (the start time before the
     /// first). In [`Model::do_step`] it is the step's start, `currentCommunicationPoint`.
     pub time: f64,
+    /// The FMI version the instance is called through (the function names of messages).
+    pub standard: Standard,
     pub(crate) warnings: Vec<String>,
 }
 
@@ -54,6 +56,7 @@ impl<'a> Context<'a> {
             resources: None,
             experiment: Experiment::default(),
             time: 0.0,
+            standard: Standard::Fmi2,
             warnings: Vec::new(),
         }
     }

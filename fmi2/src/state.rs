@@ -192,11 +192,17 @@ fn checksum(bytes: &[u8]) -> [u8; 8] {
 
 /// Serializes a stored state of model `M`.
 pub fn encode<M: Model>(s: &Stored<M::Snapshot>) -> Vec<u8> {
+    encode_with::<M>(s, M::guid())
+}
+
+/// [`encode`] with `guid` in the frame instead of [`Model::guid`] (the FMI 3.0 layer frames a
+/// state with the instantiation token).
+pub fn encode_with<M: Model>(s: &Stored<M::Snapshot>, guid: &str) -> Vec<u8> {
     let mut w = StateWriter {
         bytes: Vec::with_capacity(4096),
     };
     w.raw(&M::STATE_MAGIC);
-    w.raw(M::guid().as_bytes());
+    w.raw(guid.as_bytes());
     w.u32(s.phase as u32);
     w.f64(s.experiment.start_time);
     w.opt_f64(s.experiment.stop_time);
@@ -214,6 +220,16 @@ pub fn decode<M: Model>(
     bytes: &[u8],
     current: &M,
     ctx: &mut Context,
+) -> Result<Stored<M::Snapshot>, String> {
+    decode_with::<M>(bytes, current, ctx, M::guid())
+}
+
+/// [`decode`] of a state framed with `guid` ([`encode_with`]).
+pub fn decode_with<M: Model>(
+    bytes: &[u8],
+    current: &M,
+    ctx: &mut Context,
+    guid: &str,
 ) -> Result<Stored<M::Snapshot>, String> {
     let magic = &M::STATE_MAGIC;
     if bytes.len() < magic.len() || &bytes[..magic.len()] != magic {
@@ -233,7 +249,6 @@ pub fn decode<M: Model>(
         bytes,
         at: magic.len(),
     };
-    let guid = M::guid();
     let g = r.take(guid.len(), "GUID")?;
     if g != guid.as_bytes() {
         return Err(format!(

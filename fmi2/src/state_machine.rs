@@ -43,6 +43,44 @@
 
 use crate::ffi::Status;
 
+/// The FMI version an instance is called through: the phases, masks and transitions are the
+/// same for this layer's Co-Simulation FMUs in both (FMI 3.0's Step Mode is FMI 2.0's
+/// StepComplete; Event, Configuration and Intermediate Update Mode are never entered), only
+/// the function names in messages differ.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Standard {
+    #[default]
+    Fmi2,
+    Fmi3,
+}
+
+impl Standard {
+    /// `"fmi2"` or `"fmi3"`, the functions' prefix.
+    pub fn prefix(self) -> &'static str {
+        match self {
+            Standard::Fmi2 => "fmi2",
+            Standard::Fmi3 => "fmi3",
+        }
+    }
+
+    /// The function that restores an FMU state (`fmi2SetFMUstate`, `fmi3SetFMUState`).
+    pub fn set_fmu_state(self) -> &'static str {
+        match self {
+            Standard::Fmi2 => "fmi2SetFMUstate",
+            Standard::Fmi3 => "fmi3SetFMUState",
+        }
+    }
+
+    /// The function that sets the experiment (`fmi2SetupExperiment`,
+    /// `fmi3EnterInitializationMode`).
+    pub fn experiment_function(self) -> &'static str {
+        match self {
+            Standard::Fmi2 => "fmi2SetupExperiment",
+            Standard::Fmi3 => "fmi3EnterInitializationMode",
+        }
+    }
+}
+
 /// FMI 2.0 Co-Simulation phases, one bit each so a function's allowed phases are a mask.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[repr(u32)]
@@ -91,12 +129,32 @@ impl Phase {
         Phase::ALL.into_iter().find(|p| *p as u32 == bits)
     }
 
+    /// The phase's name in `standard`: FMI 3.0 calls StepComplete "StepMode".
+    pub fn name_in(self, standard: Standard) -> &'static str {
+        match (standard, self) {
+            (Standard::Fmi3, Phase::StepComplete) => "StepMode",
+            _ => self.name(),
+        }
+    }
+
     /// The names of the phases in `mask`, e.g. "StepComplete, StepFailed".
     pub fn names(mask: u32) -> String {
+        Phase::names_in(mask, Standard::Fmi2)
+    }
+
+    /// The names of the phases in `mask` that `standard` has (FMI 3.0 Co-Simulation has no
+    /// StepFailed, StepCanceled or StepInProgress).
+    pub fn names_in(mask: u32, standard: Standard) -> String {
+        let fmi2_only = [
+            Phase::StepFailed,
+            Phase::StepCanceled,
+            Phase::StepInProgress,
+        ];
         let names: Vec<_> = Phase::ALL
             .into_iter()
             .filter(|p| *p as u32 & mask != 0)
-            .map(Phase::name)
+            .filter(|p| standard == Standard::Fmi2 || !fmi2_only.contains(p))
+            .map(|p| p.name_in(standard))
             .collect();
         if names.is_empty() {
             "none".into()
@@ -157,6 +215,8 @@ pub struct StateMachine {
     phase: Phase,
     /// `"<function>: <reason>"` of the call that moved the instance into `Error`.
     cause: Option<String>,
+    /// The function names its messages use.
+    standard: Standard,
 }
 
 impl Default for StateMachine {
@@ -167,7 +227,16 @@ impl Default for StateMachine {
 
 impl StateMachine {
     pub fn new(phase: Phase) -> StateMachine {
-        StateMachine { phase, cause: None }
+        StateMachine::for_standard(phase, Standard::Fmi2)
+    }
+
+    /// A state machine whose messages name `standard`'s functions.
+    pub fn for_standard(phase: Phase, standard: Standard) -> StateMachine {
+        StateMachine {
+            phase,
+            cause: None,
+            standard,
+        }
     }
 
     pub fn phase(&self) -> Phase {
@@ -196,22 +265,24 @@ impl StateMachine {
     fn refusal(&self, allowed: u32) -> String {
         let mut reason = format!(
             "not allowed in phase {} (illegal call sequence; allowed in: {})",
-            self.phase.name(),
-            Phase::names(allowed)
+            self.phase.name_in(self.standard),
+            Phase::names_in(allowed, self.standard)
         );
+        let p = self.standard.prefix();
         match self.phase {
             Phase::Error => {
                 reason.push_str(&format!(
-                    "; the instance is in the error state since {}: only fmi2Reset, \
-                     fmi2SetFMUstate or fmi2FreeInstance leave it",
+                    "; the instance is in the error state since {}: only {p}Reset, \
+                     {} or {p}FreeInstance leave it",
                     self.cause
                         .as_deref()
-                        .map_or("an earlier call returned fmi2Error".to_string(), |c| {
-                            format!("\"{c}\" returned fmi2Error")
-                        })
+                        .map_or(format!("an earlier call returned {p}Error"), |c| {
+                            format!("\"{c}\" returned {p}Error")
+                        }),
+                    self.standard.set_fmu_state()
                 ));
             }
-            Phase::Fatal => reason.push_str("; after fmi2Fatal only fmi2FreeInstance"),
+            Phase::Fatal => reason.push_str(&format!("; after {p}Fatal only {p}FreeInstance")),
             _ => {}
         }
         reason

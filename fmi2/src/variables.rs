@@ -113,6 +113,9 @@ pub struct Variable<V: 'static, O: 'static> {
     /// The `start` attribute's text. [`Table::new`] sets it for every parameter and input
     /// from the default values; give it for a constant output.
     pub start: Option<String>,
+    /// An Integer carrying an unsigned 32-bit count's bits ([`ScalarVariable::unsigned`]:
+    /// FMI 3.0 `UInt32`).
+    pub unsigned: bool,
     pub access: Access<V, O>,
 }
 
@@ -135,8 +138,22 @@ impl<V, O> Variable<V, O> {
             min: None,
             max: None,
             start: None,
+            unsigned: false,
             access,
         }
+    }
+
+    /// The row as an unsigned 32-bit count (FMI 3.0 `UInt32`; FMI 2.0 `Integer` with the same
+    /// bits). Panics (a bug of the table) on a non-Integer row.
+    pub fn unsigned(mut self) -> Self {
+        assert_eq!(
+            self.var_type(),
+            BaseType::Integer,
+            "{}: unsigned on a non-Integer",
+            self.name
+        );
+        self.unsigned = true;
+        self
     }
 
     /// The row with `description`.
@@ -204,6 +221,7 @@ impl<V, O> Variable<V, O> {
             unit: self.unit.map(str::to_string),
             min: self.min,
             max: self.max,
+            unsigned: self.unsigned,
         }
     }
 }
@@ -510,8 +528,9 @@ fn set_all<M: Variables, T: Copy>(
         if parameter && !m.parameters_settable(ctx) {
             return Err(CallError::error(format!(
                 "{} is a fixed parameter: it can only be set before \
-                 fmi2ExitInitializationMode",
-                row.name
+                 {}ExitInitializationMode",
+                row.name,
+                ctx.standard.prefix()
             )));
         }
         match stage(row.access, &mut staged, value) {

@@ -80,3 +80,69 @@ fn start_values_are_the_paper_scenario_and_names_the_product_vocabulary() {
         "h1_counts,h2_counts,h3_counts,h4_counts,h5_counts,pitch_measured,pitch_counts,odometer_counts"
     );
 }
+
+/// The FMI 3.0 description: committed, and row for row the FMI 2.0 table's variables in FMI
+/// 3.0 types (Float64, Int32, UInt32 for the odometer, String), plus `time`.
+#[test]
+fn committed_fmi3_model_description_equals_the_generated_one_and_the_rows() {
+    use fmu::fmi::model_description::fmi3_description;
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../modelDescription/fmi3/TsdBridge.xml"
+    );
+    let committed = std::fs::read_to_string(path).expect("modelDescription/fmi3/TsdBridge.xml");
+    let d = fmi3_description();
+    assert!(
+        committed == d.xml,
+        "modelDescription/fmi3/TsdBridge.xml is stale: run `cargo xtask fmu` and commit it"
+    );
+    assert_ne!(d.instantiation_token, guid());
+    let blank = d.xml.replacen(
+        &format!("instantiationToken=\"{}\"", d.instantiation_token),
+        "instantiationToken=\"\"",
+        1,
+    );
+    assert_eq!(
+        d.instantiation_token,
+        fmi2::description::content_guid(&blank),
+        "the token is the GUID's scheme"
+    );
+    let md = fmi3::import::ModelDescription::parse(&d.xml).unwrap();
+    assert_eq!(md.instantiation_token, d.instantiation_token);
+    assert_eq!(md.variables.len(), VARIABLES.len() + 1);
+    let time = md.variable("time").unwrap();
+    assert_eq!(
+        (time.value_reference, time.causality.as_str()),
+        (VARIABLES.len() as u32, "independent")
+    );
+    for (vr, row) in VARIABLES.iter().enumerate() {
+        let v = md.variable(row.name).unwrap();
+        let sv = row.scalar_variable(vr as u32);
+        let ty = match (row.var_type(), row.name) {
+            (fmu::fmi::variables::BaseType::Real, _) => "Float64",
+            (fmu::fmi::variables::BaseType::Integer, "odometer_counts") => "UInt32",
+            (fmu::fmi::variables::BaseType::Integer, _) => "Int32",
+            _ => "String",
+        };
+        assert_eq!(
+            (
+                v.value_reference,
+                v.type_name.as_str(),
+                v.causality.as_str()
+            ),
+            (vr as u32, ty, sv.causality.name()),
+            "{}",
+            row.name
+        );
+        assert_eq!(v.start, sv.start, "{}", row.name);
+    }
+    let outputs = VARIABLES
+        .iter()
+        .filter(|v| v.causality() == Causality::Output)
+        .count();
+    assert_eq!(d.xml.matches("<Output valueReference=").count(), outputs);
+    assert_eq!(
+        d.xml.matches("<InitialUnknown valueReference=").count(),
+        outputs
+    );
+}

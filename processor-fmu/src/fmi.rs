@@ -190,6 +190,28 @@ pub fn description() -> &'static Description {
     D.get_or_init(|| Description::new(&model_info(), &scalar_variables()))
 }
 
+/// The FMI 3.0 model description of the same table (instantiation token: the GUID's scheme).
+pub fn fmi3_description() -> &'static fmi3::description::Description {
+    static D: OnceLock<fmi3::description::Description> = OnceLock::new();
+    D.get_or_init(|| fmi3::description::Description::new(&model_info(), &scalar_variables()))
+}
+
+/// TsdProcessor through FMI 3.0: the same model, rows and state body.
+impl fmi3::Model for TsdProcessorFmu {
+    fn instantiation_token() -> &'static str {
+        &fmi3_description().instantiation_token
+    }
+}
+
+/// `documentation/index.html` of the FMI 3.0 FMU.
+pub fn fmi3_index_html() -> String {
+    fmi3::description::documentation(
+        &index_html(),
+        &description().guid,
+        &fmi3_description().instantiation_token,
+    )
+}
+
 /// `documentation/index.html`.
 pub fn index_html() -> String {
     let body = format!(

@@ -317,7 +317,7 @@ fn build() -> Vec<Variable> {
         input!(3),
         input!(4),
         input!(5),
-        input!(6),
+        input!(6).unsigned(),
     ]);
     v.extend(indicator_outputs!(
         Indicator::Curvature,

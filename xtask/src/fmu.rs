@@ -42,6 +42,12 @@ struct Fmu {
     xml: fn() -> &'static str,
     guid: fn() -> &'static str,
     index_html: fn() -> String,
+    /// The committed FMI 3.0 contract, relative to the workspace root.
+    committed_fmi3: &'static str,
+    /// The FMI 3.0 modelDescription.xml and instantiation token (same table).
+    xml_fmi3: fn() -> &'static str,
+    token_fmi3: fn() -> &'static str,
+    index_html_fmi3: fn() -> String,
 }
 
 /// The FMUs `package()` builds: the bridge model and the firmware processor.
@@ -54,6 +60,14 @@ const FMUS: [Fmu; 2] = [
         xml: model_description::xml,
         guid: model_description::guid,
         index_html: model_description::index_html,
+        committed_fmi3: "modelDescription/fmi3/TsdBridge.xml",
+        xml_fmi3: || model_description::fmi3_description().xml.as_str(),
+        token_fmi3: || {
+            model_description::fmi3_description()
+                .instantiation_token
+                .as_str()
+        },
+        index_html_fmi3: model_description::fmi3_index_html,
     },
     Fmu {
         identifier: processor_fmu::fmi::MODEL_IDENTIFIER,
@@ -63,6 +77,14 @@ const FMUS: [Fmu; 2] = [
         xml: || processor_fmu::fmi::description().xml.as_str(),
         guid: || processor_fmu::fmi::description().guid.as_str(),
         index_html: processor_fmu::fmi::index_html,
+        committed_fmi3: "modelDescription/fmi3/TsdProcessor.xml",
+        xml_fmi3: || processor_fmu::fmi::fmi3_description().xml.as_str(),
+        token_fmi3: || {
+            processor_fmu::fmi::fmi3_description()
+                .instantiation_token
+                .as_str()
+        },
+        index_html_fmi3: processor_fmu::fmi::fmi3_index_html,
     },
 ];
 
@@ -72,6 +94,25 @@ fn packaged(identifier: &str) -> PathBuf {
         .join("target")
         .join("fmu")
         .join(format!("{identifier}.fmu"))
+}
+
+/// `<workspace>/target/fmu/fmi3/<identifier>.fmu`: the FMI 3.0 FMU of the same binary.
+fn packaged_fmi3(identifier: &str) -> PathBuf {
+    util::root()
+        .join("target")
+        .join("fmu")
+        .join("fmi3")
+        .join(format!("{identifier}.fmu"))
+}
+
+/// The packaged FMI 3.0 bridge FMU, `<workspace>/target/fmu/fmi3/TsdBridge.fmu`.
+pub fn fmu3_path() -> PathBuf {
+    packaged_fmi3(MODEL_IDENTIFIER)
+}
+
+/// The packaged FMI 3.0 processor FMU, `<workspace>/target/fmu/fmi3/TsdProcessor.fmu`.
+pub fn processor_fmu3_path() -> PathBuf {
+    packaged_fmi3(processor_fmu::fmi::MODEL_IDENTIFIER)
 }
 
 /// The packaged bridge FMU, always `<workspace>/target/fmu/TsdBridge.fmu`.
@@ -84,18 +125,17 @@ pub fn processor_fmu_path() -> PathBuf {
     packaged(processor_fmu::fmi::MODEL_IDENTIFIER)
 }
 
-/// Builds `target/fmu/TsdBridge.fmu` and `target/fmu/TsdProcessor.fmu`; returns the
-/// bridge's path ([`processor_fmu_path`] is the other).
+/// Builds `target/fmu/TsdBridge.fmu` and `target/fmu/TsdProcessor.fmu`, and their FMI 3.0
+/// FMUs `target/fmu/fmi3/TsdBridge.fmu` and `target/fmu/fmi3/TsdProcessor.fmu` (the same
+/// binaries, which export both ABIs); returns the bridge's path ([`processor_fmu_path`] is the
+/// other).
 pub fn package() -> Result<PathBuf> {
     let linux = build_binaries()?;
     let windows = windows_binaries()?;
     for (k, fmu) in FMUS.iter().enumerate() {
-        package_one(
-            fmu,
-            &linux[k],
-            windows.as_ref().map(|w| w[k].as_slice()),
-            true,
-        )?;
+        let dll = windows.as_ref().map(|w| w[k].as_slice());
+        package_one(fmu, &linux[k], dll, true)?;
+        package_one_fmi3(fmu, &linux[k], dll)?;
     }
     crate::ssp::package(&fmu_path(), &processor_fmu_path())?;
     Ok(fmu_path())
@@ -155,28 +195,8 @@ fn package_one(fmu: &Fmu, so: &Path, windows: Option<&[u8]>, portable: bool) -> 
     }
 
     let xml = (fmu.xml)();
-    let committed = util::root().join(fmu.committed);
-    if fs::read_to_string(&committed).ok().as_deref() != Some(xml) {
-        if std::env::var_os("CI").is_some() {
-            return Err(format!(
-                "{} is stale (differs from the variable table): run `cargo xtask fmu` and commit it",
-                committed.display()
-            ));
-        }
-        fs::write(&committed, xml).map_err(|e| format!("{}: {e}", committed.display()))?;
-        eprintln!(
-            "xtask fmu: {} regenerated from the variable table: commit it",
-            committed.display()
-        );
-    }
-
+    keep_committed(fmu.committed, xml)?;
     let out = packaged(id);
-    fs::create_dir_all(out.parent().expect("has a parent")).map_err(|e| e.to_string())?;
-    let file = fs::File::create(&out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let mut zip = zip::ZipWriter::new(file);
-    let options = zip::write::SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated)
-        .last_modified_time(zip::DateTime::default());
     let html = (fmu.index_html)();
     let mut entries: Vec<(String, &[u8], u32)> = vec![
         ("modelDescription.xml".into(), xml.as_bytes(), 0o644),
@@ -186,14 +206,7 @@ fn package_one(fmu: &Fmu, so: &Path, windows: Option<&[u8]>, portable: bool) -> 
     if let Some(dll) = windows {
         entries.push((format!("binaries/win64/{id}.dll"), dll, 0o755));
     }
-    for (name, bytes, mode) in entries {
-        zip.start_file(name.as_str(), options.unix_permissions(mode))
-            .map_err(|e| format!("{}: {name}: {e}", out.display()))?;
-        zip.write_all(bytes)
-            .map_err(|e| format!("{}: {name}: {e}", out.display()))?;
-    }
-    zip.finish()
-        .map_err(|e| format!("{}: {e}", out.display()))?;
+    write_zip(&out, entries)?;
     eprintln!(
         "xtask fmu: {} ({} kB, GUID {}; linux64 needs glibc >= {}.{}{})",
         out.display(),
@@ -202,6 +215,82 @@ fn package_one(fmu: &Fmu, so: &Path, windows: Option<&[u8]>, portable: bool) -> 
         glibc.0,
         glibc.1,
         if windows.is_some() { ", win64" } else { "" }
+    );
+    Ok(())
+}
+
+/// Keeps the committed contract `committed` equal to `xml`: rewritten when it differs (an
+/// error in CI, where it must have been committed).
+fn keep_committed(committed: &str, xml: &str) -> Result {
+    let committed = util::root().join(committed);
+    if fs::read_to_string(&committed).ok().as_deref() != Some(xml) {
+        if std::env::var_os("CI").is_some() {
+            return Err(format!(
+                "{} is stale (differs from the variable table): run `cargo xtask fmu` and commit it",
+                committed.display()
+            ));
+        }
+        if let Some(dir) = committed.parent() {
+            fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        }
+        fs::write(&committed, xml).map_err(|e| format!("{}: {e}", committed.display()))?;
+        eprintln!(
+            "xtask fmu: {} regenerated from the variable table: commit it",
+            committed.display()
+        );
+    }
+    Ok(())
+}
+
+/// Writes the FMU archive `out` of `entries` (name, bytes, Unix mode); reproducible (fixed
+/// timestamps).
+fn write_zip(out: &Path, entries: Vec<(String, &[u8], u32)>) -> Result {
+    fs::create_dir_all(out.parent().expect("has a parent")).map_err(|e| e.to_string())?;
+    let file = fs::File::create(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let options = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .last_modified_time(zip::DateTime::default());
+    for (name, bytes, mode) in entries {
+        zip.start_file(name.as_str(), options.unix_permissions(mode))
+            .map_err(|e| format!("{}: {name}: {e}", out.display()))?;
+        zip.write_all(bytes)
+            .map_err(|e| format!("{}: {name}: {e}", out.display()))?;
+    }
+    zip.finish()
+        .map_err(|e| format!("{}: {e}", out.display()))?;
+    Ok(())
+}
+
+/// Zips the FMI 3.0 FMU of `fmu`: the same linux and Windows binaries under FMI 3.0's platform
+/// tuples (`binaries/x86_64-linux`, `binaries/x86_64-windows`), its FMI 3.0
+/// modelDescription.xml and documentation.
+fn package_one_fmi3(fmu: &Fmu, so: &Path, windows: Option<&[u8]>) -> Result {
+    let id = fmu.identifier;
+    let binary = fs::read(so).map_err(|e| format!("cannot read {}: {e}", so.display()))?;
+    let xml = (fmu.xml_fmi3)();
+    keep_committed(fmu.committed_fmi3, xml)?;
+    let out = packaged_fmi3(id);
+    let html = (fmu.index_html_fmi3)();
+    let mut entries: Vec<(String, &[u8], u32)> = vec![
+        ("modelDescription.xml".into(), xml.as_bytes(), 0o644),
+        (format!("binaries/x86_64-linux/{id}.so"), &binary, 0o755),
+        ("documentation/index.html".into(), html.as_bytes(), 0o644),
+    ];
+    if let Some(dll) = windows {
+        entries.push((format!("binaries/x86_64-windows/{id}.dll"), dll, 0o755));
+    }
+    write_zip(&out, entries)?;
+    eprintln!(
+        "xtask fmu: {} (FMI 3.0, {} kB, instantiation token {}{})",
+        out.display(),
+        fs::metadata(&out).map(|m| m.len() / 1024).unwrap_or(0),
+        (fmu.token_fmi3)(),
+        if windows.is_some() {
+            ", x86_64-windows"
+        } else {
+            ""
+        }
     );
     Ok(())
 }
@@ -598,7 +687,8 @@ fn windows_c_test(python: &Path, fmu: &Path, linux_test: &Path, fmu_spec: &Fmu) 
     )
 }
 
-/// fmpy (pytest in a venv) and C-header tests against the packaged FMUs.
+/// fmpy (pytest in a venv, the FMI 2.0 and the FMI 3.0 FMUs) and C-header tests against the
+/// packaged FMUs.
 pub fn importer_tests() -> Result {
     let fmu = fmu_path();
     if !fmu.exists() {
@@ -618,8 +708,8 @@ pub fn importer_tests() -> Result {
     .join("python");
     let crossing = bridge_c_test(&python, &fmu)?.compile("crossing", &[])?;
     util::run(Command::new(&crossing).arg(model_description::guid()))?;
-    // The processor's Rust C-ABI test and bench need its exports (a feature `cargo test
-    // --workspace` leaves off).
+    // The processor's Rust C-ABI tests (FMI 2.0 and FMI 3.0) need its exports (a feature
+    // `cargo test --workspace` leaves off).
     util::cargo(&[
         "test",
         "--release",
@@ -630,6 +720,8 @@ pub fn importer_tests() -> Result {
         "export",
         "--test",
         "c_abi",
+        "--test",
+        "fmi3_abi",
     ])?;
     let processor_fmu = processor_fmu_path();
     let processor = processor_c_test(&python, &processor_fmu)?.compile("processor", &[])?;
@@ -659,6 +751,8 @@ pub fn importer_tests() -> Result {
             ])
             .env("TSD_FMU", &fmu)
             .env("TSD_PROCESSOR_FMU", &processor_fmu)
+            .env("TSD_FMU3", fmu3_path())
+            .env("TSD_PROCESSOR_FMU3", processor_fmu3_path())
             .env("TSD_BIN", &tsd)
             .env("TSD_C_CROSSING", &crossing),
     )?;

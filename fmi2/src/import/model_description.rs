@@ -159,6 +159,7 @@ impl ModelDescription {
                     unit: type_node.attribute("unit").map(str::to_owned),
                     min: bound("min")?,
                     max: bound("max")?,
+                    unsigned: false,
                 };
                 if by_name.insert(name.clone(), variables.len()).is_some() {
                     return Err(ModelDescriptionError(format!(

@@ -7,7 +7,7 @@
 //! table: a vector fmi2Set* is atomic (every value checked on a copy of the parameter values,
 //! which replaces them only if all pass).
 
-use super::model_description::{guid, MODEL_IDENTIFIER};
+use super::model_description::{fmi3_description, guid, MODEL_IDENTIFIER};
 use super::state_bytes;
 use super::variables::{ParameterValues, Table, VARIABLES};
 use crate::model::road::ProfileCache;
@@ -232,5 +232,12 @@ impl Model for TsdBridge {
 
     fn decode_state(&self, ctx: &mut Context, input: &mut StateReader) -> Result<Snapshot, String> {
         state_bytes::decode(input, ctx, self.simulation.as_ref(), &self.caches)
+    }
+}
+
+/// TsdBridge through FMI 3.0: the same model, rows and state body.
+impl fmi3::Model for TsdBridge {
+    fn instantiation_token() -> &'static str {
+        &fmi3_description().instantiation_token
     }
 }

@@ -47,6 +47,7 @@ pub fn info() -> ModelInfo {
 struct Generated {
     variables: Vec<ScalarVariable>,
     description: Description,
+    fmi3: fmi3::description::Description,
 }
 
 fn generated() -> &'static Generated {
@@ -54,9 +55,11 @@ fn generated() -> &'static Generated {
     GENERATED.get_or_init(|| {
         let variables = scalar_variables();
         let description = Description::new(&info(), &variables);
+        let fmi3 = fmi3::description::Description::new(&info(), &variables);
         Generated {
             variables,
             description,
+            fmi3,
         }
     })
 }
@@ -69,6 +72,21 @@ pub fn guid() -> &'static str {
 /// The complete `modelDescription.xml`.
 pub fn xml() -> &'static str {
     &generated().description.xml
+}
+
+/// The FMI 3.0 `modelDescription.xml` of the same table and its instantiation token (the
+/// GUID's scheme).
+pub fn fmi3_description() -> &'static fmi3::description::Description {
+    &generated().fmi3
+}
+
+/// `documentation/index.html` of the FMI 3.0 FMU.
+pub fn fmi3_index_html() -> String {
+    fmi3::description::documentation(
+        &index_html(),
+        guid(),
+        &fmi3_description().instantiation_token,
+    )
 }
 
 /// Extracts the "Sign conventions" section of the model room's module doc (the one place

@@ -302,6 +302,11 @@ fn string_param(
 }
 
 /// An output (`initial="calculated"`; Reals continuous, Integers discrete).
+/// The row as an unsigned count (FMI 3.0 UInt32).
+fn unsigned((row, allowed): Row) -> Row {
+    (row.unsigned(), allowed)
+}
+
 fn output(
     name: &'static str,
     unit: Option<&'static str>,
@@ -646,7 +651,7 @@ fn rows() -> Vec<Row> {
         int_out!(CHANNELS[4], "round(h5 / sensor_resolution) (not used when sensors = 3)", h_counts[4]),
         real_out!("pitch_measured", "rad", "Measured pitch: pitch plus its measurement noise", pitch_measured),
         int_out!(CHANNELS[5], "round(pitch_measured / pitch_resolution), saturating", pitch_counts),
-        int_out!(CHANNELS[6], "round((x_front - x_front(0)) / odometer_resolution), wrapping modulo 2^32", odometer_counts),
+        unsigned(int_out!(CHANNELS[6], "round((x_front - x_front(0)) / odometer_resolution), wrapping modulo 2^32", odometer_counts)),
     ]
 }
 
