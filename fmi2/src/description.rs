@@ -209,6 +209,31 @@ pub struct Unit {
     pub base: BaseUnit,
 }
 
+impl Unit {
+    /// A unit of mass, length, time and angle exponents (the others 0), e.g.
+    /// `Unit::si("N", 1, 1, -2, 0)`.
+    ///
+    /// ```
+    /// let n = fmi2::description::Unit::si("N", 1, 1, -2, 0);
+    /// assert_eq!((n.base.kg, n.base.m, n.base.s, n.base.a), (1, 1, -2, 0));
+    /// ```
+    pub const fn si(name: &'static str, kg: i8, m: i8, s: i8, rad: i8) -> Unit {
+        Unit {
+            name,
+            base: BaseUnit {
+                kg,
+                m,
+                s,
+                a: 0,
+                k: 0,
+                mol: 0,
+                cd: 0,
+                rad,
+            },
+        }
+    }
+}
+
 /// `<DefaultExperiment>`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DefaultExperiment {

@@ -618,6 +618,99 @@ pub fn set_string<M: Variables>(
     )
 }
 
+/// The get/set methods of a [`crate::Model`] whose variables are a [`Table`] (the model
+/// implements [`Variables`]): each one line into [`get_real`], [`set_real`], ... (no Boolean
+/// variables: [`no_booleans`]). Write it inside the `impl fmi2::Model for ...` block:
+///
+/// ```ignore
+/// impl fmi2::Model for MyModel {
+///     fmi2::table_accessors!();
+///     // MODEL_IDENTIFIER, instantiate, do_step, states, ...
+/// }
+/// ```
+#[macro_export]
+macro_rules! table_accessors {
+    () => {
+        fn get_real(
+            &mut self,
+            ctx: &mut $crate::Context,
+            vrs: &[u32],
+            values: &mut [f64],
+        ) -> $crate::CallResult {
+            $crate::variables::get_real(self, ctx, vrs, values)
+        }
+
+        fn get_integer(
+            &mut self,
+            ctx: &mut $crate::Context,
+            vrs: &[u32],
+            values: &mut [i32],
+        ) -> $crate::CallResult {
+            $crate::variables::get_integer(self, ctx, vrs, values)
+        }
+
+        /// No Boolean variables: any value reference is an error naming its type.
+        fn get_boolean(
+            &mut self,
+            ctx: &mut $crate::Context,
+            vrs: &[u32],
+            _: &mut [bool],
+        ) -> $crate::CallResult {
+            $crate::variables::no_booleans::<Self>(
+                vrs,
+                &format!("{}GetBoolean", ctx.standard.prefix()),
+            )
+        }
+
+        fn get_string(
+            &mut self,
+            _: &mut $crate::Context,
+            vrs: &[u32],
+        ) -> $crate::CallResult<Vec<String>> {
+            $crate::variables::get_string(self, vrs)
+        }
+
+        fn set_real(
+            &mut self,
+            ctx: &mut $crate::Context,
+            vrs: &[u32],
+            values: &[f64],
+        ) -> $crate::CallResult {
+            $crate::variables::set_real(self, ctx, vrs, values)
+        }
+
+        fn set_integer(
+            &mut self,
+            ctx: &mut $crate::Context,
+            vrs: &[u32],
+            values: &[i32],
+        ) -> $crate::CallResult {
+            $crate::variables::set_integer(self, ctx, vrs, values)
+        }
+
+        fn set_boolean(
+            &mut self,
+            ctx: &mut $crate::Context,
+            vrs: &[u32],
+            _: &[bool],
+        ) -> $crate::CallResult {
+            $crate::variables::no_booleans::<Self>(
+                vrs,
+                &format!("{}SetBoolean", ctx.standard.prefix()),
+            )
+        }
+
+        fn set_string(
+            &mut self,
+            ctx: &mut $crate::Context,
+            vrs: &[u32],
+            values: &[&str],
+        ) -> $crate::CallResult {
+            $crate::variables::set_string(self, ctx, vrs, values)
+        }
+    };
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -14,7 +14,7 @@ use crate::variables::{Table, UNITS, VARIABLES};
 use fmi2::description::{
     self, Capabilities, DefaultExperiment, Description, ModelInfo, ScalarVariable,
 };
-use fmi2::variables::{self, Changed, Variables};
+use fmi2::variables::{Changed, Variables};
 use fmi2::{CallError, CallResult, Category, Context, StateReader, StateWriter, Status};
 use std::sync::OnceLock;
 
@@ -102,29 +102,7 @@ impl fmi2::Model for TsdProcessorFmu {
         Ok(())
     }
 
-    fn get_real(&mut self, ctx: &mut Context, vrs: &[u32], values: &mut [f64]) -> CallResult {
-        variables::get_real(self, ctx, vrs, values)
-    }
-
-    fn get_integer(&mut self, ctx: &mut Context, vrs: &[u32], values: &mut [i32]) -> CallResult {
-        variables::get_integer(self, ctx, vrs, values)
-    }
-
-    fn get_string(&mut self, _: &mut Context, vrs: &[u32]) -> CallResult<Vec<String>> {
-        variables::get_string(self, vrs)
-    }
-
-    fn set_real(&mut self, ctx: &mut Context, vrs: &[u32], values: &[f64]) -> CallResult {
-        variables::set_real(self, ctx, vrs, values)
-    }
-
-    fn set_integer(&mut self, ctx: &mut Context, vrs: &[u32], values: &[i32]) -> CallResult {
-        variables::set_integer(self, ctx, vrs, values)
-    }
-
-    fn set_string(&mut self, ctx: &mut Context, vrs: &[u32], values: &[&str]) -> CallResult {
-        variables::set_string(self, ctx, vrs, values)
-    }
+    fmi2::table_accessors!();
 
     fn do_step(&mut self, ctx: &mut Context, current: f64, h: f64) -> CallResult {
         let k = self.model.step(h).map_err(CallError::error)?;

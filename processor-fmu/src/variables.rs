@@ -22,7 +22,7 @@
 use crate::model::{ProcessorModel, Settings};
 use crate::parameters::ParameterError;
 use firmware_core::{butterworth, status, ConfigField, Indicator};
-use fmi2::description::{BaseUnit, Causality, Initial, Unit, Variability};
+use fmi2::description::{Causality, Initial, Unit, Variability};
 use std::sync::{LazyLock, OnceLock};
 
 /// A row of the processor's table.
@@ -32,30 +32,14 @@ pub type Access = fmi2::variables::Access<Settings, ProcessorModel>;
 /// The processor's table.
 pub type Table = fmi2::variables::Table<Settings, ProcessorModel>;
 
-const fn unit(name: &'static str, m: i8, s: i8, rad: i8) -> Unit {
-    Unit {
-        name,
-        base: BaseUnit {
-            kg: 0,
-            m,
-            s,
-            a: 0,
-            k: 0,
-            mol: 0,
-            cd: 0,
-            rad,
-        },
-    }
-}
-
 /// Units the table uses, with their SI base-unit exponents (the model description's unit
 /// definitions).
 pub const UNITS: &[Unit] = &[
-    unit("m", 1, 0, 0),
-    unit("s", 0, 1, 0),
-    unit("rad", 0, 0, 1),
-    unit("Hz", 0, -1, 0),
-    unit("m/s", 1, -1, 0),
+    Unit::si("m", 0, 1, 0, 0),
+    Unit::si("s", 0, 0, 1, 0),
+    Unit::si("rad", 0, 0, 0, 1),
+    Unit::si("Hz", 0, 0, -1, 0),
+    Unit::si("m/s", 0, 1, -1, 0),
 ];
 
 fn unit_suffix(unit: Option<&str>) -> String {

@@ -12,7 +12,7 @@ use super::state_bytes;
 use super::variables::{ParameterValues, Table, VARIABLES};
 use crate::model::road::ProfileCache;
 use crate::model::{ModelError, Outputs, PreRunCache, Simulation};
-use fmi2::variables::{self, Changed, Variables};
+use fmi2::variables::{Changed, Variables};
 use fmi2::{CallError, CallResult, Context, Model, StateReader, StateWriter};
 use std::cell::RefCell;
 use std::path::Path;
@@ -170,38 +170,7 @@ impl Model for TsdBridge {
         Ok(())
     }
 
-    fn get_real(&mut self, ctx: &mut Context, vrs: &[u32], values: &mut [f64]) -> CallResult {
-        variables::get_real(self, ctx, vrs, values)
-    }
-
-    fn get_integer(&mut self, ctx: &mut Context, vrs: &[u32], values: &mut [i32]) -> CallResult {
-        variables::get_integer(self, ctx, vrs, values)
-    }
-
-    /// There are no Boolean variables: any value reference is an error naming its type.
-    fn get_boolean(&mut self, _: &mut Context, vrs: &[u32], _: &mut [bool]) -> CallResult {
-        variables::no_booleans::<Self>(vrs, "fmi2GetBoolean")
-    }
-
-    fn get_string(&mut self, _: &mut Context, vrs: &[u32]) -> CallResult<Vec<String>> {
-        variables::get_string(self, vrs)
-    }
-
-    fn set_real(&mut self, ctx: &mut Context, vrs: &[u32], values: &[f64]) -> CallResult {
-        variables::set_real(self, ctx, vrs, values)
-    }
-
-    fn set_integer(&mut self, ctx: &mut Context, vrs: &[u32], values: &[i32]) -> CallResult {
-        variables::set_integer(self, ctx, vrs, values)
-    }
-
-    fn set_boolean(&mut self, _: &mut Context, vrs: &[u32], _: &[bool]) -> CallResult {
-        variables::no_booleans::<Self>(vrs, "fmi2SetBoolean")
-    }
-
-    fn set_string(&mut self, ctx: &mut Context, vrs: &[u32], values: &[&str]) -> CallResult {
-        variables::set_string(self, ctx, vrs, values)
-    }
+    fmi2::table_accessors!();
 
     fn do_step(&mut self, ctx: &mut Context, current: f64, h: f64) -> CallResult {
         let start = ctx.experiment.start_time;

@@ -29,7 +29,7 @@ use crate::model::{
     ranges, readable, Integrator, Noise, Outputs, ParamError, Params, Range, RoadClass, RoadKind,
     SensorLayout,
 };
-use fmi2::description::{BaseUnit, Initial, Unit, Variability};
+use fmi2::description::{Initial, Unit, Variability};
 use fmi2::variables::Value;
 use frame_channels::CHANNELS;
 use std::path::Path;
@@ -329,39 +329,23 @@ fn output(
     (row, None)
 }
 
-const fn unit(name: &'static str, kg: i8, m: i8, s: i8, rad: i8) -> Unit {
-    Unit {
-        name,
-        base: BaseUnit {
-            kg,
-            m,
-            s,
-            a: 0,
-            k: 0,
-            mol: 0,
-            cd: 0,
-            rad,
-        },
-    }
-}
-
 /// Units used by the table, with their SI base-unit exponents (kg, m, s, rad).
 pub const UNITS: &[Unit] = &[
-    unit("m", 0, 1, 0, 0),
-    unit("m2", 0, 2, 0, 0),
-    unit("m4", 0, 4, 0, 0),
-    unit("s", 0, 0, 1, 0),
-    unit("m/s", 0, 1, -1, 0),
-    unit("m/s2", 0, 1, -2, 0),
-    unit("rad", 0, 0, 0, 1),
-    unit("kg", 1, 0, 0, 0),
-    unit("kg/m3", 1, -3, 0, 0),
-    unit("kg.m2", 1, 2, 0, 0),
-    unit("N", 1, 1, -2, 0),
-    unit("N/m", 1, 0, -2, 0),
-    unit("N.s/m", 1, 0, -1, 0),
-    unit("Pa", 1, -1, -2, 0),
-    unit("dB", 0, 0, 0, 0),
+    Unit::si("m", 0, 1, 0, 0),
+    Unit::si("m2", 0, 2, 0, 0),
+    Unit::si("m4", 0, 4, 0, 0),
+    Unit::si("s", 0, 0, 1, 0),
+    Unit::si("m/s", 0, 1, -1, 0),
+    Unit::si("m/s2", 0, 1, -2, 0),
+    Unit::si("rad", 0, 0, 0, 1),
+    Unit::si("kg", 1, 0, 0, 0),
+    Unit::si("kg/m3", 1, -3, 0, 0),
+    Unit::si("kg.m2", 1, 2, 0, 0),
+    Unit::si("N", 1, 1, -2, 0),
+    Unit::si("N/m", 1, 0, -2, 0),
+    Unit::si("N.s/m", 1, 0, -1, 0),
+    Unit::si("Pa", 1, -1, -2, 0),
+    Unit::si("dB", 0, 0, 0, 0),
 ];
 
 macro_rules! real_param {
@@ -527,7 +511,7 @@ fn rows() -> Vec<Row> {
                         return Err(ParamError {
                             name: "sensors",
                             value: v.to_string(),
-                            allowed: "must be 3 or 5".into(),
+                            allowed: format!("must be {}", SensorLayout::COUNTS),
                         }
                         .into())
                     }
