@@ -143,6 +143,47 @@ impl Functions {
     }
 }
 
+/// The [`Functions`] of a module of functions written by [`crate::export_fmi3!`] or
+/// [`crate::fmi3_functions!`], linked into this binary (fuzz drivers, in-process importers):
+/// `fmi3::import_functions!(my_fmu::abi)`.
+#[macro_export]
+macro_rules! import_functions {
+    ($m:path) => {{
+        use $m as m;
+        $crate::import::Functions {
+            get_version: m::fmi3GetVersion,
+            set_debug_logging: m::fmi3SetDebugLogging,
+            instantiate_co_simulation: m::fmi3InstantiateCoSimulation,
+            instantiate_model_exchange: m::fmi3InstantiateModelExchange,
+            free_instance: m::fmi3FreeInstance,
+            enter_initialization_mode: m::fmi3EnterInitializationMode,
+            exit_initialization_mode: m::fmi3ExitInitializationMode,
+            enter_event_mode: m::fmi3EnterEventMode,
+            enter_step_mode: m::fmi3EnterStepMode,
+            terminate: m::fmi3Terminate,
+            reset: m::fmi3Reset,
+            get_float64: m::fmi3GetFloat64,
+            get_int32: m::fmi3GetInt32,
+            get_uint32: m::fmi3GetUInt32,
+            get_boolean: m::fmi3GetBoolean,
+            get_string: m::fmi3GetString,
+            get_float32: m::fmi3GetFloat32,
+            set_float64: m::fmi3SetFloat64,
+            set_int32: m::fmi3SetInt32,
+            set_uint32: m::fmi3SetUInt32,
+            set_boolean: m::fmi3SetBoolean,
+            set_string: m::fmi3SetString,
+            get_fmu_state: m::fmi3GetFMUState,
+            set_fmu_state: m::fmi3SetFMUState,
+            free_fmu_state: m::fmi3FreeFMUState,
+            serialized_fmu_state_size: m::fmi3SerializedFMUStateSize,
+            serialize_fmu_state: m::fmi3SerializeFMUState,
+            deserialize_fmu_state: m::fmi3DeserializeFMUState,
+            do_step: m::fmi3DoStep,
+        }
+    }};
+}
+
 /// A shared library and its [`Functions`].
 pub struct Library {
     functions: Functions,
