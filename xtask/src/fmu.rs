@@ -514,13 +514,27 @@ impl CTest {
         program: &'static str,
         names: impl Iterator<Item = &'a str>,
     ) -> Result<CTest> {
+        CTest::prepare_from(python, fmu, "linux64", identifier, dir, program, names)
+    }
+
+    /// [`CTest::prepare`] with the library from `binaries/<platform>/` (FMI 3.0:
+    /// `x86_64-linux`).
+    fn prepare_from<'a>(
+        python: &Path,
+        fmu: &Path,
+        platform: &str,
+        identifier: &str,
+        dir: &str,
+        program: &'static str,
+        names: impl Iterator<Item = &'a str>,
+    ) -> Result<CTest> {
         let headers = fmpy_headers(python)?;
         let dir = util::root().join("target").join("fmu").join(dir);
         fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
         let so_name = format!("{identifier}.so");
         extract(
             fmu,
-            &format!("binaries/linux64/{so_name}"),
+            &format!("binaries/{platform}/{so_name}"),
             &dir.join(&so_name),
         )?;
         let names: String = names.map(|n| format!("\"{n}\",\n")).collect();
@@ -587,6 +601,32 @@ pub(crate) fn bridge_c_test(python: &Path, fmu: &Path) -> Result<CTest> {
          static const fmi2ValueReference int_outputs[] = {{{}}};\n",
         refs(BaseType::Real),
         refs(BaseType::Integer)
+    );
+    fs::write(test.dir.join("output_refs.h"), output_refs).map_err(|e| e.to_string())?;
+    Ok(test)
+}
+
+/// The FMI 3.0 bridge's C importer test (`tests/c/fmi/fmi3_crossing.c`, through the standard
+/// `fmi3Functions.h`), with `output_refs.h` (the value references of its Float64 outputs).
+pub(crate) fn bridge_fmi3_c_test(python: &Path, fmu3: &Path) -> Result<CTest> {
+    let test = CTest::prepare_from(
+        python,
+        fmu3,
+        "x86_64-linux",
+        MODEL_IDENTIFIER,
+        "c-test-fmi3",
+        "fmi3_crossing",
+        VARIABLES.iter().map(|v| v.name),
+    )?;
+    let reals: Vec<String> = VARIABLES
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality() == Causality::Output && v.var_type() == BaseType::Real)
+        .map(|(i, _)| i.to_string())
+        .collect();
+    let output_refs = format!(
+        "static const fmi3ValueReference real_outputs[] = {{{}}};\n",
+        reals.join(", ")
     );
     fs::write(test.dir.join("output_refs.h"), output_refs).map_err(|e| e.to_string())?;
     Ok(test)
@@ -708,6 +748,11 @@ pub fn importer_tests() -> Result {
     .join("python");
     let crossing = bridge_c_test(&python, &fmu)?.compile("crossing", &[])?;
     util::run(Command::new(&crossing).arg(model_description::guid()))?;
+    let fmi3_crossing = bridge_fmi3_c_test(&python, &fmu3_path())?.compile("fmi3_crossing", &[])?;
+    util::run(
+        Command::new(&fmi3_crossing)
+            .arg(&model_description::fmi3_description().instantiation_token),
+    )?;
     // The processor's Rust C-ABI tests (FMI 2.0 and FMI 3.0) need its exports (a feature
     // `cargo test --workspace` leaves off).
     util::cargo(&[

@@ -1,5 +1,5 @@
 //! `cargo xtask sanitize`: the C importer tests of both FMUs (`tests/c/fmi/crossing.c`,
-//! `tests/c/fmi/processor.c`) built with gcc's AddressSanitizer and
+//! `tests/c/fmi/processor.c`, and the FMI 3.0 bridge's `tests/c/fmi/fmi3_crossing.c`) built with gcc's AddressSanitizer and
 //! UndefinedBehaviorSanitizer (`-fsanitize=address,undefined -fno-omit-frame-pointer`, no
 //! recovery) and linked with the packaged FMUs' linux64 binaries.
 //!
@@ -34,6 +34,12 @@ pub fn run() -> Result {
         (
             fmu::processor_c_test(&python, &processor_fmu)?,
             processor_fmu::fmi::description().guid.clone(),
+        ),
+        (
+            fmu::bridge_fmi3_c_test(&python, &fmu::fmu3_path())?,
+            ::fmu::fmi::model_description::fmi3_description()
+                .instantiation_token
+                .clone(),
         ),
     ];
     for (test, guid) in tests {
