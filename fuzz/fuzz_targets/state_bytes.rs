@@ -1,12 +1,28 @@
-//! TsdBridge's `fmi2DeSerializeFMUstate` on arbitrary bytes (`tsd_fuzz::state_bytes`), states
-//! whose parameters would rebuild an expensive model skipped (`tsd_bridge::cheap_enough`).
+//! TsdBridge's `fmi2DeSerializeFMUstate`, then its `fmi3DeserializeFMUState`, on arbitrary bytes
+//! (`tsd_fuzz::state_bytes`, `tsd_fuzz::fmi3::run_state_bytes`), states whose parameters would
+//! rebuild an expensive model skipped (`tsd_bridge::cheap_enough`).
 #![no_main]
 use libfuzzer_sys::fuzz_target;
 use std::sync::OnceLock;
-use tsd_fuzz::{fmi2, state_bytes, tsd_bridge};
+use tsd_fuzz::{fmi2, fmi3, state_bytes, tsd_bridge};
+
+type Fmu = (
+    fmi2::Functions,
+    fmi2::Spec,
+    ::fmi3::import::Functions,
+    fmi3::Spec3,
+);
 
 fuzz_target!(|data: &[u8]| {
-    static FMU: OnceLock<(fmi2::Functions, fmi2::Spec)> = OnceLock::new();
-    let (api, spec) = FMU.get_or_init(|| (tsd_bridge::api(), tsd_bridge::spec()));
+    static FMU: OnceLock<Fmu> = OnceLock::new();
+    let (api, spec, api3, spec3) = FMU.get_or_init(|| {
+        (
+            tsd_bridge::api(),
+            tsd_bridge::spec(),
+            tsd_bridge::api3(),
+            tsd_bridge::spec3(),
+        )
+    });
     state_bytes::run(api, spec, data, tsd_bridge::cheap_enough);
+    fmi3::run_state_bytes(api3, spec, spec3, data, tsd_bridge::cheap_enough);
 });

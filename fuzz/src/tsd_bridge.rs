@@ -13,6 +13,33 @@ pub fn api() -> Functions {
     ::fmi2::import_functions!(fmu::fmi::abi)
 }
 
+/// The exported FMI 3.0 functions of the `fmu` crate (the same binary's).
+pub fn api3() -> ::fmi3::import::Functions {
+    ::fmi3::import_functions!(fmu::fmi::abi)
+}
+
+/// The FMI 3.0 instantiation token and every value reference's FMI 3.0 type (`time` last).
+pub fn spec3() -> crate::fmi3::Spec3 {
+    use fmu::fmi::instance::TsdBridge;
+    let time = ::fmi3::model::time_value_reference::<TsdBridge>();
+    crate::fmi3::Spec3 {
+        token: CString::new(
+            fmu::fmi::model_description::fmi3_description()
+                .instantiation_token
+                .as_str(),
+        )
+        .expect("no NUL"),
+        types: (0..=time)
+            .map(|vr| {
+                (
+                    vr,
+                    ::fmi3::model::variable::<TsdBridge>(vr).expect("a row").0,
+                )
+            })
+            .collect(),
+    }
+}
+
 fn vr(name: &str) -> u32 {
     variables::value_reference(name).unwrap_or_else(|| panic!("no variable {name}"))
 }

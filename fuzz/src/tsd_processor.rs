@@ -15,6 +15,40 @@ pub fn api() -> Functions {
     ::fmi2::import_functions!(functions)
 }
 
+/// The FMI 3.0 functions of the processor's model (`fmi3::fmi3_functions!`).
+mod functions3 {
+    fmi3::fmi3_functions!(processor_fmu::fmi::TsdProcessorFmu);
+}
+
+/// The processor's FMI 3.0 functions.
+pub fn api3() -> ::fmi3::import::Functions {
+    ::fmi3::import_functions!(functions3)
+}
+
+/// The FMI 3.0 instantiation token and every value reference's FMI 3.0 type (`time` last).
+pub fn spec3() -> crate::fmi3::Spec3 {
+    use processor_fmu::fmi::TsdProcessorFmu;
+    let time = ::fmi3::model::time_value_reference::<TsdProcessorFmu>();
+    crate::fmi3::Spec3 {
+        token: CString::new(
+            processor_fmu::fmi::fmi3_description()
+                .instantiation_token
+                .as_str(),
+        )
+        .expect("no NUL"),
+        types: (0..=time)
+            .map(|vr| {
+                (
+                    vr,
+                    ::fmi3::model::variable::<TsdProcessorFmu>(vr)
+                        .expect("a row")
+                        .0,
+                )
+            })
+            .collect(),
+    }
+}
+
 /// The spec: every variable of the model description (value reference = row). Nothing needs
 /// pinning: a frame costs about 100 ns, and the sample rate is fixed (1 kHz), so the time
 /// budget bounds the frames an input pushes.
