@@ -113,6 +113,9 @@ pub struct Variable<V: 'static, O: 'static> {
     /// The `start` attribute's text. [`Table::new`] sets it for every parameter and input
     /// from the default values; give it for a constant output.
     pub start: Option<String>,
+    /// An Integer carrying an unsigned 32-bit count's bits ([`ScalarVariable::unsigned`]:
+    /// FMI 3.0 `UInt32`).
+    pub unsigned: bool,
     pub access: Access<V, O>,
 }
 
@@ -135,8 +138,22 @@ impl<V, O> Variable<V, O> {
             min: None,
             max: None,
             start: None,
+            unsigned: false,
             access,
         }
+    }
+
+    /// The row as an unsigned 32-bit count (FMI 3.0 `UInt32`; FMI 2.0 `Integer` with the same
+    /// bits). Panics (a bug of the table) on a non-Integer row.
+    pub fn unsigned(mut self) -> Self {
+        assert_eq!(
+            self.var_type(),
+            BaseType::Integer,
+            "{}: unsigned on a non-Integer",
+            self.name
+        );
+        self.unsigned = true;
+        self
     }
 
     /// The row with `description`.
@@ -204,6 +221,7 @@ impl<V, O> Variable<V, O> {
             unit: self.unit.map(str::to_string),
             min: self.min,
             max: self.max,
+            unsigned: self.unsigned,
         }
     }
 }
@@ -510,8 +528,9 @@ fn set_all<M: Variables, T: Copy>(
         if parameter && !m.parameters_settable(ctx) {
             return Err(CallError::error(format!(
                 "{} is a fixed parameter: it can only be set before \
-                 fmi2ExitInitializationMode",
-                row.name
+                 {}ExitInitializationMode",
+                row.name,
+                ctx.standard.prefix()
             )));
         }
         match stage(row.access, &mut staged, value) {
@@ -597,6 +616,99 @@ pub fn set_string<M: Variables>(
             _ => None,
         },
     )
+}
+
+/// The get/set methods of a [`crate::Model`] whose variables are a [`Table`] (the model
+/// implements [`Variables`]): each one line into [`get_real`], [`set_real`], ... (no Boolean
+/// variables: [`no_booleans`]). Write it inside the `impl fmi2::Model for ...` block:
+///
+/// ```ignore
+/// impl fmi2::Model for MyModel {
+///     fmi2::table_accessors!();
+///     // MODEL_IDENTIFIER, instantiate, do_step, states, ...
+/// }
+/// ```
+#[macro_export]
+macro_rules! table_accessors {
+    () => {
+        fn get_real(
+            &mut self,
+            ctx: &mut $crate::Context,
+            vrs: &[u32],
+            values: &mut [f64],
+        ) -> $crate::CallResult {
+            $crate::variables::get_real(self, ctx, vrs, values)
+        }
+
+        fn get_integer(
+            &mut self,
+            ctx: &mut $crate::Context,
+            vrs: &[u32],
+            values: &mut [i32],
+        ) -> $crate::CallResult {
+            $crate::variables::get_integer(self, ctx, vrs, values)
+        }
+
+        /// No Boolean variables: any value reference is an error naming its type.
+        fn get_boolean(
+            &mut self,
+            ctx: &mut $crate::Context,
+            vrs: &[u32],
+            _: &mut [bool],
+        ) -> $crate::CallResult {
+            $crate::variables::no_booleans::<Self>(
+                vrs,
+                &format!("{}GetBoolean", ctx.standard.prefix()),
+            )
+        }
+
+        fn get_string(
+            &mut self,
+            _: &mut $crate::Context,
+            vrs: &[u32],
+        ) -> $crate::CallResult<Vec<String>> {
+            $crate::variables::get_string(self, vrs)
+        }
+
+        fn set_real(
+            &mut self,
+            ctx: &mut $crate::Context,
+            vrs: &[u32],
+            values: &[f64],
+        ) -> $crate::CallResult {
+            $crate::variables::set_real(self, ctx, vrs, values)
+        }
+
+        fn set_integer(
+            &mut self,
+            ctx: &mut $crate::Context,
+            vrs: &[u32],
+            values: &[i32],
+        ) -> $crate::CallResult {
+            $crate::variables::set_integer(self, ctx, vrs, values)
+        }
+
+        fn set_boolean(
+            &mut self,
+            ctx: &mut $crate::Context,
+            vrs: &[u32],
+            _: &[bool],
+        ) -> $crate::CallResult {
+            $crate::variables::no_booleans::<Self>(
+                vrs,
+                &format!("{}SetBoolean", ctx.standard.prefix()),
+            )
+        }
+
+        fn set_string(
+            &mut self,
+            ctx: &mut $crate::Context,
+            vrs: &[u32],
+            values: &[&str],
+        ) -> $crate::CallResult {
+            $crate::variables::set_string(self, ctx, vrs, values)
+        }
+    };
 }
 
 #[cfg(test)]

@@ -14,7 +14,7 @@ use crate::variables::{Table, UNITS, VARIABLES};
 use fmi2::description::{
     self, Capabilities, DefaultExperiment, Description, ModelInfo, ScalarVariable,
 };
-use fmi2::variables::{self, Changed, Variables};
+use fmi2::variables::{Changed, Variables};
 use fmi2::{CallError, CallResult, Category, Context, StateReader, StateWriter, Status};
 use std::sync::OnceLock;
 
@@ -102,29 +102,7 @@ impl fmi2::Model for TsdProcessorFmu {
         Ok(())
     }
 
-    fn get_real(&mut self, ctx: &mut Context, vrs: &[u32], values: &mut [f64]) -> CallResult {
-        variables::get_real(self, ctx, vrs, values)
-    }
-
-    fn get_integer(&mut self, ctx: &mut Context, vrs: &[u32], values: &mut [i32]) -> CallResult {
-        variables::get_integer(self, ctx, vrs, values)
-    }
-
-    fn get_string(&mut self, _: &mut Context, vrs: &[u32]) -> CallResult<Vec<String>> {
-        variables::get_string(self, vrs)
-    }
-
-    fn set_real(&mut self, ctx: &mut Context, vrs: &[u32], values: &[f64]) -> CallResult {
-        variables::set_real(self, ctx, vrs, values)
-    }
-
-    fn set_integer(&mut self, ctx: &mut Context, vrs: &[u32], values: &[i32]) -> CallResult {
-        variables::set_integer(self, ctx, vrs, values)
-    }
-
-    fn set_string(&mut self, ctx: &mut Context, vrs: &[u32], values: &[&str]) -> CallResult {
-        variables::set_string(self, ctx, vrs, values)
-    }
+    fmi2::table_accessors!();
 
     fn do_step(&mut self, ctx: &mut Context, current: f64, h: f64) -> CallResult {
         let k = self.model.step(h).map_err(CallError::error)?;
@@ -188,6 +166,28 @@ pub fn scalar_variables() -> Vec<ScalarVariable> {
 pub fn description() -> &'static Description {
     static D: OnceLock<Description> = OnceLock::new();
     D.get_or_init(|| Description::new(&model_info(), &scalar_variables()))
+}
+
+/// The FMI 3.0 model description of the same table (instantiation token: the GUID's scheme).
+pub fn fmi3_description() -> &'static fmi3::description::Description {
+    static D: OnceLock<fmi3::description::Description> = OnceLock::new();
+    D.get_or_init(|| fmi3::description::Description::new(&model_info(), &scalar_variables()))
+}
+
+/// TsdProcessor through FMI 3.0: the same model, rows and state body.
+impl fmi3::Model for TsdProcessorFmu {
+    fn instantiation_token() -> &'static str {
+        &fmi3_description().instantiation_token
+    }
+}
+
+/// `documentation/index.html` of the FMI 3.0 FMU.
+pub fn fmi3_index_html() -> String {
+    fmi3::description::documentation(
+        &index_html(),
+        &description().guid,
+        &fmi3_description().instantiation_token,
+    )
 }
 
 /// `documentation/index.html`.

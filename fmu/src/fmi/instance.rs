@@ -7,12 +7,12 @@
 //! table: a vector fmi2Set* is atomic (every value checked on a copy of the parameter values,
 //! which replaces them only if all pass).
 
-use super::model_description::{guid, MODEL_IDENTIFIER};
+use super::model_description::{fmi3_description, guid, MODEL_IDENTIFIER};
 use super::state_bytes;
 use super::variables::{ParameterValues, Table, VARIABLES};
 use crate::model::road::ProfileCache;
 use crate::model::{ModelError, Outputs, PreRunCache, Simulation};
-use fmi2::variables::{self, Changed, Variables};
+use fmi2::variables::{Changed, Variables};
 use fmi2::{CallError, CallResult, Context, Model, StateReader, StateWriter};
 use std::cell::RefCell;
 use std::path::Path;
@@ -170,38 +170,7 @@ impl Model for TsdBridge {
         Ok(())
     }
 
-    fn get_real(&mut self, ctx: &mut Context, vrs: &[u32], values: &mut [f64]) -> CallResult {
-        variables::get_real(self, ctx, vrs, values)
-    }
-
-    fn get_integer(&mut self, ctx: &mut Context, vrs: &[u32], values: &mut [i32]) -> CallResult {
-        variables::get_integer(self, ctx, vrs, values)
-    }
-
-    /// There are no Boolean variables: any value reference is an error naming its type.
-    fn get_boolean(&mut self, _: &mut Context, vrs: &[u32], _: &mut [bool]) -> CallResult {
-        variables::no_booleans::<Self>(vrs, "fmi2GetBoolean")
-    }
-
-    fn get_string(&mut self, _: &mut Context, vrs: &[u32]) -> CallResult<Vec<String>> {
-        variables::get_string(self, vrs)
-    }
-
-    fn set_real(&mut self, ctx: &mut Context, vrs: &[u32], values: &[f64]) -> CallResult {
-        variables::set_real(self, ctx, vrs, values)
-    }
-
-    fn set_integer(&mut self, ctx: &mut Context, vrs: &[u32], values: &[i32]) -> CallResult {
-        variables::set_integer(self, ctx, vrs, values)
-    }
-
-    fn set_boolean(&mut self, _: &mut Context, vrs: &[u32], _: &[bool]) -> CallResult {
-        variables::no_booleans::<Self>(vrs, "fmi2SetBoolean")
-    }
-
-    fn set_string(&mut self, ctx: &mut Context, vrs: &[u32], values: &[&str]) -> CallResult {
-        variables::set_string(self, ctx, vrs, values)
-    }
+    fmi2::table_accessors!();
 
     fn do_step(&mut self, ctx: &mut Context, current: f64, h: f64) -> CallResult {
         let start = ctx.experiment.start_time;
@@ -232,5 +201,12 @@ impl Model for TsdBridge {
 
     fn decode_state(&self, ctx: &mut Context, input: &mut StateReader) -> Result<Snapshot, String> {
         state_bytes::decode(input, ctx, self.simulation.as_ref(), &self.caches)
+    }
+}
+
+/// TsdBridge through FMI 3.0: the same model, rows and state body.
+impl fmi3::Model for TsdBridge {
+    fn instantiation_token() -> &'static str {
+        &fmi3_description().instantiation_token
     }
 }

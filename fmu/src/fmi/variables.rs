@@ -29,7 +29,7 @@ use crate::model::{
     ranges, readable, Integrator, Noise, Outputs, ParamError, Params, Range, RoadClass, RoadKind,
     SensorLayout,
 };
-use fmi2::description::{BaseUnit, Initial, Unit, Variability};
+use fmi2::description::{Initial, Unit, Variability};
 use fmi2::variables::Value;
 use frame_channels::CHANNELS;
 use std::path::Path;
@@ -302,6 +302,11 @@ fn string_param(
 }
 
 /// An output (`initial="calculated"`; Reals continuous, Integers discrete).
+/// The row as an unsigned count (FMI 3.0 UInt32).
+fn unsigned((row, allowed): Row) -> Row {
+    (row.unsigned(), allowed)
+}
+
 fn output(
     name: &'static str,
     unit: Option<&'static str>,
@@ -324,39 +329,23 @@ fn output(
     (row, None)
 }
 
-const fn unit(name: &'static str, kg: i8, m: i8, s: i8, rad: i8) -> Unit {
-    Unit {
-        name,
-        base: BaseUnit {
-            kg,
-            m,
-            s,
-            a: 0,
-            k: 0,
-            mol: 0,
-            cd: 0,
-            rad,
-        },
-    }
-}
-
 /// Units used by the table, with their SI base-unit exponents (kg, m, s, rad).
 pub const UNITS: &[Unit] = &[
-    unit("m", 0, 1, 0, 0),
-    unit("m2", 0, 2, 0, 0),
-    unit("m4", 0, 4, 0, 0),
-    unit("s", 0, 0, 1, 0),
-    unit("m/s", 0, 1, -1, 0),
-    unit("m/s2", 0, 1, -2, 0),
-    unit("rad", 0, 0, 0, 1),
-    unit("kg", 1, 0, 0, 0),
-    unit("kg/m3", 1, -3, 0, 0),
-    unit("kg.m2", 1, 2, 0, 0),
-    unit("N", 1, 1, -2, 0),
-    unit("N/m", 1, 0, -2, 0),
-    unit("N.s/m", 1, 0, -1, 0),
-    unit("Pa", 1, -1, -2, 0),
-    unit("dB", 0, 0, 0, 0),
+    Unit::si("m", 0, 1, 0, 0),
+    Unit::si("m2", 0, 2, 0, 0),
+    Unit::si("m4", 0, 4, 0, 0),
+    Unit::si("s", 0, 0, 1, 0),
+    Unit::si("m/s", 0, 1, -1, 0),
+    Unit::si("m/s2", 0, 1, -2, 0),
+    Unit::si("rad", 0, 0, 0, 1),
+    Unit::si("kg", 1, 0, 0, 0),
+    Unit::si("kg/m3", 1, -3, 0, 0),
+    Unit::si("kg.m2", 1, 2, 0, 0),
+    Unit::si("N", 1, 1, -2, 0),
+    Unit::si("N/m", 1, 0, -2, 0),
+    Unit::si("N.s/m", 1, 0, -1, 0),
+    Unit::si("Pa", 1, -1, -2, 0),
+    Unit::si("dB", 0, 0, 0, 0),
 ];
 
 macro_rules! real_param {
@@ -522,7 +511,7 @@ fn rows() -> Vec<Row> {
                         return Err(ParamError {
                             name: "sensors",
                             value: v.to_string(),
-                            allowed: "must be 3 or 5".into(),
+                            allowed: format!("must be {}", SensorLayout::COUNTS),
                         }
                         .into())
                     }
@@ -646,7 +635,7 @@ fn rows() -> Vec<Row> {
         int_out!(CHANNELS[4], "round(h5 / sensor_resolution) (not used when sensors = 3)", h_counts[4]),
         real_out!("pitch_measured", "rad", "Measured pitch: pitch plus its measurement noise", pitch_measured),
         int_out!(CHANNELS[5], "round(pitch_measured / pitch_resolution), saturating", pitch_counts),
-        int_out!(CHANNELS[6], "round((x_front - x_front(0)) / odometer_resolution), wrapping modulo 2^32", odometer_counts),
+        unsigned(int_out!(CHANNELS[6], "round((x_front - x_front(0)) / odometer_resolution), wrapping modulo 2^32", odometer_counts)),
     ]
 }
 
