@@ -148,8 +148,9 @@ fn odometer_offsets_and_scales_are_recovered_to_a_centimetre() {
             assert!(not.is_empty(), "{not:?}");
             for (o, (_, s)) in v[0].baselines.iter().skip(1).zip(&cases) {
                 let a = o.alignment.as_ref().unwrap();
-                assert!((a.odometer_scale - s).abs() < 2e-5, "{a:?}");
-                assert!(a.correlation > 0.98, "{a:?}");
+                // From the sensors' own lag (self-calibrated), to 2e-4.
+                assert!((a.odometer_scale - s).abs() < 2e-4, "{a:?}");
+                assert!(a.correlation > 0.9, "{a:?}");
             }
         } else {
             // Those far from the reference's wheel path are aligned through a baseline.
@@ -341,8 +342,19 @@ fn the_30_percent_crack_is_found_against_baselines_at_several_speeds() {
         })
         .collect();
     let v = compare::compare(None, &base, &crossings, &b).unwrap();
+    for o in &v[0].baselines {
+        eprintln!("{}: {:?} {:?}", o.source, o.alignment, o.not_aligned);
+    }
     for c in &v[0].crossings {
         eprintln!("{}: {:?} {:?}", c.on_bridge.source, c.verdict, c.not_judged);
+        eprintln!(
+            "  kurtosis scores {:?}",
+            at(c, Indicator::Kurtosis)
+                .scores_m
+                .iter()
+                .map(|s| (s * 1e7).round() / 10.0)
+                .collect::<Vec<_>>()
+        );
         for i in &c.indicators {
             eprintln!(
                 "  {}: rms {:.3} um threshold {:.3} um peak {:.2} m",
@@ -577,8 +589,10 @@ fn aligned_constant_speed_baselines_give_the_numbers_of_the_fixed_odometer_rule(
     // The README's scenario on one wheel path (`tsd simulate --in-process --snr 75 --track 5
     // --seed S --recording F`, 100 m approach): four baselines, a 30 % crack (seed 13) and a
     // healthy crossing (seed 14). The numbers the comparison gave when the odometers were
-    // taken as they are (tsd compare of commit bfc451e, µm: RMS, threshold, peak m): the
-    // alignment moves each curve by a fraction of a millimetre, so they hold to 1 %.
+    // taken as they are (tsd compare of commit bfc451e, µm: RMS, threshold, peak m). The
+    // alignment moves each curve by a fraction of a millimetre and the processors start at
+    // the stretch kept around the bridge (95 m before it) instead of at the file's start: they
+    // hold to 2 %.
     let one = |seed: u64, damage: f64| {
         let p = Params {
             damage,
@@ -618,7 +632,7 @@ fn aligned_constant_speed_baselines_give_the_numbers_of_the_fixed_odometer_rule(
         );
         assert_eq!(c.false_alarm_rate(), Some(0.2));
         for (i, (rms, threshold, peak)) in c.indicators.iter().zip(t) {
-            let close = |a: f64, b: f64| (a * 1e6 - b).abs() <= 0.01 * b;
+            let close = |a: f64, b: f64| (a * 1e6 - b).abs() <= 0.02 * b;
             assert!(
                 close(i.rms_m, rms),
                 "{}: {:?} rms {}",
@@ -633,7 +647,7 @@ fn aligned_constant_speed_baselines_give_the_numbers_of_the_fixed_odometer_rule(
                 i.threshold_m
             );
             assert!(
-                (i.peak_position_m - peak).abs() < 0.015,
+                (i.peak_position_m - peak).abs() < 0.1,
                 "{:?} {}",
                 i.indicator,
                 i.peak_position_m

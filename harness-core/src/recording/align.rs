@@ -18,8 +18,17 @@ use rustfft::{num_complex::Complex64, FftPlanner};
 
 /// Step of the distance grid the road is resampled onto, m.
 pub const GRID_STEP_M: f64 = 0.01;
-/// Wavelengths the road is band-passed to, m (shortest, longest).
+/// Wavelengths the road is band-passed to for the offset, m (shortest, longest): short
+/// wavelengths give a sharp peak.
 pub const BAND_M: (f64, f64) = (0.1, 2.0);
+/// Wavelengths the road is band-passed to for finding it and for the correlation the floor
+/// is applied to, m: long wavelengths are the same across the lane's width (a run a few
+/// decimetres off the reference's wheel path correlates well), short ones are not.
+pub const COARSE_BAND_M: (f64, f64) = (0.5, 5.0);
+/// How far from the coarse band's peak the short wavelengths' peak is searched, m.
+pub const FINE_SEARCH_M: f64 = 0.3;
+/// Road a band-passed stretch needs on each side for its box means, m.
+pub const PAD_M: f64 = COARSE_BAND_M.1;
 /// Length of a road window, m.
 pub const WINDOW_M: f64 = 80.0;
 /// Shortest window used, m (a shorter stretch of road before the bridge is not aligned).
@@ -34,6 +43,9 @@ pub const WINDOW_GAP_M: f64 = 1.0;
 /// more; runs wandering with a 0.2 m standard deviation at 0.29 to 1.0 (21 of 24 above
 /// 0.5); another road at 0.15 to 0.24 (`docs/recordings.md`).
 pub const CORRELATION_FLOOR: f64 = 0.5;
+/// Smallest correlation of the short wavelengths at which the offset counts as placed (below
+/// it the peak may be a neighbouring one, centimetres off).
+pub const FINE_FLOOR: f64 = 0.5;
 /// The offset searched for at the reference's odometer 0, m; [`search_m`].
 pub const SEARCH_OFFSET_M: f64 = 10.0;
 /// The scale error searched for, relative ([`search_m`]).
@@ -104,10 +116,15 @@ impl Road {
 
     /// The band-passed road at `n` grid points `d(x_0 + j · step)` for the map `d` from
     /// reference to recording metres; `None` if the recording does not cover them.
-    fn band_passed(&self, map: impl Fn(f64) -> f64, x0: f64, n: usize) -> Option<Vec<f64>> {
+    fn band_passed(
+        &self,
+        map: impl Fn(f64) -> f64,
+        x0: f64,
+        n: usize,
+        band: (f64, f64),
+    ) -> Option<Vec<f64>> {
         // Resample with a margin for the longer box mean, then take the difference of the
         // centred box means.
-        let band = BAND_M;
         let long = (band.1 / GRID_STEP_M).round() as usize | 1;
         let short = (band.0 / GRID_STEP_M).round() as usize | 1;
         let pad = long / 2;
@@ -215,7 +232,9 @@ fn peak(c: &[f64]) -> (f64, f64) {
 #[derive(Clone, Debug)]
 pub struct Window {
     pub start_m: f64,
+    /// In [`BAND_M`] and in [`COARSE_BAND_M`].
     pub road: Vec<f64>,
+    pub coarse: Vec<f64>,
 }
 
 impl Window {
@@ -223,15 +242,15 @@ impl Window {
     /// at least [`MIN_WINDOW_M`] of it (the part it has).
     pub fn of(reference: &Road, lo_m: f64, hi_m: f64) -> Option<Window> {
         let (first, last) = reference.range()?;
-        let margin = BAND_M.1;
-        let (lo, hi) = (lo_m.max(first + margin), hi_m.min(last - margin));
+        let (lo, hi) = (lo_m.max(first + PAD_M), hi_m.min(last - PAD_M));
         if hi - lo < MIN_WINDOW_M {
             return None;
         }
         let n = ((hi - lo) / GRID_STEP_M) as usize;
         Some(Window {
             start_m: lo,
-            road: reference.band_passed(|x| x, lo, n)?,
+            road: reference.band_passed(|x| x, lo, n, BAND_M)?,
+            coarse: reference.band_passed(|x| x, lo, n, COARSE_BAND_M)?,
         })
     }
 
@@ -246,24 +265,24 @@ impl Window {
             Window {
                 start_m: self.start_m,
                 road: self.road[..h].to_vec(),
+                coarse: self.coarse[..h].to_vec(),
             },
             Window {
                 start_m: self.start_m + h as f64 * GRID_STEP_M,
                 road: self.road[h..].to_vec(),
+                coarse: self.coarse[h..].to_vec(),
             },
         ]
     }
 
     /// Where the window lies in `rec` under the guess `guess`, searched within ±`search`
     /// reference metres (less where the recording ends sooner), over the part of the window
-    /// the recording holds: (that part's centre on the reference's odometer, the recording's
-    /// distance there, the correlation); `None` if the recording holds less than
-    /// [`MIN_WINDOW_M`] of the window's road.
-    fn find(&self, rec: &Road, guess: &Alignment, search: f64) -> Option<(f64, f64, f64)> {
+    /// the recording holds; `None` if the recording holds less than [`MIN_WINDOW_M`] of the
+    /// window's road.
+    fn find(&self, rec: &Road, guess: &Alignment, search: f64) -> Option<Found> {
         let (first, last) = rec.range()?;
-        let pad = BAND_M.1;
-        let room_before = guess.reference_m(first) + pad;
-        let room_after = guess.reference_m(last) - pad;
+        let room_before = guess.reference_m(first) + PAD_M;
+        let room_after = guess.reference_m(last) - PAD_M;
         // The part of the window the recording holds.
         let i0 = ((room_before - self.start_m) / GRID_STEP_M).ceil().max(0.0) as usize;
         let i1 = (((room_after - self.start_m) / GRID_STEP_M).floor() as isize)
@@ -271,7 +290,7 @@ impl Window {
         if i1 < 0 || (i1 as f64 - i0 as f64) * GRID_STEP_M < MIN_WINDOW_M {
             return None;
         }
-        let road = &self.road[i0..=i1 as usize];
+        let (road, coarse) = (&self.road[i0..=i1 as usize], &self.coarse[i0..=i1 as usize]);
         let start_m = self.start_m + i0 as f64 * GRID_STEP_M;
         let end_m = start_m + (road.len() - 1) as f64 * GRID_STEP_M;
         let steps = |m: f64| (m.min(search) / GRID_STEP_M).floor().max(0.0) as usize;
@@ -279,12 +298,92 @@ impl Window {
         let lags_after = steps(room_after - end_m);
         let x0 = start_m - lags_before as f64 * GRID_STEP_M;
         let n = road.len() + lags_before + lags_after;
-        let trace = rec.band_passed(|x| guess.recording_m(x), x0, n)?;
-        let (lag, c) = peak(&correlation(road, &trace));
-        let shift = (lag - lags_before as f64) * GRID_STEP_M;
+        let map = |x| guess.recording_m(x);
+        // Found by the long wavelengths, placed by the short ones near there.
+        let (coarse_lag, c) = peak(&correlation(
+            coarse,
+            &rec.band_passed(map, x0, n, COARSE_BAND_M)?,
+        ));
+        let fine = correlation(road, &rec.band_passed(map, x0, n, BAND_M)?);
+        let near = (FINE_SEARCH_M / GRID_STEP_M) as usize;
+        let lo = (coarse_lag.round() as usize).saturating_sub(near);
+        let hi = (coarse_lag.round() as usize + near).min(fine.len() - 1);
+        let (lag, f) = peak(&fine[lo..=hi]);
+        let shift = (lo as f64 + lag - lags_before as f64) * GRID_STEP_M;
         let centre = start_m + 0.5 * (road.len() - 1) as f64 * GRID_STEP_M;
-        Some((centre, guess.recording_m(centre + shift), c))
+        Some(Found {
+            centre_m: centre,
+            recording_m: guess.recording_m(centre + shift),
+            correlation: c,
+            fine_correlation: f,
+        })
     }
+}
+
+/// How far from its nominal value the self-calibrated scale is searched for (relative).
+pub const SELF_SCALE_SEARCH: f64 = 0.01;
+/// The smallest scale error the firmware's counts are corrected for: twice the
+/// self-calibration's error measured on simulated runs (5e-5 to 1e-4, relative). A smaller
+/// correction would move the indicators by less than it could be wrong.
+pub const SELF_SCALE_SIGNIFICANT: f64 = 2e-4;
+/// The longest stretch the self-calibrated scale is measured over, m.
+pub const SELF_SCALE_WINDOW_M: f64 = 120.0;
+
+/// The recording's own odometer scale (its metres per true metre), from its sensors: the
+/// rearmost sensor reads the road the foremost read `baseline_m` (the sensors' span, true
+/// metres) earlier, so the lag between sensor 1's road and the last sensor's on the
+/// recording's odometer is `scale · baseline_m`. Both are on the same wheel path of the same
+/// run, so the short wavelengths correlate closely whatever the lane position. `first` and
+/// `last`: the two sensors' readings against the recording's distance. `None` if the
+/// stretch is too short or the peak too weak (below [`FINE_FLOOR`]).
+///
+/// ```rust
+/// use harness_core::recording::align::{self_scale, Road};
+/// let road = |x: f64| 1e-3 * ((7.3 * x).sin() + (19.1 * x).sin() + (41.0 * x).cos());
+/// let (mut a, mut b) = (Road::default(), Road::default());
+/// for k in 0..10_000 {
+///     let x = 0.02 * k as f64; // true position of sensor 1
+///     a.push(1.0007 * x, road(x));
+///     b.push(1.0007 * x, road(x - 4.0)); // sensor 5, 4 m behind
+/// }
+/// let s = self_scale(&a, &b, 4.0).unwrap();
+/// assert!((s - 1.0007).abs() < 2e-5, "{s}");
+/// ```
+pub fn self_scale(first: &Road, last: &Road, baseline_m: f64) -> Option<f64> {
+    // Resampled every GRID_STEP_M / FINER (2 mm): the peak of a 4 m lag is wanted to a
+    // tenth of a millimetre, and a parabola through a sharp peak is biased by a few per cent
+    // of its grid step. The grid is run at FINER times the density by mapping each grid metre
+    // onto 1 / FINER of a recorded one (the band scaled to match).
+    const FINER: f64 = 5.0;
+    let (lo, hi) = first.range()?;
+    let reach = baseline_m * (1.0 + SELF_SCALE_SEARCH);
+    let x0 = lo + PAD_M;
+    let window_m = (hi - PAD_M - reach - x0).min(SELF_SCALE_WINDOW_M);
+    if window_m < 2.0 * MIN_WINDOW_M {
+        return None;
+    }
+    let band = (BAND_M.0 * FINER, BAND_M.1 * FINER);
+    let at = |origin: f64| move |x: f64| origin + (x - origin) / FINER;
+    let n = (window_m * FINER / GRID_STEP_M) as usize;
+    let a = first.band_passed(at(x0), x0, n, band)?;
+    let lag0 = baseline_m * (1.0 - SELF_SCALE_SEARCH);
+    let lags = ((reach - lag0) * FINER / GRID_STEP_M).ceil() as usize;
+    let b = last.band_passed(at(x0 + lag0), x0 + lag0, n + lags, band)?;
+    let (lag, c) = peak(&correlation(&a, &b));
+    (c >= FINE_FLOOR).then(|| (lag0 + lag * GRID_STEP_M / FINER) / baseline_m)
+}
+
+/// A window found in a recording.
+#[derive(Clone, Copy, Debug)]
+struct Found {
+    /// The centre of the part of the window the recording holds, reference m.
+    centre_m: f64,
+    /// The recording's distance there, m.
+    recording_m: f64,
+    /// The correlation of the long wavelengths ([`COARSE_BAND_M`]) and of the short ones
+    /// ([`BAND_M`]) at their peaks.
+    correlation: f64,
+    fine_correlation: f64,
 }
 
 /// Why a recording could not be aligned.
@@ -292,8 +391,11 @@ impl Window {
 pub enum AlignError {
     /// The recording does not hold the road of a window (with the search margin).
     NotCovered,
-    /// The correlation is below [`CORRELATION_FLOOR`].
+    /// The long wavelengths' correlation is below [`CORRELATION_FLOOR`]: another road.
     Uncorrelated(f64),
+    /// The same road, but the short wavelengths' correlation is below [`FINE_FLOOR`]: a wheel
+    /// path too far from the reference's to place the offset to a centimetre.
+    OffPath(f64),
 }
 
 /// The alignment of `rec` to the reference whose road windows are `windows` (one or two,
@@ -310,11 +412,21 @@ pub fn align(windows: &[Window], rec: &Road) -> Result<Alignment, AlignError> {
     if found.is_empty() {
         return Err(AlignError::NotCovered);
     }
-    let worst = found.iter().map(|f| f.1 .2).fold(f64::INFINITY, f64::min);
+    let worst = found
+        .iter()
+        .map(|f| f.1.correlation)
+        .fold(f64::INFINITY, f64::min);
     if worst < CORRELATION_FLOOR {
         return Err(AlignError::Uncorrelated(worst));
     }
-    guess.offset_m = found[0].1 .1 - found[0].1 .0;
+    let fine = found
+        .iter()
+        .map(|f| f.1.fine_correlation)
+        .fold(f64::INFINITY, f64::min);
+    if fine < FINE_FLOOR {
+        return Err(AlignError::OffPath(fine));
+    }
+    guess.offset_m = found[0].1.recording_m - found[0].1.centre_m;
     // Then twice: the offset at two places (the first and last window, or the halves of the
     // one), so the scale, searched near the previous guess.
     let parts: Vec<Window> = if found.len() >= 2 {
@@ -331,7 +443,12 @@ pub fn align(windows: &[Window], rec: &Road) -> Result<Alignment, AlignError> {
         for w in &parts {
             at.push(w.find(rec, &guess, 0.5).ok_or(AlignError::NotCovered)?);
         }
-        let ((x1, d1, _), (x2, d2, _)) = (at[0], at[1]);
+        let (x1, d1, x2, d2) = (
+            at[0].centre_m,
+            at[0].recording_m,
+            at[1].centre_m,
+            at[1].recording_m,
+        );
         let scale = ((d2 - d1) / (x2 - x1)).clamp(1.0 - SEARCH_SCALE, 1.0 + SEARCH_SCALE);
         guess.offset_m = d1 - scale * x1;
         guess.odometer_scale = scale;

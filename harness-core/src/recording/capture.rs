@@ -7,7 +7,7 @@
 //! reference's scale ([`Capture::processed`]): a 0.1 % scale error moves the time shift by a
 //! millimetre a metre, which changes the kurtosis by more than a 30 % crack does.
 
-use super::align::{search_m, Road, BAND_M, WINDOW_GAP_M, WINDOW_M};
+use super::align::{search_m, Road, PAD_M, WINDOW_GAP_M, WINDOW_M};
 use super::format::{Info, Sample};
 use super::process::{frame, FirmwareOptions};
 use super::route::Bridge;
@@ -35,7 +35,7 @@ impl Keep {
     /// assert!(k.hi_m - k.lo_m < 150.0);
     /// ```
     pub fn around(bridge: &Bridge) -> Keep {
-        let reach = WINDOW_GAP_M + WINDOW_M + search_m(bridge.end_m()) + BAND_M.1 + 2.0;
+        let reach = WINDOW_GAP_M + WINDOW_M + search_m(bridge.end_m()) + PAD_M + 2.0;
         Keep {
             lo_m: bridge.start_m - reach,
             hi_m: bridge.end_m() + reach,
@@ -160,6 +160,19 @@ pub fn capture(
 }
 
 impl Capture {
+    /// The recording's own odometer scale around bridge `k` (its metres per true metre),
+    /// from the lag between its first and last sensors' roads ([`super::align::self_scale`]).
+    pub fn own_scale(&self, k: usize) -> Option<f64> {
+        let samples = &self.bridges[k].samples;
+        let last = self.info.sensors - 1;
+        let mut rear = Road::default();
+        for s in samples {
+            rear.push(s.distance_m, s.h_m[last]);
+        }
+        let baseline_m = last as f64 * self.options.sensor_spacing_m;
+        super::align::self_scale(&self.bridges[k].road, &rear, baseline_m)
+    }
+
     /// The stretch of bridge `k` through fresh processors, its distance times
     /// `odometer_scale` for the firmware's counts (the alignment's correction of the
     /// odometer to the reference's; the processors start at the stretch's first sample, tens

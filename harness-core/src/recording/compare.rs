@@ -300,6 +300,12 @@ fn alignment_of(
              {}: another lane or road, a reversed run, or another bridge",
             align::CORRELATION_FLOOR
         ))),
+        Err(AlignError::OffPath(c)) => Ok(Err(format!(
+            "not aligned: the same road, but its wheel path is too far from the reference's \
+             and every aligned baseline's to place it to a centimetre (short wavelengths \
+             correlate at {c:.2}, below {})",
+            align::FINE_FLOOR
+        ))),
         Err(AlignError::NotCovered) => Err(HarnessError::Usage(format!(
             "{}: bridge {:?} (at {} to {} m on the reference's odometer, searched within ±{:.1} \
              m with {} m of road each side) is outside the recording: its distance_m runs \
@@ -333,15 +339,17 @@ fn time_at(kept: &BridgeKept, a: &Alignment, x_m: f64) -> Option<f64> {
     Some(s0.time_s + f * (s1.time_s - s0.time_s))
 }
 
-/// `capture` on bridge `k` under `alignment`: its curves on the grid and its speed.
+/// `capture` on bridge `k` under `alignment`: its curves on the grid and its speed; the
+/// firmware counts its distance times `counts_scale` (the correction to true metres).
 fn place(
     capture: &Capture,
     k: usize,
     bridge: &Bridge,
     alignment: Alignment,
+    counts_scale: f64,
 ) -> Result<Placed, HarnessError> {
     let kept = &BridgeKept {
-        kept: capture.processed(k, 1.0 / alignment.odometer_scale)?,
+        kept: capture.processed(k, counts_scale)?,
     };
     let source = &capture.info.source;
     let part = bridge.length_m / PROFILE_PARTS as f64;
@@ -510,6 +518,7 @@ pub fn compare(
         .enumerate()
         .map(|(k, bridge)| {
             let w = windows(reference_capture, k, bridge)?;
+            let reference_scale = reference_capture.own_scale(k);
             let is_reference = |c: &Capture| std::ptr::eq(c, reference_capture);
             let direct = |c: &Capture| -> Result<Result<Alignment, String>, HarnessError> {
                 if is_reference(c) {
@@ -539,7 +548,27 @@ pub fn compare(
                 };
                 match a {
                     Ok(a) => {
-                        let p = place(c, k, bridge, a)?;
+                        // The scales from the sensors themselves, where both have them: far
+                        // more precise than the road's between two wheel paths.
+                        let own = c.own_scale(k);
+                        let a = match (own, reference_scale) {
+                            (Some(s), Some(s0)) => {
+                                let start = a.recording_m(bridge.start_m);
+                                Alignment {
+                                    offset_m: start - s / s0 * bridge.start_m,
+                                    odometer_scale: s / s0,
+                                    ..a
+                                }
+                            }
+                            _ => a,
+                        };
+                        let own = own.unwrap_or(a.odometer_scale);
+                        let counts_scale = if (own - 1.0).abs() > align::SELF_SCALE_SIGNIFICANT {
+                            1.0 / own
+                        } else {
+                            1.0
+                        };
+                        let p = place(c, k, bridge, a, counts_scale)?;
                         let mut report = AlignmentReport::of(&a, bridge);
                         report.via = via;
                         Ok((

@@ -162,25 +162,14 @@ pub fn run(config: &Config, frames: &[Frame]) -> Result<Vec<Output>, HarnessErro
 /// The indicators a recording has: the curvatures with 3 or 5 sensors (without a pitch
 /// column only the one that does not use the pitch), the kurtosis with 5.
 pub fn indicators(rec: &Recording) -> Vec<Indicator> {
-    Indicator::ALL
-        .into_iter()
-        .filter(|&i| match i {
-            Indicator::Curvature => true,
-            Indicator::CurvatureNoPitch => rec.pitch_rad.is_some(),
-            Indicator::Kurtosis => rec.sensors == 5,
-        })
-        .collect()
+    indicators_of(&rec.info())
 }
 
-/// [`indicators`] of a recording a reader reads.
+/// [`indicators`] of a recording a reader reads ([`Indicator::available`]).
 pub fn indicators_of(info: &Info) -> Vec<Indicator> {
     Indicator::ALL
         .into_iter()
-        .filter(|&i| match i {
-            Indicator::Curvature => true,
-            Indicator::CurvatureNoPitch => info.pitch,
-            Indicator::Kurtosis => info.sensors == 5,
-        })
+        .filter(|i| i.available(info.sensors, info.pitch))
         .collect()
 }
 

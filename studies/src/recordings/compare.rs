@@ -1,14 +1,15 @@
 //! `tsd compare`: crossings judged against healthy baselines, bridge by bridge; the verdicts
 //! rendered as `compare.json` and `compare.md`, and one figure per bridge and crossing.
 
-use super::{note_ignored, write_figure};
+use super::{note_ignored_columns, write_figure};
 use firmware_core::FilterVariant;
 use harness_core::recording::baselines::IndicatorVerdict;
 use harness_core::recording::capture::{self, Capture};
 use harness_core::recording::compare::{self, BridgeVerdict, CrossingVerdict, OnBridge, Speed};
+use harness_core::recording::format::Reader;
 use harness_core::recording::process::FirmwareOptions;
 use harness_core::recording::route::Bridge;
-use harness_core::recording::{OutDir, Recording};
+use harness_core::recording::OutDir;
 use harness_core::HarnessError;
 use rayon::prelude::*;
 use report::plot::{self, Figure, Mark, Panel, Series};
@@ -66,15 +67,11 @@ pub fn compare(job: &CompareJob) -> Result<Vec<BridgeVerdict>, HarnessError> {
         let results: Vec<Result<Capture, HarnessError>> = paths
             .par_iter()
             .map(|path| {
-                let rec = Recording::read(path)?;
-                note_ignored(&rec);
-                capture::capture(
-                    &rec.info(),
-                    rec.samples(),
-                    &job.options,
-                    &job.bridges,
-                    job.filter,
-                )
+                // One streaming pass; only the stretches around the bridges are kept.
+                let mut reader = Reader::open(path)?.max_gap_frames(job.options.max_gap_frames);
+                let info = reader.info().clone();
+                note_ignored_columns(&info.source, &info.ignored_columns);
+                capture::capture(&info, &mut reader, &job.options, &job.bridges, job.filter)
             })
             .collect();
         results.into_iter().collect()

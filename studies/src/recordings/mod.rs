@@ -10,7 +10,7 @@ mod process;
 pub use compare::{compare, CompareJob};
 pub use process::{process, ProcessJob};
 
-use harness_core::recording::{OutDir, Recording};
+use harness_core::recording::OutDir;
 use harness_core::HarnessError;
 use report::plot::{self, Figure};
 
@@ -18,10 +18,6 @@ pub(crate) fn write_figure(out: &OutDir, fig: &Figure) -> Result<(), HarnessErro
     plot::write_figure(fig, out.scratch()).map_err(HarnessError::Runtime)?;
     out.publish(&format!("{}.png", fig.stem))?;
     out.publish(&format!("{}.csv", fig.stem))
-}
-
-pub(crate) fn note_ignored(rec: &Recording) {
-    note_ignored_columns(&rec.source, &rec.ignored_columns);
 }
 
 pub(crate) fn note_ignored_columns(source: &str, ignored_columns: &[String]) {
