@@ -25,6 +25,8 @@ pub const BAND_M: (f64, f64) = (0.1, 2.0);
 /// is applied to, m: long wavelengths are the same across the lane's width (a run a few
 /// decimetres off the reference's wheel path correlates well), short ones are not.
 pub const COARSE_BAND_M: (f64, f64) = (0.5, 5.0);
+/// How far from the first pass's offset the passes that measure the scale search, m.
+pub const REFINE_SEARCH_M: f64 = 0.15;
 /// How far from the coarse band's peak the short wavelengths' peak is searched, m.
 pub const FINE_SEARCH_M: f64 = 0.3;
 /// Road a band-passed stretch needs on each side for its box means, m.
@@ -176,11 +178,46 @@ fn correlation(window: &[f64], trace: &[f64]) -> Vec<f64> {
     let w: Vec<f64> = window.iter().map(|v| v - mean_w).collect();
     let energy_w: f64 = w.iter().map(|v| v * v).sum();
     let size = (n + m).next_power_of_two();
-    let mut planner = FftPlanner::<f64>::new();
-    let (fwd, inv) = (
-        planner.plan_fft_forward(size),
-        planner.plan_fft_inverse(size),
-    );
+    let lags = n - m + 1;
+    // Few lags (a search near a guess): the sums directly; many: by FFT.
+    let sums: Vec<f64> = if (lags * m) < 8 * size * (size.trailing_zeros() as usize) {
+        (0..lags)
+            .map(|l| w.iter().zip(&trace[l..l + m]).map(|(a, b)| a * b).sum())
+            .collect()
+    } else {
+        fft_sums(&w, trace, size)
+    };
+    let (mut s1, mut s2) = (vec![0.0; n + 1], vec![0.0; n + 1]);
+    for (k, v) in trace.iter().enumerate() {
+        s1[k + 1] = s1[k] + v;
+        s2[k + 1] = s2[k] + v * v;
+    }
+    (0..lags)
+        .map(|l| {
+            let sum = s1[l + m] - s1[l];
+            let var = (s2[l + m] - s2[l]) - sum * sum / m as f64;
+            let den = (energy_w * var).sqrt();
+            if den > 0.0 {
+                sums[l] / den
+            } else {
+                0.0
+            }
+        })
+        .collect()
+}
+
+/// Σ_j w_j trace_{j+l} for every lag l, by FFTs of `size` points.
+fn fft_sums(w: &[f64], trace: &[f64], size: usize) -> Vec<f64> {
+    let (m, n) = (w.len(), trace.len());
+    // One planner a thread: a plan's twiddle factors are computed once per size.
+    thread_local! {
+        static PLANNER: std::cell::RefCell<FftPlanner<f64>> =
+            std::cell::RefCell::new(FftPlanner::new());
+    }
+    let (fwd, inv) = PLANNER.with(|p| {
+        let mut p = p.borrow_mut();
+        (p.plan_fft_forward(size), p.plan_fft_inverse(size))
+    });
     let mut a: Vec<Complex64> = trace.iter().map(|&v| Complex64::new(v, 0.0)).collect();
     a.resize(size, Complex64::default());
     let mut b: Vec<Complex64> = w.iter().map(|&v| Complex64::new(v, 0.0)).collect();
@@ -191,23 +228,7 @@ fn correlation(window: &[f64], trace: &[f64]) -> Vec<f64> {
         *x *= y.conj();
     }
     inv.process(&mut a);
-    let (mut s1, mut s2) = (vec![0.0; n + 1], vec![0.0; n + 1]);
-    for (k, v) in trace.iter().enumerate() {
-        s1[k + 1] = s1[k] + v;
-        s2[k + 1] = s2[k] + v * v;
-    }
-    (0..=n - m)
-        .map(|l| {
-            let sum = s1[l + m] - s1[l];
-            let var = (s2[l + m] - s2[l]) - sum * sum / m as f64;
-            let den = (energy_w * var).sqrt();
-            if den > 0.0 {
-                a[l].re / size as f64 / den
-            } else {
-                0.0
-            }
-        })
-        .collect()
+    (0..=n - m).map(|l| a[l].re / size as f64).collect()
 }
 
 /// The lag of the largest correlation, interpolated by a parabola through it and its
@@ -441,7 +462,10 @@ pub fn align(windows: &[Window], rec: &Road) -> Result<Alignment, AlignError> {
     for _ in 0..2 {
         let mut at = Vec::new();
         for w in &parts {
-            at.push(w.find(rec, &guess, 0.5).ok_or(AlignError::NotCovered)?);
+            at.push(
+                w.find(rec, &guess, REFINE_SEARCH_M)
+                    .ok_or(AlignError::NotCovered)?,
+            );
         }
         let (x1, d1, x2, d2) = (
             at[0].centre_m,

@@ -28,6 +28,7 @@ use crate::error::HarnessError;
 use crate::processing::filter_group_delay_samples;
 use firmware_core::Indicator;
 use fmu::model::readable;
+use rayon::prelude::*;
 
 /// Step of the common position grid, m.
 pub const GRID_STEP_M: f64 = 0.01;
@@ -528,7 +529,7 @@ pub fn compare(
                 }
             };
             let first: Vec<Result<Alignment, String>> =
-                baselines.iter().map(direct).collect::<Result<_, _>>()?;
+                baselines.par_iter().map(direct).collect::<Result<_, _>>()?;
             let mut links: Vec<(&Capture, Alignment)> = baselines
                 .iter()
                 .zip(&first)
@@ -593,7 +594,7 @@ pub fn compare(
                 }
             };
             let base: Vec<(OnBridge, Option<Placed>)> = baselines
-                .iter()
+                .par_iter()
                 .zip(first)
                 .map(|(c, a)| on(c, a))
                 .collect::<Result<_, _>>()?;
@@ -613,7 +614,7 @@ pub fn compare(
                 )));
             }
             let crossing_verdicts = crossings
-                .iter()
+                .par_iter()
                 .map(|c| {
                     let (ob, placed) = on(c, direct(c)?)?;
                     Ok(judge_crossing(
