@@ -367,3 +367,52 @@ fn bad_recordings_are_one_line_and_exit_code_2_with_no_output() {
         assert!(!d.join("f.bin").exists(), "{args:?} left a frame log");
     }
 }
+
+/// The README's survey example (`examples/survey.sh`): seven runs over two bridges at
+/// 19.2-20.8 m/s with odometer errors, the last with a 30 % crack on the second bridge. The
+/// script is the documentation; this runs it and reads its verdicts.
+#[test]
+fn the_survey_example_finds_the_crack_on_the_second_bridge_only() {
+    let dir = tempfile::tempdir().unwrap();
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/survey.sh");
+    let out = Command::new("bash")
+        .arg(&script)
+        .arg(dir.path())
+        .env("TSD", env!("CARGO_BIN_EXE_tsd"))
+        .output()
+        .expect("bash runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    let json: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("verdict/compare.json")).unwrap(),
+    )
+    .unwrap();
+    let bridges = json["bridges"].as_array().unwrap();
+    assert_eq!(bridges.len(), 2);
+    for (b, (name, cracked)) in bridges.iter().zip([("river", false), ("rail", true)]) {
+        assert_eq!(b["name"], name);
+        let c = &b["crossings"][0];
+        assert_eq!(c["file"], "cracked.csv");
+        assert_eq!(c["verdict"]["damage_detected"], cracked, "{name}: {c}");
+        assert_eq!(c["model"], "linear in speed", "{name}");
+        // The crossing's odometer: offset 2.5 m, scale 0.9996.
+        let a = &c["alignment"];
+        assert!(
+            (a["odometer_scale"].as_f64().unwrap() - 0.9996).abs() < 2e-4,
+            "{a}"
+        );
+    }
+    let river = &bridges[0]["crossings"][0]["alignment"];
+    assert!((river["bridge_start_m"].as_f64().unwrap() - (2.5 + 0.9996 * 100.0)).abs() < 0.01);
+    let k = &bridges[1]["crossings"][0]["indicators"][2];
+    assert_eq!(k["name"], "kurtosis");
+    assert!(
+        (k["peak_position_m"].as_f64().unwrap() - 13.5).abs() < 1.5,
+        "{k}"
+    );
+    let md = std::fs::read_to_string(dir.path().join("verdict/compare.md")).unwrap();
+    assert!(
+        md.contains("## Bridge rail") && md.contains("**damage detected**"),
+        "{md}"
+    );
+}
