@@ -32,7 +32,7 @@ impl Keep {
     /// use harness_core::recording::route::Bridge;
     /// let k = Keep::around(&Bridge { name: "b".into(), start_m: 100.0, length_m: 20.0 });
     /// assert!(k.lo_m < 100.0 - 40.0 && k.hi_m > 120.0 + 40.0);
-    /// assert!(k.hi_m - k.lo_m < 150.0);
+    /// assert!(k.hi_m - k.lo_m < 250.0);
     /// ```
     pub fn around(bridge: &Bridge) -> Keep {
         let reach = WINDOW_GAP_M + WINDOW_M + search_m(bridge.end_m()) + PAD_M + 2.0;

@@ -253,7 +253,7 @@ fn windows(reference: &Capture, k: usize, bridge: &Bridge) -> Result<Vec<Window>
 }
 
 /// Baselines a recording that does not correlate with the reference is tried against, at
-/// most ([`chained`]).
+/// most (each through its own road windows, the alignments composed).
 pub const MAX_LINKS: usize = 8;
 
 /// `capture` aligned through one of `links` (aligned baselines, best correlated first): its
