@@ -5,22 +5,38 @@ outputs (its Integer outputs that the processor has as inputs, name for name) ar
 the processor, which pushes them as one frame in its next step. The crossing ends when the
 rear axle leaves the bridge (x_front >= span + axle_spacing), not at the default experiment's
 stop time. It runs the cracked crossing and the healthy one (same seed: same road, track and
-noise), places the filtered kurtosis on the bridge as the report does (the point one sensor
-spacing ahead of the centre of gravity, the sample the filter's group delay earlier), prints
-the RMS of their difference over the bridge and where it peaks, and plots healthy, cracked and
-the difference against position with the crack marked.
+noise), places the filtered kurtosis on the bridge as `tsd paper` and `tsd compare` do (its
+reference point's offset from the centre of gravity read from indicator_placement.json, the
+sample the filter's group delay earlier), prints the RMS of their difference over the bridge
+and where it peaks (where the sample's whole span is on the bridge), and plots healthy, cracked and the difference against position with the
+crack marked.
 
-    python examples/couple_fmus.py --bridge target/fmu/TsdBridge.fmu \
-        --processor target/fmu/TsdProcessor.fmu --damage 0.3 --out kurtosis.png
+    cargo xtask fmu     # target/fmu/: TsdBridge.fmu, TsdProcessor.fmu, indicator_placement.json
+    python examples/couple_fmus.py --damage 0.3 --out kurtosis.png
 """
 import argparse
+import json
+import pathlib
 import shutil
+import sys
 
 import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
 DT = 1e-3  # s, one frame per step
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+FMU_DIR = ROOT / "target" / "fmu"
+SENSORS = 5  # the paper's 5-sensor TSD (1 m spacing)
+
+
+def kurtosis_placement(path, sensors=SENSORS):
+    """Where the harness places a kurtosis sample (`cargo xtask fmu` writes the file from
+    harness_core::processing): the offset of its reference point from the centre of gravity
+    (m, forward positive), and half the road length it spans (m; the peak is searched where
+    all of it is on the bridge)."""
+    kurtosis = json.loads(pathlib.Path(path).read_text())["layouts"][str(sensors)]["kurtosis"]
+    return float(kurtosis["offset_from_cg_m"]), float(kurtosis["half_span_m"])
 
 
 class Slave:
@@ -59,9 +75,9 @@ def crossing(args, damage):
     the filter's group delay (s) and the bridge's start values used."""
     bridge, processor = Slave(args.bridge, "bridge"), Slave(args.processor, "processor")
     # The paper's 5-sensor TSD (1 m spacing): the processor's start values already match it.
-    bridge.set({"damage": damage, "snr": args.snr, "sensors": 5,
+    bridge.set({"damage": damage, "snr": args.snr, "sensors": SENSORS,
                 "approach_length": args.approach_length})
-    processor.set({"sensor_count": 5, "sensor_spacing_m": 1.0, "filter": args.filter})
+    processor.set({"sensor_count": SENSORS, "sensor_spacing_m": 1.0, "filter": args.filter})
     for s in (bridge, processor):
         s.fmu.setupExperiment(startTime=0.0)
         s.fmu.enterInitializationMode()
@@ -94,28 +110,38 @@ def crossing(args, damage):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--bridge", default="target/fmu/TsdBridge.fmu")
-    parser.add_argument("--processor", default="target/fmu/TsdProcessor.fmu")
+    parser.add_argument("--bridge", default=str(FMU_DIR / "TsdBridge.fmu"),
+                        help="path of TsdBridge.fmu")
+    parser.add_argument("--processor", default=str(FMU_DIR / "TsdProcessor.fmu"),
+                        help="path of TsdProcessor.fmu")
+    parser.add_argument("--placement", default=str(FMU_DIR / "indicator_placement.json"),
+                        help="the harness's indicator placement (written by `cargo xtask fmu`)")
     parser.add_argument("--damage", type=float, default=0.3)
     parser.add_argument("--snr", type=float, default=75.0)
     parser.add_argument("--approach-length", type=float, default=100.0)
     parser.add_argument("--filter", choices=["q31", "f32"], default="q31")
     parser.add_argument("--out", help="PNG of the filtered kurtosis against position")
     args = parser.parse_args(argv)
+    for path in (args.bridge, args.processor, args.placement):
+        if not pathlib.Path(path).is_file():
+            sys.exit(f"{path}: no such file (build it with `cargo xtask fmu`)")
+    offset, half_span = kurtosis_placement(args.placement)
 
     x, k, valid, delay, start = crossing(args, args.damage)
     _, healthy, healthy_valid, _, _ = crossing(args, 0.0)
     # Same seed, same speed: the same positions frame for frame, so the difference is taken
     # frame by frame.
     difference = k - healthy
-    # The report's position axis: a filtered value belongs to the frame round(group delay)
-    # frames earlier, placed one sensor spacing (1 m) ahead of the centre of gravity.
+    # The harness's position axis: a filtered value belongs to the frame round(group delay)
+    # frames earlier, placed `offset` from the centre of gravity (mid-axles).
     d = int(round(delay / DT))
     position = np.full(len(x), np.nan)
-    position[d:] = x[: len(x) - d] - start["axle_spacing"] / 2.0 + 1.0
+    position[d:] = x[: len(x) - d] - start["axle_spacing"] / 2.0 + offset
     on = valid & healthy_valid & (position >= 0.0) & (position <= start["span"])
     rms = np.sqrt(np.mean(difference[on] ** 2))
-    peak = position[on][np.argmax(np.abs(difference[on]))]
+    # As tsd compare: a sample spanning past a support measures the support, not the beam.
+    inside = on & (position >= half_span) & (position <= start["span"] - half_span)
+    peak = position[inside][np.argmax(np.abs(difference[inside]))]
     print(f"{len(x)} steps; kurtosis valid at {valid.sum()} frames (group delay "
           f"{delay * 1e3:.2f} ms); on the bridge the cracked - healthy filtered kurtosis has "
           f"RMS {rms * 1e6:.3f} um, peak at {peak:.2f} m (crack at "
@@ -145,7 +171,7 @@ def main(argv=None):
         fig.tight_layout()
         fig.savefig(args.out, dpi=100)
         print(f"wrote {args.out}")
-    return {"x_front": x, "position": position, "kurtosis": k, "valid": valid,
+    return {"x_front": x, "offset": offset, "half_span": half_span, "position": position, "kurtosis": k, "valid": valid,
             "healthy_kurtosis": healthy, "difference": difference, "rms": rms, "peak": peak}
 
 

@@ -29,6 +29,16 @@ def processor_fmu(fmu_path):
 
 
 @pytest.fixture(scope="session")
+def placement(fmu_path):
+    """indicator_placement.json, written by `cargo xtask fmu` next to the FMUs from the
+    harness's indicator placement."""
+    path = pathlib.Path(fmu_path).parent / "indicator_placement.json"
+    if not path.exists():
+        pytest.fail(f"{path} missing: run `cargo xtask fmu` first")
+    return str(path)
+
+
+@pytest.fixture(scope="session")
 def tsd_bin():
     path = os.environ.get("TSD_BIN")
     if not path:

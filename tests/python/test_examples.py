@@ -1,8 +1,10 @@
-"""examples/plot_crossing.py runs against the packaged FMU and writes a real figure."""
+"""The examples run against the packaged FMUs: plot_crossing.py writes a real figure, and
+couple_fmus.py gives tsd's kurtosis and places it where the harness does."""
 import importlib.util
 import pathlib
 
 import numpy as np
+import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
@@ -33,18 +35,26 @@ def test_plot_crossing_writes_the_figure_of_a_whole_crossing(fmu_path, tmp_path,
     assert "w_mid minimum -2.7" in printed and f"wrote {out}" in printed
 
 
-def test_couple_fmus_is_the_paper_path(fmu_path, processor_fmu, tsd_bin, tmp_path, capsys):
-    """examples/couple_fmus.py, a master written by hand with FMU2Slave, gives the kurtosis
-    `tsd simulate --processed` gives, bit for bit, for the cracked and the healthy crossing,
-    and plots both and their difference."""
-    import subprocess
-
+def load_couple_fmus():
     spec = importlib.util.spec_from_file_location("couple_fmus", ROOT / "examples" / "couple_fmus.py")
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
+    return module
+
+
+def test_couple_fmus_is_the_paper_path(fmu_path, processor_fmu, placement, tsd_bin, tmp_path,
+                                       capsys):
+    """examples/couple_fmus.py, a master written by hand with FMU2Slave, gives the kurtosis
+    `tsd simulate --processed` gives, bit for bit, for the cracked and the healthy crossing,
+    places it on the bridge where the harness does (1 m behind the centre of gravity, under
+    sensor D), finds the crack there, and plots both and their difference."""
+    import subprocess
+
     out = tmp_path / "kurtosis.png"
-    run = module.main(["--bridge", fmu_path, "--processor", processor_fmu, "--damage", "0.3",
-                       "--approach-length", "20", "--filter", "f32", "--out", str(out)])
+    run = load_couple_fmus().main(["--bridge", fmu_path, "--processor", processor_fmu,
+                                   "--placement", placement, "--damage", "0.3",
+                                   "--approach-length", "20", "--filter", "f32",
+                                   "--out", str(out)])
     csv = tmp_path / "ref.csv"
     subprocess.run([tsd_bin, "simulate", "--fmu", fmu_path, "--processed", "--filter", "f32",
                     "--damage", "0.3", "--snr", "75", "--approach-length", "20",
@@ -66,7 +76,22 @@ def test_couple_fmus_is_the_paper_path(fmu_path, processor_fmu, tsd_bin, tmp_pat
     healthy = np.genfromtxt(healthy_csv, delimiter=",", names=True)
     assert np.array_equal(run["healthy_kurtosis"][:n], healthy["kurtosis_filtered"])
     assert np.array_equal(run["difference"], run["kurtosis"] - run["healthy_kurtosis"])
-    assert 1e-6 < run["rms"] < 1e-4 and 0.0 <= run["peak"] <= 20.0
+    assert 1e-6 < run["rms"] < 1e-4
+    # harness_core::processing::indicator_offset(Five, Kurtosis): 3 spacings behind sensor 1
+    # at +2 m; the peak searched 1 m (indicator_half_span) from the supports, as tsd compare
+    # does. Placed there, the difference peaks within 1 m of the crack at 13.5 m.
+    assert run["offset"] == -1.0 and run["half_span"] == 1.0
+    # The frame round(45.77 ms group delay) = 46 frames earlier, 2 m + 1 m behind the front axle.
+    np.testing.assert_allclose(run["position"][46:n], ref["x_front"][: n - 46] - 3.0, rtol=0,
+                               atol=1e-12)
+    assert abs(run["peak"] - 13.5) < 1.0, run["peak"]
     png = out.read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10_000
     assert f"wrote {out}" in capsys.readouterr().out
+
+
+def test_couple_fmus_without_the_processor_fmu_says_how_to_get_it(fmu_path, tmp_path):
+    missing = tmp_path / "TsdProcessor.fmu"
+    with pytest.raises(SystemExit) as exit:
+        load_couple_fmus().main(["--bridge", fmu_path, "--processor", str(missing)])
+    assert str(exit.value) == f"{missing}: no such file (build it with `cargo xtask fmu`)"

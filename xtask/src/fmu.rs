@@ -84,8 +84,9 @@ pub fn processor_fmu_path() -> PathBuf {
     packaged(processor_fmu::fmi::MODEL_IDENTIFIER)
 }
 
-/// Builds `target/fmu/TsdBridge.fmu` and `target/fmu/TsdProcessor.fmu`; returns the
-/// bridge's path ([`processor_fmu_path`] is the other).
+/// Builds `target/fmu/TsdBridge.fmu` and `target/fmu/TsdProcessor.fmu`, the SSP of both and
+/// `target/fmu/indicator_placement.json` (`crate::placement`); returns the bridge's path
+/// ([`processor_fmu_path`] is the other).
 pub fn package() -> Result<PathBuf> {
     let linux = build_binaries()?;
     let windows = windows_binaries()?;
@@ -98,6 +99,7 @@ pub fn package() -> Result<PathBuf> {
         )?;
     }
     crate::ssp::package(&fmu_path(), &processor_fmu_path())?;
+    crate::placement::write()?;
     Ok(fmu_path())
 }
 

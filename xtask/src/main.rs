@@ -24,6 +24,7 @@ mod golden;
 mod insn_count;
 mod miri;
 mod msrv;
+mod placement;
 mod sanitize;
 mod setup;
 mod slurm;
