@@ -2,7 +2,7 @@
 //!
 //! - [`target_checks`]: builds the C staticlib the documented way ([`STATICLIB_COMMAND`], the
 //!   workspace's `[profile.firmware]`), the Rust QEMU test firmware (firmware-core/qemu-test)
-//!   and the C examples (arm-none-eabi-gcc `-ffp-contract=off`) for thumbv7em-none-eabihf,
+//!   and the C examples (`firmware-core/examples/c/commands.sh`, [`C_COMMANDS`]) for thumbv7em-none-eabihf,
 //!   fails if the staticlib or any linked image contains a panic path (`core::panicking` /
 //!   `panic_bounds_check` symbols, arm-none-eabi-nm), compiles tests/c/firmware/header_check.c
 //!   (every name of the header) for the host and the Cortex-M4F as C99, C11 and C++11, prints
@@ -178,23 +178,23 @@ fn cargo_cmd() -> Command {
     c
 }
 
-/// The C examples' gcc command line: `-ffp-contract=off` (no FMA contraction: the Rust code
-/// never contracts), warnings as errors, the header and the golden vectors' directory.
-fn c_example_cmd(cc: &str, flags: &[&str]) -> Command {
-    let root = root();
-    let mut c = Command::new(cc);
-    c.args(flags)
-        .args(["-std=c11", "-O2", "-ffp-contract=off"])
-        .args(["-Wall", "-Wextra", "-Werror"])
-        .arg(format!(
-            "-I{}",
-            root.join("firmware-core/include").display()
-        ))
-        .arg(format!(
-            "-DGOLDEN_DIR={}",
-            root.join("tests/golden").display()
-        ));
+/// The C examples' build and QEMU commands: `firmware-core/examples/c/commands.sh`, the script
+/// firmware-core/README.md documents ([`documented_build`]).
+const C_COMMANDS: &str = "firmware-core/examples/c/commands.sh";
+
+/// `sh C_COMMANDS ARGS`, run from the workspace root.
+fn c_commands(args: &[&str]) -> Command {
+    let mut c = Command::new("sh");
+    c.arg(root().join(C_COMMANDS))
+        .args(args)
+        .current_dir(root());
     c
+}
+
+/// Builds one C example with [`C_COMMANDS`]; returns the image it wrote.
+fn build_c_example(args: &[&str]) -> Result<PathBuf> {
+    let out = util::output(&mut c_commands(args))?;
+    Ok(PathBuf::from(out.trim()))
 }
 
 fn build() -> Result<Images> {
@@ -215,25 +215,8 @@ fn build() -> Result<Images> {
     )?;
     let bins = qemu_target.join(TARGET).join("release");
     // 3. The C examples against the staticlib.
-    let c_dir = root.join("firmware-core/examples/c");
-    let link = |main: &str, elf: &Path| {
-        run_in(
-            &root,
-            c_example_cmd("arm-none-eabi-gcc", &M4F_GCC_FLAGS)
-                .args(["-ffreestanding", "-nostdlib"])
-                .args(["-Wl,--gc-sections", "-Wl,-z,noexecstack", "-T"])
-                .arg(c_dir.join("link.ld"))
-                .arg("-o")
-                .arg(elf)
-                .args(["startup.c", main, "golden.S"].map(|f| c_dir.join(f)))
-                .arg(&staticlib)
-                .arg("-lgcc"),
-        )
-    };
-    let c_example = target.join(TARGET).join("firmware/c_example.elf");
-    link("main.c", &c_example)?;
-    let c_isr = target.join(TARGET).join("firmware/c_isr.elf");
-    link("isr.c", &c_isr)?;
+    let c_example = build_c_example(&["cortex-m", "main"])?;
+    let c_isr = build_c_example(&["cortex-m", "isr"])?;
     Ok(Images {
         staticlib,
         rust_firmware: bins.join("firmware-core-qemu-test"),
@@ -249,39 +232,32 @@ fn build() -> Result<Images> {
 fn build_host_c_example() -> Result<PathBuf> {
     let root = root();
     run_in(&root, cargo_cmd().args(HOST_STATICLIB_COMMAND))?;
-    let dir = target_dir().join("firmware");
-    let exe = dir.join("c_example_host");
-    let c_dir = root.join("firmware-core/examples/c");
-    run_in(
-        &root,
-        c_example_cmd("gcc", &[])
-            .arg("-o")
-            .arg(&exe)
-            .args(["main.c", "golden.S"].map(|f| c_dir.join(f)))
-            .arg(dir.join("libfirmware_core.a"))
-            // What std needs (`--print native-static-libs`).
-            .args([
-                "-lgcc_s",
-                "-lutil",
-                "-lrt",
-                "-lpthread",
-                "-lm",
-                "-ldl",
-                "-lc",
-            ]),
-    )?;
-    Ok(exe)
+    build_c_example(&["host"])
 }
 
-/// firmware-core/README.md gives the two library builds as xtask runs them (without `--quiet`).
+/// firmware-core/README.md gives the two library builds as xtask runs them (without `--quiet`)
+/// and the [`C_COMMANDS`] lines xtask runs.
 fn documented_build() -> Result {
     let path = root().join("firmware-core/README.md");
     let readme = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-    for cmd in [&STATICLIB_COMMAND, &HOST_STATICLIB_COMMAND] {
-        let line = format!("cargo {}", cmd[..cmd.len() - 1].join(" "));
+    let mut lines: Vec<String> = [&STATICLIB_COMMAND, &HOST_STATICLIB_COMMAND]
+        .iter()
+        .map(|cmd| format!("cargo {}", cmd[..cmd.len() - 1].join(" ")))
+        .collect();
+    lines.extend(
+        ["cortex-m main", "cortex-m isr", "host"]
+            .iter()
+            .map(|args| format!("{C_COMMANDS} {args}")),
+    );
+    for (machine, cpu, _) in MACHINES {
+        lines.push(format!(
+            "{C_COMMANDS} qemu target/{TARGET}/firmware/c_example.elf {machine} {cpu}"
+        ));
+    }
+    for line in lines {
         if !readme.lines().any(|l| l.trim() == line) {
             return Err(format!(
-                "{} does not document the library build xtask checks: `{line}`",
+                "{} does not document the command xtask runs: `{line}`",
                 path.display()
             ));
         }
@@ -477,21 +453,12 @@ pub fn target_checks() -> Result {
 }
 
 fn run_qemu(elf: &Path, machine: &str, cpu: &str) -> Result<String> {
+    let qemu = c_commands(&["qemu", &elf.to_string_lossy(), machine, cpu]);
     let out = Command::new("timeout")
-        .args([
-            "120",
-            "qemu-system-arm",
-            "-machine",
-            machine,
-            "-cpu",
-            cpu,
-            "-nographic",
-        ])
-        // Deterministic virtual time (1 instruction = 1 ns): the interrupt-driven firmware
-        // sees its SysTick at the same instruction every run.
-        .args(["-icount", "shift=0"])
-        .args(["-semihosting-config", "enable=on,target=native", "-kernel"])
-        .arg(elf)
+        .arg("120")
+        .arg(qemu.get_program())
+        .args(qemu.get_args())
+        .current_dir(root())
         .output()
         .map_err(|e| format!("cannot start qemu-system-arm: {e}"))?;
     // Semihosting text may arrive on stdout or stderr depending on the call.
@@ -788,6 +755,11 @@ fn bench_frames(output: &str) -> Option<u64> {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn the_readme_documents_the_commands_xtask_runs() {
+        super::documented_build().unwrap();
+    }
+
     #[test]
     fn bench_line_gives_the_frame_count() {
         let out = "semihosting says hi\nbench frames 2997 check 3679783587\n";

@@ -1,4 +1,4 @@
-/* Embeds the golden vectors; GOLDEN_DIR is passed with -D by cargo xtask. */
+/* Embeds the golden vectors; GOLDEN_DIR is passed with -D by commands.sh. */
 #define STR2(x) #x
 #define STR(x) STR2(x)
     .section .rodata.golden, "a"
