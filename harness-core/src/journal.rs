@@ -1,5 +1,5 @@
 //! Campaign output that loses nothing: the grid's identity, the journal of finished units,
-//! atomic final files.
+//! the shard line; the final file is written by [`crate::atomic`].
 //!
 //! - **Identity.** A grid is described by its `Debug` representation flattened into
 //!   `path = value` entries (`runs = 15`, `conditions[1].speed = 20.0`, `base.road_seed = 2017`
@@ -13,18 +13,20 @@
 //!   continues from the journal (read line by line, its rows handed on one group at a time)
 //!   and computes only the units it lacks; a journal of another grid or shard is refused,
 //!   naming the first difference.
-//! - **Atomic files.** The final file is written to `OUT.tmp` in the same directory, fsync'ed
-//!   and renamed over `OUT` (then the directory is fsync'ed and the journal removed): a reader
-//!   sees the old file or the complete new one, never a truncated one.
+//! - **Final file.** Written atomically ([`crate::atomic`]), then the journal is removed.
 //! - **Shard line.** A `--shard K/N` output starts with one comment line,
 //!   `# tsd campaign grid=<fingerprint> seed=<seed> shard=K/N rows=<rows> of=<rows of the grid>`,
 //!   that `tsd merge` checks (same grid, every shard once, every row there).
 
+use crate::atomic::{io_error, replace_file, sync_dir, with_suffix, write_atomically_with};
 use crate::engine::HarnessError;
 use std::collections::BTreeMap;
 use std::fs::{File, OpenOptions};
 use std::io::{BufRead, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
+
+/// The atomic writers under their former path, for the callers that still name it.
+pub use crate::atomic::{write_atomically, write_bytes_atomically};
 
 /// The first line of a journal; the format version is part of it.
 const JOURNAL_MAGIC: &str = "# tsd campaign journal v1";
@@ -151,78 +153,9 @@ impl Identity {
     }
 }
 
-/// `path` with `suffix` appended to its file name (`shard-3.csv` → `shard-3.csv.journal`).
-pub(crate) fn with_suffix(path: &Path, suffix: &str) -> PathBuf {
-    let mut name = path.file_name().unwrap_or_default().to_os_string();
-    name.push(suffix);
-    path.with_file_name(name)
-}
-
 /// The journal of `--out OUT`: `OUT.journal`.
 pub fn journal_path(out: &Path) -> PathBuf {
     with_suffix(out, ".journal")
-}
-
-fn io_error(path: &Path, what: &str, e: std::io::Error) -> HarnessError {
-    HarnessError::Runtime(format!("{}: cannot {what}: {e}", path.display()))
-}
-
-/// fsyncs the directory holding `path`, so a created or renamed entry survives a crash.
-pub(crate) fn sync_dir(path: &Path) -> std::io::Result<()> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    File::open(dir)?.sync_all()
-}
-
-/// Writes `bytes` to `path` atomically: `PATH.tmp` in the same directory, fsync, rename,
-/// fsync of the directory. On failure the temporary is removed and `path` is untouched.
-fn replace_file(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let tmp = with_suffix(path, ".tmp");
-    let result = File::create(&tmp)
-        .and_then(|mut f| {
-            f.write_all(bytes)?;
-            f.sync_all()
-        })
-        .and_then(|()| std::fs::rename(&tmp, path));
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result?;
-    sync_dir(path)
-}
-
-/// `replace_file` for `--out PATH`, the error naming it.
-pub fn write_atomically(path: &Path, text: &str) -> Result<(), HarnessError> {
-    write_bytes_atomically(path, text.as_bytes())
-}
-
-/// [`write_atomically`] of the text `write` writes (buffered): `PATH.tmp`, fsync, rename,
-/// fsync of the directory; on failure the temporary is removed and `path` is untouched.
-pub fn write_atomically_with(
-    path: &Path,
-    write: impl FnOnce(&mut dyn Write) -> Result<(), HarnessError>,
-) -> Result<(), HarnessError> {
-    let tmp = with_suffix(path, ".tmp");
-    let fail = |e: std::io::Error| io_error(path, "write", e);
-    let result = File::create(&tmp).map_err(fail).and_then(|file| {
-        let mut w = std::io::BufWriter::with_capacity(1 << 16, file);
-        write(&mut w)?;
-        let file = w.into_inner().map_err(|e| fail(e.into_error()))?;
-        file.sync_all().map_err(fail)?;
-        std::fs::rename(&tmp, path).map_err(fail)
-    });
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result?;
-    sync_dir(path).map_err(fail)
-}
-
-/// [`write_atomically`] for binary files.
-pub fn write_bytes_atomically(path: &Path, bytes: &[u8]) -> Result<(), HarnessError> {
-    replace_file(path, bytes).map_err(|e| io_error(path, "write", e))
 }
 
 /// An open journal, appended to as units finish.

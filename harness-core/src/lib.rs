@@ -15,10 +15,11 @@
 //! - [`coupling`], [`cosim`], [`ssp`]: TsdBridge.fmu coupled with TsdProcessor.fmu: by
 //!   this importer as the master (`tsd cosim`) and as an SSP package (`tsd ssp`).
 //! - [`campaign`]: Monte Carlo grids on worker threads (one FMU instance each), shards,
-//!   merge; [`journal`]: campaign output that survives kills, atomic files.
-//! - [`output`]: `--out` file or stdout; [`error`]: the error type and its exit codes.
+//!   merge; [`journal`]: campaign output that survives kills.
+//! - [`atomic`]: files written whole or not at all; [`output`]: `--out` file or stdout; [`error`]: the error type and its exit codes.
 #![deny(unsafe_code, unsafe_op_in_unsafe_fn)]
 
+pub mod atomic;
 pub mod campaign;
 pub mod clean;
 pub mod cosim;

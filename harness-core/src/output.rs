@@ -1,8 +1,8 @@
 //! Where a command's text goes: a file given by `--out` (atomically, or created and buffered)
 //! or stdout.
 
+use crate::atomic;
 use crate::error::HarnessError;
-use crate::journal;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::Path;
@@ -36,7 +36,7 @@ pub fn to_out_or_stdout(
     let Some(path) = out else {
         return write(&mut BufWriter::new(std::io::stdout().lock()));
     };
-    let tmp = journal::with_suffix(path, ".tmp");
+    let tmp = atomic::with_suffix(path, ".tmp");
     let file = File::create(&tmp).map_err(|e| {
         HarnessError::Usage(format!("--out {}: cannot create: {e}", path.display()))
     })?;
@@ -48,7 +48,7 @@ pub fn to_out_or_stdout(
         let file = w.into_inner().map_err(|e| fail("write", e.into_error()))?;
         file.sync_all().map_err(|e| fail("write", e))?;
         std::fs::rename(&tmp, path).map_err(|e| fail("rename the temporary onto", e))?;
-        journal::sync_dir(path).map_err(|e| fail("sync the directory of", e))
+        atomic::sync_dir(path).map_err(|e| fail("sync the directory of", e))
     });
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
@@ -59,7 +59,7 @@ pub fn to_out_or_stdout(
 /// Writes `text` to `path` atomically, or to stdout.
 pub fn write_output(path: Option<&std::path::Path>, text: &str) -> Result<(), HarnessError> {
     match path {
-        Some(p) => journal::write_atomically(p, text),
+        Some(p) => atomic::write_atomically(p, text),
         None => std::io::stdout()
             .write_all(text.as_bytes())
             .map_err(|e| HarnessError::Runtime(format!("cannot write to stdout: {e}"))),

@@ -3,6 +3,7 @@
 
 use super::sorted_rows::{SortedRows, ROW_BUDGET_BYTES};
 use super::{csv_row, progress_bar, Grid, GroupResult, Keep, Workers, CSV_HEADER};
+use crate::atomic;
 use crate::clean::CleanCrossings;
 use crate::engine::{Engine, EngineRequest};
 use crate::error::HarnessError;
@@ -82,7 +83,7 @@ pub(crate) fn run_campaign_with_budget(
         .map_or("all".to_owned(), |s| format!("{}/{}", s.index, s.count));
     let levels = grid.damage.len();
     let spill_dir = match &a.out {
-        Some(out) => journal::with_suffix(out, ".spill"),
+        Some(out) => atomic::with_suffix(out, ".spill"),
         None => std::env::temp_dir().join(format!(
             "tsd-campaign-{}-{}.spill",
             std::process::id(),

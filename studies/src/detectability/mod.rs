@@ -75,7 +75,7 @@ use firmware_core::Indicator;
 use fmu::model::{Noise, Params, RoadKind, SensorLayout};
 use harness_core::campaign::{self, Condition, Grid, Keep, Shard};
 use harness_core::engine::{Engine, EngineRequest, HarnessError};
-use harness_core::journal;
+use harness_core::{atomic, journal};
 use report::csv::{self as csvw, column, Column};
 use report::plot::{self, Figure, GridAxis, HeatMap, Mark, Panel, Series};
 use report::stats::{self, median};
@@ -157,7 +157,7 @@ pub fn run(job: &Job) -> Result<(), HarnessError> {
             text.push('\n');
         }
         let path = a.out.join("campaign.csv");
-        journal::write_atomically(&path, &text)?;
+        atomic::write_atomically(&path, &text)?;
         if !a.quiet {
             eprintln!(
                 "tsd detectability: shard {}/{} written to {} (merge all shards with `tsd \
