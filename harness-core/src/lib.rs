@@ -5,6 +5,7 @@
 //!
 //! - the FMU is driven through the layer's importer, `fmi2::import`.
 //! - [`engine`]: crossings from the FMU (the product path) or the in-process model (oracle);
+//!   [`speed_profile`]: crossings whose speed changes along the road;
 //!   [`default_fmu`]: where `tsd` looks for the default FMU (`$TSD_FMU`, next to itself).
 //! - [`processing`]: samples → firmware-core frames → `Processor`; position axis, group
 //!   delay, comparison of a damaged crossing with its healthy reference.
@@ -33,6 +34,7 @@ pub mod output;
 pub mod processed;
 pub mod processing;
 pub mod recording;
+pub mod speed_profile;
 pub mod ssp;
 
 pub use error::HarnessError;
