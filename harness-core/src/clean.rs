@@ -42,7 +42,7 @@ pub struct CleanRecord {
     /// The sensors of the record's layout.
     pub sensors: usize,
     /// var(D) per noise channel of the record for its layout
-    /// ([`fmu::model::simulation::clean_variances`]): an SNR's sigma, taken when an SNR
+    /// ([`fmu::model::noise_adder::clean_variances`]): an SNR's sigma, taken when an SNR
     /// crossing first asks ([`CleanRecord::variances`]).
     variances: OnceLock<[f64; CHANNELS]>,
 }
@@ -79,10 +79,10 @@ impl CleanRecord {
     }
 
     /// var(D) per noise channel of the record for its layout
-    /// ([`fmu::model::simulation::clean_variances`]), taken once.
+    /// ([`fmu::model::noise_adder::clean_variances`]), taken once.
     pub fn variances(&self) -> &[f64; CHANNELS] {
         self.variances
-            .get_or_init(|| fmu::model::simulation::clean_variances(&self.channels, self.sensors))
+            .get_or_init(|| fmu::model::noise_adder::clean_variances(&self.channels, self.sensors))
     }
 
     /// The noise of crossing `params` (of this record's noiseless physics and layout).

@@ -36,16 +36,20 @@ pub mod floor;
 pub mod half_car;
 pub mod integrator;
 pub mod noise;
+pub mod noise_adder;
 pub mod params;
+pub mod pre_run_cache;
 pub mod road;
 pub mod sensors;
 pub mod simulation;
 pub mod sinha_crack;
 pub mod spellings;
 
+pub use noise_adder::{NoiseAdder, NormalDraws};
 pub use params::*;
+pub use pre_run_cache::PreRunCache;
 pub use sensors::Outputs;
-pub use simulation::{DynamicState, ModelError, NoiseAdder, NormalDraws, PreRunCache, Simulation};
+pub use simulation::{DynamicState, ModelError, Simulation};
 
 /// Inputs of the tests that compare the library-call-free roundings (floor, counts) with the
 /// library's.
