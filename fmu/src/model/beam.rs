@@ -7,7 +7,8 @@
 //! `θ0, w1, θ1, …, w(n-1), θ(n-1), θn`; the matrices are banded with half-bandwidth 3.
 
 use super::banded::{BandedCholesky, SymBanded};
-use super::params::{ParamError, Params};
+use super::params::Params;
+use super::ranges::ParamError;
 use super::sinha_crack::{hermite_shape, SinhaCrack};
 
 /// The FE beam: constant matrices and Rayleigh coefficients.

@@ -39,6 +39,7 @@ pub mod noise;
 pub mod noise_adder;
 pub mod params;
 pub mod pre_run_cache;
+pub mod ranges;
 pub mod road;
 pub mod sensors;
 pub mod simulation;
@@ -48,6 +49,7 @@ pub mod spellings;
 pub use noise_adder::{NoiseAdder, NormalDraws};
 pub use params::*;
 pub use pre_run_cache::PreRunCache;
+pub use ranges::{readable, ParamError, Range};
 pub use sensors::Outputs;
 pub use simulation::{DynamicState, ModelError, Simulation};
 

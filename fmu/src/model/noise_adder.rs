@@ -5,7 +5,8 @@
 //! streams themselves are [`super::noise`]'s.
 
 use super::noise::{self, NoiseChannels, CHANNELS, PITCH_CHANNEL};
-use super::params::{readable, Noise, ParamError, Params, SensorLayout};
+use super::params::{Noise, Params, SensorLayout};
+use super::ranges::{readable, ParamError};
 use super::sensors::{Outputs, Quantizers, MAX_SENSORS};
 use super::simulation::ModelError;
 #[cfg(doc)]

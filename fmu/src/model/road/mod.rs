@@ -28,7 +28,8 @@ pub mod csv;
 pub mod iso8608;
 pub mod tyre_patch;
 
-use super::params::{ParamError, Params, RoadKind};
+use super::params::{Params, RoadKind};
+use super::ranges::{readable, ParamError};
 use rand::Rng;
 use rand_distr::StandardNormal;
 use std::sync::Arc;
@@ -153,8 +154,8 @@ fn check_covers(p: &Params, path: &std::path::Path, x: &[f64]) -> Result<(), sup
     // need outwards), so a shortfall never displays as equal bounds (a whole millimetre within
     // rounding error stays itself).
     let (down, up) = (
-        |v: f64| super::params::readable((v * 1000.0 + 1e-6).floor() / 1000.0),
-        |v: f64| super::params::readable((v * 1000.0 - 1e-6).ceil() / 1000.0),
+        |v: f64| readable((v * 1000.0 + 1e-6).floor() / 1000.0),
+        |v: f64| readable((v * 1000.0 - 1e-6).ceil() / 1000.0),
     );
     Err(super::ModelError::RoadFile {
         path: path.to_path_buf(),
