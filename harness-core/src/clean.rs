@@ -98,7 +98,7 @@ impl CleanRecord {
 
     /// The firmware frames of the crossing `params` (of this record's noiseless physics and
     /// layout) with its noise, each with the front-axle position of its sample: the frames
-    /// [`crate::processing::frame_of`] makes of [`CleanRecord::noisy_samples`], bit for bit
+    /// [`crate::frame::frame_of`] makes of [`CleanRecord::noisy_samples`], bit for bit
     /// (the noise and quantization by [`NoiseAdder::counts`]), without the samples.
     pub fn noisy_frames<F: FnMut(f64, &Frame) + ?Sized>(
         &self,
@@ -376,7 +376,7 @@ impl CleanCrossings {
 
     /// [`CleanCrossings::run`] as firmware frames, each with its sample's front-axle position
     /// ([`CleanRecord::noisy_frames`]; a road file's crossing simulated and framed by
-    /// [`crate::processing::frame_of`]): the same frames, bit for bit.
+    /// [`crate::frame::frame_of`]): the same frames, bit for bit.
     pub fn frames<F: FnMut(f64, &Frame) + ?Sized>(
         &self,
         runner: &mut Runner<'_>,
@@ -394,7 +394,7 @@ impl CleanCrossings {
             None => {
                 let mut seq = 0u32;
                 runner.run(params, RecordedOutputs::Firmware, &mut |o| {
-                    on_frame(o.x_front, &crate::processing::frame_of(seq, o));
+                    on_frame(o.x_front, &crate::frame::frame_of(seq, o));
                     seq = seq.wrapping_add(1);
                 })
             }

@@ -7,6 +7,7 @@
 //! - [`engine`]: crossings from the FMU (the product path) or the in-process model (oracle);
 //!   [`speed_profile`]: crossings whose speed changes along the road;
 //!   [`default_fmu`]: where `tsd` looks for the default FMU (`$TSD_FMU`, next to itself).
+//! - [`frame`]: a model sample as a firmware-core frame.
 //! - [`processing`]: samples → firmware-core frames → `Processor`; position axis, group
 //!   delay, comparison of a damaged crossing with its healthy reference.
 //! - [`clean`]: each distinct noiseless crossing simulated once, its noise added per
@@ -29,6 +30,7 @@ pub mod crossing_csv;
 pub mod default_fmu;
 pub mod engine;
 pub mod error;
+pub mod frame;
 pub mod journal;
 pub mod output;
 pub mod processed;

@@ -107,9 +107,7 @@ impl ProcessedOutputs {
     /// Pushes the next frame (sequence number = frames pushed before) and returns the output
     /// values in [`outputs`] order.
     pub fn push(&mut self, o: &fmu::model::Outputs) -> Vec<Value> {
-        let out = self
-            .processor
-            .push(&crate::processing::frame_of(self.frames, o));
+        let out = self.processor.push(&crate::frame::frame_of(self.frames, o));
         self.frames = self.frames.wrapping_add(1);
         let mut v = Vec::with_capacity(10);
         for i in Indicator::ALL {

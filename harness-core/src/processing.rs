@@ -6,6 +6,7 @@
 
 use crate::clean::CleanCrossings;
 use crate::engine::{HarnessError, RecordedOutputs, Runner};
+pub use crate::frame::frame_of;
 use firmware_core::{
     Channels, Config as FirmwareConfig, FilterVariant, Frame, Indicator, Output, Processor,
 };
@@ -25,26 +26,6 @@ pub fn firmware_config(params: &Params) -> FirmwareConfig {
         params.odometer_resolution,
         fmu::model::SPEED_RANGE.1,
     )
-}
-
-/// The firmware frame of one model sample (sequence number = sample index).
-///
-/// ```rust
-/// use fmu::model::{Params, RoadKind, Simulation};
-/// use harness_core::processing::frame_of;
-///
-/// let sim = Simulation::new(Params { road: RoadKind::Smooth, ..Params::default() }).unwrap();
-/// let frame = frame_of(0, sim.outputs());
-/// assert_eq!(frame.h_counts, [500_000; 5]); // 0.5 m standoff at rest, 1 um counts
-/// assert_eq!((frame.pitch_counts, frame.odometer_counts), (0, 0));
-/// ```
-pub fn frame_of(seq: u32, o: &Outputs) -> Frame {
-    Frame {
-        seq,
-        h_counts: o.h_counts,
-        pitch_counts: o.pitch_counts,
-        odometer_counts: o.odometer_counts,
-    }
 }
 
 /// One processed crossing.
