@@ -5,7 +5,9 @@
 //!
 //! - the FMU is driven through the layer's importer, `fmi2::import`.
 //! - [`engine`]: crossings from the FMU (the product path) or the in-process model (oracle);
+//!   [`speed_profile`]: crossings whose speed changes along the road;
 //!   [`default_fmu`]: where `tsd` looks for the default FMU (`$TSD_FMU`, next to itself).
+//! - [`frame`]: a model sample as a firmware-core frame.
 //! - [`processing`]: samples → firmware-core frames → `Processor`; position axis, group
 //!   delay, comparison of a damaged crossing with its healthy reference.
 //! - [`clean`]: each distinct noiseless crossing simulated once, its noise added per
@@ -15,10 +17,11 @@
 //! - [`coupling`], [`cosim`], [`ssp`]: TsdBridge.fmu coupled with TsdProcessor.fmu: by
 //!   this importer as the master (`tsd cosim`) and as an SSP package (`tsd ssp`).
 //! - [`campaign`]: Monte Carlo grids on worker threads (one FMU instance each), shards,
-//!   merge; [`journal`]: campaign output that survives kills, atomic files.
-//! - [`output`]: `--out` file or stdout; [`error`]: the error type and its exit codes.
+//!   merge; [`journal`]: campaign output that survives kills.
+//! - [`atomic`]: files written whole or not at all; [`output`]: `--out` file or stdout; [`error`]: the error type and its exit codes.
 #![deny(unsafe_code, unsafe_op_in_unsafe_fn)]
 
+pub mod atomic;
 pub mod campaign;
 pub mod clean;
 pub mod cosim;
@@ -27,11 +30,13 @@ pub mod crossing_csv;
 pub mod default_fmu;
 pub mod engine;
 pub mod error;
+pub mod frame;
 pub mod journal;
 pub mod output;
 pub mod processed;
 pub mod processing;
 pub mod recording;
+pub mod speed_profile;
 pub mod ssp;
 
 pub use error::HarnessError;

@@ -125,10 +125,10 @@ pub fn processor_fmu_path() -> PathBuf {
     packaged(processor_fmu::fmi::MODEL_IDENTIFIER)
 }
 
-/// Builds `target/fmu/TsdBridge.fmu` and `target/fmu/TsdProcessor.fmu`, and their FMI 3.0
-/// FMUs `target/fmu/fmi3/TsdBridge.fmu` and `target/fmu/fmi3/TsdProcessor.fmu` (the same
-/// binaries, which export both ABIs); returns the bridge's path ([`processor_fmu_path`] is the
-/// other).
+/// Builds `target/fmu/TsdBridge.fmu` and `target/fmu/TsdProcessor.fmu`, the SSP of both, their
+/// FMI 3.0 FMUs `target/fmu/fmi3/TsdBridge.fmu` and `target/fmu/fmi3/TsdProcessor.fmu` (the
+/// same binaries, which export both ABIs) and `target/fmu/indicator_placement.json`
+/// (`crate::placement`); returns the bridge's path ([`processor_fmu_path`] is the other).
 pub fn package() -> Result<PathBuf> {
     let linux = build_binaries()?;
     let windows = windows_binaries()?;
@@ -138,6 +138,7 @@ pub fn package() -> Result<PathBuf> {
         package_one_fmi3(fmu, &linux[k], dll)?;
     }
     crate::ssp::package(&fmu_path(), &processor_fmu_path())?;
+    crate::placement::write()?;
     Ok(fmu_path())
 }
 
