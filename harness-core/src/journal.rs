@@ -25,9 +25,6 @@ use std::fs::{File, OpenOptions};
 use std::io::{BufRead, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
-/// The atomic writers under their former path, for the callers that still name it.
-pub use crate::atomic::{write_atomically, write_bytes_atomically};
-
 /// The first line of a journal; the format version is part of it.
 const JOURNAL_MAGIC: &str = "# tsd campaign journal v1";
 /// Starts the comment line of a shard CSV.

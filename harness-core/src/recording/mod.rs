@@ -15,7 +15,7 @@ pub use format::{Info, Recording, Sample};
 
 use crate::engine::{Engine, RecordedOutputs};
 use crate::error::HarnessError;
-use crate::journal;
+use crate::atomic;
 use fmu::model::Params;
 use std::path::{Path, PathBuf};
 
@@ -112,7 +112,7 @@ pub fn write_simulated_with(
     for d in &mut rec.distance_m {
         *d = odometer.reading(*d);
     }
-    journal::write_atomically(path, &rec.to_csv())?;
+    atomic::write_atomically(path, &rec.to_csv())?;
     Ok(format!(
         "tsd simulate: wrote {} ({} rows, {} sensors); tsd compare needs --sensor-spacing {} \
          --bridge-start {} --bridge-length {}",

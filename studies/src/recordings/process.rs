@@ -181,7 +181,7 @@ pub fn process(job: &ProcessJob) -> Result<String, HarnessError> {
     }
     let summary = run.summary(&info, reader.stats());
     if let (Some(path), Some(log)) = (&job.frames, &log) {
-        harness_core::journal::write_bytes_atomically(path, &log.encode())?;
+        harness_core::atomic::write_bytes_atomically(path, &log.encode())?;
     }
     out.write("summary.md", &summary)?;
     out.finish()?;
