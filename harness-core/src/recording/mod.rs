@@ -13,9 +13,9 @@ pub mod route;
 
 pub use format::{Info, Recording, Sample};
 
+use crate::atomic;
 use crate::engine::{Engine, RecordedOutputs};
 use crate::error::HarnessError;
-use crate::atomic;
 use fmu::model::Params;
 use std::path::{Path, PathBuf};
 
