@@ -17,7 +17,9 @@ pub const HEADER_BYTES: usize = 16;
 /// Bytes per frame record.
 pub const RECORD_BYTES: usize = 4 * (2 + MAX_SENSORS + 1);
 /// Largest frame log the `recording` test image of `cargo xtask qemu-recording` holds (its
-/// 4 MiB flash less room for the code), bytes.
+/// 4 MiB flash less room for the code), bytes. A host tool's limit, not part of the C API.
+///
+/// cbindgen:ignore
 pub const RECORDING_IMAGE_LOG_BYTES: usize = 3 << 20;
 
 fn decode(r: &[u8]) -> Frame {
