@@ -155,6 +155,15 @@ fn from_simulated_recordings_to_a_verdict() {
         "{md}"
     );
     assert!(d.join("c/compare-bridge-d30.png").is_file());
+    // A rerun into the same directory replaces the previous run's figures and keeps the
+    // user's files.
+    std::fs::write(d.join("c/compare-bridge-old.png"), "stale").unwrap();
+    std::fs::write(d.join("c/notes.txt"), "mine").unwrap();
+    let (code, _, stderr) = tsd(&args, d);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(!d.join("c/compare-bridge-old.png").exists());
+    assert!(d.join("c/notes.txt").is_file() && d.join("c/compare-bridge-d30.png").is_file());
+    assert!(!d.join("c/INCOMPLETE").exists());
 }
 
 #[test]

@@ -48,6 +48,13 @@ fn check_distinct(baselines: &[PathBuf]) -> Result<(), HarnessError> {
     Ok(())
 }
 
+/// The files `tsd compare` writes into `--out` (a previous run's are replaced, the user's kept).
+fn owns(name: &str) -> bool {
+    name == "compare.json"
+        || name == "compare.md"
+        || (name.starts_with("compare-") && (name.ends_with(".png") || name.ends_with(".csv")))
+}
+
 /// The figure's file stem of a crossing on a bridge: `compare-<bridge>-<file stem>`.
 fn stem(bridge: &Bridge, source: &str) -> String {
     let file = Path::new(source)
@@ -83,7 +90,7 @@ pub fn compare(job: &CompareJob) -> Result<Vec<BridgeVerdict>, HarnessError> {
     let baselines = captures(&job.baselines)?;
     let crossings = captures(&job.crossings)?;
     let verdicts = compare::compare(reference.as_ref(), &baselines, &crossings, &job.bridges)?;
-    let out = OutDir::create(&job.out, "--out")?;
+    let out = OutDir::create_owning(&job.out, "--out", owns)?;
     for b in &verdicts {
         for c in &b.crossings {
             if !c.indicators.is_empty() {
