@@ -88,8 +88,7 @@ fn a_replayed_recording_gives_the_simulation_s_firmware_bits() {
     }
 }
 
-fn bridge(p: &Params, start_m: f64, length_m: f64) -> Bridge {
-    let _ = p;
+fn bridge(start_m: f64, length_m: f64) -> Bridge {
     Bridge {
         name: "b".into(),
         start_m,
@@ -102,7 +101,7 @@ fn the_f32_filter_compares_the_float_indicators() {
     let p = params(0.3, 5, SensorLayout::Five);
     let rec = recording("f.csv", &p, None);
     let options = FirmwareOptions::with_spacing(1.0);
-    let b = [bridge(&p, p.approach_length, p.span)];
+    let b = [bridge(p.approach_length, p.span)];
     let on = |filter| {
         let c = capture(&rec.info(), rec.samples(), &options, &b, filter).unwrap();
         c.processed(0, 1.0).unwrap()
@@ -130,7 +129,7 @@ fn a_3_sensor_recording_gives_the_curvatures_and_bad_geometry_is_one_line() {
         ..params(0.0, 3, SensorLayout::Three)
     };
     let options = FirmwareOptions::with_spacing(2.0);
-    let b = [bridge(&p, p.approach_length, p.span)];
+    let b = [bridge(p.approach_length, p.span)];
     let recs: Vec<Recording> = (0..3)
         .map(|k| {
             let q = Params {
@@ -165,20 +164,20 @@ fn a_3_sensor_recording_gives_the_curvatures_and_bad_geometry_is_one_line() {
         e
     };
     // Outside the recordings.
-    let e = error(bridge(&p, 500.0, 20.0));
+    let e = error(bridge(500.0, 20.0));
     assert!(
         e.contains("bridge \"b\"") && e.contains("less than 8 m of road"),
         "{e}"
     );
     // Too short before the bridge for the time shift and the filter's start.
-    let e = error(bridge(&p, 2.0, 20.0));
+    let e = error(bridge(2.0, 20.0));
     assert!(
         e.contains("less than 8 m of road") || e.contains("too short before the bridge"),
         "{e}"
     );
     // Ends before the indicator has passed the second support.
     let end = recs[0].distance_m[recs[0].len() - 1];
-    let e = error(bridge(&p, p.approach_length, end - p.approach_length - 0.5));
+    let e = error(bridge(p.approach_length, end - p.approach_length - 0.5));
     assert!(e.contains("does not cover the bridge"), "{e}");
 }
 

@@ -84,15 +84,6 @@ pub struct Capture {
     pub distance_range_m: (f64, f64),
 }
 
-/// The indicators a comparison of recordings with `sensors` sensors covers (in
-/// [`Indicator::ALL`] order); `pitch`: whether they have the pitch column.
-pub fn compared_indicators(sensors: usize, pitch: bool) -> Vec<Indicator> {
-    Indicator::ALL
-        .into_iter()
-        .filter(|i| i.available(sensors, pitch))
-        .collect()
-}
-
 /// One processor per sensor set of `indicators`: (slots, its configuration, the indicators
 /// it gives).
 type Processors = Vec<(&'static [usize], Config, Vec<Indicator>)>;
@@ -124,7 +115,7 @@ pub fn capture(
     bridges: &[Bridge],
     filter: FilterVariant,
 ) -> Result<Capture, HarnessError> {
-    let indicators = compared_indicators(info.sensors, info.pitch);
+    let indicators = super::process::indicators_of(info);
     let mut spacing_m = [0.0; INDICATORS];
     for (_, config, given) in processors(info, options, &indicators)? {
         for i in given {

@@ -323,19 +323,14 @@ fn alignment_of(
     }
 }
 
-/// A bridge's stretch through the processors.
-struct BridgeKept {
-    kept: Vec<Kept>,
-}
-
 /// The time at which the kept samples' aligned position passes `x_m`, s (linear).
-fn time_at(kept: &BridgeKept, a: &Alignment, x_m: f64) -> Option<f64> {
+fn time_at(kept: &[Kept], a: &Alignment, x_m: f64) -> Option<f64> {
     let d = a.recording_m(x_m);
-    let j = kept.kept.partition_point(|s| s.distance_m < d);
-    if j == 0 || j >= kept.kept.len() {
+    let j = kept.partition_point(|s| s.distance_m < d);
+    if j == 0 || j >= kept.len() {
         return None;
     }
-    let (s0, s1) = (&kept.kept[j - 1], &kept.kept[j]);
+    let (s0, s1) = (&kept[j - 1], &kept[j]);
     let f = (d - s0.distance_m) / (s1.distance_m - s0.distance_m);
     Some(s0.time_s + f * (s1.time_s - s0.time_s))
 }
@@ -349,9 +344,7 @@ fn place(
     alignment: Alignment,
     counts_scale: f64,
 ) -> Result<Placed, HarnessError> {
-    let kept = &BridgeKept {
-        kept: capture.processed(k, counts_scale)?,
-    };
+    let kept: &[Kept] = &capture.processed(k, counts_scale)?;
     let source = &capture.info.source;
     let part = bridge.length_m / PROFILE_PARTS as f64;
     let times: Option<Vec<f64>> = (0..=PROFILE_PARTS)
@@ -381,22 +374,22 @@ fn place(
     for &i in &capture.indicators {
         let offset = i.offset_spacings() * capture.spacing_m[i as usize];
         let (mut x, mut v, mut run) = (Vec::new(), Vec::new(), Vec::new());
-        for (j, s) in kept.kept.iter().enumerate() {
+        for (j, s) in kept.iter().enumerate() {
             let r = s.valid_run[i as usize];
             if r == 0 || s.seq < delay {
                 continue;
             }
             // Sensor 1's position at frame seq − delay (interpolated over a gap).
             let target = s.seq - delay;
-            let at = kept.kept[..=j].partition_point(|q| q.seq < target);
-            if at >= kept.kept.len() || (at == 0 && kept.kept[0].seq != target) {
+            let at = kept[..=j].partition_point(|q| q.seq < target);
+            if at >= kept.len() || (at == 0 && kept[0].seq != target) {
                 continue;
             }
-            let q1 = &kept.kept[at];
+            let q1 = &kept[at];
             let d = if q1.seq == target {
                 q1.distance_m
             } else {
-                let q0 = &kept.kept[at - 1];
+                let q0 = &kept[at - 1];
                 let f = (target - q0.seq) as f64 / (q1.seq - q0.seq) as f64;
                 q0.distance_m + f * (q1.distance_m - q0.distance_m)
             };
