@@ -1,5 +1,5 @@
 //! TsdBridge.fmu (the `fmu` crate, linked as an rlib) for the FMI fuzz targets: its
-//! [`Functions`], its [`Spec`] built from the variable table, and the cost filter of the
+//! [`Functions`] (the layer's functions for its model, as for the processor), its [`Spec`] built from the variable table, and the cost filter of the
 //! state-bytes target.
 
 use crate::fmi2::{Functions, Pin, Spec, Var};
@@ -8,14 +8,25 @@ use fmu::fmi::variables::{self, Access, VARIABLES};
 use std::ffi::CString;
 use std::path::PathBuf;
 
-/// The exported functions of the `fmu` crate.
-pub fn api() -> Functions {
-    ::fmi2::import_functions!(fmu::fmi::abi)
+/// The 34 functions of the bridge's model (`fmi2::fmi2_functions!`, the functions
+/// `TsdBridge.so` exports).
+mod functions {
+    fmi2::fmi2_functions!(fmu::fmi::instance::TsdBridge);
 }
 
-/// The exported FMI 3.0 functions of the `fmu` crate (the same binary's).
+/// The bridge's functions.
+pub fn api() -> Functions {
+    ::fmi2::import_functions!(functions)
+}
+
+/// The FMI 3.0 functions of the bridge's model (`fmi3::fmi3_functions!`).
+mod functions3 {
+    fmi3::fmi3_functions!(fmu::fmi::instance::TsdBridge);
+}
+
+/// The bridge's FMI 3.0 functions (the same model's).
 pub fn api3() -> ::fmi3::import::Functions {
-    ::fmi3::import_functions!(fmu::fmi::abi)
+    ::fmi3::import_functions!(functions3)
 }
 
 /// The FMI 3.0 instantiation token and every value reference's FMI 3.0 type (`time` last).

@@ -1,6 +1,7 @@
 //! TsdProcessor.fmu (the `processor-fmu` crate, linked as an rlib next to `fmu`) for the FMI
-//! fuzz targets: its [`Functions`] (the layer's functions for its model, mangled so that they do
-//! not clash with TsdBridge's exports) and its [`Spec`] from the model description's variables.
+//! fuzz targets: its [`Functions`] (the layer's functions for its model, mangled: the fuzz
+//! crate links both FMU crates without their `export` feature) and its [`Spec`] from the
+//! model description's variables.
 
 use crate::fmi2::{Functions, Spec, Var};
 use std::ffi::CString;

@@ -149,8 +149,8 @@ pub fn package() -> Result<PathBuf> {
 /// main job loads none of them).
 ///
 /// `-p xtask` builds nothing of xtask (no target of it is selected) but resolves features as
-/// the release xtask build that runs this did (firmware-core with `host`), so host-harness and
-/// firmware-core are reused from that build instead of compiled a second time.
+/// the release xtask build that runs this did (firmware-core with `host`, fmu with `export`), so
+/// host-harness and firmware-core are reused from that build instead of compiled a second time.
 pub fn package_bridge_for_this_machine() -> Result<PathBuf> {
     util::cargo(&[
         "build",
@@ -300,11 +300,11 @@ fn package_one_fmi3(fmu: &Fmu, so: &Path, windows: Option<&[u8]>) -> Result {
 /// x86_64-unknown-linux-gnu.2.17`): RHEL/CentOS 7, Ubuntu 14.04 and every later distro.
 const PORTABLE_GLIBC: (u32, u32) = (2, 17);
 
-/// `-p PACKAGE` for every FMU's package, and the features that compile the processor's C
-/// exports (off by default, see processor-fmu/Cargo.toml).
+/// `-p PACKAGE` for every FMU's package, and the features that compile their C exports (off
+/// by default in both crates, see their Cargo.toml).
 fn package_args() -> Vec<&'static str> {
     let mut args: Vec<&str> = FMUS.iter().flat_map(|f| ["-p", f.package]).collect();
-    args.extend(["--features", "processor-fmu/export"]);
+    args.extend(["--features", "fmu/export,processor-fmu/export"]);
     args
 }
 

@@ -10,10 +10,14 @@
 //! - [`instance`]: [`instance::TsdBridge`], the [`fmi2::Model`]: get/set and fmi2DoStep on
 //!   [`crate::model::Simulation`], FMU state snapshots.
 //! - [`state_bytes`]: the bridge's part of a serialized FMU state.
-//! - [`abi`]: the 34 `extern "C"` exports, one `fmi2::export_fmi2!` line (ABI).
+//! - `abi`: the `fmi2*` and `fmi3*` `extern "C"` exports, one `fmi2::export_fmi2!` and one
+//!   `fmi3::export_fmi3!` line (ABI), compiled with the `export` feature only, as in
+//!   processor-fmu: the FMU's cdylib (`cargo xtask fmu`) has it; as a library next to
+//!   `processor-fmu` (whose exports have the same names) the crate leaves it out.
 //!
-//! Only the ABI module, [`abi`], may use `unsafe` (the crate denies it elsewhere).
+//! Only the ABI module may use `unsafe` (the crate denies it elsewhere).
 
+#[cfg(feature = "export")]
 pub mod abi;
 pub mod instance;
 pub mod model_description;
