@@ -18,6 +18,8 @@
 //! - [`error`]: a call's non-OK status and reason.
 //! - [`description`]: `modelDescription.xml` (GUID = content hash) and
 //!   `documentation/index.html` from the model's info and scalar variables.
+//! - [`allowed`]: [`allowed::Allowed`], the numbers a row accepts (declared `min`/`max`,
+//!   checked by the table before the row's setter) and the texts of a refusal.
 //! - [`variables`]: a model's variable table: typed rows, value-reference lookup, the atomic
 //!   vector fmi2Set*, `<ScalarVariable>`s, the parameters' part of a serialized state.
 //! - [`uri`]: `fmuResourceLocation` parsing.
@@ -30,6 +32,7 @@
 #![deny(unsafe_code, unsafe_op_in_unsafe_fn)]
 
 pub mod abi;
+pub mod allowed;
 pub mod description;
 pub mod error;
 mod export;

@@ -35,6 +35,7 @@
 //! );
 //! ```
 
+use crate::allowed::Allowed;
 use crate::description::{
     format_real, BaseType, Causality, Initial, ScalarVariable, Unit, Variability,
 };
@@ -65,8 +66,9 @@ impl fmt::Display for Value {
     }
 }
 
-/// How a row is read and written. A setter checks the value (the row's range, its own
-/// rules) and returns the message naming the variable if it refuses it.
+/// How a row is read and written. The table has checked a number against the row's
+/// [`Allowed`] before its setter runs; a setter checks what is its own (a spelling, a rule the
+/// range cannot say) and returns the message naming the variable if it refuses the value.
 pub enum Access<V: 'static, O: 'static> {
     /// A Real parameter or input.
     Real {
@@ -110,6 +112,9 @@ pub struct Variable<V: 'static, O: 'static> {
     /// Declared `min` / `max`.
     pub min: Option<f64>,
     pub max: Option<f64>,
+    /// The numbers a Real or Integer parameter or input accepts, checked by the table before
+    /// its setter ([`Variable::with_allowed`]).
+    pub allowed: Option<Allowed>,
     /// The `start` attribute's text. [`Table::new`] sets it for every parameter and input
     /// from the default values; give it for a constant output.
     pub start: Option<String>,
@@ -137,6 +142,7 @@ impl<V, O> Variable<V, O> {
             initial,
             min: None,
             max: None,
+            allowed: None,
             start: None,
             unsigned: false,
             access,
@@ -173,6 +179,22 @@ impl<V, O> Variable<V, O> {
         self.min = min;
         self.max = max;
         self
+    }
+
+    /// The row accepting only `allowed` (`None`: any value its setter takes), declared as its
+    /// `min` / `max`.
+    pub fn with_allowed(mut self, allowed: Option<Allowed>) -> Self {
+        self.allowed = allowed;
+        self.with_range(allowed.and_then(|a| a.min()), allowed.and_then(|a| a.max()))
+    }
+
+    /// Checks the number `v` against the row's [`Allowed`]; the refusal names the row, the
+    /// value and what it must be (numbers written by `number`).
+    pub fn check(&self, v: f64, number: fn(f64) -> String) -> Result<(), String> {
+        match &self.allowed {
+            Some(a) if !a.contains(v) => Err(a.refusal(self.name, self.unit, v, number)),
+            _ => Ok(()),
+        }
     }
 
     /// The row's causality.
@@ -238,6 +260,8 @@ fn start_text(v: Value) -> String {
 /// A model's variables in value-reference order.
 pub struct Table<V: 'static, O: 'static> {
     rows: Vec<Variable<V, O>>,
+    /// How refusals write numbers ([`format_real`] unless [`Table::numbers_written_by`]).
+    number: fn(f64) -> String,
 }
 
 impl<V, O> Table<V, O> {
@@ -270,7 +294,22 @@ impl<V, O> Table<V, O> {
                 a.name
             );
         }
-        Table { rows }
+        Table {
+            rows,
+            number: format_real,
+        }
+    }
+
+    /// The table whose refusals write numbers with `number` (e.g. a model's readable form,
+    /// `1e-6` rather than `0.000001`).
+    pub fn numbers_written_by(mut self, number: fn(f64) -> String) -> Self {
+        self.number = number;
+        self
+    }
+
+    /// Checks a number for row `row` ([`Variable::check`] with this table's number text).
+    pub fn check(&self, row: &Variable<V, O>, v: f64) -> Result<(), String> {
+        row.check(v, self.number)
     }
 
     /// Every row, value reference = index.
@@ -367,9 +406,15 @@ impl<V, O> Table<V, O> {
         for var in params {
             let tag = input.u8(var.name)?;
             match (var.access, tag) {
-                (Access::Real { set, .. }, 0) => set(values, input.f64(var.name)?).map_err(bad)?,
+                (Access::Real { set, .. }, 0) => {
+                    let v = input.f64(var.name)?;
+                    self.check(var, v).map_err(bad)?;
+                    set(values, v).map_err(bad)?
+                }
                 (Access::Integer { set, .. }, 1) => {
-                    set(values, input.i32(var.name)?).map_err(bad)?
+                    let v = input.i32(var.name)?;
+                    self.check(var, v.into()).map_err(bad)?;
+                    set(values, v).map_err(bad)?
                 }
                 (Access::String { set, .. }, 2) => {
                     let len = input.u32(var.name)? as usize;
@@ -499,8 +544,10 @@ pub fn no_booleans<M: Variables>(vrs: &[u32], function: &str) -> CallResult {
 }
 
 /// The vector fmi2Set* of one type: every value is checked (value reference, type, output,
-/// fixed parameter, the setter's own check) and staged on a copy of the values; only if all
-/// pass does [`Variables::commit`] get the copy. Under logAll each accepted value is traced.
+/// fixed parameter, the row's [`Allowed`], the setter's own check) and staged on a copy of the
+/// values; only if all pass does [`Variables::commit`] get the copy. Under logAll each
+/// accepted value is traced. `number`: the value as a number (`None` for a String).
+#[allow(clippy::too_many_arguments)]
 fn set_all<M: Variables, T: Copy>(
     m: &mut M,
     ctx: &mut Context,
@@ -508,6 +555,7 @@ fn set_all<M: Variables, T: Copy>(
     values: &[T],
     ty: BaseType,
     function: &str,
+    number: fn(T) -> Option<f64>,
     stage: impl Fn(Access<M::Values, M::Outputs>, &mut M::Values, T) -> Option<Result<(), String>>,
 ) -> CallResult {
     let table = M::table();
@@ -532,6 +580,9 @@ fn set_all<M: Variables, T: Copy>(
                 row.name,
                 ctx.standard.prefix()
             )));
+        }
+        if let Some(v) = number(value) {
+            table.check(row, v).map_err(CallError::error)?;
         }
         match stage(row.access, &mut staged, value) {
             Some(result) => result.map_err(CallError::error)?,
@@ -569,6 +620,7 @@ pub fn set_real<M: Variables>(
         values,
         BaseType::Real,
         "fmi2SetReal",
+        Some,
         |a, s, v| match a {
             Access::Real { set, .. } => Some(set(s, v)),
             _ => None,
@@ -590,6 +642,7 @@ pub fn set_integer<M: Variables>(
         values,
         BaseType::Integer,
         "fmi2SetInteger",
+        |v| Some(v.into()),
         |a, s, v| match a {
             Access::Integer { set, .. } => Some(set(s, v)),
             _ => None,
@@ -611,6 +664,7 @@ pub fn set_string<M: Variables>(
         values,
         BaseType::String,
         "fmi2SetString",
+        |_| None,
         |a, s, v| match a {
             Access::String { set, .. } => Some(set(s, v)),
             _ => None,
@@ -764,7 +818,8 @@ mod tests {
                                 Ok(())
                             },
                         },
-                    ),
+                    )
+                    .with_allowed(Some(Allowed::closed(0.0, 10.0))),
                     Variable::new(
                         "mode",
                         Causality::Parameter,
@@ -845,6 +900,14 @@ mod tests {
         );
         let e = set_integer(&mut m, &mut ctx, &[9], &[2]).unwrap_err();
         assert_eq!(e.message, "unknown value reference 9 (valid: 0..=3)");
+        // The row's Allowed is checked by the table before the setter, atomically too.
+        let e = set_integer(&mut m, &mut ctx, &[1, 1], &[3, 11]).unwrap_err();
+        assert_eq!(e.message, "n = 11: must be in [0, 10]");
+        assert_eq!(m.values.n, 0, "nothing stored");
+        assert_eq!(
+            (table().rows()[1].min, table().rows()[1].max),
+            (Some(0.0), Some(10.0))
+        );
         set_real(&mut m, &mut ctx, &[0], &[2.0]).unwrap();
         set_integer(&mut m, &mut ctx, &[1], &[7]).unwrap();
         set_string(&mut m, &mut ctx, &[2], &["b"]).unwrap();

@@ -410,7 +410,7 @@ fn bad_value_references_types_counts_and_values_are_errors() {
     // Out-of-range values: the model's own checks and messages.
     for (name, value, needle) in [
         ("damage", 1.5, "damage = 1.5: must be in [0, 1)"),
-        ("damage", f64::NAN, "must be a finite number"),
+        ("damage", f64::NAN, "damage = NaN: must be in [0, 1)"),
         ("speed", -1.0, "speed = -1"),
     ] {
         refused(

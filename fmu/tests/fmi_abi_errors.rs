@@ -184,12 +184,7 @@ fn unknown_value_references_wrong_types_and_bad_values_are_errors() {
     refused_then_reset(&inst, s, "fmi2SetReal: ", "is an output");
     for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
         let s = inst.set_real("damage", bad);
-        refused_then_reset(
-            &inst,
-            s,
-            "fmi2SetReal: damage = ",
-            "must be a finite number",
-        );
+        refused_then_reset(&inst, s, "fmi2SetReal: damage = ", "must be in [0, 1)");
     }
     for (name, value, needle) in [
         ("sensors", 4, "must be 3 or 5"),
@@ -544,19 +539,33 @@ fn declared_min_max_are_the_validate_ranges_and_values_just_outside_are_refused_
             assert_eq!((min, max), (None, None), "{}", var.name);
             continue;
         };
-        let r = allowed.range;
+        let r = ranges::Range::new(
+            var.name,
+            allowed.lo,
+            allowed.lo_open,
+            allowed.hi,
+            allowed.hi_open,
+        );
         // The Rust range table is what validate uses: the variable's range is one of its
         // entries (arrays: axle_mass1 -> axle_mass), but for track's sentinel.
         if var.name != "track" {
             let base = var.name.trim_end_matches(['1', '2']);
+            let named = |e: &ranges::Range| {
+                e.name == var.name
+                    || e.name == base
+                    || (var.name, e.name) == ("vehicle_speed", "speed")
+            };
             let entry = ranges::ALL
                 .iter()
-                .find(|e| **e == r)
+                .find(|e| named(e))
                 .unwrap_or_else(|| panic!("{} has no entry in model::ranges", var.name));
-            let same = entry.name == var.name
-                || entry.name == base
-                || (var.name, entry.name) == ("vehicle_speed", "speed");
-            assert!(same, "{} checked with {}'s range", var.name, entry.name);
+            assert_eq!(
+                (entry.lo, entry.lo_open, entry.hi, entry.hi_open),
+                (r.lo, r.lo_open, r.hi, r.hi_open),
+                "{} checked with another range than {}'s",
+                var.name,
+                entry.name
+            );
             covered.insert(entry.name);
         }
         assert_eq!(min, Some(r.lo), "{} min", var.name);

@@ -3,8 +3,8 @@
 //! [`fmi2::variables`] machinery. Value reference = row index.
 //!
 //! - Parameters (fixed): every firmware-core [`Config`](firmware_core::Config) field under its Rust name
-//!   ([`ConfigField::name`]), ranges from [`ConfigField::bounds`] (declared `min`/`max`,
-//!   checked by fmi2Set*; cross-field validity, [`Config::validate`](firmware_core::Config::validate), at
+//!   ([`ConfigField::name`]), ranges from [`ConfigField::bounds`] ([`field_allowed`]: declared
+//!   `min`/`max`, checked by the layer's table at fmi2Set*; cross-field validity, [`Config::validate`](firmware_core::Config::validate), at
 //!   fmi2ExitInitializationMode). `sensor_count` and `max_gap_frames` are Integers,
 //!   `shift_mode` a String (`distance` | `fixed_frames`), the others Reals. Then `filter`
 //!   (String `q31` | `f32`) and `indicators` (String, comma-separated indicator names).
@@ -22,7 +22,8 @@
 use crate::model::{ProcessorModel, Settings};
 use crate::parameters::ParameterError;
 use firmware_core::{butterworth, status, ConfigField, Indicator};
-use fmi2::description::{Causality, Initial, Unit, Variability};
+use fmi2::allowed::Allowed;
+use fmi2::description::{format_real, Causality, Initial, Unit, Variability};
 use std::sync::{LazyLock, OnceLock};
 
 /// A row of the processor's table.
@@ -42,43 +43,21 @@ pub const UNITS: &[Unit] = &[
     Unit::si("m/s", 0, 1, -1, 0),
 ];
 
-fn unit_suffix(unit: Option<&str>) -> String {
-    unit.map_or(String::new(), |u| format!(" {u}"))
-}
-
-/// The allowed values of a numeric [`Config`](firmware_core::Config) field, as error
-/// messages give them.
-pub fn allowed(f: ConfigField) -> String {
-    let b = f.bounds();
-    let unit = unit_suffix(field_text(f).0);
+/// The values of a numeric [`Config`](firmware_core::Config) field: its
+/// [`ConfigField::bounds`] (for `sensor_count` the two layouts in them), declared as the row's
+/// `min`/`max` and checked by the layer's table before the setter.
+pub fn field_allowed(f: ConfigField) -> Allowed {
+    const SENSOR_COUNTS: [f64; 2] = [
+        ConfigField::SensorCount.bounds().min,
+        ConfigField::SensorCount.bounds().max,
+    ];
     match f {
-        ConfigField::SensorCount => "must be 3 or 5".into(),
-        _ if b.min == b.max => format!("must be {}{unit}", b.min),
-        _ => format!("must be in [{}, {}]{unit}", b.min, b.max),
-    }
-}
-
-/// Checks a value of a numeric field on its own (inside [`ConfigField::bounds`],
-/// `sensor_count` 3 or 5); the error names the variable and range.
-pub fn check_field(f: ConfigField, v: f64) -> Result<(), ParameterError> {
-    let b = f.bounds();
-    let ok = match f {
-        ConfigField::SensorCount => v == 3.0 || v == 5.0,
-        _ => v >= b.min && v <= b.max, // NaN fails
-    };
-    if ok {
-        Ok(())
-    } else {
-        Err(ParameterError {
-            name: f.name(),
-            value: format!("{v}"),
-            allowed: allowed(f),
-        })
+        ConfigField::SensorCount => Allowed::one_of(&SENSOR_COUNTS),
+        _ => Allowed::closed(f.bounds().min, f.bounds().max),
     }
 }
 
 fn set_field(s: &mut Settings, f: ConfigField, v: f64) -> Result<(), String> {
-    check_field(f, v).map_err(|e| e.to_string())?;
     s.params.config.set_field_value(f, v);
     Ok(())
 }
@@ -270,11 +249,10 @@ fn build() -> Vec<Variable> {
         v.push(match f {
             ConfigField::ShiftMode => row,
             _ => {
-                let b = f.bounds();
-                Variable {
-                    description: format!("{description}. Allowed: {}.", allowed(f)),
-                    ..row.with_range(Some(b.min), Some(b.max))
-                }
+                let allowed = field_allowed(f);
+                let requirement = allowed.requirement(unit, format_real);
+                row.described(format!("{description}. Allowed: {requirement}."))
+                    .with_allowed(Some(allowed))
             }
         });
     }
@@ -419,51 +397,44 @@ mod tests {
     #[test]
     fn setters_round_trip_and_ranges_name_the_variable() {
         let mut s = Settings::default();
+        let check = |name: &str, v: f64| VARIABLES.check(VARIABLES.by_name(name).unwrap(), v);
         for var in VARIABLES.iter() {
             let Some(f) = config_field(var) else { continue };
             let b = f.bounds();
-            assert!(check_field(f, b.min).is_ok() || f == ConfigField::SensorCount);
-            assert!(check_field(f, b.max).is_ok());
+            assert_eq!(
+                (var.min, var.max),
+                (Some(b.min), Some(b.max)),
+                "{}",
+                var.name
+            );
+            assert!(check(var.name, b.min).is_ok());
+            assert!(check(var.name, b.max).is_ok());
+            let mut bad = vec![b.min - b.min.abs() * 1e-6 - 1e-300, b.max * (1.0 + 1e-6)];
             match var.access {
                 Access::Real { get, set } => {
                     set(&mut s, b.max).unwrap();
                     assert_eq!(get(&s), b.max, "{}", var.name);
-                    for bad in [
-                        b.min - b.min.abs() * 1e-6 - 1e-300,
-                        b.max * (1.0 + 1e-6),
-                        f64::NAN,
-                    ] {
-                        let e = check_field(f, bad).unwrap_err();
-                        assert_eq!(e.name, var.name);
-                        assert!(e.to_string().starts_with(var.name), "{e}");
-                        assert!(e.allowed.contains(&format!("{}", b.max)), "{e}");
-                        assert_eq!(set(&mut s, bad).unwrap_err(), e.to_string());
-                    }
+                    bad.push(f64::NAN);
                 }
-                Access::Integer { set, .. } => {
-                    assert!(set(&mut s, -1).is_err());
-                    assert!(set(&mut s, b.max as i32 + 1).is_err());
-                    set(&mut s, b.max as i32).unwrap();
-                }
+                Access::Integer { set, .. } => set(&mut s, b.max as i32).unwrap(),
                 _ => unreachable!("{}", var.name),
+            }
+            for bad in bad {
+                let e = check(var.name, bad).unwrap_err();
+                assert!(e.starts_with(&format!("{} = ", var.name)), "{e}");
+                assert!(e.contains(&format!("{}", b.max)), "{e}");
             }
         }
         assert_eq!(
-            check_field(ConfigField::SensorCount, 4.0)
-                .unwrap_err()
-                .to_string(),
+            check("sensor_count", 4.0).unwrap_err(),
             "sensor_count = 4: must be 3 or 5"
         );
         assert_eq!(
-            check_field(ConfigField::SensorSpacing, 0.0)
-                .unwrap_err()
-                .to_string(),
+            check("sensor_spacing_m", 0.0).unwrap_err(),
             "sensor_spacing_m = 0: must be in [0.1, 10] m"
         );
         assert_eq!(
-            check_field(ConfigField::SampleRate, 999.0)
-                .unwrap_err()
-                .to_string(),
+            check("sample_rate_hz", 999.0).unwrap_err(),
             "sample_rate_hz = 999: must be 1000 Hz"
         );
     }
@@ -476,11 +447,8 @@ mod tests {
         let mut s = Settings::default();
         assert_eq!(s.params.shift_mode_name(), "distance");
         let row = VARIABLES.by_name("nominal_speed_m_s").unwrap();
-        let Access::Real { set, .. } = row.access else {
-            unreachable!()
-        };
         assert_eq!(
-            set(&mut s, 0.5).unwrap_err(),
+            VARIABLES.check(row, 0.5).unwrap_err(),
             "nominal_speed_m_s = 0.5: must be in [1, 100] m/s"
         );
         s.params.config.nominal_speed_m_s = 0.5;

@@ -29,6 +29,7 @@ use crate::model::{
     ranges, readable, Integrator, Noise, Outputs, ParamError, Params, Range, RoadClass, RoadKind,
     SensorLayout,
 };
+use fmi2::allowed::Allowed;
 use fmi2::description::{Initial, Unit, Variability};
 use fmi2::variables::Value;
 use frame_channels::CHANNELS;
@@ -125,83 +126,24 @@ fn parse_road(text: &str, resources: Option<&Path>) -> Result<RoadKind, ParamErr
     })
 }
 
-fn finite(name: &'static str, v: f64) -> Result<f64, ParamError> {
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        Err(ParamError {
-            name,
-            value: format!("{v}"),
-            allowed: "must be a finite number".into(),
-        })
-    }
-}
-
-/// An Integer parameter as a count or seed, inside `range` (whose lower bound is >= 0).
-fn count(range: Range, v: i32) -> Result<u64, ParamError> {
-    range.check(v as f64)?;
-    u64::try_from(v).map_err(|_| ParamError {
-        name: range.name,
-        value: v.to_string(),
-        allowed: range.allowed(),
-    })
-}
-
 /// `track`: -1 draws the track, 0.. fixes it (its upper bound depends on the road: checked at
 /// initialization).
 const TRACK: Range = Range::new("track", -1.0, false, f64::INFINITY, false);
 
-/// The values a variable takes: a range, for `snr` and `noise_std` also 0 = off.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Allowed {
-    pub range: Range,
-    /// 0 is allowed too and means "off" (the range may exclude it).
-    pub zero_is_off: bool,
+/// The values a row accepts: a model range ([`crate::model::ranges`]) as the layer's
+/// [`Allowed`], which declares it as `min`/`max` and checks it before the row's setter.
+pub const fn within(range: Range) -> Allowed {
+    Allowed::new(range.lo, range.lo_open, range.hi, range.hi_open)
 }
 
-impl Allowed {
-    pub const fn within(range: Range) -> Allowed {
-        Allowed {
-            range,
-            zero_is_off: false,
-        }
-    }
-    const fn off_or(range: Range) -> Allowed {
-        Allowed {
-            range,
-            zero_is_off: true,
-        }
-    }
-    /// Declared `min` (none for -inf).
-    pub fn min(&self) -> Option<f64> {
-        Some(self.range.lo).filter(|v| v.is_finite())
-    }
-    /// Declared `max` (none for +inf).
-    pub fn max(&self) -> Option<f64> {
-        Some(self.range.hi).filter(|v| v.is_finite())
-    }
-    pub fn contains(&self, v: f64) -> bool {
-        (self.zero_is_off && v == 0.0) || self.range.contains(v)
-    }
-    /// Checks `v` for variable `name`; the error names it and the range.
-    pub fn check(&self, name: &'static str, v: f64) -> Result<(), ParamError> {
-        if self.contains(v) {
-            return Ok(());
-        }
-        let mut e = self.range.check_as(name, v).expect_err("outside");
-        if self.zero_is_off {
-            e.allowed = format!("must be 0 (off) or in {}", self.range.interval());
-        }
-        Err(e)
-    }
-    /// The sentence the variable's description ends with: "Allowed: 0 < span <= 10000."
-    pub fn sentence(&self, name: &str) -> String {
-        let condition = self.range.condition(name);
-        if self.zero_is_off {
-            format!("Allowed: {name} = 0 (off) or {condition}.")
-        } else {
-            format!("Allowed: {condition}.")
-        }
+/// The sentence a ranged variable's description ends with: "Allowed: 0 < span <= 10000."
+/// (for `snr` and `noise_std`: "Allowed: snr = 0 (off) or 0 < snr <= 300.").
+fn sentence(allowed: &Allowed, name: &str) -> String {
+    let condition = allowed.condition(name);
+    if allowed.zero_is_off {
+        format!("Allowed: {name} = 0 (off) or {condition}.")
+    } else {
+        format!("Allowed: {condition}.")
     }
 }
 
@@ -218,25 +160,21 @@ impl From<ParamError> for String {
     }
 }
 
-/// Checks a value before it is stored: finite and inside `allowed`.
-fn checked(name: &'static str, allowed: Option<Allowed>, v: f64) -> Result<f64, ParamError> {
-    let v = finite(name, v)?;
-    if let Some(a) = &allowed {
-        a.check(name, v)?;
-    }
-    Ok(v)
-}
-
 /// The description with the allowed values appended (XML, documentation).
 fn full_description(name: &str, description: &str, allowed: Option<Allowed>) -> String {
     match &allowed {
-        Some(a) => format!("{description}. {}", a.sentence(name)),
+        Some(a) => format!("{description}. {}", sentence(a, name)),
         None => description.to_string(),
     }
 }
 
-/// A row and the values it allows (checked by its setter, declared as min/max).
-type Row = (Variable, Option<Allowed>);
+/// A row of the table being built.
+type Row = Variable;
+
+/// A count or seed the table has checked against its range (whose lower bound is >= 0).
+fn non_negative(v: i32) -> u64 {
+    u64::try_from(v).unwrap_or(0)
+}
 
 /// A fixed parameter (`initial="exact"`).
 fn parameter(
@@ -246,7 +184,7 @@ fn parameter(
     allowed: Option<Allowed>,
     access: Access,
 ) -> Row {
-    let row = Variable::new(
+    Variable::new(
         name,
         Causality::Parameter,
         Variability::Fixed,
@@ -255,8 +193,7 @@ fn parameter(
     )
     .described(full_description(name, description, allowed))
     .with_unit(unit)
-    .with_range(allowed.and_then(|a| a.min()), allowed.and_then(|a| a.max()));
-    (row, allowed)
+    .with_allowed(allowed)
 }
 
 fn real_parameter(
@@ -303,8 +240,8 @@ fn string_param(
 
 /// An output (`initial="calculated"`; Reals continuous, Integers discrete).
 /// The row as an unsigned count (FMI 3.0 UInt32).
-fn unsigned((row, allowed): Row) -> Row {
-    (row.unsigned(), allowed)
+fn unsigned(row: Row) -> Row {
+    row.unsigned()
 }
 
 fn output(
@@ -317,7 +254,7 @@ fn output(
         Access::RealOutput(_) => Variability::Continuous,
         _ => Variability::Discrete,
     };
-    let row = Variable::new(
+    Variable::new(
         name,
         Causality::Output,
         variability,
@@ -325,8 +262,7 @@ fn output(
         access,
     )
     .described(description)
-    .with_unit(unit);
-    (row, None)
+    .with_unit(unit)
 }
 
 /// Units used by the table, with their SI base-unit exponents (kg, m, s, rad).
@@ -354,11 +290,10 @@ macro_rules! real_param {
             $name,
             $unit,
             $desc,
-            Allowed::within(ranges::$range),
+            within(ranges::$range),
             |c| c.params.$field $([$i])?,
             |c, v| {
-                c.params.$field $([$i])? =
-                    checked($name, Some(Allowed::within(ranges::$range)), v)?;
+                c.params.$field $([$i])? = v;
                 Ok(())
             },
         )
@@ -383,16 +318,13 @@ const KG: Option<&str> = Some("kg");
 /// Every variable, in value-reference order (vr = index); start values from
 /// `ParameterValues::default()`.
 pub static VARIABLES: LazyLock<Table> = LazyLock::new(|| {
-    let rows = rows().into_iter().map(|(v, _)| v).collect();
-    Table::new(rows, &ParameterValues::default(), UNITS)
+    Table::new(rows(), &ParameterValues::default(), UNITS).numbers_written_by(readable)
 });
 
-/// The allowed values of the variable `vr` of a parameter or input (`None`: any finite
-/// value, or the row's own check), as its setter checks them and the XML declares them.
+/// The allowed values of the variable `vr` of a parameter or input (`None`: the row's own
+/// check), as the table checks them and the XML declares them.
 pub fn allowed(vr: u32) -> Option<Allowed> {
-    static ALLOWED: LazyLock<Vec<Option<Allowed>>> =
-        LazyLock::new(|| rows().into_iter().map(|(_, a)| a).collect());
-    ALLOWED.get(vr as usize).copied().flatten()
+    VARIABLES.get(vr as usize).and_then(|v| v.allowed)
 }
 
 #[rustfmt::skip]
@@ -404,11 +336,10 @@ fn rows() -> Vec<Row> {
         int_param(
             "elements",
             "Number of Hermite beam elements",
-            Some(Allowed::within(ranges::ELEMENTS)),
+            Some(within(ranges::ELEMENTS)),
             |c| c.params.elements as i32,
             |c, v| {
-                checked("elements", Some(Allowed::within(ranges::ELEMENTS)), v.into())?;
-                c.params.elements = count(ranges::ELEMENTS, v)? as usize;
+                c.params.elements = non_negative(v) as usize;
                 Ok(())
             },
         ),
@@ -465,22 +396,20 @@ fn rows() -> Vec<Row> {
         int_param(
             "road_seed",
             "Seed of the random road carpet",
-            Some(Allowed::within(ranges::ROAD_SEED)),
+            Some(within(ranges::ROAD_SEED)),
             |c| c.params.road_seed as i32,
             |c, v| {
-                checked("road_seed", Some(Allowed::within(ranges::ROAD_SEED)), v.into())?;
-                c.params.road_seed = count(ranges::ROAD_SEED, v)?;
+                c.params.road_seed = non_negative(v);
                 Ok(())
             },
         ),
         int_param(
             "carpet_tracks",
             "Number of transversely correlated carpet tracks",
-            Some(Allowed::within(ranges::CARPET_TRACKS)),
+            Some(within(ranges::CARPET_TRACKS)),
             |c| c.params.carpet_tracks as i32,
             |c, v| {
-                checked("carpet_tracks", Some(Allowed::within(ranges::CARPET_TRACKS)), v.into())?;
-                c.params.carpet_tracks = count(ranges::CARPET_TRACKS, v)? as usize;
+                c.params.carpet_tracks = non_negative(v) as usize;
                 Ok(())
             },
         ),
@@ -489,11 +418,9 @@ fn rows() -> Vec<Row> {
         int_param(
             "track",
             "Carpet track: -1 draws it from the normal distribution (seed), 0..carpet_tracks-1 fixes it (centre = carpet_tracks / 2)",
-            Some(Allowed::within(TRACK)),
+            Some(within(TRACK)),
             |c| c.params.track.map_or(-1, |t| t as i32),
             |c, v| {
-                checked("track", Some(Allowed::within(TRACK)), v.into())?;
-                TRACK.check(v as f64)?;
                 c.params.track = usize::try_from(v).ok();
                 Ok(())
             },
@@ -528,10 +455,9 @@ fn rows() -> Vec<Row> {
             "snr",
             Some("dB"),
             "Signal-to-noise ratio of the added white noise (eq. 13, paper: 75); 0 = off; exclusive with noise_std",
-            Allowed::off_or(ranges::SNR),
+            within(ranges::SNR).or_off(),
             |c| c.snr,
             |c, v| {
-                checked("snr", Some(Allowed::off_or(ranges::SNR)), v)?;
                 c.snr = v;
                 Ok(())
             },
@@ -540,10 +466,9 @@ fn rows() -> Vec<Row> {
             "noise_std",
             M,
             "Absolute standard deviation of the added white noise on the sensor readings (pitch: noise_std / axle_spacing rad); 0 = off; exclusive with snr",
-            Allowed::off_or(ranges::NOISE_STD),
+            within(ranges::NOISE_STD).or_off(),
             |c| c.noise_std,
             |c, v| {
-                checked("noise_std", Some(Allowed::off_or(ranges::NOISE_STD)), v)?;
                 c.noise_std = v;
                 Ok(())
             },
@@ -551,11 +476,10 @@ fn rows() -> Vec<Row> {
         int_param(
             "seed",
             "Seed of the crossing (track draw and noise streams)",
-            Some(Allowed::within(ranges::SEED)),
+            Some(within(ranges::SEED)),
             |c| c.params.seed as i32,
             |c, v| {
-                checked("seed", Some(Allowed::within(ranges::SEED)), v.into())?;
-                c.params.seed = count(ranges::SEED, v)?;
+                c.params.seed = non_negative(v);
                 Ok(())
             },
         ),
@@ -583,7 +507,7 @@ fn rows() -> Vec<Row> {
         real_param!("wilson_theta", None, "Wilson theta (paper: 1.420815)", wilson_theta, WILSON_THETA),
         real_param!("extra_time", Some("s"), "Time simulated after the rear axle leaves the bridge (sets the default stop time)", extra_time, EXTRA_TIME),
         // --- input ---
-        (Variable::new(
+        Variable::new(
             "vehicle_speed",
             Causality::Input,
             Variability::Continuous,
@@ -591,7 +515,7 @@ fn rows() -> Vec<Row> {
             Access::Real {
                 get: |c: &ParameterValues| c.vehicle_speed(),
                 set: |c: &mut ParameterValues, v| {
-                    c.vehicle_speed = Some(checked("vehicle_speed", Some(Allowed::within(ranges::SPEED)), v)?);
+                    c.vehicle_speed = Some(v);
                     Ok(())
                 },
             },
@@ -599,11 +523,10 @@ fn rows() -> Vec<Row> {
         .described(full_description(
             "vehicle_speed",
             "Vehicle speed, may change at every communication point; the position integrates it. Follows the speed parameter unless set",
-            Some(Allowed::within(ranges::SPEED)),
+            Some(within(ranges::SPEED)),
         ))
         .with_unit(Some("m/s"))
-        .with_range(Allowed::within(ranges::SPEED).min(), Allowed::within(ranges::SPEED).max()),
-        Some(Allowed::within(ranges::SPEED))),
+        .with_allowed(Some(within(ranges::SPEED))),
         // --- outputs: the tsd simulate CSV columns ---
         real_out!("x_front", "m", "Front-axle position from the bridge's left support (negative on the approach)", x_front),
         real_out!("bounce", "m", "Body bounce at the CG, up-positive", bounce),
@@ -785,29 +708,37 @@ mod tests {
     }
 
     #[test]
-    fn bad_values_name_the_variable() {
+    fn bad_values_name_the_variable_and_the_range_with_its_unit() {
         let mut c = ParameterValues::default();
         let set_int = |c: &mut ParameterValues, name: &str, v: i32| match row(name).access {
             Access::Integer { set, .. } => set(c, v),
             _ => unreachable!(),
         };
-        assert!(set_int(&mut c, "sensors", 4)
-            .unwrap_err()
-            .starts_with("sensors = 4"));
-        assert!(set_int(&mut c, "seed", -1)
-            .unwrap_err()
-            .starts_with("seed = -1"));
-        assert!(set_int(&mut c, "track", -2)
-            .unwrap_err()
-            .starts_with("track = -2"));
-        assert!(set_int(&mut c, "elements", -2)
-            .unwrap_err()
-            .starts_with("elements = -2"));
-        match row("damage").access {
-            Access::Real { set, .. } => {
-                assert!(set(&mut c, f64::NAN).unwrap_err().contains("damage"))
-            }
-            _ => unreachable!(),
-        }
+        assert_eq!(
+            set_int(&mut c, "sensors", 4).unwrap_err(),
+            "sensors = 4: must be 3 or 5"
+        );
+        let check = |name: &str, v: f64| VARIABLES.check(row(name), v).unwrap_err();
+        assert_eq!(check("seed", -1.0), "seed = -1: must be in [0, 2147483647]");
+        assert_eq!(check("track", -2.0), "track = -2: must be >= -1");
+        assert_eq!(
+            check("elements", -2.0),
+            "elements = -2: must be in [1, 1000]"
+        );
+        assert_eq!(check("span", 0.0), "span = 0: must be in (0, 10000] m");
+        assert_eq!(check("damage", f64::NAN), "damage = NaN: must be in [0, 1)");
+        assert_eq!(
+            check("youngs_modulus", 1e14),
+            "youngs_modulus = 1e14: must be in [1e6, 1e13] Pa"
+        );
+        assert_eq!(
+            check("snr", -3.0),
+            "snr = -3: must be 0 (off) or in (0, 300] dB"
+        );
+        assert!(VARIABLES.check(row("snr"), 0.0).is_ok(), "0 = off");
+        assert_eq!(
+            check("vehicle_speed", 0.0),
+            "vehicle_speed = 0: must be in (0, 100] m/s"
+        );
     }
 }
