@@ -311,7 +311,8 @@ pub fn escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-fn flag(b: bool) -> &'static str {
+/// An XML boolean attribute's text.
+pub fn flag(b: bool) -> &'static str {
     if b {
         "true"
     } else {
@@ -319,13 +320,9 @@ fn flag(b: bool) -> &'static str {
     }
 }
 
-fn scalar_variable(out: &mut String, v: &ScalarVariable) {
-    let _ = write!(
-        out,
-        "    <ScalarVariable name=\"{}\" valueReference=\"{}\"",
-        escape(&v.name),
-        v.value_reference
-    );
+/// A variable's ` description=".." causality=".." variability=".." initial=".."` (both
+/// standards write them alike; no description, no initial: left out).
+pub fn write_variable_attributes(out: &mut String, v: &ScalarVariable) {
     if !v.description.is_empty() {
         let _ = write!(out, " description=\"{}\"", escape(&v.description));
     }
@@ -338,11 +335,10 @@ fn scalar_variable(out: &mut String, v: &ScalarVariable) {
     if let Some(i) = v.initial {
         let _ = write!(out, " initial=\"{}\"", i.name());
     }
-    out.push_str(">\n      <");
-    out.push_str(v.base_type.name());
-    if let Some(s) = &v.start {
-        let _ = write!(out, " start=\"{}\"", escape(s));
-    }
+}
+
+/// A variable's ` unit=".." min=".." max=".."` (those it has).
+pub fn write_unit_and_range(out: &mut String, v: &ScalarVariable) {
     if let Some(u) = &v.unit {
         let _ = write!(out, " unit=\"{}\"", escape(u));
     }
@@ -351,7 +347,73 @@ fn scalar_variable(out: &mut String, v: &ScalarVariable) {
             let _ = write!(out, " {attr}=\"{}\"", format_real(b));
         }
     }
+}
+
+fn scalar_variable(out: &mut String, v: &ScalarVariable) {
+    let _ = write!(
+        out,
+        "    <ScalarVariable name=\"{}\" valueReference=\"{}\"",
+        escape(&v.name),
+        v.value_reference
+    );
+    write_variable_attributes(out, v);
+    out.push_str(">\n      <");
+    out.push_str(v.base_type.name());
+    if let Some(s) = &v.start {
+        let _ = write!(out, " start=\"{}\"", escape(s));
+    }
+    write_unit_and_range(out, v);
     out.push_str("/>\n    </ScalarVariable>\n");
+}
+
+/// `<UnitDefinitions>` of `units` (nothing without units; the same element in both
+/// standards).
+pub fn write_unit_definitions(out: &mut String, units: &[Unit]) {
+    if units.is_empty() {
+        return;
+    }
+    out.push_str("  <UnitDefinitions>\n");
+    for u in units {
+        unit(out, u);
+    }
+    out.push_str("  </UnitDefinitions>\n");
+}
+
+/// `<LogCategories>`, each description through `describe` (nothing without categories).
+pub fn write_log_categories(
+    out: &mut String,
+    categories: &[(&str, &str)],
+    describe: fn(&str) -> String,
+) {
+    if categories.is_empty() {
+        return;
+    }
+    out.push_str("  <LogCategories>\n");
+    for (name, desc) in categories {
+        let _ = writeln!(
+            out,
+            "    <Category name=\"{name}\" description=\"{}\"/>",
+            escape(&describe(desc))
+        );
+    }
+    out.push_str("  </LogCategories>\n");
+}
+
+/// `<DefaultExperiment>` (nothing without one).
+pub fn write_default_experiment(out: &mut String, experiment: Option<DefaultExperiment>) {
+    let Some(d) = experiment else { return };
+    let _ = write!(
+        out,
+        "  <DefaultExperiment startTime=\"{}\"",
+        format_real(d.start_time)
+    );
+    if let Some(t) = d.stop_time {
+        let _ = write!(out, " stopTime=\"{}\"", format_real(t));
+    }
+    if let Some(h) = d.step_size {
+        let _ = write!(out, " stepSize=\"{}\"", format_real(h));
+    }
+    out.push_str("/>\n");
 }
 
 fn unit(out: &mut String, u: &Unit) {
@@ -416,38 +478,9 @@ fn xml_with_guid(info: &ModelInfo, variables: &[ScalarVariable], guid: &str) -> 
         flag(c.can_serialize_fmu_state),
         flag(c.provides_directional_derivative),
     );
-    if !info.units.is_empty() {
-        out.push_str("  <UnitDefinitions>\n");
-        for u in &info.units {
-            unit(&mut out, u);
-        }
-        out.push_str("  </UnitDefinitions>\n");
-    }
-    if !info.log_categories.is_empty() {
-        out.push_str("  <LogCategories>\n");
-        for (name, desc) in &info.log_categories {
-            let _ = writeln!(
-                out,
-                "    <Category name=\"{name}\" description=\"{}\"/>",
-                escape(desc)
-            );
-        }
-        out.push_str("  </LogCategories>\n");
-    }
-    if let Some(d) = info.default_experiment {
-        let _ = write!(
-            out,
-            "  <DefaultExperiment startTime=\"{}\"",
-            format_real(d.start_time)
-        );
-        if let Some(t) = d.stop_time {
-            let _ = write!(out, " stopTime=\"{}\"", format_real(t));
-        }
-        if let Some(h) = d.step_size {
-            let _ = write!(out, " stepSize=\"{}\"", format_real(h));
-        }
-        out.push_str("/>\n");
-    }
+    write_unit_definitions(&mut out, &info.units);
+    write_log_categories(&mut out, &info.log_categories, str::to_string);
+    write_default_experiment(&mut out, info.default_experiment);
     out.push_str("  <ModelVariables>\n");
     for (i, v) in variables.iter().enumerate() {
         let _ = writeln!(out, "    <!-- index {} -->", i + 1);

@@ -9,7 +9,9 @@
 
 use crate::model::Type;
 use fmi2::description::{
-    content_guid, escape, format_real, Causality, Initial, ModelInfo, ScalarVariable, Unit,
+    content_guid, escape, flag, write_default_experiment, write_log_categories,
+    write_unit_and_range, write_unit_definitions, write_variable_attributes, Causality, Initial,
+    ModelInfo, ScalarVariable,
 };
 use std::fmt::Write;
 
@@ -33,45 +35,9 @@ impl Description {
     }
 }
 
-fn flag(b: bool) -> &'static str {
-    if b {
-        "true"
-    } else {
-        "false"
-    }
-}
-
 /// The FMI 3.0 text of a generic log category's description (the statuses are fmi3's).
 fn category_description(d: &str) -> String {
     d.replace("fmi2", "fmi3")
-}
-
-fn unit(out: &mut String, u: &Unit) {
-    let b = u.base;
-    let exponents: String = [
-        ("kg", b.kg),
-        ("m", b.m),
-        ("s", b.s),
-        ("A", b.a),
-        ("K", b.k),
-        ("mol", b.mol),
-        ("cd", b.cd),
-        ("rad", b.rad),
-    ]
-    .iter()
-    .filter(|(_, e)| *e != 0)
-    .map(|(n, e)| format!("{n}=\"{e}\""))
-    .collect::<Vec<_>>()
-    .join(" ");
-    if exponents.is_empty() {
-        let _ = writeln!(out, "    <Unit name=\"{}\"/>", u.name);
-    } else {
-        let _ = writeln!(
-            out,
-            "    <Unit name=\"{}\">\n      <BaseUnit {exponents}/>\n    </Unit>",
-            u.name
-        );
-    }
 }
 
 /// A start value's text in the FMI 3.0 type (a UInt32's `i32` bits as the unsigned value).
@@ -94,32 +60,14 @@ fn variable(out: &mut String, v: &ScalarVariable) {
         escape(&v.name),
         v.value_reference
     );
-    if !v.description.is_empty() {
-        let _ = write!(out, " description=\"{}\"", escape(&v.description));
-    }
-    let _ = write!(
-        out,
-        " causality=\"{}\" variability=\"{}\"",
-        v.causality.name(),
-        v.variability.name()
-    );
-    if let Some(i) = v.initial {
-        let _ = write!(out, " initial=\"{}\"", i.name());
-    }
+    write_variable_attributes(out, v);
     let start = start_text(v, ty);
     if ty != Type::String {
         if let Some(s) = &start {
             let _ = write!(out, " start=\"{}\"", escape(s));
         }
     }
-    if let Some(u) = &v.unit {
-        let _ = write!(out, " unit=\"{}\"", escape(u));
-    }
-    for (attr, bound) in [("min", v.min), ("max", v.max)] {
-        if let Some(b) = bound {
-            let _ = write!(out, " {attr}=\"{}\"", format_real(b));
-        }
-    }
+    write_unit_and_range(out, v);
     match (ty, start) {
         (Type::String, Some(s)) => {
             let _ = write!(
@@ -163,38 +111,9 @@ fn xml_with_token(info: &ModelInfo, variables: &[ScalarVariable], token: &str) -
         flag(c.can_handle_variable_communication_step_size),
         c.max_output_derivative_order,
     );
-    if !info.units.is_empty() {
-        out.push_str("  <UnitDefinitions>\n");
-        for u in &info.units {
-            unit(&mut out, u);
-        }
-        out.push_str("  </UnitDefinitions>\n");
-    }
-    if !info.log_categories.is_empty() {
-        out.push_str("  <LogCategories>\n");
-        for (name, desc) in &info.log_categories {
-            let _ = writeln!(
-                out,
-                "    <Category name=\"{name}\" description=\"{}\"/>",
-                escape(&category_description(desc))
-            );
-        }
-        out.push_str("  </LogCategories>\n");
-    }
-    if let Some(d) = info.default_experiment {
-        let _ = write!(
-            out,
-            "  <DefaultExperiment startTime=\"{}\"",
-            format_real(d.start_time)
-        );
-        if let Some(t) = d.stop_time {
-            let _ = write!(out, " stopTime=\"{}\"", format_real(t));
-        }
-        if let Some(h) = d.step_size {
-            let _ = write!(out, " stepSize=\"{}\"", format_real(h));
-        }
-        out.push_str("/>\n");
-    }
+    write_unit_definitions(&mut out, &info.units);
+    write_log_categories(&mut out, &info.log_categories, category_description);
+    write_default_experiment(&mut out, info.default_experiment);
     out.push_str("  <ModelVariables>\n");
     let _ = writeln!(
         out,
