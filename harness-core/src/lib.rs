@@ -16,6 +16,9 @@
 //! - [`crossing_csv`]: one crossing as CSV (`tsd simulate`).
 //! - [`coupling`], [`cosim`], [`ssp`]: TsdBridge.fmu coupled with TsdProcessor.fmu: by
 //!   this importer as the master (`tsd cosim`) and as an SSP package (`tsd ssp`).
+//! - [`recording`]: recordings from a TSD's logger (`tsd process`, `tsd compare`): the CSV
+//!   dialects read in one streaming pass, the stretch around each bridge kept, odometers
+//!   aligned by the road, the healthy expectation regressed on speed, one verdict per crossing.
 //! - [`campaign`]: Monte Carlo grids on worker threads (one FMU instance each), shards,
 //!   merge; [`journal`]: campaign output that survives kills.
 //! - [`atomic`]: files written whole or not at all; [`output`]: `--out` file or stdout; [`error`]: the error type and its exit codes.
