@@ -7,9 +7,12 @@
 //! - [`csv`]: tables as lists of named columns; round-trip float formatting.
 //! - [`stats`]: mean and standard deviation, RMS, median and quartiles, the normal CDF,
 //!   failed-diagnosis probabilities, Wilson intervals.
+//! - [`fmt`]: numbers in a report's text (micrometres, per cent, probabilities), each
+//!   function with its precision in its name or arguments.
 #![forbid(unsafe_code)]
 
 pub mod csv;
+pub mod fmt;
 #[cfg(feature = "figures")]
 pub mod plot;
 pub mod stats;
