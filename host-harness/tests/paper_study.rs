@@ -10,7 +10,8 @@ use fmu::model::{Noise, Params, SensorLayout};
 use harness_core::engine::{Engine, RecordedOutputs};
 use harness_core::processing;
 use host_harness::cli::{Cli, Command};
-use studies::paper::{study::KURTOSIS, Study};
+use studies::common::studied::KURTOSIS;
+use studies::paper::Study;
 
 fn study(args: &[&str]) -> Study {
     let mut argv = vec!["tsd", "paper", "--out", "unused"];

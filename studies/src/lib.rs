@@ -2,7 +2,11 @@
 //! report's figures and tables. No command line: the `tsd` binary turns options into a
 //! [`paper::Study`] or a [`detectability::Job`].
 //!
-//! - [`paper`]: the paper's sections 3–5: report, figures, Table 2, damage location.
+//! - [`common`]: the ground floor every study imports and that imports no study: the studied
+//!   indicators, the paper's levels, Table 2 and noise statements, its road and Monte Carlo
+//!   grid, the runs x levels matrix, the position panel and the one parallel map.
+//! - [`paper`]: the paper's sections 3–5: report, figures, Table 2, damage location. It is
+//!   the top: it runs the side studies below and nothing in the crate imports it.
 //! - [`road_figures`]: the road as the paper shows it (Fig. 2 profile and PSD, Fig. 9 carpet
 //!   and coherence), Table 1 and the table of modelling choices the paper leaves open.
 //! - [`sensitivity`]: how firm Table 2 is: its spread over study seeds and its sensitivity to
@@ -14,6 +18,7 @@
 //!   over damage, noise, speed, crack position and temperature (spread of Young's modulus).
 #![forbid(unsafe_code)]
 
+pub mod common;
 pub mod detectability;
 pub mod paper;
 pub mod recordings;

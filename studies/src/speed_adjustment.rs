@@ -25,18 +25,23 @@
 //! Curvature without pitch reads the 3-sensor TSD (A, B, C at +2, 0, -2 m), the kurtosis the
 //! 5-sensor TSD (A..E), each crossing simulated once as the 5-sensor TSD.
 
-use firmware_core::{Indicator, Processor, ShiftMode};
-use fmu::model::{Noise, Outputs, Params, RoadKind, SensorLayout};
+use crate::common::noise::PAPER_SNR_DB;
+use crate::common::parallel::on_runners;
+use crate::common::position::position_panel;
+use crate::common::scenario::paper_road;
+use crate::common::studied::{Studied, STUDIED};
+use firmware_core::{Processor, ShiftMode};
+use fmu::model::{Noise, Outputs, Params, SensorLayout};
 use harness_core::campaign::crossing_seed;
 use harness_core::engine::{Engine, HarnessError, RecordedOutputs, Runner, SpeedProfile};
 use harness_core::processing::{self, difference_curve, firmware_config, frame_of, Trace};
-use rayon::prelude::*;
+use report::fmt::{probability_3dp, um_fixed};
 use report::plot::{Figure, Mark, Series as PlotSeries};
 use report::stats;
 use std::fmt::Write as _;
 
 /// Noise of the detection crossings, dB (the paper's SNR).
-pub const SNR_DB: f64 = 75.0;
+pub const SNR_DB: f64 = PAPER_SNR_DB;
 /// Damage level whose detection is checked (crack depth / beam depth).
 pub const DAMAGE: f64 = 0.1;
 /// Runs per profile for the detection (the paper's 15 repeated crossings).
@@ -46,12 +51,6 @@ pub const LEAKAGE_TRACK_OFFSET: usize = 2;
 
 /// The shift modes compared, in result order.
 pub const MODES: [ShiftMode; 2] = [ShiftMode::Distance, ShiftMode::FixedFrames];
-
-/// The indicators compared and the layout each is read by.
-pub const INDICATORS: [(Indicator, SensorLayout); 2] = [
-    (Indicator::CurvatureNoPitch, SensorLayout::Three),
-    (Indicator::Kurtosis, SensorLayout::Five),
-];
 
 /// One speed profile of the study.
 #[derive(Clone, Copy, Debug)]
@@ -91,8 +90,8 @@ impl Case {
 #[derive(Clone, Debug)]
 pub struct SpeedRow {
     pub case: Case,
-    pub indicator: Indicator,
-    pub layout: SensorLayout,
+    /// The indicator and the layout it is read on.
+    pub studied: &'static Studied,
     /// Acceleration over the bridge, m/s^2.
     pub acceleration: f64,
     pub leakage: [f64; 2],
@@ -126,14 +125,12 @@ pub struct SpeedAdjustment {
     pub paragraph: String,
 }
 
-/// The study's road and bridge: the paper's ISO class-A carpet (`Params::default`), carpet
-/// seed from `seed`, the 5-sensor TSD.
+/// The study's road and bridge: the paper's ISO class-A carpet ([`paper_road`]) of `seed`,
+/// the 5-sensor TSD.
 pub fn base_params(seed: u64) -> Params {
     Params {
-        road: RoadKind::Iso,
-        road_seed: seed & 0x7FFF_FFFF,
         sensors: SensorLayout::Five,
-        ..Params::default()
+        ..paper_road(seed)
     }
 }
 
@@ -274,24 +271,16 @@ pub fn compute_runs(
             jobs.push((c, Role::Damaged(r)));
         }
     }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.max(1))
-        .build()
-        .map_err(|e| HarnessError::Runtime(e.to_string()))?;
-    let traces: Vec<Traces> = pool.install(|| {
-        jobs.par_iter()
-            .map_init(
-                || engine.runner("tsd-speed-adjustment"),
-                |runner, &(c, role)| {
-                    let runner = runner
-                        .as_mut()
-                        .map_err(|e| HarnessError::Runtime(e.to_string()))?;
-                    let p = crossing_params(&base, seed, role);
-                    process(runner, &p, &CASES[c].profile(&base))
-                },
-            )
-            .collect::<Result<Vec<_>, _>>()
-    })?;
+    let traces: Vec<Traces> = on_runners(
+        engine,
+        "tsd-speed-adjustment",
+        threads,
+        &jobs,
+        |runner, &(c, role)| {
+            let p = crossing_params(&base, seed, role);
+            process(runner, &p, &CASES[c].profile(&base))
+        },
+    )?;
     let find = |c: usize, role: Role| -> &Traces {
         let i = jobs.iter().position(|&j| j == (c, role)).expect("job");
         &traces[i]
@@ -301,12 +290,11 @@ pub fn compute_runs(
     for (c, case) in CASES.iter().enumerate() {
         let profile = case.profile(&base);
         let mut leak_panels = Vec::new();
-        for &(indicator, layout) in &INDICATORS {
-            let l = layout_index(layout);
+        for st in &STUDIED {
+            let (indicator, l) = (st.indicator, layout_index(st.layout));
             let mut row = SpeedRow {
                 case: *case,
-                indicator,
-                layout,
+                studied: st,
                 acceleration: profile.acceleration(),
                 leakage: [0.0; 2],
                 damaged_mean: [0.0; 2],
@@ -315,10 +303,10 @@ pub fn compute_runs(
                 floor_max: [0.0; 2],
                 p_fail: [0.0; 2],
             };
-            let mut panel = crate::paper::figures::position_panel(
+            let mut panel = position_panel(
                 &format!(
                     "{}: filtered, track +{:.1} m minus centre track, healthy, no noise",
-                    indicator_name(indicator),
+                    st.name,
                     LEAKAGE_TRACK_OFFSET as f64 * base.carpet_spacing
                 ),
                 "indicator difference (um)",
@@ -374,13 +362,13 @@ pub fn compute_runs(
     // panel per indicator and shift mode, each on its own scale (the fixed frame shift's are
     // hundreds of times the distance-indexed shift's).
     let mut panels = Vec::new();
-    for &(indicator, layout) in &INDICATORS {
-        let l = layout_index(layout);
+    for st in &STUDIED {
+        let (indicator, l) = (st.indicator, layout_index(st.layout));
         for (m, &mode) in MODES.iter().enumerate() {
-            let mut panel = crate::paper::figures::position_panel(
+            let mut panel = position_panel(
                 &format!(
                     "{}, {}, {}: run 0, SNR {SNR_DB} dB, drawn tracks",
-                    indicator_name(indicator),
+                    st.name,
                     mode_name(mode),
                     CASES[0].name
                 ),
@@ -431,26 +419,6 @@ fn mode_name(m: ShiftMode) -> &'static str {
     }
 }
 
-fn indicator_name(i: Indicator) -> &'static str {
-    match i {
-        Indicator::Curvature => "curvature (3 sensors)",
-        Indicator::CurvatureNoPitch => "curvature without pitch (3 sensors)",
-        Indicator::Kurtosis => "kurtosis (5 sensors)",
-    }
-}
-
-fn um(v: f64) -> String {
-    format!("{:.3}", v * 1e6)
-}
-
-fn p_text(p: f64) -> String {
-    if p == 0.0 || p >= 1e-3 {
-        format!("{p:.3}")
-    } else {
-        format!("{p:.1e}")
-    }
-}
-
 /// The markdown table of the rows (um; "distance / fixed" per cell).
 pub fn table(rows: &[SpeedRow]) -> String {
     let mut s = String::from(
@@ -466,17 +434,17 @@ pub fn table(rows: &[SpeedRow]) -> String {
             "| {} ({:+.2} m/s²) | {} | {} / {} | {} / {} | {} / {} | {} / {} | {} / {} | {} / {} |",
             r.case.name,
             r.acceleration,
-            indicator_name(r.indicator),
-            um(r.leakage[0]),
-            um(r.leakage[1]),
-            um(r.damaged_mean[0]),
-            um(r.damaged_mean[1]),
-            um(r.floor_mean[0]),
-            um(r.floor_max[0]),
-            um(r.floor_mean[1]),
-            um(r.floor_max[1]),
-            p_text(r.p_fail[0]),
-            p_text(r.p_fail[1]),
+            r.studied.name,
+            um_fixed(r.leakage[0], 3),
+            um_fixed(r.leakage[1], 3),
+            um_fixed(r.damaged_mean[0], 3),
+            um_fixed(r.damaged_mean[1], 3),
+            um_fixed(r.floor_mean[0], 3),
+            um_fixed(r.floor_max[0], 3),
+            um_fixed(r.floor_mean[1], 3),
+            um_fixed(r.floor_max[1], 3),
+            probability_3dp(r.p_fail[0]),
+            probability_3dp(r.p_fail[1]),
             yes(0),
             yes(1),
         );

@@ -5,7 +5,9 @@ use fmu::model::SensorLayout;
 use harness_core::engine::{Engine, RecordedOutputs};
 use harness_core::processing;
 use indicatif::ProgressBar;
-use studies::paper::{self, NoiseBlock, Study, PAPER_NOISE_STD_M, STUDIED};
+use studies::common::noise::{NoiseBlock, PAPER_NOISE_STD_M};
+use studies::common::studied::{KURTOSIS, STUDIED};
+use studies::paper::{self, Study};
 use studies::sensitivity::{
     self, compute_with, FilterPhase, Reference, Scope, Window, FILTER_PHASES, WINDOWS,
 };
@@ -75,7 +77,7 @@ fn todays_cell_is_the_paper_studys_table2() {
 #[test]
 fn the_standalone_cascade_is_the_firmwares() {
     let grid = sensitivity::study_grid(SEED, &NoiseBlock::std(PAPER_NOISE_STD_M), 2);
-    let params = grid.crossing_params(paper::study::KURTOSIS * grid.runs, Some(3));
+    let params = grid.crossing_params(KURTOSIS * grid.runs, Some(3));
     assert_eq!(params.sensors, SensorLayout::Five);
     let mut runner = Engine::InProcess.runner("test").unwrap();
     let trace =
@@ -164,10 +166,7 @@ fn quick_run_invariants_and_files() {
     assert!(!md.contains("equals this study's Table 2"), "{md}");
     assert!(md.contains("with 5 runs per level where this study's Table 2 has 3"));
     // Nor one at another noise.
-    let other = [
-        settings.spread_blocks[0].clone(),
-        paper::NoiseBlock::std(2e-6),
-    ];
+    let other = [settings.spread_blocks[0].clone(), NoiseBlock::std(2e-6)];
     let md = sensitivity::markdown(&s, settings.runs, &other);
     assert!(!md.contains("equals this study's Table 2"), "{md}");
 }

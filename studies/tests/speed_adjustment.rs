@@ -132,7 +132,7 @@ fn braking_profile_moves_the_vehicle_as_specified() {
 
 fn row(rows: &[SpeedRow], case: usize, ind: firmware_core::Indicator) -> &SpeedRow {
     rows.iter()
-        .find(|r| r.case.name == CASES[case].name && r.indicator == ind)
+        .find(|r| r.case.name == CASES[case].name && r.studied.indicator == ind)
         .unwrap()
 }
 

@@ -15,15 +15,6 @@ pub(super) fn find(o: &Outcome, k: usize, pred: impl Fn(&Cell) -> bool) -> Vec<&
         .collect()
 }
 
-pub(super) fn um(v: f64) -> String {
-    format!("{}", v * 1e6)
-}
-
-pub(super) fn pct(v: f64) -> String {
-    let s = format!("{:.1}", v * 100.0);
-    s.trim_end_matches('0').trim_end_matches('.').to_owned()
-}
-
 pub(super) fn map_cell(o: &Outcome, k: usize, speed: f64, noise: f64) -> Option<&CellResult> {
     o.results.iter().find(|r| {
         r.studied == k
@@ -86,7 +77,7 @@ pub(super) fn min_vs_noise_panel(
     // just ends.
     for (i, name, noise) in missing {
         panel.series.push(Series {
-            name: format!("{name}: not detected up to {} %", pct(top)),
+            name: format!("{name}: not detected up to {} %", percent_trimmed(top, 1)),
             points: noise.into_iter().map(|n| (n, top)).collect(),
             mark: Mark::Crosses,
         });
@@ -118,7 +109,7 @@ pub fn figures(o: &Outcome) -> Vec<Figure> {
                 })
                 .collect();
             let mut h = HeatMap::new(
-                GridAxis::Categories(s.noise_std.iter().map(|&n| um(n)).collect()),
+                GridAxis::Categories(s.noise_std.iter().map(|&n| um_shortest(n)).collect()),
                 GridAxis::Categories(s.speeds.iter().map(|v| format!("{v}")).collect()),
                 values,
                 "minimum detectable damage (%)",
@@ -126,11 +117,11 @@ pub fn figures(o: &Outcome) -> Vec<Figure> {
             h.value_scale = 100.0;
             h.value_range = Some((0.0, top));
             h.cell_text = true;
-            h.nan_label = format!("not detected up to {} %", pct(top));
+            h.nan_label = format!("not detected up to {} %", percent_trimmed(top, 1));
             Panel::heat(
                 &format!(
                     "{}: smallest level with P(fail vs healthy) <= {THRESHOLD}, crack {} m",
-                    st.title, s.crack_positions[0]
+                    st.short_title, s.crack_positions[0]
                 ),
                 "noise standard deviation (um)",
                 "speed (m/s)",
@@ -143,7 +134,7 @@ pub fn figures(o: &Outcome) -> Vec<Figure> {
             min_vs_noise_panel(
                 o,
                 k,
-                &format!("{}; one line per speed", STUDIED[k].title),
+                &format!("{}; one line per speed", STUDIED[k].short_title),
                 |c| c.block == Block::Map,
                 |c| (c.speed, format!("{} m/s", c.speed)),
             )
@@ -154,7 +145,7 @@ pub fn figures(o: &Outcome) -> Vec<Figure> {
             let mut panel = Panel::new(
                 &format!(
                     "{} at {} m/s; one line per noise sigma",
-                    STUDIED[k].title, s.side_speed
+                    STUDIED[k].short_title, s.side_speed
                 ),
                 "damage (%)",
                 "P(fail vs healthy)",
@@ -163,7 +154,7 @@ pub fn figures(o: &Outcome) -> Vec<Figure> {
             panel.x_scale = 100.0;
             for r in find(o, k, |c| c.block == Block::Map && c.speed == s.side_speed) {
                 panel.series.push(Series {
-                    name: format!("{} um", um(r.cell.noise_std)),
+                    name: format!("{} um", um_shortest(r.cell.noise_std)),
                     points: s
                         .damage
                         .iter()
@@ -189,10 +180,15 @@ pub fn figures(o: &Outcome) -> Vec<Figure> {
                 k,
                 &format!(
                     "{} at {} m/s, crack {crack0} m; one line per E spread",
-                    STUDIED[k].title, s.side_speed
+                    STUDIED[k].short_title, s.side_speed
                 ),
                 |c| c.speed == s.side_speed && c.crack_position == crack0,
-                |c| (c.youngs_sigma, format!("sigma_E {} %", pct(c.youngs_sigma))),
+                |c| {
+                    (
+                        c.youngs_sigma,
+                        format!("sigma_E {} %", percent_trimmed(c.youngs_sigma, 1)),
+                    )
+                },
             )
         })
         .collect();
@@ -203,7 +199,7 @@ pub fn figures(o: &Outcome) -> Vec<Figure> {
                 k,
                 &format!(
                     "{} at {} m/s; one line per crack position",
-                    STUDIED[k].title, s.side_speed
+                    STUDIED[k].short_title, s.side_speed
                 ),
                 |c| c.speed == s.side_speed && c.youngs_sigma == 0.0,
                 |c| (c.crack_position, format!("crack {} m", c.crack_position)),

@@ -6,7 +6,7 @@ use super::*;
 /// One row of `min_detectable.csv`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LimitRow {
-    /// [`IndicatorOnLayout::key`].
+    /// [`crate::common::studied::Studied::key`].
     pub indicator: String,
     pub block: Block,
     pub speed: f64,

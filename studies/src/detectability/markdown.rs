@@ -4,16 +4,8 @@ use super::*;
 
 pub(super) fn fmt_min(v: Option<f64>, top: f64) -> String {
     match v {
-        Some(d) => format!("{} %", pct(d)),
-        None => format!("> {} %", pct(top)),
-    }
-}
-
-pub(super) fn fmt_p(f: &Failures) -> String {
-    if f.failures == 0 {
-        format!("0 (< {:.3})", f.ci.1)
-    } else {
-        format!("{:.3} [{:.3}, {:.3}]", f.p, f.ci.0, f.ci.1)
+        Some(d) => format!("{} %", percent_trimmed(d, 1)),
+        None => format!("> {} %", percent_trimmed(top, 1)),
     }
 }
 
@@ -35,12 +27,12 @@ pub fn markdown_section(o: &Outcome, link_prefix: &str) -> String {
          probability).\n",
         s.damage
             .iter()
-            .map(|&d| pct(d))
+            .map(|&d| percent_trimmed(d, 1))
             .collect::<Vec<_>>()
             .join(", "),
         s.noise_std
             .iter()
-            .map(|&n| um(n))
+            .map(|&n| um_shortest(n))
             .collect::<Vec<_>>()
             .join(", "),
         s.speeds
@@ -63,7 +55,7 @@ pub fn markdown_section(o: &Outcome, link_prefix: &str) -> String {
             .join(", "),
         s.youngs_sigma
             .iter()
-            .map(|&v| pct(v))
+            .map(|&v| percent_trimmed(v, 1))
             .collect::<Vec<_>>()
             .join(", "),
         s.side_speed,
@@ -77,11 +69,11 @@ pub fn markdown_section(o: &Outcome, link_prefix: &str) -> String {
             m,
             "### Minimum detectable damage: {}\n\nGrid level (interpolated; confident = Wilson \
              upper bound <= {THRESHOLD}):\n",
-            st.title
+            st.short_title
         );
         let _ = write!(m, "| speed \\ noise |");
         for &n in &s.noise_std {
-            let _ = write!(m, " {} um |", um(n));
+            let _ = write!(m, " {} um |", um_shortest(n));
         }
         let _ = write!(m, "\n|---|");
         for _ in &s.noise_std {
@@ -139,7 +131,7 @@ pub fn markdown_section(o: &Outcome, link_prefix: &str) -> String {
     );
     let _ = write!(m, "| indicator | condition |");
     for &n in &s.noise_std {
-        let _ = write!(m, " {} um |", um(n));
+        let _ = write!(m, " {} um |", um_shortest(n));
     }
     let _ = write!(m, "\n|---|---|");
     for _ in &s.noise_std {
@@ -155,7 +147,7 @@ pub fn markdown_section(o: &Outcome, link_prefix: &str) -> String {
         }
         for sig in sigmas {
             rowset.push((
-                format!("crack {crack0} m, sigma_E {} %", pct(sig)),
+                format!("crack {crack0} m, sigma_E {} %", percent_trimmed(sig, 1)),
                 Box::new(move |c: &Cell| c.crack_position == crack0 && c.youngs_sigma == sig),
             ));
         }
@@ -195,11 +187,11 @@ pub fn markdown_section(o: &Outcome, link_prefix: &str) -> String {
             m,
             "### P(failed diagnosis), {} at {} m/s, crack {crack0} m\n\nHealthy vs damaged, \
              then adjacent levels (lower vs next); 0 failures: the Wilson upper bound.\n",
-            st.title, s.side_speed
+            st.short_title, s.side_speed
         );
         let _ = write!(m, "| noise | vs |");
         for &d in &s.damage {
-            let _ = write!(m, " {} % |", pct(d));
+            let _ = write!(m, " {} % |", percent_trimmed(d, 1));
         }
         let _ = write!(m, "\n|---|---|");
         for _ in &s.damage {
@@ -210,13 +202,13 @@ pub fn markdown_section(o: &Outcome, link_prefix: &str) -> String {
             let Some(r) = map_cell(o, k, s.side_speed, n) else {
                 continue;
             };
-            let _ = write!(m, "| {} um | healthy |", um(n));
+            let _ = write!(m, "| {} um | healthy |", um_shortest(n));
             for f in &r.vs_healthy {
-                let _ = write!(m, " {} |", fmt_p(f));
+                let _ = write!(m, " {} |", proportion_with_interval(f.failures, f.p, f.ci));
             }
-            let _ = write!(m, "\n| {} um | next |", um(n));
+            let _ = write!(m, "\n| {} um | next |", um_shortest(n));
             for f in &r.adjacent {
-                let _ = write!(m, " {} |", fmt_p(f));
+                let _ = write!(m, " {} |", proportion_with_interval(f.failures, f.p, f.ci));
             }
             m.push_str(" |\n");
         }

@@ -71,12 +71,16 @@ pub use settings::*;
 pub use signature::*;
 pub use tables::*;
 
+/// The studied indicators; [`CellResult::studied`] indexes them.
+pub use crate::common::studied::STUDIED;
+
 use firmware_core::Indicator;
-use fmu::model::{Noise, Params, RoadKind, SensorLayout};
+use fmu::model::{Noise, Params, SensorLayout};
 use harness_core::campaign::{self, Condition, Grid, Keep, Shard};
 use harness_core::engine::{Engine, EngineRequest, HarnessError};
 use harness_core::{atomic, journal};
 use report::csv::{self as csvw, column, Column};
+use report::fmt::{percent_trimmed, proportion_with_interval, um_fixed, um_shortest};
 use report::plot::{self, Figure, GridAxis, HeatMap, Mark, Panel, Series};
 use report::stats::{self, median};
 use std::fmt::Write as _;

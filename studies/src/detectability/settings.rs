@@ -1,41 +1,11 @@
 //! What to compute: the studied indicators, the grid's cells and their crossings.
 
 use super::*;
+use crate::common::scenario::paper_road;
 use fmu::model::readable;
 
 /// A cell passes when its probability of a failed diagnosis is at most this.
 pub const THRESHOLD: f64 = 0.05;
-
-/// One of the two studied indicators and the layout it is read on.
-#[derive(Clone, Copy, Debug)]
-pub struct IndicatorOnLayout {
-    pub indicator: Indicator,
-    pub sensors: SensorLayout,
-    /// Short name in CSVs and file names.
-    pub key: &'static str,
-    pub title: &'static str,
-    /// Its RMS column in the campaign CSV.
-    pub(super) column: &'static str,
-}
-
-/// Curvature without pitch on 3 sensors (section 4.1), kurtosis on 5 (section 5), in this
-/// order (condition `2 i + k` of cell `i` is indicator `k`).
-pub const STUDIED: [IndicatorOnLayout; 2] = [
-    IndicatorOnLayout {
-        indicator: Indicator::CurvatureNoPitch,
-        sensors: SensorLayout::Three,
-        key: "curvature_no_pitch",
-        title: "curvature without pitch (3 sensors, 2 m)",
-        column: "rms_curvature_no_pitch",
-    },
-    IndicatorOnLayout {
-        indicator: Indicator::Kurtosis,
-        sensors: SensorLayout::Five,
-        key: "kurtosis",
-        title: "kurtosis (5 sensors, 1 m)",
-        column: "rms_kurtosis",
-    },
-];
 
 /// Which part of the grid a cell belongs to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -192,22 +162,21 @@ impl Settings {
         cells
     }
 
-    /// The campaign grid: per cell a 3-sensor and a 5-sensor condition; levels 0 (the
-    /// reference), 0 (the noise floor), then the damage levels. The paper's road: ISO class-A
-    /// carpet seeded by `seed`, track drawn per crossing.
+    /// The campaign grid: per cell a 3-sensor and a 5-sensor condition (condition `2 i + k`
+    /// of cell `i` is [`STUDIED`] indicator `k`); levels 0 (the reference), 0 (the noise
+    /// floor), then the damage levels. The paper's road ([`paper_road`] of `seed`), track
+    /// drawn per crossing.
     pub fn grid(&self) -> Grid {
         let base = Params {
-            road: RoadKind::Iso,
-            road_seed: self.seed & 0x7FFF_FFFF,
             track: None,
-            ..Params::default()
+            ..paper_road(self.seed)
         };
         let conditions = self
             .cells()
             .iter()
             .flat_map(|c| {
                 STUDIED.map(|s| Condition {
-                    sensors: s.sensors,
+                    sensors: s.layout,
                     speed: c.speed,
                     noise: Noise::Std(c.noise_std),
                     crack_position: c.crack_position,

@@ -4,9 +4,11 @@
 //! response (the largest midspan deflection of the healthy crossing).
 
 use super::*;
+use crate::common::parallel::on_runners;
+use crate::common::scenario::FINE_RESOLUTION;
+use crate::common::studied::KURTOSIS;
 use harness_core::engine::RecordedOutputs;
 use harness_core::processing::{self, Stage, Trace};
-use rayon::prelude::*;
 
 /// The crack's signature at one speed.
 #[derive(Clone, Debug, PartialEq)]
@@ -25,14 +27,14 @@ pub struct Signature {
 
 /// The noiseless single-track crossing at `speed` and `damage`: the map's bridge, crack and
 /// road, the carpet's centre track, the 5-sensor TSD (its A, C, E are the 3-sensor TSD), the
-/// sensors read to 0.1 um as in the paper study's quasi-static control (the 1 um rounding
-/// would add its own noise to the difference of two crossings).
+/// sensors read to [`FINE_RESOLUTION`] (0.1 um) as the paper study's quasi-static control (the
+/// 1 um rounding would add its own noise to the difference of two crossings).
 pub fn signature_params(settings: &Settings, speed: f64, damage: f64) -> Params {
     let base = settings.grid().base;
     Params {
         speed,
         damage,
-        sensor_resolution: crate::paper::study::QUASI_STATIC_RESOLUTION,
+        sensor_resolution: FINE_RESOLUTION,
         crack_position: settings.crack_positions[0],
         track: Some(base.carpet_tracks / 2),
         noise: Noise::None,
@@ -74,34 +76,23 @@ pub fn signatures(
         .iter()
         .flat_map(|&v| levels.iter().map(move |&d| (v, d)))
         .collect();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.max(1))
-        .build()
-        .map_err(|e| HarnessError::Runtime(e.to_string()))?;
     // (3-sensor, 5-sensor) traces and the healthy crossing's largest deflection.
-    let traces: Vec<(Trace, Trace, f64)> = pool.install(|| {
-        jobs.par_iter()
-            .map_init(
-                || engine.runner("tsd-detectability-signature"),
-                |runner, &(v, d)| {
-                    let runner = runner
-                        .as_mut()
-                        .map_err(|e| HarnessError::Runtime(e.to_string()))?;
-                    let p = signature_params(settings, v, d);
-                    let (mut five, mut three) = processing::process_crossing_both_layouts(
-                        runner,
-                        &p,
-                        RecordedOutputs::All,
-                    )?;
-                    let w = five.outputs.iter().map(|o| -o.w_mid).fold(0.0, f64::max);
-                    // Keep the firmware outputs only.
-                    five.outputs = Vec::new();
-                    three.outputs = Vec::new();
-                    Ok((three, five, w))
-                },
-            )
-            .collect::<Result<Vec<_>, HarnessError>>()
-    })?;
+    let traces: Vec<(Trace, Trace, f64)> = on_runners(
+        engine,
+        "tsd-detectability-signature",
+        threads,
+        &jobs,
+        |runner, &(v, d)| {
+            let p = signature_params(settings, v, d);
+            let (mut five, mut three) =
+                processing::process_crossing_both_layouts(runner, &p, RecordedOutputs::All)?;
+            let w = five.outputs.iter().map(|o| -o.w_mid).fold(0.0, f64::max);
+            // Keep the firmware outputs only.
+            five.outputs = Vec::new();
+            three.outputs = Vec::new();
+            Ok((three, five, w))
+        },
+    )?;
     let n = levels.len();
     settings
         .speeds
@@ -168,7 +159,7 @@ pub fn signature_figure(o: &Outcome) -> Option<Figure> {
             let mut p = Panel::new(
                 &format!(
                     "{}: same track, no noise (only the crack differs) vs the noise floor",
-                    st.title
+                    st.short_title
                 ),
                 "speed (m/s)",
                 "RMS over the bridge (um)",
@@ -177,7 +168,7 @@ pub fn signature_figure(o: &Outcome) -> Option<Figure> {
             p.x_ticks = Some(s.speeds.clone());
             for (l, &d) in s.damage.iter().enumerate() {
                 p.series.push(Series {
-                    name: format!("{} % - healthy, filtered", pct(d)),
+                    name: format!("{} % - healthy, filtered", percent_trimmed(d, 1)),
                     points: o
                         .signature
                         .iter()
@@ -189,7 +180,7 @@ pub fn signature_figure(o: &Outcome) -> Option<Figure> {
             p.series.push(Series {
                 name: format!(
                     "noise floor: healthy vs healthy, drawn tracks, {} um (median of {} runs)",
-                    um(low),
+                    um_shortest(low),
                     s.runs
                 ),
                 points: s
@@ -230,13 +221,9 @@ pub fn signature_figure(o: &Outcome) -> Option<Figure> {
 fn per_speed(o: &Outcome, f: impl Fn(&Signature) -> Option<f64>) -> String {
     o.signature
         .iter()
-        .filter_map(|g| f(g).map(|v| format!("{} at {} m/s", um2(v), g.speed)))
+        .filter_map(|g| f(g).map(|v| format!("{} um at {} m/s", um_fixed(v, 2), g.speed)))
         .collect::<Vec<_>>()
         .join(", ")
-}
-
-fn um2(v: f64) -> String {
-    format!("{:.2} um", v * 1e6)
 }
 
 /// The paragraph of detectability.md: why the kurtosis' minimum detectable damage depends on
@@ -244,9 +231,7 @@ fn um2(v: f64) -> String {
 pub fn signature_paragraph(o: &Outcome) -> Option<String> {
     let s = &o.settings;
     let low = *s.noise_std.first()?;
-    let k = STUDIED
-        .iter()
-        .position(|st| st.indicator == Indicator::Kurtosis)?;
+    let k = KURTOSIS;
     // The level the paragraph follows: 10 % if studied, else the smallest.
     let l = s
         .damage
@@ -289,31 +274,32 @@ pub fn signature_paragraph(o: &Outcome) -> Option<String> {
          {deflections} (bottom panel); where the moving vehicle makes the bridge deflect \
          dynamically beyond the static line, the cracked and the healthy beam respond \
          differently, and the difference adds to the static signature. It is largest at {} m/s \
-         ({}, {:.1}x the {} at {} m/s, where the response is nearly static). Faster, the \
+         ({} um, {:.1}x the {} um at {} m/s, where the response is nearly static). Faster, the \
          dynamic part cancels in part and the floor grows ({} at {} m/s), and the 20 Hz low-pass \
-         removes {:.0} % of the signature at {} m/s (about 2 m of road, {:.0} ms there; raw {}, \
-         filtered {}). The number of samples on the bridge ({} at {} m/s, {} at {} m/s) sets how \
-         much an RMS scatters, alike for signature and floor; it does not change their ratio. \
+         removes {:.0} % of the signature at {} m/s (about 2 m of road, {:.0} ms there; raw \
+         {} um, filtered {} um). The number of samples on the bridge ({} at {} m/s, {} at {} \
+         m/s) sets how much an RMS scatters, alike for signature and floor; it does not change \
+         their ratio. \
          The crossings of the signature are read to 0.1 um (the 1 um rounding of two crossings \
          would add its own difference).\n",
-        um(low),
-        pct(s.damage[l]),
+        um_shortest(low),
+        percent_trimmed(s.damage[l], 1),
         per_speed(o, |g| Some(g.filtered[k][l])),
-        um(low),
+        um_shortest(low),
         s.runs,
         per_speed(o, |g| floor_at(o, k, g.speed)),
         strongest.speed,
-        um2(strongest.filtered[k][l]),
+        um_fixed(strongest.filtered[k][l], 2),
         strongest.filtered[k][l] / first.filtered[k][l],
-        um2(first.filtered[k][l]),
+        um_fixed(first.filtered[k][l], 2),
         first.speed,
-        floor_at(o, k, last.speed).map_or("-".into(), um2),
+        floor_at(o, k, last.speed).map_or("-".into(), |v| format!("{} um", um_fixed(v, 2))),
         last.speed,
         filter_loss * 100.0,
         last.speed,
         2.0 / last.speed * 1e3,
-        um2(last.raw[k][l]),
-        um2(last.filtered[k][l]),
+        um_fixed(last.raw[k][l], 2),
+        um_fixed(last.filtered[k][l], 2),
         first.samples,
         first.speed,
         last.samples,

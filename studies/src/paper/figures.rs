@@ -1,18 +1,13 @@
 //! The study's figures (Fig. 3–5, 7, 8, 10–12, 14, 15, the location and control figures),
 //! every one against position on the bridge unless it is per run or per level.
 
-use super::statistics::Matrix;
-use super::study::{level_name, LEVELS};
+use crate::common::levels::{level_name, LEVELS};
+use crate::common::matrix::Matrix;
+use crate::common::position::{position_panel, search_window, WINDOW};
 use firmware_core::Indicator;
-use fmu::model::Params;
 use harness_core::processing::{self, Stage, Trace};
-use report::plot::{Band, Figure, Mark, Panel, Series as PlotSeries, VLine};
+use report::plot::{Figure, Mark, Panel, Series as PlotSeries};
 use report::stats;
-
-/// The x-axis label of every position figure.
-pub const X_LABEL: &str = "position on the bridge (m from the left support)";
-/// The x window of the position figures, m: the bridge and one vehicle length either side.
-pub const WINDOW: (f64, f64) = (-4.0, 24.0);
 
 /// The sensor names, front first.
 pub const SENSOR_NAMES: [&str; 5] = ["A", "B", "C", "D", "E"];
@@ -21,28 +16,6 @@ fn windowed(points: impl Iterator<Item = (f64, f64)>) -> Vec<(f64, f64)> {
     points
         .filter(|(x, _)| (WINDOW.0..=WINDOW.1).contains(x))
         .collect()
-}
-
-/// A panel against position on the bridge: the common window, supports and crack marked and
-/// labelled.
-pub fn position_panel(title: &str, y_label: &str, y_scale: f64, p: &Params) -> Panel {
-    let mut panel = Panel::new(title, X_LABEL, y_label, y_scale);
-    panel.vlines = vec![
-        VLine::labelled(0.0, "support"),
-        VLine::labelled(p.span, "support"),
-        VLine::labelled(p.crack_position, &format!("crack {} m", p.crack_position)),
-    ];
-    panel.x_range = Some(WINDOW);
-    panel
-}
-
-/// Marks where a damage-location peak is searched: `margin` m inside each support.
-pub fn search_window(panel: &mut Panel, p: &Params, margin: f64) {
-    panel.bands.push(Band {
-        lo: margin,
-        hi: p.span - margin,
-        label: format!("peak search, {} to {} m", margin, p.span - margin),
-    });
 }
 
 /// Every point whose x is at least `dx` past the last one kept (the first is kept): a record

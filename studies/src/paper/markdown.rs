@@ -1,23 +1,19 @@
 //! `report.md`: the study's text, every number in it computed by the study.
 
-use super::statistics::{fmt_p, LocationRow, TableRow};
-use super::study::{offsets_text, Study, CURVATURE, KURTOSIS, LEVELS, PAPER_SNR_DB, STUDIED};
+use super::statistics::{LocationRow, TableRow};
+use super::study::{offsets_text, Study, QUASI_STATIC_SPEED};
 use super::verdict::verdict;
 use super::{BlockOutcome, Outcome};
+use crate::common::levels::LEVELS;
+use crate::common::noise::{sigma_at, snr_for, PAPER_NOISE_STD_M, PAPER_SNR_DB};
+use crate::common::scenario::FINE_RESOLUTION;
+use crate::common::studied::{CURVATURE, KURTOSIS, STUDIED};
 use firmware_core::Indicator;
 use harness_core::processing;
+use report::fmt::probability_5dp;
 use std::fmt::Write as _;
 
-/// Sigma (m) that eq. 13 gives at `snr_db` for a signal of standard deviation `std_d`.
-pub(super) fn sigma_at(std_d: f64, snr_db: f64) -> f64 {
-    std_d / 10f64.powf(snr_db / 20.0)
-}
-
-/// The SNR (dB) at which a signal of standard deviation `std_d` gets noise `sigma`.
-pub(super) fn snr_for(std_d: f64, sigma: f64) -> f64 {
-    20.0 * (std_d / sigma).log10()
-}
-
+/// The Table 2 rows of indicator `key` in a block.
 pub(super) fn rows_of<'a>(
     o: &'a BlockOutcome,
     key: &'a str,
@@ -25,10 +21,13 @@ pub(super) fn rows_of<'a>(
     o.table.iter().filter(move |r| r.indicator == key)
 }
 
+/// The largest normal-assumption P over the first runs of indicator `key` in a block (0
+/// without rows).
 pub(super) fn worst(o: &BlockOutcome, key: &str) -> f64 {
     rows_of(o, key).map(|r| r.p_normal_runs).fold(0.0, f64::max)
 }
 
+/// The location rows of one source (a noise block's label or "quasi-static") and indicator.
 pub(super) fn locations<'a>(o: &'a Outcome, source: &'a str, key: &'a str) -> Vec<&'a LocationRow> {
     o.location
         .iter()
@@ -36,13 +35,45 @@ pub(super) fn locations<'a>(o: &'a Outcome, source: &'a str, key: &'a str) -> Ve
         .collect()
 }
 
-/// (min, max) of `f` over rows.
+/// (min, max) of `f` over rows, m.
 pub(super) fn span(rows: &[&LocationRow], f: fn(&LocationRow) -> f64) -> (f64, f64) {
     rows.iter()
         .map(|r| f(r))
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
             (lo.min(v), hi.max(v))
         })
+}
+
+/// Sigma (m) of eq. 13 at the paper's 75 dB on sensor A's noiseless reading (the healthy
+/// single-track crossing), and how many times the paper's stated 5 um that is: computed once,
+/// printed from these values wherever the two statements are compared.
+pub fn paper_noise_ratio(o: &Outcome) -> Option<(f64, f64)> {
+    let std_d = o.signal_readings.first()?.std_m;
+    let sigma = sigma_at(std_d, PAPER_SNR_DB);
+    Some((sigma, PAPER_NOISE_STD_M / sigma))
+}
+
+/// The failed pairs per level pair: "10% - 20%: 92, 20% - 30%: 86, … of 1000 pairs each".
+pub fn failures_per_pair(o: &BlockOutcome, key: &str) -> String {
+    let rows: Vec<&TableRow> = rows_of(o, key).collect();
+    let pairs = rows.iter().map(|r| r.pairs).max().unwrap_or(0);
+    let same = rows.iter().all(|r| r.pairs == pairs);
+    let list = rows
+        .iter()
+        .map(|r| {
+            if same {
+                format!("{}: {}", r.label, r.failures)
+            } else {
+                format!("{}: {} of {}", r.label, r.failures, r.pairs)
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(", ");
+    if same {
+        format!("{list} of {pairs} pairs each")
+    } else {
+        list
+    }
 }
 
 fn scenario(s: &mut String, study: &Study) {
@@ -128,7 +159,7 @@ pub fn reproduce_command(study: &Study) -> String {
             _ => String::new(),
         },
         match study.blocks.get(1).map(|b| b.noise) {
-            Some(fmu::model::Noise::Std(v)) if v != super::PAPER_NOISE_STD_M => {
+            Some(fmu::model::Noise::Std(v)) if v != PAPER_NOISE_STD_M => {
                 format!(" --noise-std {v}")
             }
             _ => String::new(),
@@ -144,38 +175,6 @@ pub fn reproduce_command(study: &Study) -> String {
             format!(" --mc-runs {}", study.mc_runs)
         }
     )
-}
-
-/// Sigma (m) of eq. 13 at the paper's 75 dB on sensor A's noiseless reading (the healthy
-/// single-track crossing), and how many times the paper's stated 5 um that is: computed once,
-/// printed from these values wherever the two statements are compared.
-pub fn paper_noise_ratio(o: &Outcome) -> Option<(f64, f64)> {
-    let std_d = o.signal_readings.first()?.std_m;
-    let sigma = sigma_at(std_d, PAPER_SNR_DB);
-    Some((sigma, super::PAPER_NOISE_STD_M / sigma))
-}
-
-/// The failed pairs per level pair: "10% - 20%: 92, 20% - 30%: 86, … of 1000 pairs each".
-pub fn failures_per_pair(o: &BlockOutcome, key: &str) -> String {
-    let rows: Vec<&TableRow> = rows_of(o, key).collect();
-    let pairs = rows.iter().map(|r| r.pairs).max().unwrap_or(0);
-    let same = rows.iter().all(|r| r.pairs == pairs);
-    let list = rows
-        .iter()
-        .map(|r| {
-            if same {
-                format!("{}: {}", r.label, r.failures)
-            } else {
-                format!("{}: {} of {}", r.label, r.failures, r.pairs)
-            }
-        })
-        .collect::<Vec<_>>()
-        .join(", ");
-    if same {
-        format!("{list} of {pairs} pairs each")
-    } else {
-        list
-    }
 }
 
 /// Why the indicators are lengths: what eq. 11 and eq. 14 combine.
@@ -201,8 +200,7 @@ fn reconciliation(s: &mut String, o: &Outcome) {
     let k = STUDIED[KURTOSIS].key;
     let paper_blocks = snr_block
         .is_some_and(|b| b.block.noise == fmu::model::Noise::SnrDb(PAPER_SNR_DB))
-        && std_block
-            .is_some_and(|b| b.block.noise == fmu::model::Noise::Std(super::PAPER_NOISE_STD_M));
+        && std_block.is_some_and(|b| b.block.noise == fmu::model::Noise::Std(PAPER_NOISE_STD_M));
     let tail = if paper_blocks {
         format!(
             ", and the RMS clusters of Fig. 12 / 15 lie many standard deviations apart: the \
@@ -211,8 +209,8 @@ fn reconciliation(s: &mut String, o: &Outcome) {
              paper's order of magnitude. The paper's Table 2 is therefore consistent with noise \
              of about 5 um, not with eq. 13 at 75 dB on a signal like this model's; both blocks \
              are reported below. How much 15 runs can scatter is in *Seed spread*.",
-            snr_block.map_or("-".into(), |b| fmt_p(worst(b, k))),
-            std_block.map_or("-".into(), |b| fmt_p(worst(b, k))),
+            snr_block.map_or("-".into(), |b| probability_5dp(worst(b, k))),
+            std_block.map_or("-".into(), |b| probability_5dp(worst(b, k))),
         )
     } else {
         format!(
@@ -307,14 +305,14 @@ fn table2(s: &mut String, study: &Study, o: &Outcome) {
                     s,
                     "| {} | {} | {} | {} | {} / {} | {} [{}, {}] |",
                     r.label,
-                    r.paper.map_or("-".into(), fmt_p),
-                    fmt_p(r.p_normal_runs),
-                    fmt_p(r.p_normal_mc),
+                    r.paper.map_or("-".into(), probability_5dp),
+                    probability_5dp(r.p_normal_runs),
+                    probability_5dp(r.p_normal_mc),
                     r.failures,
                     r.pairs,
-                    fmt_p(r.p_empirical()),
-                    fmt_p(r.ci.0),
-                    fmt_p(r.ci.1)
+                    probability_5dp(r.p_empirical()),
+                    probability_5dp(r.ci.0),
+                    probability_5dp(r.ci.1)
                 );
             }
             let _ = writeln!(s);
@@ -350,8 +348,8 @@ fn location(s: &mut String, study: &Study, o: &Outcome) {
         p.crack_position,
         p.crack_position - lc,
         p.crack_position + lc,
-        super::study::QUASI_STATIC_SPEED,
-        super::study::QUASI_STATIC_RESOLUTION * 1e9,
+        QUASI_STATIC_SPEED,
+        FINE_RESOLUTION * 1e9,
     );
     let qs_c = locations(o, "quasi-static", STUDIED[CURVATURE].key);
     let (qlo, qhi) = span(&qs_c, |r| r.mean_curve_peak);

@@ -28,27 +28,28 @@ pub mod statistics;
 pub mod study;
 mod verdict;
 
+/// The noise options of `tsd paper` (the studies' common noise statements).
+pub use crate::common::noise::{NoiseBlock, PAPER_NOISE_STD_M, PAPER_SNR_DB};
 pub use statistics::{LocationRow, TableRow};
-pub use study::{
-    NoiseBlock, Studied, Study, LEVELS, MC_RUNS, PAPER_NOISE_STD_M, PAPER_SNR_DB, PAPER_TABLE2,
-    RUNS, STUDIED,
-};
+pub use study::{Study, MC_RUNS, RUNS};
 
+use crate::common::levels::{level_name, LEVELS};
+use crate::common::parallel::{on_runners, parallel_map};
+use crate::common::position::{position_panel, search_window};
+use crate::common::studied::{CURVATURE, KURTOSIS, STUDIED};
 use firmware_core::Indicator;
 use fmu::model::Simulation;
 use harness_core::campaign::{self, Keep};
 use harness_core::clean::CleanCrossings;
 use harness_core::engine::{self, Engine, EngineRequest, HarnessError, RecordedOutputs};
 use harness_core::processing::{self, Stage, Trace};
-use rayon::prelude::*;
 use report::csv;
 use report::plot::{self, Figure};
 use report::stats;
 use report::stats::{median, quartiles};
-use statistics::{matrix, mean_difference_curves, peak_position, table_rows};
+use statistics::{matrix_with_floor, mean_difference_curves, peak_position, table_rows};
 use std::path::Path;
 use std::time::Instant;
-use study::{level_name, CURVATURE, KURTOSIS};
 
 /// The results of one noise block.
 pub struct BlockOutcome {
@@ -98,13 +99,6 @@ pub struct Outcome {
     pub limits: Option<crate::detectability::Limits>,
 }
 
-fn pool(threads: usize) -> Result<rayon::ThreadPool, HarnessError> {
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.max(1))
-        .build()
-        .map_err(|e| HarnessError::Runtime(e.to_string()))
-}
-
 /// Processes the crossings of `params` on `threads` workers (one engine runner each).
 fn crossings<T: Send>(
     engine: &Engine,
@@ -113,21 +107,10 @@ fn crossings<T: Send>(
     bar: &indicatif::ProgressBar,
     process: impl Fn(&mut engine::Runner<'_>, &fmu::model::Params) -> Result<T, HarnessError> + Sync,
 ) -> Result<Vec<T>, HarnessError> {
-    pool(threads)?.install(|| {
-        params
-            .par_iter()
-            .map_init(
-                || engine.runner("tsd-paper"),
-                |runner, p| {
-                    let runner = runner
-                        .as_mut()
-                        .map_err(|e| HarnessError::Runtime(e.to_string()))?;
-                    let t = process(runner, p);
-                    bar.inc(1);
-                    t
-                },
-            )
-            .collect()
+    on_runners(engine, "tsd-paper", threads, params, |runner, p| {
+        let t = process(runner, p);
+        bar.inc(1);
+        t
     })
 }
 
@@ -365,7 +348,7 @@ pub fn compute(engine: &Engine, study: &Study) -> Result<Outcome, HarnessError> 
         let mut rms_summary = Vec::new();
         for (si, s) in STUDIED.iter().enumerate() {
             let cond = study.condition(b, si);
-            let m = matrix(&grid, &results, s.indicator, cond, runs, delay)?;
+            let m = matrix_with_floor(&grid, &results, s.indicator, cond, runs, delay)?;
             figures.push(figures::rms_figure(
                 &format!("fig{}_rms_{}_{}", s.rms_figure, s.key, block.key),
                 &format!(
@@ -377,13 +360,13 @@ pub fn compute(engine: &Engine, study: &Study) -> Result<Outcome, HarnessError> 
             ));
             table.extend(table_rows((block.key, &block.label), s, &m, runs));
             let curves = mean_difference_curves(&results, &grid, s.indicator, cond, runs, delay);
-            let mut panel = figures::position_panel(
+            let mut panel = position_panel(
                 &format!("{}: mean over {runs} runs", block.label),
                 "mean (damaged - healthy) filtered (um)",
                 1e6,
                 &grid.base,
             );
-            figures::search_window(
+            search_window(
                 &mut panel,
                 &grid.base,
                 processing::indicator_half_span(s.layout, s.indicator),
@@ -416,7 +399,7 @@ pub fn compute(engine: &Engine, study: &Study) -> Result<Outcome, HarnessError> 
             ));
         }
         // The curvature with pitch (Fig. 7's indicator) for contrast: pitch hides the damage.
-        let with_pitch = matrix(
+        let with_pitch = matrix_with_floor(
             &grid,
             &results,
             Indicator::Curvature,
@@ -532,13 +515,15 @@ pub fn write_outputs(
     for (name, text) in crate::sensitivity::csv_files(&o.sensitivity) {
         write(name, &text)?;
     }
-    pool(threads)?
-        .install(|| {
-            o.figures
-                .par_iter()
-                .map(|f| plot::write_figure(f, dir).map(|_| ()))
-                .collect::<Result<Vec<()>, String>>()
-        })
-        .map_err(HarnessError::Runtime)?;
+    parallel_map(
+        threads,
+        &o.figures,
+        || (),
+        |_, f| {
+            plot::write_figure(f, dir)
+                .map(|_| ())
+                .map_err(HarnessError::Runtime)
+        },
+    )?;
     write("report.md", &markdown::report(study, engine_desc, o))
 }

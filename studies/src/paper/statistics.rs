@@ -2,28 +2,21 @@
 //! run, Table 2 rows (normal assumption and empirical), mean difference curves and damage
 //! location.
 
-use super::study::{level_name, Studied, LEVELS, PAPER_TABLE2};
+use crate::common::levels::{level_name, pair_label, paper_value, LEVELS};
+use crate::common::matrix::{self, Matrix};
+use crate::common::studied::Studied;
 use firmware_core::Indicator;
-use harness_core::campaign::{Grid, GroupResult, INDICATORS};
+use harness_core::campaign::{Grid, GroupResult};
 use harness_core::engine::HarnessError;
 use harness_core::processing::{self, difference_curve, Trace};
 use report::csv::{self, column, Column};
 use report::plot::{Mark, Series as PlotSeries};
 use report::stats;
 
-fn indicator_slot(ind: Indicator) -> usize {
-    INDICATORS.iter().position(|&i| i == ind).unwrap_or(0)
-}
-
-/// RMS (m) and peak position (m) per level and run for one indicator and grid condition.
-pub struct Matrix {
-    pub rms: Vec<Vec<f64>>,
-    pub peak: Vec<Vec<f64>>,
-}
-
-/// The [`Matrix`] of `indicator` on grid condition `condition`. Level 0 is the noise floor:
-/// healthy run r against healthy run r + 1 over the first `runs` runs (whose traces are kept).
-pub fn matrix(
+/// The [`Matrix`] of `indicator` on grid condition `condition` ([`matrix::from_rows`]) with
+/// level 0 as the noise floor: healthy run r against healthy run r + 1 over the first `runs`
+/// runs (whose traces are kept).
+pub fn matrix_with_floor(
     grid: &Grid,
     results: &[GroupResult],
     indicator: Indicator,
@@ -31,27 +24,15 @@ pub fn matrix(
     runs: usize,
     delay: usize,
 ) -> Result<Matrix, HarnessError> {
-    let slot = indicator_slot(indicator);
-    let mut rms = vec![vec![f64::NAN; grid.runs]; grid.damage.len()];
-    let mut peak = rms.clone();
-    let mut healthy: Vec<&Trace> = Vec::new();
-    for g in results {
-        let (c, run) = grid.group_coordinates(g.group);
-        if c != condition {
-            continue;
-        }
-        for row in &g.rows {
-            if let Some(cmp) = row.comparison[slot] {
-                rms[row.level][run] = cmp.rms;
-                peak[row.level][run] = cmp.peak_x;
-            }
-        }
-        if run < runs {
-            if let Some((reference, _)) = &g.traces {
-                healthy.push(reference);
-            }
-        }
-    }
+    let Matrix { mut rms, mut peak } = matrix::from_rows(grid, results, indicator, condition);
+    let healthy: Vec<&Trace> = results
+        .iter()
+        .filter(|g| {
+            let (c, run) = grid.group_coordinates(g.group);
+            c == condition && run < runs
+        })
+        .filter_map(|g| g.traces.as_ref().map(|(reference, _)| reference))
+        .collect();
     if let Some(zero) = grid.damage.iter().position(|&d| d == 0.0) {
         if healthy.len() >= 2 {
             for r in 0..healthy.len() {
@@ -72,7 +53,7 @@ pub fn matrix(
 /// One row of Table 2.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TableRow {
-    /// Noise block key and label ([`super::study::NoiseBlock`]).
+    /// Noise block key and label ([`crate::common::noise::NoiseBlock`]).
     pub block: &'static str,
     pub noise: String,
     pub indicator: &'static str,
@@ -98,26 +79,6 @@ impl TableRow {
             f64::NAN
         }
     }
-}
-
-/// "10% - 20%".
-pub fn pair_label(lower: usize) -> String {
-    format!(
-        "{:.0}% - {:.0}%",
-        LEVELS[lower] * 100.0,
-        LEVELS[lower + 1] * 100.0
-    )
-}
-
-/// The paper's Table 2 value of a pair, for the kurtosis.
-pub fn paper_value(s: &Studied, label: &str) -> Option<f64> {
-    if s.indicator != Indicator::Kurtosis {
-        return None;
-    }
-    PAPER_TABLE2
-        .iter()
-        .find(|(l, _)| *l == label)
-        .map(|(_, p)| *p)
 }
 
 /// Table 2 rows of one indicator and noise block: every adjacent pair of damaged levels.
@@ -267,22 +228,10 @@ pub const LOCATION_COLUMNS: [Column<LocationRow>; 9] = [
     column("q75_peak_x_mc", |r| csv::float(r.iqr_mc.1)),
 ];
 
-/// A probability for the report: 0, scientific below 1e-4, else 5 decimals.
-pub fn fmt_p(p: f64) -> String {
-    if p == 0.0 {
-        "0".into()
-    } else if p.is_nan() {
-        "-".into()
-    } else if p < 1e-4 {
-        format!("{p:.2e}")
-    } else {
-        format!("{p:.5}")
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::common::studied::STUDIED;
     use report::stats::{median, quartiles};
 
     #[test]
@@ -307,13 +256,13 @@ mod tests {
             peak: rms.clone(),
             rms,
         };
-        let rows = table_rows(("std", "5 um"), &super::super::study::STUDIED[1], &m, 4);
+        let rows = table_rows(("std", "5 um"), &STUDIED[1], &m, 4);
         assert_eq!(rows.len(), 4);
         assert_eq!(rows[0].label, "10% - 20%");
         assert_eq!(rows[0].paper, Some(0.0668));
         assert_eq!((rows[0].failures, rows[0].pairs), (1, 4));
         assert_eq!(rows[1].failures, 0);
-        let curvature = table_rows(("std", "5 um"), &super::super::study::STUDIED[0], &m, 4);
+        let curvature = table_rows(("std", "5 um"), &STUDIED[0], &m, 4);
         assert_eq!(curvature[0].paper, None);
         let text = csv::write(&TABLE2_COLUMNS, &rows);
         assert!(text.starts_with("block,noise,indicator,levels,paper,"));

@@ -1,14 +1,14 @@
 //! The verdict of `report.md`: what the reproduction shows and where it stops, each claim
 //! with the number behind it (the noise levels, the failure counts, the detection limits).
 
-use super::markdown::{
-    failures_per_pair, locations, paper_noise_ratio, rows_of, sigma_at, snr_for, span, worst,
-};
-use super::statistics::{fmt_p, LocationRow};
-use super::study::{Study, CURVATURE, KURTOSIS, STUDIED};
+use super::markdown::{failures_per_pair, locations, paper_noise_ratio, rows_of, span, worst};
+use super::statistics::LocationRow;
+use super::study::Study;
 use super::{BlockOutcome, Outcome};
-use crate::detectability::Limits;
-use firmware_core::Indicator;
+use crate::common::noise::{sigma_at, snr_for, PAPER_NOISE_STD_M};
+use crate::common::studied::{CURVATURE, KURTOSIS, STUDIED};
+use crate::detectability::{Block, LimitRow, Limits};
+use report::fmt::{probability_5dp, um_trimmed};
 use std::fmt::Write as _;
 
 /// The sigma of a block on sensor A, m (eq. 13 on the model's reading for an SNR block).
@@ -43,16 +43,9 @@ fn runs_of(items: &[(String, String)], unit: &str) -> String {
         .join(", ")
 }
 
-fn um_text(m: f64) -> String {
-    let s = format!("{:.2}", m * 1e6);
-    s.trim_end_matches('0').trim_end_matches('.').to_owned()
-}
-
 /// The detection limits of a `tsd detectability` run, a bullet each: noise, speed, temperature.
 fn limits_bullets(s: &mut String, l: &Limits, link: &str) {
-    use crate::detectability::{Block, STUDIED as DSTUDIED};
-    let map: Vec<&crate::detectability::LimitRow> =
-        l.rows.iter().filter(|r| r.block == Block::Map).collect();
+    let map: Vec<&LimitRow> = l.rows.iter().filter(|r| r.block == Block::Map).collect();
     let side = l
         .rows
         .iter()
@@ -72,8 +65,8 @@ fn limits_bullets(s: &mut String, l: &Limits, link: &str) {
          a healthy and a damaged crossing are told apart with P(fail) <= 0.05.",
         l.runs
     );
-    let per = |pick: &dyn Fn(&crate::detectability::LimitRow) -> Option<String>, unit: &str| {
-        DSTUDIED
+    let per = |pick: &dyn Fn(&LimitRow) -> Option<String>, unit: &str| {
+        STUDIED
             .iter()
             .map(|st| {
                 let items: Vec<(String, String)> = l
@@ -82,12 +75,7 @@ fn limits_bullets(s: &mut String, l: &Limits, link: &str) {
                     .filter(|r| r.indicator == st.key)
                     .filter_map(|r| pick(r).map(|x| (x, l.text(r.min_detectable))))
                     .collect();
-                let name = if st.indicator == Indicator::Kurtosis {
-                    "kurtosis"
-                } else {
-                    "curvature"
-                };
-                format!("{name}: {}", runs_of(&items, unit))
+                format!("{}: {}", st.word, runs_of(&items, unit))
             })
             .collect::<Vec<_>>()
             .join("; ")
@@ -96,14 +84,14 @@ fn limits_bullets(s: &mut String, l: &Limits, link: &str) {
         s,
         "  - noise, at {side} m/s: {}.",
         per(
-            &|r| (r.block == Block::Map && r.speed == side).then(|| um_text(r.noise_std)),
+            &|r| (r.block == Block::Map && r.speed == side).then(|| um_trimmed(r.noise_std, 2)),
             "um"
         )
     );
     let _ = writeln!(
         s,
         "  - speed, at {} um: {}.",
-        um_text(low),
+        um_trimmed(low, 2),
         per(
             &|r| (r.block == Block::Map && r.noise_std == low).then(|| format!("{}", r.speed)),
             "m/s"
@@ -115,7 +103,7 @@ fn limits_bullets(s: &mut String, l: &Limits, link: &str) {
             s,
             "  - temperature (spread of Young's modulus between crossings, sigma_E; 1 % is \
              about 3 K), at {side} m/s and {} um: {}.",
-            um_text(low),
+            um_trimmed(low, 2),
             per(
                 &|r| {
                     let at = r.speed == side && r.noise_std == low && r.crack_position == crack;
@@ -191,12 +179,12 @@ pub(super) fn verdict(s: &mut String, study: &Study, o: &Outcome) {
         } else {
             format!("at most {c_fail}")
         },
-        fmt_p(c_worst),
+        probability_5dp(c_worst),
         k.title,
     );
     let ratio = paper_noise_ratio(o);
     for b in &o.blocks {
-        let sigma = block_sigma(o, b).map_or("-".into(), um_text);
+        let sigma = block_sigma(o, b).map_or("-".into(), |m| um_trimmed(m, 2));
         let what = match b.block.noise {
             fmu::model::Noise::SnrDb(db) => format!(
                 "sigma = {sigma} um on sensor A here: eq. 13 at {db} dB scales the noise \
@@ -205,7 +193,7 @@ pub(super) fn verdict(s: &mut String, study: &Study, o: &Outcome) {
                     .first()
                     .map_or(f64::NAN, |r| r.std_m * 1e3),
             ),
-            fmu::model::Noise::Std(v) if v == super::PAPER_NOISE_STD_M => match ratio {
+            fmu::model::Noise::Std(v) if v == PAPER_NOISE_STD_M => match ratio {
                 Some((_, r)) => format!(
                     "{r:.1}x the 75 dB sigma; SNR {:.1} dB on this model's signal",
                     o.signal_readings
@@ -222,10 +210,10 @@ pub(super) fn verdict(s: &mut String, study: &Study, o: &Outcome) {
              over {} runs (the paper's Table 2: 0.00289 to 0.0668); the curvature {}.",
             b.block.title,
             failures_per_pair(b, k.key),
-            fmt_p(worst(b, k.key)),
+            probability_5dp(worst(b, k.key)),
             study.runs,
             if rows_of(b, c.key).all(|r| r.failures == 0) {
-                format!("fails none (at most {})", fmt_p(worst(b, c.key)))
+                format!("fails none (at most {})", probability_5dp(worst(b, c.key)))
             } else {
                 format!("fails {}", failures_per_pair(b, c.key))
             },
@@ -246,11 +234,7 @@ pub(super) fn verdict(s: &mut String, study: &Study, o: &Outcome) {
         parts.push(format!(
             "the {} difference peaks at {mlo:.2} to {mhi:.2} m (median over the Monte Carlo \
              runs, 10-50 %, both noise blocks; the quasi-static control: {lo:.2} to {hi:.2} m)",
-            if i == KURTOSIS {
-                "kurtosis"
-            } else {
-                "curvature"
-            }
+            STUDIED[i].word
         ));
     }
     let _ = writeln!(

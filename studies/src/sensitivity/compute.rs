@@ -88,35 +88,21 @@ impl Sensitivity {
     }
 }
 
-/// The paper study's grid ([`paper::Study::grid`]) for `seed` with one noise block and `runs`
-/// runs: conditions in [`STUDIED`] order, crossing seeds the study's.
+/// The paper study's Monte Carlo grid ([`monte_carlo_grid`]) for `seed` with one noise block
+/// and `runs` runs: conditions in [`STUDIED`] order, crossing seeds the study's.
 pub fn study_grid(seed: u64, block: &NoiseBlock, runs: usize) -> Grid {
-    let mut study = paper::Study::paper(seed, 1);
-    study.runs = runs;
-    study.mc_runs = runs;
-    study.blocks = vec![block.clone()];
-    study.grid()
+    monte_carlo_grid(seed, std::slice::from_ref(block), runs)
 }
 
 /// RMS per level and run of `STUDIED[si]` from a one-block grid's rows (level 0 stays NaN).
 pub(super) fn rows_matrix(grid: &Grid, results: &[GroupResult], si: usize) -> Vec<Vec<f64>> {
-    let slot = campaign::INDICATORS
-        .iter()
-        .position(|&i| i == STUDIED[si].indicator)
-        .unwrap_or(0);
-    let mut m = vec![vec![f64::NAN; grid.runs]; grid.damage.len()];
-    for g in results {
-        let (c, run) = grid.group_coordinates(g.group);
-        if c != si {
-            continue;
-        }
-        for row in &g.rows {
-            if let Some(cmp) = row.comparison[slot] {
-                m[row.level][run] = cmp.rms;
-            }
-        }
-    }
-    m
+    matrix::from_rows(
+        grid,
+        results,
+        STUDIED[si].indicator,
+        grid_condition(1, 0, si),
+    )
+    .rms
 }
 
 /// Normal-assumption P of each adjacent damaged pair (as the paper study's Table 2).
@@ -231,7 +217,7 @@ pub fn compute_with(
     }
 
     // References (b) and (c), simulated as the 5-sensor TSD and also read as the 3-sensor.
-    let lead = paper::study::KURTOSIS * grid.runs;
+    let lead = grid_condition(1, 0, KURTOSIS) * grid.runs;
     let mut noiseless = grid.crossing_params(lead, None);
     noiseless.noise = Noise::None;
     noiseless.track = Some(noiseless.carpet_tracks / 2);

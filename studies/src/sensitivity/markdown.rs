@@ -67,11 +67,11 @@ pub fn markdown(s: &Sensitivity, study_runs: usize, study_blocks: &[NoiseBlock])
             r.block.label,
             r.indicator,
             r.label,
-            r.paper.map_or("-".into(), fmt_p),
-            fmt_p(r.p[0]),
-            fmt_p(lo),
-            fmt_p(med),
-            fmt_p(hi),
+            r.paper.map_or("-".into(), probability_5dp),
+            probability_5dp(r.p[0]),
+            probability_5dp(lo),
+            probability_5dp(med),
+            probability_5dp(hi),
             above,
             inside
         );
@@ -90,7 +90,7 @@ pub fn markdown(s: &Sensitivity, study_runs: usize, study_blocks: &[NoiseBlock])
         );
         let _ = writeln!(out, "|---|{}", "---|".repeat(rows.len()));
         for (i, seed) in s.seeds.iter().enumerate() {
-            let cells: Vec<String> = rows.iter().map(|r| fmt_p(r.p[i])).collect();
+            let cells: Vec<String> = rows.iter().map(|r| probability_5dp(r.p[i])).collect();
             let _ = writeln!(out, "| {seed} | {} |", cells.join(" | "));
         }
         let _ = writeln!(out);
@@ -129,7 +129,7 @@ pub fn markdown(s: &Sensitivity, study_runs: usize, study_blocks: &[NoiseBlock])
             .map(|lower| {
                 let label = pair_label(lower);
                 match paper_value(st, &label) {
-                    Some(p) => format!("P {label} (paper {})", fmt_p(p)),
+                    Some(p) => format!("P {label} (paper {})", probability_5dp(p)),
                     None => format!("P {label}"),
                 }
             })
@@ -145,7 +145,7 @@ pub fn markdown(s: &Sensitivity, study_runs: usize, study_blocks: &[NoiseBlock])
             "---|".repeat(labels.len())
         );
         for c in s.cells.iter().filter(|c| c.indicator == st.key) {
-            let ps: Vec<String> = c.p.iter().map(|&p| fmt_p(p)).collect();
+            let ps: Vec<String> = c.p.iter().map(|&p| probability_5dp(p)).collect();
             let _ = writeln!(
                 out,
                 "| {} | {} | {} | {:.3} | {:.3} | {:.2} | {} |",
@@ -190,10 +190,10 @@ pub(super) fn reading(s: &Sensitivity) -> String {
                 block.label,
                 s.settings.runs,
                 first.label,
-                fmt_p(lo),
-                fmt_p(hi),
+                probability_5dp(lo),
+                probability_5dp(hi),
                 first.p.len(),
-                fmt_p(first.paper.unwrap_or(f64::NAN)),
+                probability_5dp(first.paper.unwrap_or(f64::NAN)),
                 inside,
                 rows.len()
             );
@@ -208,7 +208,7 @@ pub(super) fn reading(s: &Sensitivity) -> String {
             t,
             "The curvature without pitch's largest P over all seeds and pairs at {} is {}. ",
             block.label,
-            fmt_p(curvature_max)
+            probability_5dp(curvature_max)
         );
     }
     let cells: Vec<&Cell> = s
@@ -243,11 +243,11 @@ pub(super) fn reading(s: &Sensitivity) -> String {
              from {} ({}) to {} ({}); this study's method gives {}. ",
             cells.len(),
             s.settings.block.label,
-            fmt_p(lo.p[0]),
+            probability_5dp(lo.p[0]),
             name(lo),
-            fmt_p(hi.p[0]),
+            probability_5dp(hi.p[0]),
             name(hi),
-            fmt_p(today.p[0])
+            probability_5dp(today.p[0])
         );
     }
     let of = |r, w, p, f: fn(&Cell) -> f64| s.cell(KURTOSIS_KEY, r, w, p).map_or(f64::NAN, f);

@@ -3,8 +3,9 @@
 //!
 //! - **Seed spread**: the same estimate for each adjacent pair of damage levels over several
 //!   study seeds (each seed: its own carpet, tracks and noise; grids from
-//!   [`paper::Study::grid`], so the first seed's numbers are the paper study's), for both
-//!   studied indicators ([`paper::STUDIED`]) and each noise of [`Scope::spread_blocks`].
+//!   [`monte_carlo_grid`], the paper study's, so the first seed's numbers are the paper
+//!   study's), for both studied indicators ([`STUDIED`]) and each noise of
+//!   [`Scope::spread_blocks`].
 //!   It shows how far one 15-run estimate (such as the paper's 0.0668) moves by chance.
 //! - **Sensitivity** to three choices the paper leaves open, on one set of crossings (seed
 //!   `seed`, [`Scope::block`]'s noise): the crossings are the same in every combination,
@@ -34,8 +35,11 @@ pub use compute::*;
 pub use markdown::*;
 pub use tables::*;
 
-use crate::paper::statistics::{fmt_p, pair_label, paper_value};
-use crate::paper::{self, NoiseBlock, Studied, LEVELS, PAPER_NOISE_STD_M, STUDIED};
+use crate::common::levels::{pair_label, paper_value, LEVELS, PAPER_TABLE2};
+use crate::common::matrix;
+use crate::common::noise::{NoiseBlock, PAPER_NOISE_STD_M, PAPER_SNR_DB};
+use crate::common::scenario::{grid_condition, monte_carlo_grid};
+use crate::common::studied::{Studied, KURTOSIS, STUDIED};
 use firmware_core::butterworth::{coefficients, FixedCascadeState};
 use fmu::model::{Noise, Params, SensorLayout};
 use harness_core::campaign::{self, Grid, GroupResult, Keep};
@@ -44,6 +48,7 @@ use harness_core::engine::{Engine, HarnessError, RecordedOutputs};
 use harness_core::processing::{self, Stage, Trace};
 use indicatif::ProgressBar;
 use report::csv::{self, column, Column};
+use report::fmt::probability_5dp;
 use report::stats;
 use std::fmt::Write as _;
 
@@ -68,7 +73,7 @@ impl Scope {
             seeds: 20,
             spread_blocks: vec![
                 NoiseBlock::std(PAPER_NOISE_STD_M),
-                NoiseBlock::snr(paper::PAPER_SNR_DB),
+                NoiseBlock::snr(PAPER_SNR_DB),
             ],
             block: NoiseBlock::std(PAPER_NOISE_STD_M),
         }

@@ -55,7 +55,7 @@ pub const CELL_COLUMNS: [Column<CellLine>; 22] = [
     column("p_40_50", |l| csv::float(l.cell.p[3])),
     column("p_10_20_paper", |l| {
         csv::opt_float(if l.cell.indicator == KURTOSIS_KEY {
-            paper::PAPER_TABLE2.first().map(|(_, p)| *p)
+            PAPER_TABLE2.first().map(|(_, p)| *p)
         } else {
             None
         })
