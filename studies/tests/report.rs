@@ -4,7 +4,7 @@
 //! CSVs hold what is drawn.
 use harness_core::engine::Engine;
 use std::sync::OnceLock;
-use studies::paper::{self, markdown, Study};
+use studies::paper::{self, markdown, readings, Study};
 
 const MIN: &str = "indicator,block,speed,noise_std,crack_position,youngs_sigma,min_detectable,min_detectable_confident,min_detectable_interpolated
 curvature_no_pitch,map,10.0,5e-7,13.5,0.0,0.05,,0.04
@@ -102,7 +102,7 @@ fn the_first_screen_is_the_verdict_with_the_detection_limits() {
 fn failures_are_given_per_level_pair_and_the_noise_ratio_once() {
     let r = run();
     for b in &r.outcome.blocks {
-        let text = markdown::failures_per_pair(b, "kurtosis");
+        let text = readings::failures_per_pair(b, "kurtosis");
         let listed: usize = b
             .table
             .iter()
@@ -126,7 +126,7 @@ fn failures_are_given_per_level_pair_and_the_noise_ratio_once() {
         assert!(r.report.contains(&text));
     }
     // The 75 dB sigma against the paper's 5 um: one value, printed the same everywhere.
-    let (_, ratio) = markdown::paper_noise_ratio(&r.outcome).unwrap();
+    let (_, ratio) = readings::paper_noise_ratio(&r.outcome).unwrap();
     let want = format!("{ratio:.1}x");
     let printed: Vec<&str> = r
         .report

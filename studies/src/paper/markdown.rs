@@ -1,9 +1,10 @@
-//! `report.md`: the study's text, every number in it computed by the study.
+//! `report.md`: the study's text, every number in it computed by the study. The verdict
+//! opens it ([`super::verdict`]); both read the outcome through [`super::readings`].
 
-use super::statistics::{LocationRow, TableRow};
+use super::outcome::Outcome;
+use super::readings::{locations, paper_noise_ratio, rows_of, span, worst};
 use super::study::{offsets_text, Study, QUASI_STATIC_SPEED};
 use super::verdict::verdict;
-use super::{BlockOutcome, Outcome};
 use crate::common::levels::LEVELS;
 use crate::common::noise::{sigma_at, snr_for, PAPER_NOISE_STD_M, PAPER_SNR_DB};
 use crate::common::scenario::FINE_RESOLUTION;
@@ -12,69 +13,6 @@ use firmware_core::Indicator;
 use harness_core::processing;
 use report::fmt::probability_5dp;
 use std::fmt::Write as _;
-
-/// The Table 2 rows of indicator `key` in a block.
-pub(super) fn rows_of<'a>(
-    o: &'a BlockOutcome,
-    key: &'a str,
-) -> impl Iterator<Item = &'a TableRow> + 'a {
-    o.table.iter().filter(move |r| r.indicator == key)
-}
-
-/// The largest normal-assumption P over the first runs of indicator `key` in a block (0
-/// without rows).
-pub(super) fn worst(o: &BlockOutcome, key: &str) -> f64 {
-    rows_of(o, key).map(|r| r.p_normal_runs).fold(0.0, f64::max)
-}
-
-/// The location rows of one source (a noise block's label or "quasi-static") and indicator.
-pub(super) fn locations<'a>(o: &'a Outcome, source: &'a str, key: &'a str) -> Vec<&'a LocationRow> {
-    o.location
-        .iter()
-        .filter(|r| r.source == source && r.indicator == key)
-        .collect()
-}
-
-/// (min, max) of `f` over rows, m.
-pub(super) fn span(rows: &[&LocationRow], f: fn(&LocationRow) -> f64) -> (f64, f64) {
-    rows.iter()
-        .map(|r| f(r))
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-            (lo.min(v), hi.max(v))
-        })
-}
-
-/// Sigma (m) of eq. 13 at the paper's 75 dB on sensor A's noiseless reading (the healthy
-/// single-track crossing), and how many times the paper's stated 5 um that is: computed once,
-/// printed from these values wherever the two statements are compared.
-pub fn paper_noise_ratio(o: &Outcome) -> Option<(f64, f64)> {
-    let std_d = o.signal_readings.first()?.std_m;
-    let sigma = sigma_at(std_d, PAPER_SNR_DB);
-    Some((sigma, PAPER_NOISE_STD_M / sigma))
-}
-
-/// The failed pairs per level pair: "10% - 20%: 92, 20% - 30%: 86, … of 1000 pairs each".
-pub fn failures_per_pair(o: &BlockOutcome, key: &str) -> String {
-    let rows: Vec<&TableRow> = rows_of(o, key).collect();
-    let pairs = rows.iter().map(|r| r.pairs).max().unwrap_or(0);
-    let same = rows.iter().all(|r| r.pairs == pairs);
-    let list = rows
-        .iter()
-        .map(|r| {
-            if same {
-                format!("{}: {}", r.label, r.failures)
-            } else {
-                format!("{}: {} of {}", r.label, r.failures, r.pairs)
-            }
-        })
-        .collect::<Vec<_>>()
-        .join(", ");
-    if same {
-        format!("{list} of {pairs} pairs each")
-    } else {
-        list
-    }
-}
 
 fn scenario(s: &mut String, study: &Study) {
     let p = study.base_params();

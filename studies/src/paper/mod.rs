@@ -21,14 +21,15 @@
 //!
 //! Rooms: [`study`] (the study as data), [`compute`] (the computation, a function per part
 //! of the report), [`outcome`] (what it computes), [`statistics`] (Table 2, location),
-//! [`figures`], [`markdown`] (report.md, with `verdict` its first section), this module (the
-//! run and its files). Below it [`crate::common`] and the side studies; nothing outside this
-//! module imports it but `tsd`.
+//! [`figures`], [`markdown`] (report.md) on `verdict` (its first section) and [`readings`]
+//! (what both read off the outcome), this module (the run and its files). Below it
+//! [`crate::common`] and the side studies; nothing outside this module imports it but `tsd`.
 
 mod compute;
 pub mod figures;
 pub mod markdown;
 pub mod outcome;
+pub mod readings;
 pub mod statistics;
 pub mod study;
 mod verdict;

@@ -1,10 +1,10 @@
 //! The verdict of `report.md`: what the reproduction shows and where it stops, each claim
 //! with the number behind it (the noise levels, the failure counts, the detection limits).
 
-use super::markdown::{failures_per_pair, locations, paper_noise_ratio, rows_of, span, worst};
+use super::outcome::{BlockOutcome, Outcome};
+use super::readings::{failures_per_pair, locations, paper_noise_ratio, rows_of, span, worst};
 use super::statistics::LocationRow;
 use super::study::Study;
-use super::{BlockOutcome, Outcome};
 use crate::common::noise::{sigma_at, snr_for, PAPER_NOISE_STD_M};
 use crate::common::studied::{CURVATURE, KURTOSIS, STUDIED};
 use crate::detectability::{Block, LimitRow, Limits};
