@@ -11,6 +11,7 @@
 use crate::coupling::{self, ParamValue};
 use crate::engine::{step_count, FmuRunner, HarnessError, RecordedOutputs};
 use crate::processed::{self, Kind};
+use crate::user_commands::BUILD_FMUS;
 use firmware_core::FilterVariant;
 use fmi2::import::model_description::Variability;
 use fmi2::import::{BaseType, Fmu, ImportedInstance};
@@ -201,8 +202,8 @@ pub fn write_csv(
 /// Loads `--bridge` and `--processor`, checking that each is the FMU its option names
 /// ([`coupling::check_roles`]: two given the wrong way round are named as swapped).
 pub fn load_chain(bridge: &Path, processor: &Path) -> Result<(Fmu, Fmu), HarnessError> {
-    let b = load_fmu("--bridge", bridge)?;
-    let p = load_fmu("--processor", processor)?;
+    let b = load_fmu("bridge", bridge)?;
+    let p = load_fmu("processor", processor)?;
     coupling::check_roles(
         bridge,
         b.model_description(),
@@ -212,13 +213,17 @@ pub fn load_chain(bridge: &Path, processor: &Path) -> Result<(Fmu, Fmu), Harness
     Ok((b, p))
 }
 
-/// Loads the FMU given by `option` (`--bridge`, `--processor`), naming the option if the file is missing.
-pub fn load_fmu(option: &str, path: &Path) -> Result<Fmu, HarnessError> {
+/// Loads the FMU given by the field `field` (`bridge`, `processor`), naming it if the file is
+/// missing.
+pub fn load_fmu(field: &'static str, path: &Path) -> Result<Fmu, HarnessError> {
     if !path.is_file() {
-        return Err(HarnessError::Usage(format!(
-            "{option} {}: no such file (build both FMUs with `cargo xtask fmu`)",
-            path.display()
-        )));
+        return Err(HarnessError::field(
+            field,
+            format!(
+                " {}: no such file (build both FMUs with `{BUILD_FMUS}`)",
+                path.display()
+            ),
+        ));
     }
     Ok(Fmu::load(path)?)
 }

@@ -6,6 +6,7 @@
 //! by `tsd cosim` and by the SSP generator, so both couple the same way.
 
 use crate::engine::HarnessError;
+use crate::error::Message;
 use crate::processing::firmware_config;
 use firmware_core::FilterVariant;
 use firmware_core::{ConfigField, ShiftMode};
@@ -128,29 +129,49 @@ pub fn check_roles(
     let (b, p) = (bridge_path.display(), processor_path.display());
     match (role(bridge), role(processor)) {
         (Some("bridge"), Some("processor")) => Ok(()),
-        (Some("processor"), Some("bridge")) => Err(HarnessError::Usage(format!(
-            "--bridge {b} and --processor {p} are swapped: {b} is the processor FMU ({}), {p}              the bridge FMU ({}); give --bridge {p} --processor {b}",
-            bridge.model_name, processor.model_name
-        ))),
-        (Some(x), Some(y)) if x == y => Err(HarnessError::Usage(format!(
-            "--bridge {b} and --processor {p} are both the {x} FMU ({} and {})",
-            bridge.model_name, processor.model_name
-        ))),
+        (Some("processor"), Some("bridge")) => Err(HarnessError::Input(
+            Message::field("bridge")
+                .text(format!(" {b} and "))
+                .then_field("processor")
+                .text(format!(
+                    " {p} are swapped: {b} is the processor FMU ({}), {p} the bridge FMU \
+                     ({}); give ",
+                    bridge.model_name, processor.model_name
+                ))
+                .then_field("bridge")
+                .text(format!(" {p} "))
+                .then_field("processor")
+                .text(format!(" {b}")),
+        )),
+        (Some(x), Some(y)) if x == y => Err(HarnessError::Input(
+            Message::field("bridge")
+                .text(format!(" {b} and "))
+                .then_field("processor")
+                .text(format!(
+                    " {p} are both the {x} FMU ({} and {})",
+                    bridge.model_name, processor.model_name
+                )),
+        )),
         (rb, _) => {
-            let (option, path, md, wanted) = if rb != Some("bridge") {
-                ("--bridge", b, bridge, "bridge FMU (every frame channel an Integer output)")
+            let (field, path, md, wanted) = if rb != Some("bridge") {
+                (
+                    "bridge",
+                    b,
+                    bridge,
+                    "bridge FMU (every frame channel an Integer output)",
+                )
             } else {
                 (
-                    "--processor",
+                    "processor",
                     p,
                     processor,
                     "processor FMU (every frame channel an Integer input)",
                 )
             };
-            Err(HarnessError::Usage(format!(
-                "{option} {path} ({}) is not the {wanted}",
-                md.model_name
-            )))
+            Err(HarnessError::field(
+                field,
+                format!(" {path} ({}) is not the {wanted}", md.model_name),
+            ))
         }
     }
 }

@@ -12,6 +12,8 @@
 //! If none exists, [`find_default_fmu`] names every place it looked and how to build the FMU.
 
 use crate::error::HarnessError;
+use crate::error::Message;
+use crate::user_commands::BUILD_FMUS;
 use std::path::{Path, PathBuf};
 
 /// The environment variable naming the default FMU.
@@ -63,12 +65,17 @@ pub fn find_default_fmu() -> Result<PathBuf, HarnessError> {
         format!("${ENV_VAR} names a file that does not exist")
     } else {
         format!(
-            "build it with `cargo xtask fmu` (it writes target/fmu/{FILE_NAME} of the \
+            "build it with `{BUILD_FMUS}` (it writes target/fmu/{FILE_NAME} of the \
              workspace), or set ${ENV_VAR}"
         )
     };
-    Err(HarnessError::Usage(format!(
-        "no {FILE_NAME}: looked at {}; {how}, give --fmu PATH, or use --in-process",
-        looked.join(", ")
-    )))
+    Err(HarnessError::Input(
+        Message::text_first(format!(
+            "no {FILE_NAME}: looked at {}; {how}, give ",
+            looked.join(", ")
+        ))
+        .then_field("fmu")
+        .text(" PATH, or use ")
+        .then_field("in_process"),
+    ))
 }

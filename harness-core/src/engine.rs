@@ -7,8 +7,10 @@
 
 use crate::default_fmu::find_default_fmu;
 pub use crate::error::HarnessError;
+use crate::error::Message;
 use crate::speed_profile::ProfileEnd;
 pub use crate::speed_profile::SpeedProfile;
+use crate::user_commands::{BUILD_FMUS, RUN_STUDY};
 use fmi2::ffi::Status;
 use fmi2::import::{BaseType, Fmu, ImportError, ImportedInstance};
 use fmi2::variables::Value as ParamValue;
@@ -64,11 +66,16 @@ impl Engine {
             EngineChoice::InProcess => Ok(Engine::InProcess),
             EngineChoice::Fmu(path) => {
                 if !path.is_file() {
-                    return Err(HarnessError::Usage(format!(
-                        "--fmu {}: no such file (build it with `cargo xtask fmu`, run the \
-                         study with `cargo xtask paper --out DIR`, or use --in-process)",
-                        path.display()
-                    )));
+                    return Err(HarnessError::Input(
+                        Message::field("fmu")
+                            .text(format!(
+                                " {}: no such file (build it with `{BUILD_FMUS}`, run the study \
+                                 with `{RUN_STUDY}`, or use ",
+                                path.display()
+                            ))
+                            .then_field("in_process")
+                            .text(")"),
+                    ));
                 }
                 let path = &std::fs::canonicalize(path).unwrap_or_else(|_| path.clone());
                 let fmu = Fmu::load(path)?;
@@ -77,7 +84,7 @@ impl Engine {
                     eprintln!(
                         "warning: {} has GUID {}, this tsd was built with the model description \
                          {expected}: variables are matched by name, but rebuild the FMU \
-                         (`cargo xtask fmu`) if results look wrong",
+                         (`{BUILD_FMUS}`) if results look wrong",
                         path.display(),
                         fmu.model_description().guid
                     );
@@ -151,14 +158,14 @@ pub fn refusal(e: ImportError, messages: &[fmi2::import::Message]) -> HarnessErr
         .strip_prefix(*function)
         .and_then(|t| t.strip_prefix(": "))
         .unwrap_or(text);
-    // "damage = 1.5: must be in [0, 1)" names an FMU parameter: as its option.
-    let line = match text.split_once(" = ") {
+    let line = text.lines().next().unwrap_or_default();
+    // "damage = 1.5: must be in [0, 1)" names an FMU parameter: as its field.
+    match line.split_once(" = ") {
         Some((name, rest)) if fmu::fmi::variables::value_reference(name).is_some() => {
-            format!("{} {rest}", option_name(name))
+            HarnessError::field(name.to_owned(), format!(" {rest}"))
         }
-        _ => text.to_owned(),
-    };
-    HarnessError::Usage(line.lines().next().unwrap_or_default().to_owned())
+        _ => HarnessError::Usage(line.to_owned()),
+    }
 }
 
 /// Runs crossings one after the other on one thread.
@@ -201,22 +208,15 @@ impl Runner<'_> {
     }
 }
 
-/// The command-line spelling of a `Params` field: `crack_position` → `--crack-position`.
-pub fn option_name(field: &str) -> String {
-    format!("--{}", field.replace('_', "-"))
+/// Checks the parameters with the model's own validation (the one place ranges are written)
+/// and turns the first violation into a usage error naming the field.
+pub fn validate(params: &Params) -> Result<(), HarnessError> {
+    params.validate().map_err(param_error)
 }
 
-/// Checks the parameters with the model's own validation (the one place ranges are written)
-/// and turns the first violation into a usage error naming the CLI option.
-pub fn validate(params: &Params) -> Result<(), HarnessError> {
-    params.validate().map_err(|e| {
-        HarnessError::Usage(format!(
-            "{} {}: {}",
-            option_name(e.name),
-            e.value,
-            e.allowed
-        ))
-    })
+/// A parameter out of range as bad input in its field: `` `damage` 1.5: must be in [0, 1) ``.
+fn param_error(e: fmu::model::ParamError) -> HarnessError {
+    HarnessError::field(e.name, format!(" {}: {}", e.value, e.allowed))
 }
 
 /// Checks a road file as the model will when the crossing is built: readable, well formed,
@@ -239,12 +239,7 @@ pub fn step_count(params: &Params) -> usize {
 
 fn model_error(e: ModelError) -> HarnessError {
     match e {
-        ModelError::Param(p) => HarnessError::Usage(format!(
-            "{} {}: {}",
-            option_name(p.name),
-            p.value,
-            p.allowed
-        )),
+        ModelError::Param(p) => param_error(p),
         other => HarnessError::Usage(other.to_string()),
     }
 }

@@ -20,6 +20,7 @@
 
 use crate::atomic::{io_error, replace_file, sync_dir, with_suffix, write_atomically_with};
 use crate::engine::HarnessError;
+use crate::error::Message;
 use std::collections::BTreeMap;
 use std::fs::{File, OpenOptions};
 use std::io::{BufRead, Seek, SeekFrom, Write};
@@ -267,11 +268,14 @@ impl Journal {
         let path = journal_path(out);
         // Failing here, before any crossing is computed, is a bad --out: exit code 2.
         let cannot = |e: std::io::Error| {
-            HarnessError::Usage(format!(
-                "--out {}: cannot write its journal {}: {e}",
-                out.display(),
-                path.display()
-            ))
+            HarnessError::field(
+                "out",
+                format!(
+                    " {}: cannot write its journal {}: {e}",
+                    out.display(),
+                    path.display()
+                ),
+            )
         };
         if restart || !path.exists() {
             // The header appears complete or not at all.
@@ -285,20 +289,32 @@ impl Journal {
         match file.try_lock() {
             Ok(()) => {}
             Err(std::fs::TryLockError::WouldBlock) => {
-                return Err(HarnessError::Usage(format!(
-                    "--out {}: another tsd campaign is writing {} (wait for it, or choose another --out)",
-                    out.display(),
-                    path.display()
-                )))
+                return Err(HarnessError::Input(
+                    Message::field("out")
+                        .text(format!(
+                            " {}: another tsd campaign is writing {} (wait for it, or choose \
+                             another ",
+                            out.display(),
+                            path.display()
+                        ))
+                        .then_field("out")
+                        .text(")"),
+                ))
             }
             Err(std::fs::TryLockError::Error(e)) => return Err(io_error(&path, "lock", e)),
         }
         let refuse = |why: String| {
-            HarnessError::Usage(format!(
-                "--out {}: {} is the journal of another campaign ({why}); rerun with --restart to discard it, or choose another --out",
-                out.display(),
-                path.display()
-            ))
+            HarnessError::Input(
+                Message::field("out")
+                    .text(format!(
+                        " {}: {} is the journal of another campaign ({why}); rerun with ",
+                        out.display(),
+                        path.display()
+                    ))
+                    .then_field("restart")
+                    .text(" to discard it, or choose another ")
+                    .then_field("out"),
+            )
         };
         let mut reader = std::io::BufReader::with_capacity(1 << 16, &file);
         let mut line: Vec<u8> = Vec::new();

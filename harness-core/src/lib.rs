@@ -21,7 +21,9 @@
 //!   aligned by the road, the healthy expectation regressed on speed, one verdict per crossing.
 //! - [`campaign`]: Monte Carlo grids on worker threads (one FMU instance each), shards,
 //!   merge; [`journal`]: campaign output that survives kills.
-//! - [`atomic`]: files written whole or not at all; [`output`]: `--out` file or stdout; [`error`]: the error type and its exit codes.
+//! - [`user_commands`]: the commands messages tell the user to run.
+//! - [`atomic`]: files written whole or not at all; [`output`]: `--out` file or stdout; [`error`]: the error type and its exit codes; bad input names its settings field
+//!   ([`error::Message`]), the binary spells the field as its option.
 #![deny(unsafe_code, unsafe_op_in_unsafe_fn)]
 
 pub mod atomic;
@@ -41,5 +43,6 @@ pub mod processing;
 pub mod recording;
 pub mod speed_profile;
 pub mod ssp;
+pub mod user_commands;
 
 pub use error::HarnessError;

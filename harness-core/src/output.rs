@@ -38,7 +38,7 @@ pub fn to_out_or_stdout(
     };
     let tmp = atomic::with_suffix(path, ".tmp");
     let file = File::create(&tmp).map_err(|e| {
-        HarnessError::Usage(format!("--out {}: cannot create: {e}", path.display()))
+        HarnessError::field("out", format!(" {}: cannot create: {e}", path.display()))
     })?;
     let mut w = BufWriter::new(file);
     let fail = |what: &str, e: std::io::Error| {

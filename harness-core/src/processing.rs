@@ -6,6 +6,7 @@
 
 use crate::clean::CleanCrossings;
 use crate::engine::{HarnessError, RecordedOutputs, Runner};
+use crate::error::Message;
 pub use crate::frame::frame_of;
 use firmware_core::{
     Channels, Config as FirmwareConfig, FilterVariant, Frame, Indicator, Output, Processor,
@@ -62,10 +63,15 @@ impl Recorder {
     fn with_channels(params: &Params, channels: Channels) -> Result<Recorder, HarnessError> {
         let processor =
             Processor::with_channels(&firmware_config(params), channels).map_err(|e| {
-                HarnessError::Usage(format!(
-                    "the firmware cannot process this crossing: {e} (from --dt / --sensors / \
-                 resolutions)"
-                ))
+                HarnessError::Input(
+                    Message::text_first(format!(
+                        "the firmware cannot process this crossing: {e} (from "
+                    ))
+                    .then_field("dt")
+                    .text(" / ")
+                    .then_field("sensors")
+                    .text(" / resolutions)"),
+                )
             })?;
         let n = crate::engine::step_count(params) + 1;
         Ok(Recorder {

@@ -226,7 +226,7 @@ pub fn with_road(bridge: FmuFile, params: &Params) -> Result<(FmuFile, Params), 
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .ok_or_else(|| {
-            HarnessError::Usage(format!("--road file:{}: no file name", path.display()))
+            HarnessError::field("road", format!(" file:{}: no file name", path.display()))
         })?;
     let bytes = std::fs::read(path).map_err(|e| {
         HarnessError::Usage(format!("road file {}: cannot read: {e}", path.display()))

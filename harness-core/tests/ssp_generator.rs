@@ -147,14 +147,18 @@ fn fmus_given_the_wrong_way_round_are_named_as_swapped() {
     let (bmd, pmd) = (&b.model_description, &p.model_description);
     check_roles(bp, bmd, pp, pmd).unwrap();
     let e = check_roles(pp, pmd, bp, bmd).unwrap_err();
-    let line = e.to_string();
+    // The fields as a binary spells them (tsd: `--bridge`), and as the library writes them.
+    let line = e.render(&|f| format!("--{f}"));
     assert_eq!(e.exit_code(), 2);
-    assert!(
-        line.contains("--bridge b/TsdProcessor.fmu and --processor a/TsdBridge.fmu are swapped")
-            && line.contains("give --bridge a/TsdBridge.fmu --processor b/TsdProcessor.fmu")
-            && !line.contains('\n'),
-        "{line}"
+    assert_eq!(
+        line,
+        "--bridge b/TsdProcessor.fmu and --processor a/TsdBridge.fmu are swapped: \
+         b/TsdProcessor.fmu is the processor FMU (TsdProcessor), a/TsdBridge.fmu the bridge FMU \
+         (TsdBridge); give --bridge a/TsdBridge.fmu --processor b/TsdProcessor.fmu"
     );
+    assert!(e
+        .to_string()
+        .starts_with("`bridge` b/TsdProcessor.fmu and `processor` a/TsdBridge.fmu are swapped"));
     let both = check_roles(bp, bmd, bp, bmd).unwrap_err().to_string();
     assert!(both.contains("both the bridge FMU"), "{both}");
 }

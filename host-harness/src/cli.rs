@@ -811,6 +811,27 @@ fn parse_shard(s: &str) -> Result<Shard, String> {
 
 /// Renders a clap error as the one line the team standard asks for (clap's own rendering adds
 /// usage and tips on further lines).
+/// The option of a settings field, the one place a field becomes command-line text:
+/// `crack_position` → `--crack-position`.
+///
+/// ```
+/// assert_eq!(host_harness::cli::option_of("crack_position"), "--crack-position");
+/// ```
+pub fn option_of(field: &str) -> String {
+    format!("--{}", field.replace('_', "-"))
+}
+
+/// An error of the libraries as `tsd` prints it: each field named as its option.
+///
+/// ```
+/// use harness_core::HarnessError;
+/// let e = HarnessError::field("damage", " 1.5: must be in [0, 1)");
+/// assert_eq!(host_harness::cli::error_line(&e), "--damage 1.5: must be in [0, 1)");
+/// ```
+pub fn error_line(e: &harness_core::HarnessError) -> String {
+    e.render(&option_of)
+}
+
 pub fn one_line(err: &clap::Error) -> String {
     use clap::error::{ContextKind, ContextValue};
     let rendered = err.render().to_string();
@@ -840,8 +861,8 @@ pub fn one_line(err: &clap::Error) -> String {
 
 #[cfg(test)]
 mod tests {
+    use super::option_of as option_name;
     use super::*;
-    use harness_core::engine::option_name;
 
     fn parse(args: &[&str]) -> Result<Cli, clap::Error> {
         parse_from(std::iter::once("tsd").chain(args.iter().copied()))

@@ -4,7 +4,7 @@
 #![forbid(unsafe_code)]
 
 use clap::error::ErrorKind;
-use host_harness::cli::{one_line, Command};
+use host_harness::cli::{error_line, one_line, Command};
 use host_harness::commands;
 use std::process::ExitCode;
 
@@ -42,7 +42,7 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            eprintln!("error: {}", error_line(&e));
             ExitCode::from(e.exit_code())
         }
     }

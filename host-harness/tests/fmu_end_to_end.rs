@@ -474,7 +474,10 @@ fn fmu_errors_reach_the_user_through_the_logger() {
         .unwrap_err();
     // A refusal is bad input, one line in the option's words, as in-process.
     assert_eq!(e.exit_code(), 2, "{e}");
-    assert_eq!(e.to_string(), "--damage 1.5: must be in [0, 1)");
+    assert_eq!(
+        host_harness::cli::error_line(&e),
+        "--damage 1.5: must be in [0, 1)"
+    );
     // The instance is still usable after the error (fmi2Reset on the next crossing).
     let good = paper_crossing(0.0, SensorLayout::Three, Noise::None, 1);
     let mut n = 0;

@@ -4,6 +4,7 @@ use super::CSV_HEADER;
 use crate::error::HarnessError;
 use crate::journal;
 use crate::output::write_output;
+use crate::user_commands::CAMPAIGN_SHARD;
 use std::path::{Path, PathBuf};
 
 /// Crossing indices as ranges, the first few (`3-5, 9, 12-14, … (40 in all)`).
@@ -46,7 +47,8 @@ pub fn merge_texts(inputs: &[(String, String)]) -> Result<String, HarnessError> 
             .and_then(journal::parse_shard_line)
             .ok_or_else(|| {
                 usage(format!(
-                    "{name}: not a campaign shard (its first line must be the '{}grid=…' line of `tsd campaign --shard K/N`)",
+                    "{name}: not a campaign shard (its first line must be the '{}grid=…' line \
+                     of `{CAMPAIGN_SHARD}`)",
                     journal::SHARD_LINE_PREFIX
                 ))
             })?;

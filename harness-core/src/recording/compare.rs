@@ -201,14 +201,18 @@ pub struct BridgeVerdict {
 /// Checks the number of files of `tsd compare`: at least 2 baselines and 1 crossing.
 pub fn check_counts(baselines: usize, crossings: usize) -> Result<(), HarnessError> {
     if baselines < 2 {
-        return Err(HarnessError::Usage(format!(
-            "--baseline: {baselines} file(s) given, at least 2 needed (with n baselines the \
-             false-alarm rate is 1/(n+1))"
-        )));
+        return Err(HarnessError::field(
+            "baseline",
+            format!(
+                ": {baselines} file(s) given, at least 2 needed (with n baselines the \
+                 false-alarm rate is 1/(n+1))"
+            ),
+        ));
     }
     if crossings == 0 {
-        return Err(HarnessError::Usage(
-            "--crossing: no file given, at least 1 needed".into(),
+        return Err(HarnessError::field(
+            "crossing",
+            ": no file given, at least 1 needed",
         ));
     }
     Ok(())

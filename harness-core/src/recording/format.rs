@@ -33,7 +33,7 @@
 //! Every error is one line naming the file, the row (the header is row 1), the column, the
 //! value and what is allowed.
 
-use crate::error::HarnessError;
+use crate::error::{HarnessError, Message};
 use firmware_core::frame::MAX_SENSORS;
 use fmu::model::{readable, Outputs};
 use std::collections::VecDeque;
@@ -291,8 +291,8 @@ impl<R: BufRead> Reader<R> {
             + self.names.capacity() * std::mem::size_of::<String>()
     }
 
-    fn bad(&self, msg: String) -> HarnessError {
-        HarnessError::Usage(format!("{}: {msg}", self.info.source))
+    fn bad(&self, msg: impl Into<Message>) -> HarnessError {
+        HarnessError::input(Message::text_first(format!("{}: ", self.info.source)).then(msg.into()))
     }
 
     /// The next line without its end (`\n`, `\r\n`); false at the end of the input.
@@ -525,7 +525,7 @@ impl<R: BufRead> Reader<R> {
     }
 
     /// The next row with its time checked and its frame number.
-    fn timed(&mut self) -> Result<Option<Sample>, String> {
+    fn timed(&mut self) -> Result<Option<Sample>, Message> {
         let raw = match self.ahead.pop_front() {
             Some(r) => r,
             None => match self.read_raw()? {
@@ -550,41 +550,41 @@ impl<R: BufRead> Reader<R> {
                     )
                 };
                 if step <= 0.0 {
-                    return Err(format!(
+                    return Err(Message::from(format!(
                         "row {}, column {column} ({TIME}): {} is not after the row before ({}): \
                          time must increase",
                         raw.row,
                         time_text(raw.time_s),
                         time_text(t)
-                    ));
+                    )));
                 }
                 if k < 1.0 || (periods - k).abs() > JITTER_TOLERANCE {
-                    return Err(format!(
+                    return Err(Message::from(format!(
                         "{}, {} sample periods of {} ms: each step must be within {} periods \
                          of a whole number of periods (jitter beyond the tolerance)",
                         at(),
                         rounded(periods),
                         rounded(period * 1e3),
                         JITTER_TOLERANCE
-                    ));
+                    )));
                 }
                 let missing = k - 1.0;
                 if missing > f64::from(self.max_gap_frames) {
-                    return Err(format!(
-                        "{}: a gap of {} missing samples at {} ms; the firmware bridges at most \
-                         --max-gap-frames {} in a row",
+                    return Err(Message::text_first(format!(
+                        "{}: a gap of {} missing samples at {} ms; the firmware bridges at most ",
                         at(),
                         missing,
                         rounded(period * 1e3),
-                        self.max_gap_frames
-                    ));
+                    ))
+                    .then_field("max_gap_frames")
+                    .text(format!(" {} in a row", self.max_gap_frames)));
                 }
                 let next = f64::from(seq) + k;
                 if next > f64::from(u32::MAX) {
-                    return Err(format!(
+                    return Err(Message::from(format!(
                         "{}: frame {next} is beyond the firmware's 32-bit frame numbers",
                         at()
-                    ));
+                    )));
                 }
                 if k > 1.0 {
                     self.stats.gaps += 1;
@@ -944,9 +944,12 @@ mod tests {
     fn ok(text: &str) -> Recording {
         Recording::parse("r.csv", text).unwrap()
     }
+    /// The usage error, its fields written as `tsd` options.
     fn err(text: &str) -> String {
         match Recording::parse("r.csv", text) {
-            Err(HarnessError::Usage(m)) => m,
+            Err(e @ (HarnessError::Usage(_) | HarnessError::Input(_))) => {
+                e.render(&|f| format!("--{}", f.replace('_', "-")))
+            }
             other => panic!("expected a usage error, got {other:?}"),
         }
     }
@@ -1190,7 +1193,7 @@ mod tests {
         assert!(
             e.contains(
                 "row 12, column 1 (time_s): 0.013 is 4 ms after the row before: a gap of 3 \
-                        missing samples at 1 ms; the firmware bridges at most --max-gap-frames 2"
+                        missing samples at 1 ms; the firmware bridges at most `max_gap_frames` 2"
             ),
             "{e}"
         );

@@ -15,7 +15,7 @@ pub use format::{Info, Recording, Sample};
 
 use crate::atomic;
 use crate::engine::{Engine, RecordedOutputs};
-use crate::error::HarnessError;
+use crate::error::{HarnessError, Message};
 use fmu::model::Params;
 use std::path::{Path, PathBuf};
 
@@ -107,21 +107,29 @@ pub fn write_simulated_with(
 ) -> Result<String, HarnessError> {
     check_odometer_offset(odometer.offset_m)
         .and_then(|()| check_odometer_scale(odometer.scale))
-        .map_err(|m| HarnessError::Usage(format!("--odometer-offset/--odometer-scale {m}")))?;
+        .map_err(|m| {
+            HarnessError::Input(
+                Message::field("odometer_offset")
+                    .text("/")
+                    .then_field("odometer_scale")
+                    .text(format!(" {m}")),
+            )
+        })?;
     let mut rec = simulate(engine, params, &path.display().to_string())?;
     for d in &mut rec.distance_m {
         *d = odometer.reading(*d);
     }
     atomic::write_atomically(path, &rec.to_csv())?;
     Ok(format!(
-        "tsd simulate: wrote {} ({} rows, {} sensors); tsd compare needs --sensor-spacing {} \
-         --bridge-start {} --bridge-length {}",
+        "tsd simulate: wrote {} ({} rows, {} sensors); tsd compare needs {}",
         path.display(),
         rec.len(),
         rec.sensors,
-        params.sensors.spacing(),
-        micrometres(odometer.reading(bridge_start_m(params))),
-        micrometres(odometer.scale * params.span)
+        crate::user_commands::compare_geometry(
+            params.sensors.spacing(),
+            &micrometres(odometer.reading(bridge_start_m(params))),
+            &micrometres(odometer.scale * params.span)
+        )
     ))
 }
 
@@ -154,24 +162,24 @@ pub struct OutDir {
 }
 
 impl OutDir {
-    /// Creates `dir` (`option` names it in errors: `--out`); the command owns no file names
-    /// beyond those it writes.
-    pub fn create(dir: &Path, option: &str) -> Result<OutDir, HarnessError> {
-        OutDir::create_owning(dir, option, |_| false)
+    /// Creates `dir` (the settings field `field` names it in errors: `out`); the command owns
+    /// no file names beyond those it writes.
+    pub fn create(dir: &Path, field: &'static str) -> Result<OutDir, HarnessError> {
+        OutDir::create_owning(dir, field, |_| false)
     }
 
     /// Creates `dir`; `owns(name)` says which file names the command writes, so that
     /// [`OutDir::finish`] removes a previous run's that this run did not write.
     pub fn create_owning(
         dir: &Path,
-        option: &str,
+        field: &'static str,
         owns: fn(&str) -> bool,
     ) -> Result<OutDir, HarnessError> {
         let created = !dir.exists();
         let was_incomplete = dir.join(INCOMPLETE).exists();
         let scratch = dir.join(format!(".tsd-partial-{}", std::process::id()));
         let cannot = |e: std::io::Error| {
-            HarnessError::Usage(format!("{option} {}: cannot create: {e}", dir.display()))
+            HarnessError::field(field, format!(" {}: cannot create: {e}", dir.display()))
         };
         std::fs::create_dir_all(&scratch).map_err(cannot)?;
         let out = OutDir {
@@ -315,7 +323,7 @@ mod tests {
         assert!(!dir.join("b.csv").exists());
         // Its own marker goes; a directory it did not create stays.
         std::fs::remove_file(dir.join(INCOMPLETE)).unwrap();
-        drop(OutDir::create(&dir, "--out").unwrap());
+        drop(OutDir::create(&dir, "out").unwrap());
         assert!(!dir.join(INCOMPLETE).exists());
         assert!(dir.is_dir());
         // Finished: this run's files, a previous run's owned files removed, a killed run's
@@ -329,7 +337,7 @@ mod tests {
         assert_eq!(names(&dir), ["c.csv", "notes.md", "summary.md"]);
         // A directory it created is removed when abandoned empty.
         let fresh = tmp.path().join("fresh");
-        drop(OutDir::create(&fresh, "--out").unwrap());
+        drop(OutDir::create(&fresh, "out").unwrap());
         assert!(!fresh.exists());
     }
 }

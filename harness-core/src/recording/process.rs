@@ -6,7 +6,7 @@
 //! is a run of dropped frames). [`Run`] does it one sample at a time, in constant memory.
 
 use super::format::{rounded, Info, Recording, Sample, Stats, TIME};
-use crate::error::HarnessError;
+use crate::error::{HarnessError, Message};
 use crate::processed::{indicator_output, STATUS};
 use crate::processing::{firmware_config, Stage};
 use firmware_core::butterworth::coefficients::SAMPLE_RATE_HZ;
@@ -82,8 +82,13 @@ impl FirmwareOptions {
         spacing_factor: f64,
     ) -> Result<Config, HarnessError> {
         check_rate(info)?;
-        super::check_odometer_scale(self.odometer_scale)
-            .map_err(|m| HarnessError::Usage(format!("{}: --odometer-scale {m}", info.source)))?;
+        super::check_odometer_scale(self.odometer_scale).map_err(|m| {
+            HarnessError::Input(
+                Message::text_first(format!("{}: ", info.source))
+                    .then_field("odometer_scale")
+                    .text(format!(" {m}")),
+            )
+        })?;
         let mut c = Config::for_sensors(
             sensors as u32,
             self.sensor_spacing_m * spacing_factor,
@@ -95,14 +100,17 @@ impl FirmwareOptions {
         );
         c.max_gap_frames = self.max_gap_frames;
         c.validate().map_err(|e| {
-            HarnessError::Usage(format!(
-                "{}: the firmware cannot process it: {} = {}: {} (spacing from \
-                 --sensor-spacing, the rest from the firmware options)",
-                info.source,
-                e.field.name(),
-                fmu::model::readable(e.value),
-                e.allowed,
-            ))
+            HarnessError::Input(
+                Message::text_first(format!(
+                    "{}: the firmware cannot process it: {} = {}: {} (spacing from ",
+                    info.source,
+                    e.field.name(),
+                    fmu::model::readable(e.value),
+                    e.allowed,
+                ))
+                .then_field("sensor_spacing")
+                .text(", the rest from the firmware options)"),
+            )
         })?;
         Ok(c)
     }
@@ -183,51 +191,57 @@ pub fn check_frame_log(info: &Info, options: &FirmwareOptions) -> Result<Config,
         Config::five_sensor()
     };
     if config != fixed {
-        // (the option or column that sets the field, ours, the log's)
+        // (the field that sets it, ours, the log's)
         let fields = [
             (
-                "--sensor-spacing",
+                "sensor_spacing",
                 config.sensor_spacing_m,
                 fixed.sensor_spacing_m,
             ),
             (
-                "--sensor-resolution",
+                "sensor_resolution",
                 config.sensor_resolution_m,
                 fixed.sensor_resolution_m,
             ),
             (
-                "--pitch-resolution",
+                "pitch_resolution",
                 config.pitch_resolution_rad,
                 fixed.pitch_resolution_rad,
             ),
             (
-                "--odometer-resolution",
+                "odometer_resolution",
                 config.odometer_resolution_m,
                 fixed.odometer_resolution_m,
             ),
-            ("--speed-max", config.speed_max_m_s, fixed.speed_max_m_s),
+            ("speed_max", config.speed_max_m_s, fixed.speed_max_m_s),
             (
-                "--max-gap-frames",
+                "max_gap_frames",
                 config.max_gap_frames as f64,
                 fixed.max_gap_frames as f64,
             ),
         ];
-        let differ: Vec<String> = fields
-            .iter()
-            .filter(|(_, a, b)| a != b)
-            .map(|(name, a, b)| format!("{name} {} (the log needs {})", rounded(*a), rounded(*b)))
-            .collect();
-        return Err(HarnessError::Usage(format!(
-            "{}: --frames: the frame log holds no configuration and is replayed with \
-             firmware-core's {}-sensor default; this recording's differs: {}",
-            info.source,
-            info.sensors,
-            if differ.is_empty() {
-                "in a derived field".to_string()
-            } else {
-                differ.join(", ")
+        let mut m = Message::text_first(format!("{}: ", info.source))
+            .then_field("frames")
+            .text(format!(
+                ": the frame log holds no configuration and is replayed with firmware-core's \
+                 {}-sensor default; this recording's differs: ",
+                info.sensors
+            ));
+        let differ: Vec<_> = fields.iter().filter(|(_, a, b)| a != b).collect();
+        if differ.is_empty() {
+            m = m.text("in a derived field");
+        }
+        for (i, (name, a, b)) in differ.into_iter().enumerate() {
+            if i > 0 {
+                m = m.text(", ");
             }
-        )));
+            m = m.then_field(*name).text(format!(
+                " {} (the log needs {})",
+                rounded(*a),
+                rounded(*b)
+            ));
+        }
+        return Err(HarnessError::Input(m));
     }
     Ok(config)
 }
@@ -252,14 +266,19 @@ impl FrameLog {
     /// Adds a frame; refuses the one beyond what the QEMU image holds.
     pub fn push(&mut self, source: &str, frame: Frame) -> Result<(), HarnessError> {
         if self.frames.len() == RECORDING_IMAGE_FRAMES {
-            return Err(HarnessError::Usage(format!(
-                "{source}: --frames: more than {RECORDING_IMAGE_FRAMES} frames ({} s at {} Hz): \
-                 the recording test image of `cargo xtask qemu-recording` holds at most {} MiB \
-                 of frame log; cut the recording",
-                RECORDING_IMAGE_FRAMES as f64 / SAMPLE_RATE_HZ,
-                SAMPLE_RATE_HZ,
-                firmware_core::golden::RECORDING_IMAGE_LOG_BYTES >> 20
-            )));
+            return Err(HarnessError::Input(
+                Message::text_first(format!("{source}: "))
+                    .then_field("frames")
+                    .text(format!(
+                        ": more than {RECORDING_IMAGE_FRAMES} frames ({} s at {} Hz): the \
+                         recording test image of `{}` holds at most {} MiB of frame log; cut \
+                         the recording",
+                        RECORDING_IMAGE_FRAMES as f64 / SAMPLE_RATE_HZ,
+                        SAMPLE_RATE_HZ,
+                        crate::user_commands::QEMU_RECORDING,
+                        firmware_core::golden::RECORDING_IMAGE_LOG_BYTES >> 20
+                    )),
+            ));
         }
         self.frames.push(frame);
         Ok(())
@@ -558,8 +577,8 @@ fn render_summary(
     if stats.gaps > 0 {
         let _ = writeln!(
             s,
-            "Gaps: {} with {} missing samples in all, each at most --max-gap-frames {}; the \
-             firmware sees them as dropped frames.\n",
+            "Gaps: {} with {} missing samples in all, each at most {} (the firmware's \
+             max_gap_frames); the firmware sees them as dropped frames.\n",
             stats.gaps, stats.dropped_frames, config.max_gap_frames
         );
     }

@@ -2,6 +2,7 @@
 
 use super::*;
 use harness_core::clean::CleanCrossings;
+use harness_core::error::Message;
 
 /// Level of the noise-floor crossing in [`Settings::grid`]; damage level i is `FIRST_DAMAGED + i`.
 pub(super) const FLOOR_LEVEL: usize = 1;
@@ -234,11 +235,14 @@ pub fn analyse(settings: &Settings, csv_text: &str) -> Result<Outcome, HarnessEr
         let line_no = n + 2;
         let f: Vec<&str> = line.split(',').collect();
         let bad = |what: &str| {
-            usage(format!(
+            let mut m = Message::text_first(format!(
                 "campaign CSV line {line_no}: {what} (was it written with other detectability \
-                 options? rerun with the same --damage/--noise-std/--speeds/\
-                 --crack-positions/--youngs-sigma/--side-speed/--runs/--seed)"
-            ))
+                 options? rerun with the same "
+            ));
+            for (i, f) in SETTINGS_FIELDS.iter().enumerate() {
+                m = if i == 0 { m } else { m.text("/") }.then_field(*f);
+            }
+            HarnessError::Input(m.text(")"))
         };
         let num = |c: usize| f.get(c).and_then(|v| v.parse::<f64>().ok());
         let index = f

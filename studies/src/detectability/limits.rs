@@ -122,14 +122,14 @@ impl Limits {
     pub fn read(dir: &Path) -> Result<Limits, HarnessError> {
         let read = |name: &str| {
             std::fs::read_to_string(dir.join(name)).map_err(|e| {
-                HarnessError::Usage(format!(
-                    "--detectability {}: cannot read {name}: {e}",
-                    dir.display()
-                ))
+                HarnessError::field(
+                    "detectability",
+                    format!(" {}: cannot read {name}: {e}", dir.display()),
+                )
             })
         };
         Limits::parse(&read("min_detectable.csv")?, &read("detectability.csv")?)
-            .map_err(|e| HarnessError::Usage(format!("--detectability {}: {e}", dir.display())))
+            .map_err(|e| HarnessError::field("detectability", format!(" {}: {e}", dir.display())))
     }
 
     /// The rows of one indicator and block, as [`Limits::rows`] orders them.

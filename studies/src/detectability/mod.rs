@@ -123,14 +123,14 @@ pub fn run(job: &Job) -> Result<(), HarnessError> {
     let a = job;
     let settings = &job.settings;
     std::fs::create_dir_all(&a.out).map_err(|e| {
-        HarnessError::Usage(format!("--out {}: cannot create: {e}", a.out.display()))
+        HarnessError::field("out", format!(" {}: cannot create: {e}", a.out.display()))
     })?;
     if let Some(from) = &a.from {
         let text = std::fs::read_to_string(from).map_err(|e| {
-            HarnessError::Usage(format!("--from {}: cannot read: {e}", from.display()))
+            HarnessError::field("from", format!(" {}: cannot read: {e}", from.display()))
         })?;
         let o = analyse(settings, &text)
-            .map_err(|e| HarnessError::Usage(format!("--from {}: {e}", from.display())))?;
+            .map_err(|e| e.prefixed_field("from", &format!(" {}: ", from.display())))?;
         return write_outputs(&a.out, &o);
     }
     plot::ensure_font().map_err(HarnessError::Runtime)?;
@@ -164,11 +164,13 @@ pub fn run(job: &Job) -> Result<(), HarnessError> {
         atomic::write_atomically(&path, &text)?;
         if !a.quiet {
             eprintln!(
-                "tsd detectability: shard {}/{} written to {} (merge all shards with `tsd \
-                 merge`, then `tsd detectability --from MERGED.csv`)",
+                "tsd detectability: shard {}/{} written to {} (merge all shards with `{}`, then \
+                 `{}`)",
                 shard.index,
                 shard.count,
-                path.display()
+                path.display(),
+                harness_core::user_commands::MERGE,
+                harness_core::user_commands::DETECTABILITY_FROM_MERGED
             );
         }
         return Ok(());
@@ -251,22 +253,27 @@ mod tests {
         assert_eq!(p.damage, 0.0);
         assert_ne!(p.seed, g.crossing_params(0, None).seed);
         g.validate().unwrap();
+        // The settings fields are named as fields (the binary writes them as its options).
         let mut bad = s.clone();
         bad.side_speed = 12.0;
         assert!(bad
             .check()
             .unwrap_err()
             .to_string()
-            .contains("--side-speed"));
+            .starts_with("`side_speed` 12: must be one of `speeds` "));
         let mut bad = s.clone();
         bad.damage = vec![0.1, 0.05];
-        assert!(bad.check().unwrap_err().to_string().contains("--damage"));
+        assert!(bad
+            .check()
+            .unwrap_err()
+            .to_string()
+            .starts_with("`damage` "));
         let mut bad = s;
         bad.youngs_sigma = vec![0.0, 0.2];
         assert!(bad
             .check()
             .unwrap_err()
             .to_string()
-            .contains("--youngs-sigma"));
+            .starts_with("`youngs_sigma`: 0.2 is above"));
     }
 }

@@ -3,6 +3,20 @@
 use super::*;
 use crate::common::scenario::paper_road;
 use fmu::model::readable;
+use harness_core::error::Message;
+
+/// The settings fields a campaign grid is made of: a campaign CSV is analysed with the
+/// settings it was written with.
+pub const SETTINGS_FIELDS: [&str; 8] = [
+    "damage",
+    "noise_std",
+    "speeds",
+    "crack_positions",
+    "youngs_sigma",
+    "side_speed",
+    "runs",
+    "seed",
+];
 
 /// A cell passes when its probability of a failed diagnosis is at most this.
 pub const THRESHOLD: f64 = 0.05;
@@ -82,54 +96,68 @@ impl Settings {
 
     /// Checks the lists (the model checks each crossing's ranges in [`Grid::validate`]).
     pub fn check(&self) -> Result<(), HarnessError> {
-        let usage = |m: String| Err(HarnessError::Usage(m));
+        let field = |f: &'static str, m: String| Err(HarnessError::field(f, m));
         let list = |v: &[f64]| v.iter().map(|&x| readable(x)).collect::<Vec<_>>().join(",");
         // `positive`: every value > 0, else >= 0.
-        let increasing = |name: &str, v: &[f64], positive: bool| -> Result<(), HarnessError> {
-            let bad = |x: f64| !x.is_finite() || x < 0.0 || (positive && x == 0.0);
-            if let Some(&x) = v.iter().find(|&&x| bad(x)) {
-                return usage(format!(
-                    "{name} {}: expected numbers {} 0, not {}",
-                    list(v),
-                    if positive { ">" } else { ">=" },
-                    readable(x)
-                ));
-            }
-            if v.is_empty() {
-                return usage(format!("{name}: expected a non-empty list"));
-            }
-            if v.windows(2).any(|w| w[0] >= w[1]) {
-                return usage(format!("{name} {}: expected increasing values", list(v)));
-            }
-            Ok(())
-        };
-        increasing("--damage", &self.damage, true)?;
-        increasing("--noise-std", &self.noise_std, true)?;
-        increasing("--speeds", &self.speeds, true)?;
+        let increasing =
+            |name: &'static str, v: &[f64], positive: bool| -> Result<(), HarnessError> {
+                let bad = |x: f64| !x.is_finite() || x < 0.0 || (positive && x == 0.0);
+                if let Some(&x) = v.iter().find(|&&x| bad(x)) {
+                    return field(
+                        name,
+                        format!(
+                            " {}: expected numbers {} 0, not {}",
+                            list(v),
+                            if positive { ">" } else { ">=" },
+                            readable(x)
+                        ),
+                    );
+                }
+                if v.is_empty() {
+                    return field(name, ": expected a non-empty list".into());
+                }
+                if v.windows(2).any(|w| w[0] >= w[1]) {
+                    return field(name, format!(" {}: expected increasing values", list(v)));
+                }
+                Ok(())
+            };
+        increasing("damage", &self.damage, true)?;
+        increasing("noise_std", &self.noise_std, true)?;
+        increasing("speeds", &self.speeds, true)?;
         let mut sigmas = self.youngs_sigma.clone();
         sigmas.sort_by(f64::total_cmp);
-        increasing("--youngs-sigma", &sigmas, false)?;
+        increasing("youngs_sigma", &sigmas, false)?;
         if let Some(&s) = sigmas.last().filter(|&&s| s > campaign::YOUNGS_SIGMA_MAX) {
-            return usage(format!(
-                "--youngs-sigma: {} is above {} (relative standard deviation)",
-                readable(s),
-                readable(campaign::YOUNGS_SIGMA_MAX)
-            ));
+            return field(
+                "youngs_sigma",
+                format!(
+                    ": {} is above {} (relative standard deviation)",
+                    readable(s),
+                    readable(campaign::YOUNGS_SIGMA_MAX)
+                ),
+            );
         }
         let mut cracks = self.crack_positions.clone();
         cracks.sort_by(f64::total_cmp);
         if cracks.is_empty() || cracks.windows(2).any(|w| w[0] == w[1]) {
-            return usage("--crack-positions: expected distinct positions (m)".into());
+            return field(
+                "crack_positions",
+                ": expected distinct positions (m)".into(),
+            );
         }
         if !self.speeds.contains(&self.side_speed) {
-            return usage(format!(
-                "--side-speed {}: must be one of --speeds {}",
-                readable(self.side_speed),
-                list(&self.speeds)
+            return Err(HarnessError::Input(
+                Message::field("side_speed")
+                    .text(format!(" {}: must be one of ", readable(self.side_speed)))
+                    .then_field("speeds")
+                    .text(format!(" {}", list(&self.speeds))),
             ));
         }
         if self.runs < 2 {
-            return usage("--runs: expected at least 2 (pairs run r, run r + 1)".into());
+            return field(
+                "runs",
+                ": expected at least 2 (pairs run r, run r + 1)".into(),
+            );
         }
         Ok(())
     }

@@ -1,5 +1,5 @@
 //! `report.md`: the study's text, every number in it computed by the study. The verdict
-//! opens it ([`super::verdict`]); both read the outcome through [`super::readings`].
+//! opens it (`verdict`); both read the outcome through `readings`.
 
 use super::outcome::Outcome;
 use super::readings::{locations, paper_noise_ratio, rows_of, span, worst};
@@ -11,6 +11,7 @@ use crate::common::scenario::FINE_RESOLUTION;
 use crate::common::studied::{CURVATURE, KURTOSIS, STUDIED};
 use firmware_core::Indicator;
 use harness_core::processing;
+use harness_core::user_commands;
 use report::fmt::probability_5dp;
 use std::fmt::Write as _;
 
@@ -78,7 +79,10 @@ fn scenario(s: &mut String, study: &Study) {
                 study.runs
             )
         } else {
-            ", no larger Monte Carlo (`--mc-runs 0`)".to_owned()
+            format!(
+                ", no larger Monte Carlo (`{}`)",
+                user_commands::NO_MONTE_CARLO
+            )
         }
     );
     let _ = writeln!(s, "- Reproduce with `{}`.\n", reproduce_command(study));
@@ -88,30 +92,19 @@ fn scenario(s: &mut String, study: &Study) {
 /// spread, sensitivity and speed adjustment follow only from that), the runs when changed.
 pub fn reproduce_command(study: &Study) -> String {
     let (runs, mc_runs) = if study.quick { (3, 8) } else { (15, 1000) };
-    format!(
-        "cargo xtask paper --out DIR --seed {}{}{}{}{}{}",
+    user_commands::reproduce_paper(
         study.seed,
-        if study.quick { " --quick" } else { "" },
+        study.quick,
         match study.blocks[0].noise {
-            fmu::model::Noise::SnrDb(db) if db != PAPER_SNR_DB => format!(" --snr {db}"),
-            _ => String::new(),
+            fmu::model::Noise::SnrDb(db) if db != PAPER_SNR_DB => Some(db),
+            _ => None,
         },
         match study.blocks.get(1).map(|b| b.noise) {
-            Some(fmu::model::Noise::Std(v)) if v != PAPER_NOISE_STD_M => {
-                format!(" --noise-std {v}")
-            }
-            _ => String::new(),
+            Some(fmu::model::Noise::Std(v)) if v != PAPER_NOISE_STD_M => Some(v),
+            _ => None,
         },
-        if study.runs == runs {
-            String::new()
-        } else {
-            format!(" --runs {}", study.runs)
-        },
-        if study.mc_runs == mc_runs {
-            String::new()
-        } else {
-            format!(" --mc-runs {}", study.mc_runs)
-        }
+        (study.runs != runs).then_some(study.runs),
+        (study.mc_runs != mc_runs).then_some(study.mc_runs),
     )
 }
 
@@ -391,13 +384,13 @@ fn detectability(s: &mut String, study: &Study) {
     let _ = writeln!(s, "## Beyond the paper: detection limits\n");
     let _ = writeln!(
         s,
-        "How small a crack, how much noise, how fast and how warm: `tsd detectability --out \
-         DIR` runs a grid of damage (2 to 50 %), noise sigma (0.5 to 10 um), speed (10 to 30 \
-         m/s), crack position and the spread of Young's modulus between crossings \
+        "How small a crack, how much noise, how fast and how warm: `{}` runs a grid of damage \
+         (2 to 50 %), noise sigma (0.5 to 10 um), speed (10 to 30 m/s), crack position and the spread of Young's modulus between crossings \
          (temperature) on `tsd campaign`'s machinery and writes the minimum detectable damage \
          per noise and speed as a heat map and curves, with the CSVs behind them. `cargo \
          xtask paper` runs it before this study into [`detectability/`](detectability/\
          detectability.md) (seed {}); the verdict at the top cites its limits.\n",
+        user_commands::RUN_DETECTABILITY,
         study.seed
     );
 }

@@ -9,7 +9,7 @@
 //!   indicators' (damaged − healthy) peaks without any dynamics.
 //! - Sections 4.1 and 5 (Fig. 10–15, Table 2): a Monte Carlo grid ([`harness_core::campaign`]) of
 //!   crossings on a track drawn per crossing, per run a healthy reference and one crossing per
-//!   damage level, at each of the paper's two noise statements ([`study::NoiseBlock`]: eq. 13
+//!   damage level, at each of the paper's two noise statements ([`crate::common::noise::NoiseBlock`]: eq. 13
 //!   at 75 dB and 5 um), read by two layouts that are one TSD (the 3-sensor TSD is the
 //!   5-sensor TSD's A, C, E): section 4.1's curvature without pitch on the 3-sensor TSD,
 //!   section 5's kurtosis on the 5-sensor TSD. The first `--runs` (15) runs are the paper's
@@ -52,8 +52,9 @@ use std::time::Instant;
 /// `tsd paper`: the study computed on `engine` and its outputs written into `out` (created).
 pub fn run(study: &Study, engine: &EngineRequest, out: &Path) -> Result<(), HarnessError> {
     let started = Instant::now();
-    std::fs::create_dir_all(out)
-        .map_err(|e| HarnessError::Usage(format!("--out {}: cannot create: {e}", out.display())))?;
+    std::fs::create_dir_all(out).map_err(|e| {
+        HarnessError::field("out", format!(" {}: cannot create: {e}", out.display()))
+    })?;
     plot::ensure_font().map_err(HarnessError::Runtime)?;
     let engine = Engine::load(&engine.resolve()?)?;
     let outcome = compute(&engine, study)?;

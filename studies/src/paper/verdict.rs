@@ -8,6 +8,7 @@ use super::study::Study;
 use crate::common::noise::{sigma_at, snr_for, PAPER_NOISE_STD_M};
 use crate::common::studied::{CURVATURE, KURTOSIS, STUDIED};
 use crate::detectability::{Block, LimitRow, Limits};
+use harness_core::user_commands;
 use report::fmt::{probability_5dp, um_trimmed};
 use std::fmt::Write as _;
 
@@ -128,16 +129,20 @@ pub(super) fn verdict(s: &mut String, study: &Study, o: &Outcome) {
             s,
             "- **A {} run**: {} runs per level for Fig. 12 / 15 (the paper's 15) and {} \
              for the Monte Carlo (the study's 1000){}; its probabilities are not the paper \
-             study's. `cargo xtask paper --out DIR` without `--quick` / `--runs` / `--mc-runs` \
-             gives those.",
+             study's. `{}` without {} gives those.",
             if reduced { "reduced" } else { "changed" },
             study.runs,
             study.total_runs(),
             if study.quick {
-                ", and a reduced seed spread, sensitivity and speed adjustment (`--quick`)"
+                format!(
+                    ", and a reduced seed spread, sensitivity and speed adjustment (`{}`)",
+                    user_commands::QUICK
+                )
             } else {
-                ""
+                String::new()
             },
+            user_commands::RUN_STUDY,
+            user_commands::PAPER_RUN_SIZE,
         );
     }
     let c_fail = o
@@ -259,8 +264,9 @@ pub(super) fn verdict(s: &mut String, study: &Study, o: &Outcome) {
             let _ = writeln!(
                 s,
                 "- **Detection limits** (speed, noise, temperature): not part of this run; \
-                 `tsd detectability --out DIR` computes them and `tsd paper --detectability \
-                 DIR` cites them here (`cargo xtask paper` runs both)."
+                 `{}` computes them and `{}` cites them here (`cargo xtask paper` runs both).",
+                user_commands::RUN_DETECTABILITY,
+                user_commands::PAPER_CITING_DETECTABILITY
             );
         }
     }

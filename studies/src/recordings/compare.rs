@@ -37,12 +37,15 @@ fn check_distinct(baselines: &[PathBuf]) -> Result<(), HarnessError> {
     let key = |p: &Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
     for (i, p) in baselines.iter().enumerate() {
         if let Some(q) = baselines[..i].iter().find(|q| key(q) == key(p)) {
-            return Err(HarnessError::Usage(format!(
-                "--baseline {}: the same file as {} given before: each baseline must be its own \
-                 crossing (the false-alarm rate 1/(n+1) assumes n independent baselines)",
-                p.display(),
-                q.display()
-            )));
+            return Err(HarnessError::field(
+                "baseline",
+                format!(
+                    " {}: the same file as {} given before: each baseline must be its own \
+                     crossing (the false-alarm rate 1/(n+1) assumes n independent baselines)",
+                    p.display(),
+                    q.display()
+                ),
+            ));
         }
     }
     Ok(())
@@ -90,7 +93,7 @@ pub fn compare(job: &CompareJob) -> Result<Vec<BridgeVerdict>, HarnessError> {
     let baselines = captures(&job.baselines)?;
     let crossings = captures(&job.crossings)?;
     let verdicts = compare::compare(reference.as_ref(), &baselines, &crossings, &job.bridges)?;
-    let out = OutDir::create_owning(&job.out, "--out", owns)?;
+    let out = OutDir::create_owning(&job.out, "out", owns)?;
     for b in &verdicts {
         for c in &b.crossings {
             if !c.indicators.is_empty() {

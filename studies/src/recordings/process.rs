@@ -127,7 +127,7 @@ pub fn process(job: &ProcessJob) -> Result<String, HarnessError> {
         Some(_) => Some(FrameLog::new(&info, &job.options)?),
         None => None,
     };
-    let out = OutDir::create_owning(&job.out, "--out", owns)?;
+    let out = OutDir::create_owning(&job.out, "out", owns)?;
     let mut csv = out.create_file("indicators.csv")?;
     let io = |e: std::io::Error| {
         HarnessError::Runtime(format!(

@@ -5,6 +5,8 @@ use super::{ModelError, Simulation};
 use crate::model::coupling::DynState;
 use crate::model::params::check_speed;
 use crate::model::sensors::Outputs;
+#[cfg(doc)]
+use crate::model::Params;
 
 /// What changes as a [`Simulation`] steps: time origin and steps since it, position, speed,
 /// the vehicle's and the beam's displacements, velocities and accelerations, the noise
