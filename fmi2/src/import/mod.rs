@@ -107,6 +107,22 @@ fn file_uri(path: &Path) -> String {
     uri
 }
 
+/// Unzips the `.fmu` at `path` into a new temporary directory named `prefix…` (removed when
+/// the handle drops); the error names the file and the step that failed. Both standards'
+/// importers unpack with it.
+pub fn unpack(path: &Path, prefix: &str) -> Result<tempfile::TempDir, String> {
+    let fail = |what: &str, e: &dyn fmt::Display| format!("{}: {what}: {e}", path.display());
+    let file = std::fs::File::open(path).map_err(|e| fail("cannot open", &e))?;
+    let mut zip = zip::ZipArchive::new(file).map_err(|e| fail("not a zip archive", &e))?;
+    let unpacked = tempfile::Builder::new()
+        .prefix(prefix)
+        .tempdir()
+        .map_err(|e| fail("cannot create a temporary directory", &e))?;
+    zip.extract(unpacked.path())
+        .map_err(|e| fail("cannot unzip", &e))?;
+    Ok(unpacked)
+}
+
 /// An unpacked, loaded FMU. Instances borrow it; it is `Sync`, so worker threads can each
 /// instantiate their own.
 pub struct Fmu {
@@ -121,18 +137,7 @@ pub struct Fmu {
 impl Fmu {
     /// Unzips `path` to a temporary directory and loads its linux64 binary.
     pub fn load(path: &Path) -> Result<Fmu, ImportError> {
-        let archive_error = |what: &str, e: &dyn fmt::Display| {
-            ImportError::Archive(format!("{}: {what}: {e}", path.display()))
-        };
-        let file = std::fs::File::open(path).map_err(|e| archive_error("cannot open", &e))?;
-        let mut zip =
-            zip::ZipArchive::new(file).map_err(|e| archive_error("not a zip archive", &e))?;
-        let unpacked = tempfile::Builder::new()
-            .prefix("tsd-fmu-")
-            .tempdir()
-            .map_err(|e| archive_error("cannot create a temporary directory", &e))?;
-        zip.extract(unpacked.path())
-            .map_err(|e| archive_error("cannot unzip", &e))?;
+        let unpacked = unpack(path, "tsd-fmu-").map_err(ImportError::Archive)?;
         let mut fmu = Fmu::open(path, unpacked.path())?;
         fmu._unpacked = Some(unpacked);
         Ok(fmu)
