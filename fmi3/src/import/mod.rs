@@ -24,6 +24,9 @@ pub use functions::{Functions, Library};
 pub use instance::{instantiate, ImportedInstance, State, Step};
 pub use model_description::{ModelDescription, Variable};
 
+/// Where cargo puts a crate's cdylib for a test or bench binary (the same rule as FMI 2.0's).
+pub use fmi2::import::cdylib_next_to_exe;
+
 use crate::ffi::{self, StatusCode};
 
 #[derive(Debug, thiserror::Error)]
