@@ -83,19 +83,52 @@ pub struct Functions {
     pub get_string_status: ffi::GetStringStatusFn,
 }
 
-/// One symbol of `library`, as the function-pointer type `T`.
+/// One symbol of `library`, as the function-pointer type `T`; the error names it. Both
+/// standards' tables are looked up with it.
 ///
 /// # Safety
-/// The symbol `name` (NUL-terminated) must have type `T`.
-unsafe fn symbol<T: Copy>(library: &libloading::Library, name: &str) -> Result<T, ImportError> {
+/// The symbol `name` (with or without its terminating NUL) must have type `T`.
+pub unsafe fn symbol<T: Copy>(library: &libloading::Library, name: &str) -> Result<T, String> {
+    let name = name.trim_end_matches('\0');
+    let mut z = name.as_bytes().to_vec();
+    z.push(0);
     // SAFETY: the caller's contract.
-    let found = unsafe { library.get::<T>(name.as_bytes()) };
-    found.map(|s| *s).map_err(|e| {
-        ImportError::Load(format!(
-            "missing symbol {}: {e}",
-            name.trim_end_matches('\0')
-        ))
-    })
+    let found = unsafe { library.get::<T>(&z) };
+    found
+        .map(|s| *s)
+        .map_err(|e| format!("missing symbol {name}: {e}"))
+}
+
+/// Loads the shared library at `path`; the error names it.
+///
+/// # Safety
+/// Loading a shared library runs its initialisers: an FMU binary is trusted code chosen by the
+/// user, as in any FMI importer.
+pub unsafe fn load_library(path: &Path) -> Result<libloading::Library, String> {
+    // SAFETY: the caller's contract.
+    unsafe { libloading::Library::new(path) }
+        .map_err(|e| format!("cannot load {}: {e}", path.display()))
+}
+
+/// The refusal of a library whose `function` (its GetVersion) answered `got`, not
+/// `expected`.
+pub fn check_version(path: &Path, function: &str, got: &str, expected: &str) -> Result<(), String> {
+    if got == expected {
+        return Ok(());
+    }
+    Err(format!(
+        "{}: {function} returned \"{got}\", expected \"{expected}\"",
+        path.display()
+    ))
+}
+
+/// [`symbol`] with the importer's error.
+///
+/// # Safety
+/// As [`symbol`].
+unsafe fn lookup<T: Copy>(library: &libloading::Library, name: &str) -> Result<T, ImportError> {
+    // SAFETY: the caller's contract.
+    unsafe { symbol(library, name) }.map_err(ImportError::Load)
 }
 
 impl Functions {
@@ -108,40 +141,40 @@ impl Functions {
         // SAFETY: the caller's contract: each symbol has the type ffi declares for it.
         unsafe {
             Ok(Functions {
-                get_types_platform: symbol(library, "fmi2GetTypesPlatform\0")?,
-                get_version: symbol(library, "fmi2GetVersion\0")?,
-                set_debug_logging: symbol(library, "fmi2SetDebugLogging\0")?,
-                instantiate: symbol(library, "fmi2Instantiate\0")?,
-                free_instance: symbol(library, "fmi2FreeInstance\0")?,
-                setup_experiment: symbol(library, "fmi2SetupExperiment\0")?,
-                enter_initialization_mode: symbol(library, "fmi2EnterInitializationMode\0")?,
-                exit_initialization_mode: symbol(library, "fmi2ExitInitializationMode\0")?,
-                terminate: symbol(library, "fmi2Terminate\0")?,
-                reset: symbol(library, "fmi2Reset\0")?,
-                get_real: symbol(library, "fmi2GetReal\0")?,
-                get_integer: symbol(library, "fmi2GetInteger\0")?,
-                get_boolean: symbol(library, "fmi2GetBoolean\0")?,
-                get_string: symbol(library, "fmi2GetString\0")?,
-                set_real: symbol(library, "fmi2SetReal\0")?,
-                set_integer: symbol(library, "fmi2SetInteger\0")?,
-                set_boolean: symbol(library, "fmi2SetBoolean\0")?,
-                set_string: symbol(library, "fmi2SetString\0")?,
-                get_fmu_state: symbol(library, "fmi2GetFMUstate\0")?,
-                set_fmu_state: symbol(library, "fmi2SetFMUstate\0")?,
-                free_fmu_state: symbol(library, "fmi2FreeFMUstate\0")?,
-                serialized_fmu_state_size: symbol(library, "fmi2SerializedFMUstateSize\0")?,
-                serialize_fmu_state: symbol(library, "fmi2SerializeFMUstate\0")?,
-                deserialize_fmu_state: symbol(library, "fmi2DeSerializeFMUstate\0")?,
-                get_directional_derivative: symbol(library, "fmi2GetDirectionalDerivative\0")?,
-                set_real_input_derivatives: symbol(library, "fmi2SetRealInputDerivatives\0")?,
-                get_real_output_derivatives: symbol(library, "fmi2GetRealOutputDerivatives\0")?,
-                do_step: symbol(library, "fmi2DoStep\0")?,
-                cancel_step: symbol(library, "fmi2CancelStep\0")?,
-                get_status: symbol(library, "fmi2GetStatus\0")?,
-                get_real_status: symbol(library, "fmi2GetRealStatus\0")?,
-                get_integer_status: symbol(library, "fmi2GetIntegerStatus\0")?,
-                get_boolean_status: symbol(library, "fmi2GetBooleanStatus\0")?,
-                get_string_status: symbol(library, "fmi2GetStringStatus\0")?,
+                get_types_platform: lookup(library, "fmi2GetTypesPlatform\0")?,
+                get_version: lookup(library, "fmi2GetVersion\0")?,
+                set_debug_logging: lookup(library, "fmi2SetDebugLogging\0")?,
+                instantiate: lookup(library, "fmi2Instantiate\0")?,
+                free_instance: lookup(library, "fmi2FreeInstance\0")?,
+                setup_experiment: lookup(library, "fmi2SetupExperiment\0")?,
+                enter_initialization_mode: lookup(library, "fmi2EnterInitializationMode\0")?,
+                exit_initialization_mode: lookup(library, "fmi2ExitInitializationMode\0")?,
+                terminate: lookup(library, "fmi2Terminate\0")?,
+                reset: lookup(library, "fmi2Reset\0")?,
+                get_real: lookup(library, "fmi2GetReal\0")?,
+                get_integer: lookup(library, "fmi2GetInteger\0")?,
+                get_boolean: lookup(library, "fmi2GetBoolean\0")?,
+                get_string: lookup(library, "fmi2GetString\0")?,
+                set_real: lookup(library, "fmi2SetReal\0")?,
+                set_integer: lookup(library, "fmi2SetInteger\0")?,
+                set_boolean: lookup(library, "fmi2SetBoolean\0")?,
+                set_string: lookup(library, "fmi2SetString\0")?,
+                get_fmu_state: lookup(library, "fmi2GetFMUstate\0")?,
+                set_fmu_state: lookup(library, "fmi2SetFMUstate\0")?,
+                free_fmu_state: lookup(library, "fmi2FreeFMUstate\0")?,
+                serialized_fmu_state_size: lookup(library, "fmi2SerializedFMUstateSize\0")?,
+                serialize_fmu_state: lookup(library, "fmi2SerializeFMUstate\0")?,
+                deserialize_fmu_state: lookup(library, "fmi2DeSerializeFMUstate\0")?,
+                get_directional_derivative: lookup(library, "fmi2GetDirectionalDerivative\0")?,
+                set_real_input_derivatives: lookup(library, "fmi2SetRealInputDerivatives\0")?,
+                get_real_output_derivatives: lookup(library, "fmi2GetRealOutputDerivatives\0")?,
+                do_step: lookup(library, "fmi2DoStep\0")?,
+                cancel_step: lookup(library, "fmi2CancelStep\0")?,
+                get_status: lookup(library, "fmi2GetStatus\0")?,
+                get_real_status: lookup(library, "fmi2GetRealStatus\0")?,
+                get_integer_status: lookup(library, "fmi2GetIntegerStatus\0")?,
+                get_boolean_status: lookup(library, "fmi2GetBooleanStatus\0")?,
+                get_string_status: lookup(library, "fmi2GetStringStatus\0")?,
             })
         }
     }
@@ -212,20 +245,13 @@ impl Library {
     /// Loads the shared library at `path` and its 34 functions; checks that fmi2GetVersion
     /// returns "2.0".
     pub fn open(path: &Path) -> Result<Library, ImportError> {
-        // SAFETY: loading a shared library runs its initialisers; an FMU binary is trusted code
-        // chosen by the user, exactly as in any FMI importer.
-        let library = unsafe { libloading::Library::new(path) }
-            .map_err(|e| ImportError::Load(format!("cannot load {}: {e}", path.display())))?;
+        // SAFETY: an FMU binary is trusted code chosen by the user.
+        let library = unsafe { load_library(path) }.map_err(ImportError::Load)?;
         // SAFETY: an FMU binary's fmi2* symbols have the standard's signatures; `library` is
         // kept next to the table.
         let functions = unsafe { Functions::from_library(&library) }?;
-        let version = functions.version();
-        if version != "2.0" {
-            return Err(ImportError::Load(format!(
-                "{}: fmi2GetVersion returned \"{version}\", expected \"2.0\"",
-                path.display()
-            )));
-        }
+        check_version(path, "fmi2GetVersion", &functions.version(), "2.0")
+            .map_err(ImportError::Load)?;
         Ok(Library {
             functions,
             path: path.to_path_buf(),

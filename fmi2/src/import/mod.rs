@@ -34,7 +34,7 @@ mod instance;
 mod log;
 pub mod model_description;
 
-pub use functions::{cdylib_next_to_exe, Functions, Library};
+pub use functions::{cdylib_next_to_exe, check_version, load_library, symbol, Functions, Library};
 pub use instance::{ImportedInstance, Instantiation, State};
 pub use log::Message;
 pub use model_description::{BaseType, ModelDescription, ModelDescriptionError, ScalarVariable};

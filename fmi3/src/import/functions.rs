@@ -44,13 +44,8 @@ pub struct Functions {
 /// # Safety
 /// `T` is the type of the symbol `name`.
 unsafe fn symbol<T: Copy>(library: &libloading::Library, name: &str) -> Result<T, ImportError> {
-    let mut z = name.as_bytes().to_vec();
-    z.push(0);
     // SAFETY: the caller's contract.
-    let found = unsafe { library.get::<T>(&z) };
-    found
-        .map(|s| *s)
-        .map_err(|e| ImportError::Load(format!("missing symbol {name}: {e}")))
+    unsafe { fmi2::import::symbol(library, name) }.map_err(ImportError::Load)
 }
 
 impl Functions {
@@ -164,19 +159,12 @@ impl Library {
     /// Loads the shared library at `path` and its functions; checks that fmi3GetVersion
     /// returns "3.0".
     pub fn open(path: &Path) -> Result<Library, ImportError> {
-        // SAFETY: loading a shared library runs its initialisers; an FMU binary is trusted code
-        // chosen by the user, as in any FMI importer.
-        let library = unsafe { libloading::Library::new(path) }
-            .map_err(|e| ImportError::Load(format!("cannot load {}: {e}", path.display())))?;
+        // SAFETY: an FMU binary is trusted code chosen by the user.
+        let library = unsafe { fmi2::import::load_library(path) }.map_err(ImportError::Load)?;
         // SAFETY: an FMU binary's fmi3* symbols have the standard's signatures.
         let functions = unsafe { Functions::from_library(&library) }?;
-        let version = functions.version();
-        if version != "3.0" {
-            return Err(ImportError::Load(format!(
-                "{}: fmi3GetVersion returned \"{version}\", expected \"3.0\"",
-                path.display()
-            )));
-        }
+        fmi2::import::check_version(path, "fmi3GetVersion", &functions.version(), "3.0")
+            .map_err(ImportError::Load)?;
         Ok(Library {
             functions,
             path: path.to_path_buf(),
