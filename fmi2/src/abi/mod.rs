@@ -323,47 +323,68 @@ pub unsafe fn fmi2Instantiate<M: Model>(
                 }
             }
         };
-        logger.log(
-            Status::Ok,
-            Category::Events,
-            &format!(
-                "fmi2Instantiate: instance created (resources: {})",
-                resources
-                    .as_ref()
-                    .map_or("none".to_string(), |p| p.display().to_string())
-            ),
-        );
-        match Instance::<M>::new(logger, resources) {
-            Ok(mut inst) => {
-                // fmi2Instantiate has no status to return: a model's warnings are only logged.
-                for w in inst.take_warnings() {
-                    inst.logger().log(
-                        Status::Warning,
-                        Category::StatusWarning,
-                        &format!("fmi2Instantiate: {w}"),
-                    );
-                }
-                Box::into_raw(Box::new(inst)) as Component
-            }
-            Err(e) => {
-                // The logger moved into the failed instance: report through a new one.
-                let logger = Logger::new(
+        create_instance(
+            "fmi2Instantiate",
+            logger,
+            resources,
+            Instance::<M>::new,
+            || {
+                Logger::new(
                     functions.logger,
                     functions.component_environment,
                     name.as_deref().unwrap_or("?"),
                     logging_on != FMI2_FALSE,
                     M::LOG_CATEGORIES,
-                );
-                logger.log(
-                    e.status,
-                    Category::of(e.status),
-                    &format!("fmi2Instantiate: {}", e.message),
-                );
-                std::ptr::null_mut()
-            }
-        }
+                )
+            },
+        )
     }));
     result.unwrap_or(std::ptr::null_mut())
+}
+
+/// The end of an instantiation both standards share, once the arguments are checked: logs
+/// "instance created (resources: …)" under logEvents, builds the instance with `build`, logs
+/// the model's warnings (an instantiation has no status to return them with) and returns it
+/// boxed. A refusal is logged through `fresh_logger()` (the first logger moved into the failed
+/// instance) and gives NULL. `function` (`fmi2Instantiate`, `fmi3InstantiateCoSimulation`)
+/// opens every message.
+pub fn create_instance<M: Model>(
+    function: &str,
+    logger: Logger,
+    resources: Option<std::path::PathBuf>,
+    build: impl FnOnce(Logger, Option<std::path::PathBuf>) -> CallResult<Instance<M>>,
+    fresh_logger: impl FnOnce() -> Logger,
+) -> *mut std::ffi::c_void {
+    logger.log(
+        Status::Ok,
+        Category::Events,
+        &format!(
+            "{function}: instance created (resources: {})",
+            resources
+                .as_ref()
+                .map_or("none".to_string(), |p| p.display().to_string())
+        ),
+    );
+    match build(logger, resources) {
+        Ok(mut inst) => {
+            for w in inst.take_warnings() {
+                inst.logger().log(
+                    Status::Warning,
+                    Category::StatusWarning,
+                    &format!("{function}: {w}"),
+                );
+            }
+            Box::into_raw(Box::new(inst)) as *mut std::ffi::c_void
+        }
+        Err(e) => {
+            fresh_logger().log(
+                e.status,
+                Category::of(e.status),
+                &format!("{function}: {}", e.message),
+            );
+            std::ptr::null_mut()
+        }
+    }
 }
 
 /// Frees the instance and every FMU state it handed out that the importer has not freed.

@@ -26,7 +26,7 @@ pub use values::*;
 
 use crate::ffi::*;
 use crate::model::Model;
-use fmi2::abi::{call, instance, out, put_state, slice, slice_mut, text};
+use fmi2::abi::{call, create_instance, instance, out, put_state, slice, slice_mut, text};
 use fmi2::logger::{Category, Logger, Sink};
 use fmi2::state_machine::{mask, Standard};
 use fmi2::{CallError, CallResult, Instance as Inst, Status};
@@ -178,37 +178,13 @@ pub unsafe fn fmi3InstantiateCoSimulation<M: Model>(
                 }
             }
         };
-        logger.log(
-            Status::Ok,
-            Category::Events,
-            &format!(
-                "fmi3InstantiateCoSimulation: instance created (resources: {})",
-                resources
-                    .as_ref()
-                    .map_or("none".to_string(), |p| p.display().to_string())
-            ),
-        );
-        match Inst::<M>::for_standard(logger, resources, Standard::Fmi3, token) {
-            Ok(mut inst) => {
-                for w in inst.take_warnings() {
-                    inst.logger().log(
-                        Status::Warning,
-                        Category::StatusWarning,
-                        &format!("fmi3InstantiateCoSimulation: {w}"),
-                    );
-                }
-                Box::into_raw(Box::new(inst)) as Instance
-            }
-            Err(e) => {
-                let logger = self::logger::<M>(log_message, environment, logging_on);
-                logger.log(
-                    e.status,
-                    Category::of(e.status),
-                    &format!("fmi3InstantiateCoSimulation: {}", e.message),
-                );
-                std::ptr::null_mut()
-            }
-        }
+        create_instance(
+            "fmi3InstantiateCoSimulation",
+            logger,
+            resources,
+            |logger, resources| Inst::<M>::for_standard(logger, resources, Standard::Fmi3, token),
+            || self::logger::<M>(log_message, environment, logging_on),
+        )
     }));
     result.unwrap_or(std::ptr::null_mut())
 }
