@@ -6,7 +6,6 @@
 //! integer written so it round-trips.
 
 use crate::engine::HarnessError;
-use crate::error::Message;
 use crate::processing::{filter_group_delay_samples, firmware_config, Stage};
 use firmware_core::butterworth::coefficients;
 use firmware_core::{FilterVariant, Indicator, Processor};
@@ -91,17 +90,7 @@ impl ProcessedOutputs {
     /// The processor of `params`' sensors ([`firmware_config`]).
     pub fn new(params: &Params, filter: FilterVariant) -> Result<Self, HarnessError> {
         let config = firmware_config(params);
-        let processor = Processor::new(&config).map_err(|e| {
-            HarnessError::Input(
-                Message::text_first(format!(
-                    "the firmware cannot process this crossing: {e} (from "
-                ))
-                .then_field("dt")
-                .text(" / ")
-                .then_field("sensors")
-                .text(" / resolutions)"),
-            )
-        })?;
+        let processor = Processor::new(&config).map_err(crate::processing::cannot_process)?;
         Ok(ProcessedOutputs {
             processor,
             filter,

@@ -13,6 +13,20 @@ use firmware_core::{
 };
 use fmu::model::{Outputs, Params, SensorLayout};
 
+/// The refusal of a crossing whose [`firmware_config`] firmware-core refuses: bad input in
+/// the fields it comes from.
+pub fn cannot_process(e: impl std::fmt::Display) -> HarnessError {
+    HarnessError::Input(
+        Message::text_first(format!(
+            "the firmware cannot process this crossing: {e} (from "
+        ))
+        .then_field("dt")
+        .text(" / ")
+        .then_field("sensors")
+        .text(" / resolutions)"),
+    )
+}
+
 /// The firmware configuration matching a crossing's sensors (layout, spacing, resolutions,
 /// frame rate = 1 / dt), firmware-core's [`FirmwareConfig::for_sensors`]. The firmware flags a
 /// larger odometer step than `speed_max_m_s` allows as a glitch; the model accepts speeds up
@@ -62,17 +76,7 @@ impl Recorder {
 
     fn with_channels(params: &Params, channels: Channels) -> Result<Recorder, HarnessError> {
         let processor =
-            Processor::with_channels(&firmware_config(params), channels).map_err(|e| {
-                HarnessError::Input(
-                    Message::text_first(format!(
-                        "the firmware cannot process this crossing: {e} (from "
-                    ))
-                    .then_field("dt")
-                    .text(" / ")
-                    .then_field("sensors")
-                    .text(" / resolutions)"),
-                )
-            })?;
+            Processor::with_channels(&firmware_config(params), channels).map_err(cannot_process)?;
         let n = crate::engine::step_count(params) + 1;
         Ok(Recorder {
             processor,
