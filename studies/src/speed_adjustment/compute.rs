@@ -31,9 +31,7 @@ pub fn process(
     for p in [&three, &five] {
         for mode in MODES {
             let c = mode_config(p, mode, profile.start_speed);
-            procs.push(Processor::new(&c).map_err(|e| {
-                HarnessError::Usage(format!("the firmware cannot process this crossing: {e}"))
-            })?);
+            procs.push(Processor::new(&c).map_err(processing::cannot_process)?);
         }
     }
     let empty = |p: &Params| Trace {
