@@ -353,7 +353,7 @@ fn the_readme_lists_the_columns_a_campaign_writes() {
     let header = lines.next().unwrap();
     let readme =
         std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
-    let start = "CSV columns (`harness_core::campaign::CSV_HEADER`): `";
+    let start = "CSV columns (`harness_core::campaign::csv_header()`): `";
     let listed = readme
         .split(start)
         .nth(1)

@@ -148,7 +148,7 @@ fn more_noise_never_makes_detection_easier() {
         let r = o
             .results
             .iter()
-            .find(|r| detectability::STUDIED[r.studied].key == key && r.cell.noise_std == noise)
+            .find(|r| detectability::STUDIED[r.studied].key == key && r.cell.noise_std() == noise)
             .unwrap();
         r.vs_healthy[level]
     };

@@ -2,7 +2,7 @@
 //! sorted in bounded memory, the shard line and the final file, written atomically.
 
 use super::sorted_rows::{SortedRows, ROW_BUDGET_BYTES};
-use super::{csv_row, progress_bar, Grid, GroupResult, Keep, Workers, CSV_HEADER};
+use super::{csv_header, csv_row, progress_bar, Grid, GroupResult, Keep, Workers};
 use crate::atomic;
 use crate::clean::CleanCrossings;
 use crate::engine::{Engine, EngineRequest};
@@ -177,7 +177,7 @@ pub(crate) fn run_campaign_with_budget(
             ));
             text.push('\n');
         }
-        text.push_str(CSV_HEADER);
+        text.push_str(csv_header());
         text.push('\n');
         text
     };

@@ -1,6 +1,6 @@
 //! Shards of one campaign merged back into the unsharded file.
 
-use super::CSV_HEADER;
+use super::csv_header;
 use crate::error::HarnessError;
 use crate::journal;
 use crate::output::write_output;
@@ -52,7 +52,7 @@ pub fn merge_texts(inputs: &[(String, String)]) -> Result<String, HarnessError> 
                     journal::SHARD_LINE_PREFIX
                 ))
             })?;
-        if lines.next() != Some(CSV_HEADER) {
+        if lines.next() != Some(csv_header()) {
             return Err(usage(format!(
                 "{name}: the second line is not this tsd's campaign CSV header"
             )));
@@ -138,7 +138,7 @@ pub fn merge_texts(inputs: &[(String, String)]) -> Result<String, HarnessError> 
             index_ranges(&missing)
         )));
     }
-    let mut out = String::from(CSV_HEADER);
+    let mut out = String::from(csv_header());
     out.push('\n');
     for (_, line) in rows {
         out.push_str(line);

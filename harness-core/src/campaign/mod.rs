@@ -25,13 +25,16 @@
 
 //!
 //! - this module: [`Condition`], [`Grid`], the seeds, [`Row`] and [`GroupResult`];
+//! - `axes`: the grid's swept axes, declared once ([`AXES`]: column, unit, CSV field and its
+//!   reading, the crossing parameter it sets);
 //! - `schedule`: units and physics batches made lazily from the conditions ([`Batches`]);
 //! - `workers`: units of groups on worker threads, one engine runner each ([`run_groups`]);
 //! - `sorted_rows`: rows in index order within a memory budget, spilling to disk ([`SortedRows`]);
-//! - `rows`: the campaign CSV ([`CSV_HEADER`], [`csv_row`]);
+//! - `rows`: the campaign CSV, a `report::csv` table ([`csv_header`], [`csv_row`]);
 //! - `job`: a whole `tsd campaign` run with its journal and shard line ([`run_campaign`]);
 //! - `merge`: shards back into one file ([`merge_texts`], [`merge_files`]).
 
+mod axes;
 mod job;
 mod merge;
 mod rows;
@@ -39,9 +42,10 @@ mod schedule;
 mod sorted_rows;
 mod workers;
 
+pub use axes::{axis, axis_columns, read_condition, Axis, HasCondition, AXES};
 pub use job::{run_campaign, CampaignJob, Shard};
 pub use merge::{merge_files, merge_texts};
-pub use rows::{csv_row, CSV_HEADER};
+pub use rows::{csv_header, csv_row};
 pub use schedule::Batches;
 pub use sorted_rows::{SortedRows, MERGE_FAN_IN, ROW_BUDGET_BYTES};
 pub use workers::{progress_bar, run_groups, run_groups_with, thread_count, Workers};
@@ -52,7 +56,7 @@ use crate::processing::{Comparison, Trace};
 use firmware_core::Indicator;
 use fmu::model::{Noise, Params, SensorLayout};
 
-/// One condition of the grid.
+/// One condition of the grid. Each field is swept along the [`AXES`] that name it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Condition {
     pub sensors: SensorLayout,
@@ -232,18 +236,13 @@ impl Grid {
     /// Parameters of the reference (`level = None`) or a damaged crossing of a group.
     pub fn crossing_params(&self, group: usize, level: Option<usize>) -> Params {
         let (c, run) = self.group_coordinates(group);
-        let cond = self.conditions[c];
         let mut p = self.base.clone();
-        p.sensors = cond.sensors;
-        p.speed = cond.speed;
-        p.noise = cond.noise;
-        p.crack_position = cond.crack_position;
         p.damage = level.map_or(0.0, |l| self.damage[l]);
         // The reference level is the reference crossing itself (slot 0).
         let slot = level.map_or(0, |l| if self.is_reference_level(l) { 0 } else { l + 1 });
         p.seed = crossing_seed(self.seed, run, slot);
-        if cond.youngs_sigma != 0.0 {
-            p.youngs_modulus = self.base.youngs_modulus * youngs_factor(p.seed, cond.youngs_sigma);
+        for axis in &AXES {
+            (axis.apply)(&self.conditions[c], &mut p);
         }
         p
     }
@@ -320,9 +319,10 @@ mod tests {
 
     #[test]
     fn merge_sorts_and_refuses_other_grids_duplicates_and_gaps() {
+        let header = csv_header();
         let shard = |k: usize, n: usize, grid: &str, seed: u64, rows: &[usize]| -> String {
             let mut t = format!(
-                "{}grid={grid} seed={seed} shard={k}/{n} rows={} of=4\n{CSV_HEADER}\n",
+                "{}grid={grid} seed={seed} shard={k}/{n} rows={} of=4\n{header}\n",
                 journal::SHARD_LINE_PREFIX,
                 rows.len()
             );
@@ -334,7 +334,7 @@ mod tests {
         let a = ("a".to_owned(), shard(1, 2, "g", 1, &[0, 2]));
         let b = ("b".to_owned(), shard(2, 2, "g", 1, &[1, 3]));
         let m = merge_texts(&[a.clone(), b.clone()]).unwrap();
-        assert_eq!(m, format!("{CSV_HEADER}\n0,x0\n1,x1\n2,x2\n3,x3\n"));
+        assert_eq!(m, format!("{header}\n0,x0\n1,x1\n2,x2\n3,x3\n"));
         let err = |inputs: &[(String, String)]| merge_texts(inputs).unwrap_err().to_string();
         assert!(err(&[a.clone(), a.clone()]).contains("shard 1/2 is given twice: a and a"));
         assert!(err(std::slice::from_ref(&a))
@@ -349,8 +349,9 @@ mod tests {
             shard(2, 2, "g", 1, &[1, 3]).replace("3,x3\n", ""),
         );
         assert!(err(&[a.clone(), short]).contains("e (shard 2/2): 1 rows, it was written with 2"));
-        assert!(err(&[("x".into(), format!("{CSV_HEADER}\n0,a\n"))])
-            .contains("x: not a campaign shard"));
+        assert!(
+            err(&[("x".into(), format!("{header}\n0,a\n"))]).contains("x: not a campaign shard")
+        );
         assert_eq!(index_ranges(&[1, 2, 3, 7, 9, 10]), "1-3, 7, 9-10");
     }
 

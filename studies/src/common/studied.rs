@@ -63,11 +63,11 @@ pub const KURTOSIS: usize = 1;
 #[cfg(test)]
 mod tests {
     use super::*;
-    use harness_core::campaign::CSV_HEADER;
+    use harness_core::campaign::csv_header;
 
     #[test]
     fn each_column_is_the_campaign_csvs_and_each_layout_spaced_as_titled() {
-        let header: Vec<&str> = CSV_HEADER.split(',').collect();
+        let header: Vec<&str> = csv_header().split(',').collect();
         for s in &STUDIED {
             assert!(header.contains(&s.column), "{}", s.column);
             assert_eq!(s.column, format!("rms_{}", s.key));

@@ -178,7 +178,7 @@ pub fn compute(
     let started = Instant::now();
     let (rows, distinct) = simulate_rows_counted(engine, settings, None, threads, quiet)?;
     let simulated = started.elapsed().as_secs_f64();
-    let mut text = String::from(campaign::CSV_HEADER);
+    let mut text = String::from(campaign::csv_header());
     text.push('\n');
     for r in rows {
         text.push_str(&r);
@@ -193,8 +193,8 @@ pub fn compute(
 }
 
 /// Analyses a campaign CSV of `settings`' grid (every crossing; what [`compute`] or `tsd
-/// merge` of the shards writes). Every row is checked against the grid (index, layout, speed,
-/// noise, crack position, E spread, seed).
+/// merge` of the shards writes). Every row is checked against the grid (index, seed and the
+/// condition of every axis, [`campaign::AXES`]).
 pub fn analyse(settings: &Settings, csv_text: &str) -> Result<Outcome, HarnessError> {
     settings.check()?;
     let grid = settings.grid();
@@ -209,22 +209,14 @@ pub fn analyse(settings: &Settings, csv_text: &str) -> Result<Outcome, HarnessEr
                 .into(),
         ));
     }
-    if header != campaign::CSV_HEADER {
+    if header != campaign::csv_header() {
         return Err(usage(
             "not a campaign CSV of this tsd (its first line must be the campaign header)".into(),
         ));
     }
     let names: Vec<&str> = header.split(',').collect();
     let col = |name: &str| names.iter().position(|&n| n == name).unwrap_or(usize::MAX);
-    let (c_index, c_sensors, c_speed, c_noise, c_crack, c_sigma, c_seed) = (
-        col("index"),
-        col("sensors"),
-        col("speed"),
-        col("noise_std"),
-        col("crack_position"),
-        col("youngs_sigma"),
-        col("seed"),
-    );
+    let (c_index, c_seed) = (col("index"), col("seed"));
     let rms_cols = STUDIED.map(|s| col(s.column));
     let mut values = vec![f64::NAN; grid.groups() * levels];
     let mut seen = vec![false; values.len()];
@@ -258,21 +250,9 @@ pub fn analyse(settings: &Settings, csv_text: &str) -> Result<Outcome, HarnessEr
         let (c, _) = grid.group_coordinates(group);
         let cond = grid.conditions[c];
         let p = grid.crossing_params(group, Some(level));
-        let expected = [
-            (c_sensors, cond.sensors.count() as f64),
-            (c_speed, cond.speed),
-            (
-                c_noise,
-                match cond.noise {
-                    Noise::Std(s) => s,
-                    _ => f64::NAN,
-                },
-            ),
-            (c_crack, cond.crack_position),
-            (c_sigma, cond.youngs_sigma),
-            (c_seed, p.seed as f64),
-        ];
-        if expected.iter().any(|&(col, v)| num(col) != Some(v)) {
+        // The condition the line's axis fields describe ([`campaign::AXES`]) must be the grid's.
+        let read = campaign::read_condition(Condition::default(), |name| f.get(col(name)).copied());
+        if read != Ok(cond) || num(c_seed) != Some(p.seed as f64) {
             return Err(bad(&format!(
                 "crossing {index} does not match this grid's condition or seed"
             )));

@@ -19,8 +19,8 @@ pub(super) fn map_cell(o: &Outcome, k: usize, speed: f64, noise: f64) -> Option<
     o.results.iter().find(|r| {
         r.studied == k
             && r.cell.block == Block::Map
-            && r.cell.speed == speed
-            && r.cell.noise_std == noise
+            && r.cell.condition.speed == speed
+            && r.cell.noise_std() == noise
     })
 }
 
@@ -56,8 +56,8 @@ pub(super) fn min_vs_noise_panel(
             }
         };
         match r.min.interpolated {
-            Some(d) => entry.2.push((r.cell.noise_std, d)),
-            None => entry.3.push(r.cell.noise_std),
+            Some(d) => entry.2.push((r.cell.noise_std(), d)),
+            None => entry.3.push(r.cell.noise_std()),
         }
     }
     groups.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -136,7 +136,7 @@ pub fn figures(o: &Outcome) -> Vec<Figure> {
                 k,
                 &format!("{}; one line per speed", STUDIED[k].short_title),
                 |c| c.block == Block::Map,
-                |c| (c.speed, format!("{} m/s", c.speed)),
+                |c| (c.condition.speed, format!("{} m/s", c.condition.speed)),
             )
         })
         .collect();
@@ -152,9 +152,11 @@ pub fn figures(o: &Outcome) -> Vec<Figure> {
                 1.0,
             );
             panel.x_scale = 100.0;
-            for r in find(o, k, |c| c.block == Block::Map && c.speed == s.side_speed) {
+            for r in find(o, k, |c| {
+                c.block == Block::Map && c.condition.speed == s.side_speed
+            }) {
                 panel.series.push(Series {
-                    name: format!("{} um", um_shortest(r.cell.noise_std)),
+                    name: format!("{} um", um_shortest(r.cell.noise_std())),
                     points: s
                         .damage
                         .iter()
@@ -182,11 +184,11 @@ pub fn figures(o: &Outcome) -> Vec<Figure> {
                     "{} at {} m/s, crack {crack0} m; one line per E spread",
                     STUDIED[k].short_title, s.side_speed
                 ),
-                |c| c.speed == s.side_speed && c.crack_position == crack0,
+                |c| c.condition.speed == s.side_speed && c.condition.crack_position == crack0,
                 |c| {
                     (
-                        c.youngs_sigma,
-                        format!("sigma_E {} %", percent_trimmed(c.youngs_sigma, 1)),
+                        c.condition.youngs_sigma,
+                        format!("sigma_E {} %", percent_trimmed(c.condition.youngs_sigma, 1)),
                     )
                 },
             )
@@ -201,8 +203,13 @@ pub fn figures(o: &Outcome) -> Vec<Figure> {
                     "{} at {} m/s; one line per crack position",
                     STUDIED[k].short_title, s.side_speed
                 ),
-                |c| c.speed == s.side_speed && c.youngs_sigma == 0.0,
-                |c| (c.crack_position, format!("crack {} m", c.crack_position)),
+                |c| c.condition.speed == s.side_speed && c.condition.youngs_sigma == 0.0,
+                |c| {
+                    (
+                        c.condition.crack_position,
+                        format!("crack {} m", c.condition.crack_position),
+                    )
+                },
             )
         })
         .collect();

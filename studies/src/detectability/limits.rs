@@ -9,12 +9,17 @@ pub struct LimitRow {
     /// [`crate::common::studied::Studied::key`].
     pub indicator: String,
     pub block: Block,
-    pub speed: f64,
-    pub noise_std: f64,
-    pub crack_position: f64,
-    pub youngs_sigma: f64,
+    /// The cell's condition, read from its axes' columns ([`cell_axes`]).
+    pub condition: Condition,
     /// The grid level; `None`: not detected up to the largest level.
     pub min_detectable: Option<f64>,
+}
+
+impl LimitRow {
+    /// The noise standard deviation, m.
+    pub fn noise_std(&self) -> f64 {
+        settings::noise_std(&self.condition)
+    }
 }
 
 /// A detection-limit study's minimum detectable damage per cell and its size.
@@ -85,13 +90,16 @@ impl Limits {
             .iter()
             .map(|r| {
                 let block = field(r, "block")?;
+                let mut condition = Condition::default();
+                for a in cell_axes() {
+                    let v = field(r, a.column)?;
+                    (a.parse)(&mut condition, v)
+                        .ok_or_else(|| format!("column {}: {v:?} is not a value", a.column))?;
+                }
                 Ok(LimitRow {
                     indicator: field(r, "indicator")?.to_owned(),
                     block: block_of(block).ok_or_else(|| format!("unknown block {block:?}"))?,
-                    speed: number(r, "speed")?,
-                    noise_std: number(r, "noise_std")?,
-                    crack_position: number(r, "crack_position")?,
-                    youngs_sigma: number(r, "youngs_sigma")?,
+                    condition,
                     min_detectable: match field(r, "min_detectable")? {
                         "" => None,
                         _ => Some(number(r, "min_detectable")?),
@@ -175,7 +183,7 @@ kurtosis,map,10.0,1e-6,13.5,0.0,0.5,1e-6,1e-6,24,0,0.0,0.0,0.138,,,
         assert_eq!(l.of("kurtosis", Block::Map).count(), 1);
         // The column list is the one min_csv writes.
         let header: Vec<&str> = MIN.lines().next().unwrap().split(',').collect();
-        let written: Vec<&str> = MIN_COLUMNS.iter().map(|c| c.name).collect();
+        let written: Vec<&str> = min_columns().iter().map(|c| c.name).collect();
         assert_eq!(header, written);
         let err = Limits::parse("indicator,block\nkurtosis", LEVELS).unwrap_err();
         assert!(err.contains("min_detectable.csv"), "{err}");

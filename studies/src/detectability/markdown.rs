@@ -148,13 +148,17 @@ pub fn markdown_section(o: &Outcome, link_prefix: &str) -> String {
         for sig in sigmas {
             rowset.push((
                 format!("crack {crack0} m, sigma_E {} %", percent_trimmed(sig, 1)),
-                Box::new(move |c: &Cell| c.crack_position == crack0 && c.youngs_sigma == sig),
+                Box::new(move |c: &Cell| {
+                    c.condition.crack_position == crack0 && c.condition.youngs_sigma == sig
+                }),
             ));
         }
         for &cp in &s.crack_positions[1..] {
             rowset.push((
                 format!("crack {cp} m, sigma_E 0 %"),
-                Box::new(move |c: &Cell| c.crack_position == cp && c.youngs_sigma == 0.0),
+                Box::new(move |c: &Cell| {
+                    c.condition.crack_position == cp && c.condition.youngs_sigma == 0.0
+                }),
             ));
         }
         for (label, pred) in rowset {
@@ -162,8 +166,8 @@ pub fn markdown_section(o: &Outcome, link_prefix: &str) -> String {
             for &n in &s.noise_std {
                 let r = o.results.iter().find(|r| {
                     r.studied == k
-                        && r.cell.speed == s.side_speed
-                        && r.cell.noise_std == n
+                        && r.cell.condition.speed == s.side_speed
+                        && r.cell.noise_std() == n
                         && pred(&r.cell)
                 });
                 let _ = write!(

@@ -154,7 +154,7 @@ pub fn run(job: &Job) -> Result<(), HarnessError> {
             grid.groups() * levels,
         );
         text.push('\n');
-        text.push_str(campaign::CSV_HEADER);
+        text.push_str(campaign::csv_header());
         text.push('\n');
         for r in rows {
             text.push_str(&r);
@@ -229,6 +229,66 @@ mod tests {
         // the top fails: not detected
         let m = min_detectable(&d, &[f(0, 100), f(0, 100), f(30, 100)], 0.05);
         assert_eq!((m.level, m.interpolated, m.confident), (None, None, None));
+    }
+
+    /// The parser and the tables follow [`campaign::AXES`]: a line whose field of any axis
+    /// is not the grid's is refused, and the cells read back from min_detectable.csv are the
+    /// grid's.
+    #[test]
+    fn every_axis_is_parsed_and_written_back() {
+        let s = Settings {
+            damage: vec![0.1, 0.2],
+            noise_std: vec![1e-6],
+            speeds: vec![20.0],
+            crack_positions: vec![13.5, 5.0],
+            youngs_sigma: vec![0.0, 0.01],
+            side_speed: 20.0,
+            runs: 2,
+            seed: 1,
+        };
+        let g = s.grid();
+        let levels = g.damage.len();
+        let compared = Some(harness_core::processing::Comparison {
+            rms: 1e-6,
+            peak_x: 13.0,
+            samples: 1,
+        });
+        let rows: Vec<String> = (0..g.groups() * levels)
+            .map(|index| {
+                let (group, level) = (index / levels, index % levels);
+                let (c, run) = g.group_coordinates(group);
+                campaign::csv_row(&campaign::Row {
+                    index,
+                    condition: g.conditions[c],
+                    run,
+                    level,
+                    damage: g.damage[level],
+                    seed: g.crossing_params(group, Some(level)).seed,
+                    reference_seed: g.crossing_params(group, None).seed,
+                    comparison: [compared; 3],
+                })
+            })
+            .collect();
+        let text = |rows: &[String]| format!("{}\n{}\n", campaign::csv_header(), rows.join("\n"));
+        let o = analyse(&s, &text(&rows)).unwrap();
+        let l = Limits::parse(&min_csv(&o), &levels_csv(&o)).unwrap();
+        let read: Vec<Condition> = l.rows.iter().map(|r| r.condition).collect();
+        let cells: Vec<Condition> = o.results.iter().map(|r| r.cell.condition).collect();
+        assert_eq!(read, cells);
+        let names: Vec<&str> = campaign::csv_header().split(',').collect();
+        for a in &campaign::AXES {
+            let i = names.iter().position(|&n| n == a.column).unwrap();
+            let mut bad = rows.clone();
+            let mut fields: Vec<&str> = rows[levels + 1].split(',').collect();
+            fields[i] = "7.0";
+            bad[levels + 1] = fields.join(",");
+            let e = analyse(&s, &text(&bad)).unwrap_err().to_string();
+            assert!(
+                e.contains("does not match this grid's condition"),
+                "{}: {e}",
+                a.column
+            );
+        }
     }
 
     #[test]

@@ -35,15 +35,48 @@ pub enum Block {
 /// One cell of the grid: a sensor-independent condition.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Cell {
-    /// m/s.
-    pub speed: f64,
-    /// Noise standard deviation on every sensor reading, m.
-    pub noise_std: f64,
-    /// m from the left support.
-    pub crack_position: f64,
-    /// Relative standard deviation of Young's modulus between crossings.
-    pub youngs_sigma: f64,
+    /// Speed, noise (a standard deviation on every sensor reading, `Noise::Std`), crack
+    /// position, E spread, …: the campaign's axes ([`campaign::AXES`]). Its `sensors` is the
+    /// default's; each studied indicator runs the cell on its own layout ([`Settings::grid`]).
+    pub condition: Condition,
     pub block: Block,
+}
+
+impl Cell {
+    /// The noise standard deviation, m.
+    pub fn noise_std(&self) -> f64 {
+        noise_std(&self.condition)
+    }
+}
+
+impl campaign::HasCondition for Cell {
+    fn condition(&self) -> &Condition {
+        &self.condition
+    }
+}
+
+/// The noise standard deviation of a study's condition, m (NaN for other noise).
+pub(super) fn noise_std(c: &Condition) -> f64 {
+    match c.noise {
+        Noise::Std(s) => s,
+        _ => f64::NAN,
+    }
+}
+
+/// The axes a cell's columns show: every campaign axis but the sensor layout (each studied
+/// indicator has its own) and the SNR (the study's noise is a standard deviation).
+pub fn cell_axes() -> impl Iterator<Item = &'static campaign::Axis> {
+    campaign::AXES
+        .iter()
+        .filter(|a| !["sensors", "snr"].contains(&a.column))
+}
+
+/// The [`cell_axes`]' columns for rows of `T`, in table order.
+pub(super) fn cell_columns<T: campaign::HasCondition>() -> Vec<Column<T>> {
+    campaign::axis_columns::<T>()
+        .into_iter()
+        .filter(|c| cell_axes().any(|a| a.column == c.name))
+        .collect()
 }
 
 /// What to compute.
@@ -170,10 +203,13 @@ impl Settings {
         let mut push = |speed, crack_position, youngs_sigma, block| {
             for &noise_std in &self.noise_std {
                 cells.push(Cell {
-                    speed,
-                    noise_std,
-                    crack_position,
-                    youngs_sigma,
+                    condition: Condition {
+                        speed,
+                        noise: Noise::Std(noise_std),
+                        crack_position,
+                        youngs_sigma,
+                        ..Condition::default()
+                    },
                     block,
                 });
             }
@@ -205,10 +241,7 @@ impl Settings {
             .flat_map(|c| {
                 STUDIED.map(|s| Condition {
                     sensors: s.layout,
-                    speed: c.speed,
-                    noise: Noise::Std(c.noise_std),
-                    crack_position: c.crack_position,
-                    youngs_sigma: c.youngs_sigma,
+                    ..c.condition
                 })
             })
             .collect();

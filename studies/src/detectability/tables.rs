@@ -21,15 +21,30 @@ pub(super) fn opt(v: Option<f64>) -> String {
     csvw::opt_float(v)
 }
 
-pub(super) fn level_columns<'a>() -> [Column<LevelRow<'a>>; 17] {
-    [
-        column("indicator", |x| STUDIED[x.r.studied].key.to_owned()),
+impl campaign::HasCondition for LevelRow<'_> {
+    fn condition(&self) -> &Condition {
+        &self.r.cell.condition
+    }
+}
+
+impl campaign::HasCondition for CellResult {
+    fn condition(&self) -> &Condition {
+        &self.cell.condition
+    }
+}
+
+/// detectability.csv's columns: the indicator, the block, the cell's axes ([`cell_axes`]),
+/// then the level's damage and statistics.
+pub(super) fn level_columns<'a>() -> Vec<Column<LevelRow<'a>>> {
+    let mut c = vec![
+        column("indicator", |x: &LevelRow| {
+            STUDIED[x.r.studied].key.to_owned()
+        }),
         column("block", |x| block_name(x.r.cell.block).to_owned()),
-        column("speed", |x| csvw::float(x.r.cell.speed)),
-        column("noise_std", |x| csvw::float(x.r.cell.noise_std)),
-        column("crack_position", |x| csvw::float(x.r.cell.crack_position)),
-        column("youngs_sigma", |x| csvw::float(x.r.cell.youngs_sigma)),
-        column("damage", |x| csvw::float(x.damage)),
+    ];
+    c.extend(cell_columns());
+    c.extend([
+        column("damage", |x: &LevelRow| csvw::float(x.damage)),
         column("median_rms", |x| csvw::float(median(&x.r.rms[x.level]))),
         column("median_floor_rms", |x| csvw::float(median(&x.r.floor))),
         column("pairs", |x| x.r.vs_healthy[x.level].pairs.to_string()),
@@ -56,20 +71,27 @@ pub(super) fn level_columns<'a>() -> [Column<LevelRow<'a>>; 17] {
         column("ci_high_vs_next", |x| {
             opt(x.r.adjacent.get(x.level).map(|f| f.ci.1))
         }),
-    ]
+    ]);
+    c
 }
 
-pub(super) const MIN_COLUMNS: [Column<CellResult>; 9] = [
-    column("indicator", |r| STUDIED[r.studied].key.to_owned()),
-    column("block", |r| block_name(r.cell.block).to_owned()),
-    column("speed", |r| csvw::float(r.cell.speed)),
-    column("noise_std", |r| csvw::float(r.cell.noise_std)),
-    column("crack_position", |r| csvw::float(r.cell.crack_position)),
-    column("youngs_sigma", |r| csvw::float(r.cell.youngs_sigma)),
-    column("min_detectable", |r| opt(r.min.level)),
-    column("min_detectable_confident", |r| opt(r.min.confident)),
-    column("min_detectable_interpolated", |r| opt(r.min.interpolated)),
-];
+/// min_detectable.csv's columns: the indicator, the block, the cell's axes ([`cell_axes`]),
+/// then the minimum detectable damage.
+pub(super) fn min_columns() -> Vec<Column<CellResult>> {
+    let mut c = vec![
+        column("indicator", |r: &CellResult| {
+            STUDIED[r.studied].key.to_owned()
+        }),
+        column("block", |r| block_name(r.cell.block).to_owned()),
+    ];
+    c.extend(cell_columns());
+    c.extend([
+        column("min_detectable", |r: &CellResult| opt(r.min.level)),
+        column("min_detectable_confident", |r| opt(r.min.confident)),
+        column("min_detectable_interpolated", |r| opt(r.min.interpolated)),
+    ]);
+    c
+}
 
 /// detectability.csv: every indicator x cell x damage level (empty "next" fields on the top
 /// level).
@@ -90,7 +112,7 @@ pub fn levels_csv(o: &Outcome) -> String {
 
 /// min_detectable.csv: one row per indicator and cell.
 pub fn min_csv(o: &Outcome) -> String {
-    csvw::write(&MIN_COLUMNS, &o.results)
+    csvw::write(&min_columns(), &o.results)
 }
 
 // ---- figures -------------------------------------------------------------------------------

@@ -490,7 +490,7 @@ fn signal_readings(t: &Trace) -> Vec<SignalReading> {
 
 /// Every Monte Carlo crossing as a `tsd campaign` CSV.
 fn monte_carlo_csv(results: &[GroupResult]) -> String {
-    let mut csv = String::from(campaign::CSV_HEADER);
+    let mut csv = String::from(campaign::csv_header());
     csv.push('\n');
     for row in results.iter().flat_map(|g| &g.rows) {
         csv.push_str(&campaign::csv_row(row));

@@ -51,14 +51,14 @@ fn limits_bullets(s: &mut String, l: &Limits, link: &str) {
         .rows
         .iter()
         .find(|r| r.block != Block::Map)
-        .map(|r| r.speed)
-        .or_else(|| map.first().map(|r| r.speed))
+        .map(|r| r.condition.speed)
+        .or_else(|| map.first().map(|r| r.condition.speed))
         .unwrap_or(f64::NAN);
     let low = map
         .iter()
-        .map(|r| r.noise_std)
+        .map(|r| r.noise_std())
         .fold(f64::INFINITY, f64::min);
-    let crack = map.first().map_or(f64::NAN, |r| r.crack_position);
+    let crack = map.first().map_or(f64::NAN, |r| r.condition.crack_position);
     let _ = writeln!(
         s,
         "- **Detection limits** ([detection-limit study]({link}), {} runs per cell, crack at \
@@ -85,7 +85,8 @@ fn limits_bullets(s: &mut String, l: &Limits, link: &str) {
         s,
         "  - noise, at {side} m/s: {}.",
         per(
-            &|r| (r.block == Block::Map && r.speed == side).then(|| um_trimmed(r.noise_std, 2)),
+            &|r| (r.block == Block::Map && r.condition.speed == side)
+                .then(|| um_trimmed(r.noise_std(), 2)),
             "um"
         )
     );
@@ -94,7 +95,8 @@ fn limits_bullets(s: &mut String, l: &Limits, link: &str) {
         "  - speed, at {} um: {}.",
         um_trimmed(low, 2),
         per(
-            &|r| (r.block == Block::Map && r.noise_std == low).then(|| format!("{}", r.speed)),
+            &|r| (r.block == Block::Map && r.noise_std() == low)
+                .then(|| format!("{}", r.condition.speed)),
             "m/s"
         )
     );
@@ -107,9 +109,11 @@ fn limits_bullets(s: &mut String, l: &Limits, link: &str) {
             um_trimmed(low, 2),
             per(
                 &|r| {
-                    let at = r.speed == side && r.noise_std == low && r.crack_position == crack;
+                    let at = r.condition.speed == side
+                        && r.noise_std() == low
+                        && r.condition.crack_position == crack;
                     let row = r.block == Block::Youngs || (r.block == Block::Map && at);
-                    (at && row).then(|| format!("{}", r.youngs_sigma * 100.0))
+                    (at && row).then(|| format!("{}", r.condition.youngs_sigma * 100.0))
                 },
                 "% sigma_E"
             )
