@@ -11,8 +11,8 @@ impl HasCondition for Row {
     }
 }
 
-/// The [`AXES`](super::AXES) written before the crossing's run, seeds and comparisons; the later axes follow
-/// the comparisons (so the columns of a file keep their places when an axis is added).
+/// The [`AXES`](super::AXES) written before the crossing's run, seeds and comparisons (the
+/// file's first columns); the other axes follow the comparisons, in table order.
 pub(super) const LEADING_AXES: usize = 4;
 
 /// A comparison's value of indicator `I` ([`super::INDICATORS`] order), empty where absent.

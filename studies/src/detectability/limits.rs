@@ -33,9 +33,7 @@ pub struct Limits {
 }
 
 fn block_of(name: &str) -> Option<Block> {
-    [Block::Map, Block::Crack, Block::Youngs]
-        .into_iter()
-        .find(|&b| block_name(b) == name)
+    Block::ALL.into_iter().find(|&b| block_name(b) == name)
 }
 
 /// The rows of a CSV written by [`report::csv::write`] (no quoted fields in these files) as

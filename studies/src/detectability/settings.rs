@@ -32,6 +32,10 @@ pub enum Block {
     Youngs,
 }
 
+impl Block {
+    pub const ALL: [Block; 3] = [Block::Map, Block::Crack, Block::Youngs];
+}
+
 /// One cell of the grid: a sensor-independent condition.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Cell {
