@@ -32,7 +32,7 @@ pub struct Axis {
     pub apply: fn(&Condition, &mut Params),
 }
 
-/// The axes, in column order (the campaign CSV puts the first [`super::rows::LEADING_AXES`]
+/// The axes, in column order (the campaign CSV puts the first `LEADING_AXES` (4)
 /// before its comparisons and the others after them).
 pub const AXES: [Axis; 6] = [
     Axis {
