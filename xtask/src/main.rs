@@ -21,6 +21,7 @@ mod firmware;
 mod fmu;
 mod fuzz;
 mod golden;
+mod importers;
 mod insn_count;
 mod miri;
 mod msrv;
@@ -172,7 +173,7 @@ fn test_all() -> util::Result {
             "one_crossing",
         ])
     })?;
-    step("importers", &mut fmu::importer_tests)?;
+    step("importers", &mut importers::importer_tests)?;
     step("fw-checks", &mut firmware::target_checks)?;
     step("qemu", &mut firmware::qemu)?;
     step("sanitize", &mut sanitize::run)?;

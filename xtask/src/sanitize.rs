@@ -25,18 +25,20 @@ pub fn run() -> Result {
     let bridge_fmu = fmu::package()?;
     let processor_fmu = fmu::processor_fmu_path();
     let requirements = util::root().join("tests/python/requirements.txt");
-    let python = fmu::venv("venv", &requirements)?.join("bin").join("python");
+    let python = crate::importers::venv("venv", &requirements)?
+        .join("bin")
+        .join("python");
     let tests = [
         (
-            fmu::bridge_c_test(&python, &bridge_fmu)?,
+            crate::importers::bridge_c_test(&python, &bridge_fmu)?,
             ::fmu::fmi::model_description::guid().to_string(),
         ),
         (
-            fmu::processor_c_test(&python, &processor_fmu)?,
+            crate::importers::processor_c_test(&python, &processor_fmu)?,
             processor_fmu::fmi::description().guid.clone(),
         ),
         (
-            fmu::bridge_fmi3_c_test(&python, &fmu::fmu3_path())?,
+            crate::importers::bridge_fmi3_c_test(&python, &fmu::fmu3_path())?,
             ::fmu::fmi::model_description::fmi3_description()
                 .instantiation_token
                 .clone(),
