@@ -2,6 +2,7 @@
 //! rendered as `compare.json` and `compare.md`, and one figure per bridge and crossing.
 
 use super::{note_ignored_columns, write_figure};
+use crate::common::parallel::parallel_map;
 use firmware_core::FilterVariant;
 use harness_core::recording::baselines::IndicatorVerdict;
 use harness_core::recording::capture::{self, Capture};
@@ -11,7 +12,7 @@ use harness_core::recording::process::FirmwareOptions;
 use harness_core::recording::route::Bridge;
 use harness_core::recording::OutDir;
 use harness_core::HarnessError;
-use rayon::prelude::*;
+use report::fmt::um_fixed;
 use report::plot::{self, Figure, Mark, Panel, Series};
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
@@ -74,16 +75,22 @@ pub fn compare(job: &CompareJob) -> Result<Vec<BridgeVerdict>, HarnessError> {
     // Each recording is read and processed on its own, in parallel; the first error in file
     // order is reported.
     let captures = |paths: &[PathBuf]| -> Result<Vec<Capture>, HarnessError> {
-        let results: Vec<Result<Capture, HarnessError>> = paths
-            .par_iter()
-            .map(|path| {
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let results: Vec<Result<Capture, HarnessError>> = parallel_map(
+            threads,
+            paths,
+            || (),
+            |_, path| {
                 // One streaming pass; only the stretches around the bridges are kept.
-                let mut reader = Reader::open(path)?.max_gap_frames(job.options.max_gap_frames);
-                let info = reader.info().clone();
-                note_ignored_columns(&info.source, &info.ignored_columns);
-                capture::capture(&info, &mut reader, &job.options, &job.bridges, job.filter)
-            })
-            .collect();
+                let capture = || {
+                    let mut reader = Reader::open(path)?.max_gap_frames(job.options.max_gap_frames);
+                    let info = reader.info().clone();
+                    note_ignored_columns(&info.source, &info.ignored_columns);
+                    capture::capture(&info, &mut reader, &job.options, &job.bridges, job.filter)
+                };
+                Ok(capture())
+            },
+        )?;
         results.into_iter().collect()
     };
     let reference = match &job.reference {
@@ -293,7 +300,7 @@ pub fn json_of(verdicts: &[BridgeVerdict]) -> Value {
 }
 
 fn um(v: Option<f64>) -> String {
-    v.map_or_else(|| "–".into(), |v| format!("{:.3}", v * 1e6))
+    v.map_or_else(|| "–".into(), |v| um_fixed(v, 3))
 }
 
 /// `compare.md`: per bridge the crossings' verdicts first, then the evidence per indicator,
