@@ -174,18 +174,13 @@ impl<V, O> Variable<V, O> {
         self
     }
 
-    /// The row with declared `min` / `max`.
-    pub fn with_range(mut self, min: Option<f64>, max: Option<f64>) -> Self {
-        self.min = min;
-        self.max = max;
-        self
-    }
-
     /// The row accepting only `allowed` (`None`: any value its setter takes), declared as its
     /// `min` / `max`.
     pub fn with_allowed(mut self, allowed: Option<Allowed>) -> Self {
         self.allowed = allowed;
-        self.with_range(allowed.and_then(|a| a.min()), allowed.and_then(|a| a.max()))
+        self.min = allowed.and_then(|a| a.min());
+        self.max = allowed.and_then(|a| a.max());
+        self
     }
 
     /// Checks the number `v` against the row's [`Allowed`]; the refusal names the row, the

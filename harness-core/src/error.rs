@@ -143,18 +143,6 @@ impl HarnessError {
         };
         HarnessError::Input(Message::field(field).text(text).then(inner))
     }
-
-    /// The same error with `prefix` before its text (`"a.csv: "`).
-    pub fn prefixed(self, prefix: &str) -> HarnessError {
-        match self {
-            HarnessError::Usage(m) => HarnessError::Usage(format!("{prefix}{m}")),
-            HarnessError::Runtime(m) => HarnessError::Runtime(format!("{prefix}{m}")),
-            HarnessError::Input(mut m) => {
-                m.0.insert(0, Part::Text(prefix.to_string()));
-                HarnessError::Input(m)
-            }
-        }
-    }
 }
 
 impl From<ImportError> for HarnessError {

@@ -168,9 +168,6 @@ fn full_description(name: &str, description: &str, allowed: Option<Allowed>) -> 
     }
 }
 
-/// A row of the table being built.
-type Row = Variable;
-
 /// A count or seed the table has checked against its range (whose lower bound is >= 0).
 fn non_negative(v: i32) -> u64 {
     u64::try_from(v).unwrap_or(0)
@@ -183,7 +180,7 @@ fn parameter(
     description: &str,
     allowed: Option<Allowed>,
     access: Access,
-) -> Row {
+) -> Variable {
     Variable::new(
         name,
         Causality::Parameter,
@@ -203,7 +200,7 @@ fn real_parameter(
     allowed: Allowed,
     get: fn(&ParameterValues) -> f64,
     set: fn(&mut ParameterValues, f64) -> Result<(), String>,
-) -> Row {
+) -> Variable {
     parameter(
         name,
         unit,
@@ -219,7 +216,7 @@ fn int_param(
     allowed: Option<Allowed>,
     get: fn(&ParameterValues) -> i32,
     set: fn(&mut ParameterValues, i32) -> Result<(), String>,
-) -> Row {
+) -> Variable {
     parameter(
         name,
         None,
@@ -234,22 +231,17 @@ fn string_param(
     description: &str,
     get: fn(&ParameterValues) -> String,
     set: fn(&mut ParameterValues, &str) -> Result<(), String>,
-) -> Row {
+) -> Variable {
     parameter(name, None, description, None, Access::String { get, set })
 }
 
 /// An output (`initial="calculated"`; Reals continuous, Integers discrete).
-/// The row as an unsigned count (FMI 3.0 UInt32).
-fn unsigned(row: Row) -> Row {
-    row.unsigned()
-}
-
 fn output(
     name: &'static str,
     unit: Option<&'static str>,
     description: &str,
     access: Access,
-) -> Row {
+) -> Variable {
     let variability = match access {
         Access::RealOutput(_) => Variability::Continuous,
         _ => Variability::Discrete,
@@ -328,7 +320,7 @@ pub fn allowed(vr: u32) -> Option<Allowed> {
 }
 
 #[rustfmt::skip]
-fn rows() -> Vec<Row> {
+fn rows() -> Vec<Variable> {
     vec![
 
         // --- bridge (paper section 2.1) ---
@@ -558,7 +550,7 @@ fn rows() -> Vec<Row> {
         int_out!(CHANNELS[4], "round(h5 / sensor_resolution) (not used when sensors = 3)", h_counts[4]),
         real_out!("pitch_measured", "rad", "Measured pitch: pitch plus its measurement noise", pitch_measured),
         int_out!(CHANNELS[5], "round(pitch_measured / pitch_resolution), saturating", pitch_counts),
-        unsigned(int_out!(CHANNELS[6], "round((x_front - x_front(0)) / odometer_resolution), wrapping modulo 2^32", odometer_counts)),
+        int_out!(CHANNELS[6], "round((x_front - x_front(0)) / odometer_resolution), wrapping modulo 2^32", odometer_counts).unsigned(),
     ]
 }
 
