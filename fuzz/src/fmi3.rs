@@ -447,20 +447,9 @@ pub fn run_state_bytes(
     data: &[u8],
     cheap: fn(&[u8]) -> bool,
 ) {
-    use sha2::{Digest, Sha256};
-    let Some((&mode, bytes)) = data.split_first() else {
+    let Some(bytes) = crate::state_bytes::state_of(data, spec3.token.as_bytes()) else {
         return;
     };
-    let mut bytes = bytes.to_vec();
-    let token = spec3.token.as_bytes();
-    if mode & 1 != 0 && bytes.len() >= 8 + token.len() {
-        bytes[8..8 + token.len()].copy_from_slice(token);
-    }
-    if mode & 2 != 0 && bytes.len() >= 16 {
-        let n = bytes.len() - 8;
-        let sum = Sha256::digest(&bytes[..n]);
-        bytes[n..].copy_from_slice(&sum[..8]);
-    }
     if !cheap(&bytes) {
         return;
     }

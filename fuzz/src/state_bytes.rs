@@ -13,23 +13,31 @@ use ::fmi2::ffi::{Byte, FmuState, Status, FMI2_TRUE};
 use sha2::{Digest, Sha256};
 use std::cell::RefCell;
 
-/// Runs one input on `api`'s FMU. `cheap(state)` says whether the state's parameters are cheap
-/// enough to restore (the FMU rebuilds its model from them). One instance serves every input
-/// of a target binary (instantiation would dominate), so a binary drives one FMU.
-pub fn run(api: &'static Functions, spec: &'static Spec, data: &[u8], cheap: fn(&[u8]) -> bool) {
-    let Some((&mode, bytes)) = data.split_first() else {
-        return;
-    };
+/// The state bytes of a fuzz input: its first byte the mode, the rest the bytes; mode bit 0
+/// writes `token` (the GUID or instantiation token) after the 8-byte magic, bit 1 the
+/// checksum (SHA-256's first 8 bytes of the rest) at the end, so that the fuzzer reaches past
+/// the frame's checks. `None` for an empty input. Both ABIs' state targets use it.
+pub fn state_of(data: &[u8], token: &[u8]) -> Option<Vec<u8>> {
+    let (&mode, bytes) = data.split_first()?;
     let mut bytes = bytes.to_vec();
-    let guid = spec.guid.as_bytes();
-    if mode & 1 != 0 && bytes.len() >= 8 + guid.len() {
-        bytes[8..8 + guid.len()].copy_from_slice(guid);
+    if mode & 1 != 0 && bytes.len() >= 8 + token.len() {
+        bytes[8..8 + token.len()].copy_from_slice(token);
     }
     if mode & 2 != 0 && bytes.len() >= 16 {
         let n = bytes.len() - 8;
         let sum = Sha256::digest(&bytes[..n]);
         bytes[n..].copy_from_slice(&sum[..8]);
     }
+    Some(bytes)
+}
+
+/// Runs one input on `api`'s FMU. `cheap(state)` says whether the state's parameters are cheap
+/// enough to restore (the FMU rebuilds its model from them). One instance serves every input
+/// of a target binary (instantiation would dominate), so a binary drives one FMU.
+pub fn run(api: &'static Functions, spec: &'static Spec, data: &[u8], cheap: fn(&[u8]) -> bool) {
+    let Some(bytes) = state_of(data, spec.guid.as_bytes()) else {
+        return;
+    };
     if !cheap(&bytes) {
         return;
     }
